@@ -1,0 +1,67 @@
+//! The library's error type: every failure a user can cause names the file,
+//! the field and what was expected.
+
+use std::path::PathBuf;
+
+/// Errors the library reports to the command line.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// Bad input: a spec, road file or results folder that is not what was expected.
+    #[error("{}: {}{message}", file.display(), field.as_ref().map(|f| format!("{f}: ")).unwrap_or_default())]
+    Input {
+        /// The file at fault.
+        file: PathBuf,
+        /// The key, column or line within it, where known.
+        field: Option<String>,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or folder involved.
+        path: PathBuf,
+        /// The operating system's error.
+        source: std::io::Error,
+    },
+    /// Writing or reading tabular results failed.
+    #[error("{}: {message}", path.display())]
+    Results {
+        /// The results file involved.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// The run was stopped by the user before it finished; earlier results are untouched.
+    #[error("interrupted: nothing was written over earlier results")]
+    Interrupted,
+    /// `check` found figures outside their tolerance.
+    #[error("{0}")]
+    Drift(String),
+}
+
+impl Error {
+    /// A bad-input error for `file`, at `field` when known.
+    pub fn input(
+        file: impl Into<PathBuf>,
+        field: Option<&str>,
+        message: impl Into<String>,
+    ) -> Self {
+        Error::Input {
+            file: file.into(),
+            field: field.map(str::to_owned),
+            message: message.into(),
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;

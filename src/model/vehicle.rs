@@ -1,0 +1,230 @@
+//! The paper's vehicle: parameters, the suspension design, and the 7-DOF
+//! mass, damping and stiffness matrices with their 14-state state space.
+
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Number of mechanical degrees of freedom: body heave, roll, pitch, four wheels.
+pub const DOF: usize = 7;
+/// Number of states: the seven displacements followed by their velocities.
+pub const STATES: usize = 2 * DOF;
+/// Number of road inputs: one height under each wheel.
+pub const INPUTS: usize = 4;
+
+/// Index of the body heave `x_c` in the displacement vector.
+pub const HEAVE: usize = 0;
+/// Index of the roll angle `θx` in the displacement vector.
+pub const ROLL: usize = 1;
+/// Index of the pitch angle `θy` in the displacement vector.
+pub const PITCH: usize = 2;
+/// Index of wheel 1's displacement; wheel i (1-based) is at `WHEEL + i - 1`.
+pub const WHEEL: usize = 3;
+
+/// Vehicle parameters of the full-car model; the defaults are the paper's values.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Vehicle {
+    /// Sprung (body) mass `M_c` in kg.
+    pub sprung_mass: f64,
+    /// Unsprung mass of each wheel `M_wi` in kg.
+    pub unsprung_mass: f64,
+    /// Body moment of inertia about the longitudinal x axis (roll) `J_x` in kg·m².
+    pub roll_inertia: f64,
+    /// Body moment of inertia about the lateral y axis (pitch) `J_y` in kg·m².
+    pub pitch_inertia: f64,
+    /// Distance from the centre of gravity to the front axle `a` in m.
+    pub a: f64,
+    /// Distance from the centre of gravity to the rear axle `b` in m.
+    pub b: f64,
+    /// Distance from the centre of gravity to the left wheels `c` in m.
+    pub c: f64,
+    /// Distance from the centre of gravity to the right wheels `d` in m.
+    pub d: f64,
+    /// Tire stiffness `K_Ti` in N/m, the same at every wheel.
+    pub tire_stiffness: f64,
+    /// Forward speed `v` in m/s.
+    pub speed: f64,
+}
+
+impl Default for Vehicle {
+    fn default() -> Self {
+        Vehicle {
+            sprung_mass: 1500.0,
+            unsprung_mass: 40.0,
+            roll_inertia: 500.0,
+            pitch_inertia: 2000.0,
+            a: 1.6,
+            b: 2.2,
+            c: 1.0,
+            d: 1.0,
+            tire_stiffness: 200_000.0,
+            speed: 15.0,
+        }
+    }
+}
+
+impl Vehicle {
+    /// Wheelbase `a + b` in m: how far behind the front wheels the rear wheels run.
+    pub fn wheelbase(&self) -> f64 {
+        self.a + self.b
+    }
+
+    /// Checks that every parameter is finite and positive, naming the first that is not.
+    pub fn validate(&self) -> Result<(), (&'static str, f64)> {
+        let fields = [
+            ("sprung_mass", self.sprung_mass),
+            ("unsprung_mass", self.unsprung_mass),
+            ("roll_inertia", self.roll_inertia),
+            ("pitch_inertia", self.pitch_inertia),
+            ("a", self.a),
+            ("b", self.b),
+            ("c", self.c),
+            ("d", self.d),
+            ("tire_stiffness", self.tire_stiffness),
+            ("speed", self.speed),
+        ];
+        for (name, value) in fields {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((name, value));
+            }
+        }
+        Ok(())
+    }
+
+    /// Lateral and longitudinal lever arms `(s_i, l_i)` of wheel i (0-based), so that
+    /// its suspension deflection is `x_wi − x_c + s_i·θx + l_i·θy` as in the paper.
+    pub fn lever_arms(&self, wheel: usize) -> (f64, f64) {
+        match wheel {
+            0 => (self.c, self.a),   // front left
+            1 => (-self.d, self.a),  // front right
+            2 => (-self.d, -self.b), // rear right
+            _ => (self.c, -self.b),  // rear left
+        }
+    }
+
+    /// Row vector `G_i` with `δ_i = G_i · q`: wheel i's suspension deflection as a
+    /// function of the seven displacements.
+    pub fn deflection_row(&self, wheel: usize) -> SVector<f64, DOF> {
+        let (s, l) = self.lever_arms(wheel);
+        let mut g = SVector::<f64, DOF>::zeros();
+        g[HEAVE] = -1.0;
+        g[ROLL] = s;
+        g[PITCH] = l;
+        g[WHEEL + wheel] = 1.0;
+        g
+    }
+
+    /// Mass matrix `M`: diagonal in body heave, roll, pitch and the four wheels.
+    pub fn mass_matrix(&self) -> SMatrix<f64, DOF, DOF> {
+        let mut m = SMatrix::<f64, DOF, DOF>::zeros();
+        m[(HEAVE, HEAVE)] = self.sprung_mass;
+        m[(ROLL, ROLL)] = self.roll_inertia;
+        m[(PITCH, PITCH)] = self.pitch_inertia;
+        for w in 0..4 {
+            m[(WHEEL + w, WHEEL + w)] = self.unsprung_mass;
+        }
+        m
+    }
+
+    /// Damping `C` and stiffness `K` matrices of `M q̈ + C q̇ + K q = K_T E u`.
+    ///
+    /// Each suspension contributes `B_i G_iᵀ G_i` and `K_i G_iᵀ G_i`, which is the
+    /// paper's equations collected term by term; the tires add `K_T` on each wheel.
+    pub fn damping_stiffness(
+        &self,
+        design: &Suspension,
+    ) -> (SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>) {
+        let mut c = SMatrix::<f64, DOF, DOF>::zeros();
+        let mut k = SMatrix::<f64, DOF, DOF>::zeros();
+        for w in 0..4 {
+            let g = self.deflection_row(w);
+            let ggt = g * g.transpose();
+            c += ggt * design.damping[w];
+            k += ggt * design.stiffness[w];
+            k[(WHEEL + w, WHEEL + w)] += self.tire_stiffness;
+        }
+        (c, k)
+    }
+
+    /// Continuous-time state space `ẋ = A x + B u` with `x = [q; q̇]` and `u` the four
+    /// road heights (wheels 1 front-left, 2 front-right, 3 rear-right, 4 rear-left).
+    pub fn state_space(
+        &self,
+        design: &Suspension,
+    ) -> (SMatrix<f64, STATES, STATES>, SMatrix<f64, STATES, INPUTS>) {
+        let (c, k) = self.damping_stiffness(design);
+        let m = self.mass_matrix();
+        // M is diagonal and positive (validated), so its inverse is exact elementwise.
+        let minv = SMatrix::<f64, DOF, DOF>::from_diagonal(&m.diagonal().map(|v| 1.0 / v));
+        let mut a = SMatrix::<f64, STATES, STATES>::zeros();
+        a.fixed_view_mut::<DOF, DOF>(0, DOF)
+            .copy_from(&SMatrix::<f64, DOF, DOF>::identity());
+        a.fixed_view_mut::<DOF, DOF>(DOF, 0).copy_from(&(-minv * k));
+        a.fixed_view_mut::<DOF, DOF>(DOF, DOF)
+            .copy_from(&(-minv * c));
+        let mut b = SMatrix::<f64, STATES, INPUTS>::zeros();
+        for w in 0..4 {
+            b[(DOF + WHEEL + w, w)] = self.tire_stiffness / self.unsprung_mass;
+        }
+        (a, b)
+    }
+}
+
+/// One suspension design: spring stiffness (N/m) and damping (Ns/m) at each wheel,
+/// in the wheel order 1 front-left, 2 front-right, 3 rear-right, 4 rear-left.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Suspension {
+    /// Spring stiffness `K_Si` of each wheel in N/m.
+    pub stiffness: [f64; 4],
+    /// Damping coefficient `B_Si` of each wheel in Ns/m.
+    pub damping: [f64; 4],
+}
+
+impl Suspension {
+    /// The same spring and damper at every wheel.
+    pub fn uniform(stiffness: f64, damping: f64) -> Self {
+        Suspension {
+            stiffness: [stiffness; 4],
+            damping: [damping; 4],
+        }
+    }
+
+    /// Front pair and rear pair, as the paper optimises them.
+    pub fn front_rear(kf: f64, kr: f64, bf: f64, br: f64) -> Self {
+        Suspension {
+            stiffness: [kf, kf, kr, kr],
+            damping: [bf, bf, br, br],
+        }
+    }
+
+    /// The paper's baseline: 35 000 N/m and 1 500 Ns/m at every wheel.
+    pub fn baseline() -> Self {
+        Suspension::uniform(35_000.0, 1_500.0)
+    }
+
+    /// The paper's selected design: 27 800 / 32 150 N/m and 3 650 / 4 050 Ns/m.
+    pub fn paper_optimized() -> Self {
+        Suspension::front_rear(27_800.0, 32_150.0, 3_650.0, 4_050.0)
+    }
+
+    /// Checks that every spring and damper value is finite and positive.
+    pub fn validate(&self) -> Result<(), String> {
+        for (i, v) in self.stiffness.iter().enumerate() {
+            if !(v.is_finite() && *v > 0.0) {
+                return Err(format!(
+                    "stiffness of wheel {} must be a positive number, got {v}",
+                    i + 1
+                ));
+            }
+        }
+        for (i, v) in self.damping.iter().enumerate() {
+            if !(v.is_finite() && *v > 0.0) {
+                return Err(format!(
+                    "damping of wheel {} must be a positive number, got {v}",
+                    i + 1
+                ));
+            }
+        }
+        Ok(())
+    }
+}
