@@ -12,3 +12,5 @@ pub mod model;
 pub mod road;
 
 pub use error::{Error, Result};
+pub mod optim;
+pub mod problems;

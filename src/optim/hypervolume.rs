@@ -47,11 +47,16 @@ fn slice(pts: &mut [Vec<f64>], reference: &[f64]) -> f64 {
             let mut below: Vec<Vec<f64>> = Vec::new();
             for i in 0..pts.len() {
                 below.push(pts[i][..m - 1].to_vec());
-                let top = if i + 1 < pts.len() { pts[i + 1][m - 1] } else { reference[m - 1] };
+                let top = if i + 1 < pts.len() {
+                    pts[i + 1][m - 1]
+                } else {
+                    reference[m - 1]
+                };
                 let h = top - pts[i][m - 1];
                 if h > 0.0 {
                     let keep = non_dominated(&below);
-                    let mut front: Vec<Vec<f64>> = keep.into_iter().map(|k| below[k].clone()).collect();
+                    let mut front: Vec<Vec<f64>> =
+                        keep.into_iter().map(|k| below[k].clone()).collect();
                     below = front.clone();
                     vol += h * slice(&mut front, &reference[..m - 1]);
                 }
@@ -91,8 +96,16 @@ mod tests {
                     }
                 }
             }
-            let vol: f64 = corner.iter().zip(r).map(|(c, r)| (r - c).max(0.0)).product();
-            total += if mask.count_ones() % 2 == 1 { vol } else { -vol };
+            let vol: f64 = corner
+                .iter()
+                .zip(r)
+                .map(|(c, r)| (r - c).max(0.0))
+                .product();
+            total += if mask.count_ones() % 2 == 1 {
+                vol
+            } else {
+                -vol
+            };
         }
         total
     }
@@ -103,7 +116,9 @@ mod tests {
         for m in [2usize, 3, 4] {
             for _ in 0..40 {
                 let n = 1 + (rng.random::<u32>() % 9) as usize;
-                let pts: Vec<Vec<f64>> = (0..n).map(|_| (0..m).map(|_| rng.random::<f64>()).collect()).collect();
+                let pts: Vec<Vec<f64>> = (0..n)
+                    .map(|_| (0..m).map(|_| rng.random::<f64>()).collect())
+                    .collect();
                 let r = vec![1.0; m];
                 let (a, b) = (hypervolume(&pts, &r), inclusion_exclusion(&pts, &r));
                 assert!((a - b).abs() < 1e-12, "m={m} n={n}: {a} vs {b}");

@@ -125,7 +125,12 @@ impl Control<'_> {
 
 /// Statistics of a population: hypervolume of its feasible non-dominated set,
 /// best feasible objectives and feasible fraction.
-pub fn population_stats(problem: &dyn Problem, pop: &[Individual], generation: usize, evaluations: u64) -> GenerationStats {
+pub fn population_stats(
+    problem: &dyn Problem,
+    pop: &[Individual],
+    generation: usize,
+    evaluations: u64,
+) -> GenerationStats {
     let m = problem.n_obj();
     let feasible: Vec<&Individual> = pop.iter().filter(|i| i.eval.feasible()).collect();
     let mut best = vec![f64::NAN; m];
@@ -136,7 +141,10 @@ pub fn population_stats(problem: &dyn Problem, pop: &[Individual], generation: u
             }
         }
     }
-    let pts: Vec<Vec<f64>> = feasible.iter().map(|i| problem.normalise(&i.eval.objectives)).collect();
+    let pts: Vec<Vec<f64>> = feasible
+        .iter()
+        .map(|i| problem.normalise(&i.eval.objectives))
+        .collect();
     let hv = hypervolume::hypervolume(&pts, &problem.reference_point());
     GenerationStats {
         generation,
@@ -156,8 +164,16 @@ pub fn report_front(pop: &[Individual]) -> Vec<Individual> {
         let keep = pareto::non_dominated(&objs);
         return dedup(keep.into_iter().map(|i| feasible[i].clone()).collect());
     }
-    let least = pop.iter().map(|i| i.eval.total_violation()).fold(f64::INFINITY, f64::min);
-    dedup(pop.iter().filter(|i| i.eval.total_violation() == least).cloned().collect())
+    let least = pop
+        .iter()
+        .map(|i| i.eval.total_violation())
+        .fold(f64::INFINITY, f64::min);
+    dedup(
+        pop.iter()
+            .filter(|i| i.eval.total_violation() == least)
+            .cloned()
+            .collect(),
+    )
 }
 
 fn dedup(mut v: Vec<Individual>) -> Vec<Individual> {

@@ -83,7 +83,11 @@ pub fn crowding_distance(objectives: &[&[f64]]) -> Vec<f64> {
     let m = objectives[0].len();
     let mut order: Vec<usize> = (0..n).collect();
     for k in 0..m {
-        order.sort_by(|&a, &b| objectives[a][k].total_cmp(&objectives[b][k]).then(a.cmp(&b)));
+        order.sort_by(|&a, &b| {
+            objectives[a][k]
+                .total_cmp(&objectives[b][k])
+                .then(a.cmp(&b))
+        });
         let (lo, hi) = (objectives[order[0]][k], objectives[order[n - 1]][k]);
         d[order[0]] = f64::INFINITY;
         d[order[n - 1]] = f64::INFINITY;
@@ -112,7 +116,13 @@ pub fn igd(front: &[Vec<f64>], reference: &[Vec<f64>]) -> f64 {
         .map(|r| {
             front
                 .iter()
-                .map(|p| p.iter().zip(r).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+                .map(|p| {
+                    p.iter()
+                        .zip(r)
+                        .map(|(a, b)| (a - b).powi(2))
+                        .sum::<f64>()
+                        .sqrt()
+                })
                 .fold(f64::INFINITY, f64::min)
         })
         .sum();
@@ -124,7 +134,10 @@ mod tests {
     use super::*;
 
     fn ev(f: &[f64], v: f64) -> Evaluation {
-        Evaluation { objectives: f.to_vec(), violations: vec![v] }
+        Evaluation {
+            objectives: f.to_vec(),
+            violations: vec![v],
+        }
     }
 
     #[test]
@@ -136,17 +149,33 @@ mod tests {
 
     #[test]
     fn feasibility_rules() {
-        assert!(constrained_dominates(&ev(&[9.0, 9.0], 0.0), &ev(&[0.0, 0.0], 0.1)));
-        assert!(constrained_dominates(&ev(&[9.0, 9.0], 0.1), &ev(&[0.0, 0.0], 0.2)));
-        assert!(!constrained_dominates(&ev(&[0.0, 0.0], 0.2), &ev(&[9.0, 9.0], 0.1)));
+        assert!(constrained_dominates(
+            &ev(&[9.0, 9.0], 0.0),
+            &ev(&[0.0, 0.0], 0.1)
+        ));
+        assert!(constrained_dominates(
+            &ev(&[9.0, 9.0], 0.1),
+            &ev(&[0.0, 0.0], 0.2)
+        ));
+        assert!(!constrained_dominates(
+            &ev(&[0.0, 0.0], 0.2),
+            &ev(&[9.0, 9.0], 0.1)
+        ));
     }
 
     #[test]
     fn sorts_into_known_fronts() {
-        let e: Vec<Evaluation> = [[1.0, 4.0], [2.0, 2.0], [4.0, 1.0], [2.0, 4.0], [3.0, 3.0], [5.0, 5.0]]
-            .iter()
-            .map(|f| ev(f, 0.0))
-            .collect();
+        let e: Vec<Evaluation> = [
+            [1.0, 4.0],
+            [2.0, 2.0],
+            [4.0, 1.0],
+            [2.0, 4.0],
+            [3.0, 3.0],
+            [5.0, 5.0],
+        ]
+        .iter()
+        .map(|f| ev(f, 0.0))
+        .collect();
         let refs: Vec<&Evaluation> = e.iter().collect();
         assert_eq!(sort_fronts(&refs), vec![vec![0, 1, 2], vec![3, 4], vec![5]]);
     }
@@ -164,7 +193,9 @@ mod tests {
 
     #[test]
     fn igd_is_zero_on_the_reference_and_grows_with_offset() {
-        let r: Vec<Vec<f64>> = (0..11).map(|i| vec![i as f64 / 10.0, 1.0 - i as f64 / 10.0]).collect();
+        let r: Vec<Vec<f64>> = (0..11)
+            .map(|i| vec![i as f64 / 10.0, 1.0 - i as f64 / 10.0])
+            .collect();
         assert_eq!(igd(&r, &r), 0.0);
         let shifted: Vec<Vec<f64>> = r.iter().map(|p| vec![p[0] + 0.1, p[1] + 0.1]).collect();
         assert!(igd(&shifted, &r) > 0.1);

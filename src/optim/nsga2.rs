@@ -1,0 +1,227 @@
+//! NSGA-II (Deb, Pratap, Agarwal & Meyarivan 2002): elitist (μ + λ) survival by
+//! constraint-domination rank and crowding distance.
+
+use rand::SeedableRng;
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use super::operators::{polynomial_mutation, random_point, sbx, tournament, Variation};
+use super::pareto::{crowding_distance, sort_fronts};
+use super::{
+    population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
+};
+
+/// Budget and operator parameters of a GA; the operators default to pymoo's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GaParams {
+    /// Population size.
+    pub population: usize,
+    /// Number of generations after the initial population.
+    pub generations: usize,
+    /// SBX distribution index η_c.
+    #[serde(default = "defaults::crossover_eta")]
+    pub crossover_eta: f64,
+    /// Probability that a pair of parents is crossed.
+    #[serde(default = "defaults::crossover_prob")]
+    pub crossover_prob: f64,
+    /// Polynomial-mutation distribution index η_m.
+    #[serde(default = "defaults::mutation_eta")]
+    pub mutation_eta: f64,
+    /// Per-variable mutation probability; omitted means 1/n.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mutation_prob: Option<f64>,
+}
+
+pub(crate) mod defaults {
+    pub fn crossover_eta() -> f64 {
+        15.0
+    }
+    pub fn crossover_prob() -> f64 {
+        0.9
+    }
+    pub fn mutation_eta() -> f64 {
+        20.0
+    }
+}
+
+impl GaParams {
+    /// A GA with this budget and the default operators.
+    pub fn new(population: usize, generations: usize) -> Self {
+        GaParams {
+            population,
+            generations,
+            crossover_eta: defaults::crossover_eta(),
+            crossover_prob: defaults::crossover_prob(),
+            mutation_eta: defaults::mutation_eta(),
+            mutation_prob: None,
+        }
+    }
+
+    /// The operator parameters.
+    pub fn variation(&self) -> Variation {
+        Variation {
+            crossover_eta: self.crossover_eta,
+            crossover_prob: self.crossover_prob,
+            mutation_eta: self.mutation_eta,
+            mutation_prob: self.mutation_prob,
+        }
+    }
+
+    /// Checks the budget and operator values, naming the first bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.population < 4 {
+            return Err(format!(
+                "population: expected at least 4, got {}",
+                self.population
+            ));
+        }
+        for (name, v) in [
+            ("crossover_eta", self.crossover_eta),
+            ("mutation_eta", self.mutation_eta),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!("{name}: expected a non-negative number, got {v}"));
+            }
+        }
+        for (name, v) in [
+            ("crossover_prob", Some(self.crossover_prob)),
+            ("mutation_prob", self.mutation_prob),
+        ] {
+            if let Some(v) = v {
+                if !(0.0..=1.0).contains(&v) {
+                    return Err(format!(
+                        "{name}: expected a probability from 0 to 1, got {v}"
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Offspring of a population: binary tournaments, SBX and polynomial mutation.
+pub(crate) fn offspring(
+    rng: &mut Pcg64,
+    pop: &[Individual],
+    count: usize,
+    lo: &[f64],
+    hi: &[f64],
+    v: &Variation,
+    better: impl Fn(usize, usize) -> bool,
+) -> Vec<Vec<f64>> {
+    let pm = v.mutation_prob.unwrap_or(1.0 / lo.len() as f64);
+    let mut out = Vec::with_capacity(count + 1);
+    while out.len() < count {
+        let a = tournament(rng, pop.len(), &better);
+        let b = tournament(rng, pop.len(), &better);
+        let (mut c1, mut c2) = sbx(
+            rng,
+            &pop[a].x,
+            &pop[b].x,
+            lo,
+            hi,
+            v.crossover_eta,
+            v.crossover_prob,
+        );
+        polynomial_mutation(rng, &mut c1, lo, hi, v.mutation_eta, pm);
+        polynomial_mutation(rng, &mut c2, lo, hi, v.mutation_eta, pm);
+        out.push(c1);
+        out.push(c2);
+    }
+    out.truncate(count);
+    out
+}
+
+/// Evaluates designs through the problem and pairs them with their results.
+pub(crate) fn evaluate(problem: &dyn Problem, xs: Vec<Vec<f64>>) -> Vec<Individual> {
+    let evals: Vec<Evaluation> = problem.evaluate(&xs);
+    assert_eq!(
+        evals.len(),
+        xs.len(),
+        "the problem must return one evaluation per design"
+    );
+    xs.into_iter()
+        .zip(evals)
+        .map(|(x, eval)| Individual { x, eval })
+        .collect()
+}
+
+/// Keeps the best `size` of `pool` by front rank, then crowding distance; returns
+/// the survivors with their ranks and crowding distances.
+fn survive(pool: Vec<Individual>, size: usize) -> (Vec<Individual>, Vec<usize>, Vec<f64>) {
+    let evals: Vec<&Evaluation> = pool.iter().map(|i| &i.eval).collect();
+    let fronts = sort_fronts(&evals);
+    let mut chosen: Vec<(usize, usize, f64)> = Vec::with_capacity(size);
+    for (rank, front) in fronts.iter().enumerate() {
+        if chosen.len() >= size {
+            break;
+        }
+        let objs: Vec<&[f64]> = front
+            .iter()
+            .map(|&i| pool[i].eval.objectives.as_slice())
+            .collect();
+        let crowd = crowding_distance(&objs);
+        let mut members: Vec<(usize, f64)> = front.iter().copied().zip(crowd).collect();
+        if chosen.len() + members.len() > size {
+            members.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            members.truncate(size - chosen.len());
+        }
+        chosen.extend(members.into_iter().map(|(i, c)| (i, rank, c)));
+    }
+    let mut slots: Vec<Option<Individual>> = pool.into_iter().map(Some).collect();
+    let mut pop = Vec::with_capacity(size);
+    let mut ranks = Vec::with_capacity(size);
+    let mut crowd = Vec::with_capacity(size);
+    for (i, r, c) in chosen {
+        pop.push(slots[i].take().expect("each index chosen once"));
+        ranks.push(r);
+        crowd.push(c);
+    }
+    (pop, ranks, crowd)
+}
+
+/// Runs NSGA-II on `problem` from `seed`; a pure function of its arguments.
+pub fn run(
+    problem: &dyn Problem,
+    params: &GaParams,
+    seed: u64,
+    control: &Control,
+) -> Result<RunResult, Stopped> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let (lo, hi) = (problem.lower(), problem.upper());
+    let variation = params.variation();
+    let p = params.population;
+    let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
+    let mut all = Vec::new();
+    let first = evaluate(problem, initial);
+    if control.keep_all {
+        all.extend(first.iter().cloned().map(|i| (0, i)));
+    }
+    let (mut pop, mut ranks, mut crowd) = survive(first, p);
+    let mut evaluations = p as u64;
+    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
+    (control.on_generation)(&history[0]);
+    for generation in 1..=params.generations {
+        control.stopped()?;
+        let children = offspring(&mut rng, &pop, p, &lo, &hi, &variation, |a, b| {
+            ranks[a] < ranks[b] || (ranks[a] == ranks[b] && crowd[a] > crowd[b])
+        });
+        let children = evaluate(problem, children);
+        evaluations += children.len() as u64;
+        if control.keep_all {
+            all.extend(children.iter().cloned().map(|i| (generation, i)));
+        }
+        pop.extend(children);
+        (pop, ranks, crowd) = survive(pop, p);
+        let stats = population_stats(problem, &pop, generation, evaluations);
+        (control.on_generation)(&stats);
+        history.push(stats);
+    }
+    Ok(RunResult {
+        front: report_front(&pop),
+        population: pop,
+        history,
+        all,
+    })
+}

@@ -1,0 +1,190 @@
+//! ZDT1–3 (Zitzler, Deb & Thiele 2000) and DTLZ2 (Deb et al. 2002): problems
+//! whose true Pareto fronts are known.
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::optim::{Evaluation, Problem};
+
+/// Which benchmark problem.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BenchmarkKind {
+    /// Convex front `f2 = 1 − √f1`.
+    Zdt1,
+    /// Non-convex front `f2 = 1 − f1²`.
+    Zdt2,
+    /// Disconnected front.
+    Zdt3,
+    /// The positive octant of the unit sphere.
+    Dtlz2,
+}
+
+/// A benchmark problem of a given size.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Benchmark {
+    /// The problem.
+    pub kind: BenchmarkKind,
+    /// Number of variables (ZDT: 30, DTLZ2: 12 by default).
+    pub n_var: usize,
+    /// Number of objectives (ZDT: 2, DTLZ2: 3 by default).
+    pub n_obj: usize,
+}
+
+impl Benchmark {
+    /// The problem at its standard size.
+    pub fn standard(kind: BenchmarkKind) -> Self {
+        match kind {
+            BenchmarkKind::Dtlz2 => Benchmark {
+                kind,
+                n_var: 12,
+                n_obj: 3,
+            },
+            _ => Benchmark {
+                kind,
+                n_var: 30,
+                n_obj: 2,
+            },
+        }
+    }
+
+    /// The objectives of one design.
+    pub fn objectives(&self, x: &[f64]) -> Vec<f64> {
+        use std::f64::consts::PI;
+        match self.kind {
+            BenchmarkKind::Zdt1 | BenchmarkKind::Zdt2 | BenchmarkKind::Zdt3 => {
+                let f1 = x[0];
+                let g = 1.0 + 9.0 * x[1..].iter().sum::<f64>() / (x.len() - 1) as f64;
+                let r = f1 / g;
+                let h = match self.kind {
+                    BenchmarkKind::Zdt1 => 1.0 - r.sqrt(),
+                    BenchmarkKind::Zdt2 => 1.0 - r * r,
+                    _ => 1.0 - r.sqrt() - r * (10.0 * PI * f1).sin(),
+                };
+                vec![f1, g * h]
+            }
+            BenchmarkKind::Dtlz2 => {
+                let m = self.n_obj;
+                let g: f64 = x[m - 1..].iter().map(|v| (v - 0.5).powi(2)).sum();
+                (0..m)
+                    .map(|i| {
+                        let mut f = 1.0 + g;
+                        for v in &x[..m - 1 - i] {
+                            f *= (v * PI / 2.0).cos();
+                        }
+                        if i > 0 {
+                            f *= (x[m - 1 - i] * PI / 2.0).sin();
+                        }
+                        f
+                    })
+                    .collect()
+            }
+        }
+    }
+
+    /// Points on the true Pareto front, about `n` of them, for IGD.
+    pub fn true_front(&self, n: usize) -> Vec<Vec<f64>> {
+        match self.kind {
+            BenchmarkKind::Zdt1 => (0..n)
+                .map(|i| i as f64 / (n - 1) as f64)
+                .map(|f| vec![f, 1.0 - f.sqrt()])
+                .collect(),
+            BenchmarkKind::Zdt2 => (0..n)
+                .map(|i| i as f64 / (n - 1) as f64)
+                .map(|f| vec![f, 1.0 - f * f])
+                .collect(),
+            BenchmarkKind::Zdt3 => {
+                let dense = 20 * n;
+                let pts: Vec<Vec<f64>> = (0..dense)
+                    .map(|i| i as f64 / (dense - 1) as f64)
+                    .map(|f| {
+                        vec![
+                            f,
+                            1.0 - f.sqrt() - f * (10.0 * std::f64::consts::PI * f).sin(),
+                        ]
+                    })
+                    .collect();
+                let keep = crate::optim::pareto::non_dominated(&pts);
+                let step = (keep.len() / n).max(1);
+                keep.iter().step_by(step).map(|&i| pts[i].clone()).collect()
+            }
+            BenchmarkKind::Dtlz2 => {
+                let h = ((n as f64).sqrt() as usize).max(2);
+                let mut out = Vec::new();
+                for w in crate::optim::weighted_sum::simplex_lattice(self.n_obj, h) {
+                    let norm = w.iter().map(|v| v * v).sum::<f64>().sqrt();
+                    out.push(w.iter().map(|v| v / norm).collect());
+                }
+                out
+            }
+        }
+    }
+}
+
+impl Problem for Benchmark {
+    fn n_var(&self) -> usize {
+        self.n_var
+    }
+    fn n_obj(&self) -> usize {
+        self.n_obj
+    }
+    fn lower(&self) -> Vec<f64> {
+        vec![0.0; self.n_var]
+    }
+    fn upper(&self) -> Vec<f64> {
+        vec![1.0; self.n_var]
+    }
+    fn evaluate(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
+        xs.par_iter()
+            .map(|x| Evaluation {
+                objectives: self.objectives(x),
+                violations: Vec::new(),
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn optimal_designs_lie_on_the_true_fronts() {
+        for kind in [
+            BenchmarkKind::Zdt1,
+            BenchmarkKind::Zdt2,
+            BenchmarkKind::Zdt3,
+        ] {
+            let p = Benchmark::standard(kind);
+            let mut x = vec![0.0; 30];
+            x[0] = 0.25;
+            let f = p.objectives(&x);
+            let expect = match kind {
+                BenchmarkKind::Zdt1 => 1.0 - 0.5,
+                BenchmarkKind::Zdt2 => 1.0 - 0.0625,
+                _ => 1.0 - 0.5 - 0.25 * (2.5 * std::f64::consts::PI).sin(),
+            };
+            assert!((f[1] - expect).abs() < 1e-12, "{kind:?}: {f:?}");
+        }
+        let p = Benchmark::standard(BenchmarkKind::Dtlz2);
+        let mut x = vec![0.5; 12];
+        x[0] = 0.3;
+        x[1] = 0.8;
+        let f = p.objectives(&x);
+        assert!((f.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn true_front_hypervolumes() {
+        // The published values with reference point 1.1 in every objective.
+        for (kind, hv) in [
+            (BenchmarkKind::Zdt1, 0.8767),
+            (BenchmarkKind::Zdt2, 0.5433),
+            (BenchmarkKind::Zdt3, 1.3318),
+        ] {
+            let p = Benchmark::standard(kind);
+            let got = crate::optim::hypervolume::hypervolume(&p.true_front(2000), &[1.1, 1.1]);
+            assert!((got - hv).abs() < 2e-3, "{kind:?}: {got}");
+        }
+    }
+}

@@ -1,0 +1,228 @@
+//! The paper's design problem: choose spring and damper values (grouped, e.g.
+//! in front and rear pairs) to minimise the chosen metrics over one road set,
+//! within limits on suspension travel, roll and pitch.
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::model::{Limits, Metric, Metrics, Simulator, Suspension, Vehicle, LANES};
+use crate::optim::{Evaluation, Problem};
+use crate::road::WheelInputs;
+
+/// How the eight suspension values are tied to design variables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Grouping {
+    /// One spring and one damper for all four wheels: 2 variables.
+    Uniform,
+    /// The paper's pairs: front and rear springs and dampers, 4 variables.
+    #[default]
+    FrontRear,
+    /// Left and right pairs: 4 variables.
+    LeftRight,
+    /// Every wheel its own spring and damper: 8 variables.
+    PerWheel,
+}
+
+impl Grouping {
+    /// The design variables' names, springs first, as results columns name them.
+    pub fn variables(self) -> Vec<String> {
+        let s: &[&str] = match self {
+            Grouping::Uniform => &["stiffness", "damping"],
+            Grouping::FrontRear => &[
+                "front_stiffness",
+                "rear_stiffness",
+                "front_damping",
+                "rear_damping",
+            ],
+            Grouping::LeftRight => &[
+                "left_stiffness",
+                "right_stiffness",
+                "left_damping",
+                "right_damping",
+            ],
+            Grouping::PerWheel => &[
+                "stiffness_1",
+                "stiffness_2",
+                "stiffness_3",
+                "stiffness_4",
+                "damping_1",
+                "damping_2",
+                "damping_3",
+                "damping_4",
+            ],
+        };
+        s.iter().map(|v| v.to_string()).collect()
+    }
+
+    /// Every grouping, for looking a design up by its variable names.
+    pub const ALL: [Grouping; 4] = [
+        Grouping::Uniform,
+        Grouping::FrontRear,
+        Grouping::LeftRight,
+        Grouping::PerWheel,
+    ];
+
+    /// The spec name of the grouping.
+    pub fn name(self) -> &'static str {
+        match self {
+            Grouping::Uniform => "uniform",
+            Grouping::FrontRear => "front_rear",
+            Grouping::LeftRight => "left_right",
+            Grouping::PerWheel => "per_wheel",
+        }
+    }
+
+    /// Number of stiffness variables (the damping variables follow them).
+    pub fn springs(self) -> usize {
+        self.variables().len() / 2
+    }
+
+    /// The suspension these variable values describe.
+    pub fn suspension(self, x: &[f64]) -> Suspension {
+        match self {
+            Grouping::Uniform => Suspension::uniform(x[0], x[1]),
+            Grouping::FrontRear => Suspension::front_rear(x[0], x[1], x[2], x[3]),
+            // Wheels 1 and 4 are on the left, 2 and 3 on the right.
+            Grouping::LeftRight => Suspension {
+                stiffness: [x[0], x[1], x[1], x[0]],
+                damping: [x[2], x[3], x[3], x[2]],
+            },
+            Grouping::PerWheel => Suspension {
+                stiffness: [x[0], x[1], x[2], x[3]],
+                damping: [x[4], x[5], x[6], x[7]],
+            },
+        }
+    }
+
+    /// The variable values of a suspension under this grouping, when it fits it.
+    pub fn variables_of(self, s: &Suspension) -> Option<Vec<f64>> {
+        let x = match self {
+            Grouping::Uniform => vec![s.stiffness[0], s.damping[0]],
+            Grouping::FrontRear => vec![s.stiffness[0], s.stiffness[2], s.damping[0], s.damping[2]],
+            Grouping::LeftRight => vec![s.stiffness[0], s.stiffness[1], s.damping[0], s.damping[1]],
+            Grouping::PerWheel => s.stiffness.iter().chain(&s.damping).copied().collect(),
+        };
+        (self.suspension(&x) == *s).then_some(x)
+    }
+}
+
+/// The full-car problem on one road set.
+#[derive(Debug, Clone)]
+pub struct FullCar {
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    /// Time step in s.
+    pub dt: f64,
+    /// The road set's wheel inputs, shared by every evaluation.
+    pub inputs: Arc<WheelInputs>,
+    /// How variables map to the suspension.
+    pub grouping: Grouping,
+    /// Lower bound of each variable.
+    pub lower: Vec<f64>,
+    /// Upper bound of each variable.
+    pub upper: Vec<f64>,
+    /// The metrics minimised, in order.
+    pub objectives: Vec<Metric>,
+    /// Limits on the peaks.
+    pub limits: Limits,
+    /// The baseline design's objective values: the normalisation of weighted sums
+    /// and hypervolumes.
+    pub baseline: Vec<f64>,
+    /// Hypervolume reference point in baseline-normalised units.
+    pub reference: Vec<f64>,
+}
+
+impl FullCar {
+    /// The problem for a road set; the baseline's objectives are simulated here.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        vehicle: Vehicle,
+        dt: f64,
+        inputs: Arc<WheelInputs>,
+        grouping: Grouping,
+        bounds: ([f64; 2], [f64; 2]),
+        objectives: Vec<Metric>,
+        limits: Limits,
+        baseline: &Suspension,
+        reference: Option<Vec<f64>>,
+    ) -> Self {
+        let springs = grouping.springs();
+        let mut lower = vec![bounds.0[0]; springs];
+        lower.extend(vec![bounds.1[0]; springs]);
+        let mut upper = vec![bounds.0[1]; springs];
+        upper.extend(vec![bounds.1[1]; springs]);
+        let n_obj = objectives.len();
+        let mut p = FullCar {
+            vehicle,
+            dt,
+            inputs,
+            grouping,
+            lower,
+            upper,
+            objectives,
+            limits,
+            baseline: Vec::new(),
+            reference: reference.unwrap_or_else(|| vec![1.5; n_obj]),
+        };
+        let base = p.simulate(std::slice::from_ref(baseline)).remove(0);
+        p.baseline = p.objectives.iter().map(|o| o.of(&base)).collect();
+        p
+    }
+
+    /// True when an objective needs the ISO 2631 filter in the time loop.
+    fn needs_wk(&self) -> bool {
+        self.objectives.contains(&Metric::WkAccel)
+    }
+
+    /// Simulates suspensions in parallel, [`LANES`] per task; result `i` is design `i`'s.
+    pub fn simulate(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        let sim = Simulator::new(self.vehicle, self.dt, &self.inputs.u, self.needs_wk());
+        designs
+            .par_chunks(LANES)
+            .flat_map_iter(|c| sim.evaluate(c))
+            .collect()
+    }
+
+    /// Simulates variable vectors of this problem's grouping.
+    pub fn simulate_variables(&self, xs: &[Vec<f64>]) -> Vec<Metrics> {
+        let designs: Vec<Suspension> = xs.iter().map(|x| self.grouping.suspension(x)).collect();
+        self.simulate(&designs)
+    }
+}
+
+impl Problem for FullCar {
+    fn n_var(&self) -> usize {
+        self.lower.len()
+    }
+    fn n_obj(&self) -> usize {
+        self.objectives.len()
+    }
+    fn lower(&self) -> Vec<f64> {
+        self.lower.clone()
+    }
+    fn upper(&self) -> Vec<f64> {
+        self.upper.clone()
+    }
+    fn evaluate(&self, xs: &[Vec<f64>]) -> Vec<Evaluation> {
+        self.simulate_variables(xs)
+            .iter()
+            .map(|m| Evaluation {
+                objectives: self
+                    .objectives
+                    .iter()
+                    .map(|o| if m.finite { o.of(m) } else { f64::INFINITY })
+                    .collect(),
+                violations: self.limits.violations(m).to_vec(),
+            })
+            .collect()
+    }
+    fn normalise(&self, f: &[f64]) -> Vec<f64> {
+        f.iter().zip(&self.baseline).map(|(v, b)| v / b).collect()
+    }
+    fn reference_point(&self) -> Vec<f64> {
+        self.reference.clone()
+    }
+}
