@@ -8,5 +8,5 @@ pub mod simulate;
 pub mod vehicle;
 
 pub use metrics::{Limits, Metric, Metrics};
-pub use simulate::{Simulator, Trace, LANES};
+pub use simulate::{isa, Isa, Simulator, Trace, LANES};
 pub use vehicle::{Suspension, Vehicle};

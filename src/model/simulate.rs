@@ -1,10 +1,11 @@
 //! The time loop: several designs advanced together, one per SIMD lane, over
 //! the same precomputed wheel inputs, accumulating the paper's metrics.
 //!
-//! Every lane does exactly the same sequence of IEEE multiplications and
-//! additions (no fused multiply-add, no reassociation), so a design's result
-//! does not depend on which lane or batch it ran in, on the instruction set
-//! the dispatcher picks, or on the number of threads.
+//! Every lane does exactly the same sequence of correctly rounded IEEE
+//! operations (explicit fused multiply-adds, which hardware and the software
+//! fallback round identically; no reassociation), so a design's result does
+//! not depend on which lane or batch it ran in, on the instruction set the
+//! dispatcher picks, or on the number of threads.
 
 use super::comfort::{WkFilter, WK_ORDER};
 use super::discrete::Discrete;
@@ -112,7 +113,121 @@ fn lanes_abs_max(acc: &mut Lanes, v: &Lanes) {
     }
 }
 
+/// Integrands of one time step, per lane.
+#[derive(Clone, Copy)]
+struct Step {
+    accel: Lanes,
+    accel2: Lanes,
+    tire2: Lanes,
+    angle2: Lanes,
+    travel2: Lanes,
+    travel_abs: Lanes,
+    travel0: [f64; 4],
+}
+
+/// The outputs at one sample: accelerations, deflections and their squares.
+#[inline(always)]
+fn observe(batch: &Batch, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INPUTS]) -> Step {
+    let mut st = Step {
+        accel: [0.0; LANES],
+        accel2: [0.0; LANES],
+        tire2: [0.0; LANES],
+        angle2: [0.0; LANES],
+        travel2: [0.0; LANES],
+        travel_abs: [0.0; LANES],
+        travel0: [0.0; 4],
+    };
+    for (wheel, &(s, lv)) in geo.arms.iter().enumerate() {
+        let mut delta: Lanes = [0.0; LANES];
+        for l in 0..LANES {
+            delta[l] = x[WHEEL + wheel][l] - x[0][l] + s * x[ROLL][l] + lv * x[PITCH][l];
+            let rate = x[DOF + WHEEL + wheel][l] - x[DOF][l]
+                + s * x[DOF + ROLL][l]
+                + lv * x[DOF + PITCH][l];
+            st.accel[l] += batch.stiffness[wheel][l] * delta[l] + batch.damping[wheel][l] * rate;
+            let tire = x[WHEEL + wheel][l] - u[wheel];
+            st.tire2[l] += tire * tire;
+            st.travel2[l] += delta[l] * delta[l];
+        }
+        lanes_abs_max(&mut st.travel_abs, &delta);
+        st.travel0[wheel] = delta[0];
+    }
+    for l in 0..LANES {
+        st.accel[l] *= geo.inv_sprung_mass;
+        st.accel2[l] = st.accel[l] * st.accel[l];
+        st.angle2[l] = x[ROLL][l] * x[ROLL][l] + x[PITCH][l] * x[PITCH][l];
+    }
+    st
+}
+
+/// One step of `x ← Φ x + G0 u_k + G1 u_{k+1}`. The column loop is outside the
+/// row loop so that the fourteen rows accumulate as independent chains; each
+/// lane still sums every row in the same order.
+#[inline(always)]
+fn advance(
+    batch: &Batch,
+    x: &[Lanes; STATES],
+    u0: &[f64; INPUTS],
+    u1: &[f64; INPUTS],
+) -> [Lanes; STATES] {
+    let mut next: [Lanes; STATES] = [[0.0; LANES]; STATES];
+    for j in 0..STATES {
+        let xj = x[j];
+        for i in 0..STATES {
+            for l in 0..LANES {
+                next[i][l] = batch.phi[i][j][l].mul_add(xj[l], next[i][l]);
+            }
+        }
+    }
+    for j in 0..INPUTS {
+        for i in 0..STATES {
+            for l in 0..LANES {
+                next[i][l] = batch.g0[i][j][l].mul_add(u0[j], next[i][l]);
+            }
+        }
+    }
+    for j in 0..INPUTS {
+        for i in 0..STATES {
+            for l in 0..LANES {
+                next[i][l] = batch.g1[i][j][l].mul_add(u1[j], next[i][l]);
+            }
+        }
+    }
+    next
+}
+
+/// The Wk filter state after one more sample, and the weighted acceleration.
+#[inline(always)]
+fn weigh(f: &WkFilter, w: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &Lanes) -> Lanes {
+    if let Some(prev) = prev {
+        let mut next: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
+        for i in 0..WK_ORDER {
+            for j in 0..WK_ORDER {
+                for l in 0..LANES {
+                    next[i][l] = f.phi[i][j].mul_add(w[j][l], next[i][l]);
+                }
+            }
+            for l in 0..LANES {
+                next[i][l] = f.g0[i].mul_add(prev[l], next[i][l]);
+                next[i][l] = f.g1[i].mul_add(accel[l], next[i][l]);
+            }
+        }
+        *w = next;
+    }
+    let mut y = [0.0; LANES];
+    for l in 0..LANES {
+        y[l] = f.d * accel[l];
+        for (i, wi) in w.iter().enumerate() {
+            y[l] = f.c[i].mul_add(wi[l], y[l]);
+        }
+        y[l] *= y[l];
+    }
+    y
+}
+
 /// The kernel proper; `WK` adds the ISO 2631 filter, `trace` records lane 0.
+/// Returns the trapezoidal sums and peaks, and the final step's integrands
+/// (whose finiteness tells whether the simulation stayed finite).
 #[inline(always)]
 fn kernel<const WK: bool>(
     batch: &Batch,
@@ -121,126 +236,55 @@ fn kernel<const WK: bool>(
     wk: Option<&WkFilter>,
     mut trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
+    let n = inputs.len();
     let mut x: [Lanes; STATES] = [[0.0; LANES]; STATES];
     let mut sums = Sums::default();
-    let mut last = Sums::default();
-    let mut first = Sums::default();
     let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
     let mut accel_prev: Lanes = [0.0; LANES];
-    let n = inputs.len();
+    let mut ends = [Sums::default(); 2];
     for k in 0..n {
-        let u = inputs[k];
-        // Outputs at step k.
-        let mut accel: Lanes = [0.0; LANES];
-        let mut tire2: Lanes = [0.0; LANES];
-        let mut travel2: Lanes = [0.0; LANES];
-        let mut travel_abs: Lanes = [0.0; LANES];
-        let mut travel_rec = [0.0; 4];
-        for (wheel, &(s, lv)) in geo.arms.iter().enumerate() {
-            let mut delta: Lanes = [0.0; LANES];
-            let mut rate: Lanes = [0.0; LANES];
-            for l in 0..LANES {
-                delta[l] = x[WHEEL + wheel][l] - x[0][l] + s * x[ROLL][l] + lv * x[PITCH][l];
-                rate[l] = x[DOF + WHEEL + wheel][l] - x[DOF][l]
-                    + s * x[DOF + ROLL][l]
-                    + lv * x[DOF + PITCH][l];
-                accel[l] +=
-                    batch.stiffness[wheel][l] * delta[l] + batch.damping[wheel][l] * rate[l];
-                let tire = x[WHEEL + wheel][l] - u[wheel];
-                tire2[l] += tire * tire;
-                travel2[l] += delta[l] * delta[l];
-            }
-            lanes_abs_max(&mut travel_abs, &delta);
-            travel_rec[wheel] = delta[0];
+        if k > 0 {
+            x = advance(batch, &x, &inputs[k - 1], &inputs[k]);
         }
-        let mut angle2: Lanes = [0.0; LANES];
-        for l in 0..LANES {
-            accel[l] *= geo.inv_sprung_mass;
-            angle2[l] = x[ROLL][l] * x[ROLL][l] + x[PITCH][l] * x[PITCH][l];
-        }
-        let mut wk2: Lanes = [0.0; LANES];
-        if WK {
+        let st = observe(batch, geo, &x, &inputs[k]);
+        let wk2 = if WK {
             let f = wk.expect("the kernel is asked for Wk only with a filter");
-            if k > 0 {
-                let mut next: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
-                for i in 0..WK_ORDER {
-                    for j in 0..WK_ORDER {
-                        for l in 0..LANES {
-                            next[i][l] += f.phi[i][j] * w[j][l];
-                        }
-                    }
-                    for l in 0..LANES {
-                        next[i][l] += f.g0[i] * accel_prev[l] + f.g1[i] * accel[l];
-                    }
-                }
-                w = next;
-            }
-            for l in 0..LANES {
-                let mut y = f.d * accel[l];
-                for (i, wi) in w.iter().enumerate() {
-                    y += f.c[i] * wi[l];
-                }
-                wk2[l] = y * y;
-            }
-            accel_prev = accel;
-        }
-        let step = Sums {
-            accel2: std::array::from_fn(|l| accel[l] * accel[l]),
-            tire2,
-            angle2,
-            travel2,
-            wk2,
-            ..Sums::default()
+            let y = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &st.accel);
+            accel_prev = st.accel;
+            y
+        } else {
+            [0.0; LANES]
         };
         for l in 0..LANES {
-            sums.accel2[l] += step.accel2[l];
-            sums.tire2[l] += step.tire2[l];
-            sums.angle2[l] += step.angle2[l];
-            sums.travel2[l] += step.travel2[l];
-            sums.wk2[l] += step.wk2[l];
+            sums.accel2[l] += st.accel2[l];
+            sums.tire2[l] += st.tire2[l];
+            sums.angle2[l] += st.angle2[l];
+            sums.travel2[l] += st.travel2[l];
+            sums.wk2[l] += wk2[l];
         }
-        lanes_abs_max(&mut sums.max_travel, &travel_abs);
+        lanes_abs_max(&mut sums.max_travel, &st.travel_abs);
         lanes_abs_max(&mut sums.max_roll, &x[ROLL]);
         lanes_abs_max(&mut sums.max_pitch, &x[PITCH]);
-        if k == 0 {
-            first = step;
+        if k == 0 || k + 1 == n {
+            ends[(k != 0) as usize] = Sums {
+                accel2: st.accel2,
+                tire2: st.tire2,
+                angle2: st.angle2,
+                travel2: st.travel2,
+                wk2,
+                ..Sums::default()
+            };
         }
-        last = step;
         if let Some(t) = trace.as_deref_mut() {
             t.push(StepOut {
                 x: std::array::from_fn(|i| x[i][0]),
-                accel: accel[0],
-                travel: travel_rec,
+                accel: st.accel[0],
+                travel: st.travel0,
             });
-        }
-        // Advance to step k + 1.
-        if k + 1 < n {
-            let u1 = inputs[k + 1];
-            let mut next: [Lanes; STATES] = [[0.0; LANES]; STATES];
-            for i in 0..STATES {
-                let row = &batch.phi[i];
-                let mut acc: Lanes = [0.0; LANES];
-                for j in 0..STATES {
-                    for l in 0..LANES {
-                        acc[l] += row[j][l] * x[j][l];
-                    }
-                }
-                for j in 0..INPUTS {
-                    for l in 0..LANES {
-                        acc[l] += batch.g0[i][j][l] * u[j];
-                    }
-                }
-                for j in 0..INPUTS {
-                    for l in 0..LANES {
-                        acc[l] += batch.g1[i][j][l] * u1[j];
-                    }
-                }
-                next[i] = acc;
-            }
-            x = next;
         }
     }
     // Trapezoidal rule: the end points count half.
+    let [first, last] = ends;
     for l in 0..LANES {
         sums.accel2[l] -= 0.5 * (first.accel2[l] + last.accel2[l]);
         sums.tire2[l] -= 0.5 * (first.tire2[l] + last.tire2[l]);
@@ -248,12 +292,11 @@ fn kernel<const WK: bool>(
         sums.travel2[l] -= 0.5 * (first.travel2[l] + last.travel2[l]);
         sums.wk2[l] -= 0.5 * (first.wk2[l] + last.wk2[l]);
     }
-    // `last` also carries the final state's finiteness through its sums.
     (sums, last)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f")]
+#[target_feature(enable = "avx512f,fma")]
 unsafe fn kernel_avx512<const WK: bool>(
     batch: &Batch,
     geo: &Geometry,
@@ -265,7 +308,7 @@ unsafe fn kernel_avx512<const WK: bool>(
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn kernel_avx2<const WK: bool>(
     batch: &Batch,
     geo: &Geometry,
@@ -276,8 +319,48 @@ unsafe fn kernel_avx2<const WK: bool>(
     kernel::<WK>(batch, geo, inputs, wk, trace)
 }
 
-/// Runs the kernel with the widest instruction set this processor has. The
-/// variants differ only in vector width, never in the arithmetic performed.
+/// The instruction sets the kernel can run with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX-512F with FMA: eight lanes per instruction.
+    Avx512,
+    /// AVX2 with FMA: four lanes per instruction.
+    Avx2,
+    /// Portable code; `mul_add` may be a library call.
+    Portable,
+}
+
+/// The instruction set the kernel uses: the widest this processor has, unless
+/// `SUSPENSION_LAB_ISA` names a narrower one (`avx2`, `portable`), which tests
+/// and benchmarks use to show every path gives the same bits.
+pub fn isa() -> Isa {
+    static CHOICE: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+    *CHOICE.get_or_init(|| {
+        let wanted = std::env::var("SUSPENSION_LAB_ISA").unwrap_or_default();
+        #[cfg(target_arch = "x86_64")]
+        {
+            let fma = std::is_x86_feature_detected!("fma");
+            let avx512 = fma && std::is_x86_feature_detected!("avx512f");
+            let avx2 = fma && std::is_x86_feature_detected!("avx2");
+            match wanted.as_str() {
+                "portable" => Isa::Portable,
+                "avx2" if avx2 => Isa::Avx2,
+                _ if avx512 && wanted != "avx2" => Isa::Avx512,
+                _ if avx2 => Isa::Avx2,
+                _ => Isa::Portable,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = wanted;
+            Isa::Portable
+        }
+    })
+}
+
+/// Runs the kernel with the instruction set [`isa`] chose. The variants differ
+/// only in vector width and in whether `mul_add` is one instruction or an
+/// equally rounded library call, never in the result.
 fn dispatch<const WK: bool>(
     batch: &Batch,
     geo: &Geometry,
@@ -285,18 +368,15 @@ fn dispatch<const WK: bool>(
     wk: Option<&WkFilter>,
     trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f") {
-            // SAFETY: the processor supports AVX-512F, checked just above.
-            return unsafe { kernel_avx512::<WK>(batch, geo, inputs, wk, trace) };
-        }
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the processor supports AVX2, checked just above.
-            return unsafe { kernel_avx2::<WK>(batch, geo, inputs, wk, trace) };
-        }
+    match isa() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `isa` picks AVX-512 only when the processor has AVX-512F and FMA.
+        Isa::Avx512 => unsafe { kernel_avx512::<WK>(batch, geo, inputs, wk, trace) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `isa` picks AVX2 only when the processor has AVX2 and FMA.
+        Isa::Avx2 => unsafe { kernel_avx2::<WK>(batch, geo, inputs, wk, trace) },
+        _ => kernel::<WK>(batch, geo, inputs, wk, trace),
     }
-    kernel::<WK>(batch, geo, inputs, wk, trace)
 }
 
 /// Simulates designs of one vehicle over one set of precomputed wheel inputs.
