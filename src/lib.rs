@@ -10,6 +10,8 @@
 pub mod error;
 pub mod model;
 pub mod road;
+pub mod results;
+pub mod spec;
 
 pub use error::{Error, Result};
 pub mod optim;
