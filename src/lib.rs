@@ -10,7 +10,9 @@
 pub mod error;
 pub mod model;
 pub mod road;
+pub mod report;
 pub mod results;
+pub mod runner;
 pub mod spec;
 
 pub use error::{Error, Result};

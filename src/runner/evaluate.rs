@@ -1,0 +1,104 @@
+//! `evaluate`: simulate the baseline and the spec's named designs on every road
+//! set, with no optimisation.
+
+use serde::Serialize;
+
+use super::{car_problem, RoadCache};
+use crate::error::{Error, Result};
+use crate::model::Simulator;
+use crate::spec::{Experiment, ProblemKind};
+
+/// One line of `evaluate --json`, in CONTRACT.md's field order, plus extras.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvalLine {
+    /// Road set name.
+    pub road: String,
+    /// Design name (`baseline` or a key of `designs:`).
+    pub design: String,
+    /// RMS body acceleration, m/s².
+    #[serde(rename = "J1")]
+    pub j1: f64,
+    /// RMS tire deflection over the four wheels, m.
+    #[serde(rename = "J2")]
+    pub j2: f64,
+    /// RMS pitch and roll, rad.
+    #[serde(rename = "J3")]
+    pub j3: f64,
+    /// Peak suspension deflection, m.
+    pub max_suspension_travel: f64,
+    /// Peak |roll|, rad.
+    pub max_roll: f64,
+    /// Peak |pitch|, rad.
+    pub max_pitch: f64,
+    /// Within every limit and finite.
+    pub feasible: bool,
+    /// RMS suspension deflection over the four wheels, m.
+    pub rms_suspension_travel: f64,
+    /// ISO 2631-1 Wk-weighted RMS body acceleration, m/s².
+    pub wk_accel: f64,
+    /// Why the design is infeasible, when it is.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub infeasible_because: Option<String>,
+}
+
+/// Simulates `baseline` and every named design of the experiment's base spec on
+/// each of its road sets.
+pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
+    let v = exp.variants.first().expect("at least one variant");
+    if v.spec.problem != ProblemKind::FullCar {
+        return Err(Error::input(&exp.path, Some("problem"), "`evaluate` simulates the car: expected `problem: full_car`"));
+    }
+    let mut designs = vec![("baseline".to_string(), v.spec.baseline_design(&exp.path)?)];
+    designs.extend(v.spec.named_designs(&exp.path)?.into_iter().map(|d| (d.name, d.suspension)));
+    let mut cache = RoadCache::default();
+    let mut out = Vec::new();
+    for inputs in cache.inputs(exp, v)? {
+        let p = car_problem(exp, v, inputs.clone())?;
+        let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, true);
+        let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
+        for ((name, _), m) in designs.iter().zip(sim.evaluate(&suspensions)) {
+            out.push(EvalLine {
+                road: inputs.name.clone(),
+                design: name.clone(),
+                j1: m.j1,
+                j2: m.j2,
+                j3: m.j3,
+                max_suspension_travel: m.max_suspension_travel,
+                max_roll: m.max_roll,
+                max_pitch: m.max_pitch,
+                feasible: p.limits.feasible(&m),
+                rms_suspension_travel: m.rms_suspension_travel,
+                wk_accel: m.wk_accel,
+                infeasible_because: p.limits.reason(&m),
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// A readable table of evaluation lines.
+pub fn table(lines: &[EvalLine]) -> String {
+    let mut s = format!(
+        "{:<16} {:<18} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>9}  feasible\n",
+        "road", "design", "J1 m/s²", "J2 m", "J3 rad", "travel m", "roll rad", "pitch rad", "Wk m/s²"
+    );
+    for l in lines {
+        s.push_str(&format!(
+            "{:<16} {:<18} {:>9.4} {:>9.5} {:>9.5} {:>10.4} {:>9.4} {:>9.4} {:>9.4}  {}\n",
+            l.road,
+            l.design,
+            l.j1,
+            l.j2,
+            l.j3,
+            l.max_suspension_travel,
+            l.max_roll,
+            l.max_pitch,
+            l.wk_accel,
+            match &l.infeasible_because {
+                None => "yes".to_string(),
+                Some(r) => format!("no ({r})"),
+            }
+        ));
+    }
+    s
+}
