@@ -20,7 +20,9 @@ fn inputs() -> Vec<[f64; 4]> {
         .u
 }
 
-fn designs(n: usize) -> Vec<Suspension> {
+/// Front/rear designs like the paper's: left–right symmetric, so they take the
+/// decoupled path.
+fn symmetric(n: usize) -> Vec<Suspension> {
     (0..n)
         .map(|i| {
             let f = i as f64 / n as f64;
@@ -34,13 +36,36 @@ fn designs(n: usize) -> Vec<Suspension> {
         .collect()
 }
 
-/// A full batch of designs, one per SIMD lane: divide by the lane count for the
-/// cost of one design (`counter` reports designs per second).
+/// Per-wheel designs with every wheel different: the dense 14-state path.
+fn asymmetric(n: usize) -> Vec<Suspension> {
+    symmetric(n)
+        .into_iter()
+        .map(|mut s| {
+            s.stiffness[1] *= 1.1;
+            s.damping[3] *= 0.9;
+            s
+        })
+        .collect()
+}
+
+/// A full batch of paper-style designs, one per SIMD lane (divan's item rate
+/// is designs per second; divide the time by 8 for one design).
 #[divan::bench]
-fn batch_of_lanes(bencher: Bencher) {
+fn symmetric_batch(bencher: Bencher) {
     let u = inputs();
     let sim = Simulator::new(Vehicle::default(), 0.001, &u, false);
-    let d = designs(LANES);
+    let d = symmetric(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}
+
+/// A full batch of asymmetric (per-wheel) designs: the general 14-state path.
+#[divan::bench]
+fn asymmetric_batch(bencher: Bencher) {
+    let u = inputs();
+    let sim = Simulator::new(Vehicle::default(), 0.001, &u, false);
+    let d = asymmetric(LANES);
     bencher
         .counter(divan::counter::ItemsCount::new(LANES))
         .bench(|| sim.evaluate(divan::black_box(&d)));
@@ -51,16 +76,16 @@ fn batch_of_lanes(bencher: Bencher) {
 fn single_design(bencher: Bencher) {
     let u = inputs();
     let sim = Simulator::new(Vehicle::default(), 0.001, &u, false);
-    let d = designs(1);
+    let d = symmetric(1);
     bencher.bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
-/// A batch with the ISO 2631 Wk filter advanced in the loop as well.
+/// A symmetric batch with the ISO 2631 Wk filter advanced in the loop as well.
 #[divan::bench]
-fn batch_with_wk_filter(bencher: Bencher) {
+fn symmetric_batch_with_wk(bencher: Bencher) {
     let u = inputs();
     let sim = Simulator::new(Vehicle::default(), 0.001, &u, true);
-    let d = designs(LANES);
+    let d = symmetric(LANES);
     bencher
         .counter(divan::counter::ItemsCount::new(LANES))
         .bench(|| sim.evaluate(divan::black_box(&d)));

@@ -9,9 +9,9 @@
 
 pub mod error;
 pub mod model;
-pub mod road;
 pub mod report;
 pub mod results;
+pub mod road;
 pub mod runner;
 pub mod spec;
 

@@ -68,7 +68,17 @@ enum Command {
     },
 }
 
-const COMMANDS: [&str; 9] = ["run", "evaluate", "report", "check", "help", "--help", "-h", "--version", "-V"];
+const COMMANDS: [&str; 9] = [
+    "run",
+    "evaluate",
+    "report",
+    "check",
+    "help",
+    "--help",
+    "-h",
+    "--version",
+    "-V",
+];
 
 fn main() -> ExitCode {
     let mut args: Vec<String> = std::env::args().collect();
@@ -91,21 +101,38 @@ fn main() -> ExitCode {
 
 fn dispatch(command: Command) -> Result<ExitCode, Error> {
     match command {
-        Command::Run { spec, set, force, quiet, history } => {
+        Command::Run {
+            spec,
+            set,
+            force,
+            quiet,
+            history,
+        } => {
             let exp = Experiment::load(&spec, &set)?;
             runner::install_interrupt_handler();
-            let opts = RunOptions { force, quiet, history, ..RunOptions::default() };
+            let opts = RunOptions {
+                force,
+                quiet,
+                history,
+                ..RunOptions::default()
+            };
             match runner::run(&exp, &opts)? {
                 Outcome::Ran { runs, seconds } => {
-                    eprintln!("{}: {runs} runs in {seconds:.1} s → results/{}/", exp.spec.name, exp.spec.name);
+                    eprintln!(
+                        "{}: {runs} runs in {seconds:.1} s → results/{}/",
+                        exp.spec.name, exp.spec.name
+                    );
                     let out = report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
                     eprintln!("report → {}", out.display());
                 }
                 Outcome::UpToDate => {
                     eprintln!("{}: results/{}/ is up to date (same spec, same binary); --force to recompute", exp.spec.name, exp.spec.name);
-                    let md = PathBuf::from("reports").join(&exp.spec.name).join("report.md");
+                    let md = PathBuf::from("reports")
+                        .join(&exp.spec.name)
+                        .join("report.md");
                     if !md.exists() {
-                        let out = report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
+                        let out =
+                            report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
                         eprintln!("report → {}", out.display());
                     }
                 }
@@ -142,7 +169,10 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             if outcome.drifted.is_empty() {
                 Ok(ExitCode::SUCCESS)
             } else {
-                Err(Error::Drift(format!("drifted beyond tolerance: {}", outcome.drifted.join(", "))))
+                Err(Error::Drift(format!(
+                    "drifted beyond tolerance: {}",
+                    outcome.drifted.join(", ")
+                )))
             }
         }
     }

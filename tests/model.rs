@@ -450,3 +450,46 @@ fn exact_discretisation_agrees_with_fine_step_runge_kutta_on_the_papers_equation
         "largest state difference {worst:e} (heave scale {scale})"
     );
 }
+
+#[test]
+fn the_split_symmetric_path_agrees_with_the_dense_system() {
+    // A symmetric design takes the decoupled (8 + 6 state) path; the dense
+    // 14-state path simulates the same equations in other coordinates.
+    let v = Vehicle::default();
+    let u = inputs_for(
+        &paper_road(Tracks::Independent, Track::Left),
+        &v,
+        0.001,
+        15.0,
+    );
+    let sim = Simulator::new(v, 0.001, &u, true);
+    let designs = [
+        Suspension::baseline(),
+        Suspension::paper_optimized(),
+        Suspension::front_rear(59_000.0, 21_000.0, 1_100.0, 4_900.0),
+    ];
+    let split = sim.evaluate(&designs);
+    let dense = sim.evaluate_dense(&designs);
+    for (s, d) in split.iter().zip(&dense) {
+        for (a, b) in [
+            (s.j1, d.j1),
+            (s.j2, d.j2),
+            (s.j3, d.j3),
+            (s.wk_accel, d.wk_accel),
+            (s.max_suspension_travel, d.max_suspension_travel),
+            (s.max_roll, d.max_roll),
+            (s.max_pitch, d.max_pitch),
+        ] {
+            assert!((a / b - 1.0).abs() < 1e-9, "split {a} vs dense {b}");
+        }
+    }
+    // An asymmetric design in the same call still gets the dense path, and its
+    // result does not depend on its batch-mates.
+    let odd = Suspension {
+        stiffness: [30_000.0, 31_000.0, 40_000.0, 40_000.0],
+        damping: [2_000.0; 4],
+    };
+    let alone = sim.evaluate(&[odd])[0];
+    let mixed = sim.evaluate(&[designs[0], odd, designs[1]])[1];
+    assert_eq!(alone, mixed);
+}

@@ -81,3 +81,92 @@ mod tests {
         assert!((got - exact).abs() < 1e-14, "{got} vs {exact}");
     }
 }
+
+/// Number of states of the symmetric subsystem: heave, pitch, front and rear
+/// wheel-pair means, and their velocities.
+pub const SYM: usize = 8;
+/// Number of states of the antisymmetric subsystem: roll, front and rear
+/// wheel-pair half-differences, and their velocities.
+pub const ANTI: usize = 6;
+
+/// True when the car is left–right symmetric (c = d and each axle's two springs
+/// and dampers equal), so that it decouples into [`Split`]'s two subsystems.
+pub fn is_symmetric(vehicle: &Vehicle, design: &Suspension) -> bool {
+    let (k, b) = (design.stiffness, design.damping);
+    vehicle.c == vehicle.d && k[0] == k[1] && k[2] == k[3] && b[0] == b[1] && b[2] == b[3]
+}
+
+/// The state transformation `x = T z` with `z = [s, ṡ, a, ȧ]`, where
+/// `s = [x_c, θy, (x_w1 + x_w2)/2, (x_w3 + x_w4)/2]` and
+/// `a = [θx, (x_w1 − x_w2)/2, (x_w4 − x_w3)/2]`.
+pub fn split_transform() -> DMatrix<f64> {
+    // Displacements q = [x_c, θx, θy, w1, w2, w3, w4] from (s0..s3, a0..a2).
+    let rows: [(usize, &[(usize, f64)]); 7] = [
+        (0, &[(0, 1.0)]),
+        (1, &[(4, 1.0)]),
+        (2, &[(1, 1.0)]),
+        (3, &[(2, 1.0), (5, 1.0)]),
+        (4, &[(2, 1.0), (5, -1.0)]),
+        (5, &[(3, 1.0), (6, -1.0)]),
+        (6, &[(3, 1.0), (6, 1.0)]),
+    ];
+    // Column of s_j / a_j in z for displacements and for velocities.
+    let pos = |j: usize| if j < 4 { j } else { SYM + (j - 4) };
+    let vel = |j: usize| if j < 4 { 4 + j } else { SYM + 3 + (j - 4) };
+    let mut t = DMatrix::<f64>::zeros(STATES, STATES);
+    for (i, terms) in rows {
+        for &(j, c) in terms {
+            t[(i, pos(j))] = c;
+            t[(7 + i, vel(j))] = c;
+        }
+    }
+    t
+}
+
+/// The input transformation `u = P v` with `v = [(u1+u2)/2, (u3+u4)/2, (u1−u2)/2, (u4−u3)/2]`.
+pub fn split_inputs() -> DMatrix<f64> {
+    DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            1.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0,
+        ],
+    )
+}
+
+/// A symmetric car discretised as two independent subsystems: exactly the same
+/// motion as [`Discrete`], in half the arithmetic per step.
+#[derive(Debug, Clone)]
+pub struct Split {
+    /// Symmetric subsystem `(Φ, G0, G1)`: 8 states, 2 inputs.
+    pub sym: (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>),
+    /// Antisymmetric subsystem `(Φ, G0, G1)`: 6 states, 2 inputs.
+    pub anti: (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>),
+}
+
+impl Split {
+    /// Discretises a symmetric design (see [`is_symmetric`]) at step `dt`.
+    pub fn new(vehicle: &Vehicle, design: &Suspension, dt: f64) -> Self {
+        let (a, b) = vehicle.state_space(design);
+        let a = DMatrix::from_column_slice(STATES, STATES, a.as_slice());
+        let b = DMatrix::from_column_slice(STATES, INPUTS, b.as_slice());
+        let t = split_transform();
+        let tinv = t
+            .clone()
+            .try_inverse()
+            .expect("the split transformation is invertible");
+        let az = &tinv * &a * &t;
+        let bz = &tinv * &b * split_inputs();
+        let sub = |r0: usize, n: usize, c0: usize| {
+            first_order_hold(
+                &az.view((r0, r0), (n, n)).into_owned(),
+                &bz.view((r0, c0), (n, 2)).into_owned(),
+                dt,
+            )
+        };
+        Split {
+            sym: sub(0, SYM, 0),
+            anti: sub(SYM, ANTI, 2),
+        }
+    }
+}

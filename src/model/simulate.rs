@@ -8,7 +8,7 @@
 //! dispatcher picks, or on the number of threads.
 
 use super::comfort::{WkFilter, WK_ORDER};
-use super::discrete::Discrete;
+use super::discrete::{is_symmetric, Discrete, Split, ANTI, SYM};
 use super::metrics::Metrics;
 use super::vehicle::{Suspension, Vehicle, DOF, INPUTS, PITCH, ROLL, STATES, WHEEL};
 
@@ -17,44 +17,208 @@ pub const LANES: usize = 8;
 
 type Lanes = [f64; LANES];
 
-/// Up to [`LANES`] discretised designs laid out state-major: `phi[i][j][lane]`.
-struct Batch {
-    phi: [[Lanes; STATES]; STATES],
-    g0: [[Lanes; INPUTS]; STATES],
-    g1: [[Lanes; INPUTS]; STATES],
+/// Spring and damper values of each lane, which the outputs need.
+struct Springs {
     stiffness: [Lanes; 4],
     damping: [Lanes; 4],
 }
 
-impl Batch {
-    fn new(vehicle: &Vehicle, designs: &[Suspension], dt: f64) -> Self {
-        assert!(!designs.is_empty() && designs.len() <= LANES);
-        let mut batch = Batch {
-            phi: [[[0.0; LANES]; STATES]; STATES],
-            g0: [[[0.0; LANES]; INPUTS]; STATES],
-            g1: [[[0.0; LANES]; INPUTS]; STATES],
+impl Springs {
+    fn new(designs: &[Suspension]) -> Self {
+        let mut s = Springs {
             stiffness: [[0.0; LANES]; 4],
             damping: [[0.0; LANES]; 4],
         };
-        // Unused lanes repeat the first design so that they stay finite.
         for lane in 0..LANES {
-            let design = &designs[if lane < designs.len() { lane } else { 0 }];
-            let d = Discrete::new(vehicle, design, dt);
-            for i in 0..STATES {
-                for j in 0..STATES {
-                    batch.phi[i][j][lane] = d.phi[(i, j)];
-                }
-                for j in 0..INPUTS {
-                    batch.g0[i][j][lane] = d.g0[(i, j)];
-                    batch.g1[i][j][lane] = d.g1[(i, j)];
-                }
-            }
+            let d = &designs[lane_design(lane, designs.len())];
             for w in 0..4 {
-                batch.stiffness[w][lane] = design.stiffness[w];
-                batch.damping[w][lane] = design.damping[w];
+                s.stiffness[w][lane] = d.stiffness[w];
+                s.damping[w][lane] = d.damping[w];
             }
         }
-        batch
+        s
+    }
+}
+
+/// The design a lane runs: unused lanes repeat the first, so that they stay finite.
+fn lane_design(lane: usize, n: usize) -> usize {
+    if lane < n {
+        lane
+    } else {
+        0
+    }
+}
+
+/// Advances a batch of designs one step and shows their physical state.
+trait Stepper {
+    /// `x ← Φ x + G0 u_k + G1 u_{k+1}` in the stepper's own coordinates.
+    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]);
+    /// The state in the paper's coordinates `[q; q̇]`.
+    fn physical(&self) -> [Lanes; STATES];
+}
+
+/// Any design: the full 14-state system, laid out state-major (`phi[i][j][lane]`).
+struct Dense {
+    phi: [[Lanes; STATES]; STATES],
+    g0: [[Lanes; INPUTS]; STATES],
+    g1: [[Lanes; INPUTS]; STATES],
+    x: [Lanes; STATES],
+}
+
+impl Dense {
+    fn new(vehicle: &Vehicle, designs: &[Suspension], dt: f64) -> Box<Self> {
+        let mut b = Box::new(Dense {
+            phi: [[[0.0; LANES]; STATES]; STATES],
+            g0: [[[0.0; LANES]; INPUTS]; STATES],
+            g1: [[[0.0; LANES]; INPUTS]; STATES],
+            x: [[0.0; LANES]; STATES],
+        });
+        for lane in 0..LANES {
+            let d = Discrete::new(vehicle, &designs[lane_design(lane, designs.len())], dt);
+            for i in 0..STATES {
+                for j in 0..STATES {
+                    b.phi[i][j][lane] = d.phi[(i, j)];
+                }
+                for j in 0..INPUTS {
+                    b.g0[i][j][lane] = d.g0[(i, j)];
+                    b.g1[i][j][lane] = d.g1[(i, j)];
+                }
+            }
+        }
+        b
+    }
+}
+
+/// `next = Φ x + G0 u0 + G1 u1` for one subsystem. The column loop is outside the
+/// row loop so that the rows accumulate as independent FMA chains; each lane
+/// still sums every row in the same order.
+#[inline(always)]
+fn recurrence<const N: usize, const M: usize>(
+    phi: &[[Lanes; N]; N],
+    g0: &[[Lanes; M]; N],
+    g1: &[[Lanes; M]; N],
+    x: &[Lanes; N],
+    u0: &[f64; M],
+    u1: &[f64; M],
+) -> [Lanes; N] {
+    let mut next: [Lanes; N] = [[0.0; LANES]; N];
+    for j in 0..N {
+        let xj = x[j];
+        for i in 0..N {
+            for l in 0..LANES {
+                next[i][l] = phi[i][j][l].mul_add(xj[l], next[i][l]);
+            }
+        }
+    }
+    for j in 0..M {
+        for i in 0..N {
+            for l in 0..LANES {
+                next[i][l] = g0[i][j][l].mul_add(u0[j], next[i][l]);
+            }
+        }
+    }
+    for j in 0..M {
+        for i in 0..N {
+            for l in 0..LANES {
+                next[i][l] = g1[i][j][l].mul_add(u1[j], next[i][l]);
+            }
+        }
+    }
+    next
+}
+
+impl Stepper for Dense {
+    #[inline(always)]
+    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) {
+        self.x = recurrence(&self.phi, &self.g0, &self.g1, &self.x, u0, u1);
+    }
+    #[inline(always)]
+    fn physical(&self) -> [Lanes; STATES] {
+        self.x
+    }
+}
+
+/// Left–right symmetric designs: two decoupled subsystems (see [`Split`]).
+struct SplitBatch {
+    sphi: [[Lanes; SYM]; SYM],
+    sg0: [[Lanes; 2]; SYM],
+    sg1: [[Lanes; 2]; SYM],
+    aphi: [[Lanes; ANTI]; ANTI],
+    ag0: [[Lanes; 2]; ANTI],
+    ag1: [[Lanes; 2]; ANTI],
+    s: [Lanes; SYM],
+    a: [Lanes; ANTI],
+}
+
+impl SplitBatch {
+    fn new(vehicle: &Vehicle, designs: &[Suspension], dt: f64) -> Box<Self> {
+        let mut b = Box::new(SplitBatch {
+            sphi: [[[0.0; LANES]; SYM]; SYM],
+            sg0: [[[0.0; LANES]; 2]; SYM],
+            sg1: [[[0.0; LANES]; 2]; SYM],
+            aphi: [[[0.0; LANES]; ANTI]; ANTI],
+            ag0: [[[0.0; LANES]; 2]; ANTI],
+            ag1: [[[0.0; LANES]; 2]; ANTI],
+            s: [[0.0; LANES]; SYM],
+            a: [[0.0; LANES]; ANTI],
+        });
+        for lane in 0..LANES {
+            let d = Split::new(vehicle, &designs[lane_design(lane, designs.len())], dt);
+            for i in 0..SYM {
+                for j in 0..SYM {
+                    b.sphi[i][j][lane] = d.sym.0[(i, j)];
+                }
+                for j in 0..2 {
+                    b.sg0[i][j][lane] = d.sym.1[(i, j)];
+                    b.sg1[i][j][lane] = d.sym.2[(i, j)];
+                }
+            }
+            for i in 0..ANTI {
+                for j in 0..ANTI {
+                    b.aphi[i][j][lane] = d.anti.0[(i, j)];
+                }
+                for j in 0..2 {
+                    b.ag0[i][j][lane] = d.anti.1[(i, j)];
+                    b.ag1[i][j][lane] = d.anti.2[(i, j)];
+                }
+            }
+        }
+        b
+    }
+}
+
+/// The split inputs `(v_sym, v_anti)` of a row of wheel heights.
+#[inline(always)]
+fn split_input(u: &[f64; INPUTS]) -> ([f64; 2], [f64; 2]) {
+    (
+        [0.5 * (u[0] + u[1]), 0.5 * (u[2] + u[3])],
+        [0.5 * (u[0] - u[1]), 0.5 * (u[3] - u[2])],
+    )
+}
+
+impl Stepper for SplitBatch {
+    #[inline(always)]
+    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) {
+        let ((s0, a0), (s1, a1)) = (split_input(u0), split_input(u1));
+        self.s = recurrence(&self.sphi, &self.sg0, &self.sg1, &self.s, &s0, &s1);
+        self.a = recurrence(&self.aphi, &self.ag0, &self.ag1, &self.a, &a0, &a1);
+    }
+    #[inline(always)]
+    fn physical(&self) -> [Lanes; STATES] {
+        let mut x = [[0.0; LANES]; STATES];
+        for (off, (s, a)) in [(0, (0, 0)), (DOF, (4, 3))] {
+            let (s, a) = (&self.s[s..s + 4], &self.a[a..a + 3]);
+            for l in 0..LANES {
+                x[off][l] = s[0][l];
+                x[off + ROLL][l] = a[0][l];
+                x[off + PITCH][l] = s[1][l];
+                x[off + WHEEL][l] = s[2][l] + a[1][l];
+                x[off + WHEEL + 1][l] = s[2][l] - a[1][l];
+                x[off + WHEEL + 2][l] = s[3][l] - a[2][l];
+                x[off + WHEEL + 3][l] = s[3][l] + a[2][l];
+            }
+        }
+        x
     }
 }
 
@@ -127,7 +291,7 @@ struct Step {
 
 /// The outputs at one sample: accelerations, deflections and their squares.
 #[inline(always)]
-fn observe(batch: &Batch, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INPUTS]) -> Step {
+fn observe(springs: &Springs, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INPUTS]) -> Step {
     let mut st = Step {
         accel: [0.0; LANES],
         accel2: [0.0; LANES],
@@ -144,7 +308,8 @@ fn observe(batch: &Batch, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INPUTS]
             let rate = x[DOF + WHEEL + wheel][l] - x[DOF][l]
                 + s * x[DOF + ROLL][l]
                 + lv * x[DOF + PITCH][l];
-            st.accel[l] += batch.stiffness[wheel][l] * delta[l] + batch.damping[wheel][l] * rate;
+            st.accel[l] +=
+                springs.stiffness[wheel][l] * delta[l] + springs.damping[wheel][l] * rate;
             let tire = x[WHEEL + wheel][l] - u[wheel];
             st.tire2[l] += tire * tire;
             st.travel2[l] += delta[l] * delta[l];
@@ -158,42 +323,6 @@ fn observe(batch: &Batch, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INPUTS]
         st.angle2[l] = x[ROLL][l] * x[ROLL][l] + x[PITCH][l] * x[PITCH][l];
     }
     st
-}
-
-/// One step of `x ← Φ x + G0 u_k + G1 u_{k+1}`. The column loop is outside the
-/// row loop so that the fourteen rows accumulate as independent chains; each
-/// lane still sums every row in the same order.
-#[inline(always)]
-fn advance(
-    batch: &Batch,
-    x: &[Lanes; STATES],
-    u0: &[f64; INPUTS],
-    u1: &[f64; INPUTS],
-) -> [Lanes; STATES] {
-    let mut next: [Lanes; STATES] = [[0.0; LANES]; STATES];
-    for j in 0..STATES {
-        let xj = x[j];
-        for i in 0..STATES {
-            for l in 0..LANES {
-                next[i][l] = batch.phi[i][j][l].mul_add(xj[l], next[i][l]);
-            }
-        }
-    }
-    for j in 0..INPUTS {
-        for i in 0..STATES {
-            for l in 0..LANES {
-                next[i][l] = batch.g0[i][j][l].mul_add(u0[j], next[i][l]);
-            }
-        }
-    }
-    for j in 0..INPUTS {
-        for i in 0..STATES {
-            for l in 0..LANES {
-                next[i][l] = batch.g1[i][j][l].mul_add(u1[j], next[i][l]);
-            }
-        }
-    }
-    next
 }
 
 /// The Wk filter state after one more sample, and the weighted acceleration.
@@ -229,24 +358,25 @@ fn weigh(f: &WkFilter, w: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &
 /// Returns the trapezoidal sums and peaks, and the final step's integrands
 /// (whose finiteness tells whether the simulation stayed finite).
 #[inline(always)]
-fn kernel<const WK: bool>(
-    batch: &Batch,
+fn kernel<const WK: bool, S: Stepper>(
+    stepper: &mut S,
+    springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     mut trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
     let n = inputs.len();
-    let mut x: [Lanes; STATES] = [[0.0; LANES]; STATES];
     let mut sums = Sums::default();
     let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
     let mut accel_prev: Lanes = [0.0; LANES];
     let mut ends = [Sums::default(); 2];
     for k in 0..n {
         if k > 0 {
-            x = advance(batch, &x, &inputs[k - 1], &inputs[k]);
+            stepper.advance(&inputs[k - 1], &inputs[k]);
         }
-        let st = observe(batch, geo, &x, &inputs[k]);
+        let x = stepper.physical();
+        let st = observe(springs, geo, &x, &inputs[k]);
         let wk2 = if WK {
             let f = wk.expect("the kernel is asked for Wk only with a filter");
             let y = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &st.accel);
@@ -297,26 +427,28 @@ fn kernel<const WK: bool>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,fma")]
-unsafe fn kernel_avx512<const WK: bool>(
-    batch: &Batch,
+unsafe fn kernel_avx512<const WK: bool, S: Stepper>(
+    stepper: &mut S,
+    springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
-    kernel::<WK>(batch, geo, inputs, wk, trace)
+    kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn kernel_avx2<const WK: bool>(
-    batch: &Batch,
+unsafe fn kernel_avx2<const WK: bool, S: Stepper>(
+    stepper: &mut S,
+    springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
-    kernel::<WK>(batch, geo, inputs, wk, trace)
+    kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace)
 }
 
 /// The instruction sets the kernel can run with.
@@ -361,8 +493,9 @@ pub fn isa() -> Isa {
 /// Runs the kernel with the instruction set [`isa`] chose. The variants differ
 /// only in vector width and in whether `mul_add` is one instruction or an
 /// equally rounded library call, never in the result.
-fn dispatch<const WK: bool>(
-    batch: &Batch,
+fn dispatch<const WK: bool, S: Stepper>(
+    stepper: &mut S,
+    springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
@@ -371,11 +504,26 @@ fn dispatch<const WK: bool>(
     match isa() {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` picks AVX-512 only when the processor has AVX-512F and FMA.
-        Isa::Avx512 => unsafe { kernel_avx512::<WK>(batch, geo, inputs, wk, trace) },
+        Isa::Avx512 => unsafe { kernel_avx512::<WK, S>(stepper, springs, geo, inputs, wk, trace) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` picks AVX2 only when the processor has AVX2 and FMA.
-        Isa::Avx2 => unsafe { kernel_avx2::<WK>(batch, geo, inputs, wk, trace) },
-        _ => kernel::<WK>(batch, geo, inputs, wk, trace),
+        Isa::Avx2 => unsafe { kernel_avx2::<WK, S>(stepper, springs, geo, inputs, wk, trace) },
+        _ => kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace),
+    }
+}
+
+/// Runs one batch with its stepper, with or without the Wk filter.
+fn run_batch<S: Stepper>(
+    stepper: &mut S,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+    trace: Option<&mut Vec<StepOut>>,
+) -> (Sums, Sums) {
+    match wk {
+        Some(f) => dispatch::<true, S>(stepper, springs, geo, inputs, Some(f), trace),
+        None => dispatch::<false, S>(stepper, springs, geo, inputs, None, trace),
     }
 }
 
@@ -417,12 +565,34 @@ impl<'a> Simulator<'a> {
         }
     }
 
-    fn run(&self, designs: &[Suspension], trace: Option<&mut Vec<StepOut>>) -> Vec<Metrics> {
-        let batch = Batch::new(&self.vehicle, designs, self.dt);
+    /// Simulates up to [`LANES`] designs that are all symmetric (`split`) or not.
+    fn run(
+        &self,
+        designs: &[Suspension],
+        split: bool,
+        trace: Option<&mut Vec<StepOut>>,
+    ) -> Vec<Metrics> {
+        let springs = Springs::new(designs);
         let geo = self.geometry();
-        let (sums, last) = match &self.wk {
-            Some(f) => dispatch::<true>(&batch, &geo, self.inputs, Some(f), trace),
-            None => dispatch::<false>(&batch, &geo, self.inputs, None, trace),
+        let wk = self.wk.as_ref();
+        let (sums, last) = if split {
+            run_batch(
+                &mut *SplitBatch::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                self.inputs,
+                wk,
+                trace,
+            )
+        } else {
+            run_batch(
+                &mut *Dense::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                self.inputs,
+                wk,
+                trace,
+            )
         };
         let scale = self.dt / self.duration();
         (0..designs.len())
@@ -458,18 +628,43 @@ impl<'a> Simulator<'a> {
     }
 
     /// Metrics of each design, simulated [`LANES`] at a time on this thread.
+    ///
+    /// Left–right symmetric designs take the split path and the others the dense
+    /// one; which path a design takes depends on the design alone, never on the
+    /// others in its batch, so its result is the same in any batch.
     pub fn evaluate(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        let mut out: Vec<Option<Metrics>> = vec![None; designs.len()];
+        for split in [true, false] {
+            let idx: Vec<usize> = (0..designs.len())
+                .filter(|&i| is_symmetric(&self.vehicle, &designs[i]) == split)
+                .collect();
+            for chunk in idx.chunks(LANES) {
+                let batch: Vec<Suspension> = chunk.iter().map(|&i| designs[i]).collect();
+                for (&i, m) in chunk.iter().zip(self.run(&batch, split, None)) {
+                    out[i] = Some(m);
+                }
+            }
+        }
+        out.into_iter()
+            .map(|m| m.expect("every design simulated"))
+            .collect()
+    }
+
+    /// Metrics of each design through the dense 14-state path only: the reference
+    /// the split path is tested against.
+    pub fn evaluate_dense(&self, designs: &[Suspension]) -> Vec<Metrics> {
         designs
             .chunks(LANES)
-            .flat_map(|chunk| self.run(chunk, None))
+            .flat_map(|c| self.run(c, false, None))
             .collect()
     }
 
     /// Metrics and full time histories of one design.
     pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
         let mut steps = Vec::with_capacity(self.inputs.len());
+        let split = is_symmetric(&self.vehicle, design);
         let metrics = self
-            .run(std::slice::from_ref(design), Some(&mut steps))
+            .run(std::slice::from_ref(design), split, Some(&mut steps))
             .remove(0);
         let mut t = Trace::default();
         for (k, (s, u)) in steps.iter().zip(self.inputs).enumerate() {

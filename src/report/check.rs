@@ -53,19 +53,39 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
     let main = &exp.variants[0];
     let car = main.spec.problem == ProblemKind::FullCar;
     if car {
-        let d = res.designs.as_ref().ok_or_else(|| Error::input(&res.dir, None, "designs.parquet is missing"))?;
+        let d = res
+            .designs
+            .as_ref()
+            .ok_or_else(|| Error::input(&res.dir, None, "designs.parquet is missing"))?;
         let vrows = rows_where(d, &[("variant", &main.name)]);
         for road in distinct(d, "road", &vrows) {
-            let b = rows_where(d, &[("variant", &main.name), ("road", &road), ("design", "baseline")]);
-            for name in distinct(d, "design", &rows_where(d, &[("variant", &main.name), ("road", &road)])) {
+            let b = rows_where(
+                d,
+                &[
+                    ("variant", &main.name),
+                    ("road", &road),
+                    ("design", "baseline"),
+                ],
+            );
+            for name in distinct(
+                d,
+                "design",
+                &rows_where(d, &[("variant", &main.name), ("road", &road)]),
+            ) {
                 if name == "baseline" {
                     continue;
                 }
-                let q = rows_where(d, &[("variant", &main.name), ("road", &road), ("design", &name)]);
+                let q = rows_where(
+                    d,
+                    &[("variant", &main.name), ("road", &road), ("design", &name)],
+                );
                 if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
                     for m in &main.spec.objectives {
                         let c = d.f64(m.name()).expect("metric column");
-                        out.insert(format!("{road}.{name}.{}_improvement", m.name()), improvement(c[b], c[q]));
+                        out.insert(
+                            format!("{road}.{name}.{}_improvement", m.name()),
+                            improvement(c[b], c[q]),
+                        );
                     }
                 }
             }
@@ -76,11 +96,17 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
         let vrows = rows_where(s, &[("variant", &v.name)]);
         for road in distinct(s, "road", &vrows) {
             for a in distinct(s, "algorithm", &vrows) {
-                let r = rows_where(s, &[("variant", &v.name), ("road", &road), ("algorithm", &a)]);
+                let r = rows_where(
+                    s,
+                    &[("variant", &v.name), ("road", &road), ("algorithm", &a)],
+                );
                 if car {
                     for m in &v.spec.objectives {
                         let col = format!("{}_improvement", m.name());
-                        let vals: Vec<f64> = r.iter().map(|&i| s.f64(&col).map(|c| c[i]).unwrap_or(f64::NAN)).collect();
+                        let vals: Vec<f64> = r
+                            .iter()
+                            .map(|&i| s.f64(&col).map(|c| c[i]).unwrap_or(f64::NAN))
+                            .collect();
                         out.insert(format!("{}.{road}.{a}.{col}", v.name), mean_sd(&vals).0);
                     }
                 }
@@ -97,8 +123,14 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
 pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     serde_yaml::from_str(&text).map_err(|e| {
-        let at = e.location().map(|l| format!("line {} column {}", l.line(), l.column()));
-        Error::input(path, at.as_deref(), format!("expected lines `key: {{value: number, tolerance: number}}`: {e}"))
+        let at = e
+            .location()
+            .map(|l| format!("line {} column {}", l.line(), l.column()));
+        Error::input(
+            path,
+            at.as_deref(),
+            format!("expected lines `key: {{value: number, tolerance: number}}`: {e}"),
+        )
     })
 }
 
@@ -116,7 +148,12 @@ pub fn write_expectations(exp: &Experiment, results_root: &Path) -> Result<usize
         exp.path.display()
     );
     for (k, v) in &figs {
-        let _ = writeln!(text, "{k}: {{value: {}, tolerance: {}}}", round(*v), default_tolerance(k));
+        let _ = writeln!(
+            text,
+            "{k}: {{value: {}, tolerance: {}}}",
+            round(*v),
+            default_tolerance(k)
+        );
     }
     std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
     Ok(figs.len())
@@ -136,11 +173,16 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
     let figs = figures(exp, &res)?;
     let path = exp.expectations_path();
     let expected = read_expectations(&path)?;
-    let mut table = format!("{:<60} {:>11} {:>11} {:>9}  verdict\n", "figure", "expected", "got", "tolerance");
+    let mut table = format!(
+        "{:<60} {:>11} {:>11} {:>9}  verdict\n",
+        "figure", "expected", "got", "tolerance"
+    );
     let mut drifted = Vec::new();
     for (k, e) in &expected {
         let got = figs.get(k).copied();
-        let ok = got.is_some_and(|g| (g - e.value).abs() <= e.tolerance || (g.is_nan() && e.value.is_nan()));
+        let ok = got.is_some_and(|g| {
+            (g - e.value).abs() <= e.tolerance || (g.is_nan() && e.value.is_nan())
+        });
         let verdict = match got {
             None => "MISSING",
             Some(_) if ok => "ok",
@@ -159,8 +201,22 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
     }
     let new: Vec<&String> = figs.keys().filter(|k| !expected.contains_key(*k)).collect();
     if !new.is_empty() {
-        let _ = writeln!(table, "({} figures have no expectation yet: {})", new.len(), new.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "));
+        let _ = writeln!(
+            table,
+            "({} figures have no expectation yet: {})",
+            new.len(),
+            new.iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
     }
-    let _ = writeln!(table, "{} of {} figures within tolerance ({})", expected.len() - drifted.len(), expected.len(), path.display());
+    let _ = writeln!(
+        table,
+        "{} of {} figures within tolerance ({})",
+        expected.len() - drifted.len(),
+        expected.len(),
+        path.display()
+    );
     Ok(CheckOutcome { table, drifted })
 }

@@ -28,7 +28,12 @@ pub mod palette {
     /// Road profiles.
     pub const ROAD: RGBColor = RGBColor(120, 85, 60);
     /// Further series, in order.
-    pub const OTHERS: [RGBColor; 4] = [RGBColor(86, 180, 233), RGBColor(204, 121, 167), RGBColor(0, 0, 0), RGBColor(240, 228, 66)];
+    pub const OTHERS: [RGBColor; 4] = [
+        RGBColor(86, 180, 233),
+        RGBColor(204, 121, 167),
+        RGBColor(0, 0, 0),
+        RGBColor(240, 228, 66),
+    ];
 }
 
 /// The colour of an algorithm or design label.
@@ -49,13 +54,20 @@ pub fn color_of(label: &str) -> RGBColor {
 fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
 }
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
-    move |e| Error::Results { path: path.to_path_buf(), message: format!("drawing failed: {e}") }
+    move |e| Error::Results {
+        path: path.to_path_buf(),
+        message: format!("drawing failed: {e}"),
+    }
 }
 
 /// A named line of `(x, y)` points.
@@ -103,13 +115,19 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) -> Result<()> {
-    let (x0, x1) = p.x_range.unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))));
+    let (x0, x1) = p
+        .x_range
+        .unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))));
     let in_x = |x: f64| x >= x0 && x <= x1;
     let (y0, y1) = range(
         p.lines
             .iter()
             .flat_map(|l| l.points.iter().filter(|q| in_x(q.0)).map(|q| q.1))
-            .chain(p.bands.iter().flat_map(|b| b.1.iter().flat_map(|q| [q.1, q.2]))),
+            .chain(
+                p.bands
+                    .iter()
+                    .flat_map(|b| b.1.iter().flat_map(|q| [q.1, q.2])),
+            ),
     );
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, ("sans-serif", 22))
@@ -131,11 +149,25 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
     for (color, band) in &p.bands {
         let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
         poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
-        chart.draw_series(std::iter::once(Polygon::new(poly, color.mix(0.18).filled()))).map_err(err(path))?;
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                poly,
+                color.mix(0.18).filled(),
+            )))
+            .map_err(err(path))?;
     }
     for l in &p.lines {
-        let style = if l.faint { l.color.mix(0.55).stroke_width(1) } else { l.color.stroke_width(2) };
-        let pts: Vec<(f64, f64)> = l.points.iter().copied().filter(|q| in_x(q.0) && q.1.is_finite()).collect();
+        let style = if l.faint {
+            l.color.mix(0.55).stroke_width(1)
+        } else {
+            l.color.stroke_width(2)
+        };
+        let pts: Vec<(f64, f64)> = l
+            .points
+            .iter()
+            .copied()
+            .filter(|q| in_x(q.0) && q.1.is_finite())
+            .collect();
         chart
             .draw_series(LineSeries::new(pts, style))
             .map_err(err(path))?
@@ -212,18 +244,29 @@ pub struct Points {
 }
 
 /// Pairwise projections of point sets: one panel per pair of objectives.
-pub fn pairwise(path: &Path, title: &str, names: &[String], sets: &[Points], true_front: Option<&[Vec<f64>]>) -> Result<()> {
+pub fn pairwise(
+    path: &Path,
+    title: &str,
+    names: &[String],
+    sets: &[Points],
+    true_front: Option<&[Vec<f64>]>,
+) -> Result<()> {
     register_fonts();
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
     let m = names.len();
-    let pairs: Vec<(usize, usize)> = (0..m).flat_map(|a| (a + 1..m).map(move |b| (a, b))).collect();
+    let pairs: Vec<(usize, usize)> = (0..m)
+        .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
+        .collect();
     let cols = pairs.len().clamp(1, 3);
     let rows = pairs.len().div_ceil(cols);
     let areas = root.split_evenly((rows, cols));
     for (area, &(a, b)) in areas.iter().zip(&pairs) {
-        let all = sets.iter().flat_map(|s| s.points.iter()).chain(true_front.into_iter().flatten());
+        let all = sets
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .chain(true_front.into_iter().flatten());
         let pts: Vec<&Vec<f64>> = all.collect();
         let (x0, x1) = range(pts.iter().map(|p| p[a]));
         let (y0, y1) = range(pts.iter().map(|p| p[b]));
@@ -257,29 +300,59 @@ pub fn pairwise(path: &Path, title: &str, names: &[String], sets: &[Points], tru
             let c = s.color;
             let series = s.points.iter().map(|p| (p[a], p[b]));
             let drawn = match s.marker {
-                Marker::Dot => chart.draw_series(series.map(move |q| Circle::new(q, 3, c.mix(0.75).filled()).into_dyn())),
-                Marker::Triangle => chart.draw_series(series.map(move |q| TriangleMarker::new(q, 5, c.filled()).into_dyn())),
-                Marker::Cross => chart.draw_series(series.map(move |q| Cross::new(q, 9, c.stroke_width(3)).into_dyn())),
+                Marker::Dot => chart.draw_series(
+                    series.map(move |q| Circle::new(q, 3, c.mix(0.75).filled()).into_dyn()),
+                ),
+                Marker::Triangle => chart.draw_series(
+                    series.map(move |q| TriangleMarker::new(q, 5, c.filled()).into_dyn()),
+                ),
+                Marker::Cross => chart.draw_series(
+                    series.map(move |q| Cross::new(q, 9, c.stroke_width(3)).into_dyn()),
+                ),
                 Marker::Square => {
                     // About 7 pixels either side of the point, in data units.
                     let (hx, hy) = ((x1 - x0) * 7.0 / 330.0, (y1 - y0) * 7.0 / 300.0);
-                    let boxes: Vec<[(f64, f64); 2]> = s.points.iter().map(|p| [(p[a] - hx, p[b] - hy), (p[a] + hx, p[b] + hy)]).collect();
-                    chart.draw_series(boxes.iter().map(|r| Rectangle::new(*r, BLACK.stroke_width(2)))).map_err(err(path))?;
-                    chart.draw_series(boxes.into_iter().map(move |r| Rectangle::new(r, c.filled()).into_dyn()))
+                    let boxes: Vec<[(f64, f64); 2]> = s
+                        .points
+                        .iter()
+                        .map(|p| [(p[a] - hx, p[b] - hy), (p[a] + hx, p[b] + hy)])
+                        .collect();
+                    chart
+                        .draw_series(
+                            boxes
+                                .iter()
+                                .map(|r| Rectangle::new(*r, BLACK.stroke_width(2))),
+                        )
+                        .map_err(err(path))?;
+                    chart.draw_series(
+                        boxes
+                            .into_iter()
+                            .map(move |r| Rectangle::new(r, c.filled()).into_dyn()),
+                    )
                 }
                 Marker::Ring => {
-                    chart.draw_series(s.points.iter().map(|p| Circle::new((p[a], p[b]), 8, BLACK.stroke_width(2)))).map_err(err(path))?;
+                    chart
+                        .draw_series(
+                            s.points
+                                .iter()
+                                .map(|p| Circle::new((p[a], p[b]), 8, BLACK.stroke_width(2))),
+                        )
+                        .map_err(err(path))?;
                     chart.draw_series(series.map(move |q| Circle::new(q, 7, c.filled()).into_dyn()))
                 }
             }
             .map_err(err(path))?;
             let marker = s.marker;
-            drawn.label(s.label.as_str()).legend(move |(x, y)| match marker {
-                Marker::Triangle => TriangleMarker::new((x + 10, y), 5, c.filled()).into_dyn(),
-                Marker::Cross => Cross::new((x + 10, y), 6, c.stroke_width(3)).into_dyn(),
-                Marker::Square => Rectangle::new([(x + 4, y - 6), (x + 16, y + 6)], c.filled()).into_dyn(),
-                _ => Circle::new((x + 10, y), 5, c.filled()).into_dyn(),
-            });
+            drawn
+                .label(s.label.as_str())
+                .legend(move |(x, y)| match marker {
+                    Marker::Triangle => TriangleMarker::new((x + 10, y), 5, c.filled()).into_dyn(),
+                    Marker::Cross => Cross::new((x + 10, y), 6, c.stroke_width(3)).into_dyn(),
+                    Marker::Square => {
+                        Rectangle::new([(x + 4, y - 6), (x + 16, y + 6)], c.filled()).into_dyn()
+                    }
+                    _ => Circle::new((x + 10, y), 5, c.filled()).into_dyn(),
+                });
         }
         chart
             .configure_series_labels()
@@ -295,7 +368,12 @@ pub fn pairwise(path: &Path, title: &str, names: &[String], sets: &[Points], tru
 }
 
 /// A strip chart: for each category, one dot per value and a bar at their mean.
-pub fn strips(path: &Path, title: &str, y_label: &str, categories: &[(String, RGBColor, Vec<f64>)]) -> Result<()> {
+pub fn strips(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    categories: &[(String, RGBColor, Vec<f64>)],
+) -> Result<()> {
     register_fonts();
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
@@ -321,7 +399,11 @@ pub fn strips(path: &Path, title: &str, y_label: &str, categories: &[(String, RG
                 String::new()
             }
         })
-        .x_label_style(("sans-serif", 14).into_font().transform(FontTransform::Rotate90))
+        .x_label_style(
+            ("sans-serif", 14)
+                .into_font()
+                .transform(FontTransform::Rotate90),
+        )
         .y_desc(y_label)
         .y_label_formatter(&|v| format_tick(*v))
         .label_style(("sans-serif", 15))
@@ -333,11 +415,20 @@ pub fn strips(path: &Path, title: &str, y_label: &str, categories: &[(String, RG
         let x = i as f64;
         let k = values.len().max(1) as f64;
         chart
-            .draw_series(values.iter().enumerate().map(|(j, v)| Circle::new((x - 0.15 + 0.3 * j as f64 / k, *v), 5, color.filled())))
+            .draw_series(
+                values.iter().enumerate().map(|(j, v)| {
+                    Circle::new((x - 0.15 + 0.3 * j as f64 / k, *v), 5, color.filled())
+                }),
+            )
             .map_err(err(path))?;
         if !values.is_empty() {
             let mean = values.iter().sum::<f64>() / values.len() as f64;
-            chart.draw_series(std::iter::once(PathElement::new(vec![(x - 0.3, mean), (x + 0.3, mean)], BLACK.stroke_width(3)))).map_err(err(path))?;
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x - 0.3, mean), (x + 0.3, mean)],
+                    BLACK.stroke_width(3),
+                )))
+                .map_err(err(path))?;
         }
     }
     root.present().map_err(err(path))?;

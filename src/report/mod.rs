@@ -50,7 +50,10 @@ impl Results {
             return Err(Error::input(
                 &dir,
                 None,
-                format!("no results here: run `suspension-lab run {}` first", exp.path.display()),
+                format!(
+                    "no results here: run `suspension-lab run {}` first",
+                    exp.path.display()
+                ),
             ));
         }
         let manifest = Manifest::read(&manifest_path)?;
@@ -65,7 +68,9 @@ impl Results {
         let need = |f: &str| Table::read_parquet(&dir.join(f));
         let tp = dir.join("timings.json");
         let timings = match std::fs::read_to_string(&tp) {
-            Ok(t) => serde_json::from_str(&t).map_err(|e| Error::input(&tp, None, e.to_string()))?,
+            Ok(t) => {
+                serde_json::from_str(&t).map_err(|e| Error::input(&tp, None, e.to_string()))?
+            }
             Err(_) => Vec::new(),
         };
         Ok(Results {
@@ -85,7 +90,12 @@ impl Results {
 pub fn rows_where(t: &Table, conds: &[(&str, &str)]) -> Vec<usize> {
     let cols: Vec<Option<&[String]>> = conds.iter().map(|(c, _)| t.str(c)).collect();
     (0..t.height())
-        .filter(|&i| conds.iter().zip(&cols).all(|((_, v), c)| c.is_some_and(|c| c[i] == *v)))
+        .filter(|&i| {
+            conds
+                .iter()
+                .zip(&cols)
+                .all(|((_, v), c)| c.is_some_and(|c| c[i] == *v))
+        })
         .collect()
 }
 
@@ -103,7 +113,9 @@ pub fn distinct(t: &Table, col: &str, rows: &[usize]) -> Vec<String> {
 }
 
 fn values(t: &Table, col: &str, rows: &[usize]) -> Vec<f64> {
-    t.f64(col).map(|c| rows.iter().map(|&i| c[i]).collect()).unwrap_or_default()
+    t.f64(col)
+        .map(|c| rows.iter().map(|&i| c[i]).collect())
+        .unwrap_or_default()
 }
 
 /// Mean and sample standard deviation of the finite values.
@@ -113,7 +125,11 @@ pub fn mean_sd(v: &[f64]) -> (f64, f64) {
         return (f64::NAN, f64::NAN);
     }
     let m = f.iter().sum::<f64>() / f.len() as f64;
-    let sd = if f.len() > 1 { (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (f.len() - 1) as f64).sqrt() } else { 0.0 };
+    let sd = if f.len() > 1 {
+        (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (f.len() - 1) as f64).sqrt()
+    } else {
+        0.0
+    };
     (m, sd)
 }
 
@@ -152,7 +168,11 @@ pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Resu
     let res = Results::load(results_root, exp)?;
     let target = reports_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;
-    let md = if exp.variants.iter().all(|v| v.spec.problem == ProblemKind::FullCar) {
+    let md = if exp
+        .variants
+        .iter()
+        .all(|v| v.spec.problem == ProblemKind::FullCar)
+    {
         car_report(exp, &res, &staging.dir)?
     } else {
         benchmark_report(exp, &res, &staging.dir)?
@@ -189,7 +209,8 @@ fn header(exp: &Experiment, res: &Results, out: &mut String) {
         m.kernel_isa,
         m.wall_time_s
     );
-    let current = crate::runner::spec_hash(exp, m.files.iter().any(|f| f == "population.parquet")).ok();
+    let current =
+        crate::runner::spec_hash(exp, m.files.iter().any(|f| f == "population.parquet")).ok();
     if current.as_deref() != Some(m.spec_hash.as_str()) {
         let _ = writeln!(out, "> **Note.** The spec has changed since these results were computed; rerun `suspension-lab run {}` to bring them up to date.\n", exp.path.display());
     }
@@ -199,16 +220,35 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
     let mut out = String::new();
     header(exp, res, &mut out);
     let main = &exp.variants[0];
-    let designs = res.designs.as_ref().ok_or_else(|| Error::input(&res.dir, None, "designs.parquet is missing: rerun with --force"))?;
+    let designs = res.designs.as_ref().ok_or_else(|| {
+        Error::input(
+            &res.dir,
+            None,
+            "designs.parquet is missing: rerun with --force",
+        )
+    })?;
     let sel = &res.selected;
     let main_rows = rows_where(sel, &[("variant", &main.name)]);
     let roads = distinct(sel, "road", &main_rows);
     let algorithms = distinct(sel, "algorithm", &main_rows);
-    let named: Vec<String> = main.spec.named_designs(&exp.path)?.into_iter().map(|d| d.name).collect();
-    let paper_design = named.iter().find(|n| n.contains("paper")).or(named.first()).cloned();
+    let named: Vec<String> = main
+        .spec
+        .named_designs(&exp.path)?
+        .into_iter()
+        .map(|d| d.name)
+        .collect();
+    let paper_design = named
+        .iter()
+        .find(|n| n.contains("paper"))
+        .or(named.first())
+        .cloned();
     let objectives: Vec<Metric> = main.spec.objectives.clone();
     let mut metrics: Vec<Metric> = objectives.clone();
-    for m in [Metric::MaxSuspensionTravel, Metric::MaxRoll, Metric::MaxPitch] {
+    for m in [
+        Metric::MaxSuspensionTravel,
+        Metric::MaxRoll,
+        Metric::MaxPitch,
+    ] {
         if !metrics.contains(&m) {
             metrics.push(m);
         }
@@ -218,11 +258,28 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
     let _ = writeln!(out, "## Summary\n");
     let mut summary = String::new();
     for road in &roads {
-        let drow = |d: &str| rows_where(designs, &[("variant", &main.name), ("road", road), ("design", d)]).first().copied();
-        let (Some(b), Some(p)) = (drow("baseline"), paper_design.as_deref().and_then(drow)) else { continue };
+        let drow = |d: &str| {
+            rows_where(
+                designs,
+                &[("variant", &main.name), ("road", road), ("design", d)],
+            )
+            .first()
+            .copied()
+        };
+        let (Some(b), Some(p)) = (drow("baseline"), paper_design.as_deref().and_then(drow)) else {
+            continue;
+        };
         let imps: Vec<(Metric, f64)> = objectives
             .iter()
-            .map(|m| (*m, crate::optim::select::improvement(designs.f64(m.name()).unwrap()[b], designs.f64(m.name()).unwrap()[p])))
+            .map(|m| {
+                (
+                    *m,
+                    crate::optim::select::improvement(
+                        designs.f64(m.name()).unwrap()[b],
+                        designs.f64(m.name()).unwrap()[p],
+                    ),
+                )
+            })
             .collect();
         let all_better = imps.iter().all(|(_, v)| *v > 0.0);
         let _ = write!(
@@ -235,11 +292,37 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
                 .collect::<Vec<_>>()
                 .join(", ")
         );
-        let _ = write!(summary, "{}", if all_better { "Every index improves, as in the paper." } else { "Not every index improves: the paper's claim does not reproduce on this road." });
+        let _ = write!(
+            summary,
+            "{}",
+            if all_better {
+                "Every index improves, as in the paper."
+            } else {
+                "Not every index improves: the paper's claim does not reproduce on this road."
+            }
+        );
         for a in &algorithms {
-            let r = rows_where(sel, &[("variant", &main.name), ("road", road), ("algorithm", a)]);
-            let parts: Vec<String> = objectives.iter().map(|m| format!("{} {}", m.name(), pct(-mean_sd(&values(sel, &format!("{}_improvement", m.name()), &r)).0))).collect();
-            let _ = write!(summary, " {}'s selected design (mean of {} seeds): {}.", pretty_algorithm(a), r.len(), parts.join(", "));
+            let r = rows_where(
+                sel,
+                &[("variant", &main.name), ("road", road), ("algorithm", a)],
+            );
+            let parts: Vec<String> = objectives
+                .iter()
+                .map(|m| {
+                    format!(
+                        "{} {}",
+                        m.name(),
+                        pct(-mean_sd(&values(sel, &format!("{}_improvement", m.name()), &r)).0)
+                    )
+                })
+                .collect();
+            let _ = write!(
+                summary,
+                " {}'s selected design (mean of {} seeds): {}.",
+                pretty_algorithm(a),
+                r.len(),
+                parts.join(", ")
+            );
         }
         summary.push('\n');
     }
@@ -248,13 +331,24 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
 
     for road in &roads {
         let _ = writeln!(out, "## Table 1 — road `{road}`\n");
-        let drow = |d: &str| rows_where(designs, &[("variant", &main.name), ("road", road), ("design", d)]).first().copied();
+        let drow = |d: &str| {
+            rows_where(
+                designs,
+                &[("variant", &main.name), ("road", road), ("design", d)],
+            )
+            .first()
+            .copied()
+        };
         let b = drow("baseline");
         let p = paper_design.as_deref().and_then(drow);
         let mut head = "| metric | baseline | paper's design | improvement".to_string();
         let mut rule = "|---|---:|---:|---:".to_string();
         for a in &algorithms {
-            let _ = write!(head, " | {} selected (mean ± sd) | improvement", pretty_algorithm(a));
+            let _ = write!(
+                head,
+                " | {} selected (mean ± sd) | improvement",
+                pretty_algorithm(a)
+            );
             rule.push_str("|---:|---:");
         }
         head.push_str(" | paper: baseline | paper: optimised | paper: improvement |");
@@ -262,21 +356,55 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         let _ = writeln!(out, "{head}\n{rule}");
         for m in &metrics {
             let name = m.name();
-            let get = |i: Option<usize>| i.and_then(|i| designs.f64(name).map(|c| c[i])).unwrap_or(f64::NAN);
+            let get = |i: Option<usize>| {
+                i.and_then(|i| designs.f64(name).map(|c| c[i]))
+                    .unwrap_or(f64::NAN)
+            };
             let (bv, pv) = (get(b), get(p));
-            let mut line = format!("| {name} [{}] | {} | {} | {}", m.unit(), sig(bv), sig(pv), pct(crate::optim::select::improvement(bv, pv)));
+            let mut line = format!(
+                "| {name} [{}] | {} | {} | {}",
+                m.unit(),
+                sig(bv),
+                sig(pv),
+                pct(crate::optim::select::improvement(bv, pv))
+            );
             for a in &algorithms {
-                let r = rows_where(sel, &[("variant", &main.name), ("road", road), ("algorithm", a)]);
+                let r = rows_where(
+                    sel,
+                    &[("variant", &main.name), ("road", road), ("algorithm", a)],
+                );
                 let (mv, sd) = mean_sd(&values(sel, name, &r));
                 let (mi, si) = mean_sd(&values(sel, &format!("{name}_improvement"), &r));
-                let _ = write!(line, " | {} ± {} | {} ± {:.1}", sig(mv), sig(sd), pct(mi), si);
+                let _ = write!(
+                    line,
+                    " | {} ± {} | {} ± {:.1}",
+                    sig(mv),
+                    sig(sd),
+                    pct(mi),
+                    si
+                );
             }
-            let pb = paper.baseline.get(name).map(|v| sig(*v)).unwrap_or_else(|| "–".into());
-            let po = paper.optimized.get(name).map(|v| sig(*v)).unwrap_or_else(|| "–".into());
-            let pi = paper.improvement.get(name).map(|v| pct(*v)).unwrap_or_else(|| "–".into());
+            let pb = paper
+                .baseline
+                .get(name)
+                .map(|v| sig(*v))
+                .unwrap_or_else(|| "–".into());
+            let po = paper
+                .optimized
+                .get(name)
+                .map(|v| sig(*v))
+                .unwrap_or_else(|| "–".into());
+            let pi = paper
+                .improvement
+                .get(name)
+                .map(|v| pct(*v))
+                .unwrap_or_else(|| "–".into());
             let _ = writeln!(out, "{line} | {pb} | {po} | {pi} |");
         }
-        let feasible = |i: Option<usize>| i.and_then(|i| designs.bool("feasible").map(|c| c[i])).unwrap_or(false);
+        let feasible = |i: Option<usize>| {
+            i.and_then(|i| designs.bool("feasible").map(|c| c[i]))
+                .unwrap_or(false)
+        };
         let _ = writeln!(
             out,
             "\nFeasible within the limits ({} m travel, {} rad roll, {} rad pitch): baseline {}, paper's design {}.\n",
@@ -296,13 +424,28 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
             continue;
         }
         let vars = v.spec.grouping.variables();
-        let _ = writeln!(out, "Variant `{}` (grouping `{}`):\n", v.name, v.spec.grouping.name());
-        let _ = writeln!(out, "| algorithm | road | feasible | {} |", vars.join(" | "));
+        let _ = writeln!(
+            out,
+            "Variant `{}` (grouping `{}`):\n",
+            v.name,
+            v.spec.grouping.name()
+        );
+        let _ = writeln!(
+            out,
+            "| algorithm | road | feasible | {} |",
+            vars.join(" | ")
+        );
         let _ = writeln!(out, "|---|---|---:|{}", "---:|".repeat(vars.len()));
         for road in distinct(sel, "road", &vrows) {
             for a in distinct(sel, "algorithm", &vrows) {
-                let r = rows_where(sel, &[("variant", &v.name), ("road", &road), ("algorithm", &a)]);
-                let feas = sel.bool("feasible").map(|c| r.iter().filter(|&&i| c[i]).count()).unwrap_or(0);
+                let r = rows_where(
+                    sel,
+                    &[("variant", &v.name), ("road", &road), ("algorithm", &a)],
+                );
+                let feas = sel
+                    .bool("feasible")
+                    .map(|c| r.iter().filter(|&&i| c[i]).count())
+                    .unwrap_or(0);
                 let cells: Vec<String> = vars
                     .iter()
                     .map(|n| {
@@ -310,7 +453,13 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
                         format!("{} ± {}", sig(m), sig(s))
                     })
                     .collect();
-                let _ = writeln!(out, "| {} | {road} | {feas}/{} | {} |", pretty_algorithm(&a), r.len(), cells.join(" | "));
+                let _ = writeln!(
+                    out,
+                    "| {} | {road} | {feas}/{} | {} |",
+                    pretty_algorithm(&a),
+                    r.len(),
+                    cells.join(" | ")
+                );
             }
         }
         if v.spec.grouping == crate::problems::Grouping::FrontRear {
@@ -323,12 +472,22 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
 
     // Figures.
     let _ = writeln!(out, "## Figures\n");
-    let fig_road = main.spec.report.road.clone().or_else(|| roads.first().cloned());
+    let fig_road = main
+        .spec
+        .report
+        .road
+        .clone()
+        .or_else(|| roads.first().cloned());
     if let (Some(ts), Some(road)) = (&res.timeseries, fig_road) {
         let labels = {
             let mut l = vec!["baseline".to_string()];
             l.extend(paper_design.iter().cloned());
-            l.extend(algorithms.iter().take(1).map(|a| format!("{}/{a}", main.name)));
+            l.extend(
+                algorithms
+                    .iter()
+                    .take(1)
+                    .map(|a| format!("{}/{a}", main.name)),
+            );
             l
         };
         time_figures(ts, &road, &labels, main.spec.report.detail, dir, &mut out)?;
@@ -353,7 +512,14 @@ fn ablation_table(exp: &Experiment, res: &Results, out: &mut String) {
     for (variant, grouping, algorithm, road, finals, evals) in final_hypervolumes(g) {
         let (m, s) = mean_sd(&finals);
         let best = finals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let fr = rows_where(&res.fronts, &[("variant", &variant), ("algorithm", &algorithm), ("road", &road)]);
+        let fr = rows_where(
+            &res.fronts,
+            &[
+                ("variant", &variant),
+                ("algorithm", &algorithm),
+                ("road", &road),
+            ],
+        );
         let _ = writeln!(
             out,
             "| {variant} | {grouping} | {} | {road} | {} | {} ± {} | {} | {evals} | {:.1} |",
@@ -370,10 +536,17 @@ fn ablation_table(exp: &Experiment, res: &Results, out: &mut String) {
             .filter(|t| t.variant == variant && t.algorithm == algorithm && t.road == road)
             .map(|t| t.wall_time_s)
             .collect();
-        timing_lines.push(format!("| {variant} | {} | {road} | {:.2} s, this run |", pretty_algorithm(&algorithm), mean_sd(&t).0));
+        timing_lines.push(format!(
+            "| {variant} | {} | {road} | {:.2} s, this run |",
+            pretty_algorithm(&algorithm),
+            mean_sd(&t).0
+        ));
     }
     let _ = writeln!(out, "\nWall time per run (runs share the machine's cores, so these are wall, not CPU, seconds):\n");
-    let _ = writeln!(out, "| variant | algorithm | road | mean wall time per run |\n|---|---|---|---:|");
+    let _ = writeln!(
+        out,
+        "| variant | algorithm | road | mean wall time per run |\n|---|---|---|---:|"
+    );
     for l in timing_lines {
         let _ = writeln!(out, "{l}");
     }
@@ -384,7 +557,8 @@ fn ablation_table(exp: &Experiment, res: &Results, out: &mut String) {
 /// and the evaluations of one run.
 pub fn final_hypervolumes(g: &Table) -> Vec<(String, String, String, String, Vec<f64>, i64)> {
     let mut order: Vec<(String, String, String, String)> = Vec::new();
-    let mut finals: BTreeMap<(String, String, String, String), BTreeMap<i64, (i64, f64, i64)>> = BTreeMap::new();
+    let mut finals: BTreeMap<(String, String, String, String), BTreeMap<i64, (i64, f64, i64)>> =
+        BTreeMap::new();
     let (Some(v), Some(gr), Some(a), Some(r), Some(seed), Some(gen), Some(hv), Some(ev)) = (
         g.str("variant"),
         g.str("grouping"),
@@ -402,7 +576,11 @@ pub fn final_hypervolumes(g: &Table) -> Vec<(String, String, String, String, Vec
         if !order.contains(&key) {
             order.push(key.clone());
         }
-        let e = finals.entry(key).or_default().entry(seed[i]).or_insert((-1, 0.0, 0));
+        let e = finals
+            .entry(key)
+            .or_default()
+            .entry(seed[i])
+            .or_insert((-1, 0.0, 0));
         if gen[i] > e.0 {
             *e = (gen[i], hv[i], ev[i]);
         }
@@ -432,10 +610,24 @@ fn label_of(l: &str) -> String {
 }
 
 fn to_lines(data: &[(String, Vec<(f64, f64)>)]) -> Vec<Line<'_>> {
-    data.iter().map(|(l, p)| Line { label: label_of(l), color: color_of(l), points: p, faint: l == "baseline" }).collect()
+    data.iter()
+        .map(|(l, p)| Line {
+            label: label_of(l),
+            color: color_of(l),
+            points: p,
+            faint: l == "baseline",
+        })
+        .collect()
 }
 
-fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 2]>, dir: &Path, out: &mut String) -> Result<()> {
+fn time_figures(
+    ts: &Table,
+    road: &str,
+    labels: &[String],
+    detail: Option<[f64; 2]>,
+    dir: &Path,
+    out: &mut String,
+) -> Result<()> {
     let rows: Vec<(String, Vec<usize>)> = labels
         .iter()
         .map(|l| (l.clone(), rows_where(ts, &[("road", road), ("design", l)])))
@@ -445,7 +637,11 @@ fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 
         return Ok(());
     }
     let base = &rows[0].1;
-    let lines = |col: &str| -> Vec<(String, Vec<(f64, f64)>)> { rows.iter().map(|(l, r)| (l.clone(), series(ts, r, col))).collect() };
+    let lines = |col: &str| -> Vec<(String, Vec<(f64, f64)>)> {
+        rows.iter()
+            .map(|(l, r)| (l.clone(), series(ts, r, col)))
+            .collect()
+    };
     // Fig. 3: road and chassis displacement.
     let road_fl = series(ts, base, "road_1");
     let road_fr = series(ts, base, "road_2");
@@ -460,20 +656,46 @@ fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 
                 x_label: "time [s]".into(),
                 y_label: "height [m]".into(),
                 lines: vec![
-                    Line { label: "front left".into(), color: palette::ROAD, points: &road_fl, faint: false },
-                    Line { label: "front right".into(), color: palette::OTHERS[0], points: &road_fr, faint: true },
+                    Line {
+                        label: "front left".into(),
+                        color: palette::ROAD,
+                        points: &road_fl,
+                        faint: false,
+                    },
+                    Line {
+                        label: "front right".into(),
+                        color: palette::OTHERS[0],
+                        points: &road_fr,
+                        faint: true,
+                    },
                 ],
                 x_range: None,
                 bands: vec![],
             },
-            Panel { title: "chassis displacement x_c".into(), x_label: "time [s]".into(), y_label: "x_c [m]".into(), lines: to_lines(&heave), x_range: None, bands: vec![] },
+            Panel {
+                title: "chassis displacement x_c".into(),
+                x_label: "time [s]".into(),
+                y_label: "x_c [m]".into(),
+                lines: to_lines(&heave),
+                x_range: None,
+                bands: vec![],
+            },
         ],
     )?;
     // Fig. 4: body acceleration.
     let accel = lines("accel");
     let window = detail.map(|d| (d[0], d[1])).unwrap_or_else(|| {
         let tire = series(ts, base, "tire_deflection_1");
-        let peak = tire.iter().fold((0.0, 0.0f64), |a, p| if p.1.abs() > a.1 { (p.0, p.1.abs()) } else { a }).0;
+        let peak = tire
+            .iter()
+            .fold((0.0, 0.0f64), |a, p| {
+                if p.1.abs() > a.1 {
+                    (p.0, p.1.abs())
+                } else {
+                    a
+                }
+            })
+            .0;
         (peak - 0.75, peak + 1.5)
     });
     let f4 = dir.join("fig4_accel.png");
@@ -481,8 +703,22 @@ fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 
         &f4,
         &format!("Fig. 4 — chassis vertical acceleration, a measure of ride comfort (road {road})"),
         &[
-            Panel { title: "whole run".into(), x_label: "time [s]".into(), y_label: "ẍ_c [m/s²]".into(), lines: to_lines(&accel), x_range: None, bands: vec![] },
-            Panel { title: format!("detail, {:.2}–{:.2} s", window.0, window.1), x_label: "time [s]".into(), y_label: "ẍ_c [m/s²]".into(), lines: to_lines(&accel), x_range: Some(window), bands: vec![] },
+            Panel {
+                title: "whole run".into(),
+                x_label: "time [s]".into(),
+                y_label: "ẍ_c [m/s²]".into(),
+                lines: to_lines(&accel),
+                x_range: None,
+                bands: vec![],
+            },
+            Panel {
+                title: format!("detail, {:.2}–{:.2} s", window.0, window.1),
+                x_label: "time [s]".into(),
+                y_label: "ẍ_c [m/s²]".into(),
+                lines: to_lines(&accel),
+                x_range: Some(window),
+                bands: vec![],
+            },
         ],
     )?;
     // Fig. 5: tire deflection with an enlarged detail.
@@ -503,15 +739,35 @@ fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 
         &fa,
         &format!("Body attitude — pitch θy and roll θx (road {road})"),
         &[
-            Panel { title: "pitch θy".into(), x_label: "time [s]".into(), y_label: "θy [rad]".into(), lines: to_lines(&pitch), x_range: None, bands: vec![] },
-            Panel { title: "roll θx".into(), x_label: "time [s]".into(), y_label: "θx [rad]".into(), lines: to_lines(&roll), x_range: None, bands: vec![] },
+            Panel {
+                title: "pitch θy".into(),
+                x_label: "time [s]".into(),
+                y_label: "θy [rad]".into(),
+                lines: to_lines(&pitch),
+                x_range: None,
+                bands: vec![],
+            },
+            Panel {
+                title: "roll θx".into(),
+                x_label: "time [s]".into(),
+                y_label: "θx [rad]".into(),
+                lines: to_lines(&roll),
+                x_range: None,
+                bands: vec![],
+            },
         ],
     )?;
     let _ = writeln!(out, "Time histories on road `{road}`: the baseline, the paper's published design and NSGA-II's selected design (the median seed by the balanced score).\n");
     for (f, cap) in [
-        ("fig3_road_heave.png", "Fig. 3: road profile and chassis displacement"),
+        (
+            "fig3_road_heave.png",
+            "Fig. 3: road profile and chassis displacement",
+        ),
         ("fig4_accel.png", "Fig. 4: chassis vertical acceleration"),
-        ("fig5_tire.png", "Fig. 5: tire deflection, with an enlarged detail"),
+        (
+            "fig5_tire.png",
+            "Fig. 5: tire deflection, with an enlarged detail",
+        ),
         ("attitude.png", "Pitch and roll"),
     ] {
         let _ = writeln!(out, "![{cap}]({f})\n");
@@ -519,40 +775,113 @@ fn time_figures(ts: &Table, road: &str, labels: &[String], detail: Option<[f64; 
     Ok(())
 }
 
-fn pareto_figure(exp: &Experiment, res: &Results, road: &str, paper_design: Option<&str>, dir: &Path, out: &mut String) -> Result<()> {
+fn pareto_figure(
+    exp: &Experiment,
+    res: &Results,
+    road: &str,
+    paper_design: Option<&str>,
+    dir: &Path,
+    out: &mut String,
+) -> Result<()> {
     let main = &exp.variants[0];
-    let names: Vec<String> = main.spec.objectives.iter().map(|m| format!("{} [{}]", m.name(), m.unit())).collect();
+    let names: Vec<String> = main
+        .spec
+        .objectives
+        .iter()
+        .map(|m| format!("{} [{}]", m.name(), m.unit()))
+        .collect();
     if names.len() < 2 {
         return Ok(());
     }
     let cols: Vec<&str> = main.spec.objectives.iter().map(|m| m.name()).collect();
-    let pts = |t: &Table, rows: &[usize]| -> Vec<Vec<f64>> { rows.iter().map(|&i| cols.iter().map(|c| t.f64(c).map(|v| v[i]).unwrap_or(f64::NAN)).collect()).collect() };
+    let pts = |t: &Table, rows: &[usize]| -> Vec<Vec<f64>> {
+        rows.iter()
+            .map(|&i| {
+                cols.iter()
+                    .map(|c| t.f64(c).map(|v| v[i]).unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect()
+    };
     let mut sets = Vec::new();
-    for a in distinct(&res.fronts, "algorithm", &rows_where(&res.fronts, &[("variant", &main.name), ("road", road)])) {
-        let r = rows_where(&res.fronts, &[("variant", &main.name), ("road", road), ("algorithm", &a)]);
-        let r: Vec<usize> = r.into_iter().filter(|&i| res.fronts.bool("feasible").is_some_and(|f| f[i])).collect();
+    for a in distinct(
+        &res.fronts,
+        "algorithm",
+        &rows_where(&res.fronts, &[("variant", &main.name), ("road", road)]),
+    ) {
+        let r = rows_where(
+            &res.fronts,
+            &[("variant", &main.name), ("road", road), ("algorithm", &a)],
+        );
+        let r: Vec<usize> = r
+            .into_iter()
+            .filter(|&i| res.fronts.bool("feasible").is_some_and(|f| f[i]))
+            .collect();
         sets.push(Points {
             label: format!("{} fronts (all seeds)", pretty_algorithm(&a)),
             color: color_of(&a),
-            marker: if a == "nsga2" { Marker::Dot } else { Marker::Triangle },
+            marker: if a == "nsga2" {
+                Marker::Dot
+            } else {
+                Marker::Triangle
+            },
             points: pts(&res.fronts, &r),
         });
     }
     if let Some(d) = &res.designs {
-        for (name, marker, color) in [("baseline", Marker::Cross, palette::BASELINE)].into_iter().chain(paper_design.map(|p| (p, Marker::Ring, palette::PAPER))) {
-            let r = rows_where(d, &[("variant", &main.name), ("road", road), ("design", name)]);
-            sets.push(Points { label: if name == "baseline" { "baseline".into() } else { format!("{name} (published)") }, color, marker, points: pts(d, &r) });
+        for (name, marker, color) in [("baseline", Marker::Cross, palette::BASELINE)]
+            .into_iter()
+            .chain(paper_design.map(|p| (p, Marker::Ring, palette::PAPER)))
+        {
+            let r = rows_where(
+                d,
+                &[("variant", &main.name), ("road", road), ("design", name)],
+            );
+            sets.push(Points {
+                label: if name == "baseline" {
+                    "baseline".into()
+                } else {
+                    format!("{name} (published)")
+                },
+                color,
+                marker,
+                points: pts(d, &r),
+            });
         }
     }
-    let r = rows_where(&res.selected, &[("variant", &main.name), ("road", road), ("algorithm", "nsga2")]);
-    sets.push(Points { label: "NSGA-II selected (per seed)".into(), color: palette::SELECTED, marker: Marker::Square, points: pts(&res.selected, &r) });
+    let r = rows_where(
+        &res.selected,
+        &[
+            ("variant", &main.name),
+            ("road", road),
+            ("algorithm", "nsga2"),
+        ],
+    );
+    sets.push(Points {
+        label: "NSGA-II selected (per seed)".into(),
+        color: palette::SELECTED,
+        marker: Marker::Square,
+        points: pts(&res.selected, &r),
+    });
     let file = format!("pareto_{road}.png");
-    figures::pairwise(&dir.join(&file), &format!("Pareto fronts, pairwise projections (road {road})"), &names, &sets, None)?;
+    figures::pairwise(
+        &dir.join(&file),
+        &format!("Pareto fronts, pairwise projections (road {road})"),
+        &names,
+        &sets,
+        None,
+    )?;
     let _ = writeln!(out, "![Pareto fronts on {road}]({file})\n");
     Ok(())
 }
 
-fn convergence_figure(res: &Results, variant: &str, road: &str, dir: &Path, out: &mut String) -> Result<()> {
+fn convergence_figure(
+    res: &Results,
+    variant: &str,
+    road: &str,
+    dir: &Path,
+    out: &mut String,
+) -> Result<()> {
     let g = &res.generations;
     let rows = rows_where(g, &[("variant", variant), ("road", road)]);
     let algs = distinct(g, "algorithm", &rows);
@@ -582,9 +911,20 @@ fn convergence_figure(res: &Results, variant: &str, road: &str, dir: &Path, out:
             title: "median over seeds, shaded: range".into(),
             x_label: "evaluations".into(),
             y_label: "hypervolume (baseline-normalised)".into(),
-            lines: data.iter().map(|(a, m, _)| Line { label: pretty_algorithm(a).into(), color: color_of(a), points: m, faint: false }).collect(),
+            lines: data
+                .iter()
+                .map(|(a, m, _)| Line {
+                    label: pretty_algorithm(a).into(),
+                    color: color_of(a),
+                    points: m,
+                    faint: false,
+                })
+                .collect(),
             x_range: None,
-            bands: data.iter().map(|(a, _, b)| (color_of(a), b.clone())).collect(),
+            bands: data
+                .iter()
+                .map(|(a, _, b)| (color_of(a), b.clone()))
+                .collect(),
         }],
     )?;
     let _ = writeln!(out, "![Convergence on {road}]({file})\n");
@@ -592,16 +932,37 @@ fn convergence_figure(res: &Results, variant: &str, road: &str, dir: &Path, out:
 }
 
 fn ablation_figure(res: &Results, dir: &Path, out: &mut String) -> Result<()> {
-    let cats: Vec<(String, plotters::style::RGBColor, Vec<f64>)> = final_hypervolumes(&res.generations)
-        .into_iter()
-        .map(|(v, _, a, r, hv, _)| (format!("{v} · {} · {r}", pretty_algorithm(&a)), color_of(&a), hv))
-        .collect();
-    figures::strips(&dir.join("ablation.png"), "Ablation — final hypervolume per variant and algorithm (dots: seeds, bar: mean)", "hypervolume", &cats)?;
-    let _ = writeln!(out, "![Ablation: final hypervolume per variant and algorithm](ablation.png)\n");
+    let cats: Vec<(String, plotters::style::RGBColor, Vec<f64>)> =
+        final_hypervolumes(&res.generations)
+            .into_iter()
+            .map(|(v, _, a, r, hv, _)| {
+                (
+                    format!("{v} · {} · {r}", pretty_algorithm(&a)),
+                    color_of(&a),
+                    hv,
+                )
+            })
+            .collect();
+    figures::strips(
+        &dir.join("ablation.png"),
+        "Ablation — final hypervolume per variant and algorithm (dots: seeds, bar: mean)",
+        "hypervolume",
+        &cats,
+    )?;
+    let _ = writeln!(
+        out,
+        "![Ablation: final hypervolume per variant and algorithm](ablation.png)\n"
+    );
     Ok(())
 }
 
-fn reading(exp: &Experiment, res: &Results, roads: &[String], paper_design: Option<&str>, out: &mut String) {
+fn reading(
+    exp: &Experiment,
+    res: &Results,
+    roads: &[String],
+    paper_design: Option<&str>,
+    out: &mut String,
+) {
     let main = &exp.variants[0];
     let _ = writeln!(out, "## Reading\n");
     let designs = res.designs.as_ref();
@@ -609,11 +970,26 @@ fn reading(exp: &Experiment, res: &Results, roads: &[String], paper_design: Opti
     let mut fails = Vec::new();
     if let (Some(d), Some(p)) = (designs, paper_design) {
         for road in roads {
-            let b = rows_where(d, &[("variant", &main.name), ("road", road), ("design", "baseline")]);
+            let b = rows_where(
+                d,
+                &[
+                    ("variant", &main.name),
+                    ("road", road),
+                    ("design", "baseline"),
+                ],
+            );
             let q = rows_where(d, &[("variant", &main.name), ("road", road), ("design", p)]);
             if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
-                let j1 = d.f64("J1").map(|c| crate::optim::select::improvement(c[b], c[q])).unwrap_or(f64::NAN);
-                if main.spec.objectives.iter().all(|m| d.f64(m.name()).is_some_and(|c| c[q] < c[b])) {
+                let j1 = d
+                    .f64("J1")
+                    .map(|c| crate::optim::select::improvement(c[b], c[q]))
+                    .unwrap_or(f64::NAN);
+                if main
+                    .spec
+                    .objectives
+                    .iter()
+                    .all(|m| d.f64(m.name()).is_some_and(|c| c[q] < c[b]))
+                {
                     reproduces.push(format!("`{road}` (J1 {})", pct(j1)));
                 } else {
                     fails.push(format!("`{road}` (J1 {})", pct(j1)));
@@ -622,7 +998,11 @@ fn reading(exp: &Experiment, res: &Results, roads: &[String], paper_design: Opti
         }
     }
     if !reproduces.is_empty() {
-        let _ = writeln!(out, "- The paper's published design improves every index over the baseline on {}.", reproduces.join(", "));
+        let _ = writeln!(
+            out,
+            "- The paper's published design improves every index over the baseline on {}.",
+            reproduces.join(", ")
+        );
     }
     if !fails.is_empty() {
         let _ = writeln!(
@@ -633,7 +1013,11 @@ fn reading(exp: &Experiment, res: &Results, roads: &[String], paper_design: Opti
     }
     let hv = final_hypervolumes(&res.generations);
     for road in roads {
-        let get = |a: &str| hv.iter().find(|h| h.0 == main.name && h.2 == a && &h.3 == road).map(|h| mean_sd(&h.4).0);
+        let get = |a: &str| {
+            hv.iter()
+                .find(|h| h.0 == main.name && h.2 == a && &h.3 == road)
+                .map(|h| mean_sd(&h.4).0)
+        };
         if let (Some(n), Some(w)) = (get("nsga2"), get("weighted_sum_ga")) {
             let _ = writeln!(
                 out,
@@ -658,44 +1042,92 @@ fn benchmark_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<Strin
     let mut out = String::new();
     header(exp, res, &mut out);
     let _ = writeln!(out, "## Fronts against the true fronts\n");
-    let _ = writeln!(out, "| variant | problem | algorithm | seeds | hypervolume mean ± sd | true front | IGD mean |");
+    let _ = writeln!(
+        out,
+        "| variant | problem | algorithm | seeds | hypervolume mean ± sd | true front | IGD mean |"
+    );
     let _ = writeln!(out, "|---|---|---|---:|---:|---:|---:|");
     let hv = final_hypervolumes(&res.generations);
     let mut figs = Vec::new();
     for v in &exp.variants {
-        let Some(b) = crate::runner::benchmark_of(v) else { continue };
+        let Some(b) = crate::runner::benchmark_of(v) else {
+            continue;
+        };
         let tf = b.true_front(if b.n_obj > 2 { 400 } else { 500 });
-        let hv_true = crate::optim::hypervolume::hypervolume(&b.true_front(2000), &vec![1.1; b.n_obj]);
+        let hv_true =
+            crate::optim::hypervolume::hypervolume(&b.true_front(2000), &vec![1.1; b.n_obj]);
         let cols: Vec<String> = (1..=b.n_obj).map(|k| format!("f{k}")).collect();
         let mut sets = Vec::new();
-        for a in distinct(&res.fronts, "algorithm", &rows_where(&res.fronts, &[("variant", &v.name)])) {
+        for a in distinct(
+            &res.fronts,
+            "algorithm",
+            &rows_where(&res.fronts, &[("variant", &v.name)]),
+        ) {
             let rows = rows_where(&res.fronts, &[("variant", &v.name), ("algorithm", &a)]);
             let mut igds = Vec::new();
             if let Some(seeds) = res.fronts.i64("seed") {
                 let mut ss: Vec<i64> = rows.iter().map(|&i| seeds[i]).collect();
                 ss.dedup();
                 for s in ss {
-                    let pts: Vec<Vec<f64>> = rows.iter().filter(|&&i| seeds[i] == s).map(|&i| cols.iter().map(|c| res.fronts.f64(c).unwrap()[i]).collect()).collect();
+                    let pts: Vec<Vec<f64>> = rows
+                        .iter()
+                        .filter(|&&i| seeds[i] == s)
+                        .map(|&i| cols.iter().map(|c| res.fronts.f64(c).unwrap()[i]).collect())
+                        .collect();
                     igds.push(crate::optim::pareto::igd(&pts, &tf));
                 }
             }
-            let h = hv.iter().find(|h| h.0 == v.name && h.2 == a).map(|h| h.4.clone()).unwrap_or_default();
+            let h = hv
+                .iter()
+                .find(|h| h.0 == v.name && h.2 == a)
+                .map(|h| h.4.clone())
+                .unwrap_or_default();
             let (m, s) = mean_sd(&h);
-            let _ = writeln!(out, "| {} | {:?} | {} | {} | {} ± {} | {} | {} |", v.name, b.kind, pretty_algorithm(&a), h.len(), sig(m), sig(s), sig(hv_true), sig(mean_sd(&igds).0));
-            let first_seed = res.fronts.i64("seed").and_then(|s| rows.first().map(|&i| s[i]));
+            let _ = writeln!(
+                out,
+                "| {} | {:?} | {} | {} | {} ± {} | {} | {} |",
+                v.name,
+                b.kind,
+                pretty_algorithm(&a),
+                h.len(),
+                sig(m),
+                sig(s),
+                sig(hv_true),
+                sig(mean_sd(&igds).0)
+            );
+            let first_seed = res
+                .fronts
+                .i64("seed")
+                .and_then(|s| rows.first().map(|&i| s[i]));
             let pts: Vec<Vec<f64>> = rows
                 .iter()
                 .filter(|&&i| Some(res.fronts.i64("seed").unwrap()[i]) == first_seed)
                 .map(|&i| cols.iter().map(|c| res.fronts.f64(c).unwrap()[i]).collect())
                 .collect();
-            sets.push(Points { label: format!("{} (first seed)", pretty_algorithm(&a)), color: color_of(&a), marker: if a == "nsga2" { Marker::Dot } else { Marker::Triangle }, points: pts });
+            sets.push(Points {
+                label: format!("{} (first seed)", pretty_algorithm(&a)),
+                color: color_of(&a),
+                marker: if a == "nsga2" {
+                    Marker::Dot
+                } else {
+                    Marker::Triangle
+                },
+                points: pts,
+            });
         }
         let file = format!("front_{}.png", v.name);
-        figures::pairwise(&dir.join(&file), &format!("{:?}: final fronts against the true front", b.kind), &cols, &sets, Some(&tf))?;
+        figures::pairwise(
+            &dir.join(&file),
+            &format!("{:?}: final fronts against the true front", b.kind),
+            &cols,
+            &sets,
+            Some(&tf),
+        )?;
         figs.push(file);
         convergence_figure(res, &v.name, "none", dir, &mut String::new())?;
         let conv = format!("convergence_{}.png", v.name);
-        std::fs::rename(dir.join("convergence_none.png"), dir.join(&conv)).map_err(|e| Error::io(dir.join(&conv), e))?;
+        std::fs::rename(dir.join("convergence_none.png"), dir.join(&conv))
+            .map_err(|e| Error::io(dir.join(&conv), e))?;
         figs.push(conv);
     }
     let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is computed from 2000 points of it.\n");

@@ -97,7 +97,10 @@ impl Table {
 
     /// Writes the table as Parquet (zstd-compressed).
     pub fn write_parquet(&self, path: &Path) -> Result<()> {
-        let err = |e: PolarsError| Error::Results { path: path.to_path_buf(), message: e.to_string() };
+        let err = |e: PolarsError| Error::Results {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
         let cols: Vec<Column> = self
             .columns
             .iter()
@@ -110,14 +113,20 @@ impl Table {
             .collect();
         let mut df = DataFrame::new(self.height(), cols).map_err(err)?;
         let file = File::create(path).map_err(|e| Error::io(path, e))?;
-        ParquetWriter::new(file).with_compression(ParquetCompression::Zstd(None)).finish(&mut df).map_err(err)?;
+        ParquetWriter::new(file)
+            .with_compression(ParquetCompression::Zstd(None))
+            .finish(&mut df)
+            .map_err(err)?;
         Ok(())
     }
 
     /// Reads a Parquet file written by [`Table::write_parquet`] (or any file with
     /// float, integer, text and boolean columns).
     pub fn read_parquet(path: &Path) -> Result<Table> {
-        let err = |e: PolarsError| Error::Results { path: path.to_path_buf(), message: e.to_string() };
+        let err = |e: PolarsError| Error::Results {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
         let file = File::open(path).map_err(|e| Error::io(path, e))?;
         let df = ParquetReader::new(file).finish().map_err(err)?;
         let mut t = Table::default();
@@ -126,16 +135,43 @@ impl Table {
             let values = match c.dtype() {
                 DataType::Float64 | DataType::Float32 => {
                     let s = c.cast(&DataType::Float64).map_err(err)?;
-                    Values::F64(s.f64().map_err(err)?.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+                    Values::F64(
+                        s.f64()
+                            .map_err(err)?
+                            .iter()
+                            .map(|v| v.unwrap_or(f64::NAN))
+                            .collect(),
+                    )
                 }
                 DataType::Int64 | DataType::Int32 | DataType::UInt32 | DataType::UInt64 => {
                     let s = c.cast(&DataType::Int64).map_err(err)?;
-                    Values::I64(s.i64().map_err(err)?.iter().map(|v| v.unwrap_or(0)).collect())
+                    Values::I64(
+                        s.i64()
+                            .map_err(err)?
+                            .iter()
+                            .map(|v| v.unwrap_or(0))
+                            .collect(),
+                    )
                 }
-                DataType::Boolean => Values::Bool(c.bool().map_err(err)?.iter().map(|v| v.unwrap_or(false)).collect()),
-                DataType::String => Values::Str(c.str().map_err(err)?.iter().map(|v| v.unwrap_or("").to_string()).collect()),
+                DataType::Boolean => Values::Bool(
+                    c.bool()
+                        .map_err(err)?
+                        .iter()
+                        .map(|v| v.unwrap_or(false))
+                        .collect(),
+                ),
+                DataType::String => Values::Str(
+                    c.str()
+                        .map_err(err)?
+                        .iter()
+                        .map(|v| v.unwrap_or("").to_string())
+                        .collect(),
+                ),
                 other => {
-                    return Err(Error::Results { path: path.to_path_buf(), message: format!("column `{name}` has unsupported type {other}") })
+                    return Err(Error::Results {
+                        path: path.to_path_buf(),
+                        message: format!("column `{name}` has unsupported type {other}"),
+                    })
                 }
             };
             t.columns.push((name, values));
@@ -187,7 +223,8 @@ impl Manifest {
     /// Reads a manifest.
     pub fn read(path: &Path) -> Result<Manifest> {
         let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        serde_json::from_str(&text).map_err(|e| Error::input(path, None, format!("not a manifest this tool wrote: {e}")))
+        serde_json::from_str(&text)
+            .map_err(|e| Error::input(path, None, format!("not a manifest this tool wrote: {e}")))
     }
 }
 
@@ -204,15 +241,25 @@ pub struct Staging {
 impl Staging {
     /// Creates an empty staging folder beside `target`.
     pub fn new(target: &Path) -> Result<Staging> {
-        let parent = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
-        let name = target.file_name().and_then(|n| n.to_str()).unwrap_or("results");
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("results");
         let dir = parent.join(format!(".{name}.staging-{}", std::process::id()));
         if dir.exists() {
             std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
         }
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-        Ok(Staging { dir, target: target.to_path_buf(), committed: false })
+        Ok(Staging {
+            dir,
+            target: target.to_path_buf(),
+            committed: false,
+        })
     }
 
     /// Replaces the target folder with the staged one: two renames, so a reader
@@ -220,7 +267,10 @@ impl Staging {
     pub fn commit(mut self) -> Result<()> {
         let old = self.dir.with_file_name(format!(
             ".{}.old-{}",
-            self.target.file_name().and_then(|n| n.to_str()).unwrap_or("results"),
+            self.target
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("results"),
             std::process::id()
         ));
         if self.target.exists() {
@@ -276,11 +326,21 @@ mod tests {
             let s = Staging::new(&target).unwrap();
             std::fs::write(s.dir.join("keep.txt"), "new").unwrap();
         }
-        assert_eq!(std::fs::read_to_string(target.join("keep.txt")).unwrap(), "old");
+        assert_eq!(
+            std::fs::read_to_string(target.join("keep.txt")).unwrap(),
+            "old"
+        );
         let s = Staging::new(&target).unwrap();
         std::fs::write(s.dir.join("keep.txt"), "new").unwrap();
         s.commit().unwrap();
-        assert_eq!(std::fs::read_to_string(target.join("keep.txt")).unwrap(), "new");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "no staging or old folder left");
+        assert_eq!(
+            std::fs::read_to_string(target.join("keep.txt")).unwrap(),
+            "new"
+        );
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no staging or old folder left"
+        );
     }
 }

@@ -46,10 +46,19 @@ pub struct EvalLine {
 pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
     let v = exp.variants.first().expect("at least one variant");
     if v.spec.problem != ProblemKind::FullCar {
-        return Err(Error::input(&exp.path, Some("problem"), "`evaluate` simulates the car: expected `problem: full_car`"));
+        return Err(Error::input(
+            &exp.path,
+            Some("problem"),
+            "`evaluate` simulates the car: expected `problem: full_car`",
+        ));
     }
     let mut designs = vec![("baseline".to_string(), v.spec.baseline_design(&exp.path)?)];
-    designs.extend(v.spec.named_designs(&exp.path)?.into_iter().map(|d| (d.name, d.suspension)));
+    designs.extend(
+        v.spec
+            .named_designs(&exp.path)?
+            .into_iter()
+            .map(|d| (d.name, d.suspension)),
+    );
     let mut cache = RoadCache::default();
     let mut out = Vec::new();
     for inputs in cache.inputs(exp, v)? {
@@ -80,7 +89,15 @@ pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
 pub fn table(lines: &[EvalLine]) -> String {
     let mut s = format!(
         "{:<16} {:<18} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>9}  feasible\n",
-        "road", "design", "J1 m/s²", "J2 m", "J3 rad", "travel m", "roll rad", "pitch rad", "Wk m/s²"
+        "road",
+        "design",
+        "J1 m/s²",
+        "J2 m",
+        "J3 rad",
+        "travel m",
+        "roll rad",
+        "pitch rad",
+        "Wk m/s²"
     );
     for l in lines {
         s.push_str(&format!(

@@ -54,7 +54,12 @@ pub struct RunOptions {
 
 impl Default for RunOptions {
     fn default() -> Self {
-        RunOptions { force: false, quiet: false, history: false, results_root: PathBuf::from("results") }
+        RunOptions {
+            force: false,
+            quiet: false,
+            history: false,
+            results_root: PathBuf::from("results"),
+        }
     }
 }
 
@@ -107,7 +112,11 @@ impl Problems {
 pub fn benchmark_of(v: &Variant) -> Option<Benchmark> {
     let kind = v.spec.problem.benchmark()?;
     let std = Benchmark::standard(kind);
-    Some(Benchmark { kind, n_var: v.spec.n_var.unwrap_or(std.n_var), n_obj: v.spec.n_obj.unwrap_or(std.n_obj) })
+    Some(Benchmark {
+        kind,
+        n_var: v.spec.n_var.unwrap_or(std.n_var),
+        n_obj: v.spec.n_obj.unwrap_or(std.n_obj),
+    })
 }
 
 /// Wheel inputs of every road set of a spec, built once per distinct road,
@@ -123,13 +132,19 @@ impl RoadCache {
         let s = &v.spec;
         let mut out = Vec::new();
         for (i, r) in s.roads.iter().enumerate() {
-            let key = serde_json::to_string(&(r, s.vehicle.speed, s.vehicle.wheelbase(), s.simulation)).expect("serialisable");
+            let key =
+                serde_json::to_string(&(r, s.vehicle.speed, s.vehicle.wheelbase(), s.simulation))
+                    .expect("serialisable");
             if let Some(w) = self.map.get(&key) {
                 out.push(w.clone());
                 continue;
             }
             let profile = r.profile(&exp.base_dir(), &exp.path, i)?;
-            let source = r.file.as_ref().map(|f| exp.base_dir().join(f)).unwrap_or_else(|| exp.path.clone());
+            let source = r
+                .file
+                .as_ref()
+                .map(|f| exp.base_dir().join(f))
+                .unwrap_or_else(|| exp.path.clone());
             let w = Arc::new(WheelInputs::new(
                 &r.name,
                 &profile,
@@ -168,7 +183,12 @@ fn build_problems(exp: &Experiment, cache: &mut RoadCache) -> Result<Vec<Problem
         .map(|v| match v.spec.problem {
             ProblemKind::FullCar => {
                 let inputs = cache.inputs(exp, v)?;
-                Ok(Problems::Car(inputs.into_iter().map(|w| car_problem(exp, v, w)).collect::<Result<_>>()?))
+                Ok(Problems::Car(
+                    inputs
+                        .into_iter()
+                        .map(|w| car_problem(exp, v, w))
+                        .collect::<Result<_>>()?,
+                ))
             }
             _ => Ok(Problems::Bench(benchmark_of(v).expect("benchmark"))),
         })
@@ -223,14 +243,21 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     let binary = provenance::binary_sha256();
     if !opts.force {
         if let Ok(m) = Manifest::read(&target.join("manifest.json")) {
-            if m.spec_hash == hash && m.binary_sha256 == binary && m.files.iter().all(|f| target.join(f).exists()) {
+            if m.spec_hash == hash
+                && m.binary_sha256 == binary
+                && m.files.iter().all(|f| target.join(f).exists())
+            {
                 return Ok(Outcome::UpToDate);
             }
         }
     }
     for v in &exp.variants {
         if v.spec.algorithms.is_empty() {
-            return Err(Error::input(&exp.path, Some(&format!("variants.{} → algorithms", v.name)), "expected at least one algorithm to run"));
+            return Err(Error::input(
+                &exp.path,
+                Some(&format!("variants.{} → algorithms", v.name)),
+                "expected at least one algorithm to run",
+            ));
         }
     }
     let started = humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string();
@@ -243,7 +270,12 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         for ai in 0..v.spec.algorithms.len() {
             for ri in 0..problems[vi].road_names().len() {
                 for &seed in &v.spec.seeds {
-                    jobs.push(Job { variant: vi, algorithm: ai, road: ri, seed });
+                    jobs.push(Job {
+                        variant: vi,
+                        algorithm: ai,
+                        road: ri,
+                        seed,
+                    });
                 }
             }
         }
@@ -254,7 +286,11 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     };
     let total: u64 = jobs.iter().map(budget).sum();
 
-    let mp = MultiProgress::with_draw_target(if hidden(opts.quiet) { ProgressDrawTarget::hidden() } else { ProgressDrawTarget::stderr() });
+    let mp = MultiProgress::with_draw_target(if hidden(opts.quiet) {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    });
     let overall = mp.add(ProgressBar::new(total));
     overall.set_style(
         ProgressStyle::with_template("{prefix:>8} [{elapsed_precise}] {wide_bar} {pos}/{len} evaluations ({per_sec}, {eta} left) {msg}")
@@ -263,7 +299,9 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     overall.set_prefix(name.clone());
     let done = std::sync::atomic::AtomicUsize::new(0);
     overall.set_message(format!("runs 0/{}", jobs.len()));
-    let run_style = ProgressStyle::with_template("  {prefix:<40} {bar:30} {pos:>6}/{len} {per_sec}").expect("valid template");
+    let run_style =
+        ProgressStyle::with_template("  {prefix:<40} {bar:30} {pos:>6}/{len} {per_sec}")
+            .expect("valid template");
 
     let outputs: Vec<std::result::Result<(RunResult, f64), optim::Stopped>> = jobs
         .par_iter()
@@ -273,18 +311,30 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
             let alg = &v.spec.algorithms[job.algorithm];
             let bar = mp.add(ProgressBar::new(budget(job)));
             bar.set_style(run_style.clone());
-            bar.set_prefix(format!("{} {} {} seed {}", v.name, alg.name(), problems[job.variant].road_names()[job.road], job.seed));
+            bar.set_prefix(format!(
+                "{} {} {} seed {}",
+                v.name,
+                alg.name(),
+                problems[job.variant].road_names()[job.road],
+                job.seed
+            ));
             let last = std::sync::atomic::AtomicU64::new(0);
             let on_generation = |g: &GenerationStats| {
                 let before = last.swap(g.evaluations, Ordering::Relaxed);
                 overall.inc(g.evaluations - before);
                 bar.set_position(g.evaluations);
             };
-            let control = Control { on_generation: &on_generation, stop: &STOP, keep_all: opts.history };
+            let control = Control {
+                on_generation: &on_generation,
+                stop: &STOP,
+                keep_all: opts.history,
+            };
             let t = Instant::now();
             let r = match alg {
                 AlgorithmSpec::Nsga2(p) => optim::nsga2::run(problem, p, job.seed, &control),
-                AlgorithmSpec::WeightedSumGa(p) => optim::weighted_sum::run(problem, p, job.seed, &control),
+                AlgorithmSpec::WeightedSumGa(p) => {
+                    optim::weighted_sum::run(problem, p, job.seed, &control)
+                }
             };
             bar.finish_and_clear();
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
@@ -300,7 +350,12 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
 
     let staging = Staging::new(&target)?;
     let mut files = Vec::new();
-    let w = Writer { exp, problems: &problems, jobs: &jobs, outputs: &outputs };
+    let w = Writer {
+        exp,
+        problems: &problems,
+        jobs: &jobs,
+        outputs: &outputs,
+    };
     for (file, table) in [
         ("fronts.parquet", w.fronts()),
         ("generations.parquet", w.generations()),
@@ -309,14 +364,21 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         table.write_parquet(&staging.dir.join(file))?;
         files.push(file.to_string());
     }
-    if exp.variants.iter().any(|v| v.spec.problem == ProblemKind::FullCar) {
-        w.timeseries()?.write_parquet(&staging.dir.join("timeseries.parquet"))?;
+    if exp
+        .variants
+        .iter()
+        .any(|v| v.spec.problem == ProblemKind::FullCar)
+    {
+        w.timeseries()?
+            .write_parquet(&staging.dir.join("timeseries.parquet"))?;
         files.push("timeseries.parquet".into());
-        w.designs()?.write_parquet(&staging.dir.join("designs.parquet"))?;
+        w.designs()?
+            .write_parquet(&staging.dir.join("designs.parquet"))?;
         files.push("designs.parquet".into());
     }
     if opts.history {
-        w.population().write_parquet(&staging.dir.join("population.parquet"))?;
+        w.population()
+            .write_parquet(&staging.dir.join("population.parquet"))?;
         files.push("population.parquet".into());
     }
     let runs: Vec<RunTiming> = jobs
@@ -324,14 +386,17 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         .zip(&outputs)
         .map(|(j, (_, t))| RunTiming {
             variant: exp.variants[j.variant].name.clone(),
-            algorithm: exp.variants[j.variant].spec.algorithms[j.algorithm].name().to_string(),
+            algorithm: exp.variants[j.variant].spec.algorithms[j.algorithm]
+                .name()
+                .to_string(),
             road: problems[j.variant].road_names()[j.road].clone(),
             seed: j.seed,
             wall_time_s: *t,
         })
         .collect();
     let timings = serde_json::to_string_pretty(&runs).expect("serialisable");
-    std::fs::write(staging.dir.join("timings.json"), timings).map_err(|e| Error::io(staging.dir.join("timings.json"), e))?;
+    std::fs::write(staging.dir.join("timings.json"), timings)
+        .map_err(|e| Error::io(staging.dir.join("timings.json"), e))?;
     files.push("timings.json".into());
     let seconds = clock.elapsed().as_secs_f64();
     let manifest = Manifest {
@@ -344,7 +409,9 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         git_dirty: provenance::git_dirty(),
         binary_sha256: binary,
         threads: rayon::current_num_threads(),
-        cores: std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1),
+        cores: std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
         kernel_isa: format!("{:?}", crate::model::isa()),
         started,
         finished: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
@@ -354,9 +421,16 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         files,
     };
     let mpath = staging.dir.join("manifest.json");
-    std::fs::write(&mpath, serde_json::to_string_pretty(&manifest).expect("serialisable")).map_err(|e| Error::io(&mpath, e))?;
+    std::fs::write(
+        &mpath,
+        serde_json::to_string_pretty(&manifest).expect("serialisable"),
+    )
+    .map_err(|e| Error::io(&mpath, e))?;
     staging.commit()?;
-    Ok(Outcome::Ran { runs: jobs.len(), seconds })
+    Ok(Outcome::Ran {
+        runs: jobs.len(),
+        seconds,
+    })
 }
 
 /// Wall time of one run, kept out of the Parquet files so that those are
@@ -394,7 +468,13 @@ impl Rows {
         if !self.table.columns.iter().any(|c| c.0 == name) {
             self.table.columns.push((name.to_string(), make()));
         }
-        &mut self.table.columns.iter_mut().find(|c| c.0 == name).expect("just added").1
+        &mut self
+            .table
+            .columns
+            .iter_mut()
+            .find(|c| c.0 == name)
+            .expect("just added")
+            .1
     }
     fn f(&mut self, name: &str, v: f64) {
         if let Values::F64(c) = self.col(name, || Values::F64(Vec::new())) {
@@ -422,7 +502,14 @@ impl Writer<'_> {
     fn key(&self, rows: &mut Rows, j: &Job) {
         let v = &self.exp.variants[j.variant];
         rows.s("variant", &v.name);
-        rows.s("grouping", if v.spec.problem == ProblemKind::FullCar { v.spec.grouping.name() } else { "none" });
+        rows.s(
+            "grouping",
+            if v.spec.problem == ProblemKind::FullCar {
+                v.spec.grouping.name()
+            } else {
+                "none"
+            },
+        );
         rows.s("algorithm", v.spec.algorithms[j.algorithm].name());
         rows.s("road", &self.problems[j.variant].road_names()[j.road]);
         rows.i("seed", j.seed as i64);
@@ -440,15 +527,29 @@ impl Writer<'_> {
         match &self.problems[j.variant] {
             Problems::Car(v) => {
                 let p = &v[j.road];
-                let designs: Vec<Suspension> = xs.iter().map(|x| p.grouping.suspension(x)).collect();
+                let designs: Vec<Suspension> =
+                    xs.iter().map(|x| p.grouping.suspension(x)).collect();
                 let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
-                Some(designs.par_chunks(crate::model::LANES).flat_map_iter(|c| sim.evaluate(c)).collect())
+                Some(
+                    designs
+                        .par_chunks(crate::model::LANES)
+                        .flat_map_iter(|c| sim.evaluate(c))
+                        .collect(),
+                )
             }
             Problems::Bench(_) => None,
         }
     }
 
-    fn design_rows(&self, rows: &mut Rows, j: &Job, x: &[f64], objectives: &[f64], metrics: Option<&Metrics>, feasible: bool) {
+    fn design_rows(
+        &self,
+        rows: &mut Rows,
+        j: &Job,
+        x: &[f64],
+        objectives: &[f64],
+        metrics: Option<&Metrics>,
+        feasible: bool,
+    ) {
         for (name, v) in self.variable_names(j).iter().zip(x) {
             rows.f(name, *v);
         }
@@ -475,7 +576,14 @@ impl Writer<'_> {
             for (k, ind) in r.front.iter().enumerate() {
                 self.key(&mut rows, j);
                 rows.i("point", k as i64);
-                self.design_rows(&mut rows, j, &ind.x, &ind.eval.objectives, metrics.as_ref().map(|m| &m[k]), ind.eval.feasible());
+                self.design_rows(
+                    &mut rows,
+                    j,
+                    &ind.x,
+                    &ind.eval.objectives,
+                    metrics.as_ref().map(|m| &m[k]),
+                    ind.eval.feasible(),
+                );
                 rows.f("violation", ind.eval.total_violation());
             }
         }
@@ -502,7 +610,12 @@ impl Writer<'_> {
 
     fn objective_names(&self, j: &Job) -> Vec<String> {
         match &self.problems[j.variant] {
-            Problems::Car(_) => self.exp.variants[j.variant].spec.objectives.iter().map(|m| m.name().to_string()).collect(),
+            Problems::Car(_) => self.exp.variants[j.variant]
+                .spec
+                .objectives
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect(),
             Problems::Bench(b) => (1..=b.n_obj).map(|k| format!("f{k}")).collect(),
         }
     }
@@ -514,7 +627,8 @@ impl Writer<'_> {
             .zip(self.outputs)
             .map(|(j, (r, _))| {
                 let spec = &self.exp.variants[j.variant].spec;
-                let objs: Vec<Vec<f64>> = r.front.iter().map(|i| i.eval.objectives.clone()).collect();
+                let objs: Vec<Vec<f64>> =
+                    r.front.iter().map(|i| i.eval.objectives.clone()).collect();
                 let feas: Vec<bool> = r.front.iter().map(|i| i.eval.feasible()).collect();
                 let baseline = match &self.problems[j.variant] {
                     Problems::Car(v) => v[j.road].baseline.clone(),
@@ -530,24 +644,54 @@ impl Writer<'_> {
         for ((j, (r, _)), choice) in self.jobs.iter().zip(self.outputs).zip(self.choices()) {
             let spec = &self.exp.variants[j.variant].spec;
             self.key(&mut rows, j);
-            rows.s("selection", &serde_json::to_string(&spec.selection).unwrap_or_default().replace('"', ""));
+            rows.s(
+                "selection",
+                &serde_json::to_string(&spec.selection)
+                    .unwrap_or_default()
+                    .replace('"', ""),
+            );
             let n_var = self.variable_names(j).len();
             let (x, objectives, feasible) = match choice {
-                Some(c) => (r.front[c].x.clone(), r.front[c].eval.objectives.clone(), true),
-                None => (vec![f64::NAN; n_var], vec![f64::NAN; self.objective_names(j).len()], false),
+                Some(c) => (
+                    r.front[c].x.clone(),
+                    r.front[c].eval.objectives.clone(),
+                    true,
+                ),
+                None => (
+                    vec![f64::NAN; n_var],
+                    vec![f64::NAN; self.objective_names(j).len()],
+                    false,
+                ),
             };
             match &self.problems[j.variant] {
                 Problems::Car(v) => {
                     let p = &v[j.road];
-                    let base = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true).evaluate(&[spec.baseline_design(&self.exp.path)?])[0];
-                    let m = if feasible { self.car_metrics(j, std::slice::from_ref(&x)).map(|m| m[0]) } else { None };
-                    self.design_rows(&mut rows, j, &x, &objectives, m.as_ref().or(Some(&nan_metrics())), feasible);
+                    let base = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true)
+                        .evaluate(&[spec.baseline_design(&self.exp.path)?])[0];
+                    let m = if feasible {
+                        self.car_metrics(j, std::slice::from_ref(&x)).map(|m| m[0])
+                    } else {
+                        None
+                    };
+                    self.design_rows(
+                        &mut rows,
+                        j,
+                        &x,
+                        &objectives,
+                        m.as_ref().or(Some(&nan_metrics())),
+                        feasible,
+                    );
                     for metric in CAR_METRICS {
                         let value = m.as_ref().map(|m| metric.of(m)).unwrap_or(f64::NAN);
-                        rows.f(&format!("{}_improvement", metric.name()), improvement(metric.of(&base), value));
+                        rows.f(
+                            &format!("{}_improvement", metric.name()),
+                            improvement(metric.of(&base), value),
+                        );
                     }
                 }
-                Problems::Bench(_) => self.design_rows(&mut rows, j, &x, &objectives, None, feasible),
+                Problems::Bench(_) => {
+                    self.design_rows(&mut rows, j, &x, &objectives, None, feasible)
+                }
             }
         }
         Ok(rows.table)
@@ -560,9 +704,12 @@ impl Writer<'_> {
         let choices = self.choices();
         let mut traced: std::collections::BTreeSet<(String, String)> = Default::default();
         for (vi, v) in self.exp.variants.iter().enumerate() {
-            let Problems::Car(ps) = &self.problems[vi] else { continue };
+            let Problems::Car(ps) = &self.problems[vi] else {
+                continue;
+            };
             for (ri, p) in ps.iter().enumerate() {
-                let mut designs: Vec<(String, Suspension)> = vec![("baseline".into(), v.spec.baseline_design(&self.exp.path)?)];
+                let mut designs: Vec<(String, Suspension)> =
+                    vec![("baseline".into(), v.spec.baseline_design(&self.exp.path)?)];
                 for d in v.spec.named_designs(&self.exp.path)? {
                     designs.push((d.name, d.suspension));
                 }
@@ -572,14 +719,21 @@ impl Writer<'_> {
                         if j.variant == vi && j.algorithm == ai && j.road == ri {
                             if let Some(c) = choices[k] {
                                 let f = &self.outputs[k].0.front[c].eval.objectives;
-                                let score = f.iter().zip(&p.baseline).map(|(v, b)| improvement(*b, *v)).fold(f64::INFINITY, f64::min);
+                                let score = f
+                                    .iter()
+                                    .zip(&p.baseline)
+                                    .map(|(v, b)| improvement(*b, *v))
+                                    .fold(f64::INFINITY, f64::min);
                                 picks.push((score, self.outputs[k].0.front[c].x.clone()));
                             }
                         }
                     }
                     picks.sort_by(|a, b| a.0.total_cmp(&b.0));
                     if let Some((_, x)) = picks.get(picks.len().saturating_sub(1) / 2) {
-                        designs.push((format!("{}/{}", v.name, v.spec.algorithms[ai].name()), p.grouping.suspension(x)));
+                        designs.push((
+                            format!("{}/{}", v.name, v.spec.algorithms[ai].name()),
+                            p.grouping.suspension(x),
+                        ));
                     }
                 }
                 let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, false);
@@ -599,9 +753,19 @@ impl Writer<'_> {
     fn designs(&self) -> Result<Table> {
         let mut rows = Rows::default();
         for (vi, v) in self.exp.variants.iter().enumerate() {
-            let Problems::Car(ps) = &self.problems[vi] else { continue };
-            let mut designs = vec![("baseline".to_string(), v.spec.baseline_design(&self.exp.path)?)];
-            designs.extend(v.spec.named_designs(&self.exp.path)?.into_iter().map(|d| (d.name, d.suspension)));
+            let Problems::Car(ps) = &self.problems[vi] else {
+                continue;
+            };
+            let mut designs = vec![(
+                "baseline".to_string(),
+                v.spec.baseline_design(&self.exp.path)?,
+            )];
+            designs.extend(
+                v.spec
+                    .named_designs(&self.exp.path)?
+                    .into_iter()
+                    .map(|d| (d.name, d.suspension)),
+            );
             for p in ps {
                 let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
                 let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
@@ -674,11 +838,16 @@ fn push_trace(rows: &mut Rows, variant: &str, road: &str, design: &str, t: &Trac
         rows.f("pitch", t.pitch[k]);
         rows.f("accel", t.accel[k]);
         for w in 0..4 {
-            rows.f(&format!("tire_deflection_{}", w + 1), t.tire_deflection[w][k]);
+            rows.f(
+                &format!("tire_deflection_{}", w + 1),
+                t.tire_deflection[w][k],
+            );
         }
         for w in 0..4 {
-            rows.f(&format!("suspension_deflection_{}", w + 1), t.suspension_deflection[w][k]);
+            rows.f(
+                &format!("suspension_deflection_{}", w + 1),
+                t.suspension_deflection[w][k],
+            );
         }
     }
 }
-

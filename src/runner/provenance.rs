@@ -19,7 +19,9 @@ pub fn binary_sha256() -> String {
     static HASH: OnceLock<String> = OnceLock::new();
     HASH.get_or_init(|| {
         use sha2::{Digest, Sha256};
-        let bytes = std::env::current_exe().and_then(std::fs::read).unwrap_or_default();
+        let bytes = std::env::current_exe()
+            .and_then(std::fs::read)
+            .unwrap_or_default();
         format!("{:x}", Sha256::digest(&bytes))
     })
     .clone()

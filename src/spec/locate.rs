@@ -15,7 +15,8 @@ pub fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
             let at = from + i;
             let before = text[..at].chars().next_back();
             let after = &text[at + key.len()..];
-            matches!(before, None | Some(' ' | '\n' | '{' | ',' | '-' | '\t')) && after.trim_start_matches(' ').starts_with(':')
+            matches!(before, None | Some(' ' | '\n' | '{' | ',' | '-' | '\t'))
+                && after.trim_start_matches(' ').starts_with(':')
         })?;
         from += offset;
         let line = text[..from].matches('\n').count() + 1;
@@ -32,7 +33,8 @@ mod tests {
 
     #[test]
     fn finds_nested_keys_in_block_and_flow_style() {
-        let t = "name: x\nvehicle:\n  speed: 3\n  sprung_mass: 0\nsimulation: {duration: 1, dt: 2}\n";
+        let t =
+            "name: x\nvehicle:\n  speed: 3\n  sprung_mass: 0\nsimulation: {duration: 1, dt: 2}\n";
         assert_eq!(locate(t, "vehicle.sprung_mass"), Some((4, 3)));
         assert_eq!(locate(t, "simulation.dt"), Some((5, 27)));
         assert_eq!(locate(t, "bounds.damping"), None);

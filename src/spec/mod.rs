@@ -61,7 +61,10 @@ pub struct Simulation {
 
 impl Default for Simulation {
     fn default() -> Self {
-        Simulation { duration: 15.0, dt: 0.001 }
+        Simulation {
+            duration: 15.0,
+            dt: 0.001,
+        }
     }
 }
 
@@ -84,7 +87,10 @@ pub struct Bounds {
 
 impl Default for Bounds {
     fn default() -> Self {
-        Bounds { stiffness: [20_000.0, 60_000.0], damping: [1_000.0, 5_000.0] }
+        Bounds {
+            stiffness: [20_000.0, 60_000.0],
+            damping: [1_000.0, 5_000.0],
+        }
     }
 }
 
@@ -133,8 +139,18 @@ pub struct PaperTable {
 
 impl Default for PaperTable {
     fn default() -> Self {
-        let m = |a: f64, b: f64, c: f64| BTreeMap::from([("J1".to_string(), a), ("J2".to_string(), b), ("J3".to_string(), c)]);
-        PaperTable { baseline: m(1.83, 0.019, 0.034), optimized: m(1.47, 0.016, 0.031), improvement: m(19.7, 15.8, 8.82) }
+        let m = |a: f64, b: f64, c: f64| {
+            BTreeMap::from([
+                ("J1".to_string(), a),
+                ("J2".to_string(), b),
+                ("J3".to_string(), c),
+            ])
+        };
+        PaperTable {
+            baseline: m(1.83, 0.019, 0.034),
+            optimized: m(1.47, 0.016, 0.031),
+            improvement: m(19.7, 15.8, 8.82),
+        }
     }
 }
 
@@ -274,39 +290,67 @@ impl Experiment {
             spec
         } else {
             for o in overrides {
-                apply_override(&mut value, o).map_err(|m| Error::input(path, Some(&format!("--set {o}")), m))?;
+                apply_override(&mut value, o)
+                    .map_err(|m| Error::input(path, Some(&format!("--set {o}")), m))?;
             }
             parse_value(value.clone()).map_err(|e| yaml_error(path, e, Some("after --set: ")))?
         };
         validate(&spec, path, text)?;
         let mut variants = Vec::new();
         if spec.variants.is_empty() {
-            variants.push(Variant { name: "main".into(), spec: spec.clone() });
+            variants.push(Variant {
+                name: "main".into(),
+                spec: spec.clone(),
+            });
         } else {
             let mut base = value.clone();
             if let Value::Mapping(m) = &mut base {
                 m.remove("variants");
             }
             for (k, v) in &spec.variants {
-                let name = k.as_str().ok_or_else(|| Error::input(path, Some("variants"), "expected variant names as strings"))?.to_string();
+                let name = k
+                    .as_str()
+                    .ok_or_else(|| {
+                        Error::input(path, Some("variants"), "expected variant names as strings")
+                    })?
+                    .to_string();
                 let field = format!("variants.{name}");
                 if !valid_name(&name) {
-                    return Err(Error::input(path, Some(&field), "expected a name of letters, digits, `_` and `-`"));
+                    return Err(Error::input(
+                        path,
+                        Some(&field),
+                        "expected a name of letters, digits, `_` and `-`",
+                    ));
                 }
                 let mut merged = base.clone();
                 match v {
                     Value::Mapping(over) => {
                         if over.contains_key("variants") || over.contains_key("name") {
-                            return Err(Error::input(path, Some(&field), "a variant may not set `name` or `variants`"));
+                            return Err(Error::input(
+                                path,
+                                Some(&field),
+                                "a variant may not set `name` or `variants`",
+                            ));
                         }
                         merge(&mut merged, v);
                     }
                     Value::Null => {}
-                    _ => return Err(Error::input(path, Some(&field), "expected a mapping of keys to override")),
+                    _ => {
+                        return Err(Error::input(
+                            path,
+                            Some(&field),
+                            "expected a mapping of keys to override",
+                        ))
+                    }
                 }
-                let vspec: Spec = parse_value(merged).map_err(|e| yaml_error(path, e, Some(&format!("{field}: "))))?;
+                let vspec: Spec = parse_value(merged)
+                    .map_err(|e| yaml_error(path, e, Some(&format!("{field}: "))))?;
                 validate(&vspec, path, text).map_err(|e| match e {
-                    Error::Input { file, field: f, message } => Error::Input {
+                    Error::Input {
+                        file,
+                        field: f,
+                        message,
+                    } => Error::Input {
                         file,
                         field: Some(format!("{field} → {}", f.unwrap_or_default())),
                         message,
@@ -316,19 +360,28 @@ impl Experiment {
                 variants.push(Variant { name, spec: vspec });
             }
         }
-        Ok(Experiment { path: path.to_path_buf(), spec, variants })
+        Ok(Experiment {
+            path: path.to_path_buf(),
+            spec,
+            variants,
+        })
     }
 
     /// The folder relative paths in the spec are taken from.
     pub fn base_dir(&self) -> PathBuf {
-        self.path.parent().map(Path::to_path_buf).unwrap_or_default()
+        self.path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default()
     }
 
     /// The expectations file `check` reads.
     pub fn expectations_path(&self) -> PathBuf {
         match &self.spec.expectations {
             Some(p) => self.base_dir().join(p),
-            None => self.base_dir().join(format!("{}.expected.yaml", self.spec.name)),
+            None => self
+                .base_dir()
+                .join(format!("{}.expected.yaml", self.spec.name)),
         }
     }
 }
@@ -346,28 +399,44 @@ impl Spec {
     pub fn named_designs(&self, path: &Path) -> Result<Vec<NamedDesign>> {
         let mut out = Vec::new();
         for (k, v) in &self.designs {
-            let name = k.as_str().ok_or_else(|| Error::input(path, Some("designs"), "expected design names as strings"))?;
+            let name = k.as_str().ok_or_else(|| {
+                Error::input(path, Some("designs"), "expected design names as strings")
+            })?;
             let field = format!("designs.{name}");
-            let map: BTreeMap<String, f64> = serde_yaml::from_value(v.clone())
-                .map_err(|e| Error::input(path, Some(&field), format!("expected a mapping of variable names to numbers: {e}")))?;
-            out.push(NamedDesign { name: name.to_string(), suspension: design_from_map(&map, path, &field)? });
+            let map: BTreeMap<String, f64> = serde_yaml::from_value(v.clone()).map_err(|e| {
+                Error::input(
+                    path,
+                    Some(&field),
+                    format!("expected a mapping of variable names to numbers: {e}"),
+                )
+            })?;
+            out.push(NamedDesign {
+                name: name.to_string(),
+                suspension: design_from_map(&map, path, &field)?,
+            });
         }
         Ok(out)
     }
 }
 
 /// Deserialises YAML text with enums written as one-key mappings (`- flat: {length: 3}`).
-pub fn parse_str<T: serde::de::DeserializeOwned>(text: &str) -> std::result::Result<T, serde_yaml::Error> {
+pub fn parse_str<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> std::result::Result<T, serde_yaml::Error> {
     serde_yaml::with::singleton_map_recursive::deserialize(serde_yaml::Deserializer::from_str(text))
 }
 
 /// The same from a YAML tree.
-pub fn parse_value<T: serde::de::DeserializeOwned>(value: Value) -> std::result::Result<T, serde_yaml::Error> {
+pub fn parse_value<T: serde::de::DeserializeOwned>(
+    value: Value,
+) -> std::result::Result<T, serde_yaml::Error> {
     serde_yaml::with::singleton_map_recursive::deserialize(value)
 }
 
 fn valid_name(s: &str) -> bool {
-    !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
 
 /// A design from variable values, by matching its keys to a grouping's variables.
@@ -379,7 +448,8 @@ fn design_from_map(map: &BTreeMap<String, f64>, path: &Path, field: &str) -> Res
         if vars.iter().collect::<Vec<_>>() == keys {
             let x: Vec<f64> = g.variables().iter().map(|v| map[v]).collect();
             let s = g.suspension(&x);
-            s.validate().map_err(|m| Error::input(path, Some(field), m))?;
+            s.validate()
+                .map_err(|m| Error::input(path, Some(field), m))?;
             return Ok(s);
         }
     }
@@ -396,46 +466,79 @@ fn design_from_map(map: &BTreeMap<String, f64>, path: &Path, field: &str) -> Res
 
 /// Turns a YAML error into an input error naming the file, with its line and column.
 fn yaml_error(path: &Path, e: serde_yaml::Error, prefix: Option<&str>) -> Error {
-    let field = e.location().map(|l| format!("line {} column {}", l.line(), l.column()));
+    let field = e
+        .location()
+        .map(|l| format!("line {} column {}", l.line(), l.column()));
     let msg = e.to_string();
     // The parser appends " at line L column C"; the field already says it.
     let msg = match msg.rfind(" at line ") {
         Some(i) if field.is_some() => msg[..i].to_string(),
         _ => msg,
     };
-    Error::input(path, field.as_deref(), format!("{}{msg}", prefix.unwrap_or("")))
+    Error::input(
+        path,
+        field.as_deref(),
+        format!("{}{msg}", prefix.unwrap_or("")),
+    )
 }
 
 /// Sets `key.path=value` in a YAML tree; numeric segments index sequences.
 pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result<(), String> {
-    let (path, raw) = assignment.split_once('=').ok_or("expected key.path=value")?;
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or("expected key.path=value")?;
     if path.is_empty() {
         return Err("expected key.path=value".into());
     }
-    let value: Value = serde_yaml::from_str(raw).map_err(|e| format!("the value `{raw}` is not valid YAML: {e}"))?;
+    let value: Value = serde_yaml::from_str(raw)
+        .map_err(|e| format!("the value `{raw}` is not valid YAML: {e}"))?;
     let mut cur = root;
     let segments: Vec<&str> = path.split('.').collect();
     for (i, seg) in segments.iter().enumerate() {
         let last = i + 1 == segments.len();
         cur = match cur {
             Value::Sequence(s) => {
-                let idx: usize = seg.parse().map_err(|_| format!("`{seg}` indexes a list: expected a number"))?;
+                let idx: usize = seg
+                    .parse()
+                    .map_err(|_| format!("`{seg}` indexes a list: expected a number"))?;
                 let len = s.len();
-                s.get_mut(idx).ok_or_else(|| format!("index {idx} is past the end of a list of {len}"))?
+                s.get_mut(idx)
+                    .ok_or_else(|| format!("index {idx} is past the end of a list of {len}"))?
             }
             Value::Mapping(m) => {
                 if !m.contains_key(*seg) {
-                    m.insert(Value::String(seg.to_string()), if last { Value::Null } else { Value::Mapping(Mapping::new()) });
+                    m.insert(
+                        Value::String(seg.to_string()),
+                        if last {
+                            Value::Null
+                        } else {
+                            Value::Mapping(Mapping::new())
+                        },
+                    );
                 }
                 m.get_mut(*seg).expect("just inserted")
             }
             Value::Null => {
                 *cur = Value::Mapping(Mapping::new());
-                let Value::Mapping(m) = cur else { unreachable!() };
-                m.insert(Value::String(seg.to_string()), if last { Value::Null } else { Value::Mapping(Mapping::new()) });
+                let Value::Mapping(m) = cur else {
+                    unreachable!()
+                };
+                m.insert(
+                    Value::String(seg.to_string()),
+                    if last {
+                        Value::Null
+                    } else {
+                        Value::Mapping(Mapping::new())
+                    },
+                );
                 m.get_mut(*seg).expect("just inserted")
             }
-            _ => return Err(format!("`{}` is a value, not a mapping or list", segments[..i].join("."))),
+            _ => {
+                return Err(format!(
+                    "`{}` is a value, not a mapping or list",
+                    segments[..i].join(".")
+                ))
+            }
         };
     }
     *cur = value;
@@ -462,40 +565,88 @@ fn merge(base: &mut Value, over: &Value) {
 /// Checks every value serde cannot: signs, ranges, consistency.
 fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
     let err = |field: &str, msg: String| {
-        let at = locate::locate(text, field).map(|(l, c)| format!("{field} (line {l} column {c})")).unwrap_or_else(|| field.to_string());
+        let at = locate::locate(text, field)
+            .map(|(l, c)| format!("{field} (line {l} column {c})"))
+            .unwrap_or_else(|| field.to_string());
         Err(Error::input(path, Some(&at), msg))
     };
     if !valid_name(&spec.name) {
-        return err("name", format!("expected a name of letters, digits, `_` and `-` (it names folders), got `{}`", spec.name));
+        return err(
+            "name",
+            format!(
+                "expected a name of letters, digits, `_` and `-` (it names folders), got `{}`",
+                spec.name
+            ),
+        );
     }
     let positive = |v: f64| v.is_finite() && v > 0.0;
     if let Err((field, v)) = spec.vehicle.validate() {
-        return err(&format!("vehicle.{field}"), format!("expected a finite positive number, got {v}"));
+        return err(
+            &format!("vehicle.{field}"),
+            format!("expected a finite positive number, got {v}"),
+        );
     }
-    for (f, v) in [("simulation.duration", spec.simulation.duration), ("simulation.dt", spec.simulation.dt)] {
+    for (f, v) in [
+        ("simulation.duration", spec.simulation.duration),
+        ("simulation.dt", spec.simulation.dt),
+    ] {
         if !positive(v) {
-            return err(f, format!("expected a finite positive number of seconds, got {v}"));
+            return err(
+                f,
+                format!("expected a finite positive number of seconds, got {v}"),
+            );
         }
     }
     if spec.simulation.dt > spec.simulation.duration {
-        return err("simulation.dt", format!("expected a step no longer than the duration ({} s), got {} s", spec.simulation.duration, spec.simulation.dt));
+        return err(
+            "simulation.dt",
+            format!(
+                "expected a step no longer than the duration ({} s), got {} s",
+                spec.simulation.duration, spec.simulation.dt
+            ),
+        );
     }
     let steps = spec.simulation.duration / spec.simulation.dt;
     if (steps - steps.round()).abs() > 1e-6 * steps {
-        return err("simulation.dt", format!("expected a step that divides the duration ({} s) into whole steps, got {} s", spec.simulation.duration, spec.simulation.dt));
+        return err(
+            "simulation.dt",
+            format!(
+                "expected a step that divides the duration ({} s) into whole steps, got {} s",
+                spec.simulation.duration, spec.simulation.dt
+            ),
+        );
     }
     if steps > 1e8 {
-        return err("simulation.dt", format!("{steps:.0} steps is more than this tool simulates (10⁸)"));
+        return err(
+            "simulation.dt",
+            format!("{steps:.0} steps is more than this tool simulates (10⁸)"),
+        );
     }
-    for (kind, b) in [("stiffness", spec.bounds.stiffness), ("damping", spec.bounds.damping)] {
+    for (kind, b) in [
+        ("stiffness", spec.bounds.stiffness),
+        ("damping", spec.bounds.damping),
+    ] {
         if !(positive(b[0]) && positive(b[1]) && b[0] < b[1]) {
-            return err(&format!("bounds.{kind}"), format!("expected [low, high] with 0 < low < high, got [{}, {}]", b[0], b[1]));
+            return err(
+                &format!("bounds.{kind}"),
+                format!(
+                    "expected [low, high] with 0 < low < high, got [{}, {}]",
+                    b[0], b[1]
+                ),
+            );
         }
     }
     let l = &spec.constraints;
-    for (f, v) in [("max_suspension_travel", l.max_suspension_travel), ("max_roll", l.max_roll), ("max_pitch", l.max_pitch)] {
+    for (f, v) in [
+        ("max_suspension_travel", l.max_suspension_travel),
+        ("max_roll", l.max_roll),
+        ("max_pitch", l.max_pitch),
+    ] {
         if !positive(v) {
-            return err(&format!("constraints.{f}"), format!("expected a finite positive limit, got {v}"));
+            return err(
+                &format!("constraints.{f}"),
+                format!("expected a finite positive limit, got {v}"),
+            );
         }
     }
     if spec.seeds.is_empty() {
@@ -519,17 +670,32 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
     let mut names = std::collections::BTreeSet::new();
     for a in &spec.algorithms {
         if !names.insert(a.name()) {
-            return err("algorithms", format!("`{}` appears twice; give one entry per algorithm", a.name()));
+            return err(
+                "algorithms",
+                format!("`{}` appears twice; give one entry per algorithm", a.name()),
+            );
         }
     }
     if let SelectionRule::Weights(w) = &spec.selection {
         if w.len() != spec.objectives.len() || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
-            return err("selection.weights", format!("expected {} non-negative weights, one per objective", spec.objectives.len()));
+            return err(
+                "selection.weights",
+                format!(
+                    "expected {} non-negative weights, one per objective",
+                    spec.objectives.len()
+                ),
+            );
         }
     }
     if let Some(r) = &spec.hypervolume_reference {
         if r.len() != spec.objectives.len() || r.iter().any(|v| !positive(*v)) {
-            return err("hypervolume_reference", format!("expected {} positive numbers, one per objective", spec.objectives.len()));
+            return err(
+                "hypervolume_reference",
+                format!(
+                    "expected {} positive numbers, one per objective",
+                    spec.objectives.len()
+                ),
+            );
         }
     }
     match spec.problem {
@@ -544,22 +710,37 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
                 }
             }
             if spec.roads.is_empty() {
-                return err("roads", "expected at least one road set for the full-car problem".into());
+                return err(
+                    "roads",
+                    "expected at least one road set for the full-car problem".into(),
+                );
             }
             let mut seen = std::collections::BTreeSet::new();
             for (i, r) in spec.roads.iter().enumerate() {
                 if !valid_name(&r.name) {
-                    return err(&format!("roads[{i}].name"), format!("expected a name of letters, digits, `_` and `-`, got `{}`", r.name));
+                    return err(
+                        &format!("roads[{i}].name"),
+                        format!(
+                            "expected a name of letters, digits, `_` and `-`, got `{}`",
+                            r.name
+                        ),
+                    );
                 }
                 if !seen.insert(r.name.as_str()) {
-                    return err(&format!("roads[{i}].name"), format!("`{}` names two road sets", r.name));
+                    return err(
+                        &format!("roads[{i}].name"),
+                        format!("`{}` names two road sets", r.name),
+                    );
                 }
             }
             spec.baseline_design(path)?;
             spec.named_designs(path)?;
             if let Some(r) = &spec.report.road {
                 if !spec.roads.iter().any(|x| &x.name == r) {
-                    return err("report.road", format!("expected the name of a road set, got `{r}`"));
+                    return err(
+                        "report.road",
+                        format!("expected the name of a road set, got `{r}`"),
+                    );
                 }
             }
         }
@@ -571,7 +752,10 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
                 return err("n_obj", "ZDT problems have exactly 2 objectives".into());
             }
             if n_obj < 2 || n_var < n_obj {
-                return err("n_var", format!("expected at least {n_obj} variables and 2 objectives"));
+                return err(
+                    "n_var",
+                    format!("expected at least {n_obj} variables and 2 objectives"),
+                );
             }
             if kind != ProblemKind::Dtlz2 && n_var < 2 {
                 return err("n_var", "ZDT problems need at least 2 variables".into());
@@ -596,7 +780,13 @@ mod tests {
         let e = load(MIN).unwrap();
         let s = &e.spec;
         assert_eq!(s.vehicle, Vehicle::default());
-        assert_eq!(s.simulation, Simulation { duration: 15.0, dt: 0.001 });
+        assert_eq!(
+            s.simulation,
+            Simulation {
+                duration: 15.0,
+                dt: 0.001
+            }
+        );
         assert_eq!(s.grouping, Grouping::FrontRear);
         assert_eq!(s.bounds, Bounds::default());
         assert_eq!(s.objectives, vec![Metric::J1, Metric::J2, Metric::J3]);
@@ -607,8 +797,13 @@ mod tests {
 
     #[test]
     fn unknown_keys_name_line_and_column() {
-        let e = load("name: t\nsimulation: {dtt: 0.1}\n").unwrap_err().to_string();
-        assert!(e.contains("exp.yaml") && e.contains("line 2") && e.contains("unknown field `dtt`"), "{e}");
+        let e = load("name: t\nsimulation: {dtt: 0.1}\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("exp.yaml") && e.contains("line 2") && e.contains("unknown field `dtt`"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -622,8 +817,14 @@ mod tests {
             ("bounds: {damping: [5000, 1000]}", "bounds.damping"),
             ("constraints: {max_roll: 0}", "constraints.max_roll"),
             ("designs: {x: {front_stiffness: 1}}", "designs.x"),
-            ("designs: {x: {stiffness: -1, damping: 1000}}", "stiffness of wheel 1"),
-            ("algorithms: [{nsga2: {population: 2, generations: 3}}]", "population"),
+            (
+                "designs: {x: {stiffness: -1, damping: 1000}}",
+                "stiffness of wheel 1",
+            ),
+            (
+                "algorithms: [{nsga2: {population: 2, generations: 3}}]",
+                "population",
+            ),
             ("seeds: []", "seeds"),
         ];
         for (extra, needle) in cases {
@@ -631,7 +832,9 @@ mod tests {
             assert!(e.contains("exp.yaml") && e.contains(needle), "{extra}: {e}");
         }
         // A semantic error still points at the line.
-        let e = load(&format!("{MIN}vehicle:\n  sprung_mass: 0\n")).unwrap_err().to_string();
+        let e = load(&format!("{MIN}vehicle:\n  sprung_mass: 0\n"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 7"), "{e}");
         let e = load("name: t\n").unwrap_err().to_string();
         assert!(e.contains("roads"), "{e}");
@@ -642,7 +845,15 @@ mod tests {
     #[test]
     fn overrides_and_variants() {
         let text = format!("{MIN}algorithms:\n  - nsga2: {{population: 10, generations: 5}}\nvariants:\n  base: {{}}\n  uni: {{grouping: uniform, seeds: [4, 5]}}\n");
-        let e = Experiment::from_text(Path::new("exp.yaml"), &text, &["algorithms.0.nsga2.population=20".into(), "vehicle.speed=20".into()]).unwrap();
+        let e = Experiment::from_text(
+            Path::new("exp.yaml"),
+            &text,
+            &[
+                "algorithms.0.nsga2.population=20".into(),
+                "vehicle.speed=20".into(),
+            ],
+        )
+        .unwrap();
         assert_eq!(e.variants.len(), 2);
         assert_eq!(e.variants[1].name, "uni");
         assert_eq!(e.variants[1].spec.grouping, Grouping::Uniform);
@@ -652,12 +863,28 @@ mod tests {
             AlgorithmSpec::Nsga2(p) => assert_eq!(p.population, 20),
             _ => panic!(),
         }
-        let bad = Experiment::from_text(Path::new("exp.yaml"), &text, &["algorithms.3.nsga2.population=20".into()]).unwrap_err().to_string();
-        assert!(bad.contains("--set") && bad.contains("past the end"), "{bad}");
-        let bad = Experiment::from_text(Path::new("exp.yaml"), &text, &["vehicle.sped=20".into()]).unwrap_err().to_string();
+        let bad = Experiment::from_text(
+            Path::new("exp.yaml"),
+            &text,
+            &["algorithms.3.nsga2.population=20".into()],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            bad.contains("--set") && bad.contains("past the end"),
+            "{bad}"
+        );
+        let bad = Experiment::from_text(Path::new("exp.yaml"), &text, &["vehicle.sped=20".into()])
+            .unwrap_err()
+            .to_string();
         assert!(bad.contains("unknown field `sped`"), "{bad}");
-        let bad = load(&format!("{MIN}variants:\n  v: {{grouping: diagonal}}\n")).unwrap_err().to_string();
-        assert!(bad.contains("variants.v") && bad.contains("diagonal"), "{bad}");
+        let bad = load(&format!("{MIN}variants:\n  v: {{grouping: diagonal}}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            bad.contains("variants.v") && bad.contains("diagonal"),
+            "{bad}"
+        );
     }
 
     #[test]
