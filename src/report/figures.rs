@@ -5,6 +5,7 @@ use std::path::Path;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
 use crate::error::{Error, Result};
@@ -143,7 +144,7 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
-        .y_label_formatter(&|v| format_tick(*v))
+        .y_label_formatter(&ticks(y0, y1))
         .draw()
         .map_err(err(path))?;
     for (color, band) in &p.bands {
@@ -187,18 +188,20 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
     Ok(())
 }
 
-fn format_tick(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e4).contains(&a) {
-        format!("{v:.1e}")
-    } else if a < 0.01 {
-        format!("{v:.4}")
-    } else if a < 1.0 {
-        format!("{v:.3}")
-    } else {
-        format!("{v:.2}")
+/// Tick labels with as many decimals as the axis span needs (about eight ticks).
+fn ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let span = (hi - lo).abs().max(1e-300);
+    let big = lo.abs().max(hi.abs());
+    let step = span / 8.0;
+    let decimals = (-step.log10()).ceil().clamp(0.0, 10.0) as usize;
+    move |v: &f64| {
+        if big >= 1e5 || big < 1e-3 {
+            format!("{v:.1e}")
+        } else if v.abs() < step * 1e-6 {
+            "0".into()
+        } else {
+            format!("{v:.decimals$}")
+        }
     }
 }
 
@@ -255,6 +258,9 @@ pub fn pairwise(
     let root = BitMapBackend::new(path, SIZE).into_drawing_area();
     root.fill(&WHITE).map_err(err(path))?;
     let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
+    let (plots, strip) = root.split_vertically(SIZE.1 as i32 - 90);
+    draw_legend(&strip, sets, true_front.is_some(), path)?;
+    let root = plots;
     let m = names.len();
     let pairs: Vec<(usize, usize)> = (0..m)
         .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
@@ -270,6 +276,7 @@ pub fn pairwise(
         let pts: Vec<&Vec<f64>> = all.collect();
         let (x0, x1) = range(pts.iter().map(|p| p[a]));
         let (y0, y1) = range(pts.iter().map(|p| p[b]));
+        let (pw, ph) = area.dim_in_pixel();
         let mut chart = ChartBuilder::on(area)
             .margin(14)
             .x_label_area_size(48)
@@ -283,8 +290,8 @@ pub fn pairwise(
             .label_style(("sans-serif", 14))
             .axis_desc_style(("sans-serif", 16))
             .light_line_style(RGBColor(235, 235, 235))
-            .x_label_formatter(&|v| format_tick(*v))
-            .y_label_formatter(&|v| format_tick(*v))
+            .x_label_formatter(&ticks(x0, x1))
+            .y_label_formatter(&ticks(y0, y1))
             .x_labels(5)
             .draw()
             .map_err(err(path))?;
@@ -311,7 +318,10 @@ pub fn pairwise(
                 ),
                 Marker::Square => {
                     // About 7 pixels either side of the point, in data units.
-                    let (hx, hy) = ((x1 - x0) * 7.0 / 330.0, (y1 - y0) * 7.0 / 300.0);
+                    let (hx, hy) = (
+                        (x1 - x0) * 6.0 / (pw as f64 - 100.0),
+                        (y1 - y0) * 6.0 / (ph as f64 - 62.0),
+                    );
                     let boxes: Vec<[(f64, f64); 2]> = s
                         .points
                         .iter()
@@ -354,16 +364,52 @@ pub fn pairwise(
                     _ => Circle::new((x + 10, y), 5, c.filled()).into_dyn(),
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 13))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
-            .draw()
-            .map_err(err(path))?;
     }
     root.present().map_err(err(path))?;
+    Ok(())
+}
+
+/// The legend of a scatter figure, in one row under its panels.
+fn draw_legend(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    sets: &[Points],
+    true_front: bool,
+    path: &Path,
+) -> Result<()> {
+    let mut items: Vec<(String, RGBColor, Marker)> = sets
+        .iter()
+        .map(|s| (s.label.clone(), s.color, s.marker))
+        .collect();
+    if true_front {
+        items.insert(
+            0,
+            ("true front".into(), RGBColor(150, 150, 150), Marker::Dot),
+        );
+    }
+    let font = ("sans-serif", 15).into_font();
+    let total: i32 = items
+        .iter()
+        .map(|(l, _, _)| 40 + 8 * l.chars().count() as i32)
+        .sum();
+    let mut x = ((SIZE.0 as i32 - total) / 2).max(10);
+    let y = 40;
+    for (label, c, marker) in items {
+        let p = (x + 10, y);
+        match marker {
+            Marker::Dot => area.draw(&Circle::new(p, 5, c.filled())),
+            Marker::Triangle => area.draw(&TriangleMarker::new(p, 7, c.filled())),
+            Marker::Cross => area.draw(&Cross::new(p, 7, c.stroke_width(3))),
+            Marker::Square => area.draw(&Rectangle::new(
+                [(p.0 - 6, p.1 - 6), (p.0 + 6, p.1 + 6)],
+                c.filled(),
+            )),
+            Marker::Ring => area.draw(&Circle::new(p, 7, c.filled())),
+        }
+        .map_err(err(path))?;
+        area.draw(&Text::new(label.clone(), (x + 24, y - 9), font.clone()))
+            .map_err(err(path))?;
+        x += 40 + 8 * label.chars().count() as i32;
+    }
     Ok(())
 }
 
@@ -380,37 +426,37 @@ pub fn strips(
     let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
     let n = categories.len().max(1);
     let (y0, y1) = range(categories.iter().flat_map(|c| c.2.iter().copied()));
-    let labels: Vec<String> = categories.iter().map(|c| c.0.clone()).collect();
     let mut chart = ChartBuilder::on(&root)
         .margin(20)
-        .x_label_area_size(150)
+        .x_label_area_size(80)
         .y_label_area_size(90)
         .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
         .map_err(err(path))?;
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(n)
-        .x_label_formatter(&|x| {
-            let i = x.round();
-            if (x - i).abs() < 1e-6 && i >= 0.0 {
-                labels.get(i as usize).cloned().unwrap_or_default()
-            } else {
-                String::new()
-            }
-        })
-        .x_label_style(
-            ("sans-serif", 14)
-                .into_font()
-                .transform(FontTransform::Rotate90),
-        )
+        .x_labels(0)
         .y_desc(y_label)
-        .y_label_formatter(&|v| format_tick(*v))
+        .y_label_formatter(&ticks(y0, y1))
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(err(path))?;
+    // Category labels: one short line per ` · `-separated part, centred under the column.
+    let style =
+        TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, (label, _, _)) in categories.iter().enumerate() {
+        let (px, py) = chart.backend_coord(&(i as f64, y0));
+        for (k, part) in label.split(" · ").enumerate() {
+            root.draw(&Text::new(
+                part.to_string(),
+                (px, py + 8 + 18 * k as i32),
+                style.clone(),
+            ))
+            .map_err(err(path))?;
+        }
+    }
     for (i, (_, color, values)) in categories.iter().enumerate() {
         let x = i as f64;
         let k = values.len().max(1) as f64;

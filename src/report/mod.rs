@@ -200,7 +200,7 @@ fn header(exp: &Experiment, res: &Results, out: &mut String) {
     );
     let _ = writeln!(
         out,
-        "Provenance of this run: suspension-lab {}, commit {}{}, {} threads on {} cores, kernel {:?}, {:.1} s wall time.\n",
+        "Provenance of this run: suspension-lab {}, commit {}{}, {} threads on {} cores, kernel {}, {:.1} s wall time.\n",
         m.crate_version,
         m.git_commit.as_deref().map(|c| &c[..12.min(c.len())]).unwrap_or("unknown"),
         if m.git_dirty == Some(true) { " (dirty)" } else { "" },
@@ -284,17 +284,13 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         let all_better = imps.iter().all(|(_, v)| *v > 0.0);
         let _ = write!(
             summary,
-            "- **{road}**: the paper's design changes {} against the baseline; the paper reports {}. ",
-            imps.iter().map(|(m, v)| format!("{} by {}", m.name(), pct(-v))).collect::<Vec<_>>().join(", "),
+            "- **{road}**: the paper's design improves on the baseline by {}; the paper reports {}. {}",
+            imps.iter().map(|(m, v)| format!("{} {}", m.name(), pct(*v))).collect::<Vec<_>>().join(", "),
             objectives
                 .iter()
-                .filter_map(|m| paper.improvement.get(m.name()).map(|v| format!("{} {}", m.name(), pct(-v))))
+                .filter_map(|m| paper.improvement.get(m.name()).map(|v| format!("{} {}", m.name(), pct(*v))))
                 .collect::<Vec<_>>()
-                .join(", ")
-        );
-        let _ = write!(
-            summary,
-            "{}",
+                .join(", "),
             if all_better {
                 "Every index improves, as in the paper."
             } else {
@@ -312,7 +308,7 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
                     format!(
                         "{} {}",
                         m.name(),
-                        pct(-mean_sd(&values(sel, &format!("{}_improvement", m.name()), &r)).0)
+                        pct(mean_sd(&values(sel, &format!("{}_improvement", m.name()), &r)).0)
                     )
                 })
                 .collect();
@@ -327,7 +323,10 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         summary.push('\n');
     }
     let _ = writeln!(out, "{summary}");
-    let _ = writeln!(out, "Changes are (design − baseline)/baseline: negative is better. Table 1 below gives improvements with the paper's sign (positive is better).\n");
+    let _ = writeln!(
+        out,
+        "Improvements are (baseline − design)/baseline, the paper's sign: positive is better.\n"
+    );
 
     for road in &roads {
         let _ = writeln!(out, "## Table 1 — road `{road}`\n");

@@ -43,9 +43,17 @@ pub struct IsoSegment {
     /// neighbours without a step.
     #[serde(default = "default_taper")]
     pub taper: f64,
-    /// Number of sinusoids between 0.011 and 2.83 cycles/m.
+    /// Number of sinusoids in the band.
     #[serde(default = "default_terms")]
     pub terms: usize,
+    /// Spatial-frequency band `[low, high]` in cycles/m (ISO 8608's 0.011–2.83 by
+    /// default); a narrower band makes, for example, a long-wave road.
+    #[serde(default = "default_band")]
+    pub band: [f64; 2],
+}
+
+fn default_band() -> [f64; 2] {
+    [N_LOW, N_HIGH]
 }
 
 fn default_taper() -> f64 {
@@ -67,9 +75,9 @@ pub fn psd(gd0: f64, n: f64) -> f64 {
     gd0 * (n / N0).powi(-2)
 }
 
-/// Variance of the band-limited profile: `Gd(n0)·n0²·(1/n_low − 1/n_high)`, in m².
-pub fn band_variance(gd0: f64) -> f64 {
-    gd0 * N0 * N0 * (1.0 / N_LOW - 1.0 / N_HIGH)
+/// Variance of a profile limited to `band` cycles/m: `Gd(n0)·n0²·(1/n_low − 1/n_high)`, in m².
+pub fn band_variance(gd0: f64, band: [f64; 2]) -> f64 {
+    gd0 * N0 * N0 * (1.0 / band[0] - 1.0 / band[1])
 }
 
 impl IsoSegment {
@@ -92,6 +100,20 @@ impl IsoSegment {
                 ),
             ));
         }
+        if !(self.band[0].is_finite()
+            && self.band[0] > 0.0
+            && self.band[1] > self.band[0]
+            && self.band[1].is_finite())
+        {
+            return Err(Error::input(
+                spec_file,
+                Some(&format!("{field}.band")),
+                format!(
+                    "expected [low, high] cycles/m with 0 < low < high, got {:?}",
+                    self.band
+                ),
+            ));
+        }
         if self.terms == 0 {
             return Err(Error::input(
                 spec_file,
@@ -105,9 +127,10 @@ impl IsoSegment {
     /// Frequencies (cycles/m), amplitudes (m) and phases (rad) of each track's sinusoids.
     pub fn components(&self) -> (Vec<f64>, Vec<f64>, [Vec<f64>; 2]) {
         let gd0 = class_gd0(self.class).expect("validated class");
-        let dn = (N_HIGH - N_LOW) / self.terms as f64;
+        let [lo, hi] = self.band;
+        let dn = (hi - lo) / self.terms as f64;
         let freq: Vec<f64> = (0..self.terms)
-            .map(|i| N_LOW + (i as f64 + 0.5) * dn)
+            .map(|i| lo + (i as f64 + 0.5) * dn)
             .collect();
         let amp = freq
             .iter()
@@ -193,6 +216,7 @@ mod tests {
             tracks,
             taper: 0.0,
             terms: 1000,
+            band: default_band(),
         }
     }
 
@@ -237,7 +261,7 @@ mod tests {
         // A long road, so every sinusoid averages over many periods.
         let seg = segment('C', 6000.0, Tracks::Independent);
         let (_, l, r) = sampled(&seg, 0.05);
-        let expected = band_variance(256e-6);
+        let expected = band_variance(256e-6, [N_LOW, N_HIGH]);
         for track in [&l, &r] {
             let mean = track.iter().sum::<f64>() / track.len() as f64;
             let var = track.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / track.len() as f64;
@@ -291,6 +315,24 @@ mod tests {
             (at_n0 / 1024e-6).ln().abs() < 0.3,
             "Gd(n0) estimate {at_n0}"
         );
+    }
+
+    #[test]
+    fn a_narrower_band_has_the_variance_of_its_band() {
+        // Long waves only (6.7 m and longer): the variance drops to the band's integral.
+        let band = [0.011, 0.15];
+        let seg = IsoSegment {
+            band,
+            ..segment('D', 6000.0, Tracks::Independent)
+        };
+        let (_, l, _) = sampled(&seg, 0.05);
+        let var = l.iter().map(|v| v * v).sum::<f64>() / l.len() as f64;
+        let expected = band_variance(1024e-6, band);
+        assert!(
+            (var / expected - 1.0).abs() < 0.05,
+            "variance {var} vs {expected}"
+        );
+        assert!(expected < 0.95 * band_variance(1024e-6, [N_LOW, N_HIGH]));
     }
 
     #[test]

@@ -42,9 +42,14 @@ pub struct EvalLine {
 }
 
 /// Simulates `baseline` and every named design of the experiment's base spec on
-/// each of its road sets.
+/// each of the road sets it declares.
 pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
-    let v = exp.variants.first().expect("at least one variant");
+    // The base spec: every road set it declares, whatever its variants select.
+    let base = crate::spec::Variant {
+        name: "base".into(),
+        spec: exp.spec.clone(),
+    };
+    let v = &base;
     if v.spec.problem != ProblemKind::FullCar {
         return Err(Error::input(
             &exp.path,

@@ -457,10 +457,22 @@ struct Writer<'a> {
     outputs: &'a [(RunResult, f64)],
 }
 
-/// Column builder: appends rows of mixed types, by column name.
+/// Column builder: appends rows of mixed types, by column name. A column a row
+/// does not set (another variant's design variables, say) gets NaN, 0, "" or
+/// false in that row.
 #[derive(Default)]
 struct Rows {
     table: Table,
+    n: usize,
+}
+
+fn pad(v: &mut Values, n: usize) {
+    match v {
+        Values::F64(c) => c.resize(n, f64::NAN),
+        Values::I64(c) => c.resize(n, 0),
+        Values::Str(c) => c.resize(n, String::new()),
+        Values::Bool(c) => c.resize(n, false),
+    }
 }
 
 impl Rows {
@@ -468,13 +480,16 @@ impl Rows {
         if !self.table.columns.iter().any(|c| c.0 == name) {
             self.table.columns.push((name.to_string(), make()));
         }
-        &mut self
+        let n = self.n;
+        let v = &mut self
             .table
             .columns
             .iter_mut()
             .find(|c| c.0 == name)
             .expect("just added")
-            .1
+            .1;
+        pad(v, n);
+        v
     }
     fn f(&mut self, name: &str, v: f64) {
         if let Values::F64(c) = self.col(name, || Values::F64(Vec::new())) {
@@ -495,6 +510,17 @@ impl Rows {
         if let Values::Bool(c) = self.col(name, || Values::Bool(Vec::new())) {
             c.push(v)
         }
+    }
+    /// Ends the current row.
+    fn end(&mut self) {
+        self.n += 1;
+    }
+    /// The table, every column padded to the full height.
+    fn finish(mut self) -> Table {
+        for (_, v) in &mut self.table.columns {
+            pad(v, self.n);
+        }
+        self.table
     }
 }
 
@@ -585,9 +611,10 @@ impl Writer<'_> {
                     ind.eval.feasible(),
                 );
                 rows.f("violation", ind.eval.total_violation());
+                rows.end();
             }
         }
-        rows.table
+        rows.finish()
     }
 
     fn generations(&self) -> Table {
@@ -603,9 +630,10 @@ impl Writer<'_> {
                 for (n, b) in names.iter().zip(&g.best) {
                     rows.f(&format!("best_{n}"), *b);
                 }
+                rows.end();
             }
         }
-        rows.table
+        rows.finish()
     }
 
     fn objective_names(&self, j: &Job) -> Vec<String> {
@@ -693,8 +721,9 @@ impl Writer<'_> {
                     self.design_rows(&mut rows, j, &x, &objectives, None, feasible)
                 }
             }
+            rows.end();
         }
-        Ok(rows.table)
+        Ok(rows.finish())
     }
 
     /// For each road set: the baseline, the named designs and, per variant and
@@ -746,7 +775,7 @@ impl Writer<'_> {
                 }
             }
         }
-        Ok(rows.table)
+        Ok(rows.finish())
     }
 
     /// The baseline and the named designs on every road set of every variant.
@@ -783,10 +812,11 @@ impl Writer<'_> {
                         rows.f(metric.name(), metric.of(&m));
                     }
                     rows.b("feasible", p.limits.feasible(&m));
+                    rows.end();
                 }
             }
         }
-        Ok(rows.table)
+        Ok(rows.finish())
     }
 
     fn population(&self) -> Table {
@@ -804,9 +834,10 @@ impl Writer<'_> {
                 }
                 rows.f("violation", ind.eval.total_violation());
                 rows.b("feasible", ind.eval.feasible());
+                rows.end();
             }
         }
-        rows.table
+        rows.finish()
     }
 }
 
@@ -849,5 +880,6 @@ fn push_trace(rows: &mut Rows, variant: &str, road: &str, design: &str, t: &Trac
                 t.suspension_deflection[w][k],
             );
         }
+        rows.end();
     }
 }

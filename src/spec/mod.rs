@@ -296,6 +296,15 @@ impl Experiment {
             parse_value(value.clone()).map_err(|e| yaml_error(path, e, Some("after --set: ")))?
         };
         validate(&spec, path, text)?;
+        if let Some(r) = &spec.report.road {
+            if !spec.roads.iter().any(|x| &x.name == r) {
+                return Err(Error::input(
+                    path,
+                    Some("report.road"),
+                    format!("expected the name of a road set, got `{r}`"),
+                ));
+            }
+        }
         let mut variants = Vec::new();
         if spec.variants.is_empty() {
             variants.push(Variant {
@@ -332,7 +341,10 @@ impl Experiment {
                                 "a variant may not set `name` or `variants`",
                             ));
                         }
-                        merge(&mut merged, v);
+                        let mut over = over.clone();
+                        resolve_road_names(&base, &mut over)
+                            .map_err(|m| Error::input(path, Some(&format!("{field}.roads")), m))?;
+                        merge(&mut merged, &Value::Mapping(over));
                     }
                     Value::Null => {}
                     _ => {
@@ -545,6 +557,37 @@ pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result
     Ok(())
 }
 
+/// In a variant, `roads: [a, b]` names road sets of the base spec: replace the
+/// names by those road sets' definitions.
+fn resolve_road_names(base: &Value, over: &mut Mapping) -> std::result::Result<(), String> {
+    let Some(Value::Sequence(list)) = over.get_mut("roads") else {
+        return Ok(());
+    };
+    let defined = base
+        .get("roads")
+        .and_then(Value::as_sequence)
+        .cloned()
+        .unwrap_or_default();
+    for item in list.iter_mut() {
+        if let Value::String(name) = item {
+            let found = defined
+                .iter()
+                .find(|r| r.get("name").and_then(Value::as_str) == Some(name.as_str()));
+            *item = found.cloned().ok_or_else(|| {
+                let names: Vec<&str> = defined
+                    .iter()
+                    .filter_map(|r| r.get("name").and_then(Value::as_str))
+                    .collect();
+                format!(
+                    "`{name}` is not a road set of the spec; expected one of {}",
+                    names.join(", ")
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
+
 /// Merges `over` into `base`: mappings key by key, anything else replaced.
 fn merge(base: &mut Value, over: &Value) {
     match (base, over) {
@@ -735,14 +778,6 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
             }
             spec.baseline_design(path)?;
             spec.named_designs(path)?;
-            if let Some(r) = &spec.report.road {
-                if !spec.roads.iter().any(|x| &x.name == r) {
-                    return err(
-                        "report.road",
-                        format!("expected the name of a road set, got `{r}`"),
-                    );
-                }
-            }
         }
         kind => {
             let b = crate::problems::Benchmark::standard(kind.benchmark().expect("benchmark"));
@@ -878,6 +913,18 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(bad.contains("unknown field `sped`"), "{bad}");
+        let e = load(&format!("{MIN}  - name: q\n    segments: [{{flat: {{length: 400}}}}]\nvariants:\n  only_q: {{roads: [q]}}\n")).unwrap();
+        assert_eq!(e.variants[0].spec.roads.len(), 1);
+        assert_eq!(e.variants[0].spec.roads[0].name, "q");
+        let bad = load(&format!("{MIN}variants:\n  v: {{roads: [nope]}}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            bad.contains("variants.v.roads")
+                && bad.contains("`nope`")
+                && bad.contains("expected one of r"),
+            "{bad}"
+        );
         let bad = load(&format!("{MIN}variants:\n  v: {{grouping: diagonal}}\n"))
             .unwrap_err()
             .to_string();
