@@ -55,6 +55,11 @@ trait Stepper {
     fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]);
     /// The state in the paper's coordinates `[q; q̇]`.
     fn physical(&self) -> [Lanes; STATES];
+    /// The outputs at the current sample, whose road heights are `u`.
+    #[inline(always)]
+    fn observe(&self, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
+        observe(springs, geo, &self.physical(), u)
+    }
 }
 
 /// Any design: the full 14-state system, laid out state-major (`phi[i][j][lane]`).
@@ -197,6 +202,56 @@ fn split_input(u: &[f64; INPUTS]) -> ([f64; 2], [f64; 2]) {
 }
 
 impl Stepper for SplitBatch {
+    /// The outputs straight from the split coordinates: with `S` the symmetric and
+    /// `A` the antisymmetric part of an axle's deflection, `δ = S ± A`, so the sums
+    /// of squares are `2(S² + A²)`, the peak is `|S| + |A|`, and the antisymmetric
+    /// parts cancel in the heave force.
+    #[inline(always)]
+    fn observe(&self, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
+        let (vs, va) = split_input(u);
+        let (c, a, b) = (geo.arms[0].0, geo.arms[0].1, -geo.arms[2].1);
+        let (s, q) = (&self.s, &self.a);
+        let mut st = Step {
+            accel: [0.0; LANES],
+            accel2: [0.0; LANES],
+            tire2: [0.0; LANES],
+            angle2: [0.0; LANES],
+            travel2: [0.0; LANES],
+            travel_abs: [0.0; LANES],
+            travel0: [0.0; 4],
+            roll: q[0],
+            pitch: s[1],
+        };
+        for l in 0..LANES {
+            let sf = s[2][l] - s[0][l] + a * s[1][l];
+            let sr = s[3][l] - s[0][l] - b * s[1][l];
+            let af = q[1][l] + c * q[0][l];
+            let ar = q[2][l] + c * q[0][l];
+            let sfd = s[6][l] - s[4][l] + a * s[5][l];
+            let srd = s[7][l] - s[4][l] - b * s[5][l];
+            let force = springs.stiffness[0][l] * sf
+                + springs.damping[0][l] * sfd
+                + springs.stiffness[2][l] * sr
+                + springs.damping[2][l] * srd;
+            st.accel[l] = 2.0 * force * geo.inv_sprung_mass;
+            st.accel2[l] = st.accel[l] * st.accel[l];
+            let (p0, p1, p2, p3) = (
+                s[2][l] - vs[0],
+                q[1][l] - va[0],
+                s[3][l] - vs[1],
+                q[2][l] - va[1],
+            );
+            st.tire2[l] = 2.0 * (p0 * p0 + p1 * p1 + p2 * p2 + p3 * p3);
+            st.travel2[l] = 2.0 * (sf * sf + af * af + sr * sr + ar * ar);
+            st.travel_abs[l] = (sf.abs() + af.abs()).max(sr.abs() + ar.abs());
+            st.angle2[l] = q[0][l] * q[0][l] + s[1][l] * s[1][l];
+            if l == 0 {
+                st.travel0 = [sf + af, sf - af, sr - ar, sr + ar];
+            }
+        }
+        st
+    }
+
     #[inline(always)]
     fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) {
         let ((s0, a0), (s1, a1)) = (split_input(u0), split_input(u1));
@@ -287,6 +342,8 @@ struct Step {
     travel2: Lanes,
     travel_abs: Lanes,
     travel0: [f64; 4],
+    roll: Lanes,
+    pitch: Lanes,
 }
 
 /// The outputs at one sample: accelerations, deflections and their squares.
@@ -300,6 +357,8 @@ fn observe(springs: &Springs, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INP
         travel2: [0.0; LANES],
         travel_abs: [0.0; LANES],
         travel0: [0.0; 4],
+        roll: x[ROLL],
+        pitch: x[PITCH],
     };
     for (wheel, &(s, lv)) in geo.arms.iter().enumerate() {
         let mut delta: Lanes = [0.0; LANES];
@@ -375,8 +434,7 @@ fn kernel<const WK: bool, S: Stepper>(
         if k > 0 {
             stepper.advance(&inputs[k - 1], &inputs[k]);
         }
-        let x = stepper.physical();
-        let st = observe(springs, geo, &x, &inputs[k]);
+        let st = stepper.observe(springs, geo, &inputs[k]);
         let wk2 = if WK {
             let f = wk.expect("the kernel is asked for Wk only with a filter");
             let y = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &st.accel);
@@ -393,8 +451,8 @@ fn kernel<const WK: bool, S: Stepper>(
             sums.wk2[l] += wk2[l];
         }
         lanes_abs_max(&mut sums.max_travel, &st.travel_abs);
-        lanes_abs_max(&mut sums.max_roll, &x[ROLL]);
-        lanes_abs_max(&mut sums.max_pitch, &x[PITCH]);
+        lanes_abs_max(&mut sums.max_roll, &st.roll);
+        lanes_abs_max(&mut sums.max_pitch, &st.pitch);
         if k == 0 || k + 1 == n {
             ends[(k != 0) as usize] = Sums {
                 accel2: st.accel2,
@@ -406,6 +464,7 @@ fn kernel<const WK: bool, S: Stepper>(
             };
         }
         if let Some(t) = trace.as_deref_mut() {
+            let x = stepper.physical();
             t.push(StepOut {
                 x: std::array::from_fn(|i| x[i][0]),
                 accel: st.accel[0],
