@@ -100,3 +100,31 @@ fn discretise_one_design() -> suspension_lab::model::discrete::Discrete {
         0.001,
     )
 }
+
+/// One NSGA-II generation's evaluations on the paper's road: 150 front/rear
+/// designs spread over the bounds, on this thread.
+#[divan::bench]
+fn population_of_150_on_paper_road(bencher: Bencher) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let exp = suspension_lab::spec::Experiment::load(&dir.join("paper.yaml"), &[]).unwrap();
+    let v = &exp.variants[0];
+    let inputs = suspension_lab::runner::RoadCache::default()
+        .inputs(&exp, v)
+        .unwrap();
+    let sim = Simulator::new(v.spec.vehicle, v.spec.simulation.dt, &inputs[0].u, false);
+    let d: Vec<Suspension> = (0..150)
+        .map(|i| {
+            let f = (i as f64 * 0.618_033_988_75).fract();
+            let g = (i as f64 * 0.754_877_666_25).fract();
+            Suspension::front_rear(
+                20_000.0 + 40_000.0 * f,
+                20_000.0 + 40_000.0 * g,
+                1_000.0 + 4_000.0 * g,
+                1_000.0 + 4_000.0 * f,
+            )
+        })
+        .collect();
+    bencher
+        .counter(divan::counter::ItemsCount::new(150usize))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}

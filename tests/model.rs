@@ -62,6 +62,7 @@ fn paper_road(tracks: Tracks, bump_track: Track) -> RoadSpec {
                 tracks,
                 taper: 5.0,
                 terms: 1000,
+                band: [0.011, 2.83],
             }),
             Segment::Flat { length: 10.0 },
             Segment::Bump {

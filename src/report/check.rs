@@ -36,7 +36,7 @@ pub struct CheckOutcome {
 /// tight for the model alone, looser for what an optimiser found.
 fn default_tolerance(key: &str) -> f64 {
     if key.ends_with("hypervolume") {
-        0.02
+        0.005
     } else if key.split('.').count() == 3 {
         0.05
     } else {
@@ -57,35 +57,41 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
             .designs
             .as_ref()
             .ok_or_else(|| Error::input(&res.dir, None, "designs.parquet is missing"))?;
-        let vrows = rows_where(d, &[("variant", &main.name)]);
-        for road in distinct(d, "road", &vrows) {
-            let b = rows_where(
-                d,
-                &[
-                    ("variant", &main.name),
-                    ("road", &road),
-                    ("design", "baseline"),
-                ],
-            );
-            for name in distinct(
-                d,
-                "design",
-                &rows_where(d, &[("variant", &main.name), ("road", &road)]),
-            ) {
-                if name == "baseline" {
+        let mut seen = std::collections::BTreeSet::new();
+        for v in &exp.variants {
+            let vrows = rows_where(d, &[("variant", &v.name)]);
+            for road in distinct(d, "road", &vrows) {
+                if !seen.insert(road.clone()) {
                     continue;
                 }
-                let q = rows_where(
+                let b = rows_where(
                     d,
-                    &[("variant", &main.name), ("road", &road), ("design", &name)],
+                    &[
+                        ("variant", &v.name),
+                        ("road", &road),
+                        ("design", "baseline"),
+                    ],
                 );
-                if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
-                    for m in &main.spec.objectives {
-                        let c = d.f64(m.name()).expect("metric column");
-                        out.insert(
-                            format!("{road}.{name}.{}_improvement", m.name()),
-                            improvement(c[b], c[q]),
-                        );
+                for name in distinct(
+                    d,
+                    "design",
+                    &rows_where(d, &[("variant", &v.name), ("road", &road)]),
+                ) {
+                    if name == "baseline" {
+                        continue;
+                    }
+                    let q = rows_where(
+                        d,
+                        &[("variant", &v.name), ("road", &road), ("design", &name)],
+                    );
+                    if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
+                        for m in &main.spec.objectives {
+                            let c = d.f64(m.name()).expect("metric column");
+                            out.insert(
+                                format!("{road}.{name}.{}_improvement", m.name()),
+                                improvement(c[b], c[q]),
+                            );
+                        }
                     }
                 }
             }

@@ -228,9 +228,22 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         )
     })?;
     let sel = &res.selected;
-    let main_rows = rows_where(sel, &[("variant", &main.name)]);
-    let roads = distinct(sel, "road", &main_rows);
-    let algorithms = distinct(sel, "algorithm", &main_rows);
+    // Every road set of the experiment, each with the first variant that runs it.
+    let mut pairs: Vec<(String, String)> = Vec::new();
+    for v in &exp.variants {
+        for r in distinct(sel, "road", &rows_where(sel, &[("variant", &v.name)])) {
+            if !pairs.iter().any(|p| p.0 == r) {
+                pairs.push((r, v.name.clone()));
+            }
+        }
+    }
+    let algorithms_of = |vname: &str, road: &str| {
+        distinct(
+            sel,
+            "algorithm",
+            &rows_where(sel, &[("variant", vname), ("road", road)]),
+        )
+    };
     let named: Vec<String> = main
         .spec
         .named_designs(&exp.path)?
@@ -257,11 +270,12 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
 
     let _ = writeln!(out, "## Summary\n");
     let mut summary = String::new();
-    for road in &roads {
+    for (road, vname) in &pairs {
+        let algorithms = algorithms_of(vname, road);
         let drow = |d: &str| {
             rows_where(
                 designs,
-                &[("variant", &main.name), ("road", road), ("design", d)],
+                &[("variant", vname.as_str()), ("road", road), ("design", d)],
             )
             .first()
             .copied()
@@ -300,7 +314,11 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         for a in &algorithms {
             let r = rows_where(
                 sel,
-                &[("variant", &main.name), ("road", road), ("algorithm", a)],
+                &[
+                    ("variant", vname.as_str()),
+                    ("road", road),
+                    ("algorithm", a),
+                ],
             );
             let parts: Vec<String> = objectives
                 .iter()
@@ -328,12 +346,13 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
         "Improvements are (baseline − design)/baseline, the paper's sign: positive is better.\n"
     );
 
-    for road in &roads {
-        let _ = writeln!(out, "## Table 1 — road `{road}`\n");
+    for (road, vname) in &pairs {
+        let algorithms = algorithms_of(vname, road);
+        let _ = writeln!(out, "## Table 1 — road `{road}` (variant `{vname}`)\n");
         let drow = |d: &str| {
             rows_where(
                 designs,
-                &[("variant", &main.name), ("road", road), ("design", d)],
+                &[("variant", vname.as_str()), ("road", road), ("design", d)],
             )
             .first()
             .copied()
@@ -370,7 +389,11 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
             for a in &algorithms {
                 let r = rows_where(
                     sel,
-                    &[("variant", &main.name), ("road", road), ("algorithm", a)],
+                    &[
+                        ("variant", vname.as_str()),
+                        ("road", road),
+                        ("algorithm", a),
+                    ],
                 );
                 let (mv, sd) = mean_sd(&values(sel, name, &r));
                 let (mi, si) = mean_sd(&values(sel, &format!("{name}_improvement"), &r));
@@ -471,33 +494,40 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
 
     // Figures.
     let _ = writeln!(out, "## Figures\n");
-    let fig_road = main
+    let fig = main
         .spec
         .report
         .road
-        .clone()
-        .or_else(|| roads.first().cloned());
-    if let (Some(ts), Some(road)) = (&res.timeseries, fig_road) {
-        let labels = {
-            let mut l = vec!["baseline".to_string()];
-            l.extend(paper_design.iter().cloned());
-            l.extend(
-                algorithms
-                    .iter()
-                    .take(1)
-                    .map(|a| format!("{}/{a}", main.name)),
-            );
-            l
-        };
+        .as_ref()
+        .and_then(|r| pairs.iter().find(|p| &p.0 == r))
+        .or(pairs.first())
+        .cloned();
+    if let (Some(ts), Some((road, vname))) = (&res.timeseries, fig) {
+        let mut labels = vec!["baseline".to_string()];
+        labels.extend(paper_design.iter().cloned());
+        labels.extend(
+            algorithms_of(&vname, &road)
+                .iter()
+                .take(1)
+                .map(|a| format!("{vname}/{a}")),
+        );
         time_figures(ts, &road, &labels, main.spec.report.detail, dir, &mut out)?;
     }
-    for road in &roads {
-        pareto_figure(exp, res, road, paper_design.as_deref(), dir, &mut out)?;
-        convergence_figure(res, &main.name, road, dir, &mut out)?;
+    for (road, vname) in &pairs {
+        pareto_figure(
+            exp,
+            res,
+            vname,
+            road,
+            paper_design.as_deref(),
+            dir,
+            &mut out,
+        )?;
+        convergence_figure(res, vname, road, dir, &mut out)?;
     }
     ablation_figure(res, dir, &mut out)?;
 
-    reading(exp, res, &roads, paper_design.as_deref(), &mut out);
+    reading(exp, res, &pairs, paper_design.as_deref(), &mut out);
     Ok(out)
 }
 
@@ -777,6 +807,7 @@ fn time_figures(
 fn pareto_figure(
     exp: &Experiment,
     res: &Results,
+    variant: &str,
     road: &str,
     paper_design: Option<&str>,
     dir: &Path,
@@ -806,11 +837,11 @@ fn pareto_figure(
     for a in distinct(
         &res.fronts,
         "algorithm",
-        &rows_where(&res.fronts, &[("variant", &main.name), ("road", road)]),
+        &rows_where(&res.fronts, &[("variant", variant), ("road", road)]),
     ) {
         let r = rows_where(
             &res.fronts,
-            &[("variant", &main.name), ("road", road), ("algorithm", &a)],
+            &[("variant", variant), ("road", road), ("algorithm", &a)],
         );
         let r: Vec<usize> = r
             .into_iter()
@@ -832,10 +863,7 @@ fn pareto_figure(
             .into_iter()
             .chain(paper_design.map(|p| (p, Marker::Ring, palette::PAPER)))
         {
-            let r = rows_where(
-                d,
-                &[("variant", &main.name), ("road", road), ("design", name)],
-            );
+            let r = rows_where(d, &[("variant", variant), ("road", road), ("design", name)]);
             sets.push(Points {
                 label: if name == "baseline" {
                     "baseline".into()
@@ -850,11 +878,7 @@ fn pareto_figure(
     }
     let r = rows_where(
         &res.selected,
-        &[
-            ("variant", &main.name),
-            ("road", road),
-            ("algorithm", "nsga2"),
-        ],
+        &[("variant", variant), ("road", road), ("algorithm", "nsga2")],
     );
     sets.push(Points {
         label: "NSGA-II selected (per seed)".into(),
@@ -958,7 +982,7 @@ fn ablation_figure(res: &Results, dir: &Path, out: &mut String) -> Result<()> {
 fn reading(
     exp: &Experiment,
     res: &Results,
-    roads: &[String],
+    pairs: &[(String, String)],
     paper_design: Option<&str>,
     out: &mut String,
 ) {
@@ -968,16 +992,19 @@ fn reading(
     let mut reproduces = Vec::new();
     let mut fails = Vec::new();
     if let (Some(d), Some(p)) = (designs, paper_design) {
-        for road in roads {
+        for (road, vname) in pairs {
             let b = rows_where(
                 d,
                 &[
-                    ("variant", &main.name),
+                    ("variant", vname.as_str()),
                     ("road", road),
                     ("design", "baseline"),
                 ],
             );
-            let q = rows_where(d, &[("variant", &main.name), ("road", road), ("design", p)]);
+            let q = rows_where(
+                d,
+                &[("variant", vname.as_str()), ("road", road), ("design", p)],
+            );
             if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
                 let j1 = d
                     .f64("J1")
@@ -1006,15 +1033,15 @@ fn reading(
     if !fails.is_empty() {
         let _ = writeln!(
             out,
-            "- It does not on {}: its dampers (3 650 / 4 050 Ns/m against 1 500) are far firmer, and on a road with broad-band content above the body's resonance a firmer damper passes more of it to the body, so ride comfort J1 gets worse, not 19.7 % better.",
+            "- The paper's design does not improve every index on {}: its dampers (3 650 / 4 050 Ns/m against 1 500) are far firmer, and on a road with broad-band content above the body's resonance a firmer damper passes more of it to the body, so ride comfort J1 gets worse, not 19.7 % better.",
             fails.join(", ")
         );
     }
     let hv = final_hypervolumes(&res.generations);
-    for road in roads {
+    for (road, vname) in pairs {
         let get = |a: &str| {
             hv.iter()
-                .find(|h| h.0 == main.name && h.2 == a && &h.3 == road)
+                .find(|h| &h.0 == vname && h.2 == a && &h.3 == road)
                 .map(|h| mean_sd(&h.4).0)
         };
         if let (Some(n), Some(w)) = (get("nsga2"), get("weighted_sum_ga")) {

@@ -1,0 +1,577 @@
+//! The command line end to end: `evaluate` against the independent reference,
+//! every bad input's error, and `run`/`report`/`check` on experiments/quick.yaml.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use assert_cmd::cargo::CommandCargoExt;
+use suspension_lab::optim::pareto::dominates;
+use suspension_lab::results::Table;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn bin(dir: &Path) -> Command {
+    let mut c = Command::cargo_bin("suspension-lab").unwrap();
+    c.current_dir(dir).env("CI", "1");
+    c
+}
+
+struct Out {
+    code: i32,
+    stdout: String,
+    stderr: String,
+}
+
+fn run(dir: &Path, args: &[&str]) -> Out {
+    let o = bin(dir).args(args).output().unwrap();
+    Out {
+        code: o.status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&o.stdout).into(),
+        stderr: String::from_utf8_lossy(&o.stderr).into(),
+    }
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+const REF_SPEC: &str = "name: ref\nroads:\n  - name: iso_c_left_bump\n    file: iso_c_left_bump.csv\ndesigns:\n  paper_optimized: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050}\n  soft: {front_stiffness: 22000, rear_stiffness: 25000, front_damping: 1200, rear_damping: 1300}\n  stiff: {front_stiffness: 58000, rear_stiffness: 52000, front_damping: 4800, rear_damping: 4500}\n";
+
+#[test]
+fn evaluate_json_agrees_with_the_independent_simulation() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        root().join("tests/data/iso_c_left_bump.csv"),
+        dir.path().join("iso_c_left_bump.csv"),
+    )
+    .unwrap();
+    let spec = write(dir.path(), "ref.yaml", REF_SPEC);
+    let out = run(dir.path(), &["evaluate", spec.to_str().unwrap(), "--json"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let expected: Vec<serde_json::Value> = serde_json::from_str(
+        &std::fs::read_to_string(root().join("tests/data/iso_c_left_bump.expected.json")).unwrap(),
+    )
+    .unwrap();
+    let lines: Vec<serde_json::Value> = out
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len(), 4);
+    for e in &expected {
+        let got = lines
+            .iter()
+            .find(|l| l["design"] == e["design"])
+            .expect("every design printed");
+        assert_eq!(got["road"], "iso_c_left_bump");
+        assert_eq!(got["feasible"], true);
+        for k in [
+            "J1",
+            "J2",
+            "J3",
+            "max_suspension_travel",
+            "max_roll",
+            "max_pitch",
+        ] {
+            let (g, w) = (got[k].as_f64().unwrap(), e[k].as_f64().unwrap());
+            assert!(
+                (g / w - 1.0).abs() < 0.005,
+                "{} {k}: {g} vs {w}",
+                e["design"]
+            );
+        }
+    }
+    // The same through the readable table, and with a bare spec path the tool runs.
+    let out = run(dir.path(), &["evaluate", spec.to_str().unwrap()]);
+    assert!(
+        out.stdout.contains("paper_optimized") && out.stdout.contains("J1"),
+        "{}",
+        out.stdout
+    );
+}
+
+#[test]
+fn every_bad_input_gets_a_clear_error_and_no_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "good.csv", "x,left,right\n0,0,0\n300,0,0\n");
+    write(d, "short.csv", "x,left,right\n0,0,0\n100,0,0\n");
+    write(d, "text.csv", "x,left,right\n0,0,0\n1,zero,0\n300,0,0\n");
+    write(
+        d,
+        "backwards.csv",
+        "x,left,right\n0,0,0\n5,0,0\n4,0,0\n300,0,0\n",
+    );
+    let road = |f: &str| format!("name: t\nroads:\n  - name: r\n    file: {f}\n");
+    let cases: Vec<(String, &[&str])> = vec![
+        ("name: t\nroads: [\n".into(), &["line 2", "bad.yaml"]),
+        (format!("{}vehicel: {{speed: 3}}\n", road("good.csv")), &["unknown field `vehicel`", "line 5"]),
+        ("roads: []\n".into(), &["missing field `name`"]),
+        (format!("{}vehicle: {{sprung_mass: 0}}\n", road("good.csv")), &["vehicle.sprung_mass", "positive"]),
+        (format!("{}vehicle: {{unsprung_mass: -40}}\n", road("good.csv")), &["vehicle.unsprung_mass"]),
+        (format!("{}vehicle: {{speed: .nan}}\n", road("good.csv")), &["vehicle.speed"]),
+        (format!("{}vehicle: {{tire_stiffness: .inf}}\n", road("good.csv")), &["vehicle.tire_stiffness"]),
+        (format!("{}simulation: {{dt: 0}}\n", road("good.csv")), &["simulation.dt"]),
+        (format!("{}simulation: {{duration: -1}}\n", road("good.csv")), &["simulation.duration"]),
+        (format!("{}simulation: {{duration: 1, dt: 2}}\n", road("good.csv")), &["no longer than the duration"]),
+        (format!("{}designs: {{x: {{front_stiffness: 0, rear_stiffness: 1, front_damping: 1, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x", "stiffness"]),
+        (format!("{}designs: {{x: {{front_stiffness: 1, rear_stiffness: 1, front_damping: -5, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x", "damping"]),
+        (road("missing.csv"), &["missing.csv", "No such file"]),
+        (road("short.csv"), &["short.csv", "100.000 m long", "225.000 m"]),
+        (road("text.csv"), &["text.csv", "line 3, column `left`", "`zero`"]),
+        (road("backwards.csv"), &["backwards.csv", "line 4", "strictly increasing"]),
+    ];
+    for (text, needles) in cases {
+        let spec = write(d, "bad.yaml", &text);
+        let out = run(d, &["evaluate", spec.to_str().unwrap(), "--json"]);
+        assert_ne!(out.code, 0, "{text}: should fail");
+        assert!(
+            !out.stderr.contains("panicked") && !out.stderr.contains("RUST_BACKTRACE"),
+            "{text}: {}",
+            out.stderr
+        );
+        assert!(
+            out.stdout.is_empty(),
+            "{text}: no partial output, got {}",
+            out.stdout
+        );
+        assert_eq!(
+            out.stderr.lines().count(),
+            1,
+            "{text}: one line, got {}",
+            out.stderr
+        );
+        for n in needles {
+            assert!(
+                out.stderr.contains(n),
+                "{text}: expected `{n}` in {}",
+                out.stderr
+            );
+        }
+    }
+    // A spec file that does not exist.
+    let out = run(d, &["run", "nowhere.yaml"]);
+    assert_eq!(out.code, 2);
+    assert!(out.stderr.contains("nowhere.yaml"), "{}", out.stderr);
+}
+
+fn quick(dir: &Path) -> PathBuf {
+    let spec = dir.join("quick.yaml");
+    std::fs::copy(root().join("experiments/quick.yaml"), &spec).unwrap();
+    std::fs::copy(
+        root().join("experiments/quick.expected.yaml"),
+        dir.join("quick.expected.yaml"),
+    )
+    .unwrap();
+    spec
+}
+
+fn parquet_files(dir: &Path) -> Vec<(String, Table)> {
+    let mut out = Vec::new();
+    for f in ["fronts", "generations", "selected", "timeseries", "designs"] {
+        out.push((
+            f.to_string(),
+            Table::read_parquet(&dir.join(format!("{f}.parquet"))).unwrap(),
+        ));
+    }
+    out
+}
+
+#[test]
+fn quick_runs_end_to_end_with_documented_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    let first = run(d, &[s]);
+    assert_eq!(first.code, 0, "{}", first.stderr);
+    let res = d.join("results/quick");
+    for f in [
+        "fronts.parquet",
+        "generations.parquet",
+        "selected.parquet",
+        "timeseries.parquet",
+        "designs.parquet",
+        "manifest.json",
+    ] {
+        assert!(res.join(f).exists(), "{f} missing");
+    }
+    let fronts = Table::read_parquet(&res.join("fronts.parquet")).unwrap();
+    for col in [
+        "variant",
+        "grouping",
+        "algorithm",
+        "road",
+        "seed",
+        "J1",
+        "J2",
+        "J3",
+        "feasible",
+    ] {
+        assert!(
+            fronts.names().contains(&col),
+            "fronts.parquet lacks {col}: {:?}",
+            fronts.names()
+        );
+    }
+    assert!(
+        fronts.i64("seed").is_some()
+            && fronts.bool("feasible").is_some()
+            && fronts.str("algorithm").is_some()
+    );
+    let gens = Table::read_parquet(&res.join("generations.parquet")).unwrap();
+    for col in [
+        "algorithm",
+        "seed",
+        "road",
+        "generation",
+        "evaluations",
+        "hypervolume",
+    ] {
+        assert!(
+            gens.names().contains(&col),
+            "generations.parquet lacks {col}"
+        );
+    }
+    assert!(gens.i64("evaluations").is_some() && gens.f64("hypervolume").is_some());
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("manifest.json")).unwrap()).unwrap();
+    for k in [
+        "spec_hash",
+        "crate_version",
+        "git_commit",
+        "git_dirty",
+        "started",
+        "finished",
+        "resolved",
+        "threads",
+        "cores",
+    ] {
+        assert!(manifest.get(k).is_some(), "manifest lacks {k}");
+    }
+
+    // Every front point: within bounds, feasible, mutually non-dominated in its run.
+    let (v, a, r, seed) = (
+        fronts.str("variant").unwrap(),
+        fronts.str("algorithm").unwrap(),
+        fronts.str("road").unwrap(),
+        fronts.i64("seed").unwrap(),
+    );
+    let feasible = fronts.bool("feasible").unwrap();
+    let objs: Vec<[f64; 3]> = (0..fronts.height())
+        .map(|i| {
+            [
+                fronts.f64("J1").unwrap()[i],
+                fronts.f64("J2").unwrap()[i],
+                fronts.f64("J3").unwrap()[i],
+            ]
+        })
+        .collect();
+    for i in 0..fronts.height() {
+        assert!(feasible[i], "front point {i} infeasible");
+        for name in fronts.names() {
+            let Some(x) = fronts.f64(name).map(|c| c[i]) else {
+                continue;
+            };
+            if name.contains("stiffness") && x.is_finite() {
+                assert!((20_000.0..=60_000.0).contains(&x), "{name} = {x}");
+            }
+            if name.contains("damping") && x.is_finite() {
+                assert!((1_000.0..=5_000.0).contains(&x), "{name} = {x}");
+            }
+        }
+        for j in 0..fronts.height() {
+            if (&v[i], &a[i], &r[i], seed[i]) == (&v[j], &a[j], &r[j], seed[j]) {
+                assert!(
+                    !dominates(&objs[j], &objs[i]),
+                    "point {j} dominates {i} in the same run"
+                );
+            }
+        }
+    }
+    // The selected design is the balanced rule's choice among its run's front.
+    let sel = Table::read_parquet(&res.join("selected.parquet")).unwrap();
+    let designs = Table::read_parquet(&res.join("designs.parquet")).unwrap();
+    for k in 0..sel.height() {
+        let key = (
+            &sel.str("variant").unwrap()[k],
+            &sel.str("algorithm").unwrap()[k],
+            &sel.str("road").unwrap()[k],
+            sel.i64("seed").unwrap()[k],
+        );
+        let base = (0..designs.height())
+            .find(|&i| {
+                &designs.str("variant").unwrap()[i] == key.0
+                    && &designs.str("road").unwrap()[i] == key.2
+                    && designs.str("design").unwrap()[i] == "baseline"
+            })
+            .unwrap();
+        let b: Vec<f64> = ["J1", "J2", "J3"]
+            .iter()
+            .map(|m| designs.f64(m).unwrap()[base])
+            .collect();
+        let score = |o: &[f64]| {
+            (0..3)
+                .map(|m| (b[m] - o[m]) / b[m])
+                .fold(f64::INFINITY, f64::min)
+        };
+        let run_points: Vec<usize> = (0..fronts.height())
+            .filter(|&i| (&v[i], &a[i], &r[i], seed[i]) == key)
+            .collect();
+        let best = run_points
+            .iter()
+            .map(|&i| score(&objs[i]))
+            .fold(f64::NEG_INFINITY, f64::max);
+        let chosen = [
+            sel.f64("J1").unwrap()[k],
+            sel.f64("J2").unwrap()[k],
+            sel.f64("J3").unwrap()[k],
+        ];
+        assert!(
+            (score(&chosen) - best).abs() < 1e-12,
+            "{key:?}: selected score {} but best {best}",
+            score(&chosen)
+        );
+    }
+
+    // The same command again returns at once; --force recomputes.
+    let again = run(d, &[s]);
+    assert!(again.stderr.contains("up to date"), "{}", again.stderr);
+    let forced = run(d, &["run", s, "--force"]);
+    assert!(forced.stderr.contains("runs in"), "{}", forced.stderr);
+
+    // --set changes what the run says.
+    let set = run(
+        d,
+        &[
+            "run",
+            s,
+            "--set",
+            "seeds=[7]",
+            "--set",
+            "variants.front_rear.algorithms=[{nsga2: {population: 12, generations: 3}}]",
+        ],
+    );
+    assert_eq!(set.code, 0, "{}", set.stderr);
+    let g = Table::read_parquet(&res.join("generations.parquet")).unwrap();
+    assert!(g.i64("seed").unwrap().iter().all(|&s| s == 7));
+    let rows = (0..g.height())
+        .filter(|&i| g.str("variant").unwrap()[i] == "front_rear")
+        .count();
+    assert_eq!(rows, 4, "3 generations + the initial population");
+
+    // report and check on fresh results.
+    run(d, &["run", s, "--force"]);
+    let rep = run(d, &["report", s]);
+    assert_eq!(rep.code, 0, "{}", rep.stderr);
+    let chk = run(d, &["check", s]);
+    assert_eq!(chk.code, 0, "{}{}", chk.stdout, chk.stderr);
+    assert!(chk.stdout.contains("within tolerance"), "{}", chk.stdout);
+}
+
+#[test]
+fn results_are_identical_on_one_and_two_threads() {
+    let dirs: Vec<tempfile::TempDir> = (0..2).map(|_| tempfile::tempdir().unwrap()).collect();
+    for (threads, dir) in ["1", "2"].iter().zip(&dirs) {
+        let spec = quick(dir.path());
+        let o = bin(dir.path())
+            .env("RAYON_NUM_THREADS", threads)
+            .args([spec.to_str().unwrap(), "--quiet"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let a = parquet_files(&dirs[0].path().join("results/quick"));
+    let b = parquet_files(&dirs[1].path().join("results/quick"));
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        // NaN != NaN, so compare through the bits.
+        assert_eq!(
+            format!("{x:?}"),
+            format!("{y:?}"),
+            "{name}.parquet differs between 1 and 2 threads"
+        );
+    }
+    let m: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dirs[0].path().join("results/quick/manifest.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(m["threads"], 1);
+}
+
+#[test]
+fn every_instruction_set_gives_the_same_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(
+        root().join("tests/data/iso_c_left_bump.csv"),
+        dir.path().join("iso_c_left_bump.csv"),
+    )
+    .unwrap();
+    let spec = write(dir.path(), "ref.yaml", &format!("{REF_SPEC}  odd: {{stiffness_1: 30000, stiffness_2: 31000, stiffness_3: 40000, stiffness_4: 41000, damping_1: 2000, damping_2: 2100, damping_3: 2200, damping_4: 2300}}\n"));
+    let outs: Vec<String> = ["avx512", "avx2", "portable"]
+        .iter()
+        .map(|isa| {
+            let o = bin(dir.path())
+                .env("SUSPENSION_LAB_ISA", isa)
+                .args(["evaluate", spec.to_str().unwrap(), "--json"])
+                .output()
+                .unwrap();
+            assert!(o.status.success());
+            String::from_utf8(o.stdout).unwrap()
+        })
+        .collect();
+    assert_eq!(outs[0], outs[1]);
+    assert_eq!(outs[0], outs[2]);
+}
+
+#[test]
+fn an_interrupted_run_leaves_the_previous_results_intact() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s]).code, 0);
+    let res = d.join("results/quick");
+    let before: Vec<(PathBuf, Vec<u8>)> = std::fs::read_dir(&res)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .map(|p| (p.clone(), std::fs::read(&p).unwrap()))
+        .collect();
+    // A long run, stopped with Ctrl-C (SIGINT) part way.
+    let mut child = bin(d)
+        .args([
+            "run",
+            s,
+            "--force",
+            "--set",
+            "algorithms.0.nsga2.generations=100000",
+        ])
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "interrupted runs exit 130");
+    for (p, bytes) in &before {
+        assert_eq!(&std::fs::read(p).unwrap(), bytes, "{} changed", p.display());
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(d.join("results"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        leftovers,
+        vec![std::ffi::OsString::from("quick")],
+        "no staging folder left behind"
+    );
+}
+
+#[test]
+fn report_is_byte_identical_and_its_figures_are_real_pictures() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s]).code, 0);
+    let md = std::fs::read(d.join("reports/quick/report.md")).unwrap();
+    assert_eq!(run(d, &["report", s]).code, 0);
+    assert_eq!(
+        std::fs::read(d.join("reports/quick/report.md")).unwrap(),
+        md,
+        "same results, same report.md"
+    );
+    let text = String::from_utf8(md).unwrap();
+    for needle in [
+        "Table 1",
+        "paper: improvement",
+        "+19.7 %",
+        "Ablation",
+        "Reading",
+        "ambiguities",
+    ] {
+        assert!(text.contains(needle), "report.md lacks {needle}");
+    }
+    let mut figures = 0;
+    for e in std::fs::read_dir(d.join("reports/quick")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "png") {
+            figures += 1;
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            assert!(
+                text.contains(&format!("({name})")),
+                "{name} is not embedded in report.md"
+            );
+            let decoder = png::Decoder::new(std::fs::File::open(&p).unwrap());
+            let mut reader = decoder.read_info().unwrap();
+            let mut buf = vec![0; reader.output_buffer_size()];
+            let info = reader.next_frame(&mut buf).unwrap();
+            assert_eq!((info.width, info.height), (1200, 800), "{name}");
+            let px = &buf[..info.buffer_size()];
+            let non_white = px.chunks(3).filter(|c| c.iter().any(|&v| v < 200)).count();
+            assert!(
+                non_white > 5_000,
+                "{name} is nearly blank ({non_white} dark pixels)"
+            );
+        }
+    }
+    assert!(
+        figures >= 7,
+        "expected figures 3–5, attitude, Pareto, convergence and ablation; found {figures}"
+    );
+}
+
+#[test]
+fn check_fails_when_a_figure_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s]).code, 0);
+    assert_eq!(run(d, &["check", s]).code, 0);
+    let exp = std::fs::read_to_string(d.join("quick.expected.yaml")).unwrap();
+    // Move one improvement by 5 percentage points.
+    let line = exp
+        .lines()
+        .find(|l| l.contains("paper_optimized.J1_improvement"))
+        .unwrap()
+        .to_string();
+    let value: f64 = line
+        .split("value: ")
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let moved = line.replace(
+        &format!(
+            "value: {}",
+            line.split("value: ")
+                .nth(1)
+                .unwrap()
+                .split(',')
+                .next()
+                .unwrap()
+                .trim()
+        ),
+        &format!("value: {}", value + 5.0),
+    );
+    std::fs::write(d.join("quick.expected.yaml"), exp.replace(&line, &moved)).unwrap();
+    let out = run(d, &["check", s]);
+    assert_eq!(out.code, 1, "{}", out.stdout);
+    let key = line.split(':').next().unwrap();
+    assert!(
+        out.stdout.contains("DRIFTED") && out.stderr.contains(key),
+        "{}\n{}",
+        out.stdout,
+        out.stderr
+    );
+}
