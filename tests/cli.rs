@@ -108,7 +108,7 @@ fn every_bad_input_gets_a_clear_error_and_no_panic() {
     );
     let road = |f: &str| format!("name: t\nroads:\n  - name: r\n    file: {f}\n");
     let cases: Vec<(String, &[&str])> = vec![
-        ("name: t\nroads: [\n".into(), &["line 2", "bad.yaml"]),
+        ("name: t\nroads: [\n".into(), &["line 3 column 1", "bad.yaml"]),
         (format!("{}vehicel: {{speed: 3}}\n", road("good.csv")), &["unknown field `vehicel`", "line 5"]),
         ("roads: []\n".into(), &["missing field `name`"]),
         (format!("{}vehicle: {{sprung_mass: 0}}\n", road("good.csv")), &["vehicle.sprung_mass", "positive"]),
