@@ -7,6 +7,8 @@
 //! results are written as Parquet ([`results`]) and read back for reports and
 //! drift checks ([`report`]).
 
+#![deny(missing_docs)]
+
 pub mod error;
 pub mod model;
 pub mod report;

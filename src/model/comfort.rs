@@ -1,6 +1,9 @@
 //! ISO 2631-1 frequency weighting Wk for vertical whole-body vibration, as a
 //! continuous-time filter discretised exactly like the car.
 
+// Matrix loops index rows and columns of several arrays together.
+#![allow(clippy::needless_range_loop)]
+
 use nalgebra::DMatrix;
 
 use super::discrete::first_order_hold;

@@ -76,7 +76,7 @@ mod tests {
         let got = phi[(0, 0)] * x0 + g0[(0, 0)] * u0 + g1[(0, 0)] * u1;
         // x(t) = e^{-t} x0 + ∫ e^{-(t-s)} (u0 + (u1-u0) s/dt) ds
         let slope = (u1 - u0) / dt;
-        let e = (-dt as f64).exp();
+        let e = (-dt).exp();
         let exact = e * x0 + u0 * (1.0 - e) + slope * (dt - 1.0 + e);
         assert!((got - exact).abs() < 1e-14, "{got} vs {exact}");
     }

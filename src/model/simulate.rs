@@ -7,6 +7,10 @@
 //! not depend on which lane or batch it ran in, on the instruction set the
 //! dispatcher picks, or on the number of threads.
 
+// Lane loops (`for l in 0..LANES`) index several arrays at once on purpose:
+// that is the shape LLVM turns into one vector instruction per line.
+#![allow(clippy::needless_range_loop)]
+
 use super::comfort::{WkFilter, WK_ORDER};
 use super::discrete::{is_symmetric, Discrete, Split, ANTI, SYM};
 use super::metrics::Metrics;

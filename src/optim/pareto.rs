@@ -74,6 +74,7 @@ pub fn sort_fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
 }
 
 /// Crowding distance of each member of one front (infinite at the extremes).
+#[allow(clippy::needless_range_loop)] // objective k indexes every member's vector
 pub fn crowding_distance(objectives: &[&[f64]]) -> Vec<f64> {
     let n = objectives.len();
     let mut d = vec![0.0; n];

@@ -83,6 +83,9 @@ pub struct Line<'a> {
     pub faint: bool,
 }
 
+/// A shaded band: its colour and `(x, low, high)` points.
+pub type Band = (RGBColor, Vec<(f64, f64, f64)>);
+
 /// One panel of line plots.
 pub struct Panel<'a> {
     /// Panel title.
@@ -96,7 +99,7 @@ pub struct Panel<'a> {
     /// X range; the data's if `None`.
     pub x_range: Option<(f64, f64)>,
     /// Shaded bands `(x, low, high)` with their colour, drawn under the lines.
-    pub bands: Vec<(RGBColor, Vec<(f64, f64, f64)>)>,
+    pub bands: Vec<Band>,
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -195,7 +198,7 @@ fn ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     let step = span / 8.0;
     let decimals = (-step.log10()).ceil().clamp(0.0, 10.0) as usize;
     move |v: &f64| {
-        if big >= 1e5 || big < 1e-3 {
+        if !(1e-3..1e5).contains(&big) {
             format!("{v:.1e}")
         } else if v.abs() < step * 1e-6 {
             "0".into()

@@ -582,12 +582,18 @@ fn ablation_table(exp: &Experiment, res: &Results, out: &mut String) {
     out.push('\n');
 }
 
+/// A run's identity apart from its seed: (variant, grouping, algorithm, road).
+type RunKey = (String, String, String, String);
+
+/// One algorithm's convergence: its name, the median line and the min–max band.
+type Curve = (String, Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
+
 /// Per (variant, grouping, algorithm, road): the final hypervolume of each seed
 /// and the evaluations of one run.
 pub fn final_hypervolumes(g: &Table) -> Vec<(String, String, String, String, Vec<f64>, i64)> {
-    let mut order: Vec<(String, String, String, String)> = Vec::new();
-    let mut finals: BTreeMap<(String, String, String, String), BTreeMap<i64, (i64, f64, i64)>> =
-        BTreeMap::new();
+    let mut order: Vec<RunKey> = Vec::new();
+    // Per run key, per seed: (last generation, its hypervolume, its evaluations).
+    let mut finals: BTreeMap<RunKey, BTreeMap<i64, (i64, f64, i64)>> = BTreeMap::new();
     let (Some(v), Some(gr), Some(a), Some(r), Some(seed), Some(gen), Some(hv), Some(ev)) = (
         g.str("variant"),
         g.str("grouping"),
@@ -908,7 +914,7 @@ fn convergence_figure(
     let g = &res.generations;
     let rows = rows_where(g, &[("variant", variant), ("road", road)]);
     let algs = distinct(g, "algorithm", &rows);
-    let mut data: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64, f64)>)> = Vec::new();
+    let mut data: Vec<Curve> = Vec::new();
     for a in &algs {
         let r = rows_where(g, &[("variant", variant), ("road", road), ("algorithm", a)]);
         let mut by_eval: BTreeMap<i64, Vec<f64>> = BTreeMap::new();
