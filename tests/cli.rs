@@ -153,6 +153,23 @@ fn every_bad_input_gets_a_clear_error_and_no_panic() {
             );
         }
     }
+    // A design that makes the simulation blow up is marked infeasible, with NaN
+    // (JSON null) metrics and a reason, and the other designs still run.
+    let spec = write(d, "blow.yaml", &format!("{}designs:\n  absurd: {{front_stiffness: 1.0e300, rear_stiffness: 1.0e300, front_damping: 1.0e300, rear_damping: 1.0}}\n", road("good.csv")));
+    let out = run(d, &["evaluate", spec.to_str().unwrap(), "--json"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let lines: Vec<serde_json::Value> = out
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines[0]["feasible"], true);
+    assert_eq!(lines[1]["feasible"], false);
+    assert!(lines[1]["J1"].is_null(), "{}", lines[1]);
+    assert!(lines[1]["infeasible_because"]
+        .as_str()
+        .unwrap()
+        .contains("non-finite"));
     // A spec file that does not exist.
     let out = run(d, &["run", "nowhere.yaml"]);
     assert_eq!(out.code, 2);

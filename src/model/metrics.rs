@@ -26,6 +26,33 @@ pub struct Metrics {
     pub finite: bool,
 }
 
+impl Metrics {
+    /// Every value NaN when the simulation diverged, so that a blown-up design can
+    /// never look good (a NaN sum would otherwise read as 0 after `max`).
+    pub fn or_nan_if_diverged(self) -> Metrics {
+        if self.finite {
+            self
+        } else {
+            Metrics::nan()
+        }
+    }
+
+    /// Metrics of a design that has none: every value NaN, not finite.
+    pub fn nan() -> Metrics {
+        Metrics {
+            j1: f64::NAN,
+            j2: f64::NAN,
+            j3: f64::NAN,
+            rms_suspension_travel: f64::NAN,
+            wk_accel: f64::NAN,
+            max_suspension_travel: f64::NAN,
+            max_roll: f64::NAN,
+            max_pitch: f64::NAN,
+            finite: false,
+        }
+    }
+}
+
 /// A metric that can be chosen as an objective or reported, by its spec name.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub enum Metric {

@@ -686,6 +686,7 @@ impl<'a> Simulator<'a> {
                     max_pitch: sums.max_pitch[l],
                     finite,
                 }
+                .or_nan_if_diverged()
             })
             .collect()
     }

@@ -706,7 +706,7 @@ impl Writer<'_> {
                         j,
                         &x,
                         &objectives,
-                        m.as_ref().or(Some(&nan_metrics())),
+                        m.as_ref().or(Some(&Metrics::nan())),
                         feasible,
                     );
                     for metric in CAR_METRICS {
@@ -838,20 +838,6 @@ impl Writer<'_> {
             }
         }
         rows.finish()
-    }
-}
-
-fn nan_metrics() -> Metrics {
-    Metrics {
-        j1: f64::NAN,
-        j2: f64::NAN,
-        j3: f64::NAN,
-        rms_suspension_travel: f64::NAN,
-        wk_accel: f64::NAN,
-        max_suspension_travel: f64::NAN,
-        max_roll: f64::NAN,
-        max_pitch: f64::NAN,
-        finite: false,
     }
 }
 
