@@ -52,6 +52,15 @@ pub fn color_of(label: &str) -> RGBColor {
     }
 }
 
+/// The marker of an algorithm's fronts: dots for NSGA-II, triangles otherwise.
+pub fn marker_of(algorithm: &str) -> Marker {
+    if algorithm == "nsga2" {
+        Marker::Dot
+    } else {
+        Marker::Triangle
+    }
+}
+
 fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {

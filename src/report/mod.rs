@@ -18,7 +18,7 @@ use crate::model::Metric;
 use crate::results::{Manifest, Staging, Table};
 use crate::runner::RunTiming;
 use crate::spec::{Experiment, ProblemKind};
-use figures::{color_of, palette, Line, Marker, Panel, Points};
+use figures::{color_of, marker_of, palette, Line, Marker, Panel, Points};
 
 /// Everything the runner wrote for one experiment.
 #[derive(Debug, Clone)]
@@ -856,11 +856,7 @@ fn pareto_figure(
         sets.push(Points {
             label: format!("{} fronts (all seeds)", pretty_algorithm(&a)),
             color: color_of(&a),
-            marker: if a == "nsga2" {
-                Marker::Dot
-            } else {
-                Marker::Triangle
-            },
+            marker: marker_of(&a),
             points: pts(&res.fronts, &r),
         });
     }
@@ -1139,11 +1135,7 @@ fn benchmark_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<Strin
             sets.push(Points {
                 label: format!("{} (first seed)", pretty_algorithm(&a)),
                 color: color_of(&a),
-                marker: if a == "nsga2" {
-                    Marker::Dot
-                } else {
-                    Marker::Triangle
-                },
+                marker: marker_of(&a),
                 points: pts,
             });
         }
