@@ -12,9 +12,8 @@ algorithms:
   - nsga2: {population: 100, generations: 250}
   - weighted_sum_ga: {population: 100, generations: 250}
 seeds: [1, 2, 3, 4, 5]
-hypervolume_reference: [1.1, 1.1]
 variants:
   zdt1: {}
   zdt2: {problem: zdt2}
   zdt3: {problem: zdt3}
-  dtlz2: {problem: dtlz2, hypervolume_reference: [1.1, 1.1, 1.1]}
+  dtlz2: {problem: dtlz2}

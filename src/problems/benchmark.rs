@@ -82,6 +82,38 @@ impl Benchmark {
         }
     }
 
+    /// The true front's hypervolume against the reference point 1.1 in every
+    /// objective: analytic for DTLZ2 (the cube less the unit-sphere orthant), and
+    /// by integrating the front's attainment staircase for ZDT.
+    pub fn true_hypervolume(&self) -> f64 {
+        match self.kind {
+            BenchmarkKind::Dtlz2 => {
+                let m = self.n_obj as i32;
+                // Volume of the positive orthant of the unit m-ball.
+                let ball = std::f64::consts::PI.powf(m as f64 / 2.0) / gamma_half_integer(m + 2);
+                1.1f64.powi(m) - ball / 2f64.powi(m)
+            }
+            _ => {
+                // ∫ (1.1 − g(f1)) df1 over [0, 1.1], g the running minimum of the
+                // front's f2 (the attainment staircase; ZDT3's front has gaps).
+                let n = 200_000;
+                let h = |f1: f64| match self.kind {
+                    BenchmarkKind::Zdt1 => 1.0 - f1.sqrt(),
+                    BenchmarkKind::Zdt2 => 1.0 - f1 * f1,
+                    _ => 1.0 - f1.sqrt() - f1 * (10.0 * std::f64::consts::PI * f1).sin(),
+                };
+                let dx = 1.0 / n as f64;
+                let mut g = f64::INFINITY;
+                let mut area = 0.0;
+                for i in 0..n {
+                    g = g.min(h((i as f64 + 0.5) * dx));
+                    area += (1.1 - g) * dx;
+                }
+                area + 0.1 * (1.1 - g)
+            }
+        }
+    }
+
     /// Points on the true Pareto front, about `n` of them, for IGD.
     pub fn true_front(&self, n: usize) -> Vec<Vec<f64>> {
         match self.kind {
@@ -119,6 +151,21 @@ impl Benchmark {
             }
         }
     }
+}
+
+/// Γ(k/2) for a positive integer k, exactly enough for ball volumes.
+fn gamma_half_integer(k: i32) -> f64 {
+    let mut g = if k % 2 == 0 {
+        1.0
+    } else {
+        std::f64::consts::PI.sqrt()
+    };
+    let mut x = if k % 2 == 0 { 1.0 } else { 0.5 };
+    while x < k as f64 / 2.0 - 1e-9 {
+        g *= x;
+        x += 1.0;
+    }
+    g
 }
 
 impl Problem for Benchmark {
@@ -172,6 +219,26 @@ mod tests {
         x[1] = 0.8;
         let f = p.objectives(&x);
         assert!((f.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn true_hypervolumes_are_the_published_values() {
+        for (kind, hv) in [
+            (BenchmarkKind::Zdt1, 0.8767),
+            (BenchmarkKind::Zdt2, 0.5433),
+            (BenchmarkKind::Zdt3, 1.3318),
+            (BenchmarkKind::Dtlz2, 0.8074),
+        ] {
+            let got = Benchmark::standard(kind).true_hypervolume();
+            assert!((got - hv).abs() < 2e-4, "{kind:?}: {got}");
+        }
+        // DTLZ2 with 2 objectives: the square less a quarter disc.
+        let b = Benchmark {
+            kind: BenchmarkKind::Dtlz2,
+            n_var: 11,
+            n_obj: 2,
+        };
+        assert!((b.true_hypervolume() - (1.21 - std::f64::consts::FRAC_PI_4)).abs() < 1e-12);
     }
 
     #[test]

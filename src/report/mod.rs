@@ -1082,8 +1082,7 @@ fn benchmark_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<Strin
             continue;
         };
         let tf = b.true_front(if b.n_obj > 2 { 400 } else { 500 });
-        let hv_true =
-            crate::optim::hypervolume::hypervolume(&b.true_front(2000), &vec![1.1; b.n_obj]);
+        let hv_true = b.true_hypervolume();
         let cols: Vec<String> = (1..=b.n_obj).map(|k| format!("f{k}")).collect();
         let mut sets = Vec::new();
         for a in distinct(
@@ -1154,7 +1153,7 @@ fn benchmark_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<Strin
             .map_err(|e| Error::io(dir.join(&conv), e))?;
         figs.push(conv);
     }
-    let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is computed from 2000 points of it.\n");
+    let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT.\n");
     ablation_table(exp, res, &mut out);
     let _ = writeln!(out, "## Figures\n");
     for f in figs {

@@ -607,6 +607,13 @@ fn merge(base: &mut Value, over: &Value) {
 
 /// Checks every value serde cannot: signs, ranges, consistency.
 fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
+    // The number of objectives the optimisers will see.
+    let n_obj = match spec.problem.benchmark() {
+        None => spec.objectives.len(),
+        Some(kind) => spec
+            .n_obj
+            .unwrap_or(crate::problems::Benchmark::standard(kind).n_obj),
+    };
     let err = |field: &str, msg: String| {
         let at = locate::locate(text, field)
             .map(|(l, c)| format!("{field} (line {l} column {c})"))
@@ -704,7 +711,7 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
     for (i, a) in spec.algorithms.iter().enumerate() {
         let r = match a {
             AlgorithmSpec::Nsga2(p) => p.validate(),
-            AlgorithmSpec::WeightedSumGa(p) => p.validate(spec.objectives.len()),
+            AlgorithmSpec::WeightedSumGa(p) => p.validate(n_obj),
         };
         if let Err(m) = r {
             return err(&format!("algorithms[{i}].{}", a.name()), m);
@@ -720,24 +727,24 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
         }
     }
     if let SelectionRule::Weights(w) = &spec.selection {
-        if w.len() != spec.objectives.len() || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
+        if w.len() != n_obj || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
             return err(
                 "selection.weights",
-                format!(
-                    "expected {} non-negative weights, one per objective",
-                    spec.objectives.len()
-                ),
+                format!("expected {} non-negative weights, one per objective", n_obj),
             );
         }
     }
+    if spec.problem != ProblemKind::FullCar && spec.hypervolume_reference.is_some() {
+        return err(
+            "hypervolume_reference",
+            "benchmark problems use the standard reference point, 1.1 in every objective".into(),
+        );
+    }
     if let Some(r) = &spec.hypervolume_reference {
-        if r.len() != spec.objectives.len() || r.iter().any(|v| !positive(*v)) {
+        if r.len() != n_obj || r.iter().any(|v| !positive(*v)) {
             return err(
                 "hypervolume_reference",
-                format!(
-                    "expected {} positive numbers, one per objective",
-                    spec.objectives.len()
-                ),
+                format!("expected {} positive numbers, one per objective", n_obj),
             );
         }
     }
