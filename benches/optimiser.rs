@@ -85,8 +85,8 @@ fn hypervolume_150_points_3d() -> f64 {
     let pts: Vec<Vec<f64>> = (0..150)
         .map(|i| {
             let (a, b) = (
-                (i as f64 * 0.618_034).fract() * 1.5708,
-                (i as f64 * 0.754_878).fract() * 1.5708,
+                (i as f64 * 0.618_034).fract() * std::f64::consts::FRAC_PI_2,
+                (i as f64 * 0.754_878).fract() * std::f64::consts::FRAC_PI_2,
             );
             vec![a.cos() * b.cos(), a.cos() * b.sin(), a.sin()]
         })

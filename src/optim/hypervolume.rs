@@ -39,6 +39,38 @@ fn slice(pts: &mut [Vec<f64>], reference: &[f64]) -> f64 {
             }
             area
         }
+        3 => {
+            // Sweep f3 upwards, keeping the 2-D non-dominated staircase of the
+            // points below (sorted by f1, so f2 falls): each level inserts one
+            // point and re-measures the staircase, O(n²) in all.
+            pts.sort_by(|a, b| a[2].total_cmp(&b[2]));
+            let mut stair: Vec<(f64, f64)> = Vec::new();
+            let mut vol = 0.0;
+            for i in 0..pts.len() {
+                let (x, y) = (pts[i][0], pts[i][1]);
+                if !stair.iter().any(|&(qx, qy)| qx <= x && qy <= y) {
+                    stair.retain(|&(qx, qy)| !(qx >= x && qy >= y));
+                    let at = stair.partition_point(|&(qx, _)| qx < x);
+                    stair.insert(at, (x, y));
+                }
+                let top = if i + 1 < pts.len() {
+                    pts[i + 1][2]
+                } else {
+                    reference[2]
+                };
+                let h = top - pts[i][2];
+                if h > 0.0 {
+                    let mut area = 0.0;
+                    let mut ceiling = reference[1];
+                    for &(qx, qy) in &stair {
+                        area += (reference[0] - qx) * (ceiling - qy);
+                        ceiling = qy;
+                    }
+                    vol += h * area;
+                }
+            }
+            vol
+        }
         _ => {
             // Sweep the last objective upwards: between consecutive levels the
             // dominated cross-section is the (m−1)-volume of the points below.

@@ -41,14 +41,23 @@ pub fn non_dominated(points: &[Vec<f64>]) -> Vec<usize> {
 /// fronts as lists of indices, best first, each in increasing index order.
 pub fn sort_fronts(evals: &[&Evaluation]) -> Vec<Vec<usize>> {
     let n = evals.len();
+    // Each design's total violation once, not once per comparison.
+    let violation: Vec<f64> = evals.iter().map(|e| e.total_violation()).collect();
+    // The same relation as `constrained_dominates`, on the precomputed violations.
+    let beats = |i: usize, j: usize| match (violation[i] == 0.0, violation[j] == 0.0) {
+        (true, false) => true,
+        (false, true) => false,
+        (false, false) => violation[i] < violation[j],
+        (true, true) => dominates(&evals[i].objectives, &evals[j].objectives),
+    };
     let mut dominated_by: Vec<Vec<usize>> = vec![Vec::new(); n];
     let mut count = vec![0usize; n];
     for i in 0..n {
         for j in (i + 1)..n {
-            if constrained_dominates(evals[i], evals[j]) {
+            if beats(i, j) {
                 dominated_by[i].push(j);
                 count[j] += 1;
-            } else if constrained_dominates(evals[j], evals[i]) {
+            } else if beats(j, i) {
                 dominated_by[j].push(i);
                 count[i] += 1;
             }
