@@ -170,6 +170,16 @@ fn every_bad_input_gets_a_clear_error_and_no_panic() {
         .as_str()
         .unwrap()
         .contains("non-finite"));
+    // `run` needs an algorithm; `evaluate` does not.
+    let spec = write(d, "noalg.yaml", &road("good.csv"));
+    let out = run(d, &["run", spec.to_str().unwrap()]);
+    assert_eq!(out.code, 2);
+    assert!(
+        out.stderr
+            .contains("noalg.yaml: algorithms: expected at least one algorithm"),
+        "{}",
+        out.stderr
+    );
     // A spec file that does not exist.
     let out = run(d, &["run", "nowhere.yaml"]);
     assert_eq!(out.code, 2);

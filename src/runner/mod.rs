@@ -255,7 +255,11 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         if v.spec.algorithms.is_empty() {
             return Err(Error::input(
                 &exp.path,
-                Some(&format!("variants.{} → algorithms", v.name)),
+                Some(&if exp.spec.variants.is_empty() {
+                    "algorithms".to_string()
+                } else {
+                    format!("variants.{} → algorithms", v.name)
+                }),
                 "expected at least one algorithm to run",
             ));
         }
