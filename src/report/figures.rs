@@ -156,6 +156,7 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 17))
         .light_line_style(RGBColor(235, 235, 235))
+        .x_label_formatter(&ticks(x0, x1))
         .y_label_formatter(&ticks(y0, y1))
         .draw()
         .map_err(err(path))?;
