@@ -8,7 +8,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{distinct, final_hypervolumes, mean_sd, rows_where, Results};
+use super::{design_row, distinct, final_hypervolumes, mean_sd, rows_where, Results};
 use crate::error::{Error, Result};
 use crate::optim::select::improvement;
 use crate::spec::{Experiment, ProblemKind};
@@ -64,14 +64,7 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
                 if !seen.insert(road.clone()) {
                     continue;
                 }
-                let b = rows_where(
-                    d,
-                    &[
-                        ("variant", &v.name),
-                        ("road", &road),
-                        ("design", "baseline"),
-                    ],
-                );
+                let b = design_row(d, &v.name, &road, "baseline");
                 for name in distinct(
                     d,
                     "design",
@@ -80,11 +73,7 @@ pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>>
                     if name == "baseline" {
                         continue;
                     }
-                    let q = rows_where(
-                        d,
-                        &[("variant", &v.name), ("road", &road), ("design", &name)],
-                    );
-                    if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
+                    if let (Some(b), Some(q)) = (b, design_row(d, &v.name, &road, &name)) {
                         for m in &main.spec.objectives {
                             let c = d.f64(m.name()).expect("metric column");
                             out.insert(

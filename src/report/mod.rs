@@ -99,6 +99,16 @@ pub fn rows_where(t: &Table, conds: &[(&str, &str)]) -> Vec<usize> {
         .collect()
 }
 
+/// The row of `designs.parquet` holding one design of a variant on a road set.
+pub fn design_row(designs: &Table, variant: &str, road: &str, design: &str) -> Option<usize> {
+    rows_where(
+        designs,
+        &[("variant", variant), ("road", road), ("design", design)],
+    )
+    .first()
+    .copied()
+}
+
 /// Distinct values of a text column, in order of first appearance.
 pub fn distinct(t: &Table, col: &str, rows: &[usize]) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
@@ -272,14 +282,7 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
     let mut summary = String::new();
     for (road, vname) in &pairs {
         let algorithms = algorithms_of(vname, road);
-        let drow = |d: &str| {
-            rows_where(
-                designs,
-                &[("variant", vname.as_str()), ("road", road), ("design", d)],
-            )
-            .first()
-            .copied()
-        };
+        let drow = |d: &str| design_row(designs, vname, road, d);
         let (Some(b), Some(p)) = (drow("baseline"), paper_design.as_deref().and_then(drow)) else {
             continue;
         };
@@ -349,14 +352,7 @@ fn car_report(exp: &Experiment, res: &Results, dir: &Path) -> Result<String> {
     for (road, vname) in &pairs {
         let algorithms = algorithms_of(vname, road);
         let _ = writeln!(out, "## Table 1 — road `{road}` (variant `{vname}`)\n");
-        let drow = |d: &str| {
-            rows_where(
-                designs,
-                &[("variant", vname.as_str()), ("road", road), ("design", d)],
-            )
-            .first()
-            .copied()
-        };
+        let drow = |d: &str| design_row(designs, vname, road, d);
         let b = drow("baseline");
         let p = paper_design.as_deref().and_then(drow);
         let mut head = "| metric | baseline | paper's design | improvement".to_string();
@@ -995,19 +991,10 @@ fn reading(
     let mut fails = Vec::new();
     if let (Some(d), Some(p)) = (designs, paper_design) {
         for (road, vname) in pairs {
-            let b = rows_where(
-                d,
-                &[
-                    ("variant", vname.as_str()),
-                    ("road", road),
-                    ("design", "baseline"),
-                ],
-            );
-            let q = rows_where(
-                d,
-                &[("variant", vname.as_str()), ("road", road), ("design", p)],
-            );
-            if let (Some(&b), Some(&q)) = (b.first(), q.first()) {
+            if let (Some(b), Some(q)) = (
+                design_row(d, vname, road, "baseline"),
+                design_row(d, vname, road, p),
+            ) {
                 let j1 = d
                     .f64("J1")
                     .map(|c| crate::optim::select::improvement(c[b], c[q]))

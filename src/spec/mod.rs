@@ -508,6 +508,10 @@ pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result
     let segments: Vec<&str> = path.split('.').collect();
     for (i, seg) in segments.iter().enumerate() {
         let last = i + 1 == segments.len();
+        if cur.is_null() {
+            // A key that is not written yet: make room for it.
+            *cur = Value::Mapping(Mapping::new());
+        }
         cur = match cur {
             Value::Sequence(s) => {
                 let idx: usize = seg
@@ -528,21 +532,6 @@ pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result
                         },
                     );
                 }
-                m.get_mut(*seg).expect("just inserted")
-            }
-            Value::Null => {
-                *cur = Value::Mapping(Mapping::new());
-                let Value::Mapping(m) = cur else {
-                    unreachable!()
-                };
-                m.insert(
-                    Value::String(seg.to_string()),
-                    if last {
-                        Value::Null
-                    } else {
-                        Value::Mapping(Mapping::new())
-                    },
-                );
                 m.get_mut(*seg).expect("just inserted")
             }
             _ => {
