@@ -1,6 +1,7 @@
 //! Optimisers and Pareto tools. They see only a [`Problem`]: bounds, the number
 //! of objectives and constraints, and a batch evaluate; nothing of cars.
 
+pub mod ga;
 pub mod hypervolume;
 pub mod nsga2;
 pub mod operators;

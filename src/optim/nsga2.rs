@@ -5,7 +5,8 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::operators::{polynomial_mutation, random_point, sbx, tournament, Variation};
+use super::ga::{defaults, evaluate, offspring};
+use super::operators::{random_point, Variation};
 use super::pareto::{crowding_distance, sort_fronts};
 use super::{
     population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
@@ -31,18 +32,6 @@ pub struct GaParams {
     /// Per-variable mutation probability; omitted means 1/n.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mutation_prob: Option<f64>,
-}
-
-pub(crate) mod defaults {
-    pub fn crossover_eta() -> f64 {
-        15.0
-    }
-    pub fn crossover_prob() -> f64 {
-        0.9
-    }
-    pub fn mutation_eta() -> f64 {
-        20.0
-    }
 }
 
 impl GaParams {
@@ -98,53 +87,6 @@ impl GaParams {
         }
         Ok(())
     }
-}
-
-/// Offspring of a population: binary tournaments, SBX and polynomial mutation.
-pub(crate) fn offspring(
-    rng: &mut Pcg64,
-    pop: &[Individual],
-    count: usize,
-    lo: &[f64],
-    hi: &[f64],
-    v: &Variation,
-    better: impl Fn(usize, usize) -> bool,
-) -> Vec<Vec<f64>> {
-    let pm = v.mutation_prob.unwrap_or(1.0 / lo.len() as f64);
-    let mut out = Vec::with_capacity(count + 1);
-    while out.len() < count {
-        let a = tournament(rng, pop.len(), &better);
-        let b = tournament(rng, pop.len(), &better);
-        let (mut c1, mut c2) = sbx(
-            rng,
-            &pop[a].x,
-            &pop[b].x,
-            lo,
-            hi,
-            v.crossover_eta,
-            v.crossover_prob,
-        );
-        polynomial_mutation(rng, &mut c1, lo, hi, v.mutation_eta, pm);
-        polynomial_mutation(rng, &mut c2, lo, hi, v.mutation_eta, pm);
-        out.push(c1);
-        out.push(c2);
-    }
-    out.truncate(count);
-    out
-}
-
-/// Evaluates designs through the problem and pairs them with their results.
-pub(crate) fn evaluate(problem: &dyn Problem, xs: Vec<Vec<f64>>) -> Vec<Individual> {
-    let evals: Vec<Evaluation> = problem.evaluate(&xs);
-    assert_eq!(
-        evals.len(),
-        xs.len(),
-        "the problem must return one evaluation per design"
-    );
-    xs.into_iter()
-        .zip(evals)
-        .map(|(x, eval)| Individual { x, eval })
-        .collect()
 }
 
 /// Keeps the best `size` of `pool` by front rank, then crowding distance; returns

@@ -7,7 +7,8 @@ use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::nsga2::{evaluate, offspring, GaParams};
+use super::ga::{defaults, evaluate, offspring};
+use super::nsga2::GaParams;
 use super::operators::random_point;
 use super::{population_stats, report_front, Control, Individual, Problem, RunResult, Stopped};
 
@@ -30,13 +31,13 @@ pub struct WeightedSumParams {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights: Option<Vec<Vec<f64>>>,
     /// SBX distribution index η_c.
-    #[serde(default = "super::nsga2::defaults::crossover_eta")]
+    #[serde(default = "defaults::crossover_eta")]
     pub crossover_eta: f64,
     /// Probability that a pair of parents is crossed.
-    #[serde(default = "super::nsga2::defaults::crossover_prob")]
+    #[serde(default = "defaults::crossover_prob")]
     pub crossover_prob: f64,
     /// Polynomial-mutation distribution index η_m.
-    #[serde(default = "super::nsga2::defaults::mutation_eta")]
+    #[serde(default = "defaults::mutation_eta")]
     pub mutation_eta: f64,
     /// Per-variable mutation probability; omitted means 1/n.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -51,9 +52,9 @@ impl WeightedSumParams {
             generations,
             divisions: None,
             weights: None,
-            crossover_eta: super::nsga2::defaults::crossover_eta(),
-            crossover_prob: super::nsga2::defaults::crossover_prob(),
-            mutation_eta: super::nsga2::defaults::mutation_eta(),
+            crossover_eta: defaults::crossover_eta(),
+            crossover_prob: defaults::crossover_prob(),
+            mutation_eta: defaults::mutation_eta(),
             mutation_prob: None,
         }
     }
@@ -102,11 +103,18 @@ impl WeightedSumParams {
             return w.clone();
         }
         let divisions = self.divisions.unwrap_or_else(|| {
+            // Refine while every weight vector keeps its minimum share. With one
+            // objective the lattice is one vector at every refinement: stop there.
             let mut h = 1;
-            while simplex_lattice(n_obj, h + 1).len() * MIN_SUBPOPULATION <= self.population {
+            loop {
+                let next = simplex_lattice(n_obj, h + 1).len();
+                if next == simplex_lattice(n_obj, h).len()
+                    || next * MIN_SUBPOPULATION > self.population
+                {
+                    break h;
+                }
                 h += 1;
             }
-            h
         });
         simplex_lattice(n_obj, divisions)
     }
@@ -235,5 +243,11 @@ mod tests {
         }
         // The automatic lattice for the paper's population of 150 and 3 objectives.
         assert_eq!(WeightedSumParams::new(150, 200).weight_vectors(3).len(), 15);
+        // One objective: one weight vector, found at once (this used to loop forever).
+        assert_eq!(
+            WeightedSumParams::new(150, 200).weight_vectors(1),
+            vec![vec![1.0]]
+        );
+        assert_eq!(WeightedSumParams::new(150, 200).weight_vectors(2).len(), 15);
     }
 }
