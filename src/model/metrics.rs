@@ -27,6 +27,27 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// Metrics from their values in [`Metric::ALL`]'s order; finite when J1–J3 are
+    /// (the Wk value is NaN where it was not computed).
+    pub fn from_values(v: [f64; 8]) -> Metrics {
+        Metrics {
+            j1: v[0],
+            j2: v[1],
+            j3: v[2],
+            rms_suspension_travel: v[3],
+            wk_accel: v[4],
+            max_suspension_travel: v[5],
+            max_roll: v[6],
+            max_pitch: v[7],
+            finite: v[..3].iter().all(|x| x.is_finite()),
+        }
+    }
+
+    /// The values in [`Metric::ALL`]'s order.
+    pub fn values(&self) -> [f64; 8] {
+        Metric::ALL.map(|m| m.of(self))
+    }
+
     /// Every value NaN when the simulation diverged, so that a blown-up design can
     /// never look good (a NaN sum would otherwise read as 0 after `max`).
     pub fn or_nan_if_diverged(self) -> Metrics {
@@ -54,7 +75,7 @@ impl Metrics {
 }
 
 /// A metric that can be chosen as an objective or reported, by its spec name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub enum Metric {
     /// RMS body acceleration.
     J1,
@@ -80,6 +101,23 @@ pub enum Metric {
 }
 
 impl Metric {
+    /// Every metric, in the order results files store them.
+    pub const ALL: [Metric; 8] = [
+        Metric::J1,
+        Metric::J2,
+        Metric::J3,
+        Metric::RmsSuspensionTravel,
+        Metric::WkAccel,
+        Metric::MaxSuspensionTravel,
+        Metric::MaxRoll,
+        Metric::MaxPitch,
+    ];
+
+    /// The metric a spec or results column names, if any.
+    pub fn from_name(name: &str) -> Option<Metric> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// The metric's name as in specs and result columns.
     pub fn name(self) -> &'static str {
         match self {
@@ -141,25 +179,33 @@ impl Default for Limits {
 }
 
 impl Limits {
-    /// Constraint violations, each `max(0, peak/limit − 1)`, so 0 means satisfied; a
-    /// diverged simulation violates everything by an infinite amount.
+    /// Constraint violations, each `peak/limit − 1` when the peak exceeds its limit
+    /// and 0 when it does not, so a peak equal to its limit is feasible; a diverged
+    /// simulation violates everything by an infinite amount. This is the one
+    /// feasibility rule: [`Limits::feasible`] and the optimisers both read it.
     pub fn violations(&self, m: &Metrics) -> [f64; 3] {
         if !m.finite {
             return [f64::INFINITY; 3];
         }
+        let over = |peak: f64, limit: f64| {
+            if peak <= limit {
+                0.0
+            } else {
+                // Never 0 for a peak above its limit, even where the ratio rounds to 1.
+                (peak / limit - 1.0).max(f64::MIN_POSITIVE)
+            }
+        };
         [
-            (m.max_suspension_travel / self.max_suspension_travel - 1.0).max(0.0),
-            (m.max_roll / self.max_roll - 1.0).max(0.0),
-            (m.max_pitch / self.max_pitch - 1.0).max(0.0),
+            over(m.max_suspension_travel, self.max_suspension_travel),
+            over(m.max_roll, self.max_roll),
+            over(m.max_pitch, self.max_pitch),
         ]
     }
 
-    /// True when the design simulated to finite values within every limit.
+    /// True when the design simulated to finite values and every peak is at or
+    /// below its limit: every violation of [`Limits::violations`] is 0.
     pub fn feasible(&self, m: &Metrics) -> bool {
-        m.finite
-            && m.max_suspension_travel < self.max_suspension_travel
-            && m.max_roll < self.max_roll
-            && m.max_pitch < self.max_pitch
+        self.violations(m).iter().all(|v| *v == 0.0)
     }
 
     /// Why a design is infeasible, or `None` if it is feasible.
@@ -167,25 +213,56 @@ impl Limits {
         if !m.finite {
             return Some("simulation produced a non-finite value".into());
         }
+        let v = self.violations(m);
         let mut r = Vec::new();
-        if m.max_suspension_travel >= self.max_suspension_travel {
+        if v[0] > 0.0 {
             r.push(format!(
-                "suspension travel {:.4} m ≥ {} m",
+                "suspension travel {:.4} m > {} m",
                 m.max_suspension_travel, self.max_suspension_travel
             ));
         }
-        if m.max_roll >= self.max_roll {
+        if v[1] > 0.0 {
             r.push(format!(
-                "roll {:.4} rad ≥ {} rad",
+                "roll {:.4} rad > {} rad",
                 m.max_roll, self.max_roll
             ));
         }
-        if m.max_pitch >= self.max_pitch {
+        if v[2] > 0.0 {
             r.push(format!(
-                "pitch {:.4} rad ≥ {} rad",
+                "pitch {:.4} rad > {} rad",
                 m.max_pitch, self.max_pitch
             ));
         }
         (!r.is_empty()).then(|| r.join("; "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn peaks(travel: f64, roll: f64, pitch: f64) -> Metrics {
+        Metrics {
+            max_suspension_travel: travel,
+            max_roll: roll,
+            max_pitch: pitch,
+            finite: true,
+            ..Metrics::nan()
+        }
+    }
+
+    #[test]
+    fn a_peak_at_its_limit_is_feasible_by_every_reading() {
+        let l = Limits::default();
+        let at = peaks(0.15, 0.1, 0.1);
+        assert_eq!(l.violations(&at), [0.0; 3]);
+        assert!(l.feasible(&at) && l.reason(&at).is_none());
+        // One ulp above a limit is infeasible, and every reading says so.
+        let above = peaks(0.15, f64::from_bits(0.1f64.to_bits() + 1), 0.1);
+        assert!(l.violations(&above)[1] > 0.0);
+        assert!(!l.feasible(&above));
+        assert!(l.reason(&above).unwrap().contains("roll"));
+        let diverged = Metrics::nan();
+        assert!(!l.feasible(&diverged) && l.violations(&diverged)[0].is_infinite());
     }
 }
