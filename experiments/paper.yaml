@@ -44,23 +44,27 @@ seeds: [1, 2, 3, 4, 5]
 selection: balanced
 designs:
   paper_optimized: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050}
+# The published study: which design above is the paper's, and its Table 1.
 paper:
+  design: paper_optimized
   baseline: {J1: 1.83, J2: 0.019, J3: 0.034}
   optimized: {J1: 1.47, J2: 0.016, J3: 0.031}
   improvement: {J1: 19.7, J2: 15.8, J3: 8.82}
 report: {road: paper_road}
 # Each variant overrides a few keys of the spec above; the first is the main one.
+# Road sets and algorithms named in a variant are the ones defined above, with
+# their budgets, so a spec that extends this one changes the budget in one place.
 variants:
   front_rear:                           # the paper's study
     roads: [paper_road]
   other_roads:                          # the same on other road sets
     roads: [iso_c, long_wave]
-    algorithms: [{nsga2: {population: 150, generations: 200}}]
+    algorithms: [nsga2]
   uniform:                              # one spring and one damper for all wheels
     grouping: uniform
     roads: [paper_road]
-    algorithms: [{nsga2: {population: 150, generations: 200}}]
+    algorithms: [nsga2]
   per_wheel:                            # every wheel its own spring and damper
     grouping: per_wheel
     roads: [paper_road]
-    algorithms: [{nsga2: {population: 150, generations: 200}}]
+    algorithms: [nsga2]

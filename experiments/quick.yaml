@@ -1,67 +1,13 @@
-# experiments/paper.yaml at a budget that runs in seconds (population 24, 10
-# generations, 2 seeds): the same roads, variants and comparisons, for tests and
-# CI. Its expectations for `check` are in quick.expected.yaml.
+# experiments/paper.yaml at a budget that runs in seconds, for tests and CI: the
+# same roads, variants, designs and comparisons. Its expectations for `check`
+# are in quick.expected.yaml.
+extends: paper.yaml
 name: quick
 description: >
-  A small-budget twin of the paper's study (population 24, 10 generations, 2
-  seeds; the paper's is 150 × 200 × 5). The paper's study at its budget (population 150, 200 generations, front/rear
-  pairs, 20–60 kN/m and 1–5 kNs/m, limits 0.15 m / 0.1 rad / 0.1 rad, 15 s at
-  15 m/s), NSGA-II against a weighted-sum GA at equal budget, on the paper's
-  road (random broad-band excitation followed by a single bump), on an ISO 8608
-  class C road and on a long-wave random road; and grouping ablations.
-problem: full_car
-vehicle: {speed: 15}                      # every other parameter: the paper's
-simulation: {duration: 15.0, dt: 0.001}
-roads:
-  # The paper's words: "random broad-band excitation followed by a single road
-  # bump, 15 s". Broad-band: ISO 8608 class D (a poor road; the class whose
-  # baseline indices come nearest the paper's 1.83 m/s², 0.019 m, 0.034 rad
-  # without breaking the roll limit), independent left and right tracks; then an
-  # 8 cm, 2 m cosine bump under both tracks.
-  - name: paper_road
-    segments:
-      - iso8608: {class: D, length: 180, seed: 1}
-      - flat: {length: 15}
-      - bump: {height: 0.08, length: 2.0}
-      - flat: {length: 45}
-  # Another ISO class, the whole 240 m random.
-  - name: iso_c
-    segments:
-      - iso8608: {class: C, length: 240, seed: 2}
-  # Random long waves only (0.011–0.15 cycles/m: 6.7 m and longer, at most
-  # 2.25 Hz at 15 m/s), all near the body's resonance: the excitation under
-  # which firmer damping helps comfort, as the paper found.
-  - name: long_wave
-    segments:
-      - iso8608: {class: E, length: 240, seed: 3, band: [0.011, 0.15]}
-grouping: front_rear
-bounds: {stiffness: [20000, 60000], damping: [1000, 5000]}
-objectives: [J1, J2, J3]
-constraints: {max_suspension_travel: 0.15, max_roll: 0.1, max_pitch: 0.1}
+  The paper's study (experiments/paper.yaml) at a budget that runs in seconds:
+  population 24, 10 generations, 2 seeds instead of 150 × 200 × 5. Its numbers
+  guard the pipeline, not the paper's claims.
 algorithms:
   - nsga2: {population: 24, generations: 10}
   - weighted_sum_ga: {population: 24, generations: 10}
 seeds: [1, 2]
-selection: balanced
-designs:
-  paper_optimized: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050}
-paper:
-  baseline: {J1: 1.83, J2: 0.019, J3: 0.034}
-  optimized: {J1: 1.47, J2: 0.016, J3: 0.031}
-  improvement: {J1: 19.7, J2: 15.8, J3: 8.82}
-report: {road: paper_road}
-# Each variant overrides a few keys of the spec above; the first is the main one.
-variants:
-  front_rear:                           # the paper's study
-    roads: [paper_road]
-  other_roads:                          # the same on other road sets
-    roads: [iso_c, long_wave]
-    algorithms: [{nsga2: {population: 24, generations: 10}}]
-  uniform:                              # one spring and one damper for all wheels
-    grouping: uniform
-    roads: [paper_road]
-    algorithms: [{nsga2: {population: 24, generations: 10}}]
-  per_wheel:                            # every wheel its own spring and damper
-    grouping: per_wheel
-    roads: [paper_road]
-    algorithms: [{nsga2: {population: 24, generations: 10}}]

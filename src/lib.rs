@@ -2,13 +2,15 @@
 //! design study (a 7-DOF model optimised by NSGA-II against a weighted-sum GA).
 //!
 //! The data go one way: a spec ([`spec`]) becomes a plan of runs ([`runner`]);
-//! each run drives an optimiser ([`optim`]) over a problem ([`problems`]) whose
-//! evaluations simulate the car ([`model`]) over precomputed roads ([`road`]);
-//! results are written as Parquet ([`results`]) and read back for reports and
-//! drift checks ([`report`]).
+//! each run drives an optimiser ([`optim`], named through [`algorithms`]) over a
+//! problem ([`problems`]) whose evaluations simulate the car ([`model`]) over
+//! precomputed roads ([`road`]); the runner produces the typed rows of every
+//! results file ([`results`]), which the report and the drift check read back
+//! ([`report`]) without knowing the runner.
 
 #![deny(missing_docs)]
 
+pub mod algorithms;
 pub mod error;
 pub mod model;
 pub mod report;
@@ -16,6 +18,7 @@ pub mod results;
 pub mod road;
 pub mod runner;
 pub mod spec;
+pub mod style;
 
 pub use error::{Error, Result};
 pub mod optim;

@@ -186,9 +186,15 @@ fn every_bad_input_gets_a_clear_error_and_no_panic() {
     assert!(out.stderr.contains("nowhere.yaml"), "{}", out.stderr);
 }
 
+/// experiments/quick.yaml with what it extends and its expectations, in `dir`.
 fn quick(dir: &Path) -> PathBuf {
     let spec = dir.join("quick.yaml");
     std::fs::copy(root().join("experiments/quick.yaml"), &spec).unwrap();
+    std::fs::copy(
+        root().join("experiments/paper.yaml"),
+        dir.join("paper.yaml"),
+    )
+    .unwrap();
     std::fs::copy(
         root().join("experiments/quick.expected.yaml"),
         dir.join("quick.expected.yaml"),

@@ -12,6 +12,7 @@ fn report_md_snapshot() {
     let d = dir.path();
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
     std::fs::copy(root.join("experiments/quick.yaml"), d.join("snap.yaml")).unwrap();
+    std::fs::copy(root.join("experiments/paper.yaml"), d.join("paper.yaml")).unwrap();
     let sets = [
         "seeds=[3]",
         "algorithms=[{nsga2: {population: 8, generations: 2}}, {weighted_sum_ga: {population: 8, generations: 2, divisions: 1}}]",

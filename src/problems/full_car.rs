@@ -12,7 +12,9 @@ use crate::optim::{Evaluation, Problem};
 use crate::road::WheelInputs;
 
 /// How the eight suspension values are tied to design variables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Grouping {
     /// One spring and one damper for all four wheels: 2 variables.
@@ -73,6 +75,11 @@ impl Grouping {
             Grouping::LeftRight => "left_right",
             Grouping::PerWheel => "per_wheel",
         }
+    }
+
+    /// The grouping a spec or results column names, if any.
+    pub fn from_name(name: &str) -> Option<Grouping> {
+        Self::ALL.into_iter().find(|g| g.name() == name)
     }
 
     /// Number of stiffness variables (the damping variables follow them).

@@ -1,6 +1,7 @@
-//! `check`: recompute the Table-1 improvement percentages (and hypervolumes)
-//! from saved results and compare them with the expectations committed in the
-//! repository, so CI notices when they drift.
+//! `check`: the figures the report states (Table-1 improvements and final
+//! hypervolumes), taken from the same [`Study`] the report renders, compared
+//! with the expectations committed in the repository, so CI notices when they
+//! drift.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -8,10 +9,12 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::{design_row, distinct, final_hypervolumes, mean_sd, rows_where, Results};
+use super::study::Study;
+use crate::algorithms::AlgorithmKind;
 use crate::error::{Error, Result};
-use crate::optim::select::improvement;
-use crate::spec::{Experiment, ProblemKind};
+use crate::model::Metric;
+use crate::results::selected::improvement_column;
+use crate::spec::Experiment;
 
 /// One expected figure: its value and how far it may move.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -23,95 +26,133 @@ pub struct Expectation {
     pub tolerance: f64,
 }
 
+/// A figure `check` guards, typed: what it measures decides its key and its
+/// default tolerance.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Figure {
+    /// A named design's improvement over the baseline on a road set: the model
+    /// alone, deterministic to rounding.
+    Design {
+        /// The road set.
+        road: String,
+        /// The design's name.
+        design: String,
+        /// The metric.
+        metric: Metric,
+    },
+    /// The mean improvement of an algorithm's selected designs over its seeds:
+    /// what an optimiser found.
+    Selected {
+        /// The variant.
+        variant: String,
+        /// The road set.
+        road: String,
+        /// The algorithm.
+        algorithm: AlgorithmKind,
+        /// The metric.
+        metric: Metric,
+    },
+    /// The mean final hypervolume of an algorithm over its seeds.
+    Hypervolume {
+        /// The variant.
+        variant: String,
+        /// The road set (`none` for benchmarks).
+        road: String,
+        /// The algorithm.
+        algorithm: AlgorithmKind,
+    },
+}
+
+impl Figure {
+    /// The key it has in the expectations file.
+    pub fn key(&self) -> String {
+        match self {
+            Figure::Design {
+                road,
+                design,
+                metric,
+            } => format!("{road}.{design}.{}", improvement_column(*metric)),
+            Figure::Selected {
+                variant,
+                road,
+                algorithm,
+                metric,
+            } => format!(
+                "{variant}.{road}.{algorithm}.{}",
+                improvement_column(*metric)
+            ),
+            Figure::Hypervolume {
+                variant,
+                road,
+                algorithm,
+            } => format!("{variant}.{road}.{algorithm}.hypervolume"),
+        }
+    }
+
+    /// How far it may move before `check` calls it drifted, when expectations
+    /// are written: tight for the model alone, looser for what an optimiser found.
+    pub fn tolerance(&self) -> f64 {
+        match self {
+            Figure::Design { .. } => 0.05,
+            Figure::Selected { .. } => 1.0,
+            Figure::Hypervolume { .. } => 0.005,
+        }
+    }
+}
+
 /// The result of a check: the printed table and the figures that drifted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckOutcome {
     /// figure, expected, got, tolerance, verdict.
     pub table: String,
-    /// Names of the figures outside their tolerance (or missing).
+    /// Keys of the figures outside their tolerance (or missing).
     pub drifted: Vec<String>,
 }
 
-/// Default tolerance of a recomputed figure when expectations are written:
-/// tight for the model alone, looser for what an optimiser found.
-fn default_tolerance(key: &str) -> f64 {
-    if key.ends_with("hypervolume") {
-        0.005
-    } else if key.split('.').count() == 3 {
-        0.05
-    } else {
-        1.0
+/// Every figure the study states, with its value: each named design's
+/// improvement on each road set, and per variant, road set and algorithm the
+/// mean over seeds of the selected design's improvement and of the final
+/// hypervolume.
+pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
+    let mut out = Vec::new();
+    for d in &study.design_improvements {
+        out.push((
+            Figure::Design {
+                road: d.road.clone(),
+                design: d.design.clone(),
+                metric: d.metric,
+            },
+            d.value,
+        ));
     }
-}
-
-/// The figures `check` guards, recomputed from results: for each road set,
-/// `<road>.<design>.<metric>_improvement` of every named design (the model alone),
-/// and for each variant, road set and algorithm the mean over seeds of the
-/// selected design's `<metric>_improvement` and of the final `hypervolume`.
-pub fn figures(exp: &Experiment, res: &Results) -> Result<BTreeMap<String, f64>> {
-    let mut out = BTreeMap::new();
-    let main = &exp.variants[0];
-    let car = main.spec.problem == ProblemKind::FullCar;
-    if car {
-        let d = res
-            .designs
-            .as_ref()
-            .ok_or_else(|| Error::input(&res.dir, None, "designs.parquet is missing"))?;
-        let mut seen = std::collections::BTreeSet::new();
-        for v in &exp.variants {
-            let vrows = rows_where(d, &[("variant", &v.name)]);
-            for road in distinct(d, "road", &vrows) {
-                if !seen.insert(road.clone()) {
-                    continue;
-                }
-                let b = design_row(d, &v.name, &road, "baseline");
-                for name in distinct(
-                    d,
-                    "design",
-                    &rows_where(d, &[("variant", &v.name), ("road", &road)]),
-                ) {
-                    if name == "baseline" {
-                        continue;
-                    }
-                    if let (Some(b), Some(q)) = (b, design_row(d, &v.name, &road, &name)) {
-                        for m in &main.spec.objectives {
-                            let c = d.f64(m.name()).expect("metric column");
-                            out.insert(
-                                format!("{road}.{name}.{}_improvement", m.name()),
-                                improvement(c[b], c[q]),
-                            );
-                        }
-                    }
-                }
-            }
+    for s in &study.selected {
+        if !s.group.is_car() {
+            continue;
+        }
+        for &metric in &study.objectives {
+            out.push((
+                Figure::Selected {
+                    variant: s.group.variant.clone(),
+                    road: s.group.road.clone(),
+                    algorithm: s.group.algorithm,
+                    metric,
+                },
+                s.metric(metric).1.mean,
+            ));
         }
     }
-    let s = &res.selected;
-    for v in &exp.variants {
-        let vrows = rows_where(s, &[("variant", &v.name)]);
-        for road in distinct(s, "road", &vrows) {
-            for a in distinct(s, "algorithm", &vrows) {
-                let r = rows_where(
-                    s,
-                    &[("variant", &v.name), ("road", &road), ("algorithm", &a)],
-                );
-                if car {
-                    for m in &v.spec.objectives {
-                        let col = format!("{}_improvement", m.name());
-                        let vals: Vec<f64> = r
-                            .iter()
-                            .map(|&i| s.f64(&col).map(|c| c[i]).unwrap_or(f64::NAN))
-                            .collect();
-                        out.insert(format!("{}.{road}.{a}.{col}", v.name), mean_sd(&vals).0);
-                    }
-                }
-            }
-        }
+    for r in &study.ablation {
+        out.push((
+            Figure::Hypervolume {
+                variant: r.group.variant.clone(),
+                road: r.group.road.clone(),
+                algorithm: r.group.algorithm,
+            },
+            super::stats::Stat::of(&r.finals).mean,
+        ));
     }
-    for (v, _, a, road, hv, _) in final_hypervolumes(&res.generations) {
-        out.insert(format!("{v}.{road}.{a}.hypervolume"), mean_sd(&hv).0);
-    }
-    Ok(out)
+    out.sort_by_key(|f| f.0.key());
+    out
 }
 
 /// Reads an expectations file: one `key: {value: v, tolerance: t}` per line.
@@ -129,10 +170,14 @@ pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
     })
 }
 
+fn study(exp: &Experiment, results_root: &Path) -> Result<Study> {
+    let res = super::load(exp, results_root)?;
+    Study::of(exp, &res)
+}
+
 /// Writes the current figures as the expectations file (what `check --update` does).
 pub fn write_expectations(exp: &Experiment, results_root: &Path) -> Result<usize> {
-    let res = Results::load(results_root, exp)?;
-    let figs = figures(exp, &res)?;
+    let figs = figures(&study(exp, results_root)?);
     let path = exp.expectations_path();
     let mut text = format!(
         "# Expected Table-1 figures of `{}`, checked by `suspension-lab check {}`.\n\
@@ -142,12 +187,13 @@ pub fn write_expectations(exp: &Experiment, results_root: &Path) -> Result<usize
         exp.spec.name,
         exp.path.display()
     );
-    for (k, v) in &figs {
+    for (f, v) in &figs {
         let _ = writeln!(
             text,
-            "{k}: {{value: {}, tolerance: {}}}",
+            "{}: {{value: {}, tolerance: {}}}",
+            f.key(),
             round(*v),
-            default_tolerance(k)
+            f.tolerance()
         );
     }
     std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
@@ -164,8 +210,10 @@ fn round(v: f64) -> String {
 
 /// Compares the recomputed figures with the committed expectations.
 pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
-    let res = Results::load(results_root, exp)?;
-    let figs = figures(exp, &res)?;
+    let figs: BTreeMap<String, f64> = figures(&study(exp, results_root)?)
+        .into_iter()
+        .map(|(f, v)| (f.key(), v))
+        .collect();
     let path = exp.expectations_path();
     let expected = read_expectations(&path)?;
     let mut table = format!(
@@ -214,4 +262,37 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
         path.display()
     );
     Ok(CheckOutcome { table, drifted })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_figures_tolerance_follows_what_it_measures_not_its_name() {
+        // A design named `v1.1` on a road `r`: the old rule (count the dots)
+        // would have given it an optimiser's tolerance.
+        let d = Figure::Design {
+            road: "r".into(),
+            design: "v1.1".into(),
+            metric: Metric::J1,
+        };
+        assert_eq!(d.key(), "r.v1.1.J1_improvement");
+        assert_eq!(d.tolerance(), 0.05);
+        let s = Figure::Selected {
+            variant: "v".into(),
+            road: "r".into(),
+            algorithm: AlgorithmKind::Nsga2,
+            metric: Metric::J2,
+        };
+        assert_eq!(s.key(), "v.r.nsga2.J2_improvement");
+        assert_eq!(s.tolerance(), 1.0);
+        let h = Figure::Hypervolume {
+            variant: "v".into(),
+            road: "r".into(),
+            algorithm: AlgorithmKind::WeightedSumGa,
+        };
+        assert_eq!(h.key(), "v.r.weighted_sum_ga.hypervolume");
+        assert_eq!(h.tolerance(), 0.005);
+    }
 }

@@ -1,64 +1,43 @@
-//! The report's figures: PNG through plotters' bitmap backend with an embedded
-//! DejaVu font, so every machine draws the same pictures.
+//! Drawing: stacked line panels, pairwise scatter projections and strip charts
+//! as PNG, through plotters' bitmap backend with an embedded DejaVu font, so
+//! every machine draws the same pictures.
+//!
+//! Every figure is drawn at [`SUPERSAMPLE`] times its size and averaged down,
+//! so lines and text are anti-aliased: a dense time history (15 000 samples
+//! across 1 100 pixels) reads as a smooth curve instead of a staircase of
+//! pixel-snapped one-pixel segments.
 
 use std::path::Path;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::FontStyle;
 
 use crate::error::{Error, Result};
+use crate::style::{Marker, Rgb};
 
 /// Width and height of every figure in pixels.
 pub const SIZE: (u32, u32) = (1200, 800);
 
-/// The report's palette (Okabe–Ito, readable by colour-blind readers).
-pub mod palette {
-    use plotters::style::RGBColor;
-    /// Baseline design.
-    pub const BASELINE: RGBColor = RGBColor(90, 90, 90);
-    /// The paper's published design.
-    pub const PAPER: RGBColor = RGBColor(230, 159, 0);
-    /// NSGA-II.
-    pub const NSGA2: RGBColor = RGBColor(0, 114, 178);
-    /// The weighted-sum GA.
-    pub const WEIGHTED: RGBColor = RGBColor(213, 94, 0);
-    /// A selected design.
-    pub const SELECTED: RGBColor = RGBColor(0, 158, 115);
-    /// Road profiles.
-    pub const ROAD: RGBColor = RGBColor(120, 85, 60);
-    /// Further series, in order.
-    pub const OTHERS: [RGBColor; 4] = [
-        RGBColor(86, 180, 233),
-        RGBColor(204, 121, 167),
-        RGBColor(0, 0, 0),
-        RGBColor(240, 228, 66),
-    ];
+/// How many times larger than [`SIZE`] a figure is drawn before it is averaged down.
+pub const SUPERSAMPLE: u32 = 3;
+
+/// A length in output pixels, in drawing pixels.
+const fn px(v: i32) -> i32 {
+    v * SUPERSAMPLE as i32
 }
 
-/// The colour of an algorithm or design label.
-pub fn color_of(label: &str) -> RGBColor {
-    if label == "baseline" {
-        palette::BASELINE
-    } else if label.contains("paper") {
-        palette::PAPER
-    } else if label.contains("weighted") {
-        palette::WEIGHTED
-    } else if label.contains("nsga2") {
-        palette::NSGA2
-    } else {
-        palette::OTHERS[label.bytes().map(|b| b as usize).sum::<usize>() % palette::OTHERS.len()]
-    }
+/// A line width in output pixels, in drawing pixels.
+const fn width(v: u32) -> u32 {
+    v * SUPERSAMPLE
 }
 
-/// The marker of an algorithm's fronts: dots for NSGA-II, triangles otherwise.
-pub fn marker_of(algorithm: &str) -> Marker {
-    if algorithm == "nsga2" {
-        Marker::Dot
-    } else {
-        Marker::Triangle
-    }
+type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+
+fn color(c: Rgb) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
 }
 
 fn register_fonts() {
@@ -80,20 +59,67 @@ fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
     }
 }
 
+/// Draws a figure at [`SUPERSAMPLE`]× into memory, averages it down to [`SIZE`]
+/// and writes the PNG.
+fn render(path: &Path, title: &str, draw: impl FnOnce(&Area) -> Result<()>) -> Result<()> {
+    register_fonts();
+    let (w, h) = (SIZE.0 * SUPERSAMPLE, SIZE.1 * SUPERSAMPLE);
+    let mut big = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut big, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(err(path))?;
+        // The title in a band of its own, centred on its middle line (plotters'
+        // `titled` anchors the glyphs' top, which the enlarged font overshoots).
+        let (band, body) = root.split_vertically(px(44));
+        let style = TextStyle::from(("sans-serif", px(26)).into_font())
+            .pos(Pos::new(HPos::Center, VPos::Center));
+        band.draw(&Text::new(
+            title.to_string(),
+            (px(SIZE.0 as i32) / 2, px(24)),
+            style,
+        ))
+        .map_err(err(path))?;
+        draw(&body)?;
+        root.present().map_err(err(path))?;
+    }
+    let s = SUPERSAMPLE as usize;
+    let (ow, oh) = (SIZE.0 as usize, SIZE.1 as usize);
+    let mut small = vec![0u8; ow * oh * 3];
+    for y in 0..oh {
+        for x in 0..ow {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for dy in 0..s {
+                    let row = (y * s + dy) * w as usize;
+                    for dx in 0..s {
+                        sum += big[(row + x * s + dx) * 3 + c] as u32;
+                    }
+                }
+                let n = (s * s) as u32;
+                small[(y * ow + x) * 3 + c] = ((sum + n / 2) / n) as u8;
+            }
+        }
+    }
+    let mut out = BitMapBackend::new(path, SIZE);
+    out.blit_bitmap((0, 0), SIZE, &small).map_err(err(path))?;
+    out.present().map_err(err(path))?;
+    Ok(())
+}
+
 /// A named line of `(x, y)` points.
 pub struct Line<'a> {
     /// Legend text.
     pub label: String,
     /// Colour.
-    pub color: RGBColor,
+    pub color: Rgb,
     /// The points.
     pub points: &'a [(f64, f64)],
-    /// Drawn dashed-looking (thinner and lighter) when true.
+    /// Drawn thinner and lighter when true (a reference such as the baseline).
     pub faint: bool,
 }
 
 /// A shaded band: its colour and `(x, low, high)` points.
-pub type Band = (RGBColor, Vec<(f64, f64, f64)>);
+pub type Band = (Rgb, Vec<(f64, f64, f64)>);
 
 /// One panel of line plots.
 pub struct Panel<'a> {
@@ -127,7 +153,7 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) -> Result<()> {
+fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<()> {
     let (x0, x1) = p
         .x_range
         .unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))));
@@ -143,38 +169,40 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
             ),
     );
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(48)
-        .y_label_area_size(84)
+        .caption(&p.title, ("sans-serif", px(22)))
+        .margin(px(12))
+        .x_label_area_size(px(48))
+        .y_label_area_size(px(84))
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err(path))?;
     chart
         .configure_mesh()
         .x_desc(p.x_label.as_str())
         .y_desc(p.y_label.as_str())
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
-        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", px(15)))
+        .axis_desc_style(("sans-serif", px(17)))
+        .bold_line_style(RGBColor(220, 220, 220).stroke_width(width(1)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(width(1)))
+        .axis_style(BLACK.stroke_width(width(1)))
         .x_label_formatter(&ticks(x0, x1))
         .y_label_formatter(&ticks(y0, y1))
         .draw()
         .map_err(err(path))?;
-    for (color, band) in &p.bands {
+    for (c, band) in &p.bands {
         let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
         poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
         chart
             .draw_series(std::iter::once(Polygon::new(
                 poly,
-                color.mix(0.18).filled(),
+                color(*c).mix(0.18).filled(),
             )))
             .map_err(err(path))?;
     }
     for l in &p.lines {
         let style = if l.faint {
-            l.color.mix(0.55).stroke_width(1)
+            color(l.color).mix(0.6).stroke_width(width(1))
         } else {
-            l.color.stroke_width(2)
+            color(l.color).stroke_width(width(2))
         };
         let pts: Vec<(f64, f64)> = l
             .points
@@ -182,19 +210,39 @@ fn draw_panel(area: &DrawingArea<BitMapBackend, Shift>, p: &Panel, path: &Path) 
             .copied()
             .filter(|q| in_x(q.0) && q.1.is_finite())
             .collect();
+        // One element per segment: plotters fills a wide polyline as one polygon
+        // around the whole path, and where a jagged signal makes that polygon
+        // cross itself the overlaps are left unfilled (a hollow, doubled line).
+        // A single segment's outline is a convex quad and fills solid; a dot of
+        // the line's width at each vertex rounds the joints.
+        let w = style.stroke_width as i32;
         chart
-            .draw_series(LineSeries::new(pts, style))
+            .draw_series(
+                pts.windows(2)
+                    .map(|s| PathElement::new(vec![s[0], s[1]], style)),
+            )
             .map_err(err(path))?
             .label(l.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
+        if w > 2 {
+            let joint = ShapeStyle {
+                filled: true,
+                ..style
+            };
+            chart
+                .draw_series(pts.iter().map(|p| Circle::new(*p, w / 2, joint)))
+                .map_err(err(path))?;
+        }
     }
     if p.lines.iter().any(|l| !l.label.is_empty()) {
         chart
             .configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", 15))
+            .label_font(("sans-serif", px(15)))
+            .margin(px(8))
+            .legend_area_size(px(30))
             .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180))
+            .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
             .draw()
             .map_err(err(path))?;
     }
@@ -220,31 +268,13 @@ fn ticks(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
 
 /// Draws panels stacked vertically into one PNG.
 pub fn stacked(path: &Path, title: &str, panels: &[Panel]) -> Result<()> {
-    register_fonts();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
-    let areas = root.split_evenly((panels.len(), 1));
-    for (a, p) in areas.iter().zip(panels) {
-        draw_panel(a, p, path)?;
-    }
-    root.present().map_err(err(path))?;
-    Ok(())
-}
-
-/// A marker shape for scatter plots.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Marker {
-    /// Small filled circle.
-    Dot,
-    /// Triangle.
-    Triangle,
-    /// Large cross.
-    Cross,
-    /// Large filled square with an outline.
-    Square,
-    /// Large filled diamond-like circle with an outline.
-    Ring,
+    render(path, title, |root| {
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (a, p) in areas.iter().zip(panels) {
+            draw_panel(a, p, path)?;
+        }
+        Ok(())
+    })
 }
 
 /// A named set of points in every objective.
@@ -252,14 +282,107 @@ pub struct Points {
     /// Legend text.
     pub label: String,
     /// Colour.
-    pub color: RGBColor,
+    pub color: Rgb,
     /// Marker.
     pub marker: Marker,
     /// One vector of objective values per point.
     pub points: Vec<Vec<f64>>,
 }
 
-/// Pairwise projections of point sets: one panel per pair of objectives.
+/// One layer of a marker, in pixel offsets from its point (drawing pixels).
+enum Prim {
+    Circle(i32, ShapeStyle),
+    Triangle(i32, ShapeStyle),
+    Polygon(Vec<(i32, i32)>, ShapeStyle),
+    Cross(i32, ShapeStyle),
+    Square(i32, ShapeStyle),
+}
+
+/// The layers of a marker: under the large ones, a black outline.
+fn layers(marker: Marker, c: RGBColor) -> Vec<Prim> {
+    match marker {
+        Marker::Dot => vec![Prim::Circle(px(3), c.mix(0.75).filled())],
+        Marker::Triangle => vec![Prim::Triangle(px(5), c.mix(0.85).filled())],
+        Marker::Diamond => vec![Prim::Polygon(
+            vec![(0, -px(5)), (px(5), 0), (0, px(5)), (-px(5), 0)],
+            c.mix(0.85).filled(),
+        )],
+        Marker::Cross => vec![Prim::Cross(px(8), c.stroke_width(width(3)))],
+        Marker::Square => vec![
+            Prim::Square(px(7), BLACK.filled()),
+            Prim::Square(px(5), c.filled()),
+        ],
+        Marker::Ring => vec![
+            Prim::Circle(px(9), BLACK.filled()),
+            Prim::Circle(px(7), c.filled()),
+        ],
+    }
+}
+
+/// Draws a marker at each point of a chart, layer by layer.
+fn draw_markers<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    points: &[(f64, f64)],
+    marker: Marker,
+    c: RGBColor,
+    path: &Path,
+) -> Result<()> {
+    let at = |p: &(f64, f64)| EmptyElement::at(*p);
+    for prim in layers(marker, c) {
+        match prim {
+            Prim::Circle(r, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Circle::new((0, 0), r, s)))
+                .map(|_| ()),
+            Prim::Triangle(r, s) => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| at(p) + TriangleMarker::new((0, 0), r, s)),
+                )
+                .map(|_| ()),
+            Prim::Polygon(v, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Polygon::new(v.clone(), s)))
+                .map(|_| ()),
+            Prim::Cross(r, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Cross::new((0, 0), r, s)))
+                .map(|_| ()),
+            Prim::Square(r, s) => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| at(p) + Rectangle::new([(-r, -r), (r, r)], s)),
+                )
+                .map(|_| ()),
+        }
+        .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// Draws one marker at a pixel position of an area (legends).
+fn draw_marker_at(
+    area: &Area,
+    p: (i32, i32),
+    marker: Marker,
+    c: RGBColor,
+    path: &Path,
+) -> Result<()> {
+    let at = || EmptyElement::at(p);
+    for prim in layers(marker, c) {
+        match prim {
+            Prim::Circle(r, s) => area.draw(&(at() + Circle::new((0, 0), r, s))),
+            Prim::Triangle(r, s) => area.draw(&(at() + TriangleMarker::new((0, 0), r, s))),
+            Prim::Polygon(v, s) => area.draw(&(at() + Polygon::new(v, s))),
+            Prim::Cross(r, s) => area.draw(&(at() + Cross::new((0, 0), r, s))),
+            Prim::Square(r, s) => area.draw(&(at() + Rectangle::new([(-r, -r), (r, r)], s))),
+        }
+        .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// Pairwise projections of point sets: one panel per pair of objectives, with
+/// the legend in one row under them.
 pub fn pairwise(
     path: &Path,
     title: &str,
@@ -267,131 +390,70 @@ pub fn pairwise(
     sets: &[Points],
     true_front: Option<&[Vec<f64>]>,
 ) -> Result<()> {
-    register_fonts();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
-    let (plots, strip) = root.split_vertically(SIZE.1 as i32 - 90);
-    draw_legend(&strip, sets, true_front.is_some(), path)?;
-    let root = plots;
-    let m = names.len();
-    let pairs: Vec<(usize, usize)> = (0..m)
-        .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
-        .collect();
-    let cols = pairs.len().clamp(1, 3);
-    let rows = pairs.len().div_ceil(cols);
-    let areas = root.split_evenly((rows, cols));
-    for (area, &(a, b)) in areas.iter().zip(&pairs) {
-        let all = sets
-            .iter()
-            .flat_map(|s| s.points.iter())
-            .chain(true_front.into_iter().flatten());
-        let pts: Vec<&Vec<f64>> = all.collect();
-        let (x0, x1) = range(pts.iter().map(|p| p[a]));
-        let (y0, y1) = range(pts.iter().map(|p| p[b]));
-        let (pw, ph) = area.dim_in_pixel();
-        let mut chart = ChartBuilder::on(area)
-            .margin(14)
-            .x_label_area_size(48)
-            .y_label_area_size(84)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(err(path))?;
-        chart
-            .configure_mesh()
-            .x_desc(names[a].as_str())
-            .y_desc(names[b].as_str())
-            .label_style(("sans-serif", 14))
-            .axis_desc_style(("sans-serif", 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .x_label_formatter(&ticks(x0, x1))
-            .y_label_formatter(&ticks(y0, y1))
-            .x_labels(5)
-            .draw()
-            .map_err(err(path))?;
-        if let Some(tf) = true_front {
-            let c = RGBColor(150, 150, 150);
+    render(path, title, |root| {
+        let h = root.dim_in_pixel().1 as i32;
+        let (plots, strip) = root.split_vertically(h - px(64));
+        draw_legend(&strip, sets, true_front.is_some(), path)?;
+        let m = names.len();
+        let pairs: Vec<(usize, usize)> = (0..m)
+            .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
+            .collect();
+        let cols = pairs.len().clamp(1, 3);
+        let rows = pairs.len().div_ceil(cols).max(1);
+        let areas = plots.split_evenly((rows, cols));
+        for (area, &(a, b)) in areas.iter().zip(&pairs) {
+            let pts: Vec<&Vec<f64>> = sets
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .chain(true_front.into_iter().flatten())
+                .collect();
+            let (x0, x1) = range(pts.iter().map(|p| p[a]));
+            let (y0, y1) = range(pts.iter().map(|p| p[b]));
+            let mut chart = ChartBuilder::on(area)
+                .margin(px(14))
+                .x_label_area_size(px(48))
+                .y_label_area_size(px(84))
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(err(path))?;
             chart
-                .draw_series(tf.iter().map(|p| Circle::new((p[a], p[b]), 1, c.filled())))
-                .map_err(err(path))?
-                .label("true front")
-                .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
-        }
-        for s in sets {
-            let c = s.color;
-            let series = s.points.iter().map(|p| (p[a], p[b]));
-            let drawn = match s.marker {
-                Marker::Dot => chart.draw_series(
-                    series.map(move |q| Circle::new(q, 3, c.mix(0.75).filled()).into_dyn()),
-                ),
-                Marker::Triangle => chart.draw_series(
-                    series.map(move |q| TriangleMarker::new(q, 5, c.filled()).into_dyn()),
-                ),
-                Marker::Cross => chart.draw_series(
-                    series.map(move |q| Cross::new(q, 9, c.stroke_width(3)).into_dyn()),
-                ),
-                Marker::Square => {
-                    // About 7 pixels either side of the point, in data units.
-                    let (hx, hy) = (
-                        (x1 - x0) * 6.0 / (pw as f64 - 100.0),
-                        (y1 - y0) * 6.0 / (ph as f64 - 62.0),
-                    );
-                    let boxes: Vec<[(f64, f64); 2]> = s
-                        .points
-                        .iter()
-                        .map(|p| [(p[a] - hx, p[b] - hy), (p[a] + hx, p[b] + hy)])
-                        .collect();
-                    chart
-                        .draw_series(
-                            boxes
-                                .iter()
-                                .map(|r| Rectangle::new(*r, BLACK.stroke_width(2))),
-                        )
-                        .map_err(err(path))?;
-                    chart.draw_series(
-                        boxes
-                            .into_iter()
-                            .map(move |r| Rectangle::new(r, c.filled()).into_dyn()),
+                .configure_mesh()
+                .x_desc(names[a].as_str())
+                .y_desc(names[b].as_str())
+                .label_style(("sans-serif", px(14)))
+                .axis_desc_style(("sans-serif", px(16)))
+                .bold_line_style(RGBColor(220, 220, 220).stroke_width(width(1)))
+                .light_line_style(RGBColor(240, 240, 240).stroke_width(width(1)))
+                .axis_style(BLACK.stroke_width(width(1)))
+                .x_label_formatter(&ticks(x0, x1))
+                .y_label_formatter(&ticks(y0, y1))
+                .x_labels(5)
+                .draw()
+                .map_err(err(path))?;
+            if let Some(tf) = true_front {
+                let c = RGBColor(150, 150, 150);
+                chart
+                    .draw_series(
+                        tf.iter()
+                            .map(|p| Circle::new((p[a], p[b]), px(1), c.filled())),
                     )
-                }
-                Marker::Ring => {
-                    chart
-                        .draw_series(
-                            s.points
-                                .iter()
-                                .map(|p| Circle::new((p[a], p[b]), 8, BLACK.stroke_width(2))),
-                        )
-                        .map_err(err(path))?;
-                    chart.draw_series(series.map(move |q| Circle::new(q, 7, c.filled()).into_dyn()))
-                }
+                    .map_err(err(path))?;
             }
-            .map_err(err(path))?;
-            let marker = s.marker;
-            drawn
-                .label(s.label.as_str())
-                .legend(move |(x, y)| match marker {
-                    Marker::Triangle => TriangleMarker::new((x + 10, y), 5, c.filled()).into_dyn(),
-                    Marker::Cross => Cross::new((x + 10, y), 6, c.stroke_width(3)).into_dyn(),
-                    Marker::Square => {
-                        Rectangle::new([(x + 4, y - 6), (x + 16, y + 6)], c.filled()).into_dyn()
-                    }
-                    _ => Circle::new((x + 10, y), 5, c.filled()).into_dyn(),
-                });
+            for s in sets {
+                let c = color(s.color);
+                let marker = s.marker;
+                let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p[a], p[b])).collect();
+                draw_markers(&mut chart, &pts, marker, c, path)?;
+            }
         }
-    }
-    root.present().map_err(err(path))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// The legend of a scatter figure, in one row under its panels.
-fn draw_legend(
-    area: &DrawingArea<BitMapBackend, Shift>,
-    sets: &[Points],
-    true_front: bool,
-    path: &Path,
-) -> Result<()> {
+fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> Result<()> {
     let mut items: Vec<(String, RGBColor, Marker)> = sets
         .iter()
-        .map(|s| (s.label.clone(), s.color, s.marker))
+        .map(|s| (s.label.clone(), color(s.color), s.marker))
         .collect();
     if true_front {
         items.insert(
@@ -399,50 +461,96 @@ fn draw_legend(
             ("true front".into(), RGBColor(150, 150, 150), Marker::Dot),
         );
     }
-    let font = ("sans-serif", 15).into_font();
-    let total: i32 = items
-        .iter()
-        .map(|(l, _, _)| 40 + 8 * l.chars().count() as i32)
-        .sum();
-    let mut x = ((SIZE.0 as i32 - total) / 2).max(10);
-    let y = 40;
-    for (label, c, marker) in items {
-        let p = (x + 10, y);
-        match marker {
-            Marker::Dot => area.draw(&Circle::new(p, 5, c.filled())),
-            Marker::Triangle => area.draw(&TriangleMarker::new(p, 7, c.filled())),
-            Marker::Cross => area.draw(&Cross::new(p, 7, c.stroke_width(3))),
-            Marker::Square => area.draw(&Rectangle::new(
-                [(p.0 - 6, p.1 - 6), (p.0 + 6, p.1 + 6)],
-                c.filled(),
-            )),
-            Marker::Ring => area.draw(&Circle::new(p, 7, c.filled())),
+    let font = ("sans-serif", px(15)).into_font();
+    let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
+    let advance = |l: &str| -> i32 {
+        let text = area
+            .estimate_text_size(l, &style)
+            .map(|s| s.0 as i32)
+            .unwrap_or(px(8) * l.chars().count() as i32);
+        px(24) + text + px(22)
+    };
+    // As many items per row as fit, each row centred.
+    let width = area.dim_in_pixel().0 as i32 - px(20);
+    let mut rows: Vec<Vec<(String, RGBColor, Marker)>> = vec![Vec::new()];
+    let mut used = 0;
+    for item in items {
+        let a = advance(&item.0);
+        if used + a > width && !rows.last().expect("one row").is_empty() {
+            rows.push(Vec::new());
+            used = 0;
         }
-        .map_err(err(path))?;
-        area.draw(&Text::new(label.clone(), (x + 24, y - 9), font.clone()))
-            .map_err(err(path))?;
-        x += 40 + 8 * label.chars().count() as i32;
+        used += a;
+        rows.last_mut().expect("one row").push(item);
+    }
+    let row_height = px(26);
+    let top = (area.dim_in_pixel().1 as i32 - row_height * rows.len() as i32) / 2 + row_height / 2;
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 = row.iter().map(|i| advance(&i.0)).sum();
+        let mut x = ((area.dim_in_pixel().0 as i32 - total) / 2).max(px(10));
+        let y = top + row_height * r as i32;
+        for (label, c, marker) in row {
+            draw_marker_at(area, (x + px(10), y), *marker, *c, path)?;
+            area.draw(&Text::new(label.clone(), (x + px(24), y), style.clone()))
+                .map_err(err(path))?;
+            x += advance(label);
+        }
     }
     Ok(())
 }
 
-/// A strip chart: for each category, one dot per value and a bar at their mean.
+/// One category of a strip chart: its label (parts separated by ` · ` go on
+/// separate lines), colour and values.
+pub type Category = (String, Rgb, Vec<f64>);
+
+/// A strip chart in panels side by side, each with its own y axis: for each
+/// category one dot per value and a bar at their mean.
 pub fn strips(
     path: &Path,
     title: &str,
     y_label: &str,
-    categories: &[(String, RGBColor, Vec<f64>)],
+    panels: &[(String, Vec<Category>)],
 ) -> Result<()> {
-    register_fonts();
-    let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-    root.fill(&WHITE).map_err(err(path))?;
-    let root = root.titled(title, ("sans-serif", 26)).map_err(err(path))?;
+    render(path, title, |root| {
+        // Each panel's width: its categories plus one, for its own axis.
+        let weight = |p: &(String, Vec<Category>)| p.1.len() as f64 + 1.0;
+        let mut rest = root.clone();
+        for (k, (panel_title, categories)) in panels.iter().enumerate() {
+            let area = if k + 1 == panels.len() {
+                rest.clone()
+            } else {
+                let share = weight(&panels[k]) / panels[k..].iter().map(weight).sum::<f64>();
+                let (left, right) =
+                    rest.split_horizontally((rest.dim_in_pixel().0 as f64 * share).round() as i32);
+                rest = right;
+                left
+            };
+            strip_panel(
+                &area,
+                panel_title,
+                if k == 0 { y_label } else { "" },
+                categories,
+                path,
+            )?;
+        }
+        Ok(())
+    })
+}
+
+fn strip_panel(
+    area: &Area,
+    title: &str,
+    y_label: &str,
+    categories: &[Category],
+    path: &Path,
+) -> Result<()> {
     let n = categories.len().max(1);
     let (y0, y1) = range(categories.iter().flat_map(|c| c.2.iter().copied()));
-    let mut chart = ChartBuilder::on(&root)
-        .margin(20)
-        .x_label_area_size(80)
-        .y_label_area_size(90)
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", px(20)))
+        .margin(px(16))
+        .x_label_area_size(px(80))
+        .y_label_area_size(px(90))
         .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
         .map_err(err(path))?;
     chart
@@ -451,45 +559,51 @@ pub fn strips(
         .x_labels(0)
         .y_desc(y_label)
         .y_label_formatter(&ticks(y0, y1))
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 17))
-        .light_line_style(RGBColor(235, 235, 235))
+        .label_style(("sans-serif", px(15)))
+        .axis_desc_style(("sans-serif", px(17)))
+        .bold_line_style(RGBColor(220, 220, 220).stroke_width(width(1)))
+        .light_line_style(RGBColor(240, 240, 240).stroke_width(width(1)))
+        .axis_style(BLACK.stroke_width(width(1)))
         .draw()
         .map_err(err(path))?;
     // Category labels: one short line per ` · `-separated part, centred under the column.
     let style =
-        TextStyle::from(("sans-serif", 14).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+        TextStyle::from(("sans-serif", px(14)).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
     for (i, (label, _, _)) in categories.iter().enumerate() {
-        let (px, py) = chart.backend_coord(&(i as f64, y0));
+        let (cx, cy) = chart.backend_coord(&(i as f64, y0));
+        let (ox, oy) = area.get_base_pixel();
         for (k, part) in label.split(" · ").enumerate() {
-            root.draw(&Text::new(
+            area.draw(&Text::new(
                 part.to_string(),
-                (px, py + 8 + 18 * k as i32),
+                (cx - ox, cy - oy + px(8) + px(18) * k as i32),
                 style.clone(),
             ))
             .map_err(err(path))?;
         }
     }
-    for (i, (_, color, values)) in categories.iter().enumerate() {
+    for (i, (_, c, values)) in categories.iter().enumerate() {
         let x = i as f64;
         let k = values.len().max(1) as f64;
+        let c = color(*c);
         chart
-            .draw_series(
-                values.iter().enumerate().map(|(j, v)| {
-                    Circle::new((x - 0.15 + 0.3 * j as f64 / k, *v), 5, color.filled())
-                }),
-            )
+            .draw_series(values.iter().enumerate().map(|(j, v)| {
+                Circle::new(
+                    (x - 0.15 + 0.3 * j as f64 / k, *v),
+                    px(5),
+                    c.mix(0.8).filled(),
+                )
+            }))
             .map_err(err(path))?;
-        if !values.is_empty() {
-            let mean = values.iter().sum::<f64>() / values.len() as f64;
+        let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        if !finite.is_empty() {
+            let mean = finite.iter().sum::<f64>() / finite.len() as f64;
             chart
                 .draw_series(std::iter::once(PathElement::new(
                     vec![(x - 0.3, mean), (x + 0.3, mean)],
-                    BLACK.stroke_width(3),
+                    BLACK.stroke_width(width(3)),
                 )))
                 .map_err(err(path))?;
         }
     }
-    root.present().map_err(err(path))?;
     Ok(())
 }

@@ -10,13 +10,12 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
 
+pub use crate::algorithms::AlgorithmSpec;
 use crate::error::{Error, Result};
 use crate::model::{Limits, Metric, Suspension, Vehicle};
-use crate::optim::nsga2::GaParams;
 use crate::optim::select::SelectionRule;
-use crate::optim::weighted_sum::WeightedSumParams;
 use crate::problems::benchmark::BenchmarkKind;
-use crate::problems::Grouping;
+use crate::problems::{Benchmark, Grouping};
 use crate::road::RoadSpec;
 
 /// Which problem a spec optimises.
@@ -94,64 +93,23 @@ impl Default for Bounds {
     }
 }
 
-/// One optimiser of the comparison, with its parameters.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", deny_unknown_fields)]
-pub enum AlgorithmSpec {
-    /// NSGA-II.
-    Nsga2(GaParams),
-    /// The weighted-sum GA at the same budget.
-    WeightedSumGa(WeightedSumParams),
-}
-
-impl AlgorithmSpec {
-    /// The name results and reports use.
-    pub fn name(&self) -> &'static str {
-        match self {
-            AlgorithmSpec::Nsga2(_) => "nsga2",
-            AlgorithmSpec::WeightedSumGa(_) => "weighted_sum_ga",
-        }
-    }
-
-    /// Evaluations the run will make: population × (generations + 1).
-    pub fn budget(&self, n_obj: usize) -> u64 {
-        match self {
-            AlgorithmSpec::Nsga2(p) => (p.population * (p.generations + 1)) as u64,
-            AlgorithmSpec::WeightedSumGa(p) => {
-                let k = p.weight_vectors(n_obj).len().max(1);
-                ((p.population / k) * k * (p.generations + 1)) as u64
-            }
-        }
-    }
-}
-
-/// The paper's published Table 1, shown beside the regenerated one.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The published study the experiment reproduces: which of `designs:` is its
+/// published design, and its Table 1, shown beside the regenerated one.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PaperTable {
+    /// The key of `designs:` that is the paper's published design.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<String>,
     /// Published baseline values by metric.
+    #[serde(default)]
     pub baseline: BTreeMap<String, f64>,
     /// Published optimised values by metric.
+    #[serde(default)]
     pub optimized: BTreeMap<String, f64>,
     /// Published improvements in % by metric.
+    #[serde(default)]
     pub improvement: BTreeMap<String, f64>,
-}
-
-impl Default for PaperTable {
-    fn default() -> Self {
-        let m = |a: f64, b: f64, c: f64| {
-            BTreeMap::from([
-                ("J1".to_string(), a),
-                ("J2".to_string(), b),
-                ("J3".to_string(), c),
-            ])
-        };
-        PaperTable {
-            baseline: m(1.83, 0.019, 0.034),
-            optimized: m(1.47, 0.016, 0.031),
-            improvement: m(19.7, 15.8, 8.82),
-        }
-    }
 }
 
 /// Options of the report.
@@ -169,6 +127,10 @@ pub struct ReportOptions {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Spec {
+    /// Another spec this one extends, relative to this file: its keys, with this
+    /// file's keys merged over them (mappings key by key, anything else replaced).
+    #[serde(default, skip_serializing)]
+    pub extends: Option<PathBuf>,
     /// Name of the experiment: results go to `results/<name>/`, the report to `reports/<name>/`.
     pub name: String,
     /// What the experiment is for.
@@ -219,9 +181,9 @@ pub struct Spec {
     /// Named designs to simulate and compare, by variable name of any grouping.
     #[serde(default)]
     pub designs: Mapping,
-    /// The paper's published Table 1.
-    #[serde(default)]
-    pub paper: PaperTable,
+    /// The published study: its design's name and its Table 1 (none: no paper columns).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub paper: Option<PaperTable>,
     /// Hypervolume reference point in baseline-normalised units (1.5 per objective if omitted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub hypervolume_reference: Option<Vec<f64>>,
@@ -283,11 +245,10 @@ impl Experiment {
 
     /// The same from the file's text (`path` names it in errors and anchors relative paths).
     pub fn from_text(path: &Path, text: &str, overrides: &[String]) -> Result<Experiment> {
-        // Parse once straight from the text so that errors carry line and column.
-        let spec: Spec = parse_str(text).map_err(|e| yaml_error(path, e, None))?;
-        let mut value: Value = serde_yaml::from_str(text).map_err(|e| yaml_error(path, e, None))?;
-        let spec = if overrides.is_empty() {
-            spec
+        let mut sources = Sources::default();
+        let mut value = resolve(path, text, &mut sources)?;
+        let spec: Spec = if overrides.is_empty() {
+            parse_value(value.clone()).map_err(|e| yaml_error(path, e, None))?
         } else {
             for o in overrides {
                 apply_override(&mut value, o)
@@ -295,12 +256,11 @@ impl Experiment {
             }
             parse_value(value.clone()).map_err(|e| yaml_error(path, e, Some("after --set: ")))?
         };
-        validate(&spec, path, text)?;
+        validate(&spec, &sources)?;
         if let Some(r) = &spec.report.road {
             if !spec.roads.iter().any(|x| &x.name == r) {
-                return Err(Error::input(
-                    path,
-                    Some("report.road"),
+                return Err(sources.error(
+                    "report.road",
                     format!("expected the name of a road set, got `{r}`"),
                 ));
             }
@@ -325,39 +285,48 @@ impl Experiment {
                     .to_string();
                 let field = format!("variants.{name}");
                 if !valid_name(&name) {
-                    return Err(Error::input(
-                        path,
-                        Some(&field),
-                        "expected a name of letters, digits, `_` and `-`",
+                    return Err(sources.error(
+                        &field,
+                        "expected a name of letters, digits, `_` and `-`".into(),
                     ));
                 }
                 let mut merged = base.clone();
                 match v {
                     Value::Mapping(over) => {
-                        if over.contains_key("variants") || over.contains_key("name") {
-                            return Err(Error::input(
-                                path,
-                                Some(&field),
-                                "a variant may not set `name` or `variants`",
+                        if over.contains_key("variants")
+                            || over.contains_key("name")
+                            || over.contains_key("extends")
+                        {
+                            return Err(sources.error(
+                                &field,
+                                "a variant may not set `name`, `extends` or `variants`".into(),
                             ));
                         }
                         let mut over = over.clone();
-                        resolve_road_names(&base, &mut over)
-                            .map_err(|m| Error::input(path, Some(&format!("{field}.roads")), m))?;
+                        resolve_names(&base, &mut over, "roads", "road set", |r| {
+                            r.get("name").and_then(Value::as_str).map(str::to_owned)
+                        })
+                        .map_err(|m| sources.error(&format!("{field}.roads"), m))?;
+                        resolve_names(&base, &mut over, "algorithms", "algorithm", |a| {
+                            a.as_mapping()
+                                .filter(|m| m.len() == 1)
+                                .and_then(|m| m.keys().next())
+                                .and_then(Value::as_str)
+                                .map(str::to_owned)
+                        })
+                        .map_err(|m| sources.error(&format!("{field}.algorithms"), m))?;
                         merge(&mut merged, &Value::Mapping(over));
                     }
                     Value::Null => {}
                     _ => {
-                        return Err(Error::input(
-                            path,
-                            Some(&field),
-                            "expected a mapping of keys to override",
-                        ))
+                        return Err(
+                            sources.error(&field, "expected a mapping of keys to override".into())
+                        )
                     }
                 }
                 let vspec: Spec = parse_value(merged)
                     .map_err(|e| yaml_error(path, e, Some(&format!("{field}: "))))?;
-                validate(&vspec, path, text).map_err(|e| match e {
+                validate(&vspec, &sources).map_err(|e| match e {
                     Error::Input {
                         file,
                         field: f,
@@ -399,6 +368,22 @@ impl Experiment {
 }
 
 impl Spec {
+    /// The benchmark problem this spec names, at the size it gives; `None` for the car.
+    pub fn benchmark(&self) -> Option<Benchmark> {
+        let kind = self.problem.benchmark()?;
+        let std = Benchmark::standard(kind);
+        Some(Benchmark {
+            kind,
+            n_var: self.n_var.unwrap_or(std.n_var),
+            n_obj: self.n_obj.unwrap_or(std.n_obj),
+        })
+    }
+
+    /// The paper's published design's name, when the spec names one (`paper.design`).
+    pub fn published_design(&self) -> Option<&str> {
+        self.paper.as_ref()?.design.as_deref()
+    }
+
     /// The baseline design: the spec's `baseline`, or the paper's 35 000 N/m and 1 500 Ns/m.
     pub fn baseline_design(&self, path: &Path) -> Result<Suspension> {
         match &self.baseline {
@@ -546,14 +531,21 @@ pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result
     Ok(())
 }
 
-/// In a variant, `roads: [a, b]` names road sets of the base spec: replace the
-/// names by those road sets' definitions.
-fn resolve_road_names(base: &Value, over: &mut Mapping) -> std::result::Result<(), String> {
-    let Some(Value::Sequence(list)) = over.get_mut("roads") else {
+/// In a variant, `roads: [a, b]` names road sets of the base spec and
+/// `algorithms: [nsga2]` its algorithms (with their budgets): replace each name
+/// by the base's entry of that name, so budgets and roads are written once.
+fn resolve_names(
+    base: &Value,
+    over: &mut Mapping,
+    key: &str,
+    what: &str,
+    name_of: impl Fn(&Value) -> Option<String>,
+) -> std::result::Result<(), String> {
+    let Some(Value::Sequence(list)) = over.get_mut(key) else {
         return Ok(());
     };
     let defined = base
-        .get("roads")
+        .get(key)
         .and_then(Value::as_sequence)
         .cloned()
         .unwrap_or_default();
@@ -561,20 +553,108 @@ fn resolve_road_names(base: &Value, over: &mut Mapping) -> std::result::Result<(
         if let Value::String(name) = item {
             let found = defined
                 .iter()
-                .find(|r| r.get("name").and_then(Value::as_str) == Some(name.as_str()));
+                .find(|r| name_of(r).as_deref() == Some(name.as_str()));
             *item = found.cloned().ok_or_else(|| {
-                let names: Vec<&str> = defined
-                    .iter()
-                    .filter_map(|r| r.get("name").and_then(Value::as_str))
-                    .collect();
+                let names: Vec<String> = defined.iter().filter_map(&name_of).collect();
                 format!(
-                    "`{name}` is not a road set of the spec; expected one of {}",
+                    "`{name}` is not {} {what} of the spec; expected one of {}",
+                    if what.starts_with('a') { "an" } else { "a" },
                     names.join(", ")
                 )
             })?;
         }
     }
     Ok(())
+}
+
+/// The spec files an experiment was read from, the extending file first, so
+/// that an error found after merging names the file and line that wrote the key.
+#[derive(Debug, Default)]
+struct Sources {
+    files: Vec<(PathBuf, String)>,
+}
+
+impl Sources {
+    /// An input error at `field`, located in the first file that writes it.
+    fn error(&self, field: &str, message: String) -> Error {
+        for (path, text) in &self.files {
+            if let Some((l, c)) = locate::locate(text, field) {
+                return Error::input(
+                    path,
+                    Some(&format!("{field} (line {l} column {c})")),
+                    message,
+                );
+            }
+        }
+        let path = self.files.first().map(|f| f.0.clone()).unwrap_or_default();
+        Error::input(path, Some(field), message)
+    }
+}
+
+/// Reads a spec's text as YAML, checks it on its own (so errors carry its line
+/// and column), and merges it over the spec it `extends`, recursively.
+fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<Value> {
+    // Parse once straight from the text so that errors carry line and column.
+    let own: Spec = parse_str(text).map_err(|e| yaml_error(path, e, None))?;
+    let mut value: Value = serde_yaml::from_str(text).map_err(|e| yaml_error(path, e, None))?;
+    sources.files.push((path.to_path_buf(), text.to_string()));
+    let Some(parent) = own.extends else {
+        return Ok(value);
+    };
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let base_path = dir.join(&parent);
+    let field = || {
+        locate::locate(text, "extends")
+            .map(|(l, c)| format!("extends (line {l} column {c})"))
+            .unwrap_or_else(|| "extends".into())
+    };
+    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    if sources
+        .files
+        .iter()
+        .any(|(p, _)| canonical(p) == canonical(&base_path))
+    {
+        return Err(Error::input(
+            path,
+            Some(&field()),
+            format!("`{}` extends itself through a cycle", parent.display()),
+        ));
+    }
+    let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+        Error::input(
+            path,
+            Some(&field()),
+            format!("cannot read `{}`: {e}", base_path.display()),
+        )
+    })?;
+    let mut base = resolve(&base_path, &base_text, sources)?;
+    let base_dir = base_path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    if let Value::Mapping(m) = &mut base {
+        // The extending spec is its own experiment: its own name and expectations.
+        m.remove("name");
+        m.remove("expectations");
+        m.remove("extends");
+        // Road files stay relative to the spec that names them.
+        if canonical(&base_dir) != canonical(&dir) {
+            if let Some(Value::Sequence(roads)) = m.get_mut("roads") {
+                for r in roads {
+                    if let Some(Value::String(f)) = r.get_mut("file") {
+                        if Path::new(f.as_str()).is_relative() {
+                            *f = canonical(&base_dir).join(&*f).display().to_string();
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if let Value::Mapping(m) = &mut value {
+        m.remove("extends");
+    }
+    merge(&mut base, &value);
+    Ok(base)
 }
 
 /// Merges `over` into `base`: mappings key by key, anything else replaced.
@@ -594,21 +674,29 @@ fn merge(base: &mut Value, over: &Value) {
     }
 }
 
+/// A spring or damper value must be a finite positive number.
+fn check_design_value(var: &str, v: f64) -> std::result::Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        let unit = if var.contains("damping") {
+            "Ns/m"
+        } else {
+            "N/m"
+        };
+        Err(format!("expected a finite positive {unit} value, got {v}"))
+    }
+}
+
 /// Checks every value serde cannot: signs, ranges, consistency.
-fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
+fn validate(spec: &Spec, sources: &Sources) -> Result<()> {
+    let path = sources.files[0].0.as_path();
     // The number of objectives the optimisers will see.
     let n_obj = match spec.problem.benchmark() {
         None => spec.objectives.len(),
-        Some(kind) => spec
-            .n_obj
-            .unwrap_or(crate::problems::Benchmark::standard(kind).n_obj),
+        Some(kind) => spec.n_obj.unwrap_or(Benchmark::standard(kind).n_obj),
     };
-    let err = |field: &str, msg: String| {
-        let at = locate::locate(text, field)
-            .map(|(l, c)| format!("{field} (line {l} column {c})"))
-            .unwrap_or_else(|| field.to_string());
-        Err(Error::input(path, Some(&at), msg))
-    };
+    let err = |field: &str, msg: String| Err(sources.error(field, msg));
     if !valid_name(&spec.name) {
         return err(
             "name",
@@ -698,11 +786,7 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
         }
     }
     for (i, a) in spec.algorithms.iter().enumerate() {
-        let r = match a {
-            AlgorithmSpec::Nsga2(p) => p.validate(),
-            AlgorithmSpec::WeightedSumGa(p) => p.validate(n_obj),
-        };
-        if let Err(m) = r {
+        if let Err(m) = a.validate(n_obj) {
             return err(&format!("algorithms[{i}].{}", a.name()), m);
         }
     }
@@ -772,11 +856,52 @@ fn validate(spec: &Spec, path: &Path, text: &str) -> Result<()> {
                     );
                 }
             }
+            // Every design value, named as the user wrote it.
+            let mut designs: Vec<(String, &Value)> = Vec::new();
+            if let Some(b) = &spec.baseline {
+                for (k, v) in b {
+                    check_design_value(k, *v).or_else(|m| err(&format!("baseline.{k}"), m))?;
+                }
+            }
+            for (name, d) in &spec.designs {
+                if let (Some(name), Value::Mapping(vars)) = (name.as_str(), d) {
+                    for (k, v) in vars {
+                        if let Some(k) = k.as_str() {
+                            designs.push((format!("designs.{name}.{k}"), v));
+                        }
+                    }
+                }
+            }
+            for (field, v) in designs {
+                let var = field.rsplit('.').next().unwrap_or_default();
+                if let Some(x) = v.as_f64() {
+                    check_design_value(var, x).or_else(|m| err(&field, m))?;
+                }
+            }
             spec.baseline_design(path)?;
             spec.named_designs(path)?;
+            if let Some(p) = &spec.paper {
+                if let Some(d) = &p.design {
+                    if !spec.designs.contains_key(d.as_str()) {
+                        let names: Vec<&str> =
+                            spec.designs.keys().filter_map(Value::as_str).collect();
+                        return err(
+                            "paper.design",
+                            format!(
+                                "expected the name of one of `designs:` ({}), got `{d}`",
+                                if names.is_empty() {
+                                    "none given".to_string()
+                                } else {
+                                    names.join(", ")
+                                }
+                            ),
+                        );
+                    }
+                }
+            }
         }
         kind => {
-            let b = crate::problems::Benchmark::standard(kind.benchmark().expect("benchmark"));
+            let b = Benchmark::standard(kind.benchmark().expect("benchmark"));
             let n_var = spec.n_var.unwrap_or(b.n_var);
             let n_obj = spec.n_obj.unwrap_or(b.n_obj);
             if kind != ProblemKind::Dtlz2 && spec.n_obj.is_some_and(|m| m != 2) {
@@ -850,7 +975,7 @@ mod tests {
             ("designs: {x: {front_stiffness: 1}}", "designs.x"),
             (
                 "designs: {x: {stiffness: -1, damping: 1000}}",
-                "stiffness of wheel 1",
+                "designs.x.stiffness (line 6 column 15): expected a finite positive N/m value, got -1",
             ),
             (
                 "algorithms: [{nsga2: {population: 2, generations: 3}}]",

@@ -1,0 +1,336 @@
+//! The report's numbers, computed once from the typed results: Table 1 per road
+//! set, the selected designs of every run group, the ablation and the named
+//! designs' improvements. The Markdown is rendered from these values and
+//! `check` guards them, so the two can never disagree.
+
+use crate::algorithms::AlgorithmKind;
+use crate::model::{Metric, Suspension};
+use crate::optim::select::improvement;
+use crate::results::{DesignRow, Results, RunGroup};
+use crate::spec::{Experiment, PaperTable};
+
+use super::stats::Stat;
+
+/// The selected designs of one run group over its seeds.
+#[derive(Debug, Clone)]
+pub struct SelectedStats {
+    /// The group.
+    pub group: RunGroup,
+    /// Runs in the group, and how many found a feasible design to select.
+    pub feasible: Stat,
+    /// Per metric of [`Metric::ALL`]: the selected designs' values, and their
+    /// improvements over the baseline in %.
+    pub metrics: Vec<(Metric, Stat, Stat)>,
+    /// Per design variable, by name: the selected values.
+    pub variables: Vec<(String, Stat)>,
+}
+
+impl SelectedStats {
+    /// The value and improvement statistics of one metric.
+    pub fn metric(&self, m: Metric) -> (Stat, Stat) {
+        self.metrics
+            .iter()
+            .find(|x| x.0 == m)
+            .map(|x| (x.1, x.2))
+            .unwrap_or((Stat::of(&[]), Stat::of(&[])))
+    }
+}
+
+/// Table 1 of one road set: the baseline, the published design and each
+/// algorithm's selected designs, on the first variant that runs the road set.
+#[derive(Debug, Clone)]
+pub struct RoadTable {
+    /// The road set.
+    pub road: String,
+    /// The variant whose runs fill the table.
+    pub variant: String,
+    /// The baseline on this road set.
+    pub baseline: Option<DesignRow>,
+    /// The published design on this road set.
+    pub published: Option<DesignRow>,
+    /// Each algorithm's selected designs, in the order the spec lists them.
+    pub selected: Vec<SelectedStats>,
+}
+
+impl RoadTable {
+    /// The published design's improvement of one metric over the baseline.
+    pub fn published_improvement(&self, m: Metric) -> f64 {
+        match (&self.baseline, &self.published) {
+            (Some(b), Some(p)) => improvement(m.of(&b.metrics), m.of(&p.metrics)),
+            _ => f64::NAN,
+        }
+    }
+}
+
+/// One row of the ablation: the final hypervolumes of a run group.
+#[derive(Debug, Clone)]
+pub struct AblationRow {
+    /// The group.
+    pub group: RunGroup,
+    /// The final hypervolume of each seed, in seed order.
+    pub finals: Vec<f64>,
+    /// Evaluations of one run.
+    pub evaluations: u64,
+    /// Mean number of points in a run's front.
+    pub front_size: f64,
+    /// Wall time per run in s (differs between runs of the same spec).
+    pub wall_time: Stat,
+}
+
+/// A named design's improvement over the baseline on one road set: what the
+/// model alone says, no optimiser involved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignImprovement {
+    /// The road set.
+    pub road: String,
+    /// The design's name.
+    pub design: String,
+    /// The metric.
+    pub metric: Metric,
+    /// `100·(baseline − design)/baseline`.
+    pub value: f64,
+}
+
+/// The published design, as the spec names it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Published {
+    /// Its key in `designs:`.
+    pub name: String,
+    /// Its springs and dampers.
+    pub suspension: Suspension,
+}
+
+/// Everything the report and `check` say about one experiment.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The objectives of the main (first) variant.
+    pub objectives: Vec<Metric>,
+    /// Table 1's metrics: the objectives, then the peaks the limits bound.
+    pub table_metrics: Vec<Metric>,
+    /// The published study, when the spec gives one.
+    pub paper: Option<PaperTable>,
+    /// The published design, when the spec names one.
+    pub published: Option<Published>,
+    /// The baseline design.
+    pub baseline: Option<Suspension>,
+    /// Table 1 of every road set (car problems).
+    pub roads: Vec<RoadTable>,
+    /// The selected designs of every run group.
+    pub selected: Vec<SelectedStats>,
+    /// The ablation, one row per run group.
+    pub ablation: Vec<AblationRow>,
+    /// Every named design's improvement on every road set (car problems).
+    pub design_improvements: Vec<DesignImprovement>,
+}
+
+/// Distinct values in order of first appearance.
+fn distinct<T: PartialEq + Clone>(items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for i in items {
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}
+
+impl Study {
+    /// Computes the study from an experiment's results.
+    pub fn of(exp: &Experiment, res: &Results) -> crate::Result<Study> {
+        let main = &exp.variants[0].spec;
+        let objectives = main.objectives.clone();
+        let mut table_metrics = objectives.clone();
+        for m in [
+            Metric::MaxSuspensionTravel,
+            Metric::MaxRoll,
+            Metric::MaxPitch,
+        ] {
+            if !table_metrics.contains(&m) {
+                table_metrics.push(m);
+            }
+        }
+        let published = match main.published_design() {
+            Some(name) => main
+                .named_designs(&exp.path)?
+                .into_iter()
+                .find(|d| d.name == name)
+                .map(|d| Published {
+                    name: d.name,
+                    suspension: d.suspension,
+                }),
+            None => None,
+        };
+        let car = main.problem == crate::spec::ProblemKind::FullCar;
+        let baseline = if car {
+            Some(main.baseline_design(&exp.path)?)
+        } else {
+            None
+        };
+
+        // Selected designs of every group, in the order the runs were written.
+        let groups = distinct(res.selected.iter().map(|r| r.key.group.clone()));
+        let selected: Vec<SelectedStats> = groups
+            .iter()
+            .map(|g| {
+                let rows: Vec<_> = res.selected_of(g).collect();
+                let feasible: Vec<f64> = rows
+                    .iter()
+                    .map(|r| if r.feasible { 1.0 } else { f64::NAN })
+                    .collect();
+                let metrics = if g.is_car() {
+                    Metric::ALL
+                        .iter()
+                        .map(|&m| {
+                            let v: Vec<f64> = rows
+                                .iter()
+                                .map(|r| r.scores.metrics().map(|x| m.of(x)).unwrap_or(f64::NAN))
+                                .collect();
+                            let i: Vec<f64> = rows.iter().map(|r| r.improvement_of(m)).collect();
+                            (m, Stat::of(&v), Stat::of(&i))
+                        })
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                let n_var = rows.first().map(|r| r.variables.len()).unwrap_or(0);
+                let variables = g
+                    .variable_names(n_var)
+                    .into_iter()
+                    .enumerate()
+                    .map(|(k, name)| {
+                        let v: Vec<f64> = rows
+                            .iter()
+                            .map(|r| r.variables.get(k).copied().unwrap_or(f64::NAN))
+                            .collect();
+                        (name, Stat::of(&v))
+                    })
+                    .collect();
+                SelectedStats {
+                    group: g.clone(),
+                    feasible: Stat::of(&feasible),
+                    metrics,
+                    variables,
+                }
+            })
+            .collect();
+
+        // Table 1: every road set, with the first variant that runs it.
+        let mut roads: Vec<RoadTable> = Vec::new();
+        if car {
+            for v in &exp.variants {
+                for road in distinct(
+                    res.selected
+                        .iter()
+                        .filter(|r| r.key.group.variant == v.name)
+                        .map(|r| r.key.group.road.clone()),
+                ) {
+                    if roads.iter().any(|t| t.road == road) {
+                        continue;
+                    }
+                    roads.push(RoadTable {
+                        baseline: res.design(&v.name, &road, "baseline").cloned(),
+                        published: published
+                            .as_ref()
+                            .and_then(|p| res.design(&v.name, &road, &p.name))
+                            .cloned(),
+                        selected: selected
+                            .iter()
+                            .filter(|s| s.group.variant == v.name && s.group.road == road)
+                            .cloned()
+                            .collect(),
+                        variant: v.name.clone(),
+                        road,
+                    });
+                }
+            }
+        }
+
+        // Every named design on every road set (first variant that has it).
+        let mut design_improvements = Vec::new();
+        let mut seen: Vec<String> = Vec::new();
+        for v in &exp.variants {
+            for road in distinct(
+                res.designs
+                    .iter()
+                    .filter(|d| d.variant == v.name)
+                    .map(|d| d.road.clone()),
+            ) {
+                if seen.contains(&road) {
+                    continue;
+                }
+                seen.push(road.clone());
+                let Some(b) = res.design(&v.name, &road, "baseline") else {
+                    continue;
+                };
+                for d in res
+                    .designs
+                    .iter()
+                    .filter(|d| d.variant == v.name && d.road == road && d.design != "baseline")
+                {
+                    for &m in &objectives {
+                        design_improvements.push(DesignImprovement {
+                            road: road.clone(),
+                            design: d.design.clone(),
+                            metric: m,
+                            value: improvement(m.of(&b.metrics), m.of(&d.metrics)),
+                        });
+                    }
+                }
+            }
+        }
+
+        // The ablation: final hypervolume of every run of every group.
+        let ablation = res
+            .groups()
+            .into_iter()
+            .map(|g| {
+                // Per seed: the row of its last generation.
+                let mut finals: std::collections::BTreeMap<u64, (usize, f64, u64)> =
+                    Default::default();
+                for r in res.generations_of(&g) {
+                    let e = finals.entry(r.key.seed).or_insert((0, f64::NAN, 0));
+                    if e.1.is_nan() || r.generation > e.0 {
+                        *e = (r.generation, r.hypervolume, r.evaluations);
+                    }
+                }
+                let hv: Vec<f64> = finals.values().map(|x| x.1).collect();
+                let evaluations = finals.values().next().map(|x| x.2).unwrap_or(0);
+                let front_size = res.fronts_of(&g).count() as f64 / hv.len().max(1) as f64;
+                let wall: Vec<f64> = res
+                    .timings
+                    .iter()
+                    .filter(|t| {
+                        t.variant == g.variant && t.algorithm == g.algorithm && t.road == g.road
+                    })
+                    .map(|t| t.wall_time_s)
+                    .collect();
+                AblationRow {
+                    finals: hv,
+                    evaluations,
+                    front_size,
+                    wall_time: Stat::of(&wall),
+                    group: g,
+                }
+            })
+            .collect();
+
+        Ok(Study {
+            objectives,
+            table_metrics,
+            paper: main.paper.clone(),
+            published,
+            baseline,
+            roads,
+            selected,
+            ablation,
+            design_improvements,
+        })
+    }
+
+    /// The ablation row of a group, if it ran.
+    pub fn ablation_of(&self, variant: &str, road: &str, a: AlgorithmKind) -> Option<&AblationRow> {
+        self.ablation
+            .iter()
+            .find(|r| r.group.variant == variant && r.group.road == road && r.group.algorithm == a)
+    }
+}

@@ -1,0 +1,144 @@
+//! What identifies a run in every results file: its variant, grouping,
+//! algorithm, road set and seed, typed, with their column names in one place.
+
+use crate::algorithms::AlgorithmKind;
+use crate::error::Result;
+use crate::problems::Grouping;
+
+use super::table::{Builder, Columns};
+
+/// Column names shared by several results files.
+pub mod col {
+    /// The variant's name.
+    pub const VARIANT: &str = "variant";
+    /// The grouping's name, `none` for benchmarks.
+    pub const GROUPING: &str = "grouping";
+    /// The algorithm's name.
+    pub const ALGORITHM: &str = "algorithm";
+    /// The road set's name, `none` for benchmarks.
+    pub const ROAD: &str = "road";
+    /// The run's seed.
+    pub const SEED: &str = "seed";
+    /// A named design (`baseline`, a key of `designs:`, …).
+    pub const DESIGN: &str = "design";
+    /// Within every limit.
+    pub const FEASIBLE: &str = "feasible";
+    /// Total constraint violation.
+    pub const VIOLATION: &str = "violation";
+    /// Generation number.
+    pub const GENERATION: &str = "generation";
+}
+
+/// The `road` and `grouping` value of a benchmark run, which has neither.
+pub const NONE: &str = "none";
+
+/// The runs that differ only by seed: one cell of the comparison, such as
+/// "variant front_rear, NSGA-II, road paper_road".
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct RunGroup {
+    /// The variant's name.
+    pub variant: String,
+    /// The design grouping; `None` for a benchmark problem.
+    pub grouping: Option<Grouping>,
+    /// The optimiser.
+    pub algorithm: AlgorithmKind,
+    /// The road set's name (`none` for benchmarks).
+    pub road: String,
+}
+
+/// One optimisation run: its group and its seed.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct RunKey {
+    /// The group it belongs to.
+    pub group: RunGroup,
+    /// Its seed.
+    pub seed: u64,
+}
+
+impl RunGroup {
+    /// True for a run on the car (as opposed to a benchmark problem).
+    pub fn is_car(&self) -> bool {
+        self.grouping.is_some()
+    }
+
+    /// The names of this group's design variables, `n` of them for a benchmark.
+    pub fn variable_names(&self, n: usize) -> Vec<String> {
+        match self.grouping {
+            Some(g) => g.variables(),
+            None => (1..=n).map(|i| format!("x{i}")).collect(),
+        }
+    }
+}
+
+impl RunKey {
+    /// Writes the key's five columns of the current row.
+    pub fn write(&self, b: &mut Builder) {
+        let g = &self.group;
+        b.s(col::VARIANT, &g.variant);
+        b.s(col::GROUPING, g.grouping.map(|g| g.name()).unwrap_or(NONE));
+        b.s(col::ALGORITHM, g.algorithm.name());
+        b.s(col::ROAD, &g.road);
+        b.i(col::SEED, self.seed as i64);
+    }
+}
+
+/// The key columns of a file, fetched once, read row by row.
+pub struct KeyColumns<'a> {
+    cols: &'a Columns,
+    variant: &'a [String],
+    grouping: &'a [String],
+    algorithm: &'a [String],
+    road: &'a [String],
+    seed: Vec<u64>,
+}
+
+impl<'a> KeyColumns<'a> {
+    /// Fetches the five key columns; an error names the file and the missing column.
+    pub fn new(cols: &'a Columns) -> Result<Self> {
+        Ok(KeyColumns {
+            cols,
+            variant: cols.str(col::VARIANT)?,
+            grouping: cols.str(col::GROUPING)?,
+            algorithm: cols.str(col::ALGORITHM)?,
+            road: cols.str(col::ROAD)?,
+            seed: cols.count(col::SEED)?,
+        })
+    }
+
+    /// The key of row `i`; an unknown algorithm or grouping is an error naming it.
+    pub fn get(&self, i: usize) -> Result<RunKey> {
+        Ok(RunKey {
+            group: RunGroup {
+                variant: self.variant[i].clone(),
+                grouping: parse_grouping(self.cols, &self.grouping[i])?,
+                algorithm: parse_algorithm(self.cols, &self.algorithm[i])?,
+                road: self.road[i].clone(),
+            },
+            seed: self.seed[i],
+        })
+    }
+}
+
+/// The grouping a `grouping` cell names (`none`: a benchmark).
+pub fn parse_grouping(cols: &Columns, s: &str) -> Result<Option<Grouping>> {
+    if s == NONE {
+        return Ok(None);
+    }
+    Grouping::from_name(s).map(Some).ok_or_else(|| {
+        cols.error(format!(
+            "column `{}`: unknown grouping `{s}`; expected uniform, front_rear, left_right, per_wheel or none",
+            col::GROUPING
+        ))
+    })
+}
+
+/// The algorithm an `algorithm` cell names.
+pub fn parse_algorithm(cols: &Columns, s: &str) -> Result<AlgorithmKind> {
+    AlgorithmKind::from_name(s).ok_or_else(|| {
+        cols.error(format!(
+            "column `{}`: unknown algorithm `{s}`; expected one of {}",
+            col::ALGORITHM,
+            AlgorithmKind::names().join(", ")
+        ))
+    })
+}

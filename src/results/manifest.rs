@@ -1,0 +1,117 @@
+//! `manifest.json` and `timings.json`: where a results folder came from, and
+//! how long each run took (kept out of the Parquet files so that those are
+//! identical whatever the thread count).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::algorithms::AlgorithmKind;
+use crate::error::{Error, Result};
+use crate::spec::Experiment;
+
+use super::Record;
+
+/// The manifest's file name.
+pub const MANIFEST: &str = "manifest.json";
+/// The timings' file name.
+pub const TIMINGS: &str = "timings.json";
+
+/// What `results/<name>/manifest.json` records about a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// The experiment's name.
+    pub name: String,
+    /// The spec file it came from.
+    pub spec_file: String,
+    /// SHA-256 of the resolved spec and the road files it reads.
+    pub spec_hash: String,
+    /// The resolved variants, as the runner ran them.
+    pub resolved: serde_json::Value,
+    /// The crate's version.
+    pub crate_version: String,
+    /// The git commit the binary was built from, when known.
+    pub git_commit: Option<String>,
+    /// Whether the work tree had uncommitted changes at build time.
+    pub git_dirty: Option<bool>,
+    /// SHA-256 of the executable that wrote the results: the code's exact identity.
+    pub binary_sha256: String,
+    /// Threads the run used.
+    pub threads: usize,
+    /// Cores the machine has.
+    pub cores: usize,
+    /// The instruction set of the simulation kernel.
+    pub kernel_isa: String,
+    /// Start time, RFC 3339.
+    pub started: String,
+    /// End time, RFC 3339.
+    pub finished: String,
+    /// Wall time of the whole run in s.
+    pub wall_time_s: f64,
+    /// Number of optimisation runs.
+    pub runs: usize,
+    /// Total evaluations.
+    pub evaluations: u64,
+    /// The result files written.
+    pub files: Vec<String>,
+}
+
+impl Manifest {
+    /// True when the run kept every evaluated design (`--history`).
+    pub fn history(&self) -> bool {
+        self.files.iter().any(|f| f == super::PopulationRow::FILE)
+    }
+
+    /// Reads a manifest.
+    pub fn read(path: &Path) -> Result<Manifest> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        serde_json::from_str(&text)
+            .map_err(|e| Error::input(path, None, format!("not a manifest this tool wrote: {e}")))
+    }
+}
+
+/// Wall time of one run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunTiming {
+    /// Variant name.
+    pub variant: String,
+    /// The algorithm.
+    pub algorithm: AlgorithmKind,
+    /// Road set name.
+    pub road: String,
+    /// Seed.
+    pub seed: u64,
+    /// Wall time in s.
+    pub wall_time_s: f64,
+}
+
+/// Reads `timings.json`; a folder without one has no timings.
+pub fn read_timings(path: &Path) -> Result<Vec<RunTiming>> {
+    match std::fs::read_to_string(path) {
+        Ok(t) => serde_json::from_str(&t).map_err(|e| {
+            Error::input(path, None, format!("not the timings this tool writes: {e}"))
+        }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
+        Err(e) => Err(Error::io(path, e)),
+    }
+}
+
+/// SHA-256 of the resolved variants, the road files they read and whether every
+/// evaluated design is kept: what decides whether saved results are current.
+pub fn spec_hash(exp: &Experiment, history: bool) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    let json = serde_json::to_string(&exp.variants)
+        .map_err(|e| Error::input(&exp.path, None, format!("the spec cannot be recorded: {e}")))?;
+    h.update(json.as_bytes());
+    h.update([history as u8]);
+    for v in &exp.variants {
+        for r in &v.spec.roads {
+            if let Some(f) = &r.file {
+                let p = exp.base_dir().join(f);
+                h.update(std::fs::read(&p).map_err(|e| Error::io(&p, e))?);
+            }
+        }
+    }
+    Ok(format!("{:x}", h.finalize()))
+}

@@ -1,0 +1,104 @@
+//! `selected.parquet`: one row per run, the design its selection rule picks.
+
+use crate::error::Result;
+use crate::model::Metric;
+
+use super::key::{col, KeyColumns, RunKey};
+use super::table::{Builder, Columns};
+use super::values::{write_variables, DesignColumns, Scores};
+use super::Record;
+
+/// Column names of this file besides the key, variables and scores.
+pub mod cols {
+    /// The selection rule.
+    pub const SELECTION: &str = "selection";
+    /// Suffix of the improvement columns (`J1_improvement`, …).
+    pub const IMPROVEMENT_SUFFIX: &str = "_improvement";
+}
+
+/// The name of a metric's improvement column.
+pub fn improvement_column(m: Metric) -> String {
+    format!("{}{}", m.name(), cols::IMPROVEMENT_SUFFIX)
+}
+
+/// The design one run's selection rule picked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SelectedRow {
+    /// The run.
+    pub key: RunKey,
+    /// The rule, as the spec writes it (`balanced`, …).
+    pub selection: String,
+    /// The design variables (NaN when no design is feasible).
+    pub variables: Vec<f64>,
+    /// Its metrics or objectives (NaN when no design is feasible).
+    pub scores: Scores,
+    /// False when the front has no feasible design.
+    pub feasible: bool,
+    /// Car runs: `100·(baseline − design)/baseline` of every metric, in
+    /// [`Metric::ALL`]'s order (positive is better).
+    pub improvement: Option<[f64; 8]>,
+}
+
+impl SelectedRow {
+    /// The improvement of one metric in %, NaN where there is none.
+    pub fn improvement_of(&self, m: Metric) -> f64 {
+        let k = Metric::ALL
+            .iter()
+            .position(|x| *x == m)
+            .expect("every metric");
+        self.improvement.map(|v| v[k]).unwrap_or(f64::NAN)
+    }
+}
+
+impl Record for SelectedRow {
+    const FILE: &'static str = "selected.parquet";
+
+    fn write(&self, b: &mut Builder) {
+        self.key.write(b);
+        b.s(cols::SELECTION, &self.selection);
+        write_variables(b, &self.key.group, &self.variables);
+        self.scores.write(b);
+        b.b(col::FEASIBLE, self.feasible);
+        if let Some(imp) = &self.improvement {
+            for (m, v) in Metric::ALL.iter().zip(imp) {
+                b.f(&improvement_column(*m), *v);
+            }
+        }
+        b.end();
+    }
+
+    fn read(c: &Columns) -> Result<Vec<Self>> {
+        let keys = KeyColumns::new(c)?;
+        let mut designs = DesignColumns::new(c)?;
+        let selection = c.str(cols::SELECTION)?;
+        let feasible = c.bool(col::FEASIBLE)?;
+        let mut improvements: Option<Vec<&[f64]>> = None;
+        (0..c.height())
+            .map(|i| {
+                let key = keys.get(i)?;
+                let improvement = if key.group.is_car() {
+                    if improvements.is_none() {
+                        improvements = Some(
+                            Metric::ALL
+                                .iter()
+                                .map(|m| c.f64(&improvement_column(*m)))
+                                .collect::<Result<_>>()?,
+                        );
+                    }
+                    let cols = improvements.as_ref().expect("just set");
+                    Some(std::array::from_fn(|k| cols[k][i]))
+                } else {
+                    None
+                };
+                Ok(SelectedRow {
+                    variables: designs.variables(&key.group, i)?,
+                    scores: designs.scores(&key.group, i)?,
+                    selection: selection[i].clone(),
+                    feasible: feasible[i],
+                    improvement,
+                    key,
+                })
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,105 @@
+//! Atomic replacement of a results or report folder: written beside its place
+//! and swapped in whole, so a failed or interrupted run never leaves
+//! half-written files in place of good ones.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+
+/// A folder being filled next to its final place; [`Staging::commit`] swaps it in
+/// whole, and dropping it uncommitted removes it, leaving earlier results alone.
+#[derive(Debug)]
+pub struct Staging {
+    /// The folder being written.
+    pub dir: PathBuf,
+    target: PathBuf,
+    committed: bool,
+}
+
+impl Staging {
+    /// Creates an empty staging folder beside `target`.
+    pub fn new(target: &Path) -> Result<Staging> {
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent).map_err(|e| Error::io(parent, e))?;
+        let name = target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("results");
+        let dir = parent.join(format!(".{name}.staging-{}", std::process::id()));
+        if dir.exists() {
+            std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        }
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        Ok(Staging {
+            dir,
+            target: target.to_path_buf(),
+            committed: false,
+        })
+    }
+
+    /// Replaces the target folder with the staged one: two renames, so a reader
+    /// sees either the old folder or the new one.
+    pub fn commit(mut self) -> Result<()> {
+        let old = self.dir.with_file_name(format!(
+            ".{}.old-{}",
+            self.target
+                .file_name()
+                .and_then(|n| n.to_str())
+                .unwrap_or("results"),
+            std::process::id()
+        ));
+        if self.target.exists() {
+            std::fs::rename(&self.target, &old).map_err(|e| Error::io(&self.target, e))?;
+        }
+        std::fs::rename(&self.dir, &self.target).map_err(|e| Error::io(&self.target, e))?;
+        self.committed = true;
+        if old.exists() {
+            std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_uncommitted_staging_leaves_the_old_folder() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("res");
+        std::fs::create_dir_all(&target).unwrap();
+        std::fs::write(target.join("keep.txt"), "old").unwrap();
+        {
+            let s = Staging::new(&target).unwrap();
+            std::fs::write(s.dir.join("keep.txt"), "new").unwrap();
+        }
+        assert_eq!(
+            std::fs::read_to_string(target.join("keep.txt")).unwrap(),
+            "old"
+        );
+        let s = Staging::new(&target).unwrap();
+        std::fs::write(s.dir.join("keep.txt"), "new").unwrap();
+        s.commit().unwrap();
+        assert_eq!(
+            std::fs::read_to_string(target.join("keep.txt")).unwrap(),
+            "new"
+        );
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no staging or old folder left"
+        );
+    }
+}

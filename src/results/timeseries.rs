@@ -1,0 +1,134 @@
+//! `timeseries.parquet`: every time step of the designs the report's time
+//! histories show, one record per design and road set.
+
+use crate::error::Result;
+use crate::model::Trace;
+
+use super::key::col;
+use super::table::{Builder, Columns};
+use super::Record;
+
+/// Column names of this file.
+pub mod cols {
+    /// Time in s.
+    pub const T: &str = "t";
+    /// Body heave `x_c` in m.
+    pub const HEAVE: &str = "heave";
+    /// Roll `θx` in rad.
+    pub const ROLL: &str = "roll";
+    /// Pitch `θy` in rad.
+    pub const PITCH: &str = "pitch";
+    /// Body acceleration `ẍ_c` in m/s².
+    pub const ACCEL: &str = "accel";
+
+    /// Road height under wheel `w` (0-based).
+    pub fn road(w: usize) -> String {
+        format!("road_{}", w + 1)
+    }
+
+    /// Tire deflection of wheel `w` (0-based).
+    pub fn tire_deflection(w: usize) -> String {
+        format!("tire_deflection_{}", w + 1)
+    }
+
+    /// Suspension deflection of wheel `w` (0-based).
+    pub fn suspension_deflection(w: usize) -> String {
+        format!("suspension_deflection_{}", w + 1)
+    }
+}
+
+/// The time histories of one design on one road set.
+#[derive(Debug, Clone)]
+pub struct TraceRecord {
+    /// The variant whose road set it is.
+    pub variant: String,
+    /// The road set's name.
+    pub road: String,
+    /// `baseline`, a named design, or `<variant>/<algorithm>` for a selected design.
+    pub design: String,
+    /// Every time step.
+    pub trace: Trace,
+}
+
+/// The `design` label of a selected design's time history.
+pub fn selected_label(variant: &str, algorithm: crate::algorithms::AlgorithmKind) -> String {
+    format!("{variant}/{}", algorithm.name())
+}
+
+impl Record for TraceRecord {
+    const FILE: &'static str = "timeseries.parquet";
+
+    fn write(&self, b: &mut Builder) {
+        let t = &self.trace;
+        for k in 0..t.time.len() {
+            b.s(col::VARIANT, &self.variant);
+            b.s(col::ROAD, &self.road);
+            b.s(col::DESIGN, &self.design);
+            b.f(cols::T, t.time[k]);
+            for w in 0..4 {
+                b.f(&cols::road(w), t.road[w][k]);
+            }
+            b.f(cols::HEAVE, t.heave[k]);
+            b.f(cols::ROLL, t.roll[k]);
+            b.f(cols::PITCH, t.pitch[k]);
+            b.f(cols::ACCEL, t.accel[k]);
+            for w in 0..4 {
+                b.f(&cols::tire_deflection(w), t.tire_deflection[w][k]);
+            }
+            for w in 0..4 {
+                b.f(
+                    &cols::suspension_deflection(w),
+                    t.suspension_deflection[w][k],
+                );
+            }
+            b.end();
+        }
+    }
+
+    fn read(c: &Columns) -> Result<Vec<Self>> {
+        let variant = c.str(col::VARIANT)?;
+        let road = c.str(col::ROAD)?;
+        let design = c.str(col::DESIGN)?;
+        let per_wheel = |name: fn(usize) -> String| -> Result<Vec<&[f64]>> {
+            (0..4).map(|w| c.f64(&name(w))).collect()
+        };
+        let (t, heave, roll, pitch, accel) = (
+            c.f64(cols::T)?,
+            c.f64(cols::HEAVE)?,
+            c.f64(cols::ROLL)?,
+            c.f64(cols::PITCH)?,
+            c.f64(cols::ACCEL)?,
+        );
+        let (rd, tire, susp) = (
+            per_wheel(cols::road)?,
+            per_wheel(cols::tire_deflection)?,
+            per_wheel(cols::suspension_deflection)?,
+        );
+        let mut out: Vec<TraceRecord> = Vec::new();
+        for i in 0..c.height() {
+            let same = out.last().is_some_and(|r| {
+                r.variant == variant[i] && r.road == road[i] && r.design == design[i]
+            });
+            if !same {
+                out.push(TraceRecord {
+                    variant: variant[i].clone(),
+                    road: road[i].clone(),
+                    design: design[i].clone(),
+                    trace: Trace::default(),
+                });
+            }
+            let tr = &mut out.last_mut().expect("just pushed").trace;
+            tr.time.push(t[i]);
+            tr.heave.push(heave[i]);
+            tr.roll.push(roll[i]);
+            tr.pitch.push(pitch[i]);
+            tr.accel.push(accel[i]);
+            for w in 0..4 {
+                tr.road[w].push(rd[w][i]);
+                tr.tire_deflection[w].push(tire[w][i]);
+                tr.suspension_deflection[w].push(susp[w][i]);
+            }
+        }
+        Ok(out)
+    }
+}

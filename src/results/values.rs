@@ -1,0 +1,158 @@
+//! The parts of a row that differ by problem: a design's variables (named by
+//! its grouping, or `x1`, `x2`, … for a benchmark) and what it scored (every car
+//! metric, or a benchmark's `f1`, `f2`, …).
+
+use crate::error::Result;
+use crate::model::{Metric, Metrics};
+
+use super::key::RunGroup;
+use super::table::{Builder, Columns};
+
+/// What one design scored.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Scores {
+    /// Every metric of a car design on its road set (NaN where it has none).
+    Car(Metrics),
+    /// A benchmark's objective values.
+    Benchmark(Vec<f64>),
+}
+
+impl Scores {
+    /// The values of the given objectives: car metrics by name, or every
+    /// benchmark objective.
+    pub fn objectives(&self, car_objectives: &[Metric]) -> Vec<f64> {
+        match self {
+            Scores::Car(m) => car_objectives.iter().map(|o| o.of(m)).collect(),
+            Scores::Benchmark(f) => f.clone(),
+        }
+    }
+
+    /// The car metrics, if this is a car design.
+    pub fn metrics(&self) -> Option<&Metrics> {
+        match self {
+            Scores::Car(m) => Some(m),
+            Scores::Benchmark(_) => None,
+        }
+    }
+
+    /// Writes the scores' columns of the current row.
+    pub fn write(&self, b: &mut Builder) {
+        match self {
+            Scores::Car(m) => write_metrics(b, m),
+            Scores::Benchmark(f) => {
+                for (k, v) in f.iter().enumerate() {
+                    b.f(&format!("f{}", k + 1), *v);
+                }
+            }
+        }
+    }
+}
+
+/// Writes every car metric, in [`Metric::ALL`]'s order.
+pub fn write_metrics(b: &mut Builder, m: &Metrics) {
+    for metric in Metric::ALL {
+        b.f(metric.name(), metric.of(m));
+    }
+}
+
+/// Columns named `<prefix>1`, `<prefix>2`, … as long as they continue.
+fn numbered<'a>(cols: &'a Columns, prefix: &str) -> Result<Vec<&'a [f64]>> {
+    let mut out = Vec::new();
+    while cols
+        .table
+        .get(&format!("{prefix}{}", out.len() + 1))
+        .is_some()
+    {
+        out.push(cols.f64(&format!("{prefix}{}", out.len() + 1))?);
+    }
+    Ok(out)
+}
+
+/// Row `i` of numbered columns, without the NaN padding of shorter problems.
+fn numbered_row(columns: &[&[f64]], i: usize) -> Vec<f64> {
+    let mut v: Vec<f64> = columns.iter().map(|c| c[i]).collect();
+    while v.last().is_some_and(|x| x.is_nan()) {
+        v.pop();
+    }
+    v
+}
+
+/// The metric columns of a file, fetched once.
+pub struct MetricColumns<'a>(Vec<&'a [f64]>);
+
+impl<'a> MetricColumns<'a> {
+    /// Fetches every car metric column; a missing one is an error naming it.
+    pub fn new(cols: &'a Columns) -> Result<Self> {
+        Ok(MetricColumns(
+            Metric::ALL
+                .iter()
+                .map(|m| cols.f64(m.name()))
+                .collect::<Result<_>>()?,
+        ))
+    }
+
+    /// The metrics of row `i`.
+    pub fn get(&self, i: usize) -> Metrics {
+        let mut v = [0.0; 8];
+        for (k, c) in self.0.iter().enumerate() {
+            v[k] = c[i];
+        }
+        Metrics::from_values(v)
+    }
+}
+
+/// Reads variables and scores of the rows of one file, whatever problem each row is of.
+pub struct DesignColumns<'a> {
+    cols: &'a Columns,
+    xs: Vec<&'a [f64]>,
+    fs: Vec<&'a [f64]>,
+    metrics: Option<MetricColumns<'a>>,
+}
+
+impl<'a> DesignColumns<'a> {
+    /// Fetches the columns lazily needed by car and benchmark rows.
+    pub fn new(cols: &'a Columns) -> Result<Self> {
+        Ok(DesignColumns {
+            cols,
+            xs: numbered(cols, "x")?,
+            fs: numbered(cols, "f")?,
+            metrics: None,
+        })
+    }
+
+    /// The variables of row `i` of a run of `group`.
+    pub fn variables(&self, group: &RunGroup, i: usize) -> Result<Vec<f64>> {
+        match group.grouping {
+            Some(g) => g
+                .variables()
+                .iter()
+                .map(|n| Ok(self.cols.f64(n)?[i]))
+                .collect(),
+            None => Ok(numbered_row(&self.xs, i)),
+        }
+    }
+
+    /// The scores of row `i` of a run of `group`.
+    pub fn scores(&mut self, group: &RunGroup, i: usize) -> Result<Scores> {
+        if group.is_car() {
+            if self.metrics.is_none() {
+                self.metrics = Some(MetricColumns::new(self.cols)?);
+            }
+            Ok(Scores::Car(self.metrics.as_ref().expect("just set").get(i)))
+        } else {
+            if self.fs.is_empty() {
+                return Err(self.cols.error(
+                    "column `f1` is missing (expected f64): a benchmark row needs its objectives",
+                ));
+            }
+            Ok(Scores::Benchmark(numbered_row(&self.fs, i)))
+        }
+    }
+}
+
+/// Writes a design's variables by name.
+pub fn write_variables(b: &mut Builder, group: &RunGroup, x: &[f64]) {
+    for (name, v) in group.variable_names(x.len()).iter().zip(x) {
+        b.f(name, *v);
+    }
+}

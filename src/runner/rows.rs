@@ -1,0 +1,302 @@
+//! Turns finished runs into the typed rows of every results file: the fronts
+//! with every car metric, the generations, the selected designs with their
+//! improvements, the named designs and the time histories the report draws.
+
+use rayon::prelude::*;
+
+use super::{Job, Problems};
+use crate::error::Result;
+use crate::model::{Metric, Metrics, Simulator, Suspension};
+use crate::optim::select::{improvement, select};
+use crate::optim::RunResult;
+use crate::results::timeseries::selected_label;
+use crate::results::{
+    DesignRow, FrontRow, GenerationRow, PopulationRow, Scores, SelectedRow, TraceRecord,
+};
+use crate::spec::Experiment;
+
+/// The finished runs of an experiment, in plan order, with what they ran on.
+pub(super) struct Rows<'a> {
+    pub exp: &'a Experiment,
+    pub problems: &'a [Problems],
+    pub jobs: &'a [Job],
+    pub outputs: &'a [(RunResult, f64)],
+}
+
+impl Rows<'_> {
+    fn runs(&self) -> impl Iterator<Item = (&Job, &RunResult)> {
+        self.jobs.iter().zip(self.outputs.iter().map(|o| &o.0))
+    }
+
+    /// Every metric of designs of a car problem (the optimiser kept only the
+    /// objectives); `None` for a benchmark.
+    fn car_metrics(&self, j: &Job, xs: &[Vec<f64>]) -> Option<Vec<Metrics>> {
+        match &self.problems[j.variant] {
+            Problems::Car(v) => {
+                let p = &v[j.road];
+                let designs: Vec<Suspension> =
+                    xs.iter().map(|x| p.grouping.suspension(x)).collect();
+                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
+                Some(
+                    designs
+                        .par_chunks(crate::model::LANES)
+                        .flat_map_iter(|c| sim.evaluate(c))
+                        .collect(),
+                )
+            }
+            Problems::Bench(_) => None,
+        }
+    }
+
+    /// What a design scored: every car metric, or the benchmark's objectives.
+    fn scores(metrics: Option<&Metrics>, objectives: &[f64]) -> Scores {
+        match metrics {
+            Some(m) => Scores::Car(*m),
+            None => Scores::Benchmark(objectives.to_vec()),
+        }
+    }
+
+    /// The names of a run's objectives (`J1`, … or `f1`, …).
+    fn objective_names(&self, j: &Job) -> Vec<String> {
+        match &self.problems[j.variant] {
+            Problems::Car(_) => self.exp.variants[j.variant]
+                .spec
+                .objectives
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect(),
+            Problems::Bench(b) => (1..=b.n_obj).map(|k| format!("f{k}")).collect(),
+        }
+    }
+
+    /// `fronts.parquet`.
+    pub fn fronts(&self) -> Vec<FrontRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let xs: Vec<Vec<f64>> = r.front.iter().map(|i| i.x.clone()).collect();
+            let metrics = self.car_metrics(j, &xs);
+            for (k, ind) in r.front.iter().enumerate() {
+                rows.push(FrontRow {
+                    key: j.key.clone(),
+                    point: k,
+                    variables: ind.x.clone(),
+                    scores: Self::scores(metrics.as_ref().map(|m| &m[k]), &ind.eval.objectives),
+                    feasible: ind.eval.feasible(),
+                    violation: ind.eval.total_violation(),
+                });
+            }
+        }
+        rows
+    }
+
+    /// `generations.parquet`.
+    pub fn generations(&self) -> Vec<GenerationRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let names = self.objective_names(j);
+            for g in &r.history {
+                rows.push(GenerationRow {
+                    key: j.key.clone(),
+                    generation: g.generation,
+                    evaluations: g.evaluations,
+                    hypervolume: g.hypervolume,
+                    feasible_fraction: g.feasible_fraction,
+                    best: names.iter().cloned().zip(g.best.iter().copied()).collect(),
+                });
+            }
+        }
+        rows
+    }
+
+    /// The baseline's objectives of a run's problem (ones for a benchmark).
+    fn baseline_objectives(&self, j: &Job) -> Vec<f64> {
+        match &self.problems[j.variant] {
+            Problems::Car(v) => v[j.road].baseline.clone(),
+            Problems::Bench(b) => vec![1.0; b.n_obj],
+        }
+    }
+
+    /// Index of the chosen design in each run's front.
+    fn choices(&self) -> Vec<Option<usize>> {
+        self.runs()
+            .map(|(j, r)| {
+                let spec = &self.exp.variants[j.variant].spec;
+                let objs: Vec<Vec<f64>> =
+                    r.front.iter().map(|i| i.eval.objectives.clone()).collect();
+                let feas: Vec<bool> = r.front.iter().map(|i| i.eval.feasible()).collect();
+                select(&spec.selection, &objs, &feas, &self.baseline_objectives(j))
+            })
+            .collect()
+    }
+
+    /// `selected.parquet`.
+    pub fn selected(&self) -> Result<Vec<SelectedRow>> {
+        let mut rows = Vec::new();
+        for ((j, r), choice) in self.runs().zip(self.choices()) {
+            let spec = &self.exp.variants[j.variant].spec;
+            let selection = serde_json::to_string(&spec.selection)
+                .unwrap_or_default()
+                .replace('"', "");
+            let n_var = match &self.problems[j.variant] {
+                Problems::Car(_) => spec.grouping.variables().len(),
+                Problems::Bench(b) => b.n_var,
+            };
+            let (x, objectives, feasible) = match choice {
+                Some(c) => (
+                    r.front[c].x.clone(),
+                    r.front[c].eval.objectives.clone(),
+                    true,
+                ),
+                None => (
+                    vec![f64::NAN; n_var],
+                    vec![f64::NAN; self.objective_names(j).len()],
+                    false,
+                ),
+            };
+            let (scores, improvement_values) = match &self.problems[j.variant] {
+                Problems::Car(v) => {
+                    let p = &v[j.road];
+                    let base = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true)
+                        .evaluate(&[spec.baseline_design(&self.exp.path)?])[0];
+                    let m = if feasible {
+                        self.car_metrics(j, std::slice::from_ref(&x))
+                            .map(|m| m[0])
+                            .unwrap_or_else(Metrics::nan)
+                    } else {
+                        Metrics::nan()
+                    };
+                    let imp =
+                        Metric::ALL.map(|metric| improvement(metric.of(&base), metric.of(&m)));
+                    (Scores::Car(m), Some(imp))
+                }
+                Problems::Bench(_) => (Scores::Benchmark(objectives), None),
+            };
+            rows.push(SelectedRow {
+                key: j.key.clone(),
+                selection,
+                variables: x,
+                scores,
+                feasible,
+                improvement: improvement_values,
+            });
+        }
+        Ok(rows)
+    }
+
+    /// `timeseries.parquet`: for each road set, the baseline, the named designs
+    /// and, per variant and algorithm, the selected design of the median seed
+    /// (by the balanced score).
+    pub fn timeseries(&self) -> Result<Vec<TraceRecord>> {
+        let mut rows = Vec::new();
+        let choices = self.choices();
+        let mut traced: std::collections::BTreeSet<(String, String)> = Default::default();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let Problems::Car(ps) = &self.problems[vi] else {
+                continue;
+            };
+            for (ri, p) in ps.iter().enumerate() {
+                let mut designs: Vec<(String, Suspension)> =
+                    vec![("baseline".into(), v.spec.baseline_design(&self.exp.path)?)];
+                for d in v.spec.named_designs(&self.exp.path)? {
+                    designs.push((d.name, d.suspension));
+                }
+                for (ai, alg) in v.spec.algorithms.iter().enumerate() {
+                    let mut picks: Vec<(f64, Vec<f64>)> = Vec::new();
+                    for (k, j) in self.jobs.iter().enumerate() {
+                        if j.variant == vi && j.algorithm == ai && j.road == ri {
+                            if let Some(c) = choices[k] {
+                                let f = &self.outputs[k].0.front[c].eval.objectives;
+                                let score = f
+                                    .iter()
+                                    .zip(&p.baseline)
+                                    .map(|(v, b)| improvement(*b, *v))
+                                    .fold(f64::INFINITY, f64::min);
+                                picks.push((score, self.outputs[k].0.front[c].x.clone()));
+                            }
+                        }
+                    }
+                    picks.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    if let Some((_, x)) = picks.get(picks.len().saturating_sub(1) / 2) {
+                        designs.push((
+                            selected_label(&v.name, alg.kind()),
+                            p.grouping.suspension(x),
+                        ));
+                    }
+                }
+                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, false);
+                for (label, d) in designs {
+                    if !traced.insert((p.inputs.name.clone(), label.clone())) {
+                        continue;
+                    }
+                    let (_, trace) = sim.trace(&d);
+                    rows.push(TraceRecord {
+                        variant: v.name.clone(),
+                        road: p.inputs.name.clone(),
+                        design: label,
+                        trace,
+                    });
+                }
+            }
+        }
+        Ok(rows)
+    }
+
+    /// `designs.parquet`: the baseline and the named designs on every road set
+    /// of every variant.
+    pub fn designs(&self) -> Result<Vec<DesignRow>> {
+        let mut rows = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let Problems::Car(ps) = &self.problems[vi] else {
+                continue;
+            };
+            let mut designs = vec![(
+                "baseline".to_string(),
+                v.spec.baseline_design(&self.exp.path)?,
+            )];
+            designs.extend(
+                v.spec
+                    .named_designs(&self.exp.path)?
+                    .into_iter()
+                    .map(|d| (d.name, d.suspension)),
+            );
+            for p in ps {
+                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
+                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
+                for ((name, d), m) in designs.iter().zip(sim.evaluate(&suspensions)) {
+                    rows.push(DesignRow {
+                        variant: v.name.clone(),
+                        road: p.inputs.name.clone(),
+                        design: name.clone(),
+                        suspension: *d,
+                        feasible: p.limits.feasible(&m),
+                        metrics: m,
+                    });
+                }
+            }
+        }
+        Ok(rows)
+    }
+
+    /// `population.parquet`: every evaluated design.
+    pub fn population(&self) -> Vec<PopulationRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let names = self.objective_names(j);
+            for (g, ind) in &r.all {
+                rows.push(PopulationRow {
+                    key: j.key.clone(),
+                    generation: *g,
+                    variables: ind.x.clone(),
+                    objectives: names
+                        .iter()
+                        .cloned()
+                        .zip(ind.eval.objectives.iter().copied())
+                        .collect(),
+                    violation: ind.eval.total_violation(),
+                    feasible: ind.eval.feasible(),
+                });
+            }
+        }
+        rows
+    }
+}

@@ -1,0 +1,47 @@
+//! How series look in every figure, without any drawing library: colours and
+//! marker shapes that the algorithm identities and the report's figures share.
+
+/// An sRGB colour.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Rgb(pub u8, pub u8, pub u8);
+
+/// A marker shape for scatter plots.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Marker {
+    /// Small filled circle.
+    Dot,
+    /// Triangle.
+    Triangle,
+    /// Diamond.
+    Diamond,
+    /// Large cross.
+    Cross,
+    /// Large filled square with an outline.
+    Square,
+    /// Large filled circle with an outline.
+    Ring,
+}
+
+/// The report's palette (Okabe–Ito, readable by colour-blind readers).
+pub mod palette {
+    use super::Rgb;
+    /// The baseline design.
+    pub const BASELINE: Rgb = Rgb(90, 90, 90);
+    /// The paper's published design.
+    pub const PUBLISHED: Rgb = Rgb(230, 159, 0);
+    /// Blue (NSGA-II).
+    pub const BLUE: Rgb = Rgb(0, 114, 178);
+    /// Vermillion (the weighted-sum GA).
+    pub const VERMILLION: Rgb = Rgb(213, 94, 0);
+    /// Bluish green (selected designs).
+    pub const GREEN: Rgb = Rgb(0, 158, 115);
+    /// Road profiles.
+    pub const ROAD: Rgb = Rgb(120, 85, 60);
+    /// Further series, in order: sky blue, reddish purple, black, yellow.
+    pub const OTHERS: [Rgb; 4] = [
+        Rgb(86, 180, 233),
+        Rgb(204, 121, 167),
+        Rgb(0, 0, 0),
+        Rgb(240, 228, 66),
+    ];
+}
