@@ -79,7 +79,7 @@ fn evaluate_json_agrees_with_the_independent_simulation() {
         ] {
             let (g, w) = (got[k].as_f64().unwrap(), e[k].as_f64().unwrap());
             assert!(
-                (g / w - 1.0).abs() < 0.005,
+                (g / w - 1.0).abs() < 0.0005,
                 "{} {k}: {g} vs {w}",
                 e["design"]
             );
@@ -118,8 +118,8 @@ fn every_bad_input_gets_a_clear_error_and_no_panic() {
         (format!("{}simulation: {{dt: 0}}\n", road("good.csv")), &["simulation.dt"]),
         (format!("{}simulation: {{duration: -1}}\n", road("good.csv")), &["simulation.duration"]),
         (format!("{}simulation: {{duration: 1, dt: 2}}\n", road("good.csv")), &["no longer than the duration"]),
-        (format!("{}designs: {{x: {{front_stiffness: 0, rear_stiffness: 1, front_damping: 1, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x", "stiffness"]),
-        (format!("{}designs: {{x: {{front_stiffness: 1, rear_stiffness: 1, front_damping: -5, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x", "damping"]),
+        (format!("{}designs: {{x: {{front_stiffness: 0, rear_stiffness: 1, front_damping: 1, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x.front_stiffness (line 5 column 15)", "expected a finite positive N/m value, got 0"]),
+        (format!("{}designs: {{x: {{front_stiffness: 1, rear_stiffness: 1, front_damping: -5, rear_damping: 1}}}}\n", road("good.csv")), &["designs.x.front_damping (line 5 column 54)", "Ns/m value, got -5"]),
         (road("missing.csv"), &["missing.csv", "No such file"]),
         (road("short.csv"), &["short.csv", "100.000 m long", "225.000 m"]),
         (road("text.csv"), &["text.csv", "line 3, column `left`", "`zero`"]),
@@ -435,6 +435,28 @@ fn results_are_identical_on_one_and_two_threads() {
     assert_eq!(m["threads"], 1);
 }
 
+/// The kernels this processor can run, widest first, and the ones it cannot.
+fn instruction_sets() -> (Vec<&'static str>, Vec<&'static str>) {
+    let mut have = Vec::new();
+    let mut lack = Vec::new();
+    #[cfg(target_arch = "x86_64")]
+    {
+        let fma = std::is_x86_feature_detected!("fma");
+        for (name, ok) in [
+            ("avx512", fma && std::is_x86_feature_detected!("avx512f")),
+            ("avx2", fma && std::is_x86_feature_detected!("avx2")),
+        ] {
+            if ok {
+                have.push(name);
+            } else {
+                lack.push(name);
+            }
+        }
+    }
+    have.push("portable");
+    (have, lack)
+}
+
 #[test]
 fn every_instruction_set_gives_the_same_bits() {
     let dir = tempfile::tempdir().unwrap();
@@ -444,7 +466,16 @@ fn every_instruction_set_gives_the_same_bits() {
     )
     .unwrap();
     let spec = write(dir.path(), "ref.yaml", &format!("{REF_SPEC}  odd: {{stiffness_1: 30000, stiffness_2: 31000, stiffness_3: 40000, stiffness_4: 41000, damping_1: 2000, damping_2: 2100, damping_3: 2200, damping_4: 2300}}\n"));
-    let outs: Vec<String> = ["avx512", "avx2", "portable"]
+    let (have, lack) = instruction_sets();
+    for isa in &lack {
+        // Asking for a kernel the processor lacks falls back to a narrower one,
+        // so it would only compare a kernel with itself: say so and leave it out.
+        eprintln!("skipped {isa}: this processor does not have it");
+    }
+    if have.len() < 2 {
+        eprintln!("skipped: only the portable kernel runs here, nothing to compare it with");
+    }
+    let outs: Vec<(&str, String)> = have
         .iter()
         .map(|isa| {
             let o = bin(dir.path())
@@ -453,11 +484,16 @@ fn every_instruction_set_gives_the_same_bits() {
                 .output()
                 .unwrap();
             assert!(o.status.success());
-            String::from_utf8(o.stdout).unwrap()
+            (*isa, String::from_utf8(o.stdout).unwrap())
         })
         .collect();
-    assert_eq!(outs[0], outs[1]);
-    assert_eq!(outs[0], outs[2]);
+    eprintln!(
+        "compared: {}",
+        outs.iter().map(|o| o.0).collect::<Vec<_>>().join(", ")
+    );
+    for (isa, out) in &outs[1..] {
+        assert_eq!(&outs[0].1, out, "{} and {isa} differ", outs[0].0);
+    }
 }
 
 #[test]
@@ -607,4 +643,122 @@ fn check_fails_when_a_figure_moves() {
         out.stdout,
         out.stderr
     );
+}
+
+#[test]
+fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s, "--quiet"]).code, 0);
+    let file = d.join("results/quick/selected.parquet");
+    let mut t = Table::read_parquet(&file).unwrap();
+    t.columns.retain(|c| c.0 != "J1");
+    t.write_parquet(&file).unwrap();
+    for cmd in ["report", "check"] {
+        let out = run(d, &[cmd, s]);
+        assert_eq!(out.code, 2, "{cmd}: {}{}", out.stdout, out.stderr);
+        assert!(
+            out.stderr.contains("selected.parquet")
+                && out.stderr.contains("column `J1` is missing"),
+            "{cmd}: {}",
+            out.stderr
+        );
+        assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+    }
+    // A column of the wrong type, and a manifest that lists a file that is gone.
+    let file = d.join("results/quick/generations.parquet");
+    let mut t = Table::read_parquet(&file).unwrap();
+    for c in &mut t.columns {
+        if c.0 == "hypervolume" {
+            c.1 = suspension_lab::results::Values::Str(vec!["x".into(); c.1.len()]);
+        }
+    }
+    t.write_parquet(&file).unwrap();
+    let out = run(d, &["check", s]);
+    assert!(
+        out.code == 2
+            && out
+                .stderr
+                .contains("`hypervolume` has type string, expected f64"),
+        "{}",
+        out.stderr
+    );
+    std::fs::remove_file(d.join("results/quick/designs.parquet")).unwrap();
+    let out = run(d, &["report", s]);
+    assert!(
+        out.code == 2 && out.stderr.contains("designs.parquet") && out.stderr.contains("missing"),
+        "{}",
+        out.stderr
+    );
+}
+
+#[test]
+fn one_objective_with_the_weighted_sum_runs_and_reports() {
+    // This used to hang every command: the weight lattice never stopped growing.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let mut child = bin(d)
+        .args([
+            "run",
+            spec.to_str().unwrap(),
+            "--set",
+            "objectives=[J1]",
+            "--set",
+            "seeds=[1]",
+            "--set",
+            "variants={front_rear: {roads: [paper_road]}}",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("objectives: [J1] with the weighted-sum GA did not finish in 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert!(status.success());
+    let sel = Table::read_parquet(&d.join("results/quick/selected.parquet")).unwrap();
+    let algs = sel.str("algorithm").unwrap();
+    assert!(algs.iter().any(|a| a == "weighted_sum_ga"));
+    assert!(sel
+        .f64("J1_improvement")
+        .unwrap()
+        .iter()
+        .all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_seed_without_a_feasible_design_is_counted_as_k_of_n() {
+    // A roll limit no design meets: every run's front is infeasible, so the
+    // means have none of the seeds, and the report must say so.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let out = run(
+        d,
+        &[
+            "run",
+            spec.to_str().unwrap(),
+            "--set",
+            "constraints.max_roll=0.001",
+            "--set",
+            "variants={front_rear: {roads: [paper_road]}}",
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let md = std::fs::read_to_string(d.join("reports/quick/report.md")).unwrap();
+    assert!(md.contains("mean of 0 of 2 seeds"), "{md}");
+    assert!(md.contains("(mean ± sd, 0 of 2 seeds)"), "{md}");
+    assert!(!md.contains("mean of 2 seeds"), "{md}");
+    assert!(md.contains("baseline no"), "{md}");
 }

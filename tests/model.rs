@@ -169,12 +169,31 @@ fn a_one_sided_step_settles_in_pure_roll_with_no_deflection() {
 
 #[test]
 fn identical_tracks_give_no_roll_and_a_left_bump_rolls_left_up() {
+    // On the dense 14-state path, where roll is a state coupled to every wheel
+    // (the split path has no roll input for identical tracks, so it could not
+    // fail): a left-right symmetric car on identical tracks must not roll.
     let v = Vehicle::default();
     let u = inputs_for(&paper_road(Tracks::Identical, Track::Both), &v, 0.001, 15.0);
-    let m = Simulator::new(v, 0.001, &u, false).evaluate(&[Suspension::paper_optimized()])[0];
+    let sim = Simulator::new(v, 0.001, &u, false);
+    let symmetric = [Suspension::paper_optimized(), Suspension::baseline()];
+    for m in sim.evaluate_dense(&symmetric) {
+        assert!(
+            m.max_pitch > 1e-3 && m.max_roll < 1e-12 * m.max_pitch,
+            "roll {} (pitch {}) with identical tracks on the dense path",
+            m.max_roll,
+            m.max_pitch
+        );
+    }
+    // The same road does roll a car whose left and right springs differ: the
+    // dense path sees roll where there is some.
+    let lopsided = Suspension {
+        stiffness: [30_000.0, 40_000.0, 40_000.0, 30_000.0],
+        damping: [1_500.0; 4],
+    };
+    let m = sim.evaluate_dense(&[lopsided])[0];
     assert!(
-        m.max_roll < 1e-12 * m.max_pitch.max(1e-3),
-        "roll {} with identical tracks",
+        m.max_roll > 1e-4,
+        "a left-right asymmetric car on identical tracks must roll, got {}",
         m.max_roll
     );
 

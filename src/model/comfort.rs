@@ -140,6 +140,9 @@ mod tests {
     #[test]
     fn wk_matches_the_standards_table() {
         // ISO 2631-1:1997 Table 3, Wk factors (×1000) at one-third-octave centres.
+        // The table is rounded to three digits (up to 0.12 % at 418); the
+        // filter formula here agrees with it within 0.1 %, so 0.2 % is tight.
+        let mut worst: f64 = 0.0;
         for (f, factor) in [
             (0.5, 418.0),
             (1.0, 482.0),
@@ -150,28 +153,30 @@ mod tests {
             (31.5, 405.0),
         ] {
             let g = wk_gain(f) * 1000.0;
-            assert!(
-                (g - factor).abs() / factor < 0.02,
-                "Wk({f} Hz) = {g}, table {factor}"
-            );
+            let e = (g - factor).abs() / factor;
+            worst = worst.max(e);
+            assert!(e < 0.002, "Wk({f} Hz) = {g}, table {factor}");
         }
+        eprintln!("largest difference from the table: {:.3} %", 100.0 * worst);
     }
 
-    #[test]
-    fn discrete_filter_reproduces_the_gain_of_a_sine() {
-        // Drive the discretised filter with a 5 Hz sine and compare the output
-        // amplitude with the analytic gain: this checks the state-space cascade.
-        let dt = 1e-4;
+    /// Amplitude of the sampled Wk filter's steady response to a sampled sine,
+    /// by projection on sin and cos over whole periods after 15 s of transient.
+    fn sampled_gain(freq: f64, dt: f64) -> f64 {
         let f = WkFilter::new(dt);
-        let freq = 5.0;
         let mut w = [0.0; WK_ORDER];
         let input = |k: usize| (2.0 * std::f64::consts::PI * freq * k as f64 * dt).sin();
-        let n = (20.0 / dt) as usize;
-        let mut peak: f64 = 0.0;
+        let start = (15.0 / dt) as usize;
+        let periods = (5.0 * freq).round();
+        let n = start + (periods / freq / dt).round() as usize;
+        let (mut s, mut c, mut count) = (0.0, 0.0, 0.0);
         for k in 0..n {
             let y: f64 = (0..WK_ORDER).map(|i| f.c[i] * w[i]).sum::<f64>() + f.d * input(k);
-            if k as f64 * dt > 15.0 {
-                peak = peak.max(y.abs());
+            if k >= start {
+                let phase = 2.0 * std::f64::consts::PI * freq * k as f64 * dt;
+                s += y * phase.sin();
+                c += y * phase.cos();
+                count += 1.0;
             }
             let mut next = [0.0; WK_ORDER];
             for i in 0..WK_ORDER {
@@ -181,10 +186,34 @@ mod tests {
             }
             w = next;
         }
-        let expected = wk_gain(freq);
-        assert!(
-            (peak - expected).abs() / expected < 0.01,
-            "{peak} vs {expected}"
-        );
+        2.0 * s.hypot(c) / count
+    }
+
+    #[test]
+    fn discrete_filter_reproduces_the_gain_of_a_sine_at_the_simulations_step() {
+        // At dt = 1 ms, the step every simulation uses. The exact first-order-hold
+        // discretisation is the continuous filter driven by the linear
+        // interpolation of the samples, whose fundamental is the sine's times
+        // sinc²(f·dt) (sinc(x) = sin πx / πx); its images near 1/dt and above
+        // alias back at 10⁻⁵ of that or less. So the sampled gain must be
+        // |Wk(f)|·sinc²(f·dt) closely, and at 31.5 Hz the sinc² term (−0.33 %)
+        // is larger than the tolerance: a wrong hold would show.
+        let dt = 1e-3;
+        for freq in [1.0, 5.0, 16.0, 31.5] {
+            let x = std::f64::consts::PI * freq * dt;
+            let hold = (x.sin() / x).powi(2);
+            let expected = wk_gain(freq) * hold;
+            let got = sampled_gain(freq, dt);
+            eprintln!(
+                "{freq} Hz: {:+.1e} against |Wk|·sinc², {:+.1e} against |Wk| alone",
+                got / expected - 1.0,
+                got / wk_gain(freq) - 1.0
+            );
+            assert!(
+                (got / expected - 1.0).abs() < 1e-4,
+                "{freq} Hz: sampled gain {got}, expected {expected} (|Wk| {})",
+                wk_gain(freq)
+            );
+        }
     }
 }
