@@ -1,13 +1,15 @@
 //! The optimisers' own work, apart from the evaluations they drive: one
-//! NSGA-II generation (sorting, crowding, variation, survival and the
-//! per-generation hypervolume) at the paper's population of 150 with 3
-//! objectives, on a problem that costs next to nothing to evaluate.
+//! generation of NSGA-II, NSGA-III and the weighted-sum GA (sorting, crowding
+//! or niching, variation, survival and the per-generation hypervolume) at the
+//! paper's population of 150 with 3 objectives, on a problem that costs next
+//! to nothing to evaluate.
 
 use std::sync::atomic::AtomicBool;
 
 use divan::Bencher;
 use suspension_lab::optim::hypervolume::hypervolume;
 use suspension_lab::optim::nsga2::{self, GaParams};
+use suspension_lab::optim::nsga3::{self, Nsga3Params};
 use suspension_lab::optim::weighted_sum::{self, WeightedSumParams};
 use suspension_lab::optim::{Control, Evaluation, Problem};
 
@@ -77,6 +79,19 @@ fn weighted_sum_20_generations_population_150(bencher: Bencher) {
     };
     let params = WeightedSumParams::new(150, GENERATIONS);
     bencher.bench(|| weighted_sum::run(&Cheap, &params, 1, &control).unwrap());
+}
+
+/// The same for NSGA-III (136 reference directions).
+#[divan::bench]
+fn nsga3_20_generations_population_150(bencher: Bencher) {
+    let stop = AtomicBool::new(false);
+    let control = Control {
+        on_generation: &|_| {},
+        stop: &stop,
+        keep_all: false,
+    };
+    let params = Nsga3Params::new(150, GENERATIONS);
+    bencher.bench(|| nsga3::run(&Cheap, &params, 1, &control).unwrap());
 }
 
 /// Exact 3-D hypervolume of 150 mutually non-dominated points (a sphere octant).

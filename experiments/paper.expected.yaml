@@ -6,6 +6,10 @@ front_rear.paper_road.nsga2.J1_improvement: {value: 2.1740, tolerance: 1}
 front_rear.paper_road.nsga2.J2_improvement: {value: 1.4504, tolerance: 1}
 front_rear.paper_road.nsga2.J3_improvement: {value: 2.3968, tolerance: 1}
 front_rear.paper_road.nsga2.hypervolume: {value: 0.1788, tolerance: 0.005}
+front_rear.paper_road.nsga3.J1_improvement: {value: 2.1693, tolerance: 1}
+front_rear.paper_road.nsga3.J2_improvement: {value: 1.5279, tolerance: 1}
+front_rear.paper_road.nsga3.J3_improvement: {value: 2.1015, tolerance: 1}
+front_rear.paper_road.nsga3.hypervolume: {value: 0.1779, tolerance: 0.005}
 front_rear.paper_road.weighted_sum_ga.J1_improvement: {value: 6.2181, tolerance: 1}
 front_rear.paper_road.weighted_sum_ga.J2_improvement: {value: 0.4765, tolerance: 1}
 front_rear.paper_road.weighted_sum_ga.J3_improvement: {value: 2.0342, tolerance: 1}

@@ -5,7 +5,7 @@ name: paper
 description: >
   The paper's study at its budget (population 150, 200 generations, front/rear
   pairs, 20–60 kN/m and 1–5 kNs/m, limits 0.15 m / 0.1 rad / 0.1 rad, 15 s at
-  15 m/s), NSGA-II against a weighted-sum GA at equal budget, on the paper's
+  15 m/s), NSGA-II against a weighted-sum GA and NSGA-III at equal budget, on the paper's
   road (random broad-band excitation followed by a single bump), on an ISO 8608
   class C road and on a long-wave random road; and grouping ablations.
 problem: full_car
@@ -40,6 +40,7 @@ constraints: {max_suspension_travel: 0.15, max_roll: 0.1, max_pitch: 0.1}
 algorithms:
   - nsga2: {population: 150, generations: 200}
   - weighted_sum_ga: {population: 150, generations: 200}
+  - nsga3: {population: 150, generations: 200}   # 136 reference directions (15 partitions)
 seeds: [1, 2, 3, 4, 5]
 selection: balanced
 designs:

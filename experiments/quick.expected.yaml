@@ -6,10 +6,14 @@ front_rear.paper_road.nsga2.J1_improvement: {value: 2.7086, tolerance: 1}
 front_rear.paper_road.nsga2.J2_improvement: {value: 1.3540, tolerance: 1}
 front_rear.paper_road.nsga2.J3_improvement: {value: 1.2454, tolerance: 1}
 front_rear.paper_road.nsga2.hypervolume: {value: 0.1699, tolerance: 0.005}
+front_rear.paper_road.nsga3.J1_improvement: {value: 2.0896, tolerance: 1}
+front_rear.paper_road.nsga3.J2_improvement: {value: 0.8330, tolerance: 1}
+front_rear.paper_road.nsga3.J3_improvement: {value: 2.2098, tolerance: 1}
+front_rear.paper_road.nsga3.hypervolume: {value: 0.1668, tolerance: 0.005}
 front_rear.paper_road.weighted_sum_ga.J1_improvement: {value: 1.6799, tolerance: 1}
 front_rear.paper_road.weighted_sum_ga.J2_improvement: {value: -0.2987, tolerance: 1}
 front_rear.paper_road.weighted_sum_ga.J3_improvement: {value: 0.6503, tolerance: 1}
-front_rear.paper_road.weighted_sum_ga.hypervolume: {value: 0.1519, tolerance: 0.005}
+front_rear.paper_road.weighted_sum_ga.hypervolume: {value: 0.1564, tolerance: 0.005}
 iso_c.paper_optimized.J1_improvement: {value: -25.5054, tolerance: 0.05}
 iso_c.paper_optimized.J2_improvement: {value: -4.1032, tolerance: 0.05}
 iso_c.paper_optimized.J3_improvement: {value: 1.8959, tolerance: 0.05}

@@ -10,4 +10,5 @@ description: >
 algorithms:
   - nsga2: {population: 24, generations: 10}
   - weighted_sum_ga: {population: 24, generations: 10}
+  - nsga3: {population: 24, generations: 10}
 seeds: [1, 2]

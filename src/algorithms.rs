@@ -10,6 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::optim::nsga2::GaParams;
+use crate::optim::nsga3::Nsga3Params;
 use crate::optim::weighted_sum::WeightedSumParams;
 use crate::optim::{self, Control, Problem, RunResult, Stopped};
 use crate::style::{palette, Marker, Rgb};
@@ -22,6 +23,8 @@ pub enum AlgorithmKind {
     Nsga2,
     /// A single-objective GA on weighted sums, one sub-population per weight vector.
     WeightedSumGa,
+    /// NSGA-III (Deb & Jain 2014).
+    Nsga3,
 }
 
 /// What identifies an algorithm everywhere it appears.
@@ -39,7 +42,11 @@ pub struct Identity {
 
 impl AlgorithmKind {
     /// Every algorithm, in the order figures and tables list them.
-    pub const ALL: [AlgorithmKind; 2] = [AlgorithmKind::Nsga2, AlgorithmKind::WeightedSumGa];
+    pub const ALL: [AlgorithmKind; 3] = [
+        AlgorithmKind::Nsga2,
+        AlgorithmKind::WeightedSumGa,
+        AlgorithmKind::Nsga3,
+    ];
 
     /// Its identity.
     pub fn identity(self) -> Identity {
@@ -55,6 +62,12 @@ impl AlgorithmKind {
                 label: "weighted-sum GA",
                 color: palette::VERMILLION,
                 marker: Marker::Triangle,
+            },
+            AlgorithmKind::Nsga3 => Identity {
+                name: "nsga3",
+                label: "NSGA-III",
+                color: palette::PURPLE,
+                marker: Marker::Diamond,
             },
         }
     }
@@ -95,6 +108,8 @@ pub enum AlgorithmSpec {
     Nsga2(GaParams),
     /// The weighted-sum GA at the same budget.
     WeightedSumGa(WeightedSumParams),
+    /// NSGA-III with Das–Dennis reference directions.
+    Nsga3(Nsga3Params),
 }
 
 impl AlgorithmSpec {
@@ -103,6 +118,7 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::Nsga2(_) => AlgorithmKind::Nsga2,
             AlgorithmSpec::WeightedSumGa(_) => AlgorithmKind::WeightedSumGa,
+            AlgorithmSpec::Nsga3(_) => AlgorithmKind::Nsga3,
         }
     }
 
@@ -115,6 +131,7 @@ impl AlgorithmSpec {
     pub fn budget(&self, n_obj: usize) -> u64 {
         match self {
             AlgorithmSpec::Nsga2(p) => (p.population * (p.generations + 1)) as u64,
+            AlgorithmSpec::Nsga3(p) => (p.population * (p.generations + 1)) as u64,
             AlgorithmSpec::WeightedSumGa(p) => {
                 let k = p.weight_vectors(n_obj).len().max(1);
                 ((p.population / k) * k * (p.generations + 1)) as u64
@@ -127,6 +144,7 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::Nsga2(p) => p.validate(),
             AlgorithmSpec::WeightedSumGa(p) => p.validate(n_obj),
+            AlgorithmSpec::Nsga3(p) => p.validate(n_obj),
         }
     }
 
@@ -140,6 +158,7 @@ impl AlgorithmSpec {
         match self {
             AlgorithmSpec::Nsga2(p) => optim::nsga2::run(problem, p, seed, control),
             AlgorithmSpec::WeightedSumGa(p) => optim::weighted_sum::run(problem, p, seed, control),
+            AlgorithmSpec::Nsga3(p) => optim::nsga3::run(problem, p, seed, control),
         }
     }
 }
@@ -173,6 +192,6 @@ mod tests {
                 format!("\"{}\"", k.name())
             );
         }
-        assert_eq!(AlgorithmKind::from_name("nsga3"), None);
+        assert_eq!(AlgorithmKind::from_name("moead"), None);
     }
 }

@@ -18,6 +18,7 @@ pub mod results;
 pub mod road;
 pub mod runner;
 pub mod spec;
+pub mod stats;
 pub mod style;
 
 pub use error::{Error, Result};

@@ -33,15 +33,12 @@ pub mod palette {
     pub const BLUE: Rgb = Rgb(0, 114, 178);
     /// Vermillion (the weighted-sum GA).
     pub const VERMILLION: Rgb = Rgb(213, 94, 0);
+    /// Reddish purple (NSGA-III).
+    pub const PURPLE: Rgb = Rgb(204, 121, 167);
     /// Bluish green (selected designs).
     pub const GREEN: Rgb = Rgb(0, 158, 115);
     /// Road profiles.
     pub const ROAD: Rgb = Rgb(120, 85, 60);
-    /// Further series, in order: sky blue, reddish purple, black, yellow.
-    pub const OTHERS: [Rgb; 4] = [
-        Rgb(86, 180, 233),
-        Rgb(204, 121, 167),
-        Rgb(0, 0, 0),
-        Rgb(240, 228, 66),
-    ];
+    /// Further series, in order: sky blue, black, yellow.
+    pub const OTHERS: [Rgb; 3] = [Rgb(86, 180, 233), Rgb(0, 0, 0), Rgb(240, 228, 66)];
 }

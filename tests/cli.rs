@@ -364,11 +364,22 @@ fn quick_runs_end_to_end_with_documented_results() {
             sel.f64("J2").unwrap()[k],
             sel.f64("J3").unwrap()[k],
         ];
-        assert!(
-            (score(&chosen) - best).abs() < 1e-12,
-            "{key:?}: selected score {} but best {best}",
-            score(&chosen)
-        );
+        // NSGA-II and NSGA-III choose from their fronts; the weighted-sum GA
+        // from its weight vectors' bests, which its front (the whole
+        // population's non-dominated set) can only improve on.
+        if key.1 == "weighted_sum_ga" {
+            assert!(
+                score(&chosen) <= best + 1e-12,
+                "{key:?}: selected score {} above the front's best {best}",
+                score(&chosen)
+            );
+        } else {
+            assert!(
+                (score(&chosen) - best).abs() < 1e-12,
+                "{key:?}: selected score {} but best {best}",
+                score(&chosen)
+            );
+        }
     }
 
     // The same command again returns at once; --force recomputes.
@@ -761,4 +772,57 @@ fn a_seed_without_a_feasible_design_is_counted_as_k_of_n() {
     assert!(md.contains("(mean ± sd, 0 of 2 seeds)"), "{md}");
     assert!(!md.contains("mean of 2 seeds"), "{md}");
     assert!(md.contains("baseline no"), "{md}");
+}
+
+#[test]
+fn comparisons_hold_every_pair_and_agree_with_the_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    assert_eq!(run(d, &[spec.to_str().unwrap(), "--quiet"]).code, 0);
+    let res = d.join("results/quick");
+    let c = Table::read_parquet(&res.join("comparisons.parquet")).unwrap();
+    // One variant runs three algorithms on one road set: 3 pairs × (hypervolume + J1–J3).
+    assert_eq!(c.height(), 12);
+    let (metric, a, b) = (
+        c.str("metric").unwrap(),
+        c.str("algorithm_a").unwrap(),
+        c.str("algorithm_b").unwrap(),
+    );
+    let (p, ph, a12) = (
+        c.f64("p_value").unwrap(),
+        c.f64("p_holm").unwrap(),
+        c.f64("a12").unwrap(),
+    );
+    for i in 0..c.height() {
+        assert!(ph[i] >= p[i] && ph[i] <= 1.0 && (0.0..=1.0).contains(&a12[i]));
+    }
+    // The hypervolume rows are the test of the final generation's hypervolumes.
+    let g = Table::read_parquet(&res.join("generations.parquet")).unwrap();
+    let finals = |alg: &str| -> Vec<f64> {
+        let (v, al, gen, hv) = (
+            g.str("variant").unwrap(),
+            g.str("algorithm").unwrap(),
+            g.i64("generation").unwrap(),
+            g.f64("hypervolume").unwrap(),
+        );
+        let last = *gen.iter().max().unwrap();
+        (0..g.height())
+            .filter(|&i| v[i] == "front_rear" && al[i] == alg && gen[i] == last)
+            .map(|i| hv[i])
+            .collect()
+    };
+    for i in (0..c.height()).filter(|&i| metric[i] == "hypervolume") {
+        let t = suspension_lab::stats::mann_whitney(&finals(&a[i]), &finals(&b[i]));
+        assert_eq!(t.p, p[i], "{} vs {}", a[i], b[i]);
+        assert_eq!(
+            suspension_lab::stats::a12(&finals(&a[i]), &finals(&b[i])),
+            a12[i]
+        );
+    }
+    let algs: std::collections::BTreeSet<&str> = a.iter().chain(b).map(|s| s.as_str()).collect();
+    assert_eq!(
+        algs.into_iter().collect::<Vec<_>>(),
+        vec!["nsga2", "nsga3", "weighted_sum_ga"]
+    );
 }

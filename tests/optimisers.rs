@@ -5,6 +5,7 @@ use std::sync::atomic::AtomicBool;
 
 use suspension_lab::optim::hypervolume::hypervolume;
 use suspension_lab::optim::nsga2::{self, GaParams};
+use suspension_lab::optim::nsga3::{self, Nsga3Params};
 use suspension_lab::optim::pareto::{dominates, igd};
 use suspension_lab::optim::weighted_sum::{self, WeightedSumParams};
 use suspension_lab::optim::{Control, Evaluation, Problem, RunResult};
@@ -74,7 +75,9 @@ fn weighted_sum_finds_convex_minima_and_misses_non_convex_fronts() {
         ..WeightedSumParams::new(90, 300)
     };
     let r = weighted_sum::run(&p, &params, 4, &control(&stop)).unwrap();
-    for (ind, w) in r.population.iter().zip(params.weights.as_ref().unwrap()) {
+    // The population is the weight vectors' sub-populations in order, each best first.
+    let bests = r.population.chunks(30).map(|c| &c[0]);
+    for (ind, w) in bests.zip(params.weights.as_ref().unwrap()) {
         // On f2 = 1 − √f1 the minimum of w1 f1 + w2 f2 is at f1 = (w2 / 2 w1)², capped at 1.
         let f1_star = ((w[1] / (2.0 * w[0])).powi(2)).min(1.0);
         let f = &ind.eval.objectives;
@@ -91,7 +94,7 @@ fn weighted_sum_finds_convex_minima_and_misses_non_convex_fronts() {
     // ZDT2 is concave: a weighted sum only ever finds its two ends, whatever the weights.
     let p = Benchmark::standard(BenchmarkKind::Zdt2);
     let r = weighted_sum::run(&p, &WeightedSumParams::new(100, 250), 5, &control(&stop)).unwrap();
-    for f in front_objectives(&r) {
+    for f in r.selectable.iter().map(|i| &i.eval.objectives) {
         assert!(
             f[0] < 0.05 || f[0] > 0.95,
             "an interior point of the concave front: {f:?}"
@@ -247,5 +250,38 @@ fn same_seed_same_bits_on_one_and_two_threads() {
         run(1).0,
         nsga2_run(&p, 40, 30, 8).population,
         "a different seed must differ"
+    );
+}
+
+#[test]
+fn nsga3_matches_pymoo_on_dtlz2() {
+    // pymoo's NSGA-III on DTLZ2 (3 objectives, 12 variables), population 92,
+    // 91 Das–Dennis directions (12 partitions), 250 generations, 5 seeds,
+    // reference point 1.1: mean hypervolume 0.7441; its NSGA-II at the same
+    // population 0.694. The true front's is 0.8074 (π/6 scaled; analytic).
+    let p = Benchmark::standard(BenchmarkKind::Dtlz2);
+    let reference = vec![1.1; 3];
+    let stop = AtomicBool::new(false);
+    let mut params = Nsga3Params::new(92, 250);
+    params.partitions = Some(12);
+    let (mut h3, mut h2) = (Vec::new(), Vec::new());
+    for seed in 1..=5 {
+        let r = nsga3::run(&p, &params, seed, &control(&stop)).unwrap();
+        h3.push(hypervolume(&front_objectives(&r), &reference));
+        h2.push(hypervolume(
+            &front_objectives(&nsga2_run(&p, 92, 250, seed)),
+            &reference,
+        ));
+    }
+    let m3 = h3.iter().sum::<f64>() / 5.0;
+    let m2 = h2.iter().sum::<f64>() / 5.0;
+    eprintln!("DTLZ2: NSGA-III {m3:.4} (pymoo 0.7441), NSGA-II at 92 {m2:.4} (pymoo 0.694)");
+    assert!(
+        (m3 - 0.7441).abs() < 0.005,
+        "NSGA-III mean hypervolume {m3:.4}: {h3:?}"
+    );
+    assert!(
+        m3 > m2 + 0.02,
+        "NSGA-III must beat NSGA-II on DTLZ2: {m3:.4} vs {m2:.4}"
     );
 }

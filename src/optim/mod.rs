@@ -4,6 +4,7 @@
 pub mod ga;
 pub mod hypervolume;
 pub mod nsga2;
+pub mod nsga3;
 pub mod operators;
 pub mod pareto;
 pub mod select;
@@ -79,7 +80,8 @@ pub struct GenerationStats {
     pub evaluations: u64,
     /// Hypervolume of the feasible non-dominated set, normalised space.
     pub hypervolume: f64,
-    /// Best feasible value of each objective so far in the population (NaN if none).
+    /// The smallest value of each objective among the population's feasible
+    /// members (NaN if none), the whole population whatever the algorithm.
     pub best: Vec<f64>,
     /// Fraction of the population that is feasible.
     pub feasible_fraction: f64,
@@ -88,10 +90,14 @@ pub struct GenerationStats {
 /// The result of one optimisation run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
-    /// The reported front: mutually non-dominated designs (feasible ones when any
-    /// exist; otherwise the least-violating designs).
+    /// The reported front, the same rule for every algorithm: the feasible
+    /// non-dominated designs of the final population (when none is feasible,
+    /// the least-violating designs).
     pub front: Vec<Individual>,
-    /// The final population (for NSGA-II) or the final bests (weighted sum).
+    /// The designs a selection rule chooses from: the front, or for the
+    /// weighted-sum GA the non-dominated set of its weight vectors' bests.
+    pub selectable: Vec<Individual>,
+    /// The final population.
     pub population: Vec<Individual>,
     /// One entry per generation.
     pub history: Vec<GenerationStats>,

@@ -160,8 +160,10 @@ pub fn run(
         (control.on_generation)(&stats);
         history.push(stats);
     }
+    let front = report_front(&pop);
     Ok(RunResult {
-        front: report_front(&pop),
+        selectable: front.clone(),
+        front,
         population: pop,
         history,
         all,

@@ -1,7 +1,9 @@
 //! The ablation's baseline method: a real-coded single-objective GA on a
 //! weighted sum of normalised objectives, one sub-population per weight vector,
 //! with the same operators, elitism and feasibility rule as NSGA-II and the
-//! same total number of evaluations.
+//! same total number of evaluations. Its front is, as for every algorithm, the
+//! feasible non-dominated set of its whole final population; its weight
+//! vectors' bests are the designs a selection rule chooses from.
 
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -196,7 +198,9 @@ pub fn run(
     }
     let mut evaluations = (sub * weights.len()) as u64;
     let bests = |pops: &[Vec<Individual>]| pops.iter().map(|p| p[0].clone()).collect::<Vec<_>>();
-    let mut history = vec![population_stats(problem, &bests(&pops), 0, evaluations)];
+    // Statistics and the front cover the whole population, as for every algorithm.
+    let whole = |pops: &[Vec<Individual>]| pops.iter().flatten().cloned().collect::<Vec<_>>();
+    let mut history = vec![population_stats(problem, &whole(&pops), 0, evaluations)];
     (control.on_generation)(&history[0]);
     for generation in 1..=params.generations {
         control.stopped()?;
@@ -217,14 +221,15 @@ pub fn run(
             sort_by_key(problem, w, p);
             p.truncate(sub);
         }
-        let stats = population_stats(problem, &bests(&pops), generation, evaluations);
+        let stats = population_stats(problem, &whole(&pops), generation, evaluations);
         (control.on_generation)(&stats);
         history.push(stats);
     }
-    let finals = bests(&pops);
+    let population = whole(&pops);
     Ok(RunResult {
-        front: report_front(&finals),
-        population: finals,
+        front: report_front(&population),
+        selectable: report_front(&bests(&pops)),
+        population,
         history,
         all,
     })

@@ -506,7 +506,7 @@ pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let fig = Figure::Ablation;
     plot::strips(
         &dir.join(fig.file()),
-        "Ablation — final hypervolume per variant and algorithm (dots: seeds, bar: mean)",
+        "Ablation — final hypervolume per variant and algorithm (dots: seeds; box: quartiles; bar: median)",
         "hypervolume",
         &panels,
     )?;

@@ -10,7 +10,8 @@ use std::fmt::Write as _;
 use crate::algorithms::AlgorithmKind;
 use crate::model::{Metric, Suspension};
 use crate::problems::Grouping;
-use crate::results::{spec_hash, Results};
+use crate::results::comparisons::HYPERVOLUME;
+use crate::results::{spec_hash, ComparisonRow, Results};
 use crate::spec::Experiment;
 
 use super::figures::Figure;
@@ -108,10 +109,6 @@ fn with_article(label: &str) -> String {
     }
 }
 
-fn algorithms(t: &RoadTable) -> Vec<AlgorithmKind> {
-    t.selected.iter().map(|s| s.group.algorithm).collect()
-}
-
 /// The whole report of a car experiment.
 pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) -> String {
     let mut out = String::new();
@@ -189,6 +186,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
 
     selected_designs(exp, study, &mut out);
     ablation_table(exp, study, &mut out);
+    comparison_table(res, &mut out);
 
     let _ = writeln!(out, "## Figures\n");
     if let Some((sentence, figs)) = &figures.time {
@@ -201,7 +199,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
         let _ = writeln!(out, "{}\n", f.embed());
     }
 
-    reading(exp, study, &mut out);
+    reading(exp, res, study, &mut out);
     out
 }
 
@@ -425,7 +423,7 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
     out.push('\n');
 }
 
-fn reading(exp: &Experiment, study: &Study, out: &mut String) {
+fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Reading\n");
     let objectives = &study.objectives;
     let mut reproduces = Vec::new();
@@ -483,30 +481,46 @@ fn reading(exp: &Experiment, study: &Study, out: &mut String) {
         }
     }
     for t in &study.roads {
-        let algs = algorithms(t);
-        if algs.len() < 2 {
-            continue;
-        }
-        let hv = |a: AlgorithmKind| {
-            study
-                .ablation_of(&t.variant, &t.road, a)
-                .map(|r| Stat::of(&r.finals))
-        };
-        if let (Some(a), Some(b)) = (hv(algs[0]), hv(algs[1])) {
-            let (la, lb) = (algs[0].label(), algs[1].label());
-            let _ = writeln!(
-                out,
-                "- On `{}` {la}'s fronts reach a mean hypervolume of {} against {} for {} at the same number of evaluations ({}).",
-                t.road,
-                sig(a.mean),
-                sig(b.mean),
-                with_article(lb),
-                if a.mean > b.mean {
-                    format!("{la} covers more of the trade-off")
-                } else {
-                    format!("{} does as well here", with_article(lb))
-                }
+        for c in res
+            .comparisons
+            .iter()
+            .filter(|c| c.variant == t.variant && c.road == t.road && c.metric == HYPERVOLUME)
+        {
+            let hv = |a: AlgorithmKind| {
+                study
+                    .ablation_of(&t.variant, &t.road, a)
+                    .map(|r| Stat::of(&r.finals).mean)
+                    .unwrap_or(f64::NAN)
+            };
+            let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
+            let numbers = format!(
+                "mean final hypervolume {} against {}; Mann–Whitney p = {}, Holm-adjusted {}; A12 = {:.2}, {}",
+                sig(hv(c.algorithm_a)),
+                sig(hv(c.algorithm_b)),
+                p_value(c.p_value),
+                p_value(c.p_holm),
+                c.a12,
+                crate::stats::a12_label(c.a12)
             );
+            if c.p_holm < 0.05 {
+                let (w, l) = if c.a12 > 0.5 { (la, lb) } else { (lb, la) };
+                let _ = writeln!(
+                    out,
+                    "- On `{}` {w}'s fronts cover more of the trade-off than {}'s at the same number of evaluations ({la} against {lb}: {numbers}).",
+                    t.road,
+                    with_article(l)
+                );
+            } else {
+                let _ = writeln!(
+                    out,
+                    "- On `{}` {} cannot tell {la} and {} apart by their fronts ({numbers}; with {} seeds each the smallest p-value possible is {}).",
+                    t.road,
+                    if c.n_a == c.n_b { format!("{} seeds", c.n_a) } else { format!("{} and {} seeds", c.n_a, c.n_b) },
+                    with_article(lb),
+                    c.n_a.min(c.n_b),
+                    p_value(crate::stats::smallest_p(c.n_a, c.n_b))
+                );
+            }
         }
     }
     let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
@@ -553,11 +567,86 @@ pub fn benchmark(
     }
     let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT.\n");
     ablation_table(exp, study, &mut out);
+    comparison_table(res, &mut out);
     let _ = writeln!(out, "## Figures\n");
     for f in figures.others.iter().chain(&figures.ablation) {
         let _ = writeln!(out, "{}\n", f.embed());
     }
     out
+}
+
+/// A p-value as the report writes it: four decimals, or two significant
+/// digits in scientific notation below 0.0001.
+pub fn p_value(p: f64) -> String {
+    if !p.is_finite() {
+        "–".into()
+    } else if p < 1e-4 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+/// What a comparison allows one to say: which algorithm is better at the 0.05
+/// level after Holm's adjustment, or that n seeds cannot tell.
+pub fn verdict(c: &ComparisonRow) -> String {
+    if c.p_holm < 0.05 {
+        let winner = if c.a12 > 0.5 {
+            c.algorithm_a
+        } else {
+            c.algorithm_b
+        };
+        format!("{} better", winner.label())
+    } else if c.n_a == c.n_b {
+        format!("cannot tell with {} seeds", c.n_a)
+    } else {
+        format!("cannot tell with {} and {} seeds", c.n_a, c.n_b)
+    }
+}
+
+/// The algorithm comparison: rank tests and effect sizes of every pair.
+fn comparison_table(res: &Results, out: &mut String) {
+    if res.comparisons.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Algorithm comparison\n");
+    let n = res
+        .comparisons
+        .iter()
+        .map(|c| c.n_a.min(c.n_b))
+        .min()
+        .unwrap_or(0);
+    let _ = writeln!(
+        out,
+        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run, and each objective's improvement by the run's selected design (seeds without a feasible design have none). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for both metrics). An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
+        p_value(crate::stats::smallest_p(n, n))
+    );
+    let _ = writeln!(out, "| variant | road | metric | A | B | seeds | median A | median B | p | p (Holm) | A12 | reading |");
+    let _ = writeln!(
+        out,
+        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|"
+    );
+    for c in &res.comparisons {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {:.2} ({}) | {} |",
+            c.variant,
+            c.road,
+            c.metric,
+            c.algorithm_a.label(),
+            c.algorithm_b.label(),
+            c.n_a,
+            c.n_b,
+            sig(c.median_a),
+            sig(c.median_b),
+            p_value(c.p_value),
+            p_value(c.p_holm),
+            c.a12,
+            crate::stats::a12_label(c.a12),
+            verdict(c)
+        );
+    }
+    out.push('\n');
 }
 
 /// One row of a benchmark report: how an algorithm's fronts compare with the

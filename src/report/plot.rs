@@ -504,7 +504,8 @@ fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> R
 pub type Category = (String, Rgb, Vec<f64>);
 
 /// A strip chart in panels side by side, each with its own y axis: for each
-/// category one dot per value and a bar at their mean.
+/// category one dot per value, a box between the quartiles, whiskers to the
+/// extremes and a bar at the median.
 pub fn strips(
     path: &Path,
     title: &str,
@@ -583,27 +584,55 @@ fn strip_panel(
     }
     for (i, (_, c, values)) in categories.iter().enumerate() {
         let x = i as f64;
-        let k = values.len().max(1) as f64;
         let c = color(*c);
-        chart
-            .draw_series(values.iter().enumerate().map(|(j, v)| {
-                Circle::new(
-                    (x - 0.15 + 0.3 * j as f64 / k, *v),
-                    px(5),
-                    c.mix(0.8).filled(),
-                )
-            }))
-            .map_err(err(path))?;
-        let finite: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
-        if !finite.is_empty() {
-            let mean = finite.iter().sum::<f64>() / finite.len() as f64;
+        let mut v: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        if !v.is_empty() {
+            // A box from the lower to the upper quartile, whiskers to the extremes,
+            // a bar at the median.
+            let q = |p: f64| {
+                let h = p * (v.len() - 1) as f64;
+                let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+                v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+            };
+            let (q1, med, q3) = (q(0.25), q(0.5), q(0.75));
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.25, q1), (x + 0.25, q3)],
+                    c.mix(0.15).filled(),
+                )))
+                .map_err(err(path))?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.25, q1), (x + 0.25, q3)],
+                    c.stroke_width(width(2)),
+                )))
+                .map_err(err(path))?;
+            for (from, to) in [(v[0], q1), (q3, v[v.len() - 1])] {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(x, from), (x, to)],
+                        c.stroke_width(width(1)),
+                    )))
+                    .map_err(err(path))?;
+            }
             chart
                 .draw_series(std::iter::once(PathElement::new(
-                    vec![(x - 0.3, mean), (x + 0.3, mean)],
+                    vec![(x - 0.3, med), (x + 0.3, med)],
                     BLACK.stroke_width(width(3)),
                 )))
                 .map_err(err(path))?;
         }
+        let k = values.len().max(1) as f64;
+        chart
+            .draw_series(values.iter().enumerate().map(|(j, v)| {
+                Circle::new(
+                    (x - 0.2 + 0.4 * (j as f64 + 0.5) / k, *v),
+                    px(4),
+                    c.mix(0.8).filled(),
+                )
+            }))
+            .map_err(err(path))?;
     }
     Ok(())
 }

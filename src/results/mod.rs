@@ -8,6 +8,7 @@
 //! ([`staging`]), so a failed or interrupted run never leaves half-written
 //! files in place of good ones.
 
+pub mod comparisons;
 pub mod designs;
 pub mod fronts;
 pub mod generations;
@@ -22,6 +23,7 @@ pub mod values;
 
 use std::path::{Path, PathBuf};
 
+pub use comparisons::ComparisonRow;
 pub use designs::DesignRow;
 pub use fronts::FrontRow;
 pub use generations::GenerationRow;
@@ -80,6 +82,8 @@ pub struct Results {
     pub designs: Vec<DesignRow>,
     /// Time histories (car problems; empty otherwise).
     pub timeseries: Vec<TraceRecord>,
+    /// Every pair of algorithms compared (empty where one algorithm ran).
+    pub comparisons: Vec<ComparisonRow>,
     /// Wall time of each run.
     pub timings: Vec<RunTiming>,
 }
@@ -118,6 +122,11 @@ impl Results {
                 Vec::new()
             },
             timeseries: if listed(TraceRecord::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            comparisons: if listed(ComparisonRow::FILE) {
                 read(&dir)?
             } else {
                 Vec::new()

@@ -323,11 +323,22 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         outputs: &outputs,
     };
     let dir = &staging.dir;
+    let generations = rows.generations();
+    let selected = rows.selected()?;
+    let objectives: Vec<(String, Vec<crate::model::Metric>)> = exp
+        .variants
+        .iter()
+        .map(|v| (v.name.clone(), v.spec.objectives.clone()))
+        .collect();
+    let comparisons = results::comparisons::compare(&generations, &selected, &objectives);
     let mut files = vec![
         results::write(dir, &rows.fronts())?,
-        results::write(dir, &rows.generations())?,
-        results::write(dir, &rows.selected()?)?,
+        results::write(dir, &generations)?,
+        results::write(dir, &selected)?,
     ];
+    if !comparisons.is_empty() {
+        files.push(results::write(dir, &comparisons)?);
+    }
     if exp
         .variants
         .iter()

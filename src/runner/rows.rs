@@ -116,14 +116,17 @@ impl Rows<'_> {
         }
     }
 
-    /// Index of the chosen design in each run's front.
+    /// Index of the chosen design among each run's selectable designs.
     fn choices(&self) -> Vec<Option<usize>> {
         self.runs()
             .map(|(j, r)| {
                 let spec = &self.exp.variants[j.variant].spec;
-                let objs: Vec<Vec<f64>> =
-                    r.front.iter().map(|i| i.eval.objectives.clone()).collect();
-                let feas: Vec<bool> = r.front.iter().map(|i| i.eval.feasible()).collect();
+                let objs: Vec<Vec<f64>> = r
+                    .selectable
+                    .iter()
+                    .map(|i| i.eval.objectives.clone())
+                    .collect();
+                let feas: Vec<bool> = r.selectable.iter().map(|i| i.eval.feasible()).collect();
                 select(&spec.selection, &objs, &feas, &self.baseline_objectives(j))
             })
             .collect()
@@ -143,8 +146,8 @@ impl Rows<'_> {
             };
             let (x, objectives, feasible) = match choice {
                 Some(c) => (
-                    r.front[c].x.clone(),
-                    r.front[c].eval.objectives.clone(),
+                    r.selectable[c].x.clone(),
+                    r.selectable[c].eval.objectives.clone(),
                     true,
                 ),
                 None => (
@@ -205,13 +208,13 @@ impl Rows<'_> {
                     for (k, j) in self.jobs.iter().enumerate() {
                         if j.variant == vi && j.algorithm == ai && j.road == ri {
                             if let Some(c) = choices[k] {
-                                let f = &self.outputs[k].0.front[c].eval.objectives;
+                                let f = &self.outputs[k].0.selectable[c].eval.objectives;
                                 let score = f
                                     .iter()
                                     .zip(&p.baseline)
                                     .map(|(v, b)| improvement(*b, *v))
                                     .fold(f64::INFINITY, f64::min);
-                                picks.push((score, self.outputs[k].0.front[c].x.clone()));
+                                picks.push((score, self.outputs[k].0.selectable[c].x.clone()));
                             }
                         }
                     }

@@ -652,6 +652,12 @@ fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<Value> {
     }
     if let Value::Mapping(m) = &mut value {
         m.remove("extends");
+        // An extending spec that lists variants runs those, not the base's too.
+        if m.contains_key("variants") {
+            if let Value::Mapping(b) = &mut base {
+                b.remove("variants");
+            }
+        }
     }
     merge(&mut base, &value);
     Ok(base)
@@ -1100,6 +1106,12 @@ mod tests {
             a => panic!("{a:?}"),
         }
         assert_eq!(other.roads[0].name, "q");
+        // Variants it lists replace the base's as a whole.
+        let child = "extends: base.yaml\nname: one\nvariants:\n  other: {roads: [q], algorithms: [weighted_sum_ga]}\n";
+        let (_d, e) = load_files(&[("base.yaml", BASE), ("one.yaml", child)], "one.yaml");
+        let e = e.unwrap();
+        assert_eq!(e.variants.len(), 1);
+        assert_eq!(e.variants[0].spec.algorithms[0].name(), "weighted_sum_ga");
     }
 
     #[test]

@@ -1,0 +1,530 @@
+//! NSGA-III (Deb & Jain 2014): elitist survival by non-dominated rank, then, in
+//! the last front that fits only in part, niching on Das–Dennis reference
+//! directions in a normalised objective space (ideal point, extreme points by
+//! the achievement scalarising function, hyperplane intercepts with the
+//! degenerate-case fallback), as pymoo implements it.
+//!
+//! Constraints as in pymoo's survival: the feasible designs compete by rank
+//! and niche; infeasible ones fill what is left, least violation first.
+
+use nalgebra::{DMatrix, DVector};
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64;
+use serde::{Deserialize, Serialize};
+
+use super::ga::{defaults, evaluate, offspring};
+use super::nsga2::GaParams;
+use super::operators::{random_point, Variation};
+use super::pareto::sort_fronts;
+use super::weighted_sum::simplex_lattice;
+use super::{
+    population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
+};
+
+/// Budget, reference directions and operators of NSGA-III; the operators
+/// default to pymoo's NSGA-III (SBX η = 30 with probability 1, PM η = 20).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Nsga3Params {
+    /// Population size.
+    pub population: usize,
+    /// Number of generations after the initial population.
+    pub generations: usize,
+    /// Das–Dennis divisions of the outer layer of reference directions;
+    /// omitted: the most that give no more directions than the population.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partitions: Option<usize>,
+    /// Divisions of an inner layer, halfway to the simplex's centre (Deb & Jain's
+    /// two-layer directions for many objectives); omitted: one layer.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_partitions: Option<usize>,
+    /// SBX distribution index η_c.
+    #[serde(default = "crossover_eta")]
+    pub crossover_eta: f64,
+    /// Probability that a pair of parents is crossed.
+    #[serde(default = "crossover_prob")]
+    pub crossover_prob: f64,
+    /// Polynomial-mutation distribution index η_m.
+    #[serde(default = "defaults::mutation_eta")]
+    pub mutation_eta: f64,
+    /// Per-variable mutation probability; omitted means 1/n.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mutation_prob: Option<f64>,
+}
+
+fn crossover_eta() -> f64 {
+    30.0
+}
+
+fn crossover_prob() -> f64 {
+    1.0
+}
+
+impl Nsga3Params {
+    /// NSGA-III with this budget, automatic directions and pymoo's operators.
+    pub fn new(population: usize, generations: usize) -> Self {
+        Nsga3Params {
+            population,
+            generations,
+            partitions: None,
+            inner_partitions: None,
+            crossover_eta: crossover_eta(),
+            crossover_prob: crossover_prob(),
+            mutation_eta: defaults::mutation_eta(),
+            mutation_prob: None,
+        }
+    }
+
+    fn ga(&self) -> GaParams {
+        GaParams {
+            population: self.population,
+            generations: self.generations,
+            crossover_eta: self.crossover_eta,
+            crossover_prob: self.crossover_prob,
+            mutation_eta: self.mutation_eta,
+            mutation_prob: self.mutation_prob,
+        }
+    }
+
+    /// The operator parameters.
+    pub fn variation(&self) -> Variation {
+        self.ga().variation()
+    }
+
+    /// The reference directions for `n_obj` objectives.
+    pub fn directions(&self, n_obj: usize) -> Vec<Vec<f64>> {
+        let outer = self.partitions.unwrap_or_else(|| {
+            let mut h = 1;
+            while simplex_lattice(n_obj, h + 1).len() <= self.population
+                && simplex_lattice(n_obj, h + 1).len() > simplex_lattice(n_obj, h).len()
+            {
+                h += 1;
+            }
+            h
+        });
+        reference_directions(n_obj, outer, self.inner_partitions)
+    }
+
+    /// Checks the budget, the operators and the directions for `n_obj` objectives.
+    pub fn validate(&self, n_obj: usize) -> Result<(), String> {
+        self.ga().validate()?;
+        if self.partitions == Some(0) || self.inner_partitions == Some(0) {
+            return Err("partitions: expected at least 1 division".into());
+        }
+        let n = self.directions(n_obj).len();
+        if n > self.population {
+            return Err(format!(
+                "partitions: {n} reference directions for a population of {}; expected no more directions than individuals",
+                self.population
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// Das–Dennis reference directions: every point of the unit simplex whose
+/// coordinates are multiples of `1/outer`, and, with `inner`, a second lattice
+/// shrunk halfway towards the simplex's centre.
+pub fn reference_directions(m: usize, outer: usize, inner: Option<usize>) -> Vec<Vec<f64>> {
+    let mut dirs = simplex_lattice(m, outer);
+    if let Some(h) = inner {
+        let centre = 1.0 / m as f64;
+        dirs.extend(
+            simplex_lattice(m, h)
+                .into_iter()
+                .map(|d| d.iter().map(|x| 0.5 * x + 0.5 * centre).collect()),
+        );
+    }
+    dirs
+}
+
+/// What NSGA-III carries between generations to normalise the objectives.
+struct Normaliser {
+    ideal: Vec<f64>,
+    worst: Vec<f64>,
+    extremes: Option<Vec<Vec<f64>>>,
+}
+
+impl Normaliser {
+    fn new(m: usize) -> Self {
+        Normaliser {
+            ideal: vec![f64::INFINITY; m],
+            worst: vec![f64::NEG_INFINITY; m],
+            extremes: None,
+        }
+    }
+
+    /// Updates the ideal, worst and extreme points with the candidates `f`
+    /// (their first front `nd`) and returns the nadir estimate.
+    fn update(&mut self, f: &[&[f64]], nd: &[usize]) -> Vec<f64> {
+        let m = self.ideal.len();
+        for p in f {
+            for k in 0..m {
+                self.ideal[k] = self.ideal[k].min(p[k]);
+                self.worst[k] = self.worst[k].max(p[k]);
+            }
+        }
+        // Extreme points: per axis, the candidate (or previous extreme) that
+        // minimises the achievement scalarising function with weights e_k
+        // (1e-6 elsewhere); differences below 1e-3 count as 0, as in pymoo.
+        let mut pool: Vec<Vec<f64>> = self.extremes.clone().unwrap_or_default();
+        pool.extend(nd.iter().map(|&i| f[i].to_vec()));
+        let extremes: Vec<Vec<f64>> = (0..m)
+            .map(|axis| {
+                let asf = |p: &Vec<f64>| {
+                    (0..m)
+                        .map(|k| {
+                            let d = p[k] - self.ideal[k];
+                            let d = if d < 1e-3 { 0.0 } else { d };
+                            if k == axis {
+                                d
+                            } else {
+                                d * 1e6
+                            }
+                        })
+                        .fold(f64::NEG_INFINITY, f64::max)
+                };
+                let mut best = 0;
+                for (i, p) in pool.iter().enumerate() {
+                    if asf(p) < asf(&pool[best]) {
+                        best = i;
+                    }
+                }
+                pool[best].clone()
+            })
+            .collect();
+        self.extremes = Some(extremes.clone());
+        let worst_of_population: Vec<f64> = (0..m)
+            .map(|k| f.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max))
+            .collect();
+        let worst_of_front: Vec<f64> = (0..m)
+            .map(|k| {
+                nd.iter()
+                    .map(|&i| f[i][k])
+                    .fold(f64::NEG_INFINITY, f64::max)
+            })
+            .collect();
+        // The hyperplane through the extreme points; its intercepts give the
+        // nadir. pymoo passes the worst of the population where its signature
+        // says front and the other way round; so do we, to be the same algorithm.
+        let intercepts = || -> Option<Vec<f64>> {
+            let a = DMatrix::from_fn(m, m, |i, k| extremes[i][k] - self.ideal[k]);
+            let b = DVector::from_element(m, 1.0);
+            let plane = a.clone().lu().solve(&b)?;
+            let back = &a * &plane;
+            if back.iter().any(|v| (v - 1.0).abs() > 1e-8 + 1e-5) {
+                return None;
+            }
+            let icpt: Vec<f64> = plane.iter().map(|p| 1.0 / p).collect();
+            if icpt.iter().any(|v| !(v.is_finite() && *v > 1e-6)) {
+                return None;
+            }
+            Some(icpt)
+        };
+        let mut nadir = match intercepts() {
+            Some(icpt) => (0..m)
+                .map(|k| (self.ideal[k] + icpt[k]).min(self.worst[k]))
+                .collect(),
+            None => worst_of_population,
+        };
+        for k in 0..m {
+            if nadir[k] - self.ideal[k] <= 1e-6 {
+                nadir[k] = worst_of_front[k];
+            }
+        }
+        nadir
+    }
+}
+
+/// Each point's nearest reference direction (perpendicular distance in the
+/// normalised space) and that distance.
+fn associate(
+    f: &[&[f64]],
+    dirs: &[Vec<f64>],
+    ideal: &[f64],
+    nadir: &[f64],
+) -> (Vec<usize>, Vec<f64>) {
+    let m = ideal.len();
+    let units: Vec<Vec<f64>> = dirs
+        .iter()
+        .map(|d| {
+            let n = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+            d.iter().map(|x| x / n).collect()
+        })
+        .collect();
+    let mut niche = Vec::with_capacity(f.len());
+    let mut dist = Vec::with_capacity(f.len());
+    for p in f {
+        let q: Vec<f64> = (0..m)
+            .map(|k| {
+                let den = nadir[k] - ideal[k];
+                (p[k] - ideal[k]) / if den == 0.0 { 1e-12 } else { den }
+            })
+            .collect();
+        let mut best = (0, f64::INFINITY);
+        for (j, u) in units.iter().enumerate() {
+            let proj: f64 = q.iter().zip(u).map(|(a, b)| a * b).sum();
+            let d2: f64 = q.iter().zip(u).map(|(a, b)| (a - proj * b).powi(2)).sum();
+            let d = d2.sqrt();
+            if d < best.1 {
+                best = (j, d);
+            }
+        }
+        niche.push(best.0);
+        dist.push(best.1);
+    }
+    (niche, dist)
+}
+
+/// Shuffles in place (Fisher–Yates).
+fn shuffle<T>(rng: &mut Pcg64, v: &mut [T]) {
+    for i in (1..v.len()).rev() {
+        let j = rng.random_range(0..=i);
+        v.swap(i, j);
+    }
+}
+
+/// Chooses `n` members of the last front: repeatedly the least crowded
+/// reference directions (ties at random); an empty niche takes its closest
+/// member, a crowded one a random member.
+fn niching(
+    rng: &mut Pcg64,
+    n: usize,
+    niche_count: &mut [usize],
+    niche: &[usize],
+    dist: &[f64],
+) -> Vec<usize> {
+    let mut open = vec![true; niche.len()];
+    let mut chosen = Vec::with_capacity(n);
+    while chosen.len() < n {
+        let wanted = n - chosen.len();
+        let mut niches: Vec<usize> = (0..niche.len())
+            .filter(|&i| open[i])
+            .map(|i| niche[i])
+            .collect();
+        niches.sort_unstable();
+        niches.dedup();
+        let least = niches
+            .iter()
+            .map(|&j| niche_count[j])
+            .min()
+            .expect("members left");
+        let mut next: Vec<usize> = niches
+            .into_iter()
+            .filter(|&j| niche_count[j] == least)
+            .collect();
+        shuffle(rng, &mut next);
+        next.truncate(wanted);
+        for j in next {
+            let mut members: Vec<usize> = (0..niche.len())
+                .filter(|&i| open[i] && niche[i] == j)
+                .collect();
+            shuffle(rng, &mut members);
+            let pick = if niche_count[j] == 0 {
+                let mut best = members[0];
+                for &i in &members {
+                    if dist[i] < dist[best] {
+                        best = i;
+                    }
+                }
+                best
+            } else {
+                members[0]
+            };
+            open[pick] = false;
+            chosen.push(pick);
+            niche_count[j] += 1;
+        }
+    }
+    chosen
+}
+
+/// Keeps `size` of `pool`: the feasible ones by rank and niche, then the
+/// infeasible by violation.
+fn survive(
+    rng: &mut Pcg64,
+    pool: Vec<Individual>,
+    size: usize,
+    dirs: &[Vec<f64>],
+    norm: &mut Normaliser,
+) -> Vec<Individual> {
+    let (feasible, mut infeasible): (Vec<usize>, Vec<usize>) =
+        (0..pool.len()).partition(|&i| pool[i].eval.feasible());
+    let mut keep: Vec<usize> = Vec::with_capacity(size);
+    if !feasible.is_empty() {
+        let target = size.min(feasible.len());
+        let evals: Vec<&Evaluation> = feasible.iter().map(|&i| &pool[i].eval).collect();
+        let mut fronts = sort_fronts(&evals);
+        // Only the fronts needed to fill the population take part.
+        let mut count = 0;
+        let mut used = 0;
+        while count < target {
+            count += fronts[used].len();
+            used += 1;
+        }
+        fronts.truncate(used);
+        let members: Vec<usize> = fronts.iter().flatten().copied().collect();
+        let f: Vec<&[f64]> = members
+            .iter()
+            .map(|&k| pool[feasible[k]].eval.objectives.as_slice())
+            .collect();
+        // Positions within `members` of the first front.
+        let nd: Vec<usize> = (0..fronts[0].len()).collect();
+        let nadir = norm.update(&f, &nd);
+        let (niche, dist) = associate(&f, dirs, &norm.ideal, &nadir);
+        let last_start = members.len() - fronts[used - 1].len();
+        if count == target {
+            keep.extend(members.iter().map(|&k| feasible[k]));
+        } else {
+            let mut niche_count = vec![0usize; dirs.len()];
+            for &j in &niche[..last_start] {
+                niche_count[j] += 1;
+            }
+            keep.extend(members[..last_start].iter().map(|&k| feasible[k]));
+            let picked = niching(
+                rng,
+                target - last_start,
+                &mut niche_count,
+                &niche[last_start..],
+                &dist[last_start..],
+            );
+            keep.extend(
+                picked
+                    .into_iter()
+                    .map(|p| feasible[members[last_start + p]]),
+            );
+        }
+    }
+    infeasible.sort_by(|&a, &b| {
+        pool[a]
+            .eval
+            .total_violation()
+            .total_cmp(&pool[b].eval.total_violation())
+            .then(a.cmp(&b))
+    });
+    keep.extend(infeasible.into_iter().take(size - keep.len()));
+    let mut slots: Vec<Option<Individual>> = pool.into_iter().map(Some).collect();
+    keep.into_iter()
+        .map(|i| slots[i].take().expect("each index kept once"))
+        .collect()
+}
+
+/// Runs NSGA-III on `problem` from `seed`; a pure function of its arguments.
+pub fn run(
+    problem: &dyn Problem,
+    params: &Nsga3Params,
+    seed: u64,
+    control: &Control,
+) -> Result<RunResult, Stopped> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let (lo, hi) = (problem.lower(), problem.upper());
+    let variation = params.variation();
+    let dirs = params.directions(problem.n_obj());
+    let p = params.population;
+    let mut norm = Normaliser::new(problem.n_obj());
+    let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
+    let mut all = Vec::new();
+    let first = evaluate(problem, initial);
+    if control.keep_all {
+        all.extend(first.iter().cloned().map(|i| (0, i)));
+    }
+    let mut pop = survive(&mut rng, first, p, &dirs, &mut norm);
+    let mut evaluations = p as u64;
+    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
+    (control.on_generation)(&history[0]);
+    for generation in 1..=params.generations {
+        control.stopped()?;
+        // Binary tournaments: the smaller violation wins; between feasible
+        // designs the first contestant, itself drawn at random (pymoo's
+        // comparison by violation, then at random).
+        let violation: Vec<f64> = pop.iter().map(|i| i.eval.total_violation()).collect();
+        let children = offspring(&mut rng, &pop, p, &lo, &hi, &variation, |a, b| {
+            violation[a] < violation[b]
+        });
+        let children = evaluate(problem, children);
+        evaluations += children.len() as u64;
+        if control.keep_all {
+            all.extend(children.iter().cloned().map(|i| (generation, i)));
+        }
+        pop.extend(children);
+        pop = survive(&mut rng, pop, p, &dirs, &mut norm);
+        let stats = population_stats(problem, &pop, generation, evaluations);
+        (control.on_generation)(&stats);
+        history.push(stats);
+    }
+    let front = report_front(&pop);
+    Ok(RunResult {
+        selectable: front.clone(),
+        front,
+        population: pop,
+        history,
+        all,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn das_dennis_directions_have_the_known_counts() {
+        // C(H + M − 1, M − 1): 91 for 3 objectives and 12 divisions.
+        assert_eq!(reference_directions(3, 12, None).len(), 91);
+        assert_eq!(reference_directions(3, 15, None).len(), 136);
+        // Two layers for 8 objectives (Deb & Jain): 120 + 36 = 156.
+        let two = reference_directions(8, 3, Some(2));
+        assert_eq!(two.len(), 156);
+        for d in &two {
+            assert!((d.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            assert!(d.iter().all(|x| *x >= 0.0));
+        }
+        // The inner layer never touches the simplex's boundary.
+        assert!(two[120..].iter().all(|d| d.iter().all(|x| *x >= 0.5 / 8.0)));
+        // Automatic: as many directions as fit in the population.
+        assert_eq!(Nsga3Params::new(92, 1).directions(3).len(), 91);
+        assert_eq!(Nsga3Params::new(150, 1).directions(3).len(), 136);
+    }
+
+    #[test]
+    fn niching_fills_empty_niches_with_their_closest_members_first() {
+        let mut rng = Pcg64::seed_from_u64(3);
+        // Niche 0 holds one survivor already; niche 1 is empty with two
+        // candidates; niche 2 is empty with one.
+        let mut count = vec![1, 0, 0];
+        let niche = [1, 1, 2, 0];
+        let dist = [0.5, 0.1, 0.3, 0.0];
+        let picked = niching(&mut rng, 2, &mut count, &niche, &dist);
+        let mut p = picked.clone();
+        p.sort();
+        assert_eq!(
+            p,
+            vec![1, 2],
+            "the closest of niche 1 and the one of niche 2"
+        );
+        assert_eq!(count, vec![1, 1, 1]);
+    }
+
+    #[test]
+    fn the_nadir_of_a_linear_front_is_found_from_its_extremes() {
+        // Points on the plane f1 + f2 + f3 = 2: the intercepts are 2 each.
+        let pts: Vec<Vec<f64>> = vec![
+            vec![2.0, 0.0, 0.0],
+            vec![0.0, 2.0, 0.0],
+            vec![0.0, 0.0, 2.0],
+            vec![1.0, 1.0, 0.0],
+            vec![0.5, 0.5, 1.0],
+        ];
+        let f: Vec<&[f64]> = pts.iter().map(|p| p.as_slice()).collect();
+        let mut n = Normaliser::new(3);
+        let nadir = n.update(&f, &[0, 1, 2, 3, 4]);
+        for v in nadir {
+            assert!((v - 2.0).abs() < 1e-9, "{v}");
+        }
+        // A degenerate set (all extremes the same point) falls back to the worst.
+        let same = [[1.0, 1.0, 1.0]];
+        let f: Vec<&[f64]> = same.iter().map(|p| p.as_slice()).collect();
+        let mut n = Normaliser::new(3);
+        let nadir = n.update(&f, &[0]);
+        assert!(nadir.iter().all(|v| v.is_finite()));
+    }
+}
