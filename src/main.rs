@@ -35,6 +35,56 @@ enum Command {
         /// Also write every evaluated design to population.parquet.
         #[arg(long)]
         history: bool,
+        /// Run only shard I of N (0 ≤ I < N), each finished run to results/<name>/shards/.
+        #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
+        shard: Option<String>,
+    },
+    /// Combine the shards' runs into results/<name>/ (as a plain run would) and write the report.
+    Merge {
+        /// The experiment spec (YAML).
+        spec: PathBuf,
+        /// Override a spec key (as the shards had it).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// The shards kept every evaluated design.
+        #[arg(long)]
+        history: bool,
+        /// No progress output.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Write (and with --submit, submit) a Slurm job array of N shards and its merge job.
+    Slurm {
+        /// The experiment spec (YAML).
+        spec: PathBuf,
+        /// Number of shards, one array task each.
+        #[arg(long)]
+        shards: usize,
+        /// Submit both scripts with sbatch, the merge after the array (afterok).
+        #[arg(long)]
+        submit: bool,
+        /// sbatch --partition (over the spec's slurm.partition).
+        #[arg(long)]
+        partition: Option<String>,
+        /// sbatch --time, e.g. 01:00:00 (over slurm.time).
+        #[arg(long)]
+        time: Option<String>,
+        /// CPUs, and threads, of each array task (over slurm.cpus_per_task; default 1).
+        #[arg(long)]
+        cpus_per_task: Option<usize>,
+        /// A further #SBATCH line, e.g. --sbatch-option=--account=x (repeatable).
+        #[arg(
+            long = "sbatch-option",
+            value_name = "OPTION",
+            allow_hyphen_values = true
+        )]
+        sbatch_option: Vec<String>,
+        /// Override a spec key in every task.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Keep every evaluated design.
+        #[arg(long)]
+        history: bool,
     },
     /// Simulate the baseline and the spec's `designs:` on every road set (no optimisation).
     Evaluate {
@@ -68,8 +118,10 @@ enum Command {
     },
 }
 
-const COMMANDS: [&str; 9] = [
+const COMMANDS: [&str; 11] = [
     "run",
+    "merge",
+    "slurm",
     "evaluate",
     "report",
     "check",
@@ -107,7 +159,13 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             force,
             quiet,
             history,
+            shard,
         } => {
+            // The shard is checked before the spec is read: a typo costs nothing.
+            let shard = shard
+                .map(|s| s.parse::<runner::Shard>())
+                .transpose()
+                .map_err(|m| Error::input(&spec, None, m))?;
             let exp = Experiment::load(&spec, &set)?;
             runner::install_interrupt_handler();
             let opts = RunOptions {
@@ -116,6 +174,21 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 history,
                 ..RunOptions::default()
             };
+            if let Some(shard) = shard {
+                let out = runner::run_shard(&exp, &opts, shard)?;
+                eprintln!(
+                    "{}: shard {}/{}: {} runs, {} finished before, {} run now in {:.1} s → results/{}/shards/",
+                    exp.spec.name,
+                    shard.index,
+                    shard.count,
+                    out.runs,
+                    out.already,
+                    out.runs - out.already,
+                    out.seconds,
+                    exp.spec.name
+                );
+                return Ok(ExitCode::SUCCESS);
+            }
             match runner::run(&exp, &opts)? {
                 Outcome::Ran { runs, seconds } => {
                     eprintln!(
@@ -136,6 +209,60 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                         eprintln!("report → {}", out.display());
                     }
                 }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Merge {
+            spec,
+            set,
+            history,
+            quiet,
+        } => {
+            let exp = Experiment::load(&spec, &set)?;
+            let opts = RunOptions {
+                quiet,
+                history,
+                ..RunOptions::default()
+            };
+            if let Outcome::Ran { runs, seconds } = runner::merge(&exp, &opts)? {
+                eprintln!(
+                    "{}: {runs} runs merged in {seconds:.1} s → results/{}/",
+                    exp.spec.name, exp.spec.name
+                );
+            }
+            let out = report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
+            eprintln!("report → {}", out.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Slurm {
+            spec,
+            shards,
+            submit,
+            partition,
+            time,
+            cpus_per_task,
+            sbatch_option,
+            set,
+            history,
+        } => {
+            let exp = Experiment::load(&spec, &set)?;
+            let opts = runner::slurm::SlurmOptions {
+                shards,
+                settings: suspension_lab::spec::SlurmSpec {
+                    partition,
+                    time,
+                    cpus_per_task,
+                    options: sbatch_option,
+                },
+                sets: set,
+                history,
+            };
+            let scripts = runner::slurm::write_scripts(&exp, &opts)?;
+            println!("job array: {}", scripts.array.display());
+            println!("merge:     {}", scripts.merge.display());
+            if submit {
+                let (array, merge) = runner::slurm::submit(&scripts)?;
+                println!("submitted: array {array}, merge {merge} (after the array succeeds)");
             }
             Ok(ExitCode::SUCCESS)
         }

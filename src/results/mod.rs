@@ -16,6 +16,7 @@ pub mod key;
 pub mod manifest;
 pub mod population;
 pub mod selected;
+pub mod shards;
 pub mod staging;
 pub mod table;
 pub mod timeseries;

@@ -5,6 +5,7 @@
 pub mod evaluate;
 pub mod provenance;
 mod rows;
+pub mod slurm;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -19,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::optim::{self, Control, GenerationStats, Problem, RunResult};
 use crate::problems::{Benchmark, FullCar};
 use crate::results::manifest::{MANIFEST, TIMINGS};
-use crate::results::{self, spec_hash, Manifest, RunGroup, RunKey, RunTiming, Staging};
+use crate::results::{self, shards, spec_hash, Manifest, RunGroup, RunKey, RunTiming, Staging};
 use crate::road::WheelInputs;
 use crate::spec::{Experiment, ProblemKind, Variant};
 
@@ -191,72 +192,74 @@ pub fn install_interrupt_handler() {
     });
 }
 
-/// Runs every variant × algorithm × road set × seed of the experiment and writes
-/// `results/<name>/`; returns [`Outcome::UpToDate`] without work when the results
-/// there came from the same resolved spec and the same binary.
-pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
-    let name = &exp.spec.name;
-    let target = opts.results_root.join(name);
-    let hash = spec_hash(exp, opts.history)?;
-    let binary = provenance::binary_sha256();
-    if !opts.force {
-        if let Ok(m) = Manifest::read(&target.join(MANIFEST)) {
-            if m.spec_hash == hash
-                && m.binary_sha256 == binary
-                && m.files.iter().all(|f| target.join(f).exists())
-            {
-                return Ok(Outcome::UpToDate);
+/// The runs of an experiment: every variant × algorithm × road set × seed, in
+/// the order results are written, with the problems they run on.
+struct Plan {
+    problems: Vec<Problems>,
+    jobs: Vec<Job>,
+}
+
+impl Plan {
+    fn of(exp: &Experiment) -> Result<Plan> {
+        for v in &exp.variants {
+            if v.spec.algorithms.is_empty() {
+                return Err(Error::input(
+                    &exp.path,
+                    Some(&if exp.spec.variants.is_empty() {
+                        "algorithms".to_string()
+                    } else {
+                        format!("variants.{} → algorithms", v.name)
+                    }),
+                    "expected at least one algorithm to run",
+                ));
             }
         }
-    }
-    for v in &exp.variants {
-        if v.spec.algorithms.is_empty() {
-            return Err(Error::input(
-                &exp.path,
-                Some(&if exp.spec.variants.is_empty() {
-                    "algorithms".to_string()
-                } else {
-                    format!("variants.{} → algorithms", v.name)
-                }),
-                "expected at least one algorithm to run",
-            ));
-        }
-    }
-    let started = humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string();
-    let clock = Instant::now();
-    let mut cache = RoadCache::default();
-    let problems = build_problems(exp, &mut cache)?;
-
-    let mut jobs = Vec::new();
-    for (vi, v) in exp.variants.iter().enumerate() {
-        for ai in 0..v.spec.algorithms.len() {
-            for ri in 0..problems[vi].road_names().len() {
-                for &seed in &v.spec.seeds {
-                    jobs.push(Job {
-                        variant: vi,
-                        algorithm: ai,
-                        road: ri,
-                        key: RunKey {
-                            group: RunGroup {
-                                variant: v.name.clone(),
-                                grouping: (v.spec.problem == ProblemKind::FullCar)
-                                    .then_some(v.spec.grouping),
-                                algorithm: v.spec.algorithms[ai].kind(),
-                                road: problems[vi].road_names()[ri].clone(),
+        let mut cache = RoadCache::default();
+        let problems = build_problems(exp, &mut cache)?;
+        let mut jobs = Vec::new();
+        for (vi, v) in exp.variants.iter().enumerate() {
+            for ai in 0..v.spec.algorithms.len() {
+                for ri in 0..problems[vi].road_names().len() {
+                    for &seed in &v.spec.seeds {
+                        jobs.push(Job {
+                            variant: vi,
+                            algorithm: ai,
+                            road: ri,
+                            key: RunKey {
+                                group: RunGroup {
+                                    variant: v.name.clone(),
+                                    grouping: (v.spec.problem == ProblemKind::FullCar)
+                                        .then_some(v.spec.grouping),
+                                    algorithm: v.spec.algorithms[ai].kind(),
+                                    road: problems[vi].road_names()[ri].clone(),
+                                },
+                                seed,
                             },
-                            seed,
-                        },
-                    });
+                        });
+                    }
                 }
             }
         }
+        Ok(Plan { problems, jobs })
     }
-    let budget = |j: &Job| {
-        let p = problems[j.variant].get(j.road);
-        exp.variants[j.variant].spec.algorithms[j.algorithm].budget(p.n_obj())
-    };
-    let total: u64 = jobs.iter().map(budget).sum();
 
+    fn budget(&self, exp: &Experiment, j: &Job) -> u64 {
+        let p = self.problems[j.variant].get(j.road);
+        exp.variants[j.variant].spec.algorithms[j.algorithm].budget(p.n_obj())
+    }
+}
+
+/// Runs the plan's jobs `which` in parallel with progress bars; `finished` is
+/// called as each run completes (a shard writes its file there). Returns each
+/// run's result and wall time, in the order of `which`.
+fn execute(
+    exp: &Experiment,
+    plan: &Plan,
+    which: &[usize],
+    opts: &RunOptions,
+    finished: &(dyn Fn(&Job, &RunResult, f64) -> Result<()> + Sync),
+) -> Result<Vec<(RunResult, f64)>> {
+    let total: u64 = which.iter().map(|&k| plan.budget(exp, &plan.jobs[k])).sum();
     let mp = MultiProgress::with_draw_target(if hidden(opts.quiet) {
         ProgressDrawTarget::hidden()
     } else {
@@ -267,20 +270,21 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         ProgressStyle::with_template("{prefix:>8} [{elapsed_precise}] {wide_bar} {pos}/{len} evaluations ({per_sec}, {eta} left) {msg}")
             .expect("valid template"),
     );
-    overall.set_prefix(name.clone());
+    overall.set_prefix(exp.spec.name.clone());
     let done = std::sync::atomic::AtomicUsize::new(0);
-    overall.set_message(format!("runs 0/{}", jobs.len()));
+    overall.set_message(format!("runs 0/{}", which.len()));
     let run_style =
         ProgressStyle::with_template("  {prefix:<40} {bar:30} {pos:>6}/{len} {per_sec}")
             .expect("valid template");
-
-    let outputs: Vec<std::result::Result<(RunResult, f64), optim::Stopped>> = jobs
+    type Output = std::result::Result<Result<(RunResult, f64)>, optim::Stopped>;
+    let outputs: Vec<Output> = which
         .par_iter()
-        .map(|job| {
+        .map(|&k| {
+            let job = &plan.jobs[k];
             let v = &exp.variants[job.variant];
-            let problem = problems[job.variant].get(job.road);
+            let problem = plan.problems[job.variant].get(job.road);
             let alg = &v.spec.algorithms[job.algorithm];
-            let bar = mp.add(ProgressBar::new(budget(job)));
+            let bar = mp.add(ProgressBar::new(plan.budget(exp, job)));
             bar.set_style(run_style.clone());
             let g = &job.key.group;
             bar.set_prefix(format!(
@@ -305,22 +309,56 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
             let r = alg.run(problem, job.key.seed, &control);
             bar.finish_and_clear();
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-            overall.set_message(format!("runs {n}/{}", jobs.len()));
-            r.map(|r| (r, t.elapsed().as_secs_f64()))
+            overall.set_message(format!("runs {n}/{}", which.len()));
+            r.map(|r| {
+                let seconds = t.elapsed().as_secs_f64();
+                finished(job, &r, seconds).map(|_| (r, seconds))
+            })
         })
         .collect();
     overall.finish_and_clear();
     if STOP.load(Ordering::SeqCst) || outputs.iter().any(|o| o.is_err()) {
         return Err(Error::Interrupted);
     }
-    let outputs: Vec<(RunResult, f64)> = outputs.into_iter().map(|o| o.expect("checked")).collect();
+    outputs.into_iter().map(|o| o.expect("checked")).collect()
+}
 
+/// What every results folder records about how it was made.
+struct Made {
+    hash: String,
+    binary: String,
+    started: String,
+    clock: Instant,
+}
+
+impl Made {
+    fn now(exp: &Experiment, history: bool) -> Result<Made> {
+        Ok(Made {
+            hash: spec_hash(exp, history)?,
+            binary: provenance::binary_sha256(),
+            started: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+            clock: Instant::now(),
+        })
+    }
+}
+
+/// Writes `results/<name>/` from every run of the plan: the Parquet files, the
+/// timings and the manifest, staged beside the folder and swapped in whole
+/// (a shards folder already there is kept).
+fn write_results(
+    exp: &Experiment,
+    plan: &Plan,
+    outputs: &[(RunResult, f64)],
+    opts: &RunOptions,
+    made: Made,
+) -> Result<f64> {
+    let target = opts.results_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;
     let rows = rows::Rows {
         exp,
-        problems: &problems,
-        jobs: &jobs,
-        outputs: &outputs,
+        problems: &plan.problems,
+        jobs: &plan.jobs,
+        outputs,
     };
     let dir = &staging.dir;
     let generations = rows.generations();
@@ -350,9 +388,10 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     if opts.history {
         files.push(results::write(dir, &rows.population())?);
     }
-    let runs: Vec<RunTiming> = jobs
+    let runs: Vec<RunTiming> = plan
+        .jobs
         .iter()
-        .zip(&outputs)
+        .zip(outputs)
         .map(|(j, (_, t))| RunTiming {
             variant: j.key.group.variant.clone(),
             algorithm: j.key.group.algorithm,
@@ -364,25 +403,39 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     let timings = serde_json::to_string_pretty(&runs).expect("serialisable");
     std::fs::write(dir.join(TIMINGS), timings).map_err(|e| Error::io(dir.join(TIMINGS), e))?;
     files.push(TIMINGS.into());
-    let seconds = clock.elapsed().as_secs_f64();
+    // Finished runs of a sharded study stay with the results (links, not copies).
+    let old_shards = shards::dir(&target);
+    if old_shards.is_dir() {
+        let new_shards = shards::dir(dir);
+        std::fs::create_dir_all(&new_shards).map_err(|e| Error::io(&new_shards, e))?;
+        for e in std::fs::read_dir(&old_shards).map_err(|e| Error::io(&old_shards, e))? {
+            let e = e.map_err(|e| Error::io(&old_shards, e))?;
+            let to = new_shards.join(e.file_name());
+            std::fs::hard_link(e.path(), &to)
+                .or_else(|_| std::fs::copy(e.path(), &to).map(|_| ()))
+                .map_err(|err| Error::io(&to, err))?;
+        }
+    }
+    let seconds = made.clock.elapsed().as_secs_f64();
+    let total: u64 = plan.jobs.iter().map(|j| plan.budget(exp, j)).sum();
     let manifest = Manifest {
-        name: name.clone(),
+        name: exp.spec.name.clone(),
         spec_file: exp.path.display().to_string(),
-        spec_hash: hash,
+        spec_hash: made.hash,
         resolved: serde_json::to_value(&exp.variants).expect("serialisable, checked by the hash"),
         crate_version: env!("CARGO_PKG_VERSION").to_string(),
         git_commit: provenance::git_commit(),
         git_dirty: provenance::git_dirty(),
-        binary_sha256: binary,
+        binary_sha256: made.binary,
         threads: rayon::current_num_threads(),
         cores: std::thread::available_parallelism()
             .map(|n| n.get())
             .unwrap_or(1),
         kernel_isa: format!("{:?}", crate::model::isa()),
-        started,
+        started: made.started,
         finished: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
         wall_time_s: seconds,
-        runs: jobs.len(),
+        runs: plan.jobs.len(),
         evaluations: total,
         files,
     };
@@ -393,8 +446,150 @@ pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
     )
     .map_err(|e| Error::io(&mpath, e))?;
     staging.commit()?;
+    Ok(seconds)
+}
+
+/// Runs every variant × algorithm × road set × seed of the experiment and writes
+/// `results/<name>/`; returns [`Outcome::UpToDate`] without work when the results
+/// there came from the same resolved spec and the same binary.
+pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
+    let target = opts.results_root.join(&exp.spec.name);
+    let made = Made::now(exp, opts.history)?;
+    if !opts.force {
+        if let Ok(m) = Manifest::read(&target.join(MANIFEST)) {
+            if m.spec_hash == made.hash
+                && m.binary_sha256 == made.binary
+                && m.files.iter().all(|f| target.join(f).exists())
+            {
+                return Ok(Outcome::UpToDate);
+            }
+        }
+    }
+    let plan = Plan::of(exp)?;
+    let all: Vec<usize> = (0..plan.jobs.len()).collect();
+    let outputs = execute(exp, &plan, &all, opts, &|_, _, _| Ok(()))?;
+    let seconds = write_results(exp, &plan, &outputs, opts, made)?;
     Ok(Outcome::Ran {
-        runs: jobs.len(),
+        runs: plan.jobs.len(),
+        seconds,
+    })
+}
+
+/// One shard of a study: which it is and of how many.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Its index, from 0.
+    pub index: usize,
+    /// How many shards the study is split into.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Shard, String> {
+        let bad = || format!("--shard: expected I/N with whole numbers 0 ≤ I < N, got `{s}`");
+        let (i, n) = s.split_once('/').ok_or_else(bad)?;
+        let (index, count): (usize, usize) = (
+            i.trim().parse().map_err(|_| bad())?,
+            n.trim().parse().map_err(|_| bad())?,
+        );
+        if count == 0 || index >= count {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// What a shard did: the runs it ran now and the ones it found finished.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShardOutcome {
+    /// Runs of this shard.
+    pub runs: usize,
+    /// Of those, found finished by an earlier start (same spec and binary).
+    pub already: usize,
+    /// Wall time in s.
+    pub seconds: f64,
+}
+
+/// Runs the spec's runs that belong to `shard`, writing each to
+/// `results/<name>/shards/` as it finishes; runs already there (made from the
+/// same spec and binary) are not run again.
+pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<ShardOutcome> {
+    let clock = Instant::now();
+    let made = Made::now(exp, opts.history)?;
+    let plan = Plan::of(exp)?;
+    let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
+    let made_by = shards::Provenance {
+        spec_hash: made.hash.clone(),
+        binary_sha256: made.binary.clone(),
+    };
+    let mine: Vec<usize> = (0..plan.jobs.len())
+        .filter(|&k| shards::shard_of(&plan.jobs[k].key, shard.count) == shard.index)
+        .collect();
+    let mut todo = Vec::new();
+    for &k in &mine {
+        match shards::read(&dir, &plan.jobs[k].key) {
+            Ok(Some(f)) if f.made_by == made_by => {}
+            _ => todo.push(k),
+        }
+    }
+    execute(exp, &plan, &todo, opts, &|job, r, seconds| {
+        shards::write(&dir, &job.key, &made_by, r, seconds)
+    })?;
+    Ok(ShardOutcome {
+        runs: mine.len(),
+        already: mine.len() - todo.len(),
+        seconds: clock.elapsed().as_secs_f64(),
+    })
+}
+
+/// Combines the shards' finished runs into `results/<name>/`, the same data a
+/// plain `run` writes; every run must be there, made from this spec and binary.
+pub fn merge(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
+    let made = Made::now(exp, opts.history)?;
+    let plan = Plan::of(exp)?;
+    let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
+    let mut outputs = Vec::with_capacity(plan.jobs.len());
+    for job in &plan.jobs {
+        let path = dir.join(shards::file_name(&job.key));
+        let f = shards::read(&dir, &job.key)?.ok_or_else(|| {
+            Error::input(
+                &path,
+                None,
+                format!(
+                    "missing: {} has not finished; run its shard again (`run {} --shard I/N`)",
+                    shards::describe(&job.key),
+                    exp.path.display()
+                ),
+            )
+        })?;
+        if f.made_by.spec_hash != made.hash {
+            return Err(Error::input(
+                &path,
+                None,
+                format!(
+                    "{} was made from another spec (hash {}, this spec's {}); run its shard again",
+                    shards::describe(&job.key),
+                    &f.made_by.spec_hash[..12.min(f.made_by.spec_hash.len())],
+                    &made.hash[..12]
+                ),
+            ));
+        }
+        if f.made_by.binary_sha256 != made.binary {
+            return Err(Error::input(
+                &path,
+                None,
+                format!(
+                    "{} was made by another binary; run its shard again with this one",
+                    shards::describe(&job.key)
+                ),
+            ));
+        }
+        outputs.push((f.result, f.wall_time_s));
+    }
+    let seconds = write_results(exp, &plan, &outputs, opts, made)?;
+    Ok(Outcome::Ran {
+        runs: plan.jobs.len(),
         seconds,
     })
 }

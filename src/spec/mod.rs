@@ -112,6 +112,42 @@ pub struct PaperTable {
     pub improvement: BTreeMap<String, f64>,
 }
 
+/// The `slurm:` block: `sbatch` settings of the job array (flags of `slurm`
+/// take precedence).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SlurmSpec {
+    /// `--partition` of every job.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partition: Option<String>,
+    /// `--time` of every job (Slurm's format, `HH:MM:SS`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time: Option<String>,
+    /// `--cpus-per-task` of each array task, and the threads it runs (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cpus_per_task: Option<usize>,
+    /// Further `#SBATCH` lines, verbatim (`--account=x`, `--mem=4G`).
+    #[serde(default)]
+    pub options: Vec<String>,
+}
+
+impl SlurmSpec {
+    /// These settings where given, the spec's block's elsewhere; options of both.
+    pub fn over(&self, spec: Option<&SlurmSpec>) -> SlurmSpec {
+        let base = spec.cloned().unwrap_or_default();
+        SlurmSpec {
+            partition: self.partition.clone().or(base.partition),
+            time: self.time.clone().or(base.time),
+            cpus_per_task: self.cpus_per_task.or(base.cpus_per_task),
+            options: base
+                .options
+                .into_iter()
+                .chain(self.options.clone())
+                .collect(),
+        }
+    }
+}
+
 /// Options of the report.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -194,6 +230,9 @@ pub struct Spec {
     /// Report options.
     #[serde(default)]
     pub report: ReportOptions,
+    /// How `slurm` writes its job scripts (not part of what results depend on).
+    #[serde(default, skip_serializing)]
+    pub slurm: Option<SlurmSpec>,
     /// Named variants, each a mapping of keys that override this spec.
     #[serde(default, skip_serializing_if = "Mapping::is_empty")]
     pub variants: Mapping,

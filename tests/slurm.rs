@@ -1,0 +1,159 @@
+//! A real one-node Slurm cluster (started by scripts/slurm-cluster.sh, as
+//! .ci/run does): the quick study submitted as a 3-task job array with its merge
+//! job after it gives the Parquet files of a plain local run. Without Slurm
+//! the test says it is skipped, except under CI, where it fails.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use assert_cmd::cargo::CommandCargoExt;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn study() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["quick.yaml", "paper.yaml"] {
+        std::fs::copy(root().join("experiments").join(f), dir.path().join(f)).unwrap();
+    }
+    dir
+}
+
+fn cluster_is_up() -> bool {
+    Command::new("sinfo")
+        .args(["-h", "-o", "%T"])
+        .output()
+        .is_ok_and(|o| {
+            o.status.success()
+                && String::from_utf8_lossy(&o.stdout)
+                    .lines()
+                    .any(|l| ["idle", "mixed", "allocated"].contains(&l.trim()))
+        })
+}
+
+fn parquet(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
+        .map(|p| {
+            (
+                p.file_name().unwrap().to_string_lossy().into(),
+                std::fs::read(&p).unwrap(),
+            )
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// The state of a job, or None once Slurm has forgotten it.
+fn state(id: &str) -> Option<String> {
+    let o = Command::new("scontrol")
+        .args(["show", "job", id, "-o"])
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&o.stdout);
+    text.split_whitespace()
+        .find_map(|w| w.strip_prefix("JobState="))
+        .map(str::to_owned)
+}
+
+#[test]
+fn a_job_array_of_three_shards_and_its_merge_equal_a_plain_run() {
+    if !cluster_is_up() {
+        if std::env::var_os("CI").is_some() {
+            panic!(
+                "CI must run the Slurm test: start the cluster with scripts/slurm-cluster.sh start"
+            );
+        }
+        eprintln!("skipped: no Slurm cluster here (start one with scripts/slurm-cluster.sh start)");
+        return;
+    }
+    let plain = study();
+    let o = Command::cargo_bin("suspension-lab")
+        .unwrap()
+        .current_dir(plain.path())
+        .env("CI", "1")
+        .args(["run", "quick.yaml"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let d = study();
+    let o = Command::cargo_bin("suspension-lab")
+        .unwrap()
+        .current_dir(d.path())
+        .env("CI", "1")
+        .args([
+            "slurm",
+            "quick.yaml",
+            "--shards",
+            "3",
+            "--submit",
+            "--time",
+            "00:10:00",
+        ])
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success(),
+        "{out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // "submitted: array 12, merge 13 (after the array succeeds)"
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("submitted:"))
+        .expect("job ids printed");
+    let ids: Vec<&str> = line
+        .split(|c: char| !c.is_ascii_digit())
+        .filter(|s| !s.is_empty())
+        .collect();
+    assert_eq!(ids.len(), 2, "{line}");
+    let merge = ids[1];
+    let start = Instant::now();
+    loop {
+        match state(merge).as_deref() {
+            Some("COMPLETED") | None => break,
+            Some(s @ ("FAILED" | "CANCELLED" | "TIMEOUT" | "NODE_FAIL" | "OUT_OF_MEMORY")) => {
+                let log = std::fs::read_to_string(d.path().join("slurm/quick/merge.log"))
+                    .unwrap_or_default();
+                panic!("merge job {merge} ended {s}:\n{log}");
+            }
+            Some(s) if s.contains("DependencyNeverSatisfied") => panic!("the array failed"),
+            _ => {}
+        }
+        assert!(
+            start.elapsed() < Duration::from_secs(600),
+            "merge job {merge} still {:?} after 10 minutes",
+            state(merge)
+        );
+        std::thread::sleep(Duration::from_millis(250));
+    }
+    let results = d.path().join("results/quick");
+    assert!(
+        results.join("manifest.json").exists(),
+        "the merge wrote no results"
+    );
+    let shards = std::fs::read_dir(results.join("shards")).unwrap().count();
+    assert_eq!(shards, 14, "every run came back from an array task");
+    let (a, b) = (
+        parquet(&plain.path().join("results/quick")),
+        parquet(&results),
+    );
+    assert_eq!(a.len(), b.len());
+    for ((name, x), (_, y)) in a.iter().zip(&b) {
+        assert!(
+            x == y,
+            "{name} differs between the Slurm array and a plain run"
+        );
+    }
+    assert!(d.path().join("reports/quick/report.md").exists());
+    for i in 0..3 {
+        assert!(d.path().join(format!("slurm/quick/shard-{i}.log")).exists());
+    }
+}
