@@ -1,10 +1,16 @@
 //! The pieces every real-coded GA here shares: default operator parameters,
-//! offspring by tournament, SBX and polynomial mutation, and batch evaluation.
+//! offspring by tournament, SBX and polynomial mutation, batch evaluation, and
+//! the generational loop ([`evolve`]) that owns the population, the history
+//! and the caller's control, while an algorithm supplies only its survival
+//! and its tournament ([`Survival`]).
 
+use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
-use super::operators::{polynomial_mutation, sbx, tournament, Variation};
-use super::{Evaluation, Individual, Problem};
+use super::operators::{polynomial_mutation, random_point, sbx, tournament, Variation};
+use super::{
+    population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
+};
 
 /// pymoo's defaults for SBX and polynomial mutation.
 pub(crate) mod defaults {
@@ -64,4 +70,66 @@ pub(crate) fn evaluate(problem: &dyn Problem, xs: Vec<Vec<f64>>) -> Vec<Individu
         .zip(evals)
         .map(|(x, eval)| Individual { x, eval })
         .collect()
+}
+
+/// What distinguishes one elitist GA from another: which of parents and
+/// offspring survive, and which of two members wins a tournament.
+pub(crate) trait Survival {
+    /// Keeps `size` members of the evaluated `pool`, in the order they will be
+    /// indexed by [`Survival::better`].
+    fn survive(&mut self, rng: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual>;
+    /// Whether member `a` of the survivors beats member `b` in a tournament.
+    fn better(&self, a: usize, b: usize) -> bool;
+}
+
+/// The (μ + λ) loop: a random initial population, then each generation
+/// offspring by tournament, SBX and mutation, evaluation and survival, with the
+/// per-generation statistics and the caller's callback and stop flag. A pure
+/// function of its arguments.
+pub(crate) fn evolve(
+    problem: &dyn Problem,
+    population: usize,
+    generations: usize,
+    variation: &Variation,
+    seed: u64,
+    control: &Control,
+    survival: &mut dyn Survival,
+) -> Result<RunResult, Stopped> {
+    let mut rng = Pcg64::seed_from_u64(seed);
+    let (lo, hi) = (problem.lower(), problem.upper());
+    let p = population;
+    let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
+    let mut all = Vec::new();
+    let first = evaluate(problem, initial);
+    if control.keep_all {
+        all.extend(first.iter().cloned().map(|i| (0, i)));
+    }
+    let mut pop = survival.survive(&mut rng, first, p);
+    let mut evaluations = p as u64;
+    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
+    (control.on_generation)(&history[0]);
+    for generation in 1..=generations {
+        control.stopped()?;
+        let children = offspring(&mut rng, &pop, p, &lo, &hi, variation, |a, b| {
+            survival.better(a, b)
+        });
+        let children = evaluate(problem, children);
+        evaluations += children.len() as u64;
+        if control.keep_all {
+            all.extend(children.iter().cloned().map(|i| (generation, i)));
+        }
+        pop.extend(children);
+        pop = survival.survive(&mut rng, pop, p);
+        let stats = population_stats(problem, &pop, generation, evaluations);
+        (control.on_generation)(&stats);
+        history.push(stats);
+    }
+    let front = report_front(&pop);
+    Ok(RunResult {
+        selectable: front.clone(),
+        front,
+        population: pop,
+        history,
+        all,
+    })
 }

@@ -1,16 +1,13 @@
 //! NSGA-II (Deb, Pratap, Agarwal & Meyarivan 2002): elitist (μ + λ) survival by
 //! constraint-domination rank and crowding distance.
 
-use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{defaults, evaluate, offspring};
-use super::operators::{random_point, Variation};
+use super::ga::{defaults, evolve, Survival};
+use super::operators::Variation;
 use super::pareto::{crowding_distance, sort_fronts};
-use super::{
-    population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
-};
+use super::{Control, Evaluation, Individual, Problem, RunResult, Stopped};
 
 /// Budget and operator parameters of a GA; the operators default to pymoo's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -123,6 +120,26 @@ fn survive(pool: Vec<Individual>, size: usize) -> (Vec<Individual>, Vec<usize>, 
     (pop, ranks, crowd)
 }
 
+/// NSGA-II's survival: rank, then crowding; its tournament reads both.
+#[derive(Default)]
+struct RankAndCrowding {
+    ranks: Vec<usize>,
+    crowd: Vec<f64>,
+}
+
+impl Survival for RankAndCrowding {
+    fn survive(&mut self, _rng: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual> {
+        let (pop, ranks, crowd) = survive(pool, size);
+        (self.ranks, self.crowd) = (ranks, crowd);
+        pop
+    }
+
+    fn better(&self, a: usize, b: usize) -> bool {
+        let (r, c) = (&self.ranks, &self.crowd);
+        r[a] < r[b] || (r[a] == r[b] && c[a] > c[b])
+    }
+}
+
 /// Runs NSGA-II on `problem` from `seed`; a pure function of its arguments.
 pub fn run(
     problem: &dyn Problem,
@@ -130,42 +147,13 @@ pub fn run(
     seed: u64,
     control: &Control,
 ) -> Result<RunResult, Stopped> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let (lo, hi) = (problem.lower(), problem.upper());
-    let variation = params.variation();
-    let p = params.population;
-    let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
-    let mut all = Vec::new();
-    let first = evaluate(problem, initial);
-    if control.keep_all {
-        all.extend(first.iter().cloned().map(|i| (0, i)));
-    }
-    let (mut pop, mut ranks, mut crowd) = survive(first, p);
-    let mut evaluations = p as u64;
-    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
-    (control.on_generation)(&history[0]);
-    for generation in 1..=params.generations {
-        control.stopped()?;
-        let children = offspring(&mut rng, &pop, p, &lo, &hi, &variation, |a, b| {
-            ranks[a] < ranks[b] || (ranks[a] == ranks[b] && crowd[a] > crowd[b])
-        });
-        let children = evaluate(problem, children);
-        evaluations += children.len() as u64;
-        if control.keep_all {
-            all.extend(children.iter().cloned().map(|i| (generation, i)));
-        }
-        pop.extend(children);
-        (pop, ranks, crowd) = survive(pop, p);
-        let stats = population_stats(problem, &pop, generation, evaluations);
-        (control.on_generation)(&stats);
-        history.push(stats);
-    }
-    let front = report_front(&pop);
-    Ok(RunResult {
-        selectable: front.clone(),
-        front,
-        population: pop,
-        history,
-        all,
-    })
+    evolve(
+        problem,
+        params.population,
+        params.generations,
+        &params.variation(),
+        seed,
+        control,
+        &mut RankAndCrowding::default(),
+    )
 }

@@ -8,18 +8,16 @@
 //! and niche; infeasible ones fill what is left, least violation first.
 
 use nalgebra::{DMatrix, DVector};
-use rand::{RngExt, SeedableRng};
+use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{defaults, evaluate, offspring};
+use super::ga::{defaults, evolve, Survival};
 use super::nsga2::GaParams;
-use super::operators::{random_point, Variation};
+use super::operators::Variation;
 use super::pareto::sort_fronts;
 use super::weighted_sum::simplex_lattice;
-use super::{
-    population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
-};
+use super::{Control, Evaluation, Individual, Problem, RunResult, Stopped};
 
 /// Budget, reference directions and operators of NSGA-III; the operators
 /// default to pymoo's NSGA-III (SBX η = 30 with probability 1, PM η = 20).
@@ -409,6 +407,28 @@ fn survive(
         .collect()
 }
 
+/// NSGA-III's survival (rank, then niching on the reference directions, with
+/// the normalisation it carries between generations) and pymoo's tournament
+/// (the smaller violation wins; between feasible designs the first contestant,
+/// itself drawn at random).
+struct Niching {
+    dirs: Vec<Vec<f64>>,
+    norm: Normaliser,
+    violation: Vec<f64>,
+}
+
+impl Survival for Niching {
+    fn survive(&mut self, rng: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual> {
+        let pop = survive(rng, pool, size, &self.dirs, &mut self.norm);
+        self.violation = pop.iter().map(|i| i.eval.total_violation()).collect();
+        pop
+    }
+
+    fn better(&self, a: usize, b: usize) -> bool {
+        self.violation[a] < self.violation[b]
+    }
+}
+
 /// Runs NSGA-III on `problem` from `seed`; a pure function of its arguments.
 pub fn run(
     problem: &dyn Problem,
@@ -416,55 +436,26 @@ pub fn run(
     seed: u64,
     control: &Control,
 ) -> Result<RunResult, Stopped> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let (lo, hi) = (problem.lower(), problem.upper());
-    let variation = params.variation();
-    let dirs = params.directions(problem.n_obj());
-    let p = params.population;
-    let mut norm = Normaliser::new(problem.n_obj());
-    let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
-    let mut all = Vec::new();
-    let first = evaluate(problem, initial);
-    if control.keep_all {
-        all.extend(first.iter().cloned().map(|i| (0, i)));
-    }
-    let mut pop = survive(&mut rng, first, p, &dirs, &mut norm);
-    let mut evaluations = p as u64;
-    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
-    (control.on_generation)(&history[0]);
-    for generation in 1..=params.generations {
-        control.stopped()?;
-        // Binary tournaments: the smaller violation wins; between feasible
-        // designs the first contestant, itself drawn at random (pymoo's
-        // comparison by violation, then at random).
-        let violation: Vec<f64> = pop.iter().map(|i| i.eval.total_violation()).collect();
-        let children = offspring(&mut rng, &pop, p, &lo, &hi, &variation, |a, b| {
-            violation[a] < violation[b]
-        });
-        let children = evaluate(problem, children);
-        evaluations += children.len() as u64;
-        if control.keep_all {
-            all.extend(children.iter().cloned().map(|i| (generation, i)));
-        }
-        pop.extend(children);
-        pop = survive(&mut rng, pop, p, &dirs, &mut norm);
-        let stats = population_stats(problem, &pop, generation, evaluations);
-        (control.on_generation)(&stats);
-        history.push(stats);
-    }
-    let front = report_front(&pop);
-    Ok(RunResult {
-        selectable: front.clone(),
-        front,
-        population: pop,
-        history,
-        all,
-    })
+    let mut niching = Niching {
+        dirs: params.directions(problem.n_obj()),
+        norm: Normaliser::new(problem.n_obj()),
+        violation: Vec::new(),
+    };
+    evolve(
+        problem,
+        params.population,
+        params.generations,
+        &params.variation(),
+        seed,
+        control,
+        &mut niching,
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rand::SeedableRng;
 
     #[test]
     fn das_dennis_directions_have_the_known_counts() {
