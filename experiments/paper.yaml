@@ -52,6 +52,10 @@ paper:
   optimized: {J1: 1.47, J2: 0.016, J3: 0.031}
   improvement: {J1: 19.7, J2: 15.8, J3: 8.82}
 report: {road: paper_road}
+# After the optimisation, every selected design, the baseline and the published
+# design on 30 fresh realisations of each road set (each random segment
+# re-seeded with its seed + r): what holds beyond the sample tuned to.
+validation: {realisations: 30}
 # Each variant overrides a few keys of the spec above; the first is the main one.
 # Road sets and algorithms named in a variant are the ones defined above, with
 # their budgets, so a spec that extends this one changes the budget in one place.

@@ -12,3 +12,4 @@ algorithms:
   - weighted_sum_ga: {population: 24, generations: 10}
   - nsga3: {population: 24, generations: 10}
 seeds: [1, 2]
+validation: {realisations: 3}

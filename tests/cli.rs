@@ -782,8 +782,9 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
     assert_eq!(run(d, &[spec.to_str().unwrap(), "--quiet"]).code, 0);
     let res = d.join("results/quick");
     let c = Table::read_parquet(&res.join("comparisons.parquet")).unwrap();
-    // One variant runs three algorithms on one road set: 3 pairs × (hypervolume + J1–J3).
-    assert_eq!(c.height(), 12);
+    // One variant runs three algorithms on one road set: 3 pairs × (hypervolume,
+    // J1–J3 in sample, J1–J3 out of sample).
+    assert_eq!(c.height(), 21);
     let (metric, a, b) = (
         c.str("metric").unwrap(),
         c.str("algorithm_a").unwrap(),
@@ -825,4 +826,83 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
         algs.into_iter().collect::<Vec<_>>(),
         vec!["nsga2", "nsga3", "weighted_sum_ga"]
     );
+}
+
+#[test]
+fn validation_rows_reproduce_an_evaluate_of_the_reseeded_road_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s, "--quiet"]).code, 0);
+    let g = Table::read_parquet(&d.join("results/quick/generalisation.parquet")).unwrap();
+    let (road, design, real) = (
+        g.str("road").unwrap(),
+        g.str("design").unwrap(),
+        g.i64("realisation").unwrap(),
+    );
+    // quick.yaml validates on realisations 1…3 (and 0, the road as written).
+    assert_eq!(*real.iter().max().unwrap(), 3);
+    // Realisation r of paper_road re-seeds its ISO segment (seed 1) with 1 + r:
+    // `evaluate` of that road must give the same numbers, to the last bit.
+    for r in [0i64, 2] {
+        let out = run(
+            d,
+            &[
+                "evaluate",
+                s,
+                "--json",
+                "--set",
+                &format!("roads.0.segments.0.iso8608.seed={}", 1 + r),
+            ],
+        );
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        let mut compared = 0;
+        for line in out.stdout.lines() {
+            let e: serde_json::Value = serde_json::from_str(line).unwrap();
+            if e["road"] != "paper_road" {
+                continue;
+            }
+            let i = (0..g.height())
+                .find(|&i| {
+                    road[i] == "paper_road" && e["design"] == design[i].as_str() && real[i] == r
+                })
+                .unwrap_or_else(|| panic!("no row for {} at realisation {r}", e["design"]));
+            for k in [
+                "J1",
+                "J2",
+                "J3",
+                "max_suspension_travel",
+                "max_roll",
+                "max_pitch",
+                "wk_accel",
+            ] {
+                // Both sides as serde_json prints them, the shortest text that
+                // round-trips, so equal text is equal bits. The line's own text
+                // is compared: parsing it back may round in the last digit.
+                let text = line
+                    .split(&format!("\"{k}\":"))
+                    .nth(1)
+                    .and_then(|s| s.split([',', '}']).next())
+                    .unwrap();
+                assert_eq!(
+                    text,
+                    serde_json::to_string(&g.f64(k).unwrap()[i]).unwrap(),
+                    "{k} of {} at realisation {r}",
+                    e["design"]
+                );
+            }
+            compared += 1;
+        }
+        assert_eq!(compared, 2, "baseline and the paper's design");
+    }
+    // Selected designs carry their algorithm and seed; the others "" and -1.
+    let (alg, seed) = (g.str("algorithm").unwrap(), g.i64("seed").unwrap());
+    for i in 0..g.height() {
+        if design[i] == "baseline" || design[i] == "paper_optimized" {
+            assert!(alg[i].is_empty() && seed[i] == -1);
+        } else {
+            assert!(design[i].contains(&format!("/{}/seed{}", alg[i], seed[i])));
+        }
+    }
 }

@@ -52,6 +52,20 @@ pub enum Figure {
         /// The metric.
         metric: Metric,
     },
+    /// An improvement out of sample: mean over fresh realisations of a named
+    /// design's (deterministic) or an algorithm's selected designs' (mean over seeds).
+    OutOfSample {
+        /// The variant.
+        variant: String,
+        /// The road set.
+        road: String,
+        /// The design's or the algorithm's name.
+        who: String,
+        /// Whether `who` is an algorithm (an optimiser's result) or a design (the model alone).
+        algorithm: bool,
+        /// The metric.
+        metric: Metric,
+    },
     /// The mean final hypervolume of an algorithm over its seeds.
     Hypervolume {
         /// The variant.
@@ -81,6 +95,16 @@ impl Figure {
                 "{variant}.{road}.{algorithm}.{}",
                 improvement_column(*metric)
             ),
+            Figure::OutOfSample {
+                variant,
+                road,
+                who,
+                metric,
+                ..
+            } => format!(
+                "{variant}.{road}.{who}.{}_out_of_sample",
+                improvement_column(*metric)
+            ),
             Figure::Hypervolume {
                 variant,
                 road,
@@ -95,6 +119,13 @@ impl Figure {
         match self {
             Figure::Design { .. } => 0.05,
             Figure::Selected { .. } => 1.0,
+            Figure::OutOfSample { algorithm, .. } => {
+                if *algorithm {
+                    1.0
+                } else {
+                    0.05
+                }
+            }
             Figure::Hypervolume { .. } => 0.005,
         }
     }
@@ -138,6 +169,20 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
                     metric,
                 },
                 s.metric(metric).1.mean,
+            ));
+        }
+    }
+    for o in &study.out_of_sample {
+        for h in &o.metrics {
+            out.push((
+                Figure::OutOfSample {
+                    variant: o.variant.clone(),
+                    road: o.road.clone(),
+                    who: o.who.key(),
+                    algorithm: matches!(o.who, super::study::Who::Algorithm(_)),
+                    metric: h.metric,
+                },
+                h.out,
             ));
         }
     }

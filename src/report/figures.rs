@@ -35,6 +35,8 @@ pub enum Figure {
     Front(String),
     /// Final hypervolumes of every run group, a panel per road set.
     Ablation,
+    /// Out-of-sample improvements on a road set, a panel per objective.
+    OutOfSample(String),
 }
 
 impl Figure {
@@ -49,6 +51,7 @@ impl Figure {
             Figure::Convergence(of) => format!("convergence_{of}.png"),
             Figure::Front(variant) => format!("front_{variant}.png"),
             Figure::Ablation => "ablation.png".into(),
+            Figure::OutOfSample(road) => format!("out_of_sample_{road}.png"),
         }
     }
 
@@ -66,6 +69,7 @@ impl Figure {
                 "Ablation: final hypervolume per variant and algorithm, one panel per road set"
                     .into()
             }
+            Figure::OutOfSample(road) => format!("Out-of-sample improvements on {road}"),
         }
     }
 
@@ -547,4 +551,55 @@ pub fn benchmark_front(
         Some(true_front),
     )?;
     Ok(fig)
+}
+
+/// The out-of-sample improvements on one road set: per objective a panel, per
+/// design (published, each algorithm's selected) its (seed, realisation) values.
+pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Figure>> {
+    let rows: Vec<_> = study
+        .out_of_sample
+        .iter()
+        .filter(|o| o.road == road)
+        .collect();
+    let Some(first) = rows.first() else {
+        return Ok(None);
+    };
+    let panels: Vec<(String, Vec<Category>)> = first
+        .metrics
+        .iter()
+        .enumerate()
+        .map(|(k, h)| {
+            (
+                format!("{} improvement [%]", h.metric.name()),
+                rows.iter()
+                    .map(|o| {
+                        // Short labels, a word a line: four fit under a third of the width.
+                        let (label, color) = match &o.who {
+                            super::study::Who::Design(d) => {
+                                ("published".to_string(), design_color(study, d))
+                            }
+                            super::study::Who::Algorithm(a) => (
+                                a.label()
+                                    .replace(' ', " · ")
+                                    .replace("weighted-sum", "weighted · sum"),
+                                a.identity().color,
+                            ),
+                        };
+                        (label, color, o.values[k].clone())
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    let fig = Figure::OutOfSample(road.to_string());
+    plot::strips(
+        &dir.join(fig.file()),
+        &format!(
+            "Out of sample — {} fresh realisations of {road} (dots: seed × realisation)",
+            first.realisations
+        ),
+        "improvement [%]",
+        &panels,
+    )?;
+    Ok(Some(fig))
 }

@@ -16,7 +16,7 @@ use crate::spec::Experiment;
 
 use super::figures::Figure;
 use super::stats::{grouped, pct, sig, Stat};
-use super::study::{RoadTable, Study};
+use super::study::{OutOfSample, RoadTable, Study};
 
 /// The figures a report embeds, in order, with the sentence that introduces
 /// the time histories.
@@ -173,6 +173,34 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
                 parts.join(", ")
             );
         }
+        let held: Vec<&OutOfSample> = study
+            .out_of_sample
+            .iter()
+            .filter(|o| o.road == t.road && o.variant == t.variant)
+            .collect();
+        if let Some(first) = held.first() {
+            let _ = write!(
+                out,
+                " Out of sample, on {} fresh realisations of the road set:",
+                first.realisations
+            );
+            for o in held {
+                let _ = write!(
+                    out,
+                    " {} {}, every index better in {} of {};",
+                    o.who.label(),
+                    o.metrics
+                        .iter()
+                        .map(|h| format!("{} {}", h.metric.name(), pct(h.out)))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    o.all_improve.0,
+                    o.all_improve.1
+                );
+            }
+            out.pop();
+            out.push('.');
+        }
         out.push('\n');
     }
     let _ = writeln!(
@@ -185,6 +213,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     }
 
     selected_designs(exp, study, &mut out);
+    out_of_sample_table(study, &mut out);
     ablation_table(exp, study, &mut out);
     comparison_table(res, &mut out);
 
@@ -379,6 +408,46 @@ fn selected_designs(exp: &Experiment, study: &Study, out: &mut String) {
     }
 }
 
+/// In-sample improvements beside the out-of-sample ones, with intervals.
+fn out_of_sample_table(study: &Study, out: &mut String) {
+    let Some(first) = study.out_of_sample.first() else {
+        return;
+    };
+    let _ = writeln!(out, "## Out of sample\n");
+    let _ = writeln!(
+        out,
+        "The baseline, the published design and every run's selected design simulated again on {} fresh realisations of each road set: realisation r re-seeds every random segment with its seed + r (r = 0 is the road the optimiser saw). In sample: realisation 0, mean over seeds. Out of sample: the mean over realisations 1 … {} of the mean over seeds, with a 95 % percentile-bootstrap interval over realisations. Every index better: the (seed, realisation) pairs out of sample on which every objective improves on the baseline of the same realisation. Rows: `generalisation.parquet`.\n",
+        first.realisations, first.realisations
+    );
+    let mut head = "| road | design".to_string();
+    let mut rule = "|---|---".to_string();
+    for h in &first.metrics {
+        let _ = write!(
+            head,
+            " | {} in sample | {} out of sample [95 %]",
+            h.metric.name(),
+            h.metric.name()
+        );
+        rule.push_str("|---:|---:");
+    }
+    let _ = writeln!(out, "{head} | every index better |\n{rule}|---:|");
+    for o in &study.out_of_sample {
+        let mut line = format!("| {} | {}", o.road, o.who.label());
+        for h in &o.metrics {
+            let _ = write!(
+                line,
+                " | {} | {} [{}, {}]",
+                pct(h.in_sample),
+                pct(h.out),
+                pct(h.low),
+                pct(h.high)
+            );
+        }
+        let _ = writeln!(out, "{line} | {} of {} |", o.all_improve.0, o.all_improve.1);
+    }
+    out.push('\n');
+}
+
 /// The ablation table and the wall times (car and benchmark reports).
 pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Ablation\n");
@@ -523,6 +592,35 @@ fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut String) {
             }
         }
     }
+    for o in &study.out_of_sample {
+        let held_in = o.metrics.iter().all(|h| h.in_sample > 0.0);
+        let fails: Vec<String> = o
+            .metrics
+            .iter()
+            .filter(|h| h.low <= 0.0 || h.low.is_nan())
+            .map(|h| {
+                format!(
+                    "{} {} [{}, {}]",
+                    h.metric.name(),
+                    pct(h.out),
+                    pct(h.low),
+                    pct(h.high)
+                )
+            })
+            .collect();
+        if held_in && !fails.is_empty() {
+            let _ = writeln!(
+                out,
+                "- On `{}` {} improves every index on the road it was tuned to, but out of sample not every improvement holds: {} over {} fresh realisations, every index better in only {} of {} (seed, realisation) pairs. Read its in-sample gain as partly the sample's.",
+                o.road,
+                o.who.subject(),
+                fails.join(", "),
+                o.realisations,
+                o.all_improve.0,
+                o.all_improve.1
+            );
+        }
+    }
     let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
     let _ = writeln!(out, "\n### How the paper's ambiguities were resolved\n");
     let _ = writeln!(out, "- **J1** is printed as the RMS of ẋ_c but named chassis acceleration and given in m/s²: this tool uses the body's vertical acceleration ẍ_c.");
@@ -618,7 +716,7 @@ fn comparison_table(res: &Results, out: &mut String) {
         .unwrap_or(0);
     let _ = writeln!(
         out,
-        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run, and each objective's improvement by the run's selected design (seeds without a feasible design have none). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for both metrics). An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
+        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run, each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for both metrics). An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
         p_value(crate::stats::smallest_p(n, n))
     );
     let _ = writeln!(out, "| variant | road | metric | A | B | seeds | median A | median B | p | p (Holm) | A12 | reading |");

@@ -89,6 +89,9 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         if let Some(f) = figures::pareto(res, study, &t.variant, &t.road, dir)? {
             figs.others.push(f);
         }
+        if let Some(f) = figures::out_of_sample(study, &t.road, dir)? {
+            figs.others.push(f);
+        }
         figs.others.push(figures::convergence(
             res,
             &t.variant,

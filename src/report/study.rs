@@ -100,6 +100,97 @@ pub struct Published {
     pub suspension: Suspension,
 }
 
+/// Whose out-of-sample figures a row holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Who {
+    /// A named design (the published one).
+    Design(String),
+    /// An algorithm's selected designs, over its seeds.
+    Algorithm(AlgorithmKind),
+}
+
+impl Who {
+    /// Its name in check keys: the design's name or the algorithm's.
+    pub fn key(&self) -> String {
+        match self {
+            Who::Design(d) => d.clone(),
+            Who::Algorithm(a) => a.name().to_string(),
+        }
+    }
+
+    /// It as the subject of a sentence.
+    pub fn subject(&self) -> String {
+        match self {
+            Who::Design(d) => format!("the published design {d}"),
+            Who::Algorithm(a) => format!("{}'s selected design", a.label()),
+        }
+    }
+
+    /// Its name in tables.
+    pub fn label(&self) -> String {
+        match self {
+            Who::Design(d) => format!("{d} (published)"),
+            Who::Algorithm(a) => format!("{} selected", a.label()),
+        }
+    }
+}
+
+/// One objective's improvement on the tuned road and on fresh realisations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Holdout {
+    /// The objective.
+    pub metric: Metric,
+    /// On realisation 0, the road the optimiser saw: mean over seeds.
+    pub in_sample: f64,
+    /// On realisations 1 … R: the mean over realisations of the mean over seeds.
+    pub out: f64,
+    /// 95 % bootstrap interval of `out` over realisations.
+    pub low: f64,
+    /// Its upper end.
+    pub high: f64,
+}
+
+/// A design's (or an algorithm's selected designs') figures out of sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutOfSample {
+    /// The variant.
+    pub variant: String,
+    /// The road set.
+    pub road: String,
+    /// Whose.
+    pub who: Who,
+    /// Fresh realisations.
+    pub realisations: usize,
+    /// Per objective.
+    pub metrics: Vec<Holdout>,
+    /// (seed, realisation) pairs out of sample on which every objective improves,
+    /// and how many there are.
+    pub all_improve: (usize, usize),
+    /// Every out-of-sample improvement per objective, one per (seed, realisation).
+    pub values: Vec<Vec<f64>>,
+}
+
+/// Percentile bootstrap 95 % interval of the mean (2 000 resamples, a fixed seed:
+/// the same values give the same interval).
+pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
+    use rand::{RngExt, SeedableRng};
+    let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if f.len() < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(2026);
+    let mut means: Vec<f64> = (0..2000)
+        .map(|_| {
+            (0..f.len())
+                .map(|_| f[rng.random_range(0..f.len())])
+                .sum::<f64>()
+                / f.len() as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    (means[49], means[1949])
+}
+
 /// Everything the report and `check` say about one experiment.
 #[derive(Debug, Clone)]
 pub struct Study {
@@ -121,6 +212,9 @@ pub struct Study {
     pub ablation: Vec<AblationRow>,
     /// Every named design's improvement on every road set (car problems).
     pub design_improvements: Vec<DesignImprovement>,
+    /// Out of sample, per Table-1 road set: the published design and each
+    /// algorithm's selected designs (empty without `validation:`).
+    pub out_of_sample: Vec<OutOfSample>,
 }
 
 /// Distinct values in order of first appearance.
@@ -314,7 +408,9 @@ impl Study {
             })
             .collect();
 
+        let out_of_sample = out_of_sample(res, &roads, published.as_ref(), &objectives);
         Ok(Study {
+            out_of_sample,
             objectives,
             table_metrics,
             paper: main.paper.clone(),
@@ -332,5 +428,107 @@ impl Study {
         self.ablation
             .iter()
             .find(|r| r.group.variant == variant && r.group.road == road && r.group.algorithm == a)
+    }
+}
+
+/// The out-of-sample figures of every Table-1 road set.
+fn out_of_sample(
+    res: &Results,
+    roads: &[RoadTable],
+    published: Option<&Published>,
+    objectives: &[Metric],
+) -> Vec<OutOfSample> {
+    let mut out = Vec::new();
+    for t in roads {
+        let rows: Vec<&crate::results::GeneralisationRow> = res
+            .generalisation
+            .iter()
+            .filter(|g| g.variant == t.variant && g.road == t.road)
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let realisations = rows.iter().map(|g| g.realisation).max().unwrap_or(0) as usize;
+        let mut whos: Vec<Who> = published
+            .map(|p| Who::Design(p.name.clone()))
+            .into_iter()
+            .collect();
+        whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
+        for who in whos {
+            let mine: Vec<&&crate::results::GeneralisationRow> = rows
+                .iter()
+                .filter(|g| match (&who, g.selected) {
+                    (Who::Design(d), None) => &g.design == d,
+                    (Who::Algorithm(a), Some((b, _))) => *a == b,
+                    _ => false,
+                })
+                .collect();
+            // Per realisation, the mean over seeds of each objective's improvement.
+            let per_r = |m: Metric, r: u64| {
+                let v: Vec<f64> = mine
+                    .iter()
+                    .filter(|g| g.realisation == r)
+                    .map(|g| g.improvement_of(m))
+                    .collect();
+                Stat::of(&v).mean
+            };
+            let metrics = objectives
+                .iter()
+                .map(|&m| {
+                    let means: Vec<f64> = (1..=realisations as u64).map(|r| per_r(m, r)).collect();
+                    let (low, high) = bootstrap_interval(&means);
+                    Holdout {
+                        metric: m,
+                        in_sample: per_r(m, 0),
+                        out: Stat::of(&means).mean,
+                        low,
+                        high,
+                    }
+                })
+                .collect();
+            let fresh: Vec<&&&crate::results::GeneralisationRow> =
+                mine.iter().filter(|g| g.realisation > 0).collect();
+            let all = fresh
+                .iter()
+                .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
+                .count();
+            out.push(OutOfSample {
+                variant: t.variant.clone(),
+                road: t.road.clone(),
+                realisations,
+                metrics,
+                all_improve: (all, fresh.len()),
+                values: objectives
+                    .iter()
+                    .map(|m| fresh.iter().map(|g| g.improvement_of(*m)).collect())
+                    .collect(),
+                who,
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bootstrap_interval_brackets_the_mean_and_narrows_with_more_values() {
+        let v: Vec<f64> = (0..30).map(|i| (i as f64 * 0.37).sin()).collect();
+        let m = Stat::of(&v).mean;
+        let (lo, hi) = bootstrap_interval(&v);
+        assert!(lo < m && m < hi, "{lo} {m} {hi}");
+        // About ±1.96 standard errors for a sample of 30.
+        let se = Stat::of(&v).sd / 30f64.sqrt();
+        assert!(
+            ((hi - lo) / (2.0 * 1.96 * se) - 1.0).abs() < 0.15,
+            "{} vs {}",
+            hi - lo,
+            3.92 * se
+        );
+        // The same values give the same interval.
+        assert_eq!(bootstrap_interval(&v), (lo, hi));
+        assert!(bootstrap_interval(&[1.0]).0.is_nan());
     }
 }

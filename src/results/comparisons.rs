@@ -13,11 +13,12 @@ use crate::stats::{a12, holm, mann_whitney};
 use super::key::{col, parse_algorithm};
 use super::selected::improvement_column;
 use super::table::{Builder, Columns};
-use super::{GenerationRow, Record, SelectedRow};
+use super::{GeneralisationRow, GenerationRow, Record, SelectedRow};
 
 /// Column names of this file.
 pub mod cols {
-    /// What is compared: `hypervolume`, or `<metric>_improvement`.
+    /// What is compared: `hypervolume`, `<metric>_improvement`, or
+    /// `<metric>_improvement_out_of_sample`.
     pub const METRIC: &str = "metric";
     /// The first algorithm.
     pub const ALGORITHM_A: &str = "algorithm_a";
@@ -95,12 +96,15 @@ pub fn median(v: &[f64]) -> f64 {
 }
 
 /// Compares every pair of algorithms of every variant and road set: on the
-/// final hypervolume of each run, and on each objective's improvement of the
+/// final hypervolume of each run, on each objective's improvement of the
 /// selected designs (`objectives` of each variant by name; seeds without a
-/// feasible design have no value). Pairs whose seeds differ are left out.
+/// feasible design have no value), and, with validation, on each seed's mean
+/// improvement over the fresh realisations (`<metric>_improvement_out_of_sample`).
+/// Pairs whose seeds differ are left out.
 pub fn compare(
     generations: &[GenerationRow],
     selected: &[SelectedRow],
+    generalisation: &[GeneralisationRow],
     objectives: &[(String, Vec<Metric>)],
 ) -> Vec<ComparisonRow> {
     // (variant, road) → algorithm → seed → final hypervolume, in order of appearance.
@@ -173,6 +177,41 @@ pub fn compare(
                     })
                     .collect();
                 metrics.push((improvement_column(m), values));
+            }
+            // Out of sample: per seed, the mean over realisations 1 … R.
+            let fresh: Vec<&GeneralisationRow> = generalisation
+                .iter()
+                .filter(|g| &g.variant == variant && &g.road == road && g.realisation > 0)
+                .collect();
+            if !fresh.is_empty() {
+                let objs = objectives
+                    .iter()
+                    .find(|o| &o.0 == variant)
+                    .map(|o| o.1.clone())
+                    .unwrap_or_default();
+                for m in objs {
+                    let values = algs
+                        .iter()
+                        .map(|(a, f)| {
+                            f.keys()
+                                .map(|seed| {
+                                    let v: Vec<f64> = fresh
+                                        .iter()
+                                        .filter(|g| g.selected == Some((*a, *seed)))
+                                        .map(|g| g.improvement_of(m))
+                                        .collect();
+                                    if v.is_empty() {
+                                        f64::NAN
+                                    } else {
+                                        v.iter().sum::<f64>() / v.len() as f64
+                                    }
+                                })
+                                .filter(|v| v.is_finite())
+                                .collect()
+                        })
+                        .collect();
+                    metrics.push((format!("{}_out_of_sample", improvement_column(m)), values));
+                }
             }
         }
         for (metric, values) in metrics {

@@ -11,6 +11,7 @@
 pub mod comparisons;
 pub mod designs;
 pub mod fronts;
+pub mod generalisation;
 pub mod generations;
 pub mod key;
 pub mod manifest;
@@ -27,6 +28,7 @@ use std::path::{Path, PathBuf};
 pub use comparisons::ComparisonRow;
 pub use designs::DesignRow;
 pub use fronts::FrontRow;
+pub use generalisation::GeneralisationRow;
 pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
 pub use manifest::{spec_hash, Manifest, RunTiming};
@@ -83,6 +85,8 @@ pub struct Results {
     pub designs: Vec<DesignRow>,
     /// Time histories (car problems; empty otherwise).
     pub timeseries: Vec<TraceRecord>,
+    /// The designs on fresh road realisations (empty without `validation:`).
+    pub generalisation: Vec<GeneralisationRow>,
     /// Every pair of algorithms compared (empty where one algorithm ran).
     pub comparisons: Vec<ComparisonRow>,
     /// Wall time of each run.
@@ -123,6 +127,11 @@ impl Results {
                 Vec::new()
             },
             timeseries: if listed(TraceRecord::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            generalisation: if listed(GeneralisationRow::FILE) {
                 read(&dir)?
             } else {
                 Vec::new()

@@ -212,6 +212,26 @@ pub struct WheelInputs {
 }
 
 impl RoadSpec {
+    /// Realisation `r` of this road set: every random segment re-seeded with its
+    /// seed + r (r = 0 is the road as written). Files and deterministic segments
+    /// stay as they are.
+    pub fn realisation(&self, r: u64) -> RoadSpec {
+        let mut out = self.clone();
+        for s in &mut out.segments {
+            if let Segment::Iso8608(iso) = s {
+                iso.seed = iso.seed.wrapping_add(r);
+            }
+        }
+        out
+    }
+
+    /// True when some segment is random, so realisations differ.
+    pub fn is_random(&self) -> bool {
+        self.segments
+            .iter()
+            .any(|s| matches!(s, Segment::Iso8608(_)))
+    }
+
     /// Builds the profile: reads the file (relative to `base`) or lays out the
     /// segments and events. `spec_file` names the spec in error messages.
     pub fn profile(&self, base: &Path, spec_file: &Path, index: usize) -> Result<Profile> {

@@ -368,7 +368,13 @@ fn write_results(
         .iter()
         .map(|v| (v.name.clone(), v.spec.objectives.clone()))
         .collect();
-    let comparisons = results::comparisons::compare(&generations, &selected, &objectives);
+    let generalisation = if exp.variants.iter().any(|v| v.spec.validation.is_some()) {
+        rows.generalisation()?
+    } else {
+        Vec::new()
+    };
+    let comparisons =
+        results::comparisons::compare(&generations, &selected, &generalisation, &objectives);
     let mut files = vec![
         results::write(dir, &rows.fronts())?,
         results::write(dir, &generations)?,
@@ -384,6 +390,9 @@ fn write_results(
     {
         files.push(results::write(dir, &rows.timeseries()?)?);
         files.push(results::write(dir, &rows.designs()?)?);
+    }
+    if !generalisation.is_empty() {
+        files.push(results::write(dir, &generalisation)?);
     }
     if opts.history {
         files.push(results::write(dir, &rows.population())?);

@@ -9,10 +9,13 @@ use crate::error::Result;
 use crate::model::{Metric, Metrics, Simulator, Suspension};
 use crate::optim::select::{improvement, select};
 use crate::optim::RunResult;
+use crate::results::generalisation::selected_name;
 use crate::results::timeseries::selected_label;
 use crate::results::{
-    DesignRow, FrontRow, GenerationRow, PopulationRow, Scores, SelectedRow, TraceRecord,
+    DesignRow, FrontRow, GeneralisationRow, GenerationRow, PopulationRow, Scores, SelectedRow,
+    TraceRecord,
 };
+use crate::road::WheelInputs;
 use crate::spec::Experiment;
 
 /// The finished runs of an experiment, in plan order, with what they ran on.
@@ -301,5 +304,96 @@ impl Rows<'_> {
             }
         }
         rows
+    }
+
+    /// `generalisation.parquet`: for each variant with `validation:`, the
+    /// baseline, the named designs and every run's selected design on
+    /// realisations 0 … R of each of its road sets (only 0 for a road set with
+    /// nothing random), simulated exactly as `evaluate` simulates.
+    pub fn generalisation(&self) -> Result<Vec<GeneralisationRow>> {
+        let choices = self.choices();
+        let mut out = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Some(val), Problems::Car(ps)) = (v.spec.validation, &self.problems[vi]) else {
+                continue;
+            };
+            let mut named = vec![(
+                "baseline".to_string(),
+                None,
+                v.spec.baseline_design(&self.exp.path)?,
+            )];
+            for d in v.spec.named_designs(&self.exp.path)? {
+                named.push((d.name, None, d.suspension));
+            }
+            for (ri, p) in ps.iter().enumerate() {
+                let mut designs = named.clone();
+                for (k, j) in self.jobs.iter().enumerate() {
+                    if j.variant == vi && j.road == ri {
+                        if let Some(c) = choices[k] {
+                            let g = &j.key.group;
+                            designs.push((
+                                selected_name(&g.variant, g.algorithm, j.key.seed),
+                                Some((g.algorithm, j.key.seed)),
+                                p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+                            ));
+                        }
+                    }
+                }
+                let road = &v.spec.roads[ri];
+                let last = if road.is_random() {
+                    val.realisations
+                } else {
+                    0
+                };
+                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.2).collect();
+                let per_realisation: Vec<Result<Vec<GeneralisationRow>>> = (0..=last)
+                    .into_par_iter()
+                    .map(|r| {
+                        let inputs = if r == 0 {
+                            p.inputs.clone()
+                        } else {
+                            let profile = road.realisation(r).profile(
+                                &self.exp.base_dir(),
+                                &self.exp.path,
+                                ri,
+                            )?;
+                            std::sync::Arc::new(WheelInputs::new(
+                                &road.name,
+                                &profile,
+                                v.spec.vehicle.speed,
+                                v.spec.vehicle.wheelbase(),
+                                v.spec.simulation.dt,
+                                v.spec.simulation.steps(),
+                                &self.exp.path,
+                            )?)
+                        };
+                        let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, true);
+                        let metrics: Vec<Metrics> = suspensions
+                            .chunks(crate::model::LANES)
+                            .flat_map(|c| sim.evaluate(c))
+                            .collect();
+                        let base = metrics[0];
+                        Ok(designs
+                            .iter()
+                            .zip(&metrics)
+                            .map(|((name, selected, _), m)| GeneralisationRow {
+                                variant: v.name.clone(),
+                                road: road.name.clone(),
+                                design: name.clone(),
+                                selected: *selected,
+                                realisation: r,
+                                metrics: *m,
+                                feasible: p.limits.feasible(m),
+                                improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
+                            })
+                            .collect())
+                    })
+                    .collect();
+                for rows in per_realisation {
+                    out.extend(rows?);
+                }
+            }
+        }
+        Ok(out)
     }
 }

@@ -112,6 +112,15 @@ pub struct PaperTable {
     pub improvement: BTreeMap<String, f64>,
 }
 
+/// The `validation:` block.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Validation {
+    /// Realisations r = 1 … R of each road set, each random segment re-seeded
+    /// with its seed + r.
+    pub realisations: u64,
+}
+
 /// The `slurm:` block: `sbatch` settings of the job array (flags of `slurm`
 /// take precedence).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -230,6 +239,10 @@ pub struct Spec {
     /// Report options.
     #[serde(default)]
     pub report: ReportOptions,
+    /// Out-of-sample validation: every selected design, the baseline and every
+    /// named design simulated on fresh realisations of each road set.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub validation: Option<Validation>,
     /// How `slurm` writes its job scripts (not part of what results depend on).
     #[serde(default, skip_serializing)]
     pub slurm: Option<SlurmSpec>,

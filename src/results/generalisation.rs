@@ -1,0 +1,115 @@
+//! `generalisation.parquet`: the designs simulated on fresh realisations of
+//! each road set (`validation: {realisations: R}`), realisation r re-seeding
+//! every random segment with its seed + r (r = 0: the road as written).
+
+use crate::algorithms::AlgorithmKind;
+use crate::error::Result;
+use crate::model::{Metric, Metrics};
+
+use super::key::{col, parse_algorithm};
+use super::selected::improvement_column;
+use super::table::{Builder, Columns};
+use super::values::{write_metrics, MetricColumns};
+use super::Record;
+
+/// Column names of this file besides the metrics.
+pub mod cols {
+    /// The realisation, 0 … R.
+    pub const REALISATION: &str = "realisation";
+}
+
+/// A selected design's name in this file: `<variant>/<algorithm>/seed<seed>`.
+pub fn selected_name(variant: &str, algorithm: AlgorithmKind, seed: u64) -> String {
+    format!("{variant}/{}/seed{seed}", algorithm.name())
+}
+
+/// One design on one realisation of one road set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeneralisationRow {
+    /// The variant whose road set it is.
+    pub variant: String,
+    /// The road set.
+    pub road: String,
+    /// `baseline`, a key of `designs:`, or a selected design's name.
+    pub design: String,
+    /// The algorithm and seed of a selected design; `None` for the others
+    /// (written as `""` and −1).
+    pub selected: Option<(AlgorithmKind, u64)>,
+    /// Which realisation.
+    pub realisation: u64,
+    /// Every metric on it.
+    pub metrics: Metrics,
+    /// Within every limit.
+    pub feasible: bool,
+    /// `100·(baseline − design)/baseline` of every metric against the baseline
+    /// on the same realisation, in [`Metric::ALL`]'s order.
+    pub improvement: [f64; 8],
+}
+
+impl GeneralisationRow {
+    /// The improvement of one metric.
+    pub fn improvement_of(&self, m: Metric) -> f64 {
+        let k = Metric::ALL
+            .iter()
+            .position(|x| *x == m)
+            .expect("every metric");
+        self.improvement[k]
+    }
+}
+
+impl Record for GeneralisationRow {
+    const FILE: &'static str = "generalisation.parquet";
+
+    fn write(&self, b: &mut Builder) {
+        b.s(col::VARIANT, &self.variant);
+        b.s(col::ROAD, &self.road);
+        b.s(col::DESIGN, &self.design);
+        b.s(
+            col::ALGORITHM,
+            self.selected.map(|s| s.0.name()).unwrap_or(""),
+        );
+        b.i(col::SEED, self.selected.map(|s| s.1 as i64).unwrap_or(-1));
+        b.i(cols::REALISATION, self.realisation as i64);
+        write_metrics(b, &self.metrics);
+        b.b(col::FEASIBLE, self.feasible);
+        for (m, v) in Metric::ALL.iter().zip(&self.improvement) {
+            b.f(&improvement_column(*m), *v);
+        }
+        b.end();
+    }
+
+    fn read(c: &Columns) -> Result<Vec<Self>> {
+        let (variant, road, design, algorithm) = (
+            c.str(col::VARIANT)?,
+            c.str(col::ROAD)?,
+            c.str(col::DESIGN)?,
+            c.str(col::ALGORITHM)?,
+        );
+        let seed = c.i64(col::SEED)?;
+        let realisation = c.count(cols::REALISATION)?;
+        let metrics = MetricColumns::new(c)?;
+        let feasible = c.bool(col::FEASIBLE)?;
+        let imp: Vec<&[f64]> = Metric::ALL
+            .iter()
+            .map(|m| c.f64(&improvement_column(*m)))
+            .collect::<Result<_>>()?;
+        (0..c.height())
+            .map(|i| {
+                Ok(GeneralisationRow {
+                    variant: variant[i].clone(),
+                    road: road[i].clone(),
+                    design: design[i].clone(),
+                    selected: if algorithm[i].is_empty() {
+                        None
+                    } else {
+                        Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
+                    },
+                    realisation: realisation[i],
+                    metrics: metrics.get(i),
+                    feasible: feasible[i],
+                    improvement: std::array::from_fn(|k| imp[k][i]),
+                })
+            })
+            .collect()
+    }
+}
