@@ -128,3 +128,20 @@ fn population_of_150_on_paper_road(bencher: Bencher) {
         .counter(divan::counter::ItemsCount::new(150usize))
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
+
+/// Expected values of one design on a stationary ISO class D road (frequency
+/// integration; the 15 s simulation it would replace is `single_design`).
+#[divan::bench]
+fn stationary_expected_one_design() -> suspension_lab::model::stationary::Expected {
+    use suspension_lab::model::stationary::{expected, StationaryRoad};
+    let road = StationaryRoad {
+        gd0: 1024e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+    };
+    expected(
+        &Vehicle::default(),
+        divan::black_box(&Suspension::paper_optimized()),
+        &road,
+    )
+}

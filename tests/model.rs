@@ -513,3 +513,83 @@ fn the_split_symmetric_path_agrees_with_the_dense_system() {
     let mixed = sim.evaluate(&[designs[0], odd, designs[1]])[1];
     assert_eq!(alone, mixed);
 }
+
+#[test]
+fn stationary_expected_values_match_simulations_of_the_same_class_within_their_sampling_error() {
+    // ISO class C over the whole band, independent tracks, simulated on 16
+    // realisations (seeds) of 120 s each. One realisation's mean squares are
+    // not its class's expectation: the generator's sinusoids have fixed random
+    // phases, so the left–right cross terms at each frequency stay in however
+    // long it runs, a few percent for J1 and ten for J3 (few sinusoids carry
+    // the body's low frequencies). Across realisations they average out: the
+    // expected mean square must lie within three standard errors of the
+    // realisations' mean, plus 1 % for the generator's Riemann sum (Δf = 0.04
+    // Hz at 15 m/s) and the start's transient.
+    use suspension_lab::model::stationary::{expected, StationaryRoad};
+    let v = Vehicle::default();
+    let duration = 120.0;
+    let designs = [
+        Suspension::baseline(),
+        Suspension::paper_optimized(),
+        Suspension {
+            stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
+            damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+        },
+    ];
+    let seeds = 16u64;
+    // Per design and index: the mean squares of every realisation.
+    let mut squares = vec![[Vec::new(), Vec::new(), Vec::new()]; designs.len()];
+    for seed in 1..=seeds {
+        let spec = road(
+            vec![Segment::Iso8608(IsoSegment {
+                class: 'C',
+                length: v.speed * duration + 20.0,
+                seed,
+                tracks: Tracks::Independent,
+                taper: 5.0,
+                terms: 1000,
+                band: [0.011, 2.83],
+            })],
+            vec![],
+        );
+        let u = inputs_for(&spec, &v, 0.001, duration);
+        for (k, m) in Simulator::new(v, 0.001, &u, false)
+            .evaluate(&designs)
+            .iter()
+            .enumerate()
+        {
+            for (j, x) in [m.j1, m.j2, m.j3].iter().enumerate() {
+                squares[k][j].push(x * x);
+            }
+        }
+    }
+    let class_c = StationaryRoad {
+        gd0: 256e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+    };
+    for (d, sq) in designs.iter().zip(&squares) {
+        let e = expected(&v, d, &class_c);
+        for (j, (name, x)) in [("J1", e.j1), ("J2", e.j2), ("J3", e.j3)]
+            .iter()
+            .enumerate()
+        {
+            let n = sq[j].len() as f64;
+            let mean = sq[j].iter().sum::<f64>() / n;
+            let sd = (sq[j].iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+            let se = sd / n.sqrt();
+            eprintln!(
+                "{name}: expected {:.5}, realisations {:.5} (rms of the mean square; ±{:.2} % se)",
+                x,
+                mean.sqrt(),
+                100.0 * se / mean
+            );
+            assert!(
+                (x * x - mean).abs() < 3.0 * se + 0.01 * mean,
+                "{d:?} {name}: expected {x}, realisations' rms {} ± {}",
+                mean.sqrt(),
+                se / mean
+            );
+        }
+    }
+}

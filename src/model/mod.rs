@@ -5,6 +5,7 @@ pub mod comfort;
 pub mod discrete;
 pub mod metrics;
 pub mod simulate;
+pub mod stationary;
 pub mod vehicle;
 
 pub use metrics::{Limits, Metric, Metrics};
