@@ -906,3 +906,77 @@ fn validation_rows_reproduce_an_evaluate_of_the_reseeded_road_bit_for_bit() {
         }
     }
 }
+
+#[test]
+fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
+    use suspension_lab::model::stationary::{expected, StationaryRoad};
+    use suspension_lab::model::{Suspension, Vehicle};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = write(
+        d,
+        "st.yaml",
+        "name: st\nroads:\n  - name: c_expected\n    stationary: {class: C, band: [0.05, 1.0]}\n",
+    );
+    let out = run(d, &["evaluate", spec.to_str().unwrap(), "--json"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let line = out.stdout.lines().next().unwrap();
+    let e = expected(
+        &Vehicle::default(),
+        &Suspension::baseline(),
+        &StationaryRoad {
+            gd0: 256e-6,
+            band: [0.05, 1.0],
+            waviness: 2.0,
+        },
+    );
+    // The line's own text against the library's value, printed the same way.
+    let field = |k: &str| {
+        line.split(&format!("\"{k}\":"))
+            .nth(1)
+            .and_then(|s| s.split([',', '}']).next())
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(field("J1"), serde_json::to_string(&e.j1).unwrap());
+    assert_eq!(field("J3"), serde_json::to_string(&e.j3).unwrap());
+    // Peaks are three standard deviations unless the spec says otherwise.
+    assert_eq!(
+        field("max_roll"),
+        serde_json::to_string(&(3.0 * e.sigma_roll)).unwrap()
+    );
+    assert_eq!(field("road"), "\"c_expected\"");
+    // Bad values name the key with its line; `run` says it cannot optimise on it yet.
+    for (text, needle) in [
+        (
+            "stationary: {class: Q}",
+            "roads[0].stationary.class (line 4",
+        ),
+        (
+            "stationary: {class: C, band: [1, 0.5]}",
+            "roads[0].stationary.band",
+        ),
+        (
+            "stationary: {class: C, peak_factor: 0}",
+            "stationary.peak_factor",
+        ),
+    ] {
+        let s = write(
+            d,
+            "bad.yaml",
+            &format!("name: st\nroads:\n  - name: r\n    {text}\n"),
+        );
+        let out = run(d, &["evaluate", s.to_str().unwrap(), "--json"]);
+        assert_eq!(out.code, 2, "{text}");
+        assert!(out.stderr.contains(needle), "{text}: {}", out.stderr);
+    }
+    let s = write(
+        d,
+        "opt.yaml",
+        "name: st\nroads:\n  - name: r\n    stationary: {class: C}\nalgorithms: [{nsga2: {population: 8, generations: 1}}]\n",
+    );
+    let out = run(d, &["run", s.to_str().unwrap()]);
+    assert_eq!(out.code, 2);
+    assert_eq!(out.stderr.lines().count(), 1, "{}", out.stderr);
+    assert!(out.stderr.contains("not supported yet"), "{}", out.stderr);
+}

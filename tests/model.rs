@@ -48,6 +48,7 @@ fn road(segments: Vec<Segment>, events: Vec<Event>) -> RoadSpec {
         file: None,
         segments,
         events,
+        stationary: None,
         step: 0.01,
     }
 }

@@ -151,6 +151,10 @@ pub struct RoadSpec {
     /// Events laid over the road at given positions.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub events: Vec<Event>,
+    /// The ISO 8608 class as a stationary random process, instead of a profile:
+    /// metrics are expected values, computed without simulating.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stationary: Option<Stationary>,
     /// Sampling step of generated profiles in m.
     #[serde(default = "default_step")]
     pub step: f64,
@@ -158,6 +162,81 @@ pub struct RoadSpec {
 
 fn default_step() -> f64 {
     0.01
+}
+
+/// A road set's `stationary:` block (CONTRACT.md): an ISO class's PSD on a
+/// band, independent tracks, and the factor k of the peak estimate k·σ that
+/// the limits are checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stationary {
+    /// ISO 8608 class, `A` … `H`.
+    pub class: char,
+    /// Spatial-frequency band in cycles/m.
+    #[serde(default = "stationary_band")]
+    pub band: [f64; 2],
+    /// The PSD's exponent.
+    #[serde(default = "stationary_waviness")]
+    pub waviness: f64,
+    /// Peaks are estimated as this many standard deviations.
+    #[serde(default = "stationary_peak_factor")]
+    pub peak_factor: f64,
+}
+
+fn stationary_band() -> [f64; 2] {
+    [iso8608::N_LOW, iso8608::N_HIGH]
+}
+
+fn stationary_waviness() -> f64 {
+    2.0
+}
+
+fn stationary_peak_factor() -> f64 {
+    3.0
+}
+
+impl Stationary {
+    /// The road for the frequency-domain evaluator; an impossible value is an
+    /// error naming the key.
+    pub fn road(
+        &self,
+        spec_file: &Path,
+        index: usize,
+    ) -> Result<crate::model::stationary::StationaryRoad> {
+        let field = |f: &str| format!("roads[{index}].stationary.{f}");
+        let gd0 = iso8608::class_gd0(self.class).ok_or_else(|| {
+            Error::input(
+                spec_file,
+                Some(&field("class")),
+                format!("expected an ISO 8608 class A to H, got `{}`", self.class),
+            )
+        })?;
+        let [n1, n2] = self.band;
+        if !(n1.is_finite() && n2.is_finite() && 0.0 < n1 && n1 < n2) {
+            return Err(Error::input(
+                spec_file,
+                Some(&field("band")),
+                format!("expected [low, high] cycles/m with 0 < low < high, got [{n1}, {n2}]"),
+            ));
+        }
+        for (name, v) in [
+            ("waviness", self.waviness),
+            ("peak_factor", self.peak_factor),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(Error::input(
+                    spec_file,
+                    Some(&field(name)),
+                    format!("expected a finite positive number, got {v}"),
+                ));
+            }
+        }
+        Ok(crate::model::stationary::StationaryRoad {
+            gd0,
+            band: self.band,
+            waviness: self.waviness,
+        })
+    }
 }
 
 /// A road profile sampled at increasing distances, linearly interpolated between samples.
@@ -236,6 +315,14 @@ impl RoadSpec {
     /// segments and events. `spec_file` names the spec in error messages.
     pub fn profile(&self, base: &Path, spec_file: &Path, index: usize) -> Result<Profile> {
         let field = |f: &str| format!("roads[{index}].{f}");
+        if self.stationary.is_some() {
+            return Err(Error::input(
+                spec_file,
+                Some(&field("stationary")),
+                "a stationary road set has expected values, not a profile: `evaluate` it; \
+                 optimising on one is not supported yet",
+            ));
+        }
         if !(self.step.is_finite() && self.step > 0.0) {
             return Err(Error::input(
                 spec_file,
@@ -498,6 +585,7 @@ mod tests {
                 Segment::Flat { length: 5.0 },
             ],
             events: vec![],
+            stationary: None,
             step: 0.01,
         };
         let p = spec

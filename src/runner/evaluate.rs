@@ -1,11 +1,13 @@
 //! `evaluate`: simulate the baseline and the spec's named designs on every road
-//! set, with no optimisation.
+//! set, with no optimisation; on a stationary road set, their expected values
+//! (the peaks as `peak_factor` standard deviations).
 
 use serde::Serialize;
 
 use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
-use crate::model::Simulator;
+use crate::model::stationary::expected;
+use crate::model::{Limits, Metrics, Simulator};
 use crate::spec::{Experiment, ProblemKind};
 
 /// One line of `evaluate --json`, in CONTRACT.md's field order, plus extras.
@@ -64,30 +66,79 @@ pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
             .into_iter()
             .map(|d| (d.name, d.suspension)),
     );
+    // Sampled road sets are simulated; stationary ones have expected values.
+    let sampled = crate::spec::Variant {
+        name: "base".into(),
+        spec: crate::spec::Spec {
+            roads: v
+                .spec
+                .roads
+                .iter()
+                .filter(|r| r.stationary.is_none())
+                .cloned()
+                .collect(),
+            ..v.spec.clone()
+        },
+    };
     let mut cache = RoadCache::default();
-    let mut out = Vec::new();
-    for inputs in cache.inputs(exp, v)? {
-        let p = car_problem(exp, v, inputs.clone())?;
+    let mut simulated: Vec<Vec<EvalLine>> = Vec::new();
+    for inputs in cache.inputs(exp, &sampled)? {
+        let p = car_problem(exp, &sampled, inputs.clone())?;
         let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, true);
         let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
-        for ((name, _), m) in designs.iter().zip(sim.evaluate(&suspensions)) {
-            out.push(EvalLine {
-                road: inputs.name.clone(),
-                design: name.clone(),
-                j1: m.j1,
-                j2: m.j2,
-                j3: m.j3,
-                max_suspension_travel: m.max_suspension_travel,
-                max_roll: m.max_roll,
-                max_pitch: m.max_pitch,
-                feasible: p.limits.feasible(&m),
-                rms_suspension_travel: m.rms_suspension_travel,
-                wk_accel: m.wk_accel,
-                infeasible_because: p.limits.reason(&m),
-            });
+        simulated.push(
+            designs
+                .iter()
+                .zip(sim.evaluate(&suspensions))
+                .map(|((name, _), m)| line(&inputs.name, name, &m, &v.spec.constraints))
+                .collect(),
+        );
+    }
+    let mut simulated = simulated.into_iter();
+    let mut out = Vec::new();
+    for (i, r) in v.spec.roads.iter().enumerate() {
+        match &r.stationary {
+            None => out.extend(simulated.next().expect("one per sampled road set")),
+            Some(st) => {
+                let road = st.road(&exp.path, i)?;
+                for (name, d) in &designs {
+                    let e = expected(&v.spec.vehicle, d, &road);
+                    let m = Metrics {
+                        j1: e.j1,
+                        j2: e.j2,
+                        j3: e.j3,
+                        rms_suspension_travel: e.rms_suspension_travel,
+                        wk_accel: e.wk_accel,
+                        max_suspension_travel: st.peak_factor
+                            * e.sigma_travel.iter().copied().fold(0.0, f64::max),
+                        max_roll: st.peak_factor * e.sigma_roll,
+                        max_pitch: st.peak_factor * e.sigma_pitch,
+                        finite: [e.j1, e.j2, e.j3].iter().all(|x| x.is_finite()),
+                    };
+                    out.push(line(&r.name, name, &m, &v.spec.constraints));
+                }
+            }
         }
     }
     Ok(out)
+}
+
+/// One line from a design's metrics and the spec's limits.
+fn line(road: &str, design: &str, m: &Metrics, limits: &Limits) -> EvalLine {
+    EvalLine {
+        road: road.to_string(),
+        design: design.to_string(),
+        j1: m.j1,
+        j2: m.j2,
+        j3: m.j3,
+        max_suspension_travel: m.max_suspension_travel,
+        max_roll: m.max_roll,
+        max_pitch: m.max_pitch,
+        feasible: limits.feasible(m),
+        rms_suspension_travel: m.rms_suspension_travel,
+        wk_accel: m.wk_accel,
+        infeasible_because: limits.reason(m),
+    }
 }
 
 /// A readable table of evaluation lines.

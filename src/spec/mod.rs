@@ -913,6 +913,17 @@ fn validate(spec: &Spec, sources: &Sources) -> Result<()> {
                         format!("`{}` names two road sets", r.name),
                     );
                 }
+                if let Some(st) = &r.stationary {
+                    if r.file.is_some() || !r.segments.is_empty() || !r.events.is_empty() {
+                        return err(
+                            &format!("roads[{i}].stationary"),
+                            "a stationary road set stands alone: expected no `file`, `segments` or `events` beside it".into(),
+                        );
+                    }
+                    if let Err(Error::Input { field, message, .. }) = st.road(path, i) {
+                        return err(&field.unwrap_or_default(), message);
+                    }
+                }
             }
             // Every design value, named as the user wrote it.
             let mut designs: Vec<(String, &Value)> = Vec::new();
