@@ -8,9 +8,8 @@ use std::process::Command;
 
 use assert_cmd::cargo::CommandCargoExt;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{parquet, study};
 
 fn bin(dir: &Path) -> Command {
     let mut c = Command::cargo_bin("suspension-lab").unwrap();
@@ -25,32 +24,6 @@ fn run(dir: &Path, args: &[&str]) -> (i32, String) {
         o.status.code().unwrap_or(-1),
         String::from_utf8_lossy(&o.stderr).into(),
     )
-}
-
-/// A folder with experiments/quick.yaml and what it extends.
-fn study() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for f in ["quick.yaml", "paper.yaml"] {
-        std::fs::copy(root().join("experiments").join(f), dir.path().join(f)).unwrap();
-    }
-    dir
-}
-
-/// The Parquet files of a results folder, by name and bytes.
-fn parquet(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into(),
-                std::fs::read(&p).unwrap(),
-            )
-        })
-        .collect();
-    out.sort();
-    out
 }
 
 #[test]

@@ -3,23 +3,13 @@
 //! job after it gives the Parquet files of a plain local run. Without Slurm
 //! the test says it is skipped, except under CI, where it fails.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
 use assert_cmd::cargo::CommandCargoExt;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn study() -> tempfile::TempDir {
-    let dir = tempfile::tempdir().unwrap();
-    for f in ["quick.yaml", "paper.yaml"] {
-        std::fs::copy(root().join("experiments").join(f), dir.path().join(f)).unwrap();
-    }
-    dir
-}
+mod common;
+use common::{parquet, study};
 
 fn cluster_is_up() -> bool {
     Command::new("sinfo")
@@ -31,22 +21,6 @@ fn cluster_is_up() -> bool {
                     .lines()
                     .any(|l| ["idle", "mixed", "allocated"].contains(&l.trim()))
         })
-}
-
-fn parquet(dir: &Path) -> Vec<(String, Vec<u8>)> {
-    let mut out: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "parquet"))
-        .map(|p| {
-            (
-                p.file_name().unwrap().to_string_lossy().into(),
-                std::fs::read(&p).unwrap(),
-            )
-        })
-        .collect();
-    out.sort();
-    out
 }
 
 /// The state of a job, or None once Slurm has forgotten it.

@@ -151,13 +151,13 @@ pub fn compare(
         let car = selected
             .iter()
             .any(|s| &s.key.group.variant == variant && s.key.group.is_car());
+        let objs: &[Metric] = objectives
+            .iter()
+            .find(|o| &o.0 == variant)
+            .map(|o| o.1.as_slice())
+            .unwrap_or_default();
         if car {
-            let objs = objectives
-                .iter()
-                .find(|o| &o.0 == variant)
-                .map(|o| o.1.clone())
-                .unwrap_or_default();
-            for m in objs {
+            for &m in objs {
                 let values = algs
                     .iter()
                     .map(|(a, f)| {
@@ -184,12 +184,7 @@ pub fn compare(
                 .filter(|g| &g.variant == variant && &g.road == road && g.realisation > 0)
                 .collect();
             if !fresh.is_empty() {
-                let objs = objectives
-                    .iter()
-                    .find(|o| &o.0 == variant)
-                    .map(|o| o.1.clone())
-                    .unwrap_or_default();
-                for m in objs {
+                for &m in objs {
                     let values = algs
                         .iter()
                         .map(|(a, f)| {
