@@ -129,19 +129,39 @@ fn population_of_150_on_paper_road(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
-/// Expected values of one design on a stationary ISO class D road (frequency
-/// integration; the 15 s simulation it would replace is `single_design`).
-#[divan::bench]
-fn stationary_expected_one_design() -> suspension_lab::model::stationary::Expected {
-    use suspension_lab::model::stationary::{expected, StationaryRoad};
-    let road = StationaryRoad {
+fn class_d() -> suspension_lab::model::stationary::StationaryRoad {
+    suspension_lab::model::stationary::StationaryRoad {
         gd0: 1024e-6,
         band: [0.011, 2.83],
         waviness: 2.0,
-    };
-    expected(
-        &Vehicle::default(),
-        divan::black_box(&Suspension::paper_optimized()),
-        &road,
-    )
+    }
+}
+
+/// Expected values of one front/rear design on a stationary ISO class D road,
+/// the quadrature prepared once as the optimiser prepares it: the 4 + 3 DOF
+/// split (the 15 s simulation it replaces is `single_design`, or
+/// `symmetric_batch` / 8 per design in a batch).
+#[divan::bench]
+fn stationary_one_design(bencher: Bencher) {
+    use suspension_lab::model::stationary::{expected_with, Quadrature};
+    let v = Vehicle::default();
+    let q = Quadrature::new(&v, &class_d());
+    let d = Suspension::paper_optimized();
+    bencher.bench(|| expected_with(&q, &v, divan::black_box(&d)));
+}
+
+/// The same design through the general 7-DOF path (what a per-wheel design takes).
+#[divan::bench]
+fn stationary_one_design_dense(bencher: Bencher) {
+    use suspension_lab::model::stationary::{expected_dense, Quadrature};
+    let v = Vehicle::default();
+    let q = Quadrature::new(&v, &class_d());
+    let d = Suspension::paper_optimized();
+    bencher.bench(|| expected_dense(&q, &v, divan::black_box(&d)));
+}
+
+/// Preparing the quadrature for a road and speed (once per road set).
+#[divan::bench]
+fn stationary_quadrature() -> suspension_lab::model::stationary::Quadrature {
+    suspension_lab::model::stationary::Quadrature::new(&Vehicle::default(), &class_d())
 }
