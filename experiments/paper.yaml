@@ -33,6 +33,11 @@ roads:
   - name: long_wave
     segments:
       - iso8608: {class: E, length: 240, seed: 3, band: [0.011, 0.15]}
+  # paper_road's random part as a random process: class D's expected values
+  # (independent tracks, the rear wheels' delay exact), no sample to tune to.
+  # Peaks for the limits: 3 standard deviations.
+  - name: d_expected
+    stationary: {class: D}
 grouping: front_rear
 bounds: {stiffness: [20000, 60000], damping: [1000, 5000]}
 objectives: [J1, J2, J3]
@@ -73,3 +78,6 @@ variants:
     grouping: per_wheel
     roads: [paper_road]
     algorithms: [nsga2]
+  expectation:                          # tuned to class D's expected values, then
+    roads: [d_expected]                 # validated on the same fresh realisations
+    validation: {on: [paper_road]}      # of paper_road as front_rear's designs

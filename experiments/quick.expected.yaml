@@ -2,6 +2,30 @@
 # Improvements in percent ((baseline − design)/baseline, positive is better), with the
 # largest allowed absolute difference. Regenerate with `check --update` after a
 # deliberate change to the model or the optimisers, and say why in the commit.
+d_expected.paper_optimized.J1_improvement: {value: -28.4521, tolerance: 0.05}
+d_expected.paper_optimized.J2_improvement: {value: -5.2874, tolerance: 0.05}
+d_expected.paper_optimized.J3_improvement: {value: 1.5735, tolerance: 0.05}
+expectation.d_expected.nsga2.J1_improvement: {value: 3.3293, tolerance: 1}
+expectation.d_expected.nsga2.J2_improvement: {value: 1.6824, tolerance: 1}
+expectation.d_expected.nsga2.J3_improvement: {value: 1.7424, tolerance: 1}
+expectation.d_expected.nsga2.hypervolume: {value: 0.1623, tolerance: 0.005}
+expectation.d_expected.nsga3.J1_improvement: {value: 2.5120, tolerance: 1}
+expectation.d_expected.nsga3.J2_improvement: {value: 1.7497, tolerance: 1}
+expectation.d_expected.nsga3.J3_improvement: {value: 2.2487, tolerance: 1}
+expectation.d_expected.nsga3.hypervolume: {value: 0.1641, tolerance: 0.005}
+expectation.d_expected.weighted_sum_ga.J1_improvement: {value: 3.3330, tolerance: 1}
+expectation.d_expected.weighted_sum_ga.J2_improvement: {value: -1.2113, tolerance: 1}
+expectation.d_expected.weighted_sum_ga.J3_improvement: {value: -2.4529, tolerance: 1}
+expectation.d_expected.weighted_sum_ga.hypervolume: {value: 0.1495, tolerance: 0.005}
+expectation.paper_road_tuned_on_d_expected.nsga2.J1_improvement_out_of_sample: {value: 2.8193, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.nsga2.J2_improvement_out_of_sample: {value: 0.6193, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.nsga2.J3_improvement_out_of_sample: {value: 1.5360, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.nsga3.J1_improvement_out_of_sample: {value: 1.4548, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.nsga3.J2_improvement_out_of_sample: {value: 0.4158, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.nsga3.J3_improvement_out_of_sample: {value: 2.0552, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.weighted_sum_ga.J1_improvement_out_of_sample: {value: 2.9898, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.weighted_sum_ga.J2_improvement_out_of_sample: {value: -1.6553, tolerance: 1}
+expectation.paper_road_tuned_on_d_expected.weighted_sum_ga.J3_improvement_out_of_sample: {value: -2.6727, tolerance: 1}
 front_rear.paper_road.nsga2.J1_improvement: {value: 2.7086, tolerance: 1}
 front_rear.paper_road.nsga2.J1_improvement_out_of_sample: {value: 2.1755, tolerance: 1}
 front_rear.paper_road.nsga2.J2_improvement: {value: 1.3540, tolerance: 1}

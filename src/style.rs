@@ -5,6 +5,15 @@
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Rgb(pub u8, pub u8, pub u8);
 
+impl Rgb {
+    /// The colour mixed halfway with white: the same series in a second role
+    /// (designs tuned to a stationary road beside those tuned to the sample).
+    pub fn lighter(self) -> Rgb {
+        let mix = |c: u8| ((c as u16 + 255) / 2) as u8;
+        Rgb(mix(self.0), mix(self.1), mix(self.2))
+    }
+}
+
 /// A marker shape for scatter plots.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Marker {

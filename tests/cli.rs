@@ -782,9 +782,10 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
     assert_eq!(run(d, &[spec.to_str().unwrap(), "--quiet"]).code, 0);
     let res = d.join("results/quick");
     let c = Table::read_parquet(&res.join("comparisons.parquet")).unwrap();
-    // One variant runs three algorithms on one road set: 3 pairs × (hypervolume,
-    // J1–J3 in sample, J1–J3 out of sample).
-    assert_eq!(c.height(), 21);
+    // Two variants run three algorithms on one road set each (front_rear on
+    // paper_road, expectation on d_expected, validated on paper_road): 2 × 3
+    // pairs × (hypervolume, J1–J3 in sample, J1–J3 out of sample).
+    assert_eq!(c.height(), 42);
     let (metric, a, b) = (
         c.str("metric").unwrap(),
         c.str("algorithm_a").unwrap(),
@@ -800,7 +801,7 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
     }
     // The hypervolume rows are the test of the final generation's hypervolumes.
     let g = Table::read_parquet(&res.join("generations.parquet")).unwrap();
-    let finals = |alg: &str| -> Vec<f64> {
+    let finals = |variant: &str, alg: &str| -> Vec<f64> {
         let (v, al, gen, hv) = (
             g.str("variant").unwrap(),
             g.str("algorithm").unwrap(),
@@ -809,17 +810,17 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
         );
         let last = *gen.iter().max().unwrap();
         (0..g.height())
-            .filter(|&i| v[i] == "front_rear" && al[i] == alg && gen[i] == last)
+            .filter(|&i| v[i] == variant && al[i] == alg && gen[i] == last)
             .map(|i| hv[i])
             .collect()
     };
+    let variant = c.str("variant").unwrap();
     for i in (0..c.height()).filter(|&i| metric[i] == "hypervolume") {
-        let t = suspension_lab::stats::mann_whitney(&finals(&a[i]), &finals(&b[i]));
+        let (fa, fb) = (finals(&variant[i], &a[i]), finals(&variant[i], &b[i]));
+        assert_eq!(fa.len(), 2);
+        let t = suspension_lab::stats::mann_whitney(&fa, &fb);
         assert_eq!(t.p, p[i], "{} vs {}", a[i], b[i]);
-        assert_eq!(
-            suspension_lab::stats::a12(&finals(&a[i]), &finals(&b[i])),
-            a12[i]
-        );
+        assert_eq!(suspension_lab::stats::a12(&fa, &fb), a12[i]);
     }
     let algs: std::collections::BTreeSet<&str> = a.iter().chain(b).map(|s| s.as_str()).collect();
     assert_eq!(
@@ -946,7 +947,7 @@ fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
         serde_json::to_string(&(3.0 * e.sigma_roll)).unwrap()
     );
     assert_eq!(field("road"), "\"c_expected\"");
-    // Bad values name the key with its line; `run` says it cannot optimise on it yet.
+    // Bad values name the key with its line.
     for (text, needle) in [
         (
             "stationary: {class: Q}",
@@ -970,13 +971,154 @@ fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
         assert_eq!(out.code, 2, "{text}");
         assert!(out.stderr.contains(needle), "{text}: {}", out.stderr);
     }
-    let s = write(
-        d,
-        "opt.yaml",
-        "name: st\nroads:\n  - name: r\n    stationary: {class: C}\nalgorithms: [{nsga2: {population: 8, generations: 1}}]\n",
+    // Optimised on: the fronts hold the expected values themselves (the
+    // optimiser saw them, noise-free); the designs are validated on a
+    // sampled road set `validation.on` names, and there is no time history.
+    let opt = "name: st\nsimulation: {duration: 4.0, dt: 0.001}\nroads:\n  - name: r\n    stationary: {class: C}\n  - name: s\n    segments:\n      - iso8608: {class: C, length: 80, seed: 4}\nalgorithms: [{nsga2: {population: 8, generations: 2}}]\nseeds: [1]\nvalidation: {realisations: 2, on: [s]}\nvariants:\n  tuned:\n    roads: [r]\n";
+    let s = write(d, "opt.yaml", opt);
+    let out = run(d, &["run", s.to_str().unwrap(), "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let res = d.join("results/st");
+    let f = Table::read_parquet(&res.join("fronts.parquet")).unwrap();
+    let cols = [
+        "front_stiffness",
+        "rear_stiffness",
+        "front_damping",
+        "rear_damping",
+    ];
+    let x: Vec<&[f64]> = cols.iter().map(|c| f.f64(c).unwrap()).collect();
+    let (j1, j2, j3, roll) = (
+        f.f64("J1").unwrap(),
+        f.f64("J2").unwrap(),
+        f.f64("J3").unwrap(),
+        f.f64("max_roll").unwrap(),
     );
-    let out = run(d, &["run", s.to_str().unwrap()]);
-    assert_eq!(out.code, 2);
-    assert_eq!(out.stderr.lines().count(), 1, "{}", out.stderr);
-    assert!(out.stderr.contains("not supported yet"), "{}", out.stderr);
+    assert!(f.height() > 0);
+    let road_c = StationaryRoad {
+        gd0: 256e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+    };
+    for i in 0..f.height() {
+        let design = Suspension::front_rear(x[0][i], x[1][i], x[2][i], x[3][i]);
+        let e = expected(&Vehicle::default(), &design, &road_c);
+        assert_eq!((j1[i], j2[i], j3[i]), (e.j1, e.j2, e.j3));
+        assert_eq!(roll[i], 3.0 * e.sigma_roll);
+    }
+    let g = Table::read_parquet(&res.join("generalisation.parquet")).unwrap();
+    let (road, tuned_on, real) = (
+        g.str("road").unwrap(),
+        g.str("tuned_on").unwrap(),
+        g.i64("realisation").unwrap(),
+    );
+    assert!((0..g.height()).all(|i| road[i] == "s"));
+    assert!((0..g.height()).any(|i| tuned_on[i] == "r"));
+    assert_eq!(*real.iter().max().unwrap(), 2);
+    let t = Table::read_parquet(&res.join("timeseries.parquet")).unwrap();
+    assert!(t.str("road").unwrap_or(&[]).iter().all(|r| r != "r"));
+    let md = std::fs::read_to_string(d.join("reports/st/report.md")).unwrap();
+    assert!(md.contains("| s | r | NSGA-II selected |"), "{md}");
+    // `validation.on` names a sampled road set of the spec.
+    for (on, needle) in [
+        (
+            "[nope]",
+            "`nope` is not a road set of the spec; expected one of r, s",
+        ),
+        ("[r]", "`r` is stationary"),
+    ] {
+        let bad = write(
+            d,
+            "bad_on.yaml",
+            &opt.replace("on: [s]", &format!("on: {on}")),
+        );
+        let out = run(d, &["run", bad.to_str().unwrap(), "--quiet"]);
+        assert_eq!(out.code, 2, "{on}");
+        assert!(
+            out.stderr.contains(needle) && out.stderr.contains("validation.on"),
+            "{on}: {}",
+            out.stderr
+        );
+    }
+}
+
+#[test]
+fn the_frequency_responses_and_the_speed_class_map_agree_with_the_stationary_model() {
+    use suspension_lab::model::stationary::gains;
+    use suspension_lab::model::{Suspension, Vehicle};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    assert_eq!(run(d, &[spec.to_str().unwrap(), "--quiet"]).code, 0);
+    let res = d.join("results/quick");
+    // The gains are the model's: the published design's at every stored frequency.
+    let r = Table::read_parquet(&res.join("frequency_response.parquet")).unwrap();
+    let (design, f, accel, tire, roll) = (
+        r.str("design").unwrap(),
+        r.f64("frequency").unwrap(),
+        r.f64("accel_gain").unwrap(),
+        r.f64("tire_gain").unwrap(),
+        r.f64("roll_gain").unwrap(),
+    );
+    let v = Vehicle::default();
+    let mut n = 0;
+    for i in (0..r.height()).filter(|&i| design[i] == "paper_optimized") {
+        let g = gains(&v, &Suspension::paper_optimized(), f[i]);
+        assert_eq!((accel[i], tire[i], roll[i]), (g.accel, g.tire, g.roll));
+        n += 1;
+    }
+    assert_eq!(n, 241);
+    assert!(f
+        .iter()
+        .all(|x| (0.5 * (1.0 - 1e-12)..=30.0 * (1.0 + 1e-12)).contains(x)));
+    for name in ["baseline", "front_rear/nsga2", "expectation/nsga2"] {
+        assert!(design.iter().any(|d| d == name), "{name}");
+    }
+    // The map at the study's own speed and class is the stationary road set
+    // the study evaluates: the published design's improvement on d_expected.
+    let m = Table::read_parquet(&res.join("speed_class.parquet")).unwrap();
+    let (md, speed, class, imp, feasible) = (
+        m.str("design").unwrap(),
+        m.f64("speed").unwrap(),
+        m.str("class").unwrap(),
+        m.f64("J1_improvement").unwrap(),
+        m.bool("feasible").unwrap(),
+    );
+    let des = Table::read_parquet(&res.join("designs.parquet")).unwrap();
+    let (dv, dr, dd, dj1) = (
+        des.str("variant").unwrap(),
+        des.str("road").unwrap(),
+        des.str("design").unwrap(),
+        des.f64("J1").unwrap(),
+    );
+    let j1_of = |name: &str| {
+        (0..des.height())
+            .find(|&i| dv[i] == "expectation" && dr[i] == "d_expected" && dd[i] == name)
+            .map(|i| dj1[i])
+            .unwrap()
+    };
+    let want = 100.0 * (j1_of("baseline") - j1_of("paper_optimized")) / j1_of("baseline");
+    let at = (0..m.height())
+        .find(|&i| md[i] == "paper_optimized" && speed[i] == 15.0 && class[i] == "D")
+        .unwrap();
+    assert!((imp[at] - want).abs() < 1e-9, "{} vs {want}", imp[at]);
+    // 13 speeds × 5 classes per design; improvements the same on every class
+    // at one speed (linearity), feasibility lost only towards the rough classes.
+    assert_eq!(
+        (0..m.height())
+            .filter(|&i| md[i] == "paper_optimized")
+            .count(),
+        65
+    );
+    for i in 0..m.height() {
+        for j in (0..m.height()).filter(|&j| md[j] == md[i] && speed[j] == speed[i]) {
+            assert!((imp[i] - imp[j]).abs() < 1e-9);
+            if class[j] < class[i] && !feasible[j] {
+                assert!(
+                    !feasible[i],
+                    "smoother class {} infeasible but {} not",
+                    class[j], class[i]
+                );
+            }
+        }
+    }
 }

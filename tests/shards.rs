@@ -53,7 +53,7 @@ fn any_split_merged_equals_a_plain_run() {
                 .and_then(|k| k.parse::<usize>().ok())
                 .unwrap_or_else(|| panic!("{err}"));
         }
-        assert_eq!(runs, 14, "every run in exactly one of {n} shards");
+        assert_eq!(runs, 20, "every run in exactly one of {n} shards");
         let (code, err) = run(d.path(), &["merge", "quick.yaml"]);
         assert_eq!(code, 0, "{err}");
         let got = parquet(&d.path().join("results/quick"));
@@ -67,7 +67,7 @@ fn any_split_merged_equals_a_plain_run() {
             std::fs::read_dir(d.path().join("results/quick/shards"))
                 .unwrap()
                 .count(),
-            14
+            20
         );
     }
 }
@@ -76,7 +76,7 @@ fn any_split_merged_equals_a_plain_run() {
 fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
     let d = study();
     let dir = d.path();
-    // A budget at which the 14 runs take seconds, so the kill lands midway.
+    // A budget at which the 20 runs take seconds, so the kill lands midway.
     let sets = [
         "--set",
         "algorithms=[{nsga2: {population: 60, generations: 120}}, {weighted_sum_ga: {population: 60, generations: 120}}, {nsga3: {population: 60, generations: 120}}]",
@@ -113,14 +113,14 @@ fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
         })
         .collect();
     assert!(
-        before.len() >= 2 && before.len() < 14,
-        "killed midway: {} of 14 finished",
+        before.len() >= 2 && before.len() < 20,
+        "killed midway: {} of 20 finished",
         before.len()
     );
     let (code, err) = run(dir, &args);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains(&format!("14 runs, {} finished before", before.len())),
+        err.contains(&format!("20 runs, {} finished before", before.len())),
         "{err}"
     );
     for (p, bytes, mtime) in &before {
@@ -132,7 +132,7 @@ fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
         );
         assert_eq!(&std::fs::metadata(p).unwrap().modified().unwrap(), mtime);
     }
-    assert_eq!(count(&shards), 14);
+    assert_eq!(count(&shards), 20);
     // No temporary file of the killed write is left to confuse a merge.
     let mut merge = vec!["merge", "quick.yaml"];
     merge.extend(sets);

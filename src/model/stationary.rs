@@ -74,6 +74,58 @@ pub struct Expected {
     pub sigma_pitch: f64,
 }
 
+impl Expected {
+    /// The metrics the optimiser and the results files see: the RMS values
+    /// as they are, each peak estimated as `peak_factor` standard deviations
+    /// (the largest wheel's for the travel).
+    pub fn metrics(&self, peak_factor: f64) -> super::Metrics {
+        super::Metrics {
+            j1: self.j1,
+            j2: self.j2,
+            j3: self.j3,
+            rms_suspension_travel: self.rms_suspension_travel,
+            wk_accel: self.wk_accel,
+            max_suspension_travel: peak_factor
+                * self.sigma_travel.iter().copied().fold(0.0, f64::max),
+            max_roll: peak_factor * self.sigma_roll,
+            max_pitch: peak_factor * self.sigma_pitch,
+            finite: [self.j1, self.j2, self.j3].iter().all(|x| x.is_finite()),
+        }
+        .or_nan_if_diverged()
+    }
+}
+
+/// A stationary road set ready to evaluate designs on: its name, the road,
+/// the peak factor and the quadrature for the vehicle's speed.
+#[derive(Debug, Clone)]
+pub struct Prepared {
+    /// The road set's name.
+    pub name: String,
+    /// The road as a random process.
+    pub road: StationaryRoad,
+    /// Peaks are this many standard deviations.
+    pub peak_factor: f64,
+    /// Nodes and weights for the vehicle's speed.
+    pub quadrature: Quadrature,
+}
+
+impl Prepared {
+    /// Prepares `road` for `vehicle`.
+    pub fn new(name: &str, road: StationaryRoad, peak_factor: f64, vehicle: &Vehicle) -> Prepared {
+        Prepared {
+            name: name.to_string(),
+            road,
+            peak_factor,
+            quadrature: Quadrature::new(vehicle, &road),
+        }
+    }
+
+    /// A design's metrics on this road.
+    pub fn metrics(&self, vehicle: &Vehicle, design: &Suspension) -> super::Metrics {
+        expected_with(&self.quadrature, vehicle, design).metrics(self.peak_factor)
+    }
+}
+
 /// Nodes per panel.
 const NODES: usize = 4;
 /// Each panel's upper edge over its lower edge.

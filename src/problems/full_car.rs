@@ -7,6 +7,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::model::stationary::Prepared;
 use crate::model::{Limits, Metric, Metrics, Simulator, Suspension, Vehicle, LANES};
 use crate::optim::{Evaluation, Problem};
 use crate::road::WheelInputs;
@@ -116,6 +117,57 @@ impl Grouping {
     }
 }
 
+/// What a road set drives the car with.
+#[derive(Debug, Clone)]
+pub enum Excitation {
+    /// A sampled road: wheel inputs simulated in the time domain.
+    Sampled(Arc<WheelInputs>),
+    /// A stationary road: expected values from the frequency response, no
+    /// simulation (the optimiser sees noise-free objectives).
+    Stationary(Arc<Prepared>),
+}
+
+impl Excitation {
+    /// The road set's name.
+    pub fn name(&self) -> &str {
+        match self {
+            Excitation::Sampled(w) => &w.name,
+            Excitation::Stationary(p) => &p.name,
+        }
+    }
+
+    /// The wheel inputs of a sampled road set, `None` for a stationary one.
+    pub fn sampled(&self) -> Option<&Arc<WheelInputs>> {
+        match self {
+            Excitation::Sampled(w) => Some(w),
+            Excitation::Stationary(_) => None,
+        }
+    }
+
+    /// Every metric of each design (the Wk filter run when `wk`), in
+    /// parallel; result `i` is design `i`'s.
+    pub fn metrics(
+        &self,
+        vehicle: &Vehicle,
+        dt: f64,
+        designs: &[Suspension],
+        wk: bool,
+    ) -> Vec<Metrics> {
+        match self {
+            Excitation::Sampled(w) => {
+                let sim = Simulator::new(*vehicle, dt, &w.u, wk);
+                designs
+                    .par_chunks(LANES)
+                    .flat_map_iter(|c| sim.evaluate(c))
+                    .collect()
+            }
+            Excitation::Stationary(p) => {
+                designs.par_iter().map(|d| p.metrics(vehicle, d)).collect()
+            }
+        }
+    }
+}
+
 /// The full-car problem on one road set.
 #[derive(Debug, Clone)]
 pub struct FullCar {
@@ -123,8 +175,8 @@ pub struct FullCar {
     pub vehicle: Vehicle,
     /// Time step in s.
     pub dt: f64,
-    /// The road set's wheel inputs, shared by every evaluation.
-    pub inputs: Arc<WheelInputs>,
+    /// The road set, shared by every evaluation.
+    pub road: Excitation,
     /// How variables map to the suspension.
     pub grouping: Grouping,
     /// Lower bound of each variable.
@@ -148,7 +200,7 @@ impl FullCar {
     pub fn new(
         vehicle: Vehicle,
         dt: f64,
-        inputs: Arc<WheelInputs>,
+        road: Excitation,
         grouping: Grouping,
         bounds: ([f64; 2], [f64; 2]),
         objectives: Vec<Metric>,
@@ -165,7 +217,7 @@ impl FullCar {
         let mut p = FullCar {
             vehicle,
             dt,
-            inputs,
+            road,
             grouping,
             lower,
             upper,
@@ -184,13 +236,16 @@ impl FullCar {
         self.objectives.contains(&Metric::WkAccel)
     }
 
-    /// Simulates suspensions in parallel, [`LANES`] per task; result `i` is design `i`'s.
+    /// Evaluates suspensions in parallel (simulated, [`LANES`] per task, or
+    /// expected values); result `i` is design `i`'s.
     pub fn simulate(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        let sim = Simulator::new(self.vehicle, self.dt, &self.inputs.u, self.needs_wk());
-        designs
-            .par_chunks(LANES)
-            .flat_map_iter(|c| sim.evaluate(c))
-            .collect()
+        self.road
+            .metrics(&self.vehicle, self.dt, designs, self.needs_wk())
+    }
+
+    /// Every metric of each design, the Wk-weighted acceleration included.
+    pub fn all_metrics(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        self.road.metrics(&self.vehicle, self.dt, designs, true)
     }
 
     /// Simulates variable vectors of this problem's grouping.

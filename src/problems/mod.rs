@@ -5,4 +5,4 @@ pub mod benchmark;
 pub mod full_car;
 
 pub use benchmark::Benchmark;
-pub use full_car::{FullCar, Grouping};
+pub use full_car::{Excitation, FullCar, Grouping};

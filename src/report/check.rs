@@ -177,7 +177,12 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
             out.push((
                 Figure::OutOfSample {
                     variant: o.variant.clone(),
-                    road: o.road.clone(),
+                    // Designs tuned elsewhere: both road sets in the key.
+                    road: if o.elsewhere() {
+                        format!("{}_tuned_on_{}", o.road, o.tuned_on)
+                    } else {
+                        o.road.clone()
+                    },
                     who: o.who.key(),
                     algorithm: matches!(o.who, super::study::Who::Algorithm(_)),
                     metric: h.metric,

@@ -37,6 +37,12 @@ pub enum Figure {
     Ablation,
     /// Out-of-sample improvements on a road set, a panel per objective.
     OutOfSample(String),
+    /// Gains per unit road height against frequency of the model designs.
+    FrequencyResponse,
+    /// The output PSDs under a stationary road set.
+    OutputPsd(String),
+    /// The selected design's expected improvement over speed × ISO class.
+    SpeedClass,
 }
 
 impl Figure {
@@ -52,6 +58,9 @@ impl Figure {
             Figure::Front(variant) => format!("front_{variant}.png"),
             Figure::Ablation => "ablation.png".into(),
             Figure::OutOfSample(road) => format!("out_of_sample_{road}.png"),
+            Figure::FrequencyResponse => "frequency_response.png".into(),
+            Figure::OutputPsd(road) => format!("psd_{road}.png"),
+            Figure::SpeedClass => "speed_class.png".into(),
         }
     }
 
@@ -70,6 +79,11 @@ impl Figure {
                     .into()
             }
             Figure::OutOfSample(road) => format!("Out-of-sample improvements on {road}"),
+            Figure::FrequencyResponse => "Gains per unit road height against frequency".into(),
+            Figure::OutputPsd(road) => format!("Output PSDs under {road}"),
+            Figure::SpeedClass => {
+                "Expected improvement of the selected design over speed and ISO class".into()
+            }
         }
     }
 
@@ -578,6 +592,10 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                             super::study::Who::Design(d) => {
                                 ("published".to_string(), design_color(study, d))
                             }
+                            super::study::Who::Algorithm(a) if o.elsewhere() => (
+                                format!("{} · tuned to · {}", a.label(), o.tuned_on),
+                                a.identity().color.lighter(),
+                            ),
                             super::study::Who::Algorithm(a) => (
                                 a.label()
                                     .replace(' ', " · ")
@@ -602,4 +620,255 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
         &panels,
     )?;
     Ok(Some(fig))
+}
+
+/// How a design of the model-only files is drawn: its legend and colour
+/// (`<variant>/<algorithm>` of the main variant in the algorithm's colour, of
+/// a variant tuned to a stationary road set lighter).
+fn model_look(exp: &crate::spec::Experiment, study: &Study, label: &str) -> (String, Rgb) {
+    if let Some((variant, alg)) = label.split_once('/') {
+        let Some(kind) = AlgorithmKind::ALL.into_iter().find(|a| a.name() == alg) else {
+            return (label.to_string(), palette::OTHERS[1]);
+        };
+        let main = exp.variants.first().map(|v| v.name.as_str()) == Some(variant);
+        if main {
+            return (format!("{} selected", kind.label()), kind.identity().color);
+        }
+        let tuned = exp
+            .variants
+            .iter()
+            .find(|v| v.name == variant)
+            .and_then(|v| v.spec.roads.iter().find(|r| r.stationary.is_some()))
+            .map(|r| r.name.clone())
+            .unwrap_or_else(|| variant.to_string());
+        return (
+            format!("{} tuned to {tuned}", kind.label()),
+            kind.identity().color.lighter(),
+        );
+    }
+    let legend = if study.published.as_ref().is_some_and(|p| p.name == label) {
+        format!("{label} (published)")
+    } else {
+        label.to_string()
+    };
+    (legend, design_color(study, label))
+}
+
+/// The four quantities the gain and PSD figures show: title, gain unit, PSD
+/// unit, value.
+type Quantity = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&crate::model::stationary::Gains) -> f64,
+);
+
+const QUANTITIES: [Quantity; 4] = [
+    ("Body acceleration", "(m/s²)/m", "(m/s²)²/Hz", |g| {
+        g.accel
+    }),
+    ("Tire deflection (Σ wheels)", "m/m", "m²/Hz", |g| g.tire),
+    ("Pitch", "rad/m", "rad²/Hz", |g| g.pitch),
+    ("Roll", "rad/m", "rad²/Hz", |g| g.roll),
+];
+
+/// One design's line in the model figures: legend, colour, faint, points.
+type ModelLine = (String, Rgb, bool, Vec<(f64, f64)>);
+
+/// Each model design's points of one quantity, as `map(f, gain)`.
+fn response_lines(
+    exp: &crate::spec::Experiment,
+    res: &Results,
+    study: &Study,
+    value: fn(&crate::model::stationary::Gains) -> f64,
+    map: &dyn Fn(f64, f64) -> f64,
+) -> Vec<ModelLine> {
+    let mut names: Vec<String> = Vec::new();
+    for r in &res.responses {
+        if !names.contains(&r.design) {
+            names.push(r.design.clone());
+        }
+    }
+    names
+        .into_iter()
+        .map(|n| {
+            let (legend, color) = model_look(exp, study, &n);
+            let pts = res
+                .responses
+                .iter()
+                .filter(|r| r.design == n)
+                .map(|r| (r.frequency, map(r.frequency, value(&r.gains))))
+                .collect();
+            (legend, color, n == "baseline", pts)
+        })
+        .collect()
+}
+
+/// Draws a 2 × 2 grid of log–log panels, one per quantity.
+#[allow(clippy::too_many_arguments)]
+fn quantity_grid(
+    exp: &crate::spec::Experiment,
+    res: &Results,
+    study: &Study,
+    fig: &Figure,
+    title: &str,
+    unit: &dyn Fn(&Quantity) -> String,
+    map: &dyn Fn(f64, f64) -> f64,
+    dir: &Path,
+) -> Result<()> {
+    let data: Vec<Vec<ModelLine>> = QUANTITIES
+        .iter()
+        .map(|q| response_lines(exp, res, study, q.3, map))
+        .collect();
+    let panels: Vec<plot::LogPanel> = QUANTITIES
+        .iter()
+        .zip(&data)
+        .enumerate()
+        .map(|(k, (q, lines))| plot::LogPanel {
+            title: q.0.to_string(),
+            x_label: "frequency [Hz]".into(),
+            y_label: unit(q),
+            lines: lines
+                .iter()
+                .map(|(legend, color, faint, pts)| Line {
+                    label: if k == 0 {
+                        legend.clone()
+                    } else {
+                        String::new()
+                    },
+                    color: *color,
+                    points: pts.as_slice(),
+                    faint: *faint,
+                })
+                .collect(),
+            x_range: (0.5, 30.0),
+        })
+        .collect();
+    plot::log_grid(&dir.join(fig.file()), title, 2, &panels)
+}
+
+/// The gains of every model design (`frequency_response.parquet`), 0.5–30 Hz.
+pub fn frequency_response(
+    exp: &crate::spec::Experiment,
+    res: &Results,
+    study: &Study,
+    dir: &Path,
+) -> Result<Option<Figure>> {
+    if res.responses.is_empty() {
+        return Ok(None);
+    }
+    let fig = Figure::FrequencyResponse;
+    quantity_grid(
+        exp,
+        res,
+        study,
+        &fig,
+        &format!(
+            "Gains per unit road height at {} m/s (independent tracks, rear wheels (a+b)/v later)",
+            exp.variants[0].spec.vehicle.speed
+        ),
+        &|q| format!("gain [{}]", q.1),
+        &|_, g| g,
+        dir,
+    )?;
+    Ok(Some(fig))
+}
+
+/// The output PSDs (gain² × the road's temporal PSD) under a stationary road set.
+pub fn output_psd(
+    exp: &crate::spec::Experiment,
+    res: &Results,
+    study: &Study,
+    road: &crate::road::RoadSpec,
+    index: usize,
+    dir: &Path,
+) -> Result<Option<Figure>> {
+    let (Some(st), false) = (&road.stationary, res.responses.is_empty()) else {
+        return Ok(None);
+    };
+    let r = st.road(&exp.path, index)?;
+    let v = exp.variants[0].spec.vehicle.speed;
+    let fig = Figure::OutputPsd(road.name.clone());
+    quantity_grid(
+        exp,
+        res,
+        study,
+        &fig,
+        &format!(
+            "Output PSDs under {} (ISO class {}) at {v} m/s: gain² × the road's PSD",
+            road.name, st.class
+        ),
+        &|q| format!("PSD [{}]", q.2),
+        // The gains are amplitude ratios; the PSD is gain² × the road's.
+        &|f, g| g * g * r.temporal_psd(f, v),
+        dir,
+    )?;
+    Ok(Some(fig))
+}
+
+/// Heat maps of the main variant's first algorithm's selected design's
+/// expected J1–J3 improvement over speed × class (`speed_class.parquet`).
+pub fn speed_class(
+    exp: &crate::spec::Experiment,
+    res: &Results,
+    study: &Study,
+    dir: &Path,
+) -> Result<Option<(Figure, String)>> {
+    let main = &exp.variants[0];
+    let Some(alg) = main.spec.algorithms.first() else {
+        return Ok(None);
+    };
+    let design = selected_label(&main.name, alg.kind());
+    let rows: Vec<_> = res
+        .speed_class
+        .iter()
+        .filter(|r| r.design == design)
+        .collect();
+    if rows.is_empty() {
+        return Ok(None);
+    }
+    let mut speeds: Vec<f64> = rows.iter().map(|r| r.speed).collect();
+    speeds.sort_by(f64::total_cmp);
+    speeds.dedup();
+    let mut classes: Vec<char> = rows.iter().map(|r| r.class).collect();
+    classes.sort();
+    classes.dedup();
+    let cell = |c: char, v: f64| rows.iter().find(|r| r.class == c && r.speed == v);
+    let panels: Vec<plot::HeatPanel> = ["J1", "J2", "J3"]
+        .iter()
+        .enumerate()
+        .map(|(k, j)| plot::HeatPanel {
+            title: format!("{j} improvement [%]"),
+            x_label: "speed [m/s]".into(),
+            y_label: "ISO class".into(),
+            columns: speeds.iter().map(|v| format!("{v}")).collect(),
+            rows: classes.iter().map(|c| c.to_string()).collect(),
+            values: classes
+                .iter()
+                .map(|c| {
+                    speeds
+                        .iter()
+                        .map(|v| cell(*c, *v).map(|r| r.improvement[k]).unwrap_or(f64::NAN))
+                        .collect()
+                })
+                .collect(),
+            marked: classes
+                .iter()
+                .map(|c| {
+                    speeds
+                        .iter()
+                        .map(|v| cell(*c, *v).is_some_and(|r| !r.feasible))
+                        .collect()
+                })
+                .collect(),
+        })
+        .collect();
+    let (legend, _) = model_look(exp, study, &design);
+    let fig = Figure::SpeedClass;
+    plot::heat_maps(
+        &dir.join(fig.file()),
+        &format!("{legend}: expected improvement on stationary ISO roads (×: a peak estimate breaks a limit)"),
+        &panels,
+    )?;
+    Ok(Some((fig, design)))
 }

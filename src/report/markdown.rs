@@ -28,6 +28,8 @@ pub struct Figures {
     pub others: Vec<Figure>,
     /// The ablation figure.
     pub ablation: Option<Figure>,
+    /// The model-only figures: frequency responses, output PSDs, speed × class.
+    pub model: Vec<Figure>,
 }
 
 /// The header: name, description, where the numbers come from and provenance.
@@ -176,13 +178,18 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
         let held: Vec<&OutOfSample> = study
             .out_of_sample
             .iter()
-            .filter(|o| o.road == t.road && o.variant == t.variant)
+            .filter(|o| o.tuned_on == t.road && o.variant == t.variant)
             .collect();
         if let Some(first) = held.first() {
             let _ = write!(
                 out,
-                " Out of sample, on {} fresh realisations of the road set:",
-                first.realisations
+                " Out of sample, on {} fresh realisations of {}:",
+                first.realisations,
+                if first.elsewhere() {
+                    format!("`{}`", first.road)
+                } else {
+                    "the road set".to_string()
+                }
             );
             for o in held {
                 let _ = write!(
@@ -214,6 +221,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
 
     selected_designs(exp, study, &mut out);
     out_of_sample_table(study, &mut out);
+    frequency_section(exp, res, figures, &mut out);
     ablation_table(exp, study, &mut out);
     comparison_table(res, &mut out);
 
@@ -230,6 +238,172 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
 
     reading(exp, res, study, &mut out);
     out
+}
+
+/// A design's mean gain ratio to the baseline's over `[f1, f2]` Hz, and its
+/// peak gain and where it is, of one quantity.
+fn gain_summary(
+    res: &Results,
+    design: &str,
+    value: fn(&crate::model::stationary::Gains) -> f64,
+    band: (f64, f64),
+) -> (f64, f64, f64) {
+    let of = |d: &str| -> Vec<(f64, f64)> {
+        res.responses
+            .iter()
+            .filter(|r| r.design == d)
+            .map(|r| (r.frequency, value(&r.gains)))
+            .collect()
+    };
+    let (mine, base) = (of(design), of("baseline"));
+    let ratios: Vec<f64> = mine
+        .iter()
+        .zip(&base)
+        .filter(|(m, _)| m.0 >= band.0 && m.0 <= band.1)
+        .map(|(m, b)| m.1 / b.1)
+        .collect();
+    let peak = mine
+        .iter()
+        .filter(|m| m.0 >= band.0 / 4.0 && m.0 <= band.1)
+        .fold((f64::NAN, f64::NEG_INFINITY), |a, m| {
+            if m.1 > a.1 {
+                *m
+            } else {
+                a
+            }
+        });
+    (
+        ratios.iter().sum::<f64>() / ratios.len().max(1) as f64,
+        peak.0,
+        peak.1,
+    )
+}
+
+/// The frequency responses, output PSDs and the speed × class map: what the
+/// linear model says without a road sample.
+fn frequency_section(exp: &Experiment, res: &Results, figures: &Figures, out: &mut String) {
+    if res.responses.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Frequency responses\n");
+    let _ = writeln!(
+        out,
+        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.\n",
+        exp.variants[0].spec.vehicle.speed
+    );
+    let mut names: Vec<&str> = Vec::new();
+    for r in &res.responses {
+        if !names.contains(&r.design.as_str()) {
+            names.push(&r.design);
+        }
+    }
+    let _ = writeln!(out, "| design | body mode: accel gain peak | accel gain, 2–8 Hz, vs baseline | wheel hop: tire gain peak | tire gain, 8–15 Hz, vs baseline |");
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|");
+    for n in &names {
+        let (a_ratio, ..) = gain_summary(res, n, |g| g.accel, (2.0, 8.0));
+        let (_, body_f, body_peak) = gain_summary(res, n, |g| g.accel, (0.5, 2.0));
+        let (t_ratio, t_f, t_peak) = gain_summary(res, n, |g| g.tire, (8.0, 15.0));
+        let _ = writeln!(
+            out,
+            "| {n} | {} (m/s²)/m at {:.2} Hz | {:.2}× | {} m/m at {:.1} Hz | {:.2}× |",
+            sig(body_peak),
+            body_f,
+            a_ratio,
+            sig(t_peak),
+            t_f,
+            t_ratio
+        );
+    }
+    out.push('\n');
+    for f in figures
+        .model
+        .iter()
+        .filter(|f| !matches!(f, Figure::SpeedClass))
+    {
+        let _ = writeln!(out, "{}\n", f.embed());
+    }
+    // The speed × class map.
+    let main = &exp.variants[0];
+    let Some(alg) = main.spec.algorithms.first() else {
+        return;
+    };
+    let design = crate::results::timeseries::selected_label(&main.name, alg.kind());
+    let rows: Vec<_> = res
+        .speed_class
+        .iter()
+        .filter(|r| r.design == design)
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "### Over speed and road class\n");
+    // Spread of each improvement across the classes at one speed.
+    let mut spread = 0.0f64;
+    let mut ranges = [(f64::INFINITY, f64::NEG_INFINITY); 3];
+    for r in &rows {
+        for (k, range) in ranges.iter_mut().enumerate() {
+            range.0 = range.0.min(r.improvement[k]);
+            range.1 = range.1.max(r.improvement[k]);
+        }
+        for o in rows.iter().filter(|o| o.speed == r.speed) {
+            for k in 0..3 {
+                spread = spread.max((o.improvement[k] - r.improvement[k]).abs());
+            }
+        }
+    }
+    // Broken limits, class by class.
+    let mut broken: Vec<String> = Vec::new();
+    let mut classes: Vec<char> = rows.iter().map(|r| r.class).collect();
+    classes.sort();
+    classes.dedup();
+    for c in classes {
+        let of: Vec<_> = rows.iter().filter(|r| r.class == c).collect();
+        let speeds: Vec<String> = of
+            .iter()
+            .filter(|r| !r.feasible)
+            .map(|r| format!("{}", r.speed))
+            .collect();
+        if speeds.len() == of.len() {
+            broken.push(format!("class {c} at every speed"));
+        } else if !speeds.is_empty() {
+            broken.push(format!("class {c} at {} m/s", speeds.join(", ")));
+        }
+    }
+    let cells = rows.iter().filter(|r| !r.feasible).count();
+    let baseline_broken = rows.iter().filter(|r| !r.baseline_feasible).count();
+    let _ = writeln!(
+        out,
+        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: along each column the map is constant (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.\n",
+        alg.kind().label(),
+        rows.iter().map(|r| r.class).min().unwrap_or('A'),
+        rows.iter().map(|r| r.class).max().unwrap_or('E'),
+        rows.iter().map(|r| r.speed).fold(f64::INFINITY, f64::min),
+        rows.iter().map(|r| r.speed).fold(f64::NEG_INFINITY, f64::max),
+        pct(ranges[0].0),
+        pct(ranges[0].1),
+        pct(ranges[1].0),
+        pct(ranges[1].1),
+        pct(ranges[2].0),
+        pct(ranges[2].1),
+        if spread < 1e-9 { "below 1e-9".to_string() } else { format!("{spread:.1e}") },
+        if broken.is_empty() {
+            "the selected design breaks no limit anywhere on the map".to_string()
+        } else {
+            format!("the selected design breaks one on {cells} of {} cells (×: {})", rows.len(), broken.join("; "))
+        },
+        if baseline_broken > 0 {
+            format!("; the baseline on {baseline_broken}")
+        } else {
+            String::new()
+        }
+    );
+    for f in figures
+        .model
+        .iter()
+        .filter(|f| matches!(f, Figure::SpeedClass))
+    {
+        let _ = writeln!(out, "{}\n", f.embed());
+    }
 }
 
 fn table_one(study: &Study, t: &RoadTable, main: &crate::spec::Variant, out: &mut String) {
@@ -416,15 +590,15 @@ fn out_of_sample_table(study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Out of sample\n");
     let _ = writeln!(
         out,
-        "The baseline, the published design and every run's selected design simulated again on {} fresh realisations of each road set: realisation r re-seeds every random segment with its seed + r (r = 0 is the road the optimiser saw). In sample: realisation 0, mean over seeds. Out of sample: the mean over realisations 1 … {} of the mean over seeds, with a 95 % percentile-bootstrap interval over realisations. Every index better: the (seed, realisation) pairs out of sample on which every objective improves on the baseline of the same realisation. Rows: `generalisation.parquet`.\n",
+        "The baseline, the published design and every run's selected design simulated again on {} fresh realisations of each road set: realisation r re-seeds every random segment with its seed + r (r = 0 is the road the optimiser saw). As tuned: on the road set optimised on, mean over seeds: realisation 0, or for designs tuned to a stationary road set (`validation: {{on: [...]}}`) their expected improvement there. Out of sample: the mean over realisations 1 … {} of the mean over seeds, with a 95 % percentile-bootstrap interval over realisations. Every index better: the (seed, realisation) pairs out of sample on which every objective improves on the baseline of the same realisation. Rows: `generalisation.parquet`.\n",
         first.realisations, first.realisations
     );
-    let mut head = "| road | design".to_string();
-    let mut rule = "|---|---".to_string();
+    let mut head = "| road | tuned on | design".to_string();
+    let mut rule = "|---|---|---".to_string();
     for h in &first.metrics {
         let _ = write!(
             head,
-            " | {} in sample | {} out of sample [95 %]",
+            " | {} as tuned | {} out of sample [95 %]",
             h.metric.name(),
             h.metric.name()
         );
@@ -432,7 +606,16 @@ fn out_of_sample_table(study: &Study, out: &mut String) {
     }
     let _ = writeln!(out, "{head} | every index better |\n{rule}|---:|");
     for o in &study.out_of_sample {
-        let mut line = format!("| {} | {}", o.road, o.who.label());
+        let mut line = format!(
+            "| {} | {} | {}",
+            o.road,
+            if o.elsewhere() {
+                o.tuned_on.as_str()
+            } else {
+                "itself"
+            },
+            o.who.label()
+        );
         for h in &o.metrics {
             let _ = write!(
                 line,
@@ -444,6 +627,54 @@ fn out_of_sample_table(study: &Study, out: &mut String) {
             );
         }
         let _ = writeln!(out, "{line} | {} of {} |", o.all_improve.0, o.all_improve.1);
+    }
+    out.push('\n');
+    tuned_table(study, out);
+}
+
+/// Designs tuned to a stationary road set's expectation against designs tuned
+/// to the sample, on the same fresh realisations.
+fn tuned_table(study: &Study, out: &mut String) {
+    if study.tuned.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "### Tuned to the expectation or to the sample\n");
+    let _ = writeln!(
+        out,
+        "The same algorithm, budget and seeds, once optimised on the sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of the sampled one. Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed). Called better only where the interval excludes 0 (the road's noise) and p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\".\n",
+        study.tuned[0].seeds.0.min(study.tuned[0].seeds.1),
+        p_value(crate::stats::smallest_p(study.tuned[0].seeds.0, study.tuned[0].seeds.1))
+    );
+    let _ = writeln!(out, "| road | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | A12 | reading |");
+    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---|");
+    for t in &study.tuned {
+        for m in &t.metrics {
+            // Both noises must agree: the road's (the interval over
+            // realisations) and the optimiser's (the rank test over seeds).
+            let decided = m.p_value < 0.05;
+            let reading = if m.low > 0.0 && decided {
+                "expectation better"
+            } else if m.high < 0.0 && decided {
+                "sample better"
+            } else {
+                "cannot tell"
+            };
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {:.2} | {reading} |",
+                t.road,
+                t.elsewhere,
+                t.algorithm.label(),
+                m.metric.name(),
+                pct(m.here),
+                pct(m.elsewhere),
+                pct(m.difference),
+                pct(m.low),
+                pct(m.high),
+                p_value(m.p_value),
+                m.a12
+            );
+        }
     }
     out.push('\n');
 }

@@ -100,6 +100,17 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             dir,
         )?);
     }
+    if let Some(f) = figures::frequency_response(exp, res, study, dir)? {
+        figs.model.push(f);
+    }
+    for (i, r) in exp.spec.roads.iter().enumerate() {
+        if let Some(f) = figures::output_psd(exp, res, study, r, i, dir)? {
+            figs.model.push(f);
+        }
+    }
+    if let Some((f, _)) = figures::speed_class(exp, res, study, dir)? {
+        figs.model.push(f);
+    }
     figs.ablation = Some(figures::ablation(study, dir)?);
     Ok(markdown::car(exp, res, study, &figs))
 }

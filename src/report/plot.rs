@@ -513,6 +513,15 @@ pub fn strips(
     panels: &[(String, Vec<Category>)],
 ) -> Result<()> {
     render(path, title, |root| {
+        // More than four categories a panel: the panels one above the other,
+        // each the whole width, so that every label fits on a line or two.
+        if panels.iter().any(|p| p.1.len() > 4) {
+            let rows = root.split_evenly((panels.len(), 1));
+            for (area, (panel_title, categories)) in rows.iter().zip(panels) {
+                strip_panel(area, panel_title, y_label, categories, path, true)?;
+            }
+            return Ok(());
+        }
         // Each panel's width: its categories plus one, for its own axis.
         let weight = |p: &(String, Vec<Category>)| p.1.len() as f64 + 1.0;
         let mut rest = root.clone();
@@ -532,6 +541,7 @@ pub fn strips(
                 if k == 0 { y_label } else { "" },
                 categories,
                 path,
+                false,
             )?;
         }
         Ok(())
@@ -544,13 +554,14 @@ fn strip_panel(
     y_label: &str,
     categories: &[Category],
     path: &Path,
+    wide: bool,
 ) -> Result<()> {
     let n = categories.len().max(1);
     let (y0, y1) = range(categories.iter().flat_map(|c| c.2.iter().copied()));
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", px(20)))
-        .margin(px(16))
-        .x_label_area_size(px(80))
+        .margin(px(if wide { 8 } else { 16 }))
+        .x_label_area_size(px(if wide { 44 } else { 80 }))
         .y_label_area_size(px(90))
         .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
         .map_err(err(path))?;
@@ -567,13 +578,20 @@ fn strip_panel(
         .axis_style(BLACK.stroke_width(width(1)))
         .draw()
         .map_err(err(path))?;
-    // Category labels: one short line per ` · `-separated part, centred under the column.
+    // Category labels: one short line per ` · `-separated part, centred under
+    // the column; on a wide panel the parts two to a line.
     let style =
         TextStyle::from(("sans-serif", px(14)).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
     for (i, (label, _, _)) in categories.iter().enumerate() {
         let (cx, cy) = chart.backend_coord(&(i as f64, y0));
         let (ox, oy) = area.get_base_pixel();
-        for (k, part) in label.split(" · ").enumerate() {
+        let parts: Vec<&str> = label.split(" · ").collect();
+        let lines: Vec<String> = if wide {
+            parts.chunks(2).map(|c| c.join(" ")).collect()
+        } else {
+            parts.iter().map(|p| p.to_string()).collect()
+        };
+        for (k, part) in lines.iter().enumerate() {
             area.draw(&Text::new(
                 part.to_string(),
                 (cx - ox, cy - oy + px(8) + px(18) * k as i32),
@@ -635,4 +653,249 @@ fn strip_panel(
             .map_err(err(path))?;
     }
     Ok(())
+}
+
+/// One panel of lines on logarithmic axes (both x and y).
+pub struct LogPanel<'a> {
+    /// Panel title.
+    pub title: String,
+    /// X-axis label with unit.
+    pub x_label: String,
+    /// Y-axis label with unit.
+    pub y_label: String,
+    /// The lines (points with a non-positive y are left out); labels on the
+    /// first panel only make one legend for the figure.
+    pub lines: Vec<Line<'a>>,
+    /// X range.
+    pub x_range: (f64, f64),
+}
+
+/// Draws log–log panels in a grid of `columns` into one PNG.
+pub fn log_grid(path: &Path, title: &str, columns: usize, panels: &[LogPanel]) -> Result<()> {
+    render(path, title, |root| {
+        let rows = panels.len().div_ceil(columns.max(1));
+        let areas = root.split_evenly((rows.max(1), columns.max(1)));
+        for (a, p) in areas.iter().zip(panels) {
+            draw_log_panel(a, p, path)?;
+        }
+        Ok(())
+    })
+}
+
+fn draw_log_panel(area: &Area, p: &LogPanel, path: &Path) -> Result<()> {
+    let (x0, x1) = p.x_range;
+    let ys = p
+        .lines
+        .iter()
+        .flat_map(|l| l.points.iter())
+        .filter(|q| q.0 >= x0 && q.0 <= x1 && q.1 > 0.0 && q.1.is_finite())
+        .map(|q| q.1);
+    let (mut y0, mut y1) = (f64::INFINITY, 0.0f64);
+    for y in ys {
+        y0 = y0.min(y);
+        y1 = y1.max(y);
+    }
+    if !(y0.is_finite() && y1 > 0.0) {
+        (y0, y1) = (1e-3, 1.0);
+    }
+    // A little room above and below, in decades.
+    let (y0, y1) = (y0 / 1.5, y1 * 1.5);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.title, ("sans-serif", px(20)))
+        .margin(px(10))
+        .x_label_area_size(px(44))
+        .y_label_area_size(px(80))
+        .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+        .map_err(err(path))?;
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .label_style(("sans-serif", px(14)))
+        .axis_desc_style(("sans-serif", px(16)))
+        .bold_line_style(RGBColor(225, 225, 225).stroke_width(width(1)))
+        // No minor lines: on a log axis they crowd into a grey band.
+        .light_line_style(WHITE.mix(0.0))
+        .y_labels(6)
+        .axis_style(BLACK.stroke_width(width(1)))
+        .x_label_formatter(&|v| {
+            if *v >= 1.0 {
+                format!("{v:.0}")
+            } else {
+                format!("{v:.1}")
+            }
+        })
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .draw()
+        .map_err(err(path))?;
+    for l in &p.lines {
+        let style = if l.faint {
+            color(l.color).stroke_width(width(2))
+        } else {
+            color(l.color).stroke_width(width(3))
+        };
+        let pts: Vec<(f64, f64)> = l
+            .points
+            .iter()
+            .copied()
+            .filter(|q| q.0 >= x0 && q.0 <= x1 && q.1 > 0.0 && q.1.is_finite())
+            .collect();
+        let w = style.stroke_width as i32;
+        let series = chart
+            .draw_series(
+                pts.windows(2)
+                    .map(|s| PathElement::new(vec![s[0], s[1]], style)),
+            )
+            .map_err(err(path))?;
+        if !l.label.is_empty() {
+            series
+                .label(l.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
+        }
+        let joint = ShapeStyle {
+            filled: true,
+            ..style
+        };
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, w / 2, joint)))
+            .map_err(err(path))?;
+    }
+    if p.lines.iter().any(|l| !l.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .label_font(("sans-serif", px(13)))
+            .margin(px(6))
+            .legend_area_size(px(28))
+            .background_style(WHITE.mix(0.85))
+            .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
+            .draw()
+            .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// One heat map: `values[row][column]` with their labels, and cells to mark.
+pub struct HeatPanel {
+    /// Panel title.
+    pub title: String,
+    /// X-axis label.
+    pub x_label: String,
+    /// Y-axis label.
+    pub y_label: String,
+    /// One label per column.
+    pub columns: Vec<String>,
+    /// One label per row, bottom to top.
+    pub rows: Vec<String>,
+    /// The values, `values[row][column]`.
+    pub values: Vec<Vec<f64>>,
+    /// Cells drawn with a cross (for instance: the design breaks a limit there).
+    pub marked: Vec<Vec<bool>>,
+}
+
+/// The diverging colour of `v` on a scale of ±`scale`: vermillion below 0,
+/// white at 0, blue above.
+fn diverging(v: f64, scale: f64) -> RGBColor {
+    if !v.is_finite() {
+        return RGBColor(200, 200, 200);
+    }
+    let t = (v / scale.max(1e-12)).clamp(-1.0, 1.0);
+    let (end, t) = if t < 0.0 {
+        ((213.0, 94.0, 0.0), -t)
+    } else {
+        ((0.0, 114.0, 178.0), t)
+    };
+    let mix = |e: f64| (255.0 + (e - 255.0) * t).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+/// Draws heat maps side by side into one PNG, each cell with its value
+/// written in it; one colour scale (±the largest |value|) per panel.
+pub fn heat_maps(path: &Path, title: &str, panels: &[HeatPanel]) -> Result<()> {
+    render(path, title, |root| {
+        let areas = root.split_evenly((panels.len().max(1), 1));
+        for (area, p) in areas.iter().zip(panels) {
+            let (nx, ny) = (p.columns.len().max(1), p.rows.len().max(1));
+            let scale = p
+                .values
+                .iter()
+                .flatten()
+                .filter(|v| v.is_finite())
+                .fold(0.0f64, |m, v| m.max(v.abs()));
+            let mut chart = ChartBuilder::on(area)
+                .caption(&p.title, ("sans-serif", px(20)))
+                .margin(px(8))
+                .x_label_area_size(px(40))
+                .y_label_area_size(px(70))
+                .build_cartesian_2d(0f64..nx as f64, 0f64..ny as f64)
+                .map_err(err(path))?;
+            let (cols, rows) = (p.columns.clone(), p.rows.clone());
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_desc(p.x_label.as_str())
+                .y_desc(p.y_label.as_str())
+                .x_labels(nx * 2 + 1)
+                .y_labels(ny * 2 + 1)
+                .x_label_formatter(&move |v| {
+                    let k = v - 0.5;
+                    if (k - k.round()).abs() < 1e-6 && k >= 0.0 {
+                        cols.get(k.round() as usize).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .y_label_formatter(&move |v| {
+                    let k = v - 0.5;
+                    if (k - k.round()).abs() < 1e-6 && k >= 0.0 {
+                        rows.get(k.round() as usize).cloned().unwrap_or_default()
+                    } else {
+                        String::new()
+                    }
+                })
+                .label_style(("sans-serif", px(14)))
+                .axis_desc_style(("sans-serif", px(16)))
+                .axis_style(BLACK.stroke_width(width(1)))
+                .draw()
+                .map_err(err(path))?;
+            let text = TextStyle::from(("sans-serif", px(13)).into_font())
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            for (r, row) in p.values.iter().enumerate() {
+                for (c, v) in row.iter().enumerate() {
+                    let (x, y) = (c as f64, r as f64);
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(x, y), (x + 1.0, y + 1.0)],
+                            diverging(*v, scale).filled(),
+                        )))
+                        .map_err(err(path))?;
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(x, y), (x + 1.0, y + 1.0)],
+                            WHITE.stroke_width(width(1)),
+                        )))
+                        .map_err(err(path))?;
+                    let marked = p
+                        .marked
+                        .get(r)
+                        .and_then(|m| m.get(c))
+                        .copied()
+                        .unwrap_or(false);
+                    let label = if marked {
+                        format!("{v:+.1} ×")
+                    } else {
+                        format!("{v:+.1}")
+                    };
+                    chart
+                        .draw_series(std::iter::once(Text::new(
+                            label,
+                            (x + 0.5, y + 0.5),
+                            text.clone(),
+                        )))
+                        .map_err(err(path))?;
+                }
+            }
+        }
+        Ok(())
+    })
 }

@@ -155,8 +155,11 @@ pub struct Holdout {
 pub struct OutOfSample {
     /// The variant.
     pub variant: String,
-    /// The road set.
+    /// The road set validated on.
     pub road: String,
+    /// The road set the designs were optimised on: `road`, or another (a
+    /// stationary road set validated on sampled ones).
+    pub tuned_on: String,
     /// Whose.
     pub who: Who,
     /// Fresh realisations.
@@ -168,6 +171,17 @@ pub struct OutOfSample {
     pub all_improve: (usize, usize),
     /// Every out-of-sample improvement per objective, one per (seed, realisation).
     pub values: Vec<Vec<f64>>,
+    /// Per objective, the mean over seeds on each fresh realisation 1 … R.
+    pub per_realisation: Vec<Vec<f64>>,
+    /// Per objective, each seed's mean over the fresh realisations.
+    pub per_seed: Vec<Vec<f64>>,
+}
+
+impl OutOfSample {
+    /// True when the designs were optimised on another road set than this one.
+    pub fn elsewhere(&self) -> bool {
+        self.tuned_on != self.road
+    }
 }
 
 /// Percentile bootstrap 95 % interval of the mean (2 000 resamples, a fixed seed:
@@ -215,6 +229,9 @@ pub struct Study {
     /// Out of sample, per Table-1 road set: the published design and each
     /// algorithm's selected designs (empty without `validation:`).
     pub out_of_sample: Vec<OutOfSample>,
+    /// Designs tuned to a road set against designs tuned to another (the
+    /// expectation) on the same fresh realisations.
+    pub tuned: Vec<TunedPair>,
 }
 
 /// Distinct values in order of first appearance.
@@ -409,8 +426,10 @@ impl Study {
             .collect();
 
         let out_of_sample = out_of_sample(res, &roads, published.as_ref(), &objectives);
+        let tuned = tuned_pairs(&out_of_sample);
         Ok(Study {
             out_of_sample,
+            tuned,
             objectives,
             table_metrics,
             paper: main.paper.clone(),
@@ -438,73 +457,231 @@ fn out_of_sample(
     published: Option<&Published>,
     objectives: &[Metric],
 ) -> Vec<OutOfSample> {
+    use crate::results::GeneralisationRow;
     let mut out = Vec::new();
     for t in roads {
-        let rows: Vec<&crate::results::GeneralisationRow> = res
-            .generalisation
+        // The rows of designs tuned on this table's road set, by the road set
+        // validated on; the named designs' rows are where the road is its own.
+        let validated = distinct(
+            res.generalisation
+                .iter()
+                .filter(|g| g.variant == t.variant && g.tuned_on == t.road)
+                .map(|g| g.road.clone()),
+        );
+        for road in validated {
+            let here = road == t.road;
+            let rows: Vec<&GeneralisationRow> = res
+                .generalisation
+                .iter()
+                .filter(|g| g.variant == t.variant && g.road == road)
+                .filter(|g| g.tuned_on == t.road || g.selected.is_none())
+                .collect();
+            let realisations = rows.iter().map(|g| g.realisation).max().unwrap_or(0) as usize;
+            let mut whos: Vec<Who> = published
+                .filter(|_| here)
+                .map(|p| Who::Design(p.name.clone()))
+                .into_iter()
+                .collect();
+            whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
+            for who in whos {
+                let mine: Vec<&GeneralisationRow> = rows
+                    .iter()
+                    .copied()
+                    .filter(|g| match (&who, g.selected) {
+                        (Who::Design(d), None) => &g.design == d,
+                        (Who::Algorithm(a), Some((b, _))) => *a == b,
+                        _ => false,
+                    })
+                    .collect();
+                // Per realisation, the mean over seeds of each objective's improvement.
+                let per_r = |m: Metric, r: u64| {
+                    let v: Vec<f64> = mine
+                        .iter()
+                        .filter(|g| g.realisation == r)
+                        .map(|g| g.improvement_of(m))
+                        .collect();
+                    Stat::of(&v).mean
+                };
+                // On the road tuned to: realisation 0 here, else the run's own
+                // (expected) improvement on the road set it was optimised on.
+                let tuned = |m: Metric| match &who {
+                    _ if here => per_r(m, 0),
+                    Who::Algorithm(a) => t
+                        .selected
+                        .iter()
+                        .find(|s| s.group.algorithm == *a)
+                        .map(|s| s.metric(m).1.mean)
+                        .unwrap_or(f64::NAN),
+                    Who::Design(_) => t.published_improvement(m),
+                };
+                let per_realisation: Vec<Vec<f64>> = objectives
+                    .iter()
+                    .map(|&m| (1..=realisations as u64).map(|r| per_r(m, r)).collect())
+                    .collect();
+                let metrics = objectives
+                    .iter()
+                    .zip(&per_realisation)
+                    .map(|(&m, means)| {
+                        let (low, high) = bootstrap_interval(means);
+                        Holdout {
+                            metric: m,
+                            in_sample: tuned(m),
+                            out: Stat::of(means).mean,
+                            low,
+                            high,
+                        }
+                    })
+                    .collect();
+                let fresh: Vec<&GeneralisationRow> =
+                    mine.iter().copied().filter(|g| g.realisation > 0).collect();
+                let all = fresh
+                    .iter()
+                    .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
+                    .count();
+                let seeds = distinct(fresh.iter().map(|g| g.selected.map(|s| s.1)));
+                let per_seed = objectives
+                    .iter()
+                    .map(|m| {
+                        seeds
+                            .iter()
+                            .map(|s| {
+                                let v: Vec<f64> = fresh
+                                    .iter()
+                                    .filter(|g| g.selected.map(|x| x.1) == *s)
+                                    .map(|g| g.improvement_of(*m))
+                                    .collect();
+                                Stat::of(&v).mean
+                            })
+                            .collect()
+                    })
+                    .collect();
+                out.push(OutOfSample {
+                    variant: t.variant.clone(),
+                    road: road.clone(),
+                    tuned_on: t.road.clone(),
+                    realisations,
+                    metrics,
+                    all_improve: (all, fresh.len()),
+                    values: objectives
+                        .iter()
+                        .map(|m| fresh.iter().map(|g| g.improvement_of(*m)).collect())
+                        .collect(),
+                    per_realisation,
+                    per_seed,
+                    who,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The same algorithm's selected designs tuned on two road sets and validated
+/// on the same fresh realisations of one: tuned to the sample (`here`, on the
+/// road set itself) against tuned elsewhere (a stationary road set's
+/// expectation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TunedPair {
+    /// The road set validated on.
+    pub road: String,
+    /// The road set the other designs were tuned on.
+    pub elsewhere: String,
+    /// The algorithm.
+    pub algorithm: AlgorithmKind,
+    /// Seeds with a selected design: tuned here, tuned elsewhere.
+    pub seeds: (usize, usize),
+    /// Per objective: the mean out-of-sample improvement tuned here and tuned
+    /// elsewhere, the paired difference (elsewhere − here) over realisations
+    /// with its 95 % bootstrap interval, and the rank test over seeds.
+    pub metrics: Vec<TunedMetric>,
+}
+
+/// One objective of a [`TunedPair`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TunedMetric {
+    /// The objective.
+    pub metric: Metric,
+    /// Tuned to the sample: out-of-sample mean improvement, %.
+    pub here: f64,
+    /// Tuned elsewhere: the same, %.
+    pub elsewhere: f64,
+    /// Mean over realisations of (elsewhere − here), percentage points.
+    pub difference: f64,
+    /// Its 95 % bootstrap interval.
+    pub low: f64,
+    /// Its upper end.
+    pub high: f64,
+    /// Two-sided Mann–Whitney p-value of the per-seed means.
+    pub p_value: f64,
+    /// Vargha–Delaney A12 of the per-seed means: P(elsewhere > here).
+    pub a12: f64,
+}
+
+/// Every pair of out-of-sample entries of one algorithm on one road set where
+/// one was tuned on the road set and the other on another.
+pub fn tuned_pairs(study: &[OutOfSample]) -> Vec<TunedPair> {
+    let mut out = Vec::new();
+    for e in study.iter().filter(|o| o.elsewhere()) {
+        let Who::Algorithm(a) = e.who else { continue };
+        let Some(h) = study
             .iter()
-            .filter(|g| g.variant == t.variant && g.road == t.road)
-            .collect();
-        if rows.is_empty() {
+            .find(|o| !o.elsewhere() && o.road == e.road && o.who == e.who)
+        else {
+            continue;
+        };
+        if h.realisations != e.realisations {
             continue;
         }
-        let realisations = rows.iter().map(|g| g.realisation).max().unwrap_or(0) as usize;
-        let mut whos: Vec<Who> = published
-            .map(|p| Who::Design(p.name.clone()))
-            .into_iter()
-            .collect();
-        whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
-        for who in whos {
-            let mine: Vec<&&crate::results::GeneralisationRow> = rows
-                .iter()
-                .filter(|g| match (&who, g.selected) {
-                    (Who::Design(d), None) => &g.design == d,
-                    (Who::Algorithm(a), Some((b, _))) => *a == b,
-                    _ => false,
-                })
-                .collect();
-            // Per realisation, the mean over seeds of each objective's improvement.
-            let per_r = |m: Metric, r: u64| {
-                let v: Vec<f64> = mine
+        let metrics = e
+            .metrics
+            .iter()
+            .enumerate()
+            .filter_map(|(k, em)| {
+                let hk = h.metrics.iter().position(|x| x.metric == em.metric)?;
+                let diff: Vec<f64> = e.per_realisation[k]
                     .iter()
-                    .filter(|g| g.realisation == r)
-                    .map(|g| g.improvement_of(m))
+                    .zip(&h.per_realisation[hk])
+                    .map(|(x, y)| x - y)
                     .collect();
-                Stat::of(&v).mean
-            };
-            let metrics = objectives
-                .iter()
-                .map(|&m| {
-                    let means: Vec<f64> = (1..=realisations as u64).map(|r| per_r(m, r)).collect();
-                    let (low, high) = bootstrap_interval(&means);
-                    Holdout {
-                        metric: m,
-                        in_sample: per_r(m, 0),
-                        out: Stat::of(&means).mean,
-                        low,
-                        high,
-                    }
+                let (low, high) = bootstrap_interval(&diff);
+                let (ea, ha): (Vec<f64>, Vec<f64>) = (
+                    e.per_seed[k]
+                        .iter()
+                        .copied()
+                        .filter(|v| v.is_finite())
+                        .collect(),
+                    h.per_seed[hk]
+                        .iter()
+                        .copied()
+                        .filter(|v| v.is_finite())
+                        .collect(),
+                );
+                let test = crate::stats::mann_whitney(&ea, &ha);
+                Some(TunedMetric {
+                    metric: em.metric,
+                    here: h.metrics[hk].out,
+                    elsewhere: em.out,
+                    difference: Stat::of(&diff).mean,
+                    low,
+                    high,
+                    p_value: test.p,
+                    a12: crate::stats::a12(&ea, &ha),
                 })
-                .collect();
-            let fresh: Vec<&&&crate::results::GeneralisationRow> =
-                mine.iter().filter(|g| g.realisation > 0).collect();
-            let all = fresh
-                .iter()
-                .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
-                .count();
-            out.push(OutOfSample {
-                variant: t.variant.clone(),
-                road: t.road.clone(),
-                realisations,
-                metrics,
-                all_improve: (all, fresh.len()),
-                values: objectives
-                    .iter()
-                    .map(|m| fresh.iter().map(|g| g.improvement_of(*m)).collect())
-                    .collect(),
-                who,
-            });
-        }
+            })
+            .collect();
+        let finite = |o: &OutOfSample| {
+            o.per_seed
+                .first()
+                .map(|v| v.iter().filter(|x| x.is_finite()).count())
+                .unwrap_or(0)
+        };
+        out.push(TunedPair {
+            seeds: (finite(h), finite(e)),
+            road: e.road.clone(),
+            elsewhere: e.tuned_on.clone(),
+            algorithm: a,
+            metrics,
+        });
     }
     out
 }

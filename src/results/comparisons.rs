@@ -178,10 +178,12 @@ pub fn compare(
                     .collect();
                 metrics.push((improvement_column(m), values));
             }
-            // Out of sample: per seed, the mean over realisations 1 … R.
+            // Out of sample: per seed, the mean over realisations 1 … R of
+            // the road sets its designs were validated on (the one tuned on,
+            // or those `validation.on` names).
             let fresh: Vec<&GeneralisationRow> = generalisation
                 .iter()
-                .filter(|g| &g.variant == variant && &g.road == road && g.realisation > 0)
+                .filter(|g| &g.variant == variant && &g.tuned_on == road && g.realisation > 0)
                 .collect();
             if !fresh.is_empty() {
                 for &m in objs {

@@ -16,6 +16,8 @@ use super::Record;
 pub mod cols {
     /// The realisation, 0 … R.
     pub const REALISATION: &str = "realisation";
+    /// The road set the design was optimised on.
+    pub const TUNED_ON: &str = "tuned_on";
 }
 
 /// A selected design's name in this file: `<variant>/<algorithm>/seed<seed>`.
@@ -28,8 +30,12 @@ pub fn selected_name(variant: &str, algorithm: AlgorithmKind, seed: u64) -> Stri
 pub struct GeneralisationRow {
     /// The variant whose road set it is.
     pub variant: String,
-    /// The road set.
+    /// The road set validated on (realisations of it).
     pub road: String,
+    /// The road set a selected design was optimised on: `road` itself, or
+    /// another (a stationary road set, with `validation: {on: [...]}`); for
+    /// the baseline and the named designs, `road`.
+    pub tuned_on: String,
     /// `baseline`, a key of `designs:`, or a selected design's name.
     pub design: String,
     /// The algorithm and seed of a selected design; `None` for the others
@@ -63,6 +69,7 @@ impl Record for GeneralisationRow {
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);
         b.s(col::ROAD, &self.road);
+        b.s(cols::TUNED_ON, &self.tuned_on);
         b.s(col::DESIGN, &self.design);
         b.s(
             col::ALGORITHM,
@@ -85,6 +92,7 @@ impl Record for GeneralisationRow {
             c.str(col::DESIGN)?,
             c.str(col::ALGORITHM)?,
         );
+        let tuned_on = c.str(cols::TUNED_ON)?;
         let seed = c.i64(col::SEED)?;
         let realisation = c.count(cols::REALISATION)?;
         let metrics = MetricColumns::new(c)?;
@@ -98,6 +106,7 @@ impl Record for GeneralisationRow {
                 Ok(GeneralisationRow {
                     variant: variant[i].clone(),
                     road: road[i].clone(),
+                    tuned_on: tuned_on[i].clone(),
                     design: design[i].clone(),
                     selected: if algorithm[i].is_empty() {
                         None

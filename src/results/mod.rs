@@ -16,6 +16,7 @@ pub mod generations;
 pub mod key;
 pub mod manifest;
 pub mod population;
+pub mod responses;
 pub mod selected;
 pub mod shards;
 pub mod staging;
@@ -33,6 +34,7 @@ pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
 pub use manifest::{spec_hash, Manifest, RunTiming};
 pub use population::PopulationRow;
+pub use responses::{ResponseRow, SpeedClassRow};
 pub use selected::SelectedRow;
 pub use staging::Staging;
 pub use table::{Columns, Table, Values};
@@ -89,6 +91,11 @@ pub struct Results {
     pub generalisation: Vec<GeneralisationRow>,
     /// Every pair of algorithms compared (empty where one algorithm ran).
     pub comparisons: Vec<ComparisonRow>,
+    /// Gains against frequency of the baseline, the named and the selected
+    /// designs (car problems; empty otherwise).
+    pub responses: Vec<ResponseRow>,
+    /// Expected improvements over speed × ISO class (car problems).
+    pub speed_class: Vec<SpeedClassRow>,
     /// Wall time of each run.
     pub timings: Vec<RunTiming>,
 }
@@ -132,6 +139,16 @@ impl Results {
                 Vec::new()
             },
             generalisation: if listed(GeneralisationRow::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            responses: if listed(ResponseRow::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            speed_class: if listed(SpeedClassRow::FILE) {
                 read(&dir)?
             } else {
                 Vec::new()

@@ -313,6 +313,8 @@ impl Columns {
         pick: impl Fn(&'a Values) -> Option<&'a [T]>,
     ) -> Result<&'a [T]> {
         match self.table.get(name) {
+            // A file written with no rows has no columns either: every column is empty.
+            None if self.table.names().is_empty() => Ok(&[]),
             None => Err(self.error(format!(
                 "column `{name}` is missing (expected {want}); the file was not written by this version: rerun with --force"
             ))),

@@ -319,8 +319,7 @@ impl RoadSpec {
             return Err(Error::input(
                 spec_file,
                 Some(&field("stationary")),
-                "a stationary road set has expected values, not a profile: `evaluate` it; \
-                 optimising on one is not supported yet",
+                "a stationary road set has expected values, not a profile",
             ));
         }
         if !(self.step.is_finite() && self.step > 0.0) {

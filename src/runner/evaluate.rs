@@ -6,8 +6,7 @@ use serde::Serialize;
 
 use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
-use crate::model::stationary::expected;
-use crate::model::{Limits, Metrics, Simulator};
+use crate::model::{Limits, Metrics};
 use crate::spec::{Experiment, ProblemKind};
 
 /// One line of `evaluate --json`, in CONTRACT.md's field order, plus extras.
@@ -67,57 +66,13 @@ pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
             .map(|d| (d.name, d.suspension)),
     );
     // Sampled road sets are simulated; stationary ones have expected values.
-    let sampled = crate::spec::Variant {
-        name: "base".into(),
-        spec: crate::spec::Spec {
-            roads: v
-                .spec
-                .roads
-                .iter()
-                .filter(|r| r.stationary.is_none())
-                .cloned()
-                .collect(),
-            ..v.spec.clone()
-        },
-    };
     let mut cache = RoadCache::default();
-    let mut simulated: Vec<Vec<EvalLine>> = Vec::new();
-    for inputs in cache.inputs(exp, &sampled)? {
-        let p = car_problem(exp, &sampled, inputs.clone())?;
-        let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, true);
-        let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
-        simulated.push(
-            designs
-                .iter()
-                .zip(sim.evaluate(&suspensions))
-                .map(|((name, _), m)| line(&inputs.name, name, &m, &v.spec.constraints))
-                .collect(),
-        );
-    }
-    let mut simulated = simulated.into_iter();
+    let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
     let mut out = Vec::new();
-    for (i, r) in v.spec.roads.iter().enumerate() {
-        match &r.stationary {
-            None => out.extend(simulated.next().expect("one per sampled road set")),
-            Some(st) => {
-                let road = st.road(&exp.path, i)?;
-                for (name, d) in &designs {
-                    let e = expected(&v.spec.vehicle, d, &road);
-                    let m = Metrics {
-                        j1: e.j1,
-                        j2: e.j2,
-                        j3: e.j3,
-                        rms_suspension_travel: e.rms_suspension_travel,
-                        wk_accel: e.wk_accel,
-                        max_suspension_travel: st.peak_factor
-                            * e.sigma_travel.iter().copied().fold(0.0, f64::max),
-                        max_roll: st.peak_factor * e.sigma_roll,
-                        max_pitch: st.peak_factor * e.sigma_pitch,
-                        finite: [e.j1, e.j2, e.j3].iter().all(|x| x.is_finite()),
-                    };
-                    out.push(line(&r.name, name, &m, &v.spec.constraints));
-                }
-            }
+    for road in cache.excitations(exp, v)? {
+        let p = car_problem(exp, v, road)?;
+        for ((name, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
+            out.push(line(p.road.name(), name, &m, &v.spec.constraints));
         }
     }
     Ok(out)

@@ -17,8 +17,9 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::error::{Error, Result};
+use crate::model::stationary::Prepared;
 use crate::optim::{self, Control, GenerationStats, Problem, RunResult};
-use crate::problems::{Benchmark, FullCar};
+use crate::problems::{Benchmark, Excitation, FullCar};
 use crate::results::manifest::{MANIFEST, TIMINGS};
 use crate::results::{self, shards, spec_hash, Manifest, RunGroup, RunKey, RunTiming, Staging};
 use crate::road::WheelInputs;
@@ -90,30 +91,57 @@ impl Problems {
 
     fn road_names(&self) -> Vec<String> {
         match self {
-            Problems::Car(v) => v.iter().map(|p| p.inputs.name.clone()).collect(),
+            Problems::Car(v) => v.iter().map(|p| p.road.name().to_string()).collect(),
             Problems::Bench(_) => vec!["none".into()],
         }
     }
 }
 
-/// Wheel inputs of every road set of a spec, built once per distinct road,
-/// vehicle and time grid and shared between variants.
+/// What every road set of a spec drives the car with (wheel inputs, or a
+/// stationary road's quadrature), built once per distinct road, vehicle and
+/// time grid and shared between variants.
 #[derive(Default)]
 pub struct RoadCache {
-    map: HashMap<String, Arc<WheelInputs>>,
+    map: HashMap<String, Excitation>,
 }
 
 impl RoadCache {
-    /// The wheel inputs of each of the variant's road sets.
+    /// The wheel inputs of each of the variant's road sets; a stationary road
+    /// set is an error naming it (it has no profile).
     pub fn inputs(&mut self, exp: &Experiment, v: &Variant) -> Result<Vec<Arc<WheelInputs>>> {
+        self.excitations(exp, v)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, e)| match e {
+                Excitation::Sampled(w) => Ok(w),
+                Excitation::Stationary(_) => Err(Error::input(
+                    &exp.path,
+                    Some(&format!("roads[{i}].stationary")),
+                    "a stationary road set has expected values, not wheel inputs",
+                )),
+            })
+            .collect()
+    }
+
+    /// What each of the variant's road sets drives the car with.
+    pub fn excitations(&mut self, exp: &Experiment, v: &Variant) -> Result<Vec<Excitation>> {
         let s = &v.spec;
         let mut out = Vec::new();
         for (i, r) in s.roads.iter().enumerate() {
-            let key =
-                serde_json::to_string(&(r, s.vehicle.speed, s.vehicle.wheelbase(), s.simulation))
-                    .expect("serialisable");
+            let key = serde_json::to_string(&(r, s.vehicle, s.simulation)).expect("serialisable");
             if let Some(w) = self.map.get(&key) {
                 out.push(w.clone());
+                continue;
+            }
+            if let Some(st) = &r.stationary {
+                let e = Excitation::Stationary(Arc::new(Prepared::new(
+                    &r.name,
+                    st.road(&exp.path, i)?,
+                    st.peak_factor,
+                    &s.vehicle,
+                )));
+                self.map.insert(key, e.clone());
+                out.push(e);
                 continue;
             }
             let profile = r.profile(&exp.base_dir(), &exp.path, i)?;
@@ -131,20 +159,21 @@ impl RoadCache {
                 s.simulation.steps(),
                 &source,
             )?);
-            self.map.insert(key, w.clone());
-            out.push(w);
+            let e = Excitation::Sampled(w);
+            self.map.insert(key, e.clone());
+            out.push(e);
         }
         Ok(out)
     }
 }
 
 /// The full-car problem of a variant on one road set.
-pub fn car_problem(exp: &Experiment, v: &Variant, inputs: Arc<WheelInputs>) -> Result<FullCar> {
+pub fn car_problem(exp: &Experiment, v: &Variant, road: Excitation) -> Result<FullCar> {
     let s = &v.spec;
     Ok(FullCar::new(
         s.vehicle,
         s.simulation.dt,
-        inputs,
+        road,
         s.grouping,
         (s.bounds.stiffness, s.bounds.damping),
         s.objectives.clone(),
@@ -159,7 +188,7 @@ fn build_problems(exp: &Experiment, cache: &mut RoadCache) -> Result<Vec<Problem
         .iter()
         .map(|v| match v.spec.problem {
             ProblemKind::FullCar => {
-                let inputs = cache.inputs(exp, v)?;
+                let inputs = cache.excitations(exp, v)?;
                 Ok(Problems::Car(
                     inputs
                         .into_iter()
@@ -390,6 +419,10 @@ fn write_results(
     {
         files.push(results::write(dir, &rows.timeseries()?)?);
         files.push(results::write(dir, &rows.designs()?)?);
+        if exp.variants[0].spec.problem == ProblemKind::FullCar {
+            files.push(results::write(dir, &rows.responses()?)?);
+            files.push(results::write(dir, &rows.speed_class()?)?);
+        }
     }
     if !generalisation.is_empty() {
         files.push(results::write(dir, &generalisation)?);

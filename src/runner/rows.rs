@@ -6,16 +6,20 @@ use rayon::prelude::*;
 
 use super::{Job, Problems};
 use crate::error::Result;
-use crate::model::{Metric, Metrics, Simulator, Suspension};
+use crate::model::stationary::{expected_with, gains, Quadrature, StationaryRoad};
+use crate::model::{Metric, Metrics, Simulator, Suspension, Vehicle};
 use crate::optim::select::{improvement, select};
 use crate::optim::RunResult;
 use crate::results::generalisation::selected_name;
 use crate::results::timeseries::selected_label;
 use crate::results::{
-    DesignRow, FrontRow, GeneralisationRow, GenerationRow, PopulationRow, Scores, SelectedRow,
-    TraceRecord,
+    DesignRow, FrontRow, GeneralisationRow, GenerationRow, PopulationRow, ResponseRow, Scores,
+    SelectedRow, SpeedClassRow, TraceRecord,
 };
-use crate::road::WheelInputs;
+use crate::road::iso8608;
+use std::sync::Arc;
+
+use crate::road::{RoadSpec, WheelInputs};
 use crate::spec::Experiment;
 
 /// The finished runs of an experiment, in plan order, with what they ran on.
@@ -39,13 +43,7 @@ impl Rows<'_> {
                 let p = &v[j.road];
                 let designs: Vec<Suspension> =
                     xs.iter().map(|x| p.grouping.suspension(x)).collect();
-                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
-                Some(
-                    designs
-                        .par_chunks(crate::model::LANES)
-                        .flat_map_iter(|c| sim.evaluate(c))
-                        .collect(),
-                )
+                Some(p.all_metrics(&designs))
             }
             Problems::Bench(_) => None,
         }
@@ -162,8 +160,7 @@ impl Rows<'_> {
             let (scores, improvement_values) = match &self.problems[j.variant] {
                 Problems::Car(v) => {
                     let p = &v[j.road];
-                    let base = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true)
-                        .evaluate(&[spec.baseline_design(&self.exp.path)?])[0];
+                    let base = p.all_metrics(&[spec.baseline_design(&self.exp.path)?])[0];
                     let m = if feasible {
                         self.car_metrics(j, std::slice::from_ref(&x))
                             .map(|m| m[0])
@@ -189,6 +186,153 @@ impl Rows<'_> {
         Ok(rows)
     }
 
+    /// Per algorithm of variant `vi`, the selected design of the median seed on
+    /// its road set `ri` (by the balanced score), labelled `<variant>/<algorithm>`.
+    fn median_picks(
+        &self,
+        vi: usize,
+        ri: usize,
+        choices: &[Option<usize>],
+    ) -> Vec<(String, Suspension)> {
+        let v = &self.exp.variants[vi];
+        let Problems::Car(ps) = &self.problems[vi] else {
+            return Vec::new();
+        };
+        let p = &ps[ri];
+        let mut out = Vec::new();
+        for (ai, alg) in v.spec.algorithms.iter().enumerate() {
+            let mut picks: Vec<(f64, Vec<f64>)> = Vec::new();
+            for (k, j) in self.jobs.iter().enumerate() {
+                if j.variant == vi && j.algorithm == ai && j.road == ri {
+                    if let Some(c) = choices[k] {
+                        let f = &self.outputs[k].0.selectable[c].eval.objectives;
+                        let score = f
+                            .iter()
+                            .zip(&p.baseline)
+                            .map(|(v, b)| improvement(*b, *v))
+                            .fold(f64::INFINITY, f64::min);
+                        picks.push((score, self.outputs[k].0.selectable[c].x.clone()));
+                    }
+                }
+            }
+            picks.sort_by(|a, b| a.0.total_cmp(&b.0));
+            if let Some((_, x)) = picks.get(picks.len().saturating_sub(1) / 2) {
+                out.push((
+                    selected_label(&v.name, alg.kind()),
+                    p.grouping.suspension(x),
+                ));
+            }
+        }
+        out
+    }
+
+    /// The designs the model-only files describe: the baseline, the named
+    /// designs, and the median seed's selected design of every algorithm of
+    /// the main variant on the report's road set and of every variant
+    /// optimised on a stationary road set.
+    fn model_designs(&self) -> Result<Vec<(String, Suspension)>> {
+        let main = &self.exp.variants[0].spec;
+        let mut designs = vec![(
+            "baseline".to_string(),
+            main.baseline_design(&self.exp.path)?,
+        )];
+        for d in main.named_designs(&self.exp.path)? {
+            designs.push((d.name, d.suspension));
+        }
+        let choices = self.choices();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let ri = if vi == 0 {
+                main.report
+                    .road
+                    .as_ref()
+                    .and_then(|r| v.spec.roads.iter().position(|x| &x.name == r))
+                    .unwrap_or(0)
+            } else {
+                match v.spec.roads.iter().position(|r| r.stationary.is_some()) {
+                    Some(ri) => ri,
+                    None => continue,
+                }
+            };
+            designs.extend(self.median_picks(vi, ri, &choices));
+        }
+        Ok(designs)
+    }
+
+    /// `frequency_response.parquet`: every model design's gains on 241
+    /// log-spaced frequencies from 0.5 to 30 Hz, for the main variant's vehicle.
+    pub fn responses(&self) -> Result<Vec<ResponseRow>> {
+        let vehicle = self.exp.variants[0].spec.vehicle;
+        let n = 240;
+        let freqs: Vec<f64> = (0..=n)
+            .map(|k| 0.5 * 60f64.powf(k as f64 / n as f64))
+            .collect();
+        let mut out = Vec::new();
+        for (name, d) in self.model_designs()? {
+            for &f in &freqs {
+                out.push(ResponseRow {
+                    design: name.clone(),
+                    frequency: f,
+                    gains: gains(&vehicle, &d, f),
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// `speed_class.parquet`: every model design but the baseline on
+    /// stationary ISO classes A–E at 5, 7.5, … 35 m/s, against the baseline on
+    /// the same road; band, waviness and peak factor those of the spec's first
+    /// stationary road set (the defaults without one), limits the main
+    /// variant's.
+    pub fn speed_class(&self) -> Result<Vec<SpeedClassRow>> {
+        let main = &self.exp.variants[0].spec;
+        let st = self.exp.spec.roads.iter().find_map(|r| r.stationary);
+        let (band, waviness, peak) = match &st {
+            Some(s) => (s.band, s.waviness, s.peak_factor),
+            None => ([iso8608::N_LOW, iso8608::N_HIGH], 2.0, 3.0),
+        };
+        let designs = self.model_designs()?;
+        let speeds: Vec<f64> = (0..=12).map(|k| 5.0 + 2.5 * k as f64).collect();
+        let per_speed: Vec<Vec<SpeedClassRow>> = speeds
+            .par_iter()
+            .map(|&speed| {
+                let vehicle = Vehicle {
+                    speed,
+                    ..main.vehicle
+                };
+                let mut rows = Vec::new();
+                for class in ['A', 'B', 'C', 'D', 'E'] {
+                    let road = StationaryRoad {
+                        gd0: iso8608::class_gd0(class).expect("a class"),
+                        band,
+                        waviness,
+                    };
+                    let quad = Quadrature::new(&vehicle, &road);
+                    let m = |d: &Suspension| expected_with(&quad, &vehicle, d).metrics(peak);
+                    let base = m(&designs[0].1);
+                    let j = |x: &Metrics| [x.j1, x.j2, x.j3];
+                    for (name, d) in &designs[1..] {
+                        let e = m(d);
+                        rows.push(SpeedClassRow {
+                            design: name.clone(),
+                            speed,
+                            class,
+                            baseline: j(&base),
+                            values: j(&e),
+                            improvement: std::array::from_fn(|k| {
+                                improvement(j(&base)[k], j(&e)[k])
+                            }),
+                            feasible: main.constraints.feasible(&e),
+                            baseline_feasible: main.constraints.feasible(&base),
+                        });
+                    }
+                }
+                rows
+            })
+            .collect();
+        Ok(per_speed.into_iter().flatten().collect())
+    }
+
     /// `timeseries.parquet`: for each road set, the baseline, the named designs
     /// and, per variant and algorithm, the selected design of the median seed
     /// (by the balanced score).
@@ -201,43 +345,25 @@ impl Rows<'_> {
                 continue;
             };
             for (ri, p) in ps.iter().enumerate() {
+                // A stationary road set has expected values, no time history.
+                let Some(inputs) = p.road.sampled() else {
+                    continue;
+                };
                 let mut designs: Vec<(String, Suspension)> =
                     vec![("baseline".into(), v.spec.baseline_design(&self.exp.path)?)];
                 for d in v.spec.named_designs(&self.exp.path)? {
                     designs.push((d.name, d.suspension));
                 }
-                for (ai, alg) in v.spec.algorithms.iter().enumerate() {
-                    let mut picks: Vec<(f64, Vec<f64>)> = Vec::new();
-                    for (k, j) in self.jobs.iter().enumerate() {
-                        if j.variant == vi && j.algorithm == ai && j.road == ri {
-                            if let Some(c) = choices[k] {
-                                let f = &self.outputs[k].0.selectable[c].eval.objectives;
-                                let score = f
-                                    .iter()
-                                    .zip(&p.baseline)
-                                    .map(|(v, b)| improvement(*b, *v))
-                                    .fold(f64::INFINITY, f64::min);
-                                picks.push((score, self.outputs[k].0.selectable[c].x.clone()));
-                            }
-                        }
-                    }
-                    picks.sort_by(|a, b| a.0.total_cmp(&b.0));
-                    if let Some((_, x)) = picks.get(picks.len().saturating_sub(1) / 2) {
-                        designs.push((
-                            selected_label(&v.name, alg.kind()),
-                            p.grouping.suspension(x),
-                        ));
-                    }
-                }
-                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, false);
+                designs.extend(self.median_picks(vi, ri, &choices));
+                let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, false);
                 for (label, d) in designs {
-                    if !traced.insert((p.inputs.name.clone(), label.clone())) {
+                    if !traced.insert((inputs.name.clone(), label.clone())) {
                         continue;
                     }
                     let (_, trace) = sim.trace(&d);
                     rows.push(TraceRecord {
                         variant: v.name.clone(),
-                        road: p.inputs.name.clone(),
+                        road: inputs.name.clone(),
                         design: label,
                         trace,
                     });
@@ -266,12 +392,11 @@ impl Rows<'_> {
                     .map(|d| (d.name, d.suspension)),
             );
             for p in ps {
-                let sim = Simulator::new(p.vehicle, p.dt, &p.inputs.u, true);
                 let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
-                for ((name, d), m) in designs.iter().zip(sim.evaluate(&suspensions)) {
+                for ((name, d), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
                     rows.push(DesignRow {
                         variant: v.name.clone(),
-                        road: p.inputs.name.clone(),
+                        road: p.road.name().to_string(),
                         design: name.clone(),
                         suspension: *d,
                         feasible: p.limits.feasible(&m),
@@ -308,13 +433,15 @@ impl Rows<'_> {
 
     /// `generalisation.parquet`: for each variant with `validation:`, the
     /// baseline, the named designs and every run's selected design on
-    /// realisations 0 … R of each of its road sets (only 0 for a road set with
-    /// nothing random), simulated exactly as `evaluate` simulates.
+    /// realisations 0 … R of each road set validated on (only 0 for a road set
+    /// with nothing random), simulated exactly as `evaluate` simulates. The
+    /// road sets validated on are those optimised on (stationary ones
+    /// skipped), or the spec's road sets `validation.on` names.
     pub fn generalisation(&self) -> Result<Vec<GeneralisationRow>> {
         let choices = self.choices();
         let mut out = Vec::new();
         for (vi, v) in self.exp.variants.iter().enumerate() {
-            let (Some(val), Problems::Car(ps)) = (v.spec.validation, &self.problems[vi]) else {
+            let (Some(val), Problems::Car(ps)) = (&v.spec.validation, &self.problems[vi]) else {
                 continue;
             };
             let mut named = vec![(
@@ -325,49 +452,100 @@ impl Rows<'_> {
             for d in v.spec.named_designs(&self.exp.path)? {
                 named.push((d.name, None, d.suspension));
             }
+            // Road sets validated on, each with its index in the spec that
+            // declares it (for errors), the inputs of realisation 0 when they
+            // are at hand, and the designs: (name, selected, tuned on, suspension).
+            type Entry = (
+                String,
+                Option<(crate::algorithms::AlgorithmKind, u64)>,
+                String,
+                Suspension,
+            );
+            type Target = (RoadSpec, usize, Option<Arc<WheelInputs>>, Vec<Entry>);
+            let mut targets: Vec<Target> = Vec::new();
             for (ri, p) in ps.iter().enumerate() {
-                let mut designs = named.clone();
-                for (k, j) in self.jobs.iter().enumerate() {
-                    if j.variant == vi && j.road == ri {
-                        if let Some(c) = choices[k] {
-                            let g = &j.key.group;
-                            designs.push((
-                                selected_name(&g.variant, g.algorithm, j.key.seed),
-                                Some((g.algorithm, j.key.seed)),
-                                p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
-                            ));
+                let tuned_on = p.road.name().to_string();
+                let on: Vec<(RoadSpec, usize, Option<Arc<WheelInputs>>)> = if val.on.is_empty() {
+                    p.road
+                        .sampled()
+                        .map(|w| (v.spec.roads[ri].clone(), ri, Some(w.clone())))
+                        .into_iter()
+                        .collect()
+                } else {
+                    val.on
+                        .iter()
+                        .map(|n| {
+                            let (bi, r) = self
+                                .exp
+                                .spec
+                                .roads
+                                .iter()
+                                .enumerate()
+                                .find(|(_, r)| &r.name == n)
+                                .expect("validated on load");
+                            (r.clone(), bi, None)
+                        })
+                        .collect()
+                };
+                for (road, index, r0) in on {
+                    let at = match targets.iter().position(|t| t.0.name == road.name) {
+                        Some(k) => k,
+                        None => {
+                            let designs = named
+                                .iter()
+                                .map(|(n, s, d)| (n.clone(), *s, road.name.clone(), *d))
+                                .collect();
+                            targets.push((road, index, r0, designs));
+                            targets.len() - 1
+                        }
+                    };
+                    for (k, j) in self.jobs.iter().enumerate() {
+                        if j.variant == vi && j.road == ri {
+                            if let Some(c) = choices[k] {
+                                let g = &j.key.group;
+                                targets[at].3.push((
+                                    selected_name(&g.variant, g.algorithm, j.key.seed),
+                                    Some((g.algorithm, j.key.seed)),
+                                    tuned_on.clone(),
+                                    p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+                                ));
+                            }
                         }
                     }
                 }
-                let road = &v.spec.roads[ri];
+            }
+            let (vehicle, dt) = (v.spec.vehicle, v.spec.simulation.dt);
+            let limits = v.spec.constraints;
+            for (road, index, r0, designs) in targets {
                 let last = if road.is_random() {
                     val.realisations
                 } else {
                     0
                 };
-                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.2).collect();
+                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.3).collect();
                 let per_realisation: Vec<Result<Vec<GeneralisationRow>>> = (0..=last)
                     .into_par_iter()
                     .map(|r| {
-                        let inputs = if r == 0 {
-                            p.inputs.clone()
-                        } else {
-                            let profile = road.realisation(r).profile(
-                                &self.exp.base_dir(),
-                                &self.exp.path,
-                                ri,
-                            )?;
-                            std::sync::Arc::new(WheelInputs::new(
-                                &road.name,
-                                &profile,
-                                v.spec.vehicle.speed,
-                                v.spec.vehicle.wheelbase(),
-                                v.spec.simulation.dt,
-                                v.spec.simulation.steps(),
-                                &self.exp.path,
-                            )?)
+                        let inputs = match (&r0, r) {
+                            (Some(w), 0) => w.clone(),
+                            _ => {
+                                let profile = road.realisation(r).profile(
+                                    &self.exp.base_dir(),
+                                    &self.exp.path,
+                                    index,
+                                )?;
+                                Arc::new(WheelInputs::new(
+                                    &road.name,
+                                    &profile,
+                                    vehicle.speed,
+                                    vehicle.wheelbase(),
+                                    dt,
+                                    v.spec.simulation.steps(),
+                                    &self.exp.path,
+                                )?)
+                            }
                         };
-                        let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, true);
+                        let sim = Simulator::new(vehicle, dt, &inputs.u, true);
                         let metrics: Vec<Metrics> = suspensions
                             .chunks(crate::model::LANES)
                             .flat_map(|c| sim.evaluate(c))
@@ -376,14 +554,15 @@ impl Rows<'_> {
                         Ok(designs
                             .iter()
                             .zip(&metrics)
-                            .map(|((name, selected, _), m)| GeneralisationRow {
+                            .map(|((name, selected, tuned_on, _), m)| GeneralisationRow {
                                 variant: v.name.clone(),
                                 road: road.name.clone(),
+                                tuned_on: tuned_on.clone(),
                                 design: name.clone(),
                                 selected: *selected,
                                 realisation: r,
                                 metrics: *m,
-                                feasible: p.limits.feasible(m),
+                                feasible: limits.feasible(m),
                                 improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
                             })
                             .collect())

@@ -113,12 +113,17 @@ pub struct PaperTable {
 }
 
 /// The `validation:` block.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Validation {
     /// Realisations r = 1 … R of each road set, each random segment re-seeded
     /// with its seed + r.
     pub realisations: u64,
+    /// Road sets of the spec (by name) to validate on instead of the ones
+    /// optimised on: how a design tuned to a stationary road set meets
+    /// sampled ones. Empty: each road set optimised on (stationary ones skipped).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub on: Vec<String>,
 }
 
 /// The `slurm:` block: `sbatch` settings of the job array (flags of `slurm`
@@ -391,6 +396,40 @@ impl Experiment {
                     other => other,
                 })?;
                 variants.push(Variant { name, spec: vspec });
+            }
+        }
+        for v in &variants {
+            let Some(val) = &v.spec.validation else {
+                continue;
+            };
+            let field = if spec.variants.is_empty() {
+                "validation.on".to_string()
+            } else {
+                format!("variants.{} → validation.on", v.name)
+            };
+            for name in &val.on {
+                match spec.roads.iter().find(|r| &r.name == name) {
+                    None => {
+                        let names: Vec<&str> = spec.roads.iter().map(|r| r.name.as_str()).collect();
+                        return Err(sources.error(
+                            &field,
+                            format!(
+                                "`{name}` is not a road set of the spec; expected one of {}",
+                                names.join(", ")
+                            ),
+                        ));
+                    }
+                    Some(r) if r.stationary.is_some() => {
+                        return Err(sources.error(
+                            &field,
+                            format!(
+                                "`{name}` is stationary: it has no realisations to validate on; \
+                                 expected a sampled road set"
+                            ),
+                        ))
+                    }
+                    Some(_) => {}
+                }
             }
         }
         Ok(Experiment {
