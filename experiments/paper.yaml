@@ -38,6 +38,11 @@ roads:
   # Peaks for the limits: 3 standard deviations.
   - name: d_expected
     stationary: {class: D}
+  # The same class sampled, 240 m, no bump: a road set to validate on, where
+  # the expectation is the whole truth (paper_road adds a bump it knows nothing of).
+  - name: d_random
+    segments:
+      - iso8608: {class: D, length: 240, seed: 1}
 grouping: front_rear
 bounds: {stiffness: [20000, 60000], damping: [1000, 5000]}
 objectives: [J1, J2, J3]
@@ -65,8 +70,9 @@ validation: {realisations: 30}
 # Road sets and algorithms named in a variant are the ones defined above, with
 # their budgets, so a spec that extends this one changes the budget in one place.
 variants:
-  front_rear:                           # the paper's study
-    roads: [paper_road]
+  front_rear:                           # the paper's study, its designs validated
+    roads: [paper_road]                 # on its own road and on d_random
+    validation: {on: [paper_road, d_random]}
   other_roads:                          # the same on other road sets
     roads: [iso_c, long_wave]
     algorithms: [nsga2]
@@ -80,4 +86,4 @@ variants:
     algorithms: [nsga2]
   expectation:                          # tuned to class D's expected values, then
     roads: [d_expected]                 # validated on the same fresh realisations
-    validation: {on: [paper_road]}      # of paper_road as front_rear's designs
+    validation: {on: [paper_road, d_random]}  # as front_rear's designs

@@ -806,6 +806,23 @@ pub fn output_psd(
     Ok(Some(fig))
 }
 
+/// The design the speed × class map shows (the main variant's first
+/// algorithm's selected design, median seed) and its rows, if any.
+pub fn speed_class_rows<'a>(
+    exp: &crate::spec::Experiment,
+    res: &'a Results,
+) -> Option<(String, Vec<&'a crate::results::SpeedClassRow>)> {
+    let main = exp.variants.first()?;
+    let alg = main.spec.algorithms.first()?;
+    let design = selected_label(&main.name, alg.kind());
+    let rows: Vec<_> = res
+        .speed_class
+        .iter()
+        .filter(|r| r.design == design)
+        .collect();
+    (!rows.is_empty()).then_some((design, rows))
+}
+
 /// Heat maps of the main variant's first algorithm's selected design's
 /// expected J1–J3 improvement over speed × class (`speed_class.parquet`).
 pub fn speed_class(
@@ -814,19 +831,9 @@ pub fn speed_class(
     study: &Study,
     dir: &Path,
 ) -> Result<Option<(Figure, String)>> {
-    let main = &exp.variants[0];
-    let Some(alg) = main.spec.algorithms.first() else {
+    let Some((design, rows)) = speed_class_rows(exp, res) else {
         return Ok(None);
     };
-    let design = selected_label(&main.name, alg.kind());
-    let rows: Vec<_> = res
-        .speed_class
-        .iter()
-        .filter(|r| r.design == design)
-        .collect();
-    if rows.is_empty() {
-        return Ok(None);
-    }
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.speed).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
@@ -834,6 +841,24 @@ pub fn speed_class(
     classes.sort();
     classes.dedup();
     let cell = |c: char, v: f64| rows.iter().find(|r| r.class == c && r.speed == v);
+    // A value per (class, speed) cell, rows bottom to top, `missing` where a
+    // cell has no row.
+    fn grid_of<T: Copy>(
+        classes: &[char],
+        speeds: &[f64],
+        value: &dyn Fn(char, f64) -> Option<T>,
+        missing: T,
+    ) -> Vec<Vec<T>> {
+        classes
+            .iter()
+            .map(|c| {
+                speeds
+                    .iter()
+                    .map(|v| value(*c, *v).unwrap_or(missing))
+                    .collect()
+            })
+            .collect()
+    }
     let panels: Vec<plot::HeatPanel> = ["J1", "J2", "J3"]
         .iter()
         .enumerate()
@@ -843,24 +868,18 @@ pub fn speed_class(
             y_label: "ISO class".into(),
             columns: speeds.iter().map(|v| format!("{v}")).collect(),
             rows: classes.iter().map(|c| c.to_string()).collect(),
-            values: classes
-                .iter()
-                .map(|c| {
-                    speeds
-                        .iter()
-                        .map(|v| cell(*c, *v).map(|r| r.improvement[k]).unwrap_or(f64::NAN))
-                        .collect()
-                })
-                .collect(),
-            marked: classes
-                .iter()
-                .map(|c| {
-                    speeds
-                        .iter()
-                        .map(|v| cell(*c, *v).is_some_and(|r| !r.feasible))
-                        .collect()
-                })
-                .collect(),
+            values: grid_of(
+                &classes,
+                &speeds,
+                &|c, v| cell(c, v).map(|r| r.improvement[k]),
+                f64::NAN,
+            ),
+            marked: grid_of(
+                &classes,
+                &speeds,
+                &|c, v| cell(c, v).map(|r| !r.feasible),
+                false,
+            ),
         })
         .collect();
     let (legend, _) = model_look(exp, study, &design);

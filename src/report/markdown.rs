@@ -180,6 +180,20 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
             .iter()
             .filter(|o| o.tuned_on == t.road && o.variant == t.variant)
             .collect();
+        // Validated on the road set itself where it was; else on the first
+        // road set validated on.
+        let own = held.iter().any(|o| o.road == t.road);
+        let first_road = held.first().map(|o| o.road.clone());
+        let held: Vec<&OutOfSample> = held
+            .into_iter()
+            .filter(|o| {
+                if own {
+                    o.road == t.road
+                } else {
+                    Some(&o.road) == first_road.as_ref()
+                }
+            })
+            .collect();
         if let Some(first) = held.first() {
             let _ = write!(
                 out,
@@ -323,19 +337,10 @@ fn frequency_section(exp: &Experiment, res: &Results, figures: &Figures, out: &m
         let _ = writeln!(out, "{}\n", f.embed());
     }
     // The speed × class map.
-    let main = &exp.variants[0];
-    let Some(alg) = main.spec.algorithms.first() else {
+    let Some((design, rows)) = super::figures::speed_class_rows(exp, res) else {
         return;
     };
-    let design = crate::results::timeseries::selected_label(&main.name, alg.kind());
-    let rows: Vec<_> = res
-        .speed_class
-        .iter()
-        .filter(|r| r.design == design)
-        .collect();
-    if rows.is_empty() {
-        return;
-    }
+    let alg = &exp.variants[0].spec.algorithms[0];
     let _ = writeln!(out, "### Over speed and road class\n");
     // Spread of each improvement across the classes at one speed.
     let mut spread = 0.0f64;
@@ -641,28 +646,24 @@ fn tuned_table(study: &Study, out: &mut String) {
     let _ = writeln!(out, "### Tuned to the expectation or to the sample\n");
     let _ = writeln!(
         out,
-        "The same algorithm, budget and seeds, once optimised on the sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of the sampled one. Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed). Called better only where the interval excludes 0 (the road's noise) and p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\".\n",
+        "The same algorithm, budget and seeds, once optimised on a sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of a sampled road set (`validation.on`). Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed). Called better only where the interval excludes 0 (the road's noise) and p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\".\n",
         study.tuned[0].seeds.0.min(study.tuned[0].seeds.1),
         p_value(crate::stats::smallest_p(study.tuned[0].seeds.0, study.tuned[0].seeds.1))
     );
-    let _ = writeln!(out, "| road | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | A12 | reading |");
-    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(out, "| validated on | tuned to the sample of | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | A12 | reading |");
+    let _ = writeln!(out, "|---|---|---|---|---|---:|---:|---:|---:|---:|---|");
     for t in &study.tuned {
         for m in &t.metrics {
-            // Both noises must agree: the road's (the interval over
-            // realisations) and the optimiser's (the rank test over seeds).
-            let decided = m.p_value < 0.05;
-            let reading = if m.low > 0.0 && decided {
-                "expectation better"
-            } else if m.high < 0.0 && decided {
-                "sample better"
-            } else {
-                "cannot tell"
+            let reading = match m.expectation_better() {
+                Some(true) => "expectation better",
+                Some(false) => "sample better",
+                None => "cannot tell",
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {:.2} | {reading} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {:.2} | {reading} |",
                 t.road,
+                t.sample,
                 t.elsewhere,
                 t.algorithm.label(),
                 m.metric.name(),
@@ -851,6 +852,54 @@ fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut String) {
                 o.all_improve.1
             );
         }
+    }
+    for t in &study.tuned {
+        let parts: Vec<String> = t
+            .metrics
+            .iter()
+            .map(|m| {
+                format!(
+                    "{} {} against {} ({})",
+                    m.metric.name(),
+                    pct(m.elsewhere),
+                    pct(m.here),
+                    match m.expectation_better() {
+                        Some(true) => "expectation better",
+                        Some(false) => "sample better",
+                        None => "cannot tell",
+                    }
+                )
+            })
+            .collect();
+        let better = t
+            .metrics
+            .iter()
+            .filter(|m| m.expectation_better() == Some(true))
+            .count();
+        let worse = t
+            .metrics
+            .iter()
+            .filter(|m| m.expectation_better() == Some(false))
+            .count();
+        let verdict = match (better, worse) {
+            (0, 0) => format!(
+                "the two cannot be told apart with {} seeds each",
+                t.seeds.0.min(t.seeds.1)
+            ),
+            (_, 0) => "the designs tuned to the expectation hold better".to_string(),
+            (0, _) => "the designs tuned to the sample hold better".to_string(),
+            _ => "each is better on a different index: another trade-off, not a better design"
+                .to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}; {verdict}.",
+            t.road,
+            t.algorithm.label(),
+            t.elsewhere,
+            t.sample,
+            parts.join(", ")
+        );
     }
     let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
     let _ = writeln!(out, "\n### How the paper's ambiguities were resolved\n");

@@ -89,9 +89,6 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         if let Some(f) = figures::pareto(res, study, &t.variant, &t.road, dir)? {
             figs.others.push(f);
         }
-        if let Some(f) = figures::out_of_sample(study, &t.road, dir)? {
-            figs.others.push(f);
-        }
         figs.others.push(figures::convergence(
             res,
             &t.variant,
@@ -99,6 +96,18 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             Figure::Convergence(t.road.clone()),
             dir,
         )?);
+    }
+    // Out of sample: one figure per road set validated on.
+    let mut validated: Vec<&str> = Vec::new();
+    for o in &study.out_of_sample {
+        if !validated.contains(&o.road.as_str()) {
+            validated.push(&o.road);
+        }
+    }
+    for road in validated {
+        if let Some(f) = figures::out_of_sample(study, road, dir)? {
+            figs.others.push(f);
+        }
     }
     if let Some(f) = figures::frequency_response(exp, res, study, dir)? {
         figs.model.push(f);

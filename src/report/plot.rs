@@ -210,29 +210,7 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<()> {
             .copied()
             .filter(|q| in_x(q.0) && q.1.is_finite())
             .collect();
-        // One element per segment: plotters fills a wide polyline as one polygon
-        // around the whole path, and where a jagged signal makes that polygon
-        // cross itself the overlaps are left unfilled (a hollow, doubled line).
-        // A single segment's outline is a convex quad and fills solid; a dot of
-        // the line's width at each vertex rounds the joints.
-        let w = style.stroke_width as i32;
-        chart
-            .draw_series(
-                pts.windows(2)
-                    .map(|s| PathElement::new(vec![s[0], s[1]], style)),
-            )
-            .map_err(err(path))?
-            .label(l.label.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
-        if w > 2 {
-            let joint = ShapeStyle {
-                filled: true,
-                ..style
-            };
-            chart
-                .draw_series(pts.iter().map(|p| Circle::new(*p, w / 2, joint)))
-                .map_err(err(path))?;
-        }
+        draw_segments(&mut chart, &pts, style, &l.label, path)?;
     }
     if p.lines.iter().any(|l| !l.label.is_empty()) {
         chart
@@ -244,6 +222,47 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<()> {
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
             .draw()
+            .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// Draws a line one element per segment: plotters fills a wide polyline as one
+/// polygon around the whole path, and where a jagged signal makes that polygon
+/// cross itself the overlaps are left unfilled (a hollow, doubled line). A
+/// single segment's outline is a convex quad and fills solid; a dot of the
+/// line's width at each vertex rounds the joints. A non-empty `label` enters
+/// the legend.
+fn draw_segments<X, Y>(
+    chart: &mut ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, Y>>,
+    pts: &[(f64, f64)],
+    style: ShapeStyle,
+    label: &str,
+    path: &Path,
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    let w = style.stroke_width as i32;
+    let series = chart
+        .draw_series(
+            pts.windows(2)
+                .map(|s| PathElement::new(vec![s[0], s[1]], style)),
+        )
+        .map_err(err(path))?;
+    if !label.is_empty() {
+        series
+            .label(label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
+    }
+    if w > 2 {
+        let joint = ShapeStyle {
+            filled: true,
+            ..style
+        };
+        chart
+            .draw_series(pts.iter().map(|p| Circle::new(*p, w / 2, joint)))
             .map_err(err(path))?;
     }
     Ok(())
@@ -740,25 +759,7 @@ fn draw_log_panel(area: &Area, p: &LogPanel, path: &Path) -> Result<()> {
             .copied()
             .filter(|q| q.0 >= x0 && q.0 <= x1 && q.1 > 0.0 && q.1.is_finite())
             .collect();
-        let w = style.stroke_width as i32;
-        let series = chart
-            .draw_series(
-                pts.windows(2)
-                    .map(|s| PathElement::new(vec![s[0], s[1]], style)),
-            )
-            .map_err(err(path))?;
-        if !l.label.is_empty() {
-            series
-                .label(l.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
-        }
-        let joint = ShapeStyle {
-            filled: true,
-            ..style
-        };
-        chart
-            .draw_series(pts.iter().map(|p| Circle::new(*p, w / 2, joint)))
-            .map_err(err(path))?;
+        draw_segments(&mut chart, &pts, style, &l.label, path)?;
     }
     if p.lines.iter().any(|l| !l.label.is_empty()) {
         chart

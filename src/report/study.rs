@@ -426,7 +426,14 @@ impl Study {
             .collect();
 
         let out_of_sample = out_of_sample(res, &roads, published.as_ref(), &objectives);
-        let tuned = tuned_pairs(&out_of_sample);
+        let stationary: Vec<String> = exp
+            .spec
+            .roads
+            .iter()
+            .filter(|r| r.stationary.is_some())
+            .map(|r| r.name.clone())
+            .collect();
+        let tuned = tuned_pairs(&out_of_sample, &stationary);
         Ok(Study {
             out_of_sample,
             tuned,
@@ -577,14 +584,16 @@ fn out_of_sample(
 }
 
 /// The same algorithm's selected designs tuned on two road sets and validated
-/// on the same fresh realisations of one: tuned to the sample (`here`, on the
-/// road set itself) against tuned elsewhere (a stationary road set's
-/// expectation).
+/// on the same fresh realisations of one: tuned to a sample (`here`: a
+/// sampled road set, this one or another) against tuned to a stationary road
+/// set's expectation (`elsewhere`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TunedPair {
     /// The road set validated on.
     pub road: String,
-    /// The road set the other designs were tuned on.
+    /// The sampled road set the first designs were tuned on.
+    pub sample: String,
+    /// The stationary road set the other designs were tuned on.
     pub elsewhere: String,
     /// The algorithm.
     pub algorithm: AlgorithmKind,
@@ -617,71 +626,91 @@ pub struct TunedMetric {
     pub a12: f64,
 }
 
-/// Every pair of out-of-sample entries of one algorithm on one road set where
-/// one was tuned on the road set and the other on another.
-pub fn tuned_pairs(study: &[OutOfSample]) -> Vec<TunedPair> {
-    let mut out = Vec::new();
-    for e in study.iter().filter(|o| o.elsewhere()) {
-        let Who::Algorithm(a) = e.who else { continue };
-        let Some(h) = study
-            .iter()
-            .find(|o| !o.elsewhere() && o.road == e.road && o.who == e.who)
-        else {
-            continue;
-        };
-        if h.realisations != e.realisations {
-            continue;
+impl TunedMetric {
+    /// Which tuning holds better, decided only where both noises agree: the
+    /// road's (the interval over realisations excludes 0) and the optimiser's
+    /// (the rank test over seeds, p < 0.05). `Some(true)`: the expectation;
+    /// `Some(false)`: the sample; `None`: cannot tell.
+    pub fn expectation_better(&self) -> Option<bool> {
+        if self.p_value.is_nan() || self.p_value >= 0.05 {
+            return None;
         }
-        let metrics = e
-            .metrics
+        if self.low > 0.0 {
+            Some(true)
+        } else if self.high < 0.0 {
+            Some(false)
+        } else {
+            None
+        }
+    }
+}
+
+/// Every pair of out-of-sample entries of one algorithm on one road set where
+/// one was tuned on a sampled road set and the other on a stationary one
+/// (`stationary` names them).
+pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPair> {
+    let mut out = Vec::new();
+    for e in study.iter().filter(|o| stationary.contains(&o.tuned_on)) {
+        let Who::Algorithm(a) = e.who else { continue };
+        for h in study
             .iter()
-            .enumerate()
-            .filter_map(|(k, em)| {
-                let hk = h.metrics.iter().position(|x| x.metric == em.metric)?;
-                let diff: Vec<f64> = e.per_realisation[k]
-                    .iter()
-                    .zip(&h.per_realisation[hk])
-                    .map(|(x, y)| x - y)
-                    .collect();
-                let (low, high) = bootstrap_interval(&diff);
-                let (ea, ha): (Vec<f64>, Vec<f64>) = (
-                    e.per_seed[k]
+            .filter(|o| !stationary.contains(&o.tuned_on) && o.road == e.road && o.who == e.who)
+        {
+            if h.realisations != e.realisations {
+                continue;
+            }
+            let metrics: Vec<TunedMetric> = e
+                .metrics
+                .iter()
+                .enumerate()
+                .filter_map(|(k, em)| {
+                    let hk = h.metrics.iter().position(|x| x.metric == em.metric)?;
+                    let diff: Vec<f64> = e.per_realisation[k]
                         .iter()
-                        .copied()
-                        .filter(|v| v.is_finite())
-                        .collect(),
-                    h.per_seed[hk]
-                        .iter()
-                        .copied()
-                        .filter(|v| v.is_finite())
-                        .collect(),
-                );
-                let test = crate::stats::mann_whitney(&ea, &ha);
-                Some(TunedMetric {
-                    metric: em.metric,
-                    here: h.metrics[hk].out,
-                    elsewhere: em.out,
-                    difference: Stat::of(&diff).mean,
-                    low,
-                    high,
-                    p_value: test.p,
-                    a12: crate::stats::a12(&ea, &ha),
+                        .zip(&h.per_realisation[hk])
+                        .map(|(x, y)| x - y)
+                        .collect();
+                    let (low, high) = bootstrap_interval(&diff);
+                    let (ea, ha): (Vec<f64>, Vec<f64>) = (
+                        e.per_seed[k]
+                            .iter()
+                            .copied()
+                            .filter(|v| v.is_finite())
+                            .collect(),
+                        h.per_seed[hk]
+                            .iter()
+                            .copied()
+                            .filter(|v| v.is_finite())
+                            .collect(),
+                    );
+                    let test = crate::stats::mann_whitney(&ea, &ha);
+                    Some(TunedMetric {
+                        metric: em.metric,
+                        here: h.metrics[hk].out,
+                        elsewhere: em.out,
+                        difference: Stat::of(&diff).mean,
+                        low,
+                        high,
+                        p_value: test.p,
+                        a12: crate::stats::a12(&ea, &ha),
+                    })
                 })
-            })
-            .collect();
-        let finite = |o: &OutOfSample| {
-            o.per_seed
-                .first()
-                .map(|v| v.iter().filter(|x| x.is_finite()).count())
-                .unwrap_or(0)
-        };
-        out.push(TunedPair {
-            seeds: (finite(h), finite(e)),
-            road: e.road.clone(),
-            elsewhere: e.tuned_on.clone(),
-            algorithm: a,
-            metrics,
-        });
+                .collect();
+            let finite = |o: &OutOfSample| {
+                o.per_seed
+                    .first()
+                    .map(|v| v.iter().filter(|x| x.is_finite()).count())
+                    .unwrap_or(0)
+            };
+            out.push(TunedPair {
+                seeds: (finite(h), finite(e)),
+                road: e.road.clone(),
+                sample: h.tuned_on.clone(),
+                elsewhere: e.tuned_on.clone(),
+                algorithm: a,
+                metrics,
+            });
+        }
     }
     out
 }
@@ -689,6 +718,52 @@ pub fn tuned_pairs(study: &[OutOfSample]) -> Vec<TunedPair> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn entry(tuned_on: &str, shift: f64, seeds: [f64; 5]) -> OutOfSample {
+        let per_r: Vec<f64> = (0..30).map(|r| (r as f64 * 0.7).sin() + shift).collect();
+        OutOfSample {
+            variant: tuned_on.into(),
+            road: "sampled".into(),
+            tuned_on: tuned_on.into(),
+            who: Who::Algorithm(AlgorithmKind::Nsga2),
+            realisations: 30,
+            metrics: vec![Holdout {
+                metric: Metric::J1,
+                in_sample: f64::NAN,
+                out: Stat::of(&per_r).mean,
+                low: f64::NAN,
+                high: f64::NAN,
+            }],
+            all_improve: (0, 0),
+            values: vec![vec![]],
+            per_realisation: vec![per_r],
+            per_seed: vec![seeds.to_vec()],
+        }
+    }
+
+    #[test]
+    fn a_tuning_is_better_only_where_realisations_and_seeds_agree() {
+        // Paired by realisation the expectation-tuned designs gain exactly 1
+        // point everywhere; their seeds all above the sample-tuned ones.
+        let here = entry("sampled", 0.0, [1.0, 2.0, 3.0, 4.0, 5.0]);
+        let there = entry("expected", 1.0, [6.0, 7.0, 8.0, 9.0, 10.0]);
+        let pairs = tuned_pairs(&[here.clone(), there], &["expected".to_string()]);
+        assert_eq!(pairs.len(), 1);
+        let m = pairs[0].metrics[0];
+        assert!((m.difference - 1.0).abs() < 1e-12 && (m.low - 1.0).abs() < 1e-12);
+        assert!((m.p_value - 2.0 / 252.0).abs() < 1e-12 && m.a12 == 1.0);
+        assert_eq!(m.expectation_better(), Some(true));
+        assert_eq!(
+            (pairs[0].sample.as_str(), pairs[0].elsewhere.as_str()),
+            ("sampled", "expected")
+        );
+        // The same shift with seeds that overlap: the optimiser's noise decides nothing.
+        let mixed = entry("expected", 1.0, [1.5, 2.5, 3.5, 4.5, 5.5]);
+        let m = tuned_pairs(&[here.clone(), mixed], &["expected".to_string()])[0].metrics[0];
+        assert_eq!(m.expectation_better(), None);
+        // Without a stationary road set there is nothing to pair.
+        assert!(tuned_pairs(&[here.clone(), entry("other", 1.0, [0.0; 5])], &[]).is_empty());
+    }
 
     #[test]
     fn the_bootstrap_interval_brackets_the_mean_and_narrows_with_more_values() {

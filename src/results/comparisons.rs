@@ -178,12 +178,21 @@ pub fn compare(
                     .collect();
                 metrics.push((improvement_column(m), values));
             }
-            // Out of sample: per seed, the mean over realisations 1 … R of
-            // the road sets its designs were validated on (the one tuned on,
-            // or those `validation.on` names).
-            let fresh: Vec<&GeneralisationRow> = generalisation
+            // Out of sample: per seed, the mean over realisations 1 … R.
+            let tuned: Vec<&GeneralisationRow> = generalisation
                 .iter()
                 .filter(|g| &g.variant == variant && &g.tuned_on == road && g.realisation > 0)
+                .collect();
+            // One road set validated on: the one tuned on where it was, else
+            // the first `validation.on` names.
+            let on = if tuned.iter().any(|g| &g.road == road) {
+                Some(road.clone())
+            } else {
+                tuned.first().map(|g| g.road.clone())
+            };
+            let fresh: Vec<&GeneralisationRow> = tuned
+                .into_iter()
+                .filter(|g| Some(&g.road) == on.as_ref())
                 .collect();
             if !fresh.is_empty() {
                 for &m in objs {
