@@ -7,7 +7,10 @@ description: >
   pairs, 20–60 kN/m and 1–5 kNs/m, limits 0.15 m / 0.1 rad / 0.1 rad, 15 s at
   15 m/s), NSGA-II against a weighted-sum GA and NSGA-III at equal budget, on the paper's
   road (random broad-band excitation followed by a single bump), on an ISO 8608
-  class C road and on a long-wave random road; and grouping ablations.
+  class C road and on a long-wave random road; grouping ablations; and the same
+  optimisation on class D's expected values (a stationary road set), validated
+  beside the sample-tuned designs on fresh realisations of the paper's road and
+  of a bump-free class D road.
 problem: full_car
 vehicle: {speed: 15}                      # every other parameter: the paper's
 simulation: {duration: 15.0, dt: 0.001}

@@ -592,9 +592,15 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                             super::study::Who::Design(d) => {
                                 ("published".to_string(), design_color(study, d))
                             }
+                            // Tuned elsewhere: named by the road set; lighter
+                            // when that is a stationary road set's expectation.
                             super::study::Who::Algorithm(a) if o.elsewhere() => (
                                 format!("{} · tuned to · {}", a.label(), o.tuned_on),
-                                a.identity().color.lighter(),
+                                if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
+                                    a.identity().color.lighter()
+                                } else {
+                                    a.identity().color
+                                },
                             ),
                             super::study::Who::Algorithm(a) => (
                                 a.label()

@@ -419,6 +419,12 @@ fn table_one(study: &Study, t: &RoadTable, main: &crate::spec::Variant, out: &mu
         "## Table 1 — road `{}` (variant `{}`)\n",
         t.road, t.variant
     );
+    if let Some(k) = t.peak_factor {
+        let _ = writeln!(
+            out,
+            "A stationary road set: every value is an expected value from the frequency response, not a simulation, and the peaks the limits bound are {k} standard deviations.\n"
+        );
+    }
     let mut head = "| metric | baseline".to_string();
     let mut rule = "|---|---:".to_string();
     if published {

@@ -50,6 +50,9 @@ pub struct RoadTable {
     pub published: Option<DesignRow>,
     /// Each algorithm's selected designs, in the order the spec lists them.
     pub selected: Vec<SelectedStats>,
+    /// The peak factor when the road set is stationary (expected values, peaks
+    /// as that many standard deviations); `None` for a sampled road set.
+    pub peak_factor: Option<f64>,
 }
 
 impl RoadTable {
@@ -350,6 +353,13 @@ impl Study {
                             .cloned()
                             .collect(),
                         variant: v.name.clone(),
+                        peak_factor: v
+                            .spec
+                            .roads
+                            .iter()
+                            .find(|r| r.name == road)
+                            .and_then(|r| r.stationary)
+                            .map(|st| st.peak_factor),
                         road,
                     });
                 }
