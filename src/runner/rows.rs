@@ -440,6 +440,8 @@ impl Rows<'_> {
     pub fn generalisation(&self) -> Result<Vec<GeneralisationRow>> {
         let choices = self.choices();
         let mut out = Vec::new();
+        let realised: std::sync::Mutex<std::collections::HashMap<String, Arc<WheelInputs>>> =
+            Default::default();
         for (vi, v) in self.exp.variants.iter().enumerate() {
             let (Some(val), Problems::Car(ps)) = (&v.spec.validation, &self.problems[vi]) else {
                 continue;
@@ -526,15 +528,25 @@ impl Rows<'_> {
                 let per_realisation: Vec<Result<Vec<GeneralisationRow>>> = (0..=last)
                     .into_par_iter()
                     .map(|r| {
-                        let inputs = match (&r0, r) {
-                            (Some(w), 0) => w.clone(),
+                        // Variants validated on the same road set share its
+                        // realisations: each is generated once.
+                        let key = serde_json::to_string(&(
+                            road.realisation(r),
+                            vehicle,
+                            v.spec.simulation,
+                        ))
+                        .expect("serialisable");
+                        let cached = realised.lock().expect("unpoisoned").get(&key).cloned();
+                        let inputs = match (&r0, r, cached) {
+                            (Some(w), 0, _) => w.clone(),
+                            (_, _, Some(w)) => w,
                             _ => {
                                 let profile = road.realisation(r).profile(
                                     &self.exp.base_dir(),
                                     &self.exp.path,
                                     index,
                                 )?;
-                                Arc::new(WheelInputs::new(
+                                let w = Arc::new(WheelInputs::new(
                                     &road.name,
                                     &profile,
                                     vehicle.speed,
@@ -542,7 +554,9 @@ impl Rows<'_> {
                                     dt,
                                     v.spec.simulation.steps(),
                                     &self.exp.path,
-                                )?)
+                                )?);
+                                realised.lock().expect("unpoisoned").insert(key, w.clone());
+                                w
                             }
                         };
                         let sim = Simulator::new(vehicle, dt, &inputs.u, true);
