@@ -134,6 +134,7 @@ fn class_d() -> suspension_lab::model::stationary::StationaryRoad {
         gd0: 1024e-6,
         band: [0.011, 2.83],
         waviness: 2.0,
+        coherence: None,
     }
 }
 

@@ -929,6 +929,7 @@ fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
             gd0: 256e-6,
             band: [0.05, 1.0],
             waviness: 2.0,
+            coherence: None,
         },
     );
     // The line's own text against the library's value, printed the same way.
@@ -960,6 +961,14 @@ fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
         (
             "stationary: {class: C, peak_factor: 0}",
             "stationary.peak_factor",
+        ),
+        (
+            "stationary: {class: C, coherence: {exponential: -1}}",
+            "roads[0].stationary.coherence.exponential",
+        ),
+        (
+            "stationary: {class: C, coherence: {isotropic: 1}}",
+            "unknown variant `isotropic`, expected `exponential`",
         ),
     ] {
         let s = write(
@@ -998,6 +1007,7 @@ fn a_stationary_road_set_is_evaluated_from_its_expected_values() {
         gd0: 256e-6,
         band: [0.011, 2.83],
         waviness: 2.0,
+        coherence: None,
     };
     for i in 0..f.height() {
         let design = Suspension::front_rear(x[0][i], x[1][i], x[2][i], x[3][i]);

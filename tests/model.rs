@@ -517,6 +517,20 @@ fn the_split_symmetric_path_agrees_with_the_dense_system() {
 
 #[test]
 fn stationary_expected_values_match_simulations_of_the_same_class_within_their_sampling_error() {
+    stationary_against_simulation(Tracks::Independent, None);
+}
+
+#[test]
+fn fully_coherent_tracks_match_simulations_of_identical_tracks() {
+    // ρ = 0: γ ≡ 1, the tracks the same road, as the generator's `identical`.
+    use suspension_lab::model::stationary::Coherence;
+    stationary_against_simulation(Tracks::Identical, Some(Coherence::Exponential(0.0)));
+}
+
+fn stationary_against_simulation(
+    tracks: Tracks,
+    coherence: Option<suspension_lab::model::stationary::Coherence>,
+) {
     // ISO class C over the whole band, independent tracks, simulated on 16
     // realisations (seeds) of 120 s each. One realisation's mean squares are
     // not its class's expectation: the generator's sinusoids have fixed random
@@ -546,7 +560,7 @@ fn stationary_expected_values_match_simulations_of_the_same_class_within_their_s
                 class: 'C',
                 length: v.speed * duration + 20.0,
                 seed,
-                tracks: Tracks::Independent,
+                tracks,
                 taper: 5.0,
                 terms: 1000,
                 band: [0.011, 2.83],
@@ -568,6 +582,7 @@ fn stationary_expected_values_match_simulations_of_the_same_class_within_their_s
         gd0: 256e-6,
         band: [0.011, 2.83],
         waviness: 2.0,
+        coherence,
     };
     for (d, sq) in designs.iter().zip(&squares) {
         let e = expected(&v, d, &class_c);

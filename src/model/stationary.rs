@@ -31,7 +31,29 @@ use super::vehicle::{Suspension, Vehicle, DOF, HEAVE, PITCH, ROLL, WHEEL};
 
 type C64 = Complex<f64>;
 
-/// A stationary road: the class's `Gd(n0)` (m³), the band (cycles/m) and the waviness.
+/// How the left and right tracks' heights are related: the coherence
+/// `γ(n) = G_LR(n) / G(n)` of the two tracks at spatial frequency n (real, no
+/// phase), a spec's one-key mapping.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+pub enum Coherence {
+    /// `γ(n) = exp(−ρ·n·B)` with B the track width `c + d`: long waves common
+    /// to both tracks, short ones independent; the value is ρ (≥ 0; 0 makes the
+    /// tracks identical).
+    Exponential(f64),
+}
+
+impl Coherence {
+    /// `γ(n)` for a track width `b` m.
+    pub fn at(&self, n: f64, b: f64) -> f64 {
+        match *self {
+            Coherence::Exponential(rho) => (-rho * n * b).exp(),
+        }
+    }
+}
+
+/// A stationary road: the class's `Gd(n0)` (m³), the band (cycles/m), the
+/// waviness and how the tracks cohere.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StationaryRoad {
     /// `Gd(n0)` in m³ at `n0 = 0.1` cycles/m.
@@ -40,6 +62,8 @@ pub struct StationaryRoad {
     pub band: [f64; 2],
     /// The PSD's exponent `w` (2 for ISO 8608).
     pub waviness: f64,
+    /// The tracks' coherence; `None`: independent.
+    pub coherence: Option<Coherence>,
 }
 
 impl StationaryRoad {
@@ -144,6 +168,8 @@ struct Node {
     cross: C64,
     /// The same times `|Wk(f)|²`.
     cross_wk: C64,
+    /// The tracks' coherence γ at this frequency (0: independent).
+    gamma: f64,
 }
 
 /// The design-independent half of an expected-value computation: nodes and
@@ -230,12 +256,17 @@ impl Quadrature {
                     .map(|&(y, wy)| C64::from_polar(wy * lagrange(i, y), -beta * y))
                     .sum();
                 let cross = phase * filon * s;
+                let gamma = road
+                    .coherence
+                    .map(|c| c.at(f / v, vehicle.c + vehicle.d))
+                    .unwrap_or(0.0);
                 nodes.push(Node {
                     f,
                     smooth: w * half * s,
                     smooth_wk: w * half * s * wk2,
                     cross,
                     cross_wk: cross * wk2,
+                    gamma,
                 });
             }
         }
@@ -257,16 +288,33 @@ impl Quadrature {
     }
 }
 
-/// Accumulates `E[y²]` of one output from its front and rear responses `A`, `B`.
+/// Accumulates `k·E[y²]` of one output from its front and rear responses `A`, `B`.
 #[inline]
-fn add(acc: &mut f64, n: &Node, a: C64, b: C64) {
-    *acc += n.smooth * (a.norm_sqr() + b.norm_sqr()) + 2.0 * (n.cross * a.conj() * b).re;
+fn add(acc: &mut f64, n: &Node, k: f64, a: C64, b: C64) {
+    *acc += k * (n.smooth * (a.norm_sqr() + b.norm_sqr()) + 2.0 * (n.cross * a.conj() * b).re);
 }
 
 /// The same with the Wk weighting.
 #[inline]
-fn add_wk(acc: &mut f64, n: &Node, a: C64, b: C64) {
-    *acc += n.smooth_wk * (a.norm_sqr() + b.norm_sqr()) + 2.0 * (n.cross_wk * a.conj() * b).re;
+fn add_wk(acc: &mut f64, n: &Node, k: f64, a: C64, b: C64) {
+    *acc +=
+        k * (n.smooth_wk * (a.norm_sqr() + b.norm_sqr()) + 2.0 * (n.cross_wk * a.conj() * b).re);
+}
+
+/// Accumulates `2γ·E[Re(y_L y_R*)]`, the two tracks' cross term of one output,
+/// from its front and rear responses to the left (`al`, `bl`) and right track.
+#[inline]
+fn add_cross(acc: &mut f64, n: &Node, wk: bool, (al, bl): (C64, C64), (ar, br): (C64, C64)) {
+    let (smooth, cross) = if wk {
+        (n.smooth_wk, n.cross_wk)
+    } else {
+        (n.smooth, n.cross)
+    };
+    // (A_L + B_L e)(A_R + B_R e)* = A_L A_R* + B_L B_R* + B_L A_R* e + (A_L* B_R e)*.
+    *acc += 2.0
+        * n.gamma
+        * (smooth * (al * ar.conj() + bl * br.conj()).re
+            + (cross * (bl * ar.conj() + al.conj() * br)).re);
 }
 
 /// A car in reduced coordinates `q = T_b p_b + T_w p_w`: body coordinates
@@ -567,30 +615,37 @@ fn expected_split(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension) -> 
     let mut a = [0.0; 5];
     for n in &quad.nodes {
         let w = 2.0 * std::f64::consts::PI * n.f;
+        // With coherence γ the half sum carries (1 + γ)·S/2, the half difference (1 − γ)·S/2.
+        let (ks, ka) = (1.0 + n.gamma, 1.0 - n.gamma);
         let p = sym.respond(w);
         let acc = |r| sym.output(&heave, &p, r) * (w * w);
         let (a0, a1) = (acc(0), acc(1));
-        add(&mut s[0], n, a0, a1);
-        add_wk(&mut s[1], n, a0, a1);
+        add(&mut s[0], n, ks, a0, a1);
+        add_wk(&mut s[1], n, ks, a0, a1);
         for (k, row) in sym_rows.iter().enumerate() {
             add(
                 &mut s[2 + k],
                 n,
+                ks,
                 sym.output(row, &p, 0),
                 sym.output(row, &p, 1),
             );
+        }
+        if ka == 0.0 {
+            continue;
         }
         let q = anti.respond(w);
         for (k, row) in anti_rows.iter().enumerate() {
             add(
                 &mut a[k],
                 n,
+                ka,
                 anti.output(row, &q, 0),
                 anti.output(row, &q, 1),
             );
         }
     }
-    // Half sum and half difference each carry half a track's PSD.
+    // Half sum and half difference each carry half a track's PSD (times 1 ± γ).
     let (s, a) = (s.map(|v| 0.5 * v), a.map(|v| 0.5 * v));
     let travel_front = s[5] + a[3];
     let travel_rear = s[6] + a[4];
@@ -637,18 +692,33 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
         let w = 2.0 * std::f64::consts::PI * n.f;
         let p = car.respond(w);
         // Left track: wheel 1 now, wheel 4 later; right: wheel 2 now, wheel 3 later.
+        let heave_of = |front: usize, rear: usize| {
+            (
+                car.output(&heave, &p, front) * (w * w),
+                car.output(&heave, &p, rear) * (w * w),
+            )
+        };
         for (front, rear) in [(0usize, 3usize), (1, 2)] {
-            let a0 = car.output(&heave, &p, front) * (w * w);
-            let a1 = car.output(&heave, &p, rear) * (w * w);
-            add(&mut acc[0], n, a0, a1);
-            add_wk(&mut acc[1], n, a0, a1);
+            let (a0, a1) = heave_of(front, rear);
+            add(&mut acc[0], n, 1.0, a0, a1);
+            add_wk(&mut acc[1], n, 1.0, a0, a1);
             for (k, row) in rows.iter().enumerate() {
                 add(
                     &mut acc[2 + k],
                     n,
+                    1.0,
                     car.output(row, &p, front),
                     car.output(row, &p, rear),
                 );
+            }
+        }
+        if n.gamma != 0.0 {
+            let (left, right) = (heave_of(0, 3), heave_of(1, 2));
+            add_cross(&mut acc[0], n, false, left, right);
+            add_cross(&mut acc[1], n, true, left, right);
+            for (k, row) in rows.iter().enumerate() {
+                let side = |f, r| (car.output(row, &p, f), car.output(row, &p, r));
+                add_cross(&mut acc[2 + k], n, false, side(0, 3), side(1, 2));
             }
         }
     }
@@ -694,6 +764,7 @@ pub fn gains(vehicle: &Vehicle, design: &Suspension, f: f64) -> Gains {
         smooth_wk: 1.0,
         cross: delay,
         cross_wk: delay,
+        gamma: 0.0,
     };
     let quad = Quadrature {
         nodes: vec![node],
@@ -737,10 +808,16 @@ mod tests {
             let x = m.lu().solve(&bb).expect("regular");
             let delay = C64::from_polar(1.0, -w * tau);
             let s = road.temporal_psd(f, v) * if k == 0 || k == n { 0.5 } else { 1.0 } * df;
-            for (front, rear) in [(0usize, 3usize), (1, 2)] {
+            let gamma = road
+                .coherence
+                .map(|c| c.at(f / v, vehicle.c + vehicle.d))
+                .unwrap_or(0.0);
+            // Each output's response to each track: [accel, tire 1–4, roll, pitch].
+            let mut h = [[C64::new(0.0, 0.0); 7]; 2];
+            for (t, (front, rear)) in [(0usize, 3usize), (1, 2)].into_iter().enumerate() {
                 let col = |i: usize| x[(i, front)] + x[(i, rear)] * delay;
                 // Acceleration: the heave velocity's derivative, jω·v_c.
-                j1 += (col(DOF + HEAVE) * C64::new(0.0, w)).norm_sqr() * s;
+                h[t][0] = col(DOF + HEAVE) * C64::new(0.0, w);
                 for wheel in 0..4 {
                     let road_h = if wheel == front {
                         C64::new(1.0, 0.0)
@@ -749,10 +826,20 @@ mod tests {
                     } else {
                         C64::new(0.0, 0.0)
                     };
-                    j2 += (col(WHEEL + wheel) - road_h).norm_sqr() * s;
+                    h[t][1 + wheel] = col(WHEEL + wheel) - road_h;
                 }
-                j3 += (col(ROLL).norm_sqr() + col(PITCH).norm_sqr()) * s;
+                h[t][5] = col(ROLL);
+                h[t][6] = col(PITCH);
             }
+            // E = S·(|H_L|² + |H_R|² + 2γ·Re(H_L H_R*)) per output.
+            let e = |k: usize| {
+                h[0][k].norm_sqr()
+                    + h[1][k].norm_sqr()
+                    + 2.0 * gamma * (h[0][k] * h[1][k].conj()).re
+            };
+            j1 += e(0) * s;
+            j2 += (1..5).map(e).sum::<f64>() * s;
+            j3 += (e(5) + e(6)) * s;
         }
         [j1.sqrt(), j2.sqrt(), j3.sqrt()]
     }
@@ -764,6 +851,7 @@ mod tests {
             gd0: 1024e-6,
             band: [0.011, 2.83],
             waviness: 2.0,
+            coherence: None,
         };
         for design in [
             Suspension::baseline(),
@@ -794,11 +882,67 @@ mod tests {
     }
 
     #[test]
+    fn coherent_tracks_agree_with_the_independent_integral_and_have_the_right_limits() {
+        let v = Vehicle::default();
+        let road = |coherence| StationaryRoad {
+            gd0: 1024e-6,
+            band: [0.011, 2.83],
+            waviness: 2.0,
+            coherence,
+        };
+        let coherent = road(Some(Coherence::Exponential(1.5)));
+        let asym = Suspension {
+            stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
+            damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+        };
+        for design in [Suspension::baseline(), Suspension::paper_optimized(), asym] {
+            let e = expected(&v, &design, &coherent);
+            let r = independent(&v, &design, &coherent);
+            for (got, want) in [(e.j1, r[0]), (e.j2, r[1]), (e.j3, r[2])] {
+                assert!(
+                    (got / want - 1.0).abs() < 1e-4,
+                    "{design:?}: {got} against {want}"
+                );
+            }
+        }
+        // The split and the 7-DOF path agree with coherence too.
+        let q = Quadrature::new(&v, &coherent);
+        let d = Suspension::paper_optimized();
+        let (s, dense) = (expected_with(&q, &v, &d), expected_dense(&q, &v, &d));
+        for (a, b) in [
+            (s.j1, dense.j1),
+            (s.j2, dense.j2),
+            (s.j3, dense.j3),
+            (s.wk_accel, dense.wk_accel),
+        ] {
+            assert!((a / b - 1.0).abs() < 1e-11, "split {a}, dense {b}");
+        }
+        // ρ = 0: identical tracks, so a symmetric car does not roll; a very
+        // large ρ: independent tracks again.
+        let same = expected(&v, &d, &road(Some(Coherence::Exponential(0.0))));
+        let apart = expected(&v, &d, &road(None));
+        assert!(
+            same.sigma_roll < 1e-9 * apart.sigma_roll,
+            "{}",
+            same.sigma_roll
+        );
+        let far = expected(&v, &d, &road(Some(Coherence::Exponential(1e12))));
+        for (a, b) in [(far.j1, apart.j1), (far.j2, apart.j2), (far.j3, apart.j3)] {
+            assert!((a / b - 1.0).abs() < 1e-12);
+        }
+        // Coherence moves variance from the roll half to the heave–pitch half:
+        // more body acceleration, less roll, than with independent tracks.
+        let mid = expected(&v, &d, &coherent);
+        assert!(mid.j1 > apart.j1 && mid.sigma_roll < apart.sigma_roll);
+    }
+
+    #[test]
     fn the_left_right_split_equals_the_dense_system_and_needs_a_symmetric_car() {
         let road = StationaryRoad {
             gd0: 1024e-6,
             band: [0.011, 2.83],
             waviness: 2.0,
+            coherence: None,
         };
         for (v, design) in [
             (Vehicle::default(), Suspension::baseline()),
@@ -857,6 +1001,7 @@ mod tests {
                 gd0,
                 band: [0.011, 2.83],
                 waviness: 2.0,
+                coherence: None,
             };
             let b = expected(&v, &Suspension::baseline(), &road);
             let p = expected(&v, &Suspension::paper_optimized(), &road);
@@ -888,6 +1033,7 @@ mod tests {
             gd0: 1024e-6,
             band: [f1 / v.speed, f2 / v.speed],
             waviness: 2.0,
+            coherence: None,
         };
         let e = expected(&v, &d, &road);
         let g = gains(&v, &d, 10.0);
@@ -917,6 +1063,7 @@ mod tests {
             gd0: 256e-6,
             band: [0.011, 2.83],
             waviness: 2.0,
+            coherence: None,
         };
         let e = expected(&v, &Suspension::baseline(), &road);
         assert!(e.sigma_roll > 0.0 && e.sigma_pitch > 0.0);

@@ -165,8 +165,8 @@ fn default_step() -> f64 {
 }
 
 /// A road set's `stationary:` block (CONTRACT.md): an ISO class's PSD on a
-/// band, independent tracks, and the factor k of the peak estimate k·σ that
-/// the limits are checked against.
+/// band, independent tracks unless a coherence is given, and the factor k of
+/// the peak estimate k·σ that the limits are checked against.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Stationary {
@@ -181,6 +181,9 @@ pub struct Stationary {
     /// Peaks are estimated as this many standard deviations.
     #[serde(default = "stationary_peak_factor")]
     pub peak_factor: f64,
+    /// How the tracks cohere (`{exponential: ρ}`); independent without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coherence: Option<crate::model::stationary::Coherence>,
 }
 
 fn stationary_band() -> [f64; 2] {
@@ -231,10 +234,20 @@ impl Stationary {
                 ));
             }
         }
+        if let Some(crate::model::stationary::Coherence::Exponential(rho)) = self.coherence {
+            if !(rho.is_finite() && rho >= 0.0) {
+                return Err(Error::input(
+                    spec_file,
+                    Some(&field("coherence.exponential")),
+                    format!("expected a finite ρ ≥ 0 (γ(n) = exp(−ρ·n·track width)), got {rho}"),
+                ));
+            }
+        }
         Ok(crate::model::stationary::StationaryRoad {
             gd0,
             band: self.band,
             waviness: self.waviness,
+            coherence: self.coherence,
         })
     }
 }

@@ -287,9 +287,9 @@ impl Rows<'_> {
     pub fn speed_class(&self) -> Result<Vec<SpeedClassRow>> {
         let main = &self.exp.variants[0].spec;
         let st = self.exp.spec.roads.iter().find_map(|r| r.stationary);
-        let (band, waviness, peak) = match &st {
-            Some(s) => (s.band, s.waviness, s.peak_factor),
-            None => ([iso8608::N_LOW, iso8608::N_HIGH], 2.0, 3.0),
+        let (band, waviness, peak, coherence) = match &st {
+            Some(s) => (s.band, s.waviness, s.peak_factor, s.coherence),
+            None => ([iso8608::N_LOW, iso8608::N_HIGH], 2.0, 3.0, None),
         };
         let designs = self.model_designs()?;
         let speeds: Vec<f64> = (0..=12).map(|k| 5.0 + 2.5 * k as f64).collect();
@@ -306,6 +306,7 @@ impl Rows<'_> {
                         gd0: iso8608::class_gd0(class).expect("a class"),
                         band,
                         waviness,
+                        coherence,
                     };
                     let quad = Quadrature::new(&vehicle, &road);
                     let m = |d: &Suspension| expected_with(&quad, &vehicle, d).metrics(peak);
