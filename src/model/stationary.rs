@@ -119,14 +119,12 @@ impl Expected {
     }
 }
 
-/// A stationary road set ready to evaluate designs on: its name, the road,
-/// the peak factor and the quadrature for the vehicle's speed.
+/// A stationary road set ready to evaluate designs on: its name, the peak
+/// factor and the quadrature for the vehicle's speed.
 #[derive(Debug, Clone)]
 pub struct Prepared {
     /// The road set's name.
     pub name: String,
-    /// The road as a random process.
-    pub road: StationaryRoad,
     /// Peaks are this many standard deviations.
     pub peak_factor: f64,
     /// Nodes and weights for the vehicle's speed.
@@ -138,7 +136,6 @@ impl Prepared {
     pub fn new(name: &str, road: StationaryRoad, peak_factor: f64, vehicle: &Vehicle) -> Prepared {
         Prepared {
             name: name.to_string(),
-            road,
             peak_factor,
             quadrature: Quadrature::new(vehicle, &road),
         }
@@ -691,34 +688,25 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
     for n in &quad.nodes {
         let w = 2.0 * std::f64::consts::PI * n.f;
         let p = car.respond(w);
-        // Left track: wheel 1 now, wheel 4 later; right: wheel 2 now, wheel 3 later.
-        let heave_of = |front: usize, rear: usize| {
-            (
-                car.output(&heave, &p, front) * (w * w),
-                car.output(&heave, &p, rear) * (w * w),
-            )
-        };
-        for (front, rear) in [(0usize, 3usize), (1, 2)] {
-            let (a0, a1) = heave_of(front, rear);
+        // Each output's (front, rear) responses to the left track (wheel 1 now,
+        // wheel 4 later) and to the right (wheel 2 now, wheel 3 later).
+        let tracks = |out: &dyn Fn(usize) -> C64| [(out(0), out(3)), (out(1), out(2))];
+        let [left, right] = tracks(&|r| car.output(&heave, &p, r) * (w * w));
+        for (a0, a1) in [left, right] {
             add(&mut acc[0], n, 1.0, a0, a1);
             add_wk(&mut acc[1], n, 1.0, a0, a1);
-            for (k, row) in rows.iter().enumerate() {
-                add(
-                    &mut acc[2 + k],
-                    n,
-                    1.0,
-                    car.output(row, &p, front),
-                    car.output(row, &p, rear),
-                );
-            }
         }
         if n.gamma != 0.0 {
-            let (left, right) = (heave_of(0, 3), heave_of(1, 2));
             add_cross(&mut acc[0], n, false, left, right);
             add_cross(&mut acc[1], n, true, left, right);
-            for (k, row) in rows.iter().enumerate() {
-                let side = |f, r| (car.output(row, &p, f), car.output(row, &p, r));
-                add_cross(&mut acc[2 + k], n, false, side(0, 3), side(1, 2));
+        }
+        for (k, row) in rows.iter().enumerate() {
+            let [left, right] = tracks(&|r| car.output(row, &p, r));
+            for (a0, a1) in [left, right] {
+                add(&mut acc[2 + k], n, 1.0, a0, a1);
+            }
+            if n.gamma != 0.0 {
+                add_cross(&mut acc[2 + k], n, false, left, right);
             }
         }
     }
@@ -867,8 +855,13 @@ mod tests {
         ] {
             let e = expected(&v, &design, &road);
             let r = independent(&v, &design, &road);
+            let worst = [(e.j1, r[0]), (e.j2, r[1]), (e.j3, r[2])]
+                .iter()
+                .map(|(g, w)| (g / w - 1.0).abs())
+                .fold(0.0, f64::max);
             eprintln!(
-                "J1 {} / {}, J2 {} / {}, J3 {} / {}",
+                "{} frequencies; J1 {} / {}, J2 {} / {}, J3 {} / {}: worst relative error {worst:.1e}",
+                Quadrature::new(&v, &road).len(),
                 e.j1, r[0], e.j2, r[1], e.j3, r[2]
             );
             for (got, want) in [(e.j1, r[0]), (e.j2, r[1]), (e.j3, r[2])] {

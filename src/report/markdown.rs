@@ -255,7 +255,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
 }
 
 /// A design's mean gain ratio to the baseline's over `[f1, f2]` Hz, and its
-/// peak gain and where it is, of one quantity.
+/// peak gain there and where it is, of one quantity.
 fn gain_summary(
     res: &Results,
     design: &str,
@@ -276,16 +276,16 @@ fn gain_summary(
         .filter(|(m, _)| m.0 >= band.0 && m.0 <= band.1)
         .map(|(m, b)| m.1 / b.1)
         .collect();
-    let peak = mine
-        .iter()
-        .filter(|m| m.0 >= band.0 / 4.0 && m.0 <= band.1)
-        .fold((f64::NAN, f64::NEG_INFINITY), |a, m| {
+    let peak = mine.iter().filter(|m| m.0 >= band.0 && m.0 <= band.1).fold(
+        (f64::NAN, f64::NEG_INFINITY),
+        |a, m| {
             if m.1 > a.1 {
                 *m
             } else {
                 a
             }
-        });
+        },
+    );
     (
         ratios.iter().sum::<f64>() / ratios.len().max(1) as f64,
         peak.0,

@@ -213,18 +213,38 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<()> {
         draw_segments(&mut chart, &pts, style, &l.label, path)?;
     }
     if p.lines.iter().any(|l| !l.label.is_empty()) {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(("sans-serif", px(15)))
-            .margin(px(8))
-            .legend_area_size(px(30))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
-            .draw()
-            .map_err(err(path))?;
+        draw_series_legend(
+            &mut chart,
+            SeriesLabelPosition::UpperRight,
+            (15, 8, 30),
+            path,
+        )?;
     }
     Ok(())
+}
+
+/// The legend of a chart's labelled series in a framed, nearly opaque box;
+/// font size, margin and entry width in output pixels.
+fn draw_series_legend<'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    position: SeriesLabelPosition,
+    (font, margin, area): (i32, i32, i32),
+    path: &Path,
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(("sans-serif", px(font)))
+        .margin(px(margin))
+        .legend_area_size(px(area))
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
+        .draw()
+        .map_err(err(path))
 }
 
 /// Draws a line one element per segment: plotters fills a wide polyline as one
@@ -762,16 +782,12 @@ fn draw_log_panel(area: &Area, p: &LogPanel, path: &Path) -> Result<()> {
         draw_segments(&mut chart, &pts, style, &l.label, path)?;
     }
     if p.lines.iter().any(|l| !l.label.is_empty()) {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .label_font(("sans-serif", px(13)))
-            .margin(px(6))
-            .legend_area_size(px(28))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
-            .draw()
-            .map_err(err(path))?;
+        draw_series_legend(
+            &mut chart,
+            SeriesLabelPosition::LowerLeft,
+            (13, 6, 28),
+            path,
+        )?;
     }
     Ok(())
 }
