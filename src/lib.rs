@@ -11,6 +11,8 @@
 #![deny(missing_docs)]
 
 pub mod algorithms;
+pub mod analysis;
+pub mod check;
 pub mod error;
 pub mod model;
 pub mod report;

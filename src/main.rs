@@ -287,11 +287,11 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
         Command::Check { spec, set, update } => {
             let exp = Experiment::load(&spec, &set)?;
             if update {
-                let n = report::check::write_expectations(&exp, &PathBuf::from("results"))?;
+                let n = suspension_lab::check::write_expectations(&exp, &PathBuf::from("results"))?;
                 eprintln!("{n} expectations → {}", exp.expectations_path().display());
                 return Ok(ExitCode::SUCCESS);
             }
-            let outcome = report::check::check(&exp, &PathBuf::from("results"))?;
+            let outcome = suspension_lab::check::check(&exp, &PathBuf::from("results"))?;
             print!("{}", outcome.table);
             if outcome.drifted.is_empty() {
                 Ok(ExitCode::SUCCESS)

@@ -2,19 +2,18 @@
 //! results and the study and draws it, and one place ([`Figure`]) that names
 //! its file and its caption.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
-use crate::model::Metric;
-use crate::problems::Benchmark;
-use crate::results::timeseries::selected_label;
-use crate::results::{Results, RunGroup, TraceRecord};
+use crate::results::{DesignId, Results, TraceRecord};
 use crate::style::{palette, Marker, Rgb};
 
 use super::plot::{self, Category, Line, Panel, Points};
-use super::study::Study;
+use crate::analysis::figures::{
+    detail_window, BenchmarkStudy, Convergence, Pareto, Who as ParetoSet,
+};
+use crate::analysis::{Study, Who};
 
 /// Every figure the report embeds: its file name and caption are decided here.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -94,10 +93,14 @@ impl Figure {
 }
 
 /// The colour of a named design in the time histories and Pareto figures.
-fn design_color(study: &Study, label: &str) -> Rgb {
-    if label == "baseline" {
+fn design_color(study: &Study, id: &DesignId) -> Rgb {
+    if id.is_baseline() {
         palette::BASELINE
-    } else if study.published.as_ref().is_some_and(|p| p.name == label) {
+    } else if study
+        .published
+        .as_ref()
+        .is_some_and(|p| id.named() == Some(&p.name))
+    {
         palette::PUBLISHED
     } else {
         palette::OTHERS[0]
@@ -111,7 +114,7 @@ fn to_lines<'a>(data: &'a [(&Shown, Vec<(f64, f64)>)]) -> Vec<Line<'a>> {
             label: s.legend.clone(),
             color: s.color,
             points: p.as_slice(),
-            faint: s.label == "baseline",
+            faint: s.id.is_baseline(),
         })
         .collect()
 }
@@ -119,7 +122,7 @@ fn to_lines<'a>(data: &'a [(&Shown, Vec<(f64, f64)>)]) -> Vec<Line<'a>> {
 /// What the time-history figures show: the designs' trace labels with their
 /// legend text and colour.
 struct Shown {
-    label: String,
+    id: DesignId,
     legend: String,
     color: Rgb,
 }
@@ -137,27 +140,27 @@ pub fn time_histories(
     dir: &Path,
 ) -> Result<Option<(String, Vec<Figure>)>> {
     let mut shown = vec![Shown {
-        label: "baseline".into(),
+        id: DesignId::Baseline,
         legend: "baseline".into(),
         color: palette::BASELINE,
     }];
     if let Some(p) = &study.published {
         shown.push(Shown {
-            label: p.name.clone(),
+            id: DesignId::Named(p.name.clone()),
             legend: format!("{} (published)", p.name),
             color: palette::PUBLISHED,
         });
     }
     if let Some(a) = algorithms.first() {
         shown.push(Shown {
-            label: selected_label(variant, *a),
+            id: DesignId::representative(variant, *a),
             legend: format!("{} selected ({variant})", a.label()),
             color: a.identity().color,
         });
     }
     let traces: Vec<(&Shown, &TraceRecord)> = shown
         .iter()
-        .filter_map(|s| res.trace(road, &s.label).map(|t| (s, t)))
+        .filter_map(|s| res.trace(road, &s.id).map(|t| (s, t)))
         .collect();
     let Some((_, base)) = traces.first() else {
         return Ok(None);
@@ -225,18 +228,7 @@ pub fn time_histories(
 
     // Fig. 4: body acceleration, whole run and a detail around the baseline's
     // largest front-left tire deflection.
-    let window = detail.map(|d| (d[0], d[1])).unwrap_or_else(|| {
-        let peak = t
-            .time
-            .iter()
-            .zip(&t.tire_deflection[0])
-            .fold(
-                (0.0, 0.0f64),
-                |a, (&x, &y)| if y.abs() > a.1 { (x, y.abs()) } else { a },
-            )
-            .0;
-        (peak - 0.75, peak + 1.5)
-    });
+    let window = detail_window(base, detail);
     let accel = series(&|r| &r.trace.accel);
     plot::stacked(
         &dir.join(Figure::Accel.file()),
@@ -348,122 +340,64 @@ pub fn time_histories(
 
 /// Pairwise projections of the fronts on one road set, with the baseline, the
 /// published design and every algorithm's selected designs marked.
-pub fn pareto(
-    res: &Results,
-    study: &Study,
-    variant: &str,
-    road: &str,
-    dir: &Path,
-) -> Result<Option<Figure>> {
-    let names: Vec<String> = study
+pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
+    let names: Vec<String> = p
         .objectives
         .iter()
         .map(|m| format!("{} [{}]", m.name(), m.unit()))
         .collect();
-    if names.len() < 2 {
-        return Ok(None);
-    }
-    let objectives: &[Metric] = &study.objectives;
-    let groups: Vec<RunGroup> = study
-        .selected
+    let sets: Vec<Points> = p
+        .sets
         .iter()
-        .filter(|s| s.group.variant == variant && s.group.road == road)
-        .map(|s| s.group.clone())
-        .collect();
-    let mut sets = Vec::new();
-    for g in &groups {
-        let id = g.algorithm.identity();
-        sets.push(Points {
-            label: format!("{} fronts (all seeds)", id.label),
-            color: id.color,
-            marker: id.marker,
-            points: res
-                .fronts_of(g)
-                .filter(|r| r.feasible)
-                .map(|r| r.scores.objectives(objectives))
-                .collect(),
-        });
-    }
-    let mut designs = vec![(
-        "baseline".to_string(),
-        Marker::Cross,
-        "baseline".to_string(),
-    )];
-    if let Some(p) = &study.published {
-        designs.push((
-            p.name.clone(),
-            Marker::Ring,
-            format!("{} (published)", p.name),
-        ));
-    }
-    for (name, marker, label) in designs {
-        if let Some(d) = res.design(variant, road, &name) {
-            sets.push(Points {
+        .map(|(who, points)| {
+            let (label, color, marker) = match who {
+                ParetoSet::Front(a) => {
+                    let id = a.identity();
+                    (
+                        format!("{} fronts (all seeds)", id.label),
+                        id.color,
+                        id.marker,
+                    )
+                }
+                ParetoSet::Design(d) => {
+                    let (label, marker) = match d {
+                        DesignId::Baseline => ("baseline".to_string(), Marker::Cross),
+                        _ => (format!("{d} (published)"), Marker::Ring),
+                    };
+                    (label, design_color(study, d), marker)
+                }
+                ParetoSet::Selected(a) => {
+                    let id = a.identity();
+                    (
+                        format!("{} selected (per seed)", id.label),
+                        id.color,
+                        Marker::Square,
+                    )
+                }
+            };
+            Points {
                 label,
-                color: design_color(study, &name),
+                color,
                 marker,
-                points: vec![objectives.iter().map(|m| m.of(&d.metrics)).collect()],
-            });
-        }
-    }
-    for g in &groups {
-        let id = g.algorithm.identity();
-        sets.push(Points {
-            label: format!("{} selected (per seed)", id.label),
-            color: id.color,
-            marker: Marker::Square,
-            points: res
-                .selected_of(g)
-                .map(|r| r.scores.objectives(objectives))
-                .collect(),
-        });
-    }
-    let fig = Figure::Pareto(road.to_string());
+                points: points.clone(),
+            }
+        })
+        .collect();
+    let fig = Figure::Pareto(p.road.clone());
     plot::pairwise(
         &dir.join(fig.file()),
-        &format!("Pareto fronts, pairwise projections (road {road})"),
+        &format!("Pareto fronts, pairwise projections (road {})", p.road),
         &names,
         &sets,
         None,
     )?;
-    Ok(Some(fig))
+    Ok(fig)
 }
-
-/// One algorithm's convergence: the median line and the min–max band over seeds.
-type Curve = (AlgorithmKind, Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
 
 /// Hypervolume against evaluations of every algorithm of a variant on a road
 /// set: the median over seeds, shaded between the lowest and the highest.
-pub fn convergence(
-    res: &Results,
-    variant: &str,
-    road: &str,
-    fig: Figure,
-    dir: &Path,
-) -> Result<Figure> {
-    let groups: Vec<RunGroup> = res
-        .groups()
-        .into_iter()
-        .filter(|g| g.variant == variant && g.road == road)
-        .collect();
-    let mut data: Vec<Curve> = Vec::new();
-    for g in &groups {
-        let mut by_eval: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
-        for r in res.generations_of(g) {
-            by_eval
-                .entry(r.evaluations)
-                .or_default()
-                .push(r.hypervolume);
-        }
-        let mut median = Vec::new();
-        let mut band = Vec::new();
-        for (e, mut v) in by_eval {
-            v.sort_by(f64::total_cmp);
-            median.push((e as f64, v[v.len() / 2]));
-            band.push((e as f64, v[0], v[v.len() - 1]));
-        }
-        data.push((g.algorithm, median, band));
-    }
+pub fn convergence(c: &Convergence, fig: Figure, dir: &Path) -> Result<Figure> {
+    let (variant, road) = (&c.variant, c.road.as_str());
     let title = if road == crate::results::key::NONE {
         format!("Convergence — hypervolume against evaluations (variant {variant})")
     } else {
@@ -480,19 +414,21 @@ pub fn convergence(
             } else {
                 "hypervolume (baseline-normalised)".into()
             },
-            lines: data
+            lines: c
+                .curves
                 .iter()
-                .map(|(a, m, _)| Line {
-                    label: a.label().into(),
-                    color: a.identity().color,
-                    points: m,
+                .map(|k| Line {
+                    label: k.algorithm.label().into(),
+                    color: k.algorithm.identity().color,
+                    points: &k.median,
                     faint: false,
                 })
                 .collect(),
             x_range: None,
-            bands: data
+            bands: c
+                .curves
                 .iter()
-                .map(|(a, _, b)| (a.identity().color, b.clone()))
+                .map(|k| (k.algorithm.identity().color, k.band.clone()))
                 .collect(),
         }],
     )?;
@@ -533,36 +469,28 @@ pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
 
 /// A benchmark variant's final fronts (first seed of each algorithm) against
 /// the true front.
-pub fn benchmark_front(
-    res: &Results,
-    variant: &str,
-    bench: &Benchmark,
-    true_front: &[Vec<f64>],
-    dir: &Path,
-) -> Result<Figure> {
-    let names: Vec<String> = (1..=bench.n_obj).map(|k| format!("f{k}")).collect();
-    let mut sets = Vec::new();
-    for g in res.groups().into_iter().filter(|g| g.variant == variant) {
-        let id = g.algorithm.identity();
-        let first = res.fronts_of(&g).next().map(|r| r.key.seed);
-        sets.push(Points {
-            label: format!("{} (first seed)", id.label),
-            color: id.color,
-            marker: id.marker,
-            points: res
-                .fronts_of(&g)
-                .filter(|r| Some(r.key.seed) == first)
-                .map(|r| r.scores.objectives(&[]))
-                .collect(),
-        });
-    }
-    let fig = Figure::Front(variant.to_string());
+pub fn benchmark_front(b: &BenchmarkStudy, dir: &Path) -> Result<Figure> {
+    let names: Vec<String> = (1..=b.problem.n_obj).map(|k| format!("f{k}")).collect();
+    let sets: Vec<Points> = b
+        .fronts
+        .iter()
+        .map(|(a, points)| {
+            let id = a.identity();
+            Points {
+                label: format!("{} (first seed)", id.label),
+                color: id.color,
+                marker: id.marker,
+                points: points.clone(),
+            }
+        })
+        .collect();
+    let fig = Figure::Front(b.variant.clone());
     plot::pairwise(
         &dir.join(fig.file()),
-        &format!("{:?}: final fronts against the true front", bench.kind),
+        &format!("{:?}: final fronts against the true front", b.problem.kind),
         &names,
         &sets,
-        Some(true_front),
+        Some(&b.true_front),
     )?;
     Ok(fig)
 }
@@ -589,12 +517,13 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                     .map(|o| {
                         // Short labels, a word a line: four fit under a third of the width.
                         let (label, color) = match &o.who {
-                            super::study::Who::Design(d) => {
-                                ("published".to_string(), design_color(study, d))
-                            }
+                            Who::Design(d) => (
+                                "published".to_string(),
+                                design_color(study, &DesignId::Named(d.clone())),
+                            ),
                             // Tuned elsewhere: named by the road set; lighter
                             // when that is a stationary road set's expectation.
-                            super::study::Who::Algorithm(a) if o.elsewhere() => (
+                            Who::Algorithm(a) if o.elsewhere() => (
                                 format!("{} · tuned to · {}", a.label(), o.tuned_on),
                                 if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
                                     a.identity().color.lighter()
@@ -602,7 +531,7 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                                     a.identity().color
                                 },
                             ),
-                            super::study::Who::Algorithm(a) => (
+                            Who::Algorithm(a) => (
                                 a.label()
                                     .replace(' ', " · ")
                                     .replace("weighted-sum", "weighted · sum"),
@@ -631,33 +560,36 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
 /// How a design of the model-only files is drawn: its legend and colour
 /// (`<variant>/<algorithm>` of the main variant in the algorithm's colour, of
 /// a variant tuned to a stationary road set lighter).
-fn model_look(exp: &crate::spec::Experiment, study: &Study, label: &str) -> (String, Rgb) {
-    if let Some((variant, alg)) = label.split_once('/') {
-        let Some(kind) = AlgorithmKind::ALL.into_iter().find(|a| a.name() == alg) else {
-            return (label.to_string(), palette::OTHERS[1]);
-        };
-        let main = exp.variants.first().map(|v| v.name.as_str()) == Some(variant);
-        if main {
+fn model_look(exp: &crate::spec::Experiment, study: &Study, id: &DesignId) -> (String, Rgb) {
+    if let DesignId::Selected {
+        variant,
+        algorithm: kind,
+        ..
+    } = id
+    {
+        if exp.main().name == *variant {
             return (format!("{} selected", kind.label()), kind.identity().color);
         }
         let tuned = exp
             .variants
             .iter()
-            .find(|v| v.name == variant)
-            .and_then(|v| v.spec.roads.iter().find(|r| r.stationary.is_some()))
-            .map(|r| r.name.clone())
+            .find(|v| v.name == *variant)
+            .and_then(|v| v.car())
+            .and_then(|c| c.roads.iter().find(|r| r.stationary().is_some()))
+            .map(|r| r.name().to_string())
             .unwrap_or_else(|| variant.to_string());
         return (
             format!("{} tuned to {tuned}", kind.label()),
             kind.identity().color.lighter(),
         );
     }
+    let label = id.to_string();
     let legend = if study.published.as_ref().is_some_and(|p| p.name == label) {
         format!("{label} (published)")
     } else {
-        label.to_string()
+        label
     };
-    (legend, design_color(study, label))
+    (legend, design_color(study, id))
 }
 
 /// The four quantities the gain and PSD figures show: title, gain unit, PSD
@@ -689,7 +621,7 @@ fn response_lines(
     value: fn(&crate::model::stationary::Gains) -> f64,
     map: &dyn Fn(f64, f64) -> f64,
 ) -> Vec<ModelLine> {
-    let mut names: Vec<String> = Vec::new();
+    let mut names: Vec<DesignId> = Vec::new();
     for r in &res.responses {
         if !names.contains(&r.design) {
             names.push(r.design.clone());
@@ -705,7 +637,7 @@ fn response_lines(
                 .filter(|r| r.design == n)
                 .map(|r| (r.frequency, map(r.frequency, value(&r.gains))))
                 .collect();
-            (legend, color, n == "baseline", pts)
+            (legend, color, n.is_baseline(), pts)
         })
         .collect()
 }
@@ -771,7 +703,7 @@ pub fn frequency_response(
         &fig,
         &format!(
             "Gains per unit road height at {} m/s (independent tracks, rear wheels (a+b)/v later)",
-            exp.variants[0].spec.vehicle.speed
+            exp.main().spec.vehicle.speed
         ),
         &|q| format!("gain [{}]", q.1),
         &|_, g| g,
@@ -785,24 +717,23 @@ pub fn output_psd(
     exp: &crate::spec::Experiment,
     res: &Results,
     study: &Study,
-    road: &crate::road::RoadSpec,
-    index: usize,
+    road: &crate::spec::RoadSet,
     dir: &Path,
 ) -> Result<Option<Figure>> {
-    let (Some(st), false) = (&road.stationary, res.responses.is_empty()) else {
+    let (Some((r, _)), false) = (road.stationary(), res.responses.is_empty()) else {
         return Ok(None);
     };
-    let r = st.road(&exp.path, index)?;
-    let v = exp.variants[0].spec.vehicle.speed;
-    let fig = Figure::OutputPsd(road.name.clone());
+    let class = road.spec.stationary.map(|s| s.class).unwrap_or('?');
+    let v = exp.main().spec.vehicle.speed;
+    let fig = Figure::OutputPsd(road.name().to_string());
     quantity_grid(
         exp,
         res,
         study,
         &fig,
         &format!(
-            "Output PSDs under {} (ISO class {}) at {v} m/s: gain² × the road's PSD",
-            road.name, st.class
+            "Output PSDs under {} (ISO class {class}) at {v} m/s: gain² × the road's PSD",
+            road.name()
         ),
         &|q| format!("PSD [{}]", q.2),
         // The gains are amplitude ratios; the PSD is gain² × the road's.
@@ -812,34 +743,17 @@ pub fn output_psd(
     Ok(Some(fig))
 }
 
-/// The design the speed × class map shows (the main variant's first
-/// algorithm's selected design, median seed) and its rows, if any.
-pub fn speed_class_rows<'a>(
-    exp: &crate::spec::Experiment,
-    res: &'a Results,
-) -> Option<(String, Vec<&'a crate::results::SpeedClassRow>)> {
-    let main = exp.variants.first()?;
-    let alg = main.spec.algorithms.first()?;
-    let design = selected_label(&main.name, alg.kind());
-    let rows: Vec<_> = res
-        .speed_class
-        .iter()
-        .filter(|r| r.design == design)
-        .collect();
-    (!rows.is_empty()).then_some((design, rows))
-}
-
 /// Heat maps of the main variant's first algorithm's selected design's
 /// expected J1–J3 improvement over speed × class (`speed_class.parquet`).
 pub fn speed_class(
     exp: &crate::spec::Experiment,
-    res: &Results,
     study: &Study,
     dir: &Path,
-) -> Result<Option<(Figure, String)>> {
-    let Some((design, rows)) = speed_class_rows(exp, res) else {
+) -> Result<Option<Figure>> {
+    let Some(map) = &study.model.speed_map else {
         return Ok(None);
     };
+    let (design, rows) = (&map.design, &map.rows);
     let mut speeds: Vec<f64> = rows.iter().map(|r| r.speed).collect();
     speeds.sort_by(f64::total_cmp);
     speeds.dedup();
@@ -888,12 +802,12 @@ pub fn speed_class(
             ),
         })
         .collect();
-    let (legend, _) = model_look(exp, study, &design);
+    let (legend, _) = model_look(exp, study, design);
     let fig = Figure::SpeedClass;
     plot::heat_maps(
         &dir.join(fig.file()),
         &format!("{legend}: expected improvement on stationary ISO roads (×: a peak estimate breaks a limit)"),
         &panels,
     )?;
-    Ok(Some((fig, design)))
+    Ok(Some(fig))
 }

@@ -1,19 +1,15 @@
 //! `comparisons.parquet`: every pair of algorithms that ran with the same seeds,
 //! per variant, road set and metric, compared by a two-sided Mann–Whitney U
 //! test with Holm's adjustment over the pairs of one variant × road set ×
-//! metric, and the Vargha–Delaney effect size A12.
-
-use std::collections::BTreeMap;
+//! metric, and the Vargha–Delaney effect size A12. The rows only; the tests
+//! are computed by [`crate::analysis::comparisons`].
 
 use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
-use crate::model::Metric;
-use crate::stats::{a12, holm, mann_whitney};
 
 use super::key::{col, parse_algorithm};
-use super::selected::improvement_column;
 use super::table::{Builder, Columns};
-use super::{GeneralisationRow, GenerationRow, Record, SelectedRow};
+use super::Record;
 
 /// Column names of this file.
 pub mod cols {
@@ -78,183 +74,6 @@ pub struct ComparisonRow {
     pub p_holm: f64,
     /// P(a > b) + ½·P(a = b): above ½ the first tends to the larger values.
     pub a12: f64,
-}
-
-/// The median of finite values (NaN for none).
-pub fn median(v: &[f64]) -> f64 {
-    let mut f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    if f.is_empty() {
-        return f64::NAN;
-    }
-    f.sort_by(f64::total_cmp);
-    let n = f.len();
-    if n % 2 == 1 {
-        f[n / 2]
-    } else {
-        0.5 * (f[n / 2 - 1] + f[n / 2])
-    }
-}
-
-/// Compares every pair of algorithms of every variant and road set: on the
-/// final hypervolume of each run, on each objective's improvement of the
-/// selected designs (`objectives` of each variant by name; seeds without a
-/// feasible design have no value), and, with validation, on each seed's mean
-/// improvement over the fresh realisations (`<metric>_improvement_out_of_sample`).
-/// Pairs whose seeds differ are left out.
-pub fn compare(
-    generations: &[GenerationRow],
-    selected: &[SelectedRow],
-    generalisation: &[GeneralisationRow],
-    objectives: &[(String, Vec<Metric>)],
-) -> Vec<ComparisonRow> {
-    // (variant, road) → algorithm → seed → final hypervolume, in order of appearance.
-    type Finals = BTreeMap<u64, (usize, f64)>;
-    type Cell = ((String, String), Vec<(AlgorithmKind, Finals)>);
-    let mut cells: Vec<Cell> = Vec::new();
-    for r in generations {
-        let g = &r.key.group;
-        let cell_key = (g.variant.clone(), g.road.clone());
-        let pos = match cells.iter().position(|c| c.0 == cell_key) {
-            Some(p) => p,
-            None => {
-                cells.push((cell_key, Vec::new()));
-                cells.len() - 1
-            }
-        };
-        let algs = &mut cells[pos].1;
-        let a = match algs.iter().position(|x| x.0 == g.algorithm) {
-            Some(p) => p,
-            None => {
-                algs.push((g.algorithm, BTreeMap::new()));
-                algs.len() - 1
-            }
-        };
-        let e = algs[a]
-            .1
-            .entry(r.key.seed)
-            .or_insert((r.generation, r.hypervolume));
-        if r.generation >= e.0 {
-            *e = (r.generation, r.hypervolume);
-        }
-    }
-    let mut out = Vec::new();
-    for ((variant, road), algs) in &cells {
-        if algs.len() < 2 {
-            continue;
-        }
-        let mut metrics: Vec<(String, Vec<Vec<f64>>)> = vec![(
-            HYPERVOLUME.to_string(),
-            algs.iter()
-                .map(|(_, f)| f.values().map(|x| x.1).collect())
-                .collect(),
-        )];
-        let car = selected
-            .iter()
-            .any(|s| &s.key.group.variant == variant && s.key.group.is_car());
-        let objs: &[Metric] = objectives
-            .iter()
-            .find(|o| &o.0 == variant)
-            .map(|o| o.1.as_slice())
-            .unwrap_or_default();
-        if car {
-            for &m in objs {
-                let values = algs
-                    .iter()
-                    .map(|(a, f)| {
-                        f.keys()
-                            .filter_map(|seed| {
-                                selected.iter().find(|s| {
-                                    let g = &s.key.group;
-                                    &g.variant == variant
-                                        && &g.road == road
-                                        && g.algorithm == *a
-                                        && s.key.seed == *seed
-                                })
-                            })
-                            .map(|s| s.improvement_of(m))
-                            .filter(|v| v.is_finite())
-                            .collect()
-                    })
-                    .collect();
-                metrics.push((improvement_column(m), values));
-            }
-            // Out of sample: per seed, the mean over realisations 1 … R.
-            let tuned: Vec<&GeneralisationRow> = generalisation
-                .iter()
-                .filter(|g| &g.variant == variant && &g.tuned_on == road && g.realisation > 0)
-                .collect();
-            // One road set validated on: the one tuned on where it was, else
-            // the first `validation.on` names.
-            let on = if tuned.iter().any(|g| &g.road == road) {
-                Some(road.clone())
-            } else {
-                tuned.first().map(|g| g.road.clone())
-            };
-            let fresh: Vec<&GeneralisationRow> = tuned
-                .into_iter()
-                .filter(|g| Some(&g.road) == on.as_ref())
-                .collect();
-            if !fresh.is_empty() {
-                for &m in objs {
-                    let values = algs
-                        .iter()
-                        .map(|(a, f)| {
-                            f.keys()
-                                .map(|seed| {
-                                    let v: Vec<f64> = fresh
-                                        .iter()
-                                        .filter(|g| g.selected == Some((*a, *seed)))
-                                        .map(|g| g.improvement_of(m))
-                                        .collect();
-                                    if v.is_empty() {
-                                        f64::NAN
-                                    } else {
-                                        v.iter().sum::<f64>() / v.len() as f64
-                                    }
-                                })
-                                .filter(|v| v.is_finite())
-                                .collect()
-                        })
-                        .collect();
-                    metrics.push((format!("{}_out_of_sample", improvement_column(m)), values));
-                }
-            }
-        }
-        for (metric, values) in metrics {
-            let mut rows: Vec<ComparisonRow> = Vec::new();
-            for i in 0..algs.len() {
-                for j in i + 1..algs.len() {
-                    if algs[i].1.keys().ne(algs[j].1.keys()) {
-                        continue;
-                    }
-                    let (a, b) = (&values[i], &values[j]);
-                    let t = mann_whitney(a, b);
-                    rows.push(ComparisonRow {
-                        variant: variant.clone(),
-                        road: road.clone(),
-                        metric: metric.clone(),
-                        algorithm_a: algs[i].0,
-                        algorithm_b: algs[j].0,
-                        n_a: a.len(),
-                        n_b: b.len(),
-                        median_a: median(a),
-                        median_b: median(b),
-                        u: t.u,
-                        p_value: t.p,
-                        exact: t.exact,
-                        p_holm: f64::NAN,
-                        a12: a12(a, b),
-                    });
-                }
-            }
-            let adjusted = holm(&rows.iter().map(|r| r.p_value).collect::<Vec<_>>());
-            for (r, p) in rows.iter_mut().zip(adjusted) {
-                r.p_holm = p;
-            }
-            out.extend(rows);
-        }
-    }
-    out
 }
 
 impl Record for ComparisonRow {

@@ -6,6 +6,7 @@ use crate::model::{Metrics, Suspension};
 use super::key::col;
 use super::table::{Builder, Columns};
 use super::values::{write_metrics, MetricColumns};
+use super::DesignId;
 use super::Record;
 
 /// The name of wheel `w`'s (0-based) stiffness column.
@@ -26,7 +27,7 @@ pub struct DesignRow {
     /// The road set's name.
     pub road: String,
     /// `baseline` or a key of the spec's `designs:`.
-    pub design: String,
+    pub design: DesignId,
     /// Its springs and dampers, per wheel.
     pub suspension: Suspension,
     /// Every metric on the road set.
@@ -41,7 +42,7 @@ impl Record for DesignRow {
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);
         b.s(col::ROAD, &self.road);
-        b.s(col::DESIGN, &self.design);
+        b.s(col::DESIGN, &self.design.to_string());
         for w in 0..4 {
             b.f(&stiffness_column(w), self.suspension.stiffness[w]);
         }
@@ -56,7 +57,7 @@ impl Record for DesignRow {
     fn read(c: &Columns) -> Result<Vec<Self>> {
         let variant = c.str(col::VARIANT)?;
         let road = c.str(col::ROAD)?;
-        let design = c.str(col::DESIGN)?;
+        let design = super::design_id::read_column(c)?;
         let k: Vec<&[f64]> = (0..4)
             .map(|w| c.f64(&stiffness_column(w)))
             .collect::<Result<_>>()?;

@@ -10,6 +10,7 @@ use super::key::{col, parse_algorithm};
 use super::selected::improvement_column;
 use super::table::{Builder, Columns};
 use super::values::{write_metrics, MetricColumns};
+use super::DesignId;
 use super::Record;
 
 /// Column names of this file besides the metrics.
@@ -18,11 +19,6 @@ pub mod cols {
     pub const REALISATION: &str = "realisation";
     /// The road set the design was optimised on.
     pub const TUNED_ON: &str = "tuned_on";
-}
-
-/// A selected design's name in this file: `<variant>/<algorithm>/seed<seed>`.
-pub fn selected_name(variant: &str, algorithm: AlgorithmKind, seed: u64) -> String {
-    format!("{variant}/{}/seed{seed}", algorithm.name())
 }
 
 /// One design on one realisation of one road set.
@@ -36,11 +32,10 @@ pub struct GeneralisationRow {
     /// another (a stationary road set, with `validation: {on: [...]}`); for
     /// the baseline and the named designs, `road`.
     pub tuned_on: String,
-    /// `baseline`, a key of `designs:`, or a selected design's name.
-    pub design: String,
-    /// The algorithm and seed of a selected design; `None` for the others
-    /// (written as `""` and −1).
-    pub selected: Option<(AlgorithmKind, u64)>,
+    /// The baseline, a named design, or one seed's selected design (whose
+    /// algorithm and seed also fill the `algorithm` and `seed` columns; `""`
+    /// and −1 for the others).
+    pub design: DesignId,
     /// Which realisation.
     pub realisation: u64,
     /// Every metric on it.
@@ -53,6 +48,18 @@ pub struct GeneralisationRow {
 }
 
 impl GeneralisationRow {
+    /// The algorithm and seed of a selected design; `None` for the others.
+    pub fn selected(&self) -> Option<(AlgorithmKind, u64)> {
+        match &self.design {
+            DesignId::Selected {
+                algorithm,
+                seed: Some(s),
+                ..
+            } => Some((*algorithm, *s)),
+            _ => None,
+        }
+    }
+
     /// The improvement of one metric.
     pub fn improvement_of(&self, m: Metric) -> f64 {
         let k = Metric::ALL
@@ -70,12 +77,12 @@ impl Record for GeneralisationRow {
         b.s(col::VARIANT, &self.variant);
         b.s(col::ROAD, &self.road);
         b.s(cols::TUNED_ON, &self.tuned_on);
-        b.s(col::DESIGN, &self.design);
+        b.s(col::DESIGN, &self.design.to_string());
         b.s(
             col::ALGORITHM,
-            self.selected.map(|s| s.0.name()).unwrap_or(""),
+            self.selected().map(|s| s.0.name()).unwrap_or(""),
         );
-        b.i(col::SEED, self.selected.map(|s| s.1 as i64).unwrap_or(-1));
+        b.i(col::SEED, self.selected().map(|s| s.1 as i64).unwrap_or(-1));
         b.i(cols::REALISATION, self.realisation as i64);
         write_metrics(b, &self.metrics);
         b.b(col::FEASIBLE, self.feasible);
@@ -89,7 +96,7 @@ impl Record for GeneralisationRow {
         let (variant, road, design, algorithm) = (
             c.str(col::VARIANT)?,
             c.str(col::ROAD)?,
-            c.str(col::DESIGN)?,
+            super::design_id::read_column(c)?,
             c.str(col::ALGORITHM)?,
         );
         let tuned_on = c.str(cols::TUNED_ON)?;
@@ -107,11 +114,28 @@ impl Record for GeneralisationRow {
                     variant: variant[i].clone(),
                     road: road[i].clone(),
                     tuned_on: tuned_on[i].clone(),
-                    design: design[i].clone(),
-                    selected: if algorithm[i].is_empty() {
-                        None
-                    } else {
-                        Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
+                    design: {
+                        // The algorithm and seed columns must say what the design's name does.
+                        let written = if algorithm[i].is_empty() {
+                            None
+                        } else {
+                            Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
+                        };
+                        let d = design[i].clone();
+                        let named = match &d {
+                            DesignId::Selected {
+                                algorithm,
+                                seed: Some(s),
+                                ..
+                            } => Some((*algorithm, *s)),
+                            _ => None,
+                        };
+                        if named != written {
+                            return Err(c.error(format!(
+                                "row {i}: design `{d}` disagrees with its `algorithm` and `seed` columns"
+                            )));
+                        }
+                        d
                     },
                     realisation: realisation[i],
                     metrics: metrics.get(i),

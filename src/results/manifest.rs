@@ -8,7 +8,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::algorithms::AlgorithmKind;
 use crate::error::{Error, Result};
-use crate::spec::Experiment;
 
 use super::Record;
 
@@ -94,24 +93,4 @@ pub fn read_timings(path: &Path) -> Result<Vec<RunTiming>> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
         Err(e) => Err(Error::io(path, e)),
     }
-}
-
-/// SHA-256 of the resolved variants, the road files they read and whether every
-/// evaluated design is kept: what decides whether saved results are current.
-pub fn spec_hash(exp: &Experiment, history: bool) -> Result<String> {
-    use sha2::{Digest, Sha256};
-    let mut h = Sha256::new();
-    let json = serde_json::to_string(&exp.variants)
-        .map_err(|e| Error::input(&exp.path, None, format!("the spec cannot be recorded: {e}")))?;
-    h.update(json.as_bytes());
-    h.update([history as u8]);
-    for v in &exp.variants {
-        for r in &v.spec.roads {
-            if let Some(f) = &r.file {
-                let p = exp.base_dir().join(f);
-                h.update(std::fs::read(&p).map_err(|e| Error::io(&p, e))?);
-            }
-        }
-    }
-    Ok(format!("{:x}", h.finalize()))
 }

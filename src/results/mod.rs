@@ -9,6 +9,7 @@
 //! files in place of good ones.
 
 pub mod comparisons;
+pub mod design_id;
 pub mod designs;
 pub mod fronts;
 pub mod generalisation;
@@ -27,12 +28,13 @@ pub mod values;
 use std::path::{Path, PathBuf};
 
 pub use comparisons::ComparisonRow;
+pub use design_id::DesignId;
 pub use designs::DesignRow;
 pub use fronts::FrontRow;
 pub use generalisation::GeneralisationRow;
 pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
-pub use manifest::{spec_hash, Manifest, RunTiming};
+pub use manifest::{Manifest, RunTiming};
 pub use population::PopulationRow;
 pub use responses::{ResponseRow, SpeedClassRow};
 pub use selected::SelectedRow;
@@ -165,10 +167,10 @@ impl Results {
     }
 
     /// The row of one design of a variant on a road set.
-    pub fn design(&self, variant: &str, road: &str, design: &str) -> Option<&DesignRow> {
+    pub fn design(&self, variant: &str, road: &str, design: &DesignId) -> Option<&DesignRow> {
         self.designs
             .iter()
-            .find(|d| d.variant == variant && d.road == road && d.design == design)
+            .find(|d| d.variant == variant && d.road == road && &d.design == design)
     }
 
     /// The selected designs of one group, in seed order as written.
@@ -201,9 +203,9 @@ impl Results {
     }
 
     /// The time history of one design on a road set, if it was recorded.
-    pub fn trace(&self, road: &str, design: &str) -> Option<&TraceRecord> {
+    pub fn trace(&self, road: &str, design: &DesignId) -> Option<&TraceRecord> {
         self.timeseries
             .iter()
-            .find(|t| t.road == road && t.design == design)
+            .find(|t| t.road == road && &t.design == design)
     }
 }

@@ -9,6 +9,7 @@ use crate::model::stationary::Gains;
 
 use super::key::col;
 use super::table::{Builder, Columns};
+use super::DesignId;
 use super::Record;
 
 /// Column names of these files.
@@ -38,7 +39,7 @@ pub mod cols {
 pub struct ResponseRow {
     /// `baseline`, a key of `designs:`, or `<variant>/<algorithm>` for the
     /// selected design of the median seed (as in `timeseries.parquet`).
-    pub design: String,
+    pub design: DesignId,
     /// Frequency, Hz.
     pub frequency: f64,
     /// The gains there.
@@ -49,7 +50,7 @@ impl Record for ResponseRow {
     const FILE: &'static str = "frequency_response.parquet";
 
     fn write(&self, b: &mut Builder) {
-        b.s(col::DESIGN, &self.design);
+        b.s(col::DESIGN, &self.design.to_string());
         b.f(cols::FREQUENCY, self.frequency);
         b.f(cols::ACCEL, self.gains.accel);
         b.f(cols::TIRE, self.gains.tire);
@@ -60,7 +61,7 @@ impl Record for ResponseRow {
     }
 
     fn read(c: &Columns) -> Result<Vec<Self>> {
-        let design = c.str(col::DESIGN)?;
+        let design = super::design_id::read_column(c)?;
         let f = c.f64(cols::FREQUENCY)?;
         let g: Vec<&[f64]> = [
             cols::ACCEL,
@@ -93,7 +94,7 @@ impl Record for ResponseRow {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeedClassRow {
     /// The design, named as in [`ResponseRow`].
-    pub design: String,
+    pub design: DesignId,
     /// Speed, m/s.
     pub speed: f64,
     /// ISO 8608 class, `A` … `E`.
@@ -116,7 +117,7 @@ impl Record for SpeedClassRow {
     const FILE: &'static str = "speed_class.parquet";
 
     fn write(&self, b: &mut Builder) {
-        b.s(col::DESIGN, &self.design);
+        b.s(col::DESIGN, &self.design.to_string());
         b.f(cols::SPEED, self.speed);
         b.s(cols::CLASS, &self.class.to_string());
         for (k, j) in J.iter().enumerate() {
@@ -130,7 +131,7 @@ impl Record for SpeedClassRow {
     }
 
     fn read(c: &Columns) -> Result<Vec<Self>> {
-        let design = c.str(col::DESIGN)?;
+        let design = super::design_id::read_column(c)?;
         let speed = c.f64(cols::SPEED)?;
         let class = c.str(cols::CLASS)?;
         let base: Vec<&[f64]> = J

@@ -6,6 +6,7 @@ use crate::model::Trace;
 
 use super::key::col;
 use super::table::{Builder, Columns};
+use super::DesignId;
 use super::Record;
 
 /// Column names of this file.
@@ -45,14 +46,9 @@ pub struct TraceRecord {
     /// The road set's name.
     pub road: String,
     /// `baseline`, a named design, or `<variant>/<algorithm>` for a selected design.
-    pub design: String,
+    pub design: DesignId,
     /// Every time step.
     pub trace: Trace,
-}
-
-/// The `design` label of a selected design's time history.
-pub fn selected_label(variant: &str, algorithm: crate::algorithms::AlgorithmKind) -> String {
-    format!("{variant}/{}", algorithm.name())
 }
 
 impl Record for TraceRecord {
@@ -63,7 +59,7 @@ impl Record for TraceRecord {
         for k in 0..t.time.len() {
             b.s(col::VARIANT, &self.variant);
             b.s(col::ROAD, &self.road);
-            b.s(col::DESIGN, &self.design);
+            b.s(col::DESIGN, &self.design.to_string());
             b.f(cols::T, t.time[k]);
             for w in 0..4 {
                 b.f(&cols::road(w), t.road[w][k]);
@@ -88,7 +84,7 @@ impl Record for TraceRecord {
     fn read(c: &Columns) -> Result<Vec<Self>> {
         let variant = c.str(col::VARIANT)?;
         let road = c.str(col::ROAD)?;
-        let design = c.str(col::DESIGN)?;
+        let design = super::design_id::read_column(c)?;
         let per_wheel = |name: fn(usize) -> String| -> Result<Vec<&[f64]>> {
             (0..4).map(|w| c.f64(&name(w))).collect()
         };

@@ -7,7 +7,7 @@ use serde::Serialize;
 use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
 use crate::model::{Limits, Metrics};
-use crate::spec::{Experiment, ProblemKind};
+use crate::spec::Experiment;
 
 /// One line of `evaluate --json`, in CONTRACT.md's field order, plus extras.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -46,33 +46,28 @@ pub struct EvalLine {
 /// each of the road sets it declares.
 pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
     // The base spec: every road set it declares, whatever its variants select.
-    let base = crate::spec::Variant {
-        name: "base".into(),
-        spec: exp.spec.clone(),
-    };
-    let v = &base;
-    if v.spec.problem != ProblemKind::FullCar {
+    let v = &exp.base;
+    let Some(car) = v.car() else {
         return Err(Error::input(
             &exp.path,
             Some("problem"),
             "`evaluate` simulates the car: expected `problem: full_car`",
         ));
-    }
-    let mut designs = vec![("baseline".to_string(), v.spec.baseline_design(&exp.path)?)];
-    designs.extend(
-        v.spec
-            .named_designs(&exp.path)?
-            .into_iter()
-            .map(|d| (d.name, d.suspension)),
-    );
+    };
+    let designs = car.evaluated();
     // Sampled road sets are simulated; stationary ones have expected values.
-    let mut cache = RoadCache::default();
+    let cache = RoadCache::default();
     let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
     let mut out = Vec::new();
     for road in cache.excitations(exp, v)? {
-        let p = car_problem(exp, v, road)?;
-        for ((name, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
-            out.push(line(p.road.name(), name, &m, &v.spec.constraints));
+        let p = car_problem(v, road);
+        for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
+            out.push(line(
+                p.road.name(),
+                &id.to_string(),
+                &m,
+                &v.spec.constraints,
+            ));
         }
     }
     Ok(out)

@@ -9,11 +9,12 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use super::study::Study;
 use crate::algorithms::AlgorithmKind;
+use crate::analysis::{Study, Who};
 use crate::error::{Error, Result};
 use crate::model::Metric;
 use crate::results::selected::improvement_column;
+use crate::results::DesignId;
 use crate::spec::Experiment;
 
 /// One expected figure: its value and how far it may move.
@@ -35,8 +36,8 @@ pub enum Figure {
     Design {
         /// The road set.
         road: String,
-        /// The design's name.
-        design: String,
+        /// The design.
+        design: DesignId,
         /// The metric.
         metric: Metric,
     },
@@ -184,7 +185,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
                         o.road.clone()
                     },
                     who: o.who.key(),
-                    algorithm: matches!(o.who, super::study::Who::Algorithm(_)),
+                    algorithm: matches!(o.who, Who::Algorithm(_)),
                     metric: h.metric,
                 },
                 h.out,
@@ -198,7 +199,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
                 road: r.group.road.clone(),
                 algorithm: r.group.algorithm,
             },
-            super::stats::Stat::of(&r.finals).mean,
+            r.stat().mean,
         ));
     }
     out.sort_by_key(|f| f.0.key());
@@ -221,8 +222,8 @@ pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
 }
 
 fn study(exp: &Experiment, results_root: &Path) -> Result<Study> {
-    let res = super::load(exp, results_root)?;
-    Study::of(exp, &res)
+    let res = crate::report::load(exp, results_root)?;
+    Ok(Study::of(exp, &res))
 }
 
 /// Writes the current figures as the expectations file (what `check --update` does).
@@ -324,7 +325,7 @@ mod tests {
         // would have given it an optimiser's tolerance.
         let d = Figure::Design {
             road: "r".into(),
-            design: "v1.1".into(),
+            design: DesignId::Named("v1.1".into()),
             metric: Metric::J1,
         };
         assert_eq!(d.key(), "r.v1.1.J1_improvement");

@@ -1,0 +1,258 @@
+//! The data of the figures, apart from their drawing: each record holds the
+//! numbers one figure shows (points, curves, bands, windows), computed here
+//! from the results so that `report::figures` only lays them out and draws.
+
+use std::collections::BTreeMap;
+
+use crate::algorithms::AlgorithmKind;
+use crate::model::Metric;
+use crate::optim::pareto::igd;
+use crate::problems::Benchmark;
+use crate::results::key::NONE;
+use crate::results::{DesignId, Results, RunGroup, TraceRecord};
+use crate::spec::Experiment;
+
+use super::tables::{AblationRow, Published, SelectedStats};
+
+/// One algorithm's convergence: hypervolume against evaluations, the median
+/// over seeds and the band between the lowest and the highest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curve {
+    /// The algorithm.
+    pub algorithm: AlgorithmKind,
+    /// (evaluations, median hypervolume).
+    pub median: Vec<(f64, f64)>,
+    /// (evaluations, lowest, highest).
+    pub band: Vec<(f64, f64, f64)>,
+}
+
+/// The convergence figure of one variant on one road set (`none` for a benchmark).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Convergence {
+    /// The variant.
+    pub variant: String,
+    /// The road set, `none` for a benchmark.
+    pub road: String,
+    /// One curve per algorithm, in the order the runs were written.
+    pub curves: Vec<Curve>,
+}
+
+impl Convergence {
+    /// The convergence of every algorithm of a variant on a road set.
+    pub fn of(res: &Results, variant: &str, road: &str) -> Convergence {
+        let curves = res
+            .groups()
+            .into_iter()
+            .filter(|g| g.variant == variant && g.road == road)
+            .map(|g| {
+                let mut by_eval: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
+                for r in res.generations_of(&g) {
+                    by_eval
+                        .entry(r.evaluations)
+                        .or_default()
+                        .push(r.hypervolume);
+                }
+                let mut median = Vec::new();
+                let mut band = Vec::new();
+                for (e, mut v) in by_eval {
+                    v.sort_by(f64::total_cmp);
+                    median.push((e as f64, v[v.len() / 2]));
+                    band.push((e as f64, v[0], v[v.len() - 1]));
+                }
+                Curve {
+                    algorithm: g.algorithm,
+                    median,
+                    band,
+                }
+            })
+            .collect();
+        Convergence {
+            variant: variant.to_string(),
+            road: road.to_string(),
+            curves,
+        }
+    }
+}
+
+/// A set of points of a Pareto projection: whose, and their objective values.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Who {
+    /// An algorithm's feasible front points, every seed.
+    Front(AlgorithmKind),
+    /// A named design or the baseline.
+    Design(DesignId),
+    /// An algorithm's selected design of each seed.
+    Selected(AlgorithmKind),
+}
+
+/// The Pareto projections of one road set: every algorithm's fronts, the
+/// baseline and the published design, and every algorithm's selected designs,
+/// in the order they are drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pareto {
+    /// The variant whose runs are shown.
+    pub variant: String,
+    /// The road set.
+    pub road: String,
+    /// The objectives, the projections' axes.
+    pub objectives: Vec<Metric>,
+    /// Each set with its points' objective values.
+    pub sets: Vec<(Who, Vec<Vec<f64>>)>,
+}
+
+impl Pareto {
+    /// The projections of a Table-1 road set; `None` with fewer than two objectives.
+    pub fn of(
+        res: &Results,
+        objectives: &[Metric],
+        selected: &[SelectedStats],
+        published: Option<&Published>,
+        variant: &str,
+        road: &str,
+    ) -> Option<Pareto> {
+        if objectives.len() < 2 {
+            return None;
+        }
+        let groups: Vec<&RunGroup> = selected
+            .iter()
+            .filter(|s| s.group.variant == variant && s.group.road == road)
+            .map(|s| &s.group)
+            .collect();
+        let mut sets = Vec::new();
+        for g in &groups {
+            sets.push((
+                Who::Front(g.algorithm),
+                res.fronts_of(g)
+                    .filter(|r| r.feasible)
+                    .map(|r| r.scores.objectives(objectives))
+                    .collect(),
+            ));
+        }
+        let mut designs = vec![DesignId::Baseline];
+        designs.extend(published.map(|p| DesignId::Named(p.name.clone())));
+        for id in designs {
+            if let Some(d) = res.design(variant, road, &id) {
+                let point = objectives.iter().map(|m| m.of(&d.metrics)).collect();
+                sets.push((Who::Design(id), vec![point]));
+            }
+        }
+        for g in &groups {
+            sets.push((
+                Who::Selected(g.algorithm),
+                res.selected_of(g)
+                    .map(|r| r.scores.objectives(objectives))
+                    .collect(),
+            ));
+        }
+        Some(Pareto {
+            variant: variant.to_string(),
+            road: road.to_string(),
+            objectives: objectives.to_vec(),
+            sets,
+        })
+    }
+}
+
+/// The time window of the enlarged details: the spec's `report.detail`, or
+/// from 0.75 s before to 1.5 s after the baseline's largest front-left tire
+/// deflection.
+pub fn detail_window(baseline: &TraceRecord, detail: Option<[f64; 2]>) -> (f64, f64) {
+    let t = &baseline.trace;
+    detail.map(|d| (d[0], d[1])).unwrap_or_else(|| {
+        let peak = t
+            .time
+            .iter()
+            .zip(&t.tire_deflection[0])
+            .fold(
+                (0.0, 0.0f64),
+                |a, (&x, &y)| if y.abs() > a.1 { (x, y.abs()) } else { a },
+            )
+            .0;
+        (peak - 0.75, peak + 1.5)
+    })
+}
+
+/// How an algorithm's fronts on a benchmark compare with the true front.
+#[derive(Debug, Clone)]
+pub struct BenchmarkRow {
+    /// The variant.
+    pub variant: String,
+    /// The problem's name.
+    pub problem: String,
+    /// The algorithm.
+    pub algorithm: AlgorithmKind,
+    /// Final hypervolume of each seed.
+    pub hypervolumes: Vec<f64>,
+    /// The true front's hypervolume.
+    pub true_hypervolume: f64,
+    /// IGD of each seed's front.
+    pub igd: Vec<f64>,
+}
+
+/// A benchmark variant: its problem, the true front sampled, each
+/// algorithm's first seed's final front and the rows of its table.
+#[derive(Debug, Clone)]
+pub struct BenchmarkStudy {
+    /// The variant.
+    pub variant: String,
+    /// The problem at its size.
+    pub problem: Benchmark,
+    /// Points of the true front.
+    pub true_front: Vec<Vec<f64>>,
+    /// Per algorithm, the final front of its first seed.
+    pub fronts: Vec<(AlgorithmKind, Vec<Vec<f64>>)>,
+    /// Per algorithm, hypervolumes and IGD against the true front.
+    pub rows: Vec<BenchmarkRow>,
+}
+
+impl BenchmarkStudy {
+    /// Every benchmark variant of the experiment.
+    pub fn all(exp: &Experiment, res: &Results, ablation: &[AblationRow]) -> Vec<BenchmarkStudy> {
+        let mut out = Vec::new();
+        for v in &exp.variants {
+            let Some(b) = v.benchmark() else {
+                continue;
+            };
+            let tf = b.true_front(if b.n_obj > 2 { 400 } else { 500 });
+            let mut rows = Vec::new();
+            let mut fronts = Vec::new();
+            for g in res.groups().into_iter().filter(|g| g.variant == v.name) {
+                let mut seeds: Vec<u64> = res.fronts_of(&g).map(|r| r.key.seed).collect();
+                seeds.dedup();
+                let points_of = |s: u64| -> Vec<Vec<f64>> {
+                    res.fronts_of(&g)
+                        .filter(|r| r.key.seed == s)
+                        .map(|r| r.scores.objectives(&[]))
+                        .collect()
+                };
+                let igds = seeds.iter().map(|s| igd(&points_of(*s), &tf)).collect();
+                rows.push(BenchmarkRow {
+                    variant: v.name.clone(),
+                    problem: format!("{:?}", b.kind),
+                    algorithm: g.algorithm,
+                    hypervolumes: ablation
+                        .iter()
+                        .find(|r| {
+                            r.group.variant == v.name
+                                && r.group.road == NONE
+                                && r.group.algorithm == g.algorithm
+                        })
+                        .map(|r| r.finals.clone())
+                        .unwrap_or_default(),
+                    true_hypervolume: b.true_hypervolume(),
+                    igd: igds,
+                });
+                let first = res.fronts_of(&g).next().map(|r| r.key.seed);
+                fronts.push((g.algorithm, first.map(points_of).unwrap_or_default()));
+            }
+            out.push(BenchmarkStudy {
+                variant: v.name.clone(),
+                problem: *b,
+                true_front: tf,
+                fronts,
+                rows,
+            });
+        }
+        out
+    }
+}

@@ -1,0 +1,154 @@
+//! Every number a report, a figure or `check` shows, computed once from the
+//! typed results ([`crate::results::Results`]) and the resolved experiment:
+//! Table 1 and the selected designs ([`tables`]), the out-of-sample
+//! statistics ([`out_of_sample`]), the tuned pairs ([`tuned`]), the
+//! algorithm comparisons with their rank tests ([`comparisons`]), what the
+//! model alone says ([`model`]) and the data of every figure ([`figures`]).
+//! The report renders these values and nothing else.
+
+pub mod comparisons;
+pub mod figures;
+pub mod model;
+pub mod out_of_sample;
+pub mod stats;
+pub mod tables;
+pub mod tuned;
+
+use crate::algorithms::AlgorithmKind;
+use crate::model::{Metric, Suspension};
+use crate::results::Results;
+use crate::spec::{Experiment, PaperTable};
+
+pub use out_of_sample::{Holdout, OutOfSample, Who};
+pub use stats::{bootstrap_interval, Stat};
+pub use tables::{AblationRow, DesignImprovement, Published, RoadTable, SelectedStats};
+pub use tuned::{TunedMetric, TunedPair};
+
+use out_of_sample::out_of_sample;
+use tuned::tuned_pairs;
+
+/// Everything the report and `check` say about one experiment.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The objectives of the main (first) variant.
+    pub objectives: Vec<Metric>,
+    /// Table 1's metrics: the objectives, then the peaks the limits bound.
+    pub table_metrics: Vec<Metric>,
+    /// The published study, when the spec gives one.
+    pub paper: Option<PaperTable>,
+    /// The published design, when the spec names one.
+    pub published: Option<Published>,
+    /// The baseline design.
+    pub baseline: Option<Suspension>,
+    /// Table 1 of every road set (car problems).
+    pub roads: Vec<RoadTable>,
+    /// The selected designs of every run group.
+    pub selected: Vec<SelectedStats>,
+    /// The ablation, one row per run group.
+    pub ablation: Vec<AblationRow>,
+    /// Every named design's improvement on every road set (car problems).
+    pub design_improvements: Vec<DesignImprovement>,
+    /// Out of sample, per Table-1 road set: the published design and each
+    /// algorithm's selected designs (empty without `validation:`).
+    pub out_of_sample: Vec<OutOfSample>,
+    /// Designs tuned to a road set against designs tuned to another (the
+    /// expectation) on the same fresh realisations.
+    pub tuned: Vec<TunedPair>,
+    /// What the linear model says of the model designs, no road sample.
+    pub model: model::ModelStudy,
+    /// The Pareto projections of every Table-1 road set.
+    pub pareto: Vec<figures::Pareto>,
+    /// The convergence of every Table-1 road set (car) or benchmark variant.
+    pub convergence: Vec<figures::Convergence>,
+    /// Every benchmark variant against its true front.
+    pub benchmarks: Vec<figures::BenchmarkStudy>,
+}
+
+impl Study {
+    /// Computes the study from an experiment's results.
+    pub fn of(exp: &Experiment, res: &Results) -> Study {
+        let main = &exp.main().spec;
+        let objectives = main.objectives.clone();
+        let mut table_metrics = objectives.clone();
+        for m in [
+            Metric::MaxSuspensionTravel,
+            Metric::MaxRoll,
+            Metric::MaxPitch,
+        ] {
+            if !table_metrics.contains(&m) {
+                table_metrics.push(m);
+            }
+        }
+        let setup = exp.main().car();
+        let published = setup.and_then(|c| c.published.as_ref()).map(|d| Published {
+            name: d.name.clone(),
+            suspension: d.suspension,
+        });
+        let baseline = setup.map(|c| c.baseline);
+        let selected = tables::selected_stats(res);
+        let roads = tables::road_tables(exp, res, &selected, published.as_ref());
+        let design_improvements = tables::design_improvements(exp, res, &objectives);
+        let ablation = tables::ablation(res);
+
+        let out_of_sample = out_of_sample(res, &roads, published.as_ref(), &objectives);
+        let stationary: Vec<String> = exp
+            .base
+            .car()
+            .map(|c| c.roads.as_slice())
+            .unwrap_or_default()
+            .iter()
+            .filter(|r| r.stationary().is_some())
+            .map(|r| r.name().to_string())
+            .collect();
+        let tuned = tuned_pairs(&out_of_sample, &stationary);
+        let pareto = roads
+            .iter()
+            .filter_map(|t| {
+                figures::Pareto::of(
+                    res,
+                    &objectives,
+                    &selected,
+                    published.as_ref(),
+                    &t.variant,
+                    &t.road,
+                )
+            })
+            .collect();
+        let benchmarks = figures::BenchmarkStudy::all(exp, res, &ablation);
+        let convergence = if exp.is_car() {
+            roads
+                .iter()
+                .map(|t| figures::Convergence::of(res, &t.variant, &t.road))
+                .collect()
+        } else {
+            benchmarks
+                .iter()
+                .map(|b| figures::Convergence::of(res, &b.variant, crate::results::key::NONE))
+                .collect()
+        };
+        Study {
+            pareto,
+            convergence,
+            benchmarks,
+            out_of_sample,
+            tuned,
+            objectives,
+            table_metrics,
+            paper: main.paper.clone(),
+            published,
+            baseline,
+            roads,
+            selected,
+            ablation,
+            design_improvements,
+            model: model::ModelStudy::of(exp, res),
+        }
+    }
+
+    /// The ablation row of a group, if it ran.
+    pub fn ablation_of(&self, variant: &str, road: &str, a: AlgorithmKind) -> Option<&AblationRow> {
+        self.ablation
+            .iter()
+            .find(|r| r.group.variant == variant && r.group.road == road && r.group.algorithm == a)
+    }
+}

@@ -1,0 +1,225 @@
+//! Out of sample: the published design's and each algorithm's selected
+//! designs' improvements on fresh realisations of the road sets they were
+//! validated on, beside the improvement they were tuned to, with bootstrap
+//! intervals over realisations.
+
+use crate::algorithms::AlgorithmKind;
+use crate::model::Metric;
+use crate::results::{GeneralisationRow, Results};
+
+use super::stats::{bootstrap_interval, distinct, Stat};
+use super::tables::{Published, RoadTable};
+
+/// Whose out-of-sample figures a row holds.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Who {
+    /// A named design (the published one).
+    Design(String),
+    /// An algorithm's selected designs, over its seeds.
+    Algorithm(AlgorithmKind),
+}
+
+impl Who {
+    /// Its name in check keys: the design's name or the algorithm's.
+    pub fn key(&self) -> String {
+        match self {
+            Who::Design(d) => d.clone(),
+            Who::Algorithm(a) => a.name().to_string(),
+        }
+    }
+}
+
+/// One objective's improvement on the tuned road and on fresh realisations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Holdout {
+    /// The objective.
+    pub metric: Metric,
+    /// On realisation 0, the road the optimiser saw: mean over seeds.
+    pub in_sample: f64,
+    /// On realisations 1 … R: the mean over realisations of the mean over seeds.
+    pub out: f64,
+    /// 95 % bootstrap interval of `out` over realisations.
+    pub low: f64,
+    /// Its upper end.
+    pub high: f64,
+}
+
+/// A design's (or an algorithm's selected designs') figures out of sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutOfSample {
+    /// The variant.
+    pub variant: String,
+    /// The road set validated on.
+    pub road: String,
+    /// The road set the designs were optimised on: `road`, or another (a
+    /// stationary road set validated on sampled ones).
+    pub tuned_on: String,
+    /// Whose.
+    pub who: Who,
+    /// Fresh realisations.
+    pub realisations: usize,
+    /// Per objective.
+    pub metrics: Vec<Holdout>,
+    /// (seed, realisation) pairs out of sample on which every objective improves,
+    /// and how many there are.
+    pub all_improve: (usize, usize),
+    /// Every out-of-sample improvement per objective, one per (seed, realisation).
+    pub values: Vec<Vec<f64>>,
+    /// Per objective, the mean over seeds on each fresh realisation 1 … R.
+    pub per_realisation: Vec<Vec<f64>>,
+    /// Per objective, each seed's mean over the fresh realisations.
+    pub per_seed: Vec<Vec<f64>>,
+}
+
+impl OutOfSample {
+    /// True when the designs were optimised on another road set than this one.
+    pub fn elsewhere(&self) -> bool {
+        self.tuned_on != self.road
+    }
+}
+
+/// The out-of-sample figures of every Table-1 road set.
+pub fn out_of_sample(
+    res: &Results,
+    roads: &[RoadTable],
+    published: Option<&Published>,
+    objectives: &[Metric],
+) -> Vec<OutOfSample> {
+    let mut out = Vec::new();
+    for t in roads {
+        // The rows of designs tuned on this table's road set, by the road set
+        // validated on; the named designs' rows are where the road is its own.
+        let validated = distinct(
+            res.generalisation
+                .iter()
+                .filter(|g| g.variant == t.variant && g.tuned_on == t.road)
+                .map(|g| g.road.clone()),
+        );
+        for road in validated {
+            let here = road == t.road;
+            let rows: Vec<&GeneralisationRow> = res
+                .generalisation
+                .iter()
+                .filter(|g| g.variant == t.variant && g.road == road)
+                .filter(|g| g.tuned_on == t.road || g.selected().is_none())
+                .collect();
+            let realisations = rows.iter().map(|g| g.realisation).max().unwrap_or(0) as usize;
+            let mut whos: Vec<Who> = published
+                .filter(|_| here)
+                .map(|p| Who::Design(p.name.clone()))
+                .into_iter()
+                .collect();
+            whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
+            for who in whos {
+                let mine: Vec<&GeneralisationRow> = rows
+                    .iter()
+                    .copied()
+                    .filter(|g| match (&who, g.selected()) {
+                        (Who::Design(d), None) => g.design.named() == Some(d.as_str()),
+                        (Who::Algorithm(a), Some((b, _))) => *a == b,
+                        _ => false,
+                    })
+                    .collect();
+                // Per realisation, the mean over seeds of each objective's improvement.
+                let per_r = |m: Metric, r: u64| {
+                    let v: Vec<f64> = mine
+                        .iter()
+                        .filter(|g| g.realisation == r)
+                        .map(|g| g.improvement_of(m))
+                        .collect();
+                    Stat::of(&v).mean
+                };
+                // On the road tuned to: realisation 0 here, else the run's own
+                // (expected) improvement on the road set it was optimised on.
+                let tuned = |m: Metric| match &who {
+                    _ if here => per_r(m, 0),
+                    Who::Algorithm(a) => t
+                        .selected
+                        .iter()
+                        .find(|s| s.group.algorithm == *a)
+                        .map(|s| s.metric(m).1.mean)
+                        .unwrap_or(f64::NAN),
+                    Who::Design(_) => t.published_improvement(m),
+                };
+                let per_realisation: Vec<Vec<f64>> = objectives
+                    .iter()
+                    .map(|&m| (1..=realisations as u64).map(|r| per_r(m, r)).collect())
+                    .collect();
+                let metrics = objectives
+                    .iter()
+                    .zip(&per_realisation)
+                    .map(|(&m, means)| {
+                        let (low, high) = bootstrap_interval(means);
+                        Holdout {
+                            metric: m,
+                            in_sample: tuned(m),
+                            out: Stat::of(means).mean,
+                            low,
+                            high,
+                        }
+                    })
+                    .collect();
+                let fresh: Vec<&GeneralisationRow> =
+                    mine.iter().copied().filter(|g| g.realisation > 0).collect();
+                let all = fresh
+                    .iter()
+                    .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
+                    .count();
+                let seeds = distinct(fresh.iter().map(|g| g.selected().map(|s| s.1)));
+                let per_seed = objectives
+                    .iter()
+                    .map(|m| {
+                        seeds
+                            .iter()
+                            .map(|s| {
+                                let v: Vec<f64> = fresh
+                                    .iter()
+                                    .filter(|g| g.selected().map(|x| x.1) == *s)
+                                    .map(|g| g.improvement_of(*m))
+                                    .collect();
+                                Stat::of(&v).mean
+                            })
+                            .collect()
+                    })
+                    .collect();
+                out.push(OutOfSample {
+                    variant: t.variant.clone(),
+                    road: road.clone(),
+                    tuned_on: t.road.clone(),
+                    realisations,
+                    metrics,
+                    all_improve: (all, fresh.len()),
+                    values: objectives
+                        .iter()
+                        .map(|m| fresh.iter().map(|g| g.improvement_of(*m)).collect())
+                        .collect(),
+                    per_realisation,
+                    per_seed,
+                    who,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The out-of-sample entries the summary states for one Table-1 road set:
+/// those of designs tuned on it, validated on the road set itself where they
+/// were, else on the first road set validated on.
+pub fn held_for<'a>(all: &'a [OutOfSample], t: &RoadTable) -> Vec<&'a OutOfSample> {
+    let held: Vec<&OutOfSample> = all
+        .iter()
+        .filter(|o| o.tuned_on == t.road && o.variant == t.variant)
+        .collect();
+    let own = held.iter().any(|o| o.road == t.road);
+    let first_road = held.first().map(|o| o.road.clone());
+    held.into_iter()
+        .filter(|o| {
+            if own {
+                o.road == t.road
+            } else {
+                Some(&o.road) == first_road.as_ref()
+            }
+        })
+        .collect()
+}

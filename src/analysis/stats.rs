@@ -1,0 +1,138 @@
+//! The statistics every analysis shares: means and standard deviations over
+//! seeds with the count of those that had a value, the median, the
+//! percentile-bootstrap interval, and distinct values in order.
+
+/// Mean and sample standard deviation of the finite values among `n`, with `k`
+/// saying how many were finite: a seed without a feasible design is counted in
+/// `n` and left out of the mean, and the report says "k of n".
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stat {
+    /// How many values were given (seeds, runs).
+    pub n: usize,
+    /// How many of them were finite and entered the mean.
+    pub k: usize,
+    /// Mean of the finite values (NaN when there are none).
+    pub mean: f64,
+    /// Sample standard deviation of the finite values (0 for one, NaN for none).
+    pub sd: f64,
+}
+
+impl Stat {
+    /// The statistics of `values`.
+    pub fn of(values: &[f64]) -> Stat {
+        let f: Vec<f64> = values.iter().copied().filter(|x| x.is_finite()).collect();
+        let (mean, sd) = if f.is_empty() {
+            (f64::NAN, f64::NAN)
+        } else {
+            let m = f.iter().sum::<f64>() / f.len() as f64;
+            let sd = if f.len() > 1 {
+                (f.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (f.len() - 1) as f64).sqrt()
+            } else {
+                0.0
+            };
+            (m, sd)
+        };
+        Stat {
+            n: values.len(),
+            k: f.len(),
+            mean,
+            sd,
+        }
+    }
+
+    /// "k of n seeds".
+    pub fn seeds(&self) -> String {
+        format!("{} of {} seeds", self.k, self.n)
+    }
+}
+
+/// The median of finite values (NaN for none).
+pub fn median(v: &[f64]) -> f64 {
+    let mut f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if f.is_empty() {
+        return f64::NAN;
+    }
+    f.sort_by(f64::total_cmp);
+    let n = f.len();
+    if n % 2 == 1 {
+        f[n / 2]
+    } else {
+        0.5 * (f[n / 2 - 1] + f[n / 2])
+    }
+}
+
+/// Percentile bootstrap 95 % interval of the mean (2 000 resamples, a fixed seed:
+/// the same values give the same interval).
+pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
+    use rand::{RngExt, SeedableRng};
+    let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if f.len() < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(2026);
+    let mut means: Vec<f64> = (0..2000)
+        .map(|_| {
+            (0..f.len())
+                .map(|_| f[rng.random_range(0..f.len())])
+                .sum::<f64>()
+                / f.len() as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    (means[49], means[1949])
+}
+
+/// Distinct values in order of first appearance.
+pub fn distinct<T: PartialEq + Clone>(items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for i in items {
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn infeasible_seeds_count_in_n_not_in_the_mean() {
+        let s = Stat::of(&[1.0, f64::NAN, 3.0]);
+        assert_eq!((s.n, s.k), (3, 2));
+        assert_eq!(s.mean, 2.0);
+        assert!((s.sd - 2f64.sqrt()).abs() < 1e-15);
+        assert_eq!(s.seeds(), "2 of 3 seeds");
+        let none = Stat::of(&[f64::NAN]);
+        assert!(none.mean.is_nan() && none.k == 0);
+        assert_eq!(Stat::of(&[5.0]).sd, 0.0);
+    }
+
+    #[test]
+    fn the_median_of_finite_values() {
+        assert_eq!(median(&[3.0, f64::NAN, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&[4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert!(median(&[f64::NAN]).is_nan());
+        assert_eq!(distinct([2, 1, 2, 3, 1].into_iter()), vec![2, 1, 3]);
+    }
+
+    #[test]
+    fn the_bootstrap_interval_brackets_the_mean_and_narrows_with_more_values() {
+        let v: Vec<f64> = (0..30).map(|i| (i as f64 * 0.37).sin()).collect();
+        let m = Stat::of(&v).mean;
+        let (lo, hi) = bootstrap_interval(&v);
+        assert!(lo < m && m < hi, "{lo} {m} {hi}");
+        // About ±1.96 standard errors for a sample of 30.
+        let se = Stat::of(&v).sd / 30f64.sqrt();
+        assert!(
+            ((hi - lo) / (2.0 * 1.96 * se) - 1.0).abs() < 0.15,
+            "{} vs {}",
+            hi - lo,
+            3.92 * se
+        );
+        // The same values give the same interval.
+        assert_eq!(bootstrap_interval(&v), (lo, hi));
+        assert!(bootstrap_interval(&[1.0]).0.is_nan());
+    }
+}

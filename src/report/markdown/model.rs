@@ -1,0 +1,111 @@
+//! The model section: frequency responses, output PSDs and the speed × class
+//! map, what the linear model says without a road sample.
+
+use std::fmt::Write as _;
+
+use super::super::figures::Figure;
+use super::super::format::{pct, sig};
+use super::Figures;
+use crate::analysis::Study;
+use crate::spec::Experiment;
+
+/// The frequency responses, output PSDs and the speed × class map: what the
+/// linear model says without a road sample.
+pub(super) fn frequency_section(
+    exp: &Experiment,
+    study: &Study,
+    figures: &Figures,
+    out: &mut String,
+) {
+    if study.model.gains.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Frequency responses\n");
+    let _ = writeln!(
+        out,
+        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.\n",
+        exp.main().spec.vehicle.speed
+    );
+    let _ = writeln!(out, "| design | body mode: accel gain peak | accel gain, 2–8 Hz, vs baseline | wheel hop: tire gain peak | tire gain, 8–15 Hz, vs baseline |");
+    let _ = writeln!(out, "|---|---:|---:|---:|---:|");
+    for g in &study.model.gains {
+        let _ = writeln!(
+            out,
+            "| {} | {} (m/s²)/m at {:.2} Hz | {:.2}× | {} m/m at {:.1} Hz | {:.2}× |",
+            g.design,
+            sig(g.body_peak),
+            g.body_frequency,
+            g.accel_ratio,
+            sig(g.tire_peak),
+            g.tire_frequency,
+            g.tire_ratio
+        );
+    }
+    out.push('\n');
+    for f in figures
+        .model
+        .iter()
+        .filter(|f| !matches!(f, Figure::SpeedClass))
+    {
+        let _ = writeln!(out, "{}\n", f.embed());
+    }
+    // The speed × class map.
+    let Some(map) = &study.model.speed_map else {
+        return;
+    };
+    let _ = writeln!(out, "### Over speed and road class\n");
+    let broken: Vec<String> = map
+        .broken
+        .iter()
+        .filter(|(_, speeds, _)| !speeds.is_empty())
+        .map(|(c, speeds, of)| {
+            if speeds.len() == *of {
+                format!("class {c} at every speed")
+            } else {
+                let s: Vec<String> = speeds.iter().map(|v| format!("{v}")).collect();
+                format!("class {c} at {} m/s", s.join(", "))
+            }
+        })
+        .collect();
+    let (ranges, spread, cells, baseline_broken, rows) = (
+        map.ranges,
+        map.spread,
+        map.cells,
+        map.baseline_broken,
+        &map.rows,
+    );
+    let design = &map.design;
+    let _ = writeln!(
+        out,
+        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: along each column the map is constant (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.\n",
+        map.algorithm.label(),
+        map.classes.0,
+        map.classes.1,
+        map.speeds.0,
+        map.speeds.1,
+        pct(ranges[0].0),
+        pct(ranges[0].1),
+        pct(ranges[1].0),
+        pct(ranges[1].1),
+        pct(ranges[2].0),
+        pct(ranges[2].1),
+        if spread < 1e-9 { "below 1e-9".to_string() } else { format!("{spread:.1e}") },
+        if broken.is_empty() {
+            "the selected design breaks no limit anywhere on the map".to_string()
+        } else {
+            format!("the selected design breaks one on {cells} of {} cells (×: {})", rows.len(), broken.join("; "))
+        },
+        if baseline_broken > 0 {
+            format!("; the baseline on {baseline_broken}")
+        } else {
+            String::new()
+        }
+    );
+    for f in figures
+        .model
+        .iter()
+        .filter(|f| matches!(f, Figure::SpeedClass))
+    {
+        let _ = writeln!(out, "{}\n", f.embed());
+    }
+}

@@ -1,0 +1,202 @@
+//! The reading: what reproduces and what does not, the algorithms compared,
+//! how the selected designs hold out of sample, and how the paper's
+//! ambiguities were resolved.
+
+use std::fmt::Write as _;
+
+use super::super::format::{pct, sig};
+use super::words::{dampers, p_value, who_subject, with_article};
+use crate::algorithms::AlgorithmKind;
+use crate::analysis::{Stat, Study};
+use crate::model::{Metric, Suspension};
+use crate::results::comparisons::HYPERVOLUME;
+use crate::results::Results;
+use crate::spec::Experiment;
+
+pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut String) {
+    let _ = writeln!(out, "## Reading\n");
+    let objectives = &study.objectives;
+    let mut reproduces = Vec::new();
+    let mut fails = Vec::new();
+    for t in &study.roads {
+        if let (Some(b), Some(p)) = (&t.baseline, &t.published) {
+            let j1 = format!(
+                "`{}` ({} {})",
+                t.road,
+                objectives[0].name(),
+                pct(t.published_improvement(objectives[0]))
+            );
+            if objectives
+                .iter()
+                .all(|m| m.of(&p.metrics) < m.of(&b.metrics))
+            {
+                reproduces.push(j1);
+            } else {
+                fails.push(j1);
+            }
+        }
+    }
+    if !reproduces.is_empty() {
+        let _ = writeln!(
+            out,
+            "- The paper's published design improves every index over the baseline on {}.",
+            reproduces.join(", ")
+        );
+    }
+    if !fails.is_empty() {
+        let _ = write!(
+            out,
+            "- The paper's design does not improve every index on {}",
+            fails.join(", ")
+        );
+        let mean_damping = |s: &Suspension| s.damping.iter().sum::<f64>() / 4.0;
+        match (&study.published, &study.baseline) {
+            (Some(p), Some(b)) if mean_damping(&p.suspension) > mean_damping(b) => {
+                let claim = study
+                    .paper
+                    .as_ref()
+                    .and_then(|x| x.improvement.get(Metric::J1.name()))
+                    .map(|v| format!(", not {v} % better"))
+                    .unwrap_or_default();
+                let _ = writeln!(
+                    out,
+                    ": its dampers ({} Ns/m against {}) are far firmer, and on a road with broad-band content above the body's resonance a firmer damper passes more of it to the body, so ride comfort J1 gets worse{claim}.",
+                    dampers(&p.suspension),
+                    dampers(b)
+                );
+            }
+            _ => {
+                let _ = writeln!(out, ".");
+            }
+        }
+    }
+    for t in &study.roads {
+        for c in res
+            .comparisons
+            .iter()
+            .filter(|c| c.variant == t.variant && c.road == t.road && c.metric == HYPERVOLUME)
+        {
+            let hv = |a: AlgorithmKind| {
+                study
+                    .ablation_of(&t.variant, &t.road, a)
+                    .map(|r| Stat::of(&r.finals).mean)
+                    .unwrap_or(f64::NAN)
+            };
+            let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
+            let numbers = format!(
+                "mean final hypervolume {} against {}; Mann–Whitney p = {}, Holm-adjusted {}; A12 = {:.2}, {}",
+                sig(hv(c.algorithm_a)),
+                sig(hv(c.algorithm_b)),
+                p_value(c.p_value),
+                p_value(c.p_holm),
+                c.a12,
+                crate::stats::a12_label(c.a12)
+            );
+            if c.p_holm < 0.05 {
+                let (w, l) = if c.a12 > 0.5 { (la, lb) } else { (lb, la) };
+                let _ = writeln!(
+                    out,
+                    "- On `{}` {w}'s fronts cover more of the trade-off than {}'s at the same number of evaluations ({la} against {lb}: {numbers}).",
+                    t.road,
+                    with_article(l)
+                );
+            } else {
+                let _ = writeln!(
+                    out,
+                    "- On `{}` {} cannot tell {la} and {} apart by their fronts ({numbers}; with {} seeds each the smallest p-value possible is {}).",
+                    t.road,
+                    if c.n_a == c.n_b { format!("{} seeds", c.n_a) } else { format!("{} and {} seeds", c.n_a, c.n_b) },
+                    with_article(lb),
+                    c.n_a.min(c.n_b),
+                    p_value(crate::stats::smallest_p(c.n_a, c.n_b))
+                );
+            }
+        }
+    }
+    for o in &study.out_of_sample {
+        let held_in = o.metrics.iter().all(|h| h.in_sample > 0.0);
+        let fails: Vec<String> = o
+            .metrics
+            .iter()
+            .filter(|h| h.low <= 0.0 || h.low.is_nan())
+            .map(|h| {
+                format!(
+                    "{} {} [{}, {}]",
+                    h.metric.name(),
+                    pct(h.out),
+                    pct(h.low),
+                    pct(h.high)
+                )
+            })
+            .collect();
+        if held_in && !fails.is_empty() {
+            let _ = writeln!(
+                out,
+                "- On `{}` {} improves every index on the road it was tuned to, but out of sample not every improvement holds: {} over {} fresh realisations, every index better in only {} of {} (seed, realisation) pairs. Read its in-sample gain as partly the sample's.",
+                o.road,
+                who_subject(&o.who),
+                fails.join(", "),
+                o.realisations,
+                o.all_improve.0,
+                o.all_improve.1
+            );
+        }
+    }
+    for t in &study.tuned {
+        let parts: Vec<String> = t
+            .metrics
+            .iter()
+            .map(|m| {
+                format!(
+                    "{} {} against {} ({})",
+                    m.metric.name(),
+                    pct(m.elsewhere),
+                    pct(m.here),
+                    match m.expectation_better() {
+                        Some(true) => "expectation better",
+                        Some(false) => "sample better",
+                        None => "cannot tell",
+                    }
+                )
+            })
+            .collect();
+        let better = t
+            .metrics
+            .iter()
+            .filter(|m| m.expectation_better() == Some(true))
+            .count();
+        let worse = t
+            .metrics
+            .iter()
+            .filter(|m| m.expectation_better() == Some(false))
+            .count();
+        let verdict = match (better, worse) {
+            (0, 0) => format!(
+                "the two cannot be told apart with {} seeds each",
+                t.seeds.0.min(t.seeds.1)
+            ),
+            (_, 0) => "the designs tuned to the expectation hold better".to_string(),
+            (0, _) => "the designs tuned to the sample hold better".to_string(),
+            _ => "each is better on a different index: another trade-off, not a better design"
+                .to_string(),
+        };
+        let _ = writeln!(
+            out,
+            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}; {verdict}.",
+            t.road,
+            t.algorithm.label(),
+            t.elsewhere,
+            t.sample,
+            parts.join(", ")
+        );
+    }
+    let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
+    let _ = writeln!(out, "\n### How the paper's ambiguities were resolved\n");
+    let _ = writeln!(out, "- **J1** is printed as the RMS of ẋ_c but named chassis acceleration and given in m/s²: this tool uses the body's vertical acceleration ẍ_c.");
+    let _ = writeln!(out, "- **The constraints' angle names are swapped** in the paper (\"pitch |θx|\", \"roll |θy|\", while θx is roll and θy pitch everywhere else): `max_roll` is max |θx|, `max_pitch` is max |θy|. Both limits are 0.1 rad, so the swap cannot change a result.");
+    let _ = writeln!(out, "- **The limits** are written as strict inequalities (\"< 0.15 m\"); here a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.");
+    let _ = writeln!(out, "- **The road** is described only as \"random broad-band excitation followed by a single road bump, 15 s\": the spec states the road set used (see `roads:` in `{}`), with the rear wheels seeing the front profile (a + b)/v later, as the paper says.", exp.path.display());
+    let _ = writeln!(out, "- **J2** sums the squared tire deflections of the four wheels inside the root, as printed (not their mean).");
+    let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out, as in the paper's equations.");
+    let _ = writeln!(out, "- **\"A balanced weighting of three objectives\"**: NSGA-II has no weights; the balance enters only in choosing one design from the front (the selection rule above).");
+}

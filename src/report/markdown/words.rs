@@ -1,0 +1,99 @@
+//! How the report words things: designs' springs and dampers, articles,
+//! p-values and what a comparison allows one to say.
+
+use super::super::format::grouped;
+use crate::analysis::Who;
+use crate::model::Suspension;
+use crate::problems::Grouping;
+use crate::results::ComparisonRow;
+
+/// The simplest grouping a design fits (every design fits `per_wheel`).
+pub(super) fn native_grouping(s: &Suspension) -> Grouping {
+    Grouping::ALL
+        .into_iter()
+        .find(|g| g.variables_of(s).is_some())
+        .unwrap_or(Grouping::PerWheel)
+}
+
+/// A design's springs and dampers in words, in the simplest grouping that fits
+/// it ("27 800 / 32 150 N/m and 3 650 / 4 050 Ns/m").
+pub fn describe(s: &Suspension) -> String {
+    let join = |v: &[f64]| {
+        v.iter()
+            .map(|x| grouped(*x))
+            .collect::<Vec<_>>()
+            .join(" / ")
+    };
+    let g = native_grouping(s);
+    let x = g.variables_of(s).unwrap_or_default();
+    let k = g.springs();
+    format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..]))
+}
+
+/// The distinct damper values of a design ("3 650 / 4 050").
+pub(super) fn dampers(s: &Suspension) -> String {
+    let mut v: Vec<f64> = Vec::new();
+    for d in s.damping {
+        if !v.contains(&d) {
+            v.push(d);
+        }
+    }
+    v.iter()
+        .map(|x| grouped(*x))
+        .collect::<Vec<_>>()
+        .join(" / ")
+}
+
+/// "the weighted-sum GA" but "NSGA-II": a label that is a common noun takes an article.
+pub(super) fn with_article(label: &str) -> String {
+    if label.starts_with(|c: char| c.is_lowercase()) {
+        format!("the {label}")
+    } else {
+        label.to_string()
+    }
+}
+
+/// A p-value as the report writes it: four decimals, or two significant
+/// digits in scientific notation below 0.0001.
+pub fn p_value(p: f64) -> String {
+    if !p.is_finite() {
+        "–".into()
+    } else if p < 1e-4 {
+        format!("{p:.1e}")
+    } else {
+        format!("{p:.4}")
+    }
+}
+
+/// What a comparison allows one to say: which algorithm is better at the 0.05
+/// level after Holm's adjustment, or that n seeds cannot tell.
+pub fn verdict(c: &ComparisonRow) -> String {
+    if c.p_holm < 0.05 {
+        let winner = if c.a12 > 0.5 {
+            c.algorithm_a
+        } else {
+            c.algorithm_b
+        };
+        format!("{} better", winner.label())
+    } else if c.n_a == c.n_b {
+        format!("cannot tell with {} seeds", c.n_a)
+    } else {
+        format!("cannot tell with {} and {} seeds", c.n_a, c.n_b)
+    }
+}
+
+/// Whose out-of-sample figures, as the subject of a sentence.
+pub(super) fn who_subject(who: &Who) -> String {
+    match who {
+        Who::Design(d) => format!("the published design {d}"),
+        Who::Algorithm(a) => format!("{}'s selected design", a.label()),
+    }
+}
+
+/// Whose out-of-sample figures, as tables name them.
+pub(super) fn who_label(who: &Who) -> String {
+    match who {
+        Who::Design(d) => format!("{d} (published)"),
+        Who::Algorithm(a) => format!("{} selected", a.label()),
+    }
+}

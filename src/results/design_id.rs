@@ -1,0 +1,189 @@
+//! What names a design in every results file, the analysis, the report and
+//! `check`: the baseline, a named design of the spec, or an algorithm's
+//! selected design, with one text form written to the `design` columns and
+//! parsed back from them.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::algorithms::AlgorithmKind;
+use crate::error::Result;
+
+use super::key::col;
+use super::table::Columns;
+
+/// The text form of [`DesignId::Baseline`].
+const BASELINE: &str = "baseline";
+
+/// A design's identity.
+#[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum DesignId {
+    /// The design improvements are measured against (`baseline`).
+    Baseline,
+    /// A key of the spec's `designs:`.
+    Named(String),
+    /// A selected design of a variant's algorithm: one seed's
+    /// (`variant/algorithm/seedN`), or the one the report shows for the
+    /// algorithm, its median seed (`variant/algorithm`).
+    Selected {
+        /// The variant.
+        variant: String,
+        /// The algorithm.
+        algorithm: AlgorithmKind,
+        /// The seed; `None` for the algorithm's representative design.
+        seed: Option<u64>,
+    },
+}
+
+impl DesignId {
+    /// A selected design of one seed.
+    pub fn seed(variant: &str, algorithm: AlgorithmKind, seed: u64) -> DesignId {
+        DesignId::Selected {
+            variant: variant.to_string(),
+            algorithm,
+            seed: Some(seed),
+        }
+    }
+
+    /// An algorithm's representative selected design (its median seed).
+    pub fn representative(variant: &str, algorithm: AlgorithmKind) -> DesignId {
+        DesignId::Selected {
+            variant: variant.to_string(),
+            algorithm,
+            seed: None,
+        }
+    }
+
+    /// True for the baseline.
+    pub fn is_baseline(&self) -> bool {
+        matches!(self, DesignId::Baseline)
+    }
+
+    /// The name of a named design; `None` for the others.
+    pub fn named(&self) -> Option<&str> {
+        match self {
+            DesignId::Named(n) => Some(n),
+            _ => None,
+        }
+    }
+
+    /// The algorithm of a selected design; `None` for the others.
+    pub fn algorithm(&self) -> Option<AlgorithmKind> {
+        match self {
+            DesignId::Selected { algorithm, .. } => Some(*algorithm),
+            _ => None,
+        }
+    }
+
+    /// Whether `name` may name a design of `designs:` (no clash with the
+    /// baseline's or a selected design's text form).
+    pub fn valid_name(name: &str) -> bool {
+        name != BASELINE && !name.is_empty() && !name.contains('/')
+    }
+}
+
+impl fmt::Display for DesignId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            DesignId::Baseline => f.write_str(BASELINE),
+            DesignId::Named(n) => f.write_str(n),
+            DesignId::Selected {
+                variant,
+                algorithm,
+                seed: None,
+            } => write!(f, "{variant}/{}", algorithm.name()),
+            DesignId::Selected {
+                variant,
+                algorithm,
+                seed: Some(s),
+            } => write!(f, "{variant}/{}/seed{s}", algorithm.name()),
+        }
+    }
+}
+
+impl FromStr for DesignId {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<DesignId, String> {
+        if s == BASELINE {
+            return Ok(DesignId::Baseline);
+        }
+        let parts: Vec<&str> = s.split('/').collect();
+        let bad = || {
+            format!(
+                "expected `baseline`, a design's name, `variant/algorithm` or \
+                 `variant/algorithm/seedN`, got `{s}`"
+            )
+        };
+        match parts.as_slice() {
+            [name] if !name.is_empty() => Ok(DesignId::Named(name.to_string())),
+            [variant, algorithm, rest @ ..] if rest.len() <= 1 && !variant.is_empty() => {
+                let algorithm = AlgorithmKind::from_name(algorithm).ok_or_else(bad)?;
+                let seed = match rest {
+                    [] => None,
+                    [s] => Some(
+                        s.strip_prefix("seed")
+                            .and_then(|n| n.parse().ok())
+                            .ok_or_else(bad)?,
+                    ),
+                    _ => unreachable!("at most one part after the algorithm"),
+                };
+                Ok(DesignId::Selected {
+                    variant: variant.to_string(),
+                    algorithm,
+                    seed,
+                })
+            }
+            _ => Err(bad()),
+        }
+    }
+}
+
+/// Reads the `design` column of a file as identities; a cell that names no
+/// design is an error naming the file, the column and the cell.
+pub fn read_column(c: &Columns) -> Result<Vec<DesignId>> {
+    c.str(col::DESIGN)?
+        .iter()
+        .map(|s| {
+            s.parse()
+                .map_err(|m| c.error(format!("column `{}`: {m}", col::DESIGN)))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_identity_reads_back_from_its_text() {
+        let ids = [
+            DesignId::Baseline,
+            DesignId::Named("paper_optimized".into()),
+            DesignId::representative("front_rear", AlgorithmKind::Nsga3),
+            DesignId::seed("front_rear", AlgorithmKind::WeightedSumGa, 17),
+        ];
+        let texts = [
+            "baseline",
+            "paper_optimized",
+            "front_rear/nsga3",
+            "front_rear/weighted_sum_ga/seed17",
+        ];
+        for (id, text) in ids.iter().zip(texts) {
+            assert_eq!(id.to_string(), text);
+            assert_eq!(text.parse::<DesignId>().unwrap(), *id);
+        }
+        for bad in [
+            "",
+            "v/moead",
+            "v/nsga2/seed",
+            "v/nsga2/7",
+            "a/nsga2/seed1/x",
+            "/nsga2",
+        ] {
+            assert!(bad.parse::<DesignId>().is_err(), "{bad}");
+        }
+        assert!(!DesignId::valid_name("baseline") && !DesignId::valid_name("a/b"));
+        assert!(DesignId::valid_name("sport"));
+    }
+}

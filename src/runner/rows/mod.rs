@@ -1,0 +1,205 @@
+//! Turns finished runs into the typed rows of every results file: here the
+//! fronts with every car metric, the generations, the selected designs with
+//! their improvements and the evaluated population; the files the model
+//! alone fills (frequency responses, the speed × class map) in [`model`], and
+//! those that simulate the named and selected designs again (designs, time
+//! histories, out-of-sample validation) in [`simulated`].
+
+mod model;
+mod simulated;
+
+use super::plan::{Job, Plan, Problems};
+use crate::error::Result;
+use crate::model::{Metric, Metrics};
+use crate::optim::select::{improvement, select};
+use crate::optim::RunResult;
+use crate::results::{FrontRow, GenerationRow, PopulationRow, Scores, SelectedRow};
+use crate::spec::Experiment;
+
+/// The finished runs of an experiment, in plan order, with what they ran on.
+pub(in crate::runner) struct Rows<'a> {
+    pub exp: &'a Experiment,
+    pub plan: &'a Plan,
+    pub outputs: &'a [(RunResult, f64)],
+}
+
+impl Rows<'_> {
+    fn runs(&self) -> impl Iterator<Item = (&Job, &RunResult)> {
+        self.plan.jobs.iter().zip(self.outputs.iter().map(|o| &o.0))
+    }
+
+    /// Every metric of designs of a car problem (the optimiser kept only the
+    /// objectives); `None` for a benchmark.
+    fn car_metrics(&self, j: &Job, xs: &[Vec<f64>]) -> Option<Vec<Metrics>> {
+        match &self.plan.problems[j.variant] {
+            Problems::Car(v) => {
+                let p = &v[j.road];
+                let designs: Vec<crate::model::Suspension> =
+                    xs.iter().map(|x| p.grouping.suspension(x)).collect();
+                Some(p.all_metrics(&designs))
+            }
+            Problems::Bench(_) => None,
+        }
+    }
+
+    /// What a design scored: every car metric, or the benchmark's objectives.
+    fn scores(metrics: Option<&Metrics>, objectives: &[f64]) -> Scores {
+        match metrics {
+            Some(m) => Scores::Car(*m),
+            None => Scores::Benchmark(objectives.to_vec()),
+        }
+    }
+
+    /// The names of a run's objectives (`J1`, … or `f1`, …).
+    fn objective_names(&self, j: &Job) -> Vec<String> {
+        match &self.plan.problems[j.variant] {
+            Problems::Car(_) => self.exp.variants[j.variant]
+                .spec
+                .objectives
+                .iter()
+                .map(|m| m.name().to_string())
+                .collect(),
+            Problems::Bench(b) => (1..=b.n_obj).map(|k| format!("f{k}")).collect(),
+        }
+    }
+
+    /// `fronts.parquet`.
+    pub fn fronts(&self) -> Vec<FrontRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let xs: Vec<Vec<f64>> = r.front.iter().map(|i| i.x.clone()).collect();
+            let metrics = self.car_metrics(j, &xs);
+            for (k, ind) in r.front.iter().enumerate() {
+                rows.push(FrontRow {
+                    key: j.key.clone(),
+                    point: k,
+                    variables: ind.x.clone(),
+                    scores: Self::scores(metrics.as_ref().map(|m| &m[k]), &ind.eval.objectives),
+                    feasible: ind.eval.feasible(),
+                    violation: ind.eval.total_violation(),
+                });
+            }
+        }
+        rows
+    }
+
+    /// `generations.parquet`.
+    pub fn generations(&self) -> Vec<GenerationRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let names = self.objective_names(j);
+            for g in &r.history {
+                rows.push(GenerationRow {
+                    key: j.key.clone(),
+                    generation: g.generation,
+                    evaluations: g.evaluations,
+                    hypervolume: g.hypervolume,
+                    feasible_fraction: g.feasible_fraction,
+                    best: names.iter().cloned().zip(g.best.iter().copied()).collect(),
+                });
+            }
+        }
+        rows
+    }
+
+    /// The baseline's objectives of a run's problem (ones for a benchmark).
+    fn baseline_objectives(&self, j: &Job) -> Vec<f64> {
+        match &self.plan.problems[j.variant] {
+            Problems::Car(v) => v[j.road].baseline.clone(),
+            Problems::Bench(b) => vec![1.0; b.n_obj],
+        }
+    }
+
+    /// Index of the chosen design among each run's selectable designs.
+    fn choices(&self) -> Vec<Option<usize>> {
+        self.runs()
+            .map(|(j, r)| {
+                let spec = &self.exp.variants[j.variant].spec;
+                let objs: Vec<Vec<f64>> = r
+                    .selectable
+                    .iter()
+                    .map(|i| i.eval.objectives.clone())
+                    .collect();
+                let feas: Vec<bool> = r.selectable.iter().map(|i| i.eval.feasible()).collect();
+                select(&spec.selection, &objs, &feas, &self.baseline_objectives(j))
+            })
+            .collect()
+    }
+
+    /// `selected.parquet`.
+    pub fn selected(&self) -> Result<Vec<SelectedRow>> {
+        let mut rows = Vec::new();
+        for ((j, r), choice) in self.runs().zip(self.choices()) {
+            let spec = &self.exp.variants[j.variant].spec;
+            let selection = serde_json::to_string(&spec.selection)
+                .unwrap_or_default()
+                .replace('"', "");
+            let n_var = match &self.plan.problems[j.variant] {
+                Problems::Car(_) => spec.grouping.variables().len(),
+                Problems::Bench(b) => b.n_var,
+            };
+            let (x, objectives, feasible) = match choice {
+                Some(c) => (
+                    r.selectable[c].x.clone(),
+                    r.selectable[c].eval.objectives.clone(),
+                    true,
+                ),
+                None => (
+                    vec![f64::NAN; n_var],
+                    vec![f64::NAN; self.objective_names(j).len()],
+                    false,
+                ),
+            };
+            let (scores, improvement_values) = match &self.plan.problems[j.variant] {
+                Problems::Car(v) => {
+                    let p = &v[j.road];
+                    let baseline = self.exp.variants[j.variant].car().expect("a car").baseline;
+                    let base = p.all_metrics(&[baseline])[0];
+                    let m = if feasible {
+                        self.car_metrics(j, std::slice::from_ref(&x))
+                            .map(|m| m[0])
+                            .unwrap_or_else(Metrics::nan)
+                    } else {
+                        Metrics::nan()
+                    };
+                    let imp =
+                        Metric::ALL.map(|metric| improvement(metric.of(&base), metric.of(&m)));
+                    (Scores::Car(m), Some(imp))
+                }
+                Problems::Bench(_) => (Scores::Benchmark(objectives), None),
+            };
+            rows.push(SelectedRow {
+                key: j.key.clone(),
+                selection,
+                variables: x,
+                scores,
+                feasible,
+                improvement: improvement_values,
+            });
+        }
+        Ok(rows)
+    }
+
+    /// `population.parquet`: every evaluated design.
+    pub fn population(&self) -> Vec<PopulationRow> {
+        let mut rows = Vec::new();
+        for (j, r) in self.runs() {
+            let names = self.objective_names(j);
+            for (g, ind) in &r.all {
+                rows.push(PopulationRow {
+                    key: j.key.clone(),
+                    generation: *g,
+                    variables: ind.x.clone(),
+                    objectives: names
+                        .iter()
+                        .cloned()
+                        .zip(ind.eval.objectives.iter().copied())
+                        .collect(),
+                    violation: ind.eval.total_violation(),
+                    feasible: ind.eval.feasible(),
+                });
+            }
+        }
+        rows
+    }
+}

@@ -1,0 +1,187 @@
+//! The rows that simulate the baseline, the named designs and the selected
+//! designs again: every design on every road set, the time histories the
+//! report draws, and the out-of-sample validation on fresh realisations.
+
+use rayon::prelude::*;
+
+use super::Rows;
+use crate::error::Result;
+use crate::model::{Metric, Metrics, Simulator, Suspension};
+use crate::optim::select::improvement;
+use crate::results::{DesignId, DesignRow, GeneralisationRow, TraceRecord};
+use crate::spec::RoadSet;
+
+use super::super::plan::Problems;
+
+/// A design validated on a road set: its identity, the road set it was tuned
+/// on, and its springs and dampers.
+type Validated = (DesignId, String, Suspension);
+
+impl Rows<'_> {
+    /// `timeseries.parquet`: for each road set, the baseline, the named designs
+    /// and, per variant and algorithm, the selected design of the median seed
+    /// (by the balanced score).
+    pub fn timeseries(&self) -> Vec<TraceRecord> {
+        let mut rows = Vec::new();
+        let choices = self.choices();
+        let mut traced: std::collections::BTreeSet<(String, DesignId)> = Default::default();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
+                continue;
+            };
+            for (ri, p) in ps.iter().enumerate() {
+                // A stationary road set has expected values, no time history.
+                let Some(inputs) = p.road.sampled() else {
+                    continue;
+                };
+                let mut designs = car.evaluated();
+                designs.extend(self.median_picks(vi, ri, &choices));
+                let sim = Simulator::new(p.vehicle, p.dt, &inputs.u, false);
+                for (id, d) in designs {
+                    if !traced.insert((inputs.name.clone(), id.clone())) {
+                        continue;
+                    }
+                    let (_, trace) = sim.trace(&d);
+                    rows.push(TraceRecord {
+                        variant: v.name.clone(),
+                        road: inputs.name.clone(),
+                        design: id,
+                        trace,
+                    });
+                }
+            }
+        }
+        rows
+    }
+
+    /// `designs.parquet`: the baseline and the named designs on every road set
+    /// of every variant.
+    pub fn designs(&self) -> Vec<DesignRow> {
+        let mut rows = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
+                continue;
+            };
+            let designs = car.evaluated();
+            let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
+            for p in ps {
+                for ((id, d), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
+                    rows.push(DesignRow {
+                        variant: v.name.clone(),
+                        road: p.road.name().to_string(),
+                        design: id.clone(),
+                        suspension: *d,
+                        feasible: p.limits.feasible(&m),
+                        metrics: m,
+                    });
+                }
+            }
+        }
+        rows
+    }
+
+    /// `generalisation.parquet`: for each variant with `validation:`, the
+    /// baseline, the named designs and every run's selected design on
+    /// realisations 0 … R of each road set validated on (only 0 for a road set
+    /// with nothing random), simulated exactly as `evaluate` simulates. The
+    /// road sets validated on are those optimised on (stationary ones
+    /// skipped), or the spec's road sets `validation.on` names.
+    pub fn generalisation(&self) -> Result<Vec<GeneralisationRow>> {
+        let choices = self.choices();
+        let mut out = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Some(val), Problems::Car(ps), Some(car)) =
+                (&v.spec.validation, &self.plan.problems[vi], v.car())
+            else {
+                continue;
+            };
+            let base = self.exp.base.car().expect("a car spec");
+            // Road sets validated on, each with its designs: (identity, tuned
+            // on, suspension); the baseline and the named designs first.
+            let mut targets: Vec<(&RoadSet, Vec<Validated>)> = Vec::new();
+            for (ri, p) in ps.iter().enumerate() {
+                let tuned_on = p.road.name().to_string();
+                let on: Vec<&RoadSet> = if val.on.is_empty() {
+                    p.road
+                        .sampled()
+                        .map(|_| &car.roads[ri])
+                        .into_iter()
+                        .collect()
+                } else {
+                    val.on
+                        .iter()
+                        .map(|n| base.road(n).expect("validated on load"))
+                        .collect()
+                };
+                for road in on {
+                    let at = match targets.iter().position(|t| t.0.name() == road.name()) {
+                        Some(k) => k,
+                        None => {
+                            let designs = car
+                                .evaluated()
+                                .into_iter()
+                                .map(|(id, d)| (id, road.name().to_string(), d))
+                                .collect();
+                            targets.push((road, designs));
+                            targets.len() - 1
+                        }
+                    };
+                    for (k, j) in self.plan.jobs.iter().enumerate() {
+                        if j.variant == vi && j.road == ri {
+                            if let Some(c) = choices[k] {
+                                let g = &j.key.group;
+                                targets[at].1.push((
+                                    DesignId::seed(&g.variant, g.algorithm, j.key.seed),
+                                    tuned_on.clone(),
+                                    p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+            let (vehicle, dt) = (v.spec.vehicle, v.spec.simulation.dt);
+            let limits = v.spec.constraints;
+            for (road, designs) in targets {
+                let last = if road.spec.is_random() {
+                    val.realisations
+                } else {
+                    0
+                };
+                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.2).collect();
+                let per_realisation: Vec<Result<Vec<GeneralisationRow>>> = (0..=last)
+                    .into_par_iter()
+                    .map(|r| {
+                        // Variants validated on the same road set share its
+                        // realisations, and realisation 0 is the road the runs saw.
+                        let inputs = self.plan.roads.realisation(self.exp, v, road, r)?;
+                        let sim = Simulator::new(vehicle, dt, &inputs.u, true);
+                        let metrics: Vec<Metrics> = suspensions
+                            .chunks(crate::model::LANES)
+                            .flat_map(|c| sim.evaluate(c))
+                            .collect();
+                        let base = metrics[0];
+                        Ok(designs
+                            .iter()
+                            .zip(&metrics)
+                            .map(|((id, tuned_on, _), m)| GeneralisationRow {
+                                variant: v.name.clone(),
+                                road: road.name().to_string(),
+                                tuned_on: tuned_on.clone(),
+                                design: id.clone(),
+                                realisation: r,
+                                metrics: *m,
+                                feasible: limits.feasible(m),
+                                improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
+                            })
+                            .collect())
+                    })
+                    .collect();
+                for rows in per_realisation {
+                    out.extend(rows?);
+                }
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,150 @@
+//! Writing a results folder: every results file from the finished runs, the
+//! comparisons the analysis computes from them, the timings and the manifest,
+//! staged beside the folder and swapped in whole.
+
+use std::time::Instant;
+
+use super::plan::Plan;
+use super::{provenance, rows, RunOptions};
+use crate::error::{Error, Result};
+use crate::optim::RunResult;
+use crate::results::manifest::{MANIFEST, TIMINGS};
+use crate::results::{self, shards, Manifest, RunTiming, Staging};
+use crate::spec::Experiment;
+
+/// What every results folder records about how it was made.
+pub(super) struct Made {
+    /// The spec's hash.
+    pub hash: String,
+    /// The binary's hash.
+    pub binary: String,
+    started: String,
+    clock: Instant,
+}
+
+impl Made {
+    /// Now, for this experiment and binary.
+    pub fn now(exp: &Experiment, history: bool) -> Result<Made> {
+        Ok(Made {
+            hash: exp.hash(history)?,
+            binary: provenance::binary_sha256(),
+            started: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+            clock: Instant::now(),
+        })
+    }
+}
+
+/// Writes `results/<name>/` from every run of the plan: the Parquet files, the
+/// timings and the manifest, staged beside the folder and swapped in whole
+/// (a shards folder already there is kept).
+pub(super) fn write_results(
+    exp: &Experiment,
+    plan: &Plan,
+    outputs: &[(RunResult, f64)],
+    opts: &RunOptions,
+    made: Made,
+) -> Result<f64> {
+    let target = opts.results_root.join(&exp.spec.name);
+    let staging = Staging::new(&target)?;
+    let rows = rows::Rows { exp, plan, outputs };
+    let dir = &staging.dir;
+    let generations = rows.generations();
+    let selected = rows.selected()?;
+    let objectives: Vec<(String, Vec<crate::model::Metric>)> = exp
+        .variants
+        .iter()
+        .map(|v| (v.name.clone(), v.spec.objectives.clone()))
+        .collect();
+    let generalisation = if exp.variants.iter().any(|v| v.spec.validation.is_some()) {
+        rows.generalisation()?
+    } else {
+        Vec::new()
+    };
+    let comparisons = crate::analysis::comparisons::compare(
+        &generations,
+        &selected,
+        &generalisation,
+        &objectives,
+    );
+    let mut files = vec![
+        results::write(dir, &rows.fronts())?,
+        results::write(dir, &generations)?,
+        results::write(dir, &selected)?,
+    ];
+    if !comparisons.is_empty() {
+        files.push(results::write(dir, &comparisons)?);
+    }
+    if exp.variants.iter().any(|v| v.car().is_some()) {
+        files.push(results::write(dir, &rows.timeseries())?);
+        files.push(results::write(dir, &rows.designs())?);
+        if exp.main().car().is_some() {
+            files.push(results::write(dir, &rows.responses()?)?);
+            files.push(results::write(dir, &rows.speed_class()?)?);
+        }
+    }
+    if !generalisation.is_empty() {
+        files.push(results::write(dir, &generalisation)?);
+    }
+    if opts.history {
+        files.push(results::write(dir, &rows.population())?);
+    }
+    let runs: Vec<RunTiming> = plan
+        .jobs
+        .iter()
+        .zip(outputs)
+        .map(|(j, (_, t))| RunTiming {
+            variant: j.key.group.variant.clone(),
+            algorithm: j.key.group.algorithm,
+            road: j.key.group.road.clone(),
+            seed: j.key.seed,
+            wall_time_s: *t,
+        })
+        .collect();
+    let timings = serde_json::to_string_pretty(&runs).expect("serialisable");
+    std::fs::write(dir.join(TIMINGS), timings).map_err(|e| Error::io(dir.join(TIMINGS), e))?;
+    files.push(TIMINGS.into());
+    // Finished runs of a sharded study stay with the results (links, not copies).
+    let old_shards = shards::dir(&target);
+    if old_shards.is_dir() {
+        let new_shards = shards::dir(dir);
+        std::fs::create_dir_all(&new_shards).map_err(|e| Error::io(&new_shards, e))?;
+        for e in std::fs::read_dir(&old_shards).map_err(|e| Error::io(&old_shards, e))? {
+            let e = e.map_err(|e| Error::io(&old_shards, e))?;
+            let to = new_shards.join(e.file_name());
+            std::fs::hard_link(e.path(), &to)
+                .or_else(|_| std::fs::copy(e.path(), &to).map(|_| ()))
+                .map_err(|err| Error::io(&to, err))?;
+        }
+    }
+    let seconds = made.clock.elapsed().as_secs_f64();
+    let total: u64 = plan.jobs.iter().map(|j| plan.budget(exp, j)).sum();
+    let manifest = Manifest {
+        name: exp.spec.name.clone(),
+        spec_file: exp.path.display().to_string(),
+        spec_hash: made.hash,
+        resolved: serde_json::to_value(&exp.variants).expect("serialisable, checked by the hash"),
+        crate_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: provenance::git_commit(),
+        git_dirty: provenance::git_dirty(),
+        binary_sha256: made.binary,
+        threads: rayon::current_num_threads(),
+        cores: std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        kernel_isa: format!("{:?}", crate::model::isa()),
+        started: made.started,
+        finished: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
+        wall_time_s: seconds,
+        runs: plan.jobs.len(),
+        evaluations: total,
+        files,
+    };
+    let mpath = staging.dir.join(MANIFEST);
+    std::fs::write(
+        &mpath,
+        serde_json::to_string_pretty(&manifest).expect("serialisable"),
+    )
+    .map_err(|e| Error::io(&mpath, e))?;
+    staging.commit()?;
+    Ok(seconds)
+}

@@ -1,0 +1,328 @@
+//! Layering: a spec's text merged over the spec it `extends`, `--set`
+//! overrides applied, and the variants expanded, each a YAML tree that
+//! [`super::schema`] parses; with the sources kept so that an error found
+//! later names the file and line that wrote the key.
+
+use std::path::{Path, PathBuf};
+
+use serde_yaml::{Mapping, Value};
+
+use super::locate;
+use super::schema::{parse_str, parse_value, Spec};
+use crate::error::{Error, Result};
+
+/// Turns a YAML error into an input error naming the file, with its line and column.
+fn yaml_error(path: &Path, e: serde_yaml::Error, prefix: Option<&str>) -> Error {
+    let field = e
+        .location()
+        .map(|l| format!("line {} column {}", l.line(), l.column()));
+    let msg = e.to_string();
+    // The parser appends " at line L column C"; the field already says it.
+    let msg = match msg.rfind(" at line ") {
+        Some(i) if field.is_some() => msg[..i].to_string(),
+        _ => msg,
+    };
+    Error::input(
+        path,
+        field.as_deref(),
+        format!("{}{msg}", prefix.unwrap_or("")),
+    )
+}
+
+/// Sets `key.path=value` in a YAML tree; numeric segments index sequences.
+pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result<(), String> {
+    let (path, raw) = assignment
+        .split_once('=')
+        .ok_or("expected key.path=value")?;
+    if path.is_empty() {
+        return Err("expected key.path=value".into());
+    }
+    let value: Value = serde_yaml::from_str(raw)
+        .map_err(|e| format!("the value `{raw}` is not valid YAML: {e}"))?;
+    let mut cur = root;
+    let segments: Vec<&str> = path.split('.').collect();
+    for (i, seg) in segments.iter().enumerate() {
+        let last = i + 1 == segments.len();
+        if cur.is_null() {
+            // A key that is not written yet: make room for it.
+            *cur = Value::Mapping(Mapping::new());
+        }
+        cur = match cur {
+            Value::Sequence(s) => {
+                let idx: usize = seg
+                    .parse()
+                    .map_err(|_| format!("`{seg}` indexes a list: expected a number"))?;
+                let len = s.len();
+                s.get_mut(idx)
+                    .ok_or_else(|| format!("index {idx} is past the end of a list of {len}"))?
+            }
+            Value::Mapping(m) => {
+                if !m.contains_key(*seg) {
+                    m.insert(
+                        Value::String(seg.to_string()),
+                        if last {
+                            Value::Null
+                        } else {
+                            Value::Mapping(Mapping::new())
+                        },
+                    );
+                }
+                m.get_mut(*seg).expect("just inserted")
+            }
+            _ => {
+                return Err(format!(
+                    "`{}` is a value, not a mapping or list",
+                    segments[..i].join(".")
+                ))
+            }
+        };
+    }
+    *cur = value;
+    Ok(())
+}
+
+/// In a variant, `roads: [a, b]` names road sets of the base spec and
+/// `algorithms: [nsga2]` its algorithms (with their budgets): replace each name
+/// by the base's entry of that name, so budgets and roads are written once.
+fn resolve_names(
+    base: &Value,
+    over: &mut Mapping,
+    key: &str,
+    what: &str,
+    name_of: impl Fn(&Value) -> Option<String>,
+) -> std::result::Result<(), String> {
+    let Some(Value::Sequence(list)) = over.get_mut(key) else {
+        return Ok(());
+    };
+    let defined = base
+        .get(key)
+        .and_then(Value::as_sequence)
+        .cloned()
+        .unwrap_or_default();
+    for item in list.iter_mut() {
+        if let Value::String(name) = item {
+            let found = defined
+                .iter()
+                .find(|r| name_of(r).as_deref() == Some(name.as_str()));
+            *item = found.cloned().ok_or_else(|| {
+                let names: Vec<String> = defined.iter().filter_map(&name_of).collect();
+                format!(
+                    "`{name}` is not {} {what} of the spec; expected one of {}",
+                    if what.starts_with('a') { "an" } else { "a" },
+                    names.join(", ")
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// The spec files an experiment was read from, the extending file first, so
+/// that an error found after merging names the file and line that wrote the key.
+#[derive(Debug, Default)]
+pub(super) struct Sources {
+    files: Vec<(PathBuf, String)>,
+}
+
+impl Sources {
+    /// The spec file that was loaded (the extending one).
+    pub(super) fn main_file(&self) -> &Path {
+        self.files
+            .first()
+            .map(|f| f.0.as_path())
+            .unwrap_or(Path::new(""))
+    }
+
+    /// An input error at `field`, located in the first file that writes it.
+    pub(super) fn error(&self, field: &str, message: String) -> Error {
+        for (path, text) in &self.files {
+            if let Some((l, c)) = locate::locate(text, field) {
+                return Error::input(
+                    path,
+                    Some(&format!("{field} (line {l} column {c})")),
+                    message,
+                );
+            }
+        }
+        let path = self.files.first().map(|f| f.0.clone()).unwrap_or_default();
+        Error::input(path, Some(field), message)
+    }
+}
+
+/// Reads a spec's text as YAML, checks it on its own (so errors carry its line
+/// and column), and merges it over the spec it `extends`, recursively.
+pub(super) fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<Value> {
+    // Parse once straight from the text so that errors carry line and column.
+    let own: Spec = parse_str(text).map_err(|e| yaml_error(path, e, None))?;
+    let mut value: Value = serde_yaml::from_str(text).map_err(|e| yaml_error(path, e, None))?;
+    sources.files.push((path.to_path_buf(), text.to_string()));
+    let Some(parent) = own.extends else {
+        return Ok(value);
+    };
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let base_path = dir.join(&parent);
+    let field = || {
+        locate::locate(text, "extends")
+            .map(|(l, c)| format!("extends (line {l} column {c})"))
+            .unwrap_or_else(|| "extends".into())
+    };
+    let canonical = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    if sources
+        .files
+        .iter()
+        .any(|(p, _)| canonical(p) == canonical(&base_path))
+    {
+        return Err(Error::input(
+            path,
+            Some(&field()),
+            format!("`{}` extends itself through a cycle", parent.display()),
+        ));
+    }
+    let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+        Error::input(
+            path,
+            Some(&field()),
+            format!("cannot read `{}`: {e}", base_path.display()),
+        )
+    })?;
+    let mut base = resolve(&base_path, &base_text, sources)?;
+    let base_dir = base_path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default();
+    if let Value::Mapping(m) = &mut base {
+        // The extending spec is its own experiment: its own name and expectations.
+        m.remove("name");
+        m.remove("expectations");
+        m.remove("extends");
+        // Road files stay relative to the spec that names them.
+        if canonical(&base_dir) != canonical(&dir) {
+            if let Some(Value::Sequence(roads)) = m.get_mut("roads") {
+                for r in roads {
+                    if let Some(Value::String(f)) = r.get_mut("file") {
+                        if Path::new(f.as_str()).is_relative() {
+                            *f = canonical(&base_dir).join(&*f).display().to_string();
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if let Value::Mapping(m) = &mut value {
+        m.remove("extends");
+        // An extending spec that lists variants runs those, not the base's too.
+        if m.contains_key("variants") {
+            if let Value::Mapping(b) = &mut base {
+                b.remove("variants");
+            }
+        }
+    }
+    merge(&mut base, &value);
+    Ok(base)
+}
+
+/// Merges `over` into `base`: mappings key by key, anything else replaced.
+fn merge(base: &mut Value, over: &Value) {
+    match (base, over) {
+        (Value::Mapping(b), Value::Mapping(o)) => {
+            for (k, v) in o {
+                match b.get_mut(k) {
+                    Some(bv) => merge(bv, v),
+                    None => {
+                        b.insert(k.clone(), v.clone());
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o.clone(),
+    }
+}
+
+/// Reads a spec file's text, merges it over the specs it extends and applies
+/// the `--set` overrides: the layered YAML tree, and the spec it parses to.
+pub(super) fn layered(
+    path: &Path,
+    text: &str,
+    overrides: &[String],
+    sources: &mut Sources,
+) -> Result<(Value, Spec)> {
+    let mut value = resolve(path, text, sources)?;
+    let spec: Spec = if overrides.is_empty() {
+        parse_value(value.clone()).map_err(|e| yaml_error(path, e, None))?
+    } else {
+        for o in overrides {
+            apply_override(&mut value, o)
+                .map_err(|m| Error::input(path, Some(&format!("--set {o}")), m))?;
+        }
+        parse_value(value.clone()).map_err(|e| yaml_error(path, e, Some("after --set: ")))?
+    };
+    Ok((value, spec))
+}
+
+/// The variants of a layered spec, each its own spec: the base with the
+/// variant's keys merged over it (road sets and algorithms named by name
+/// replaced by the base's entries); one variant `main` where none are declared.
+pub(super) fn variants(
+    path: &Path,
+    value: &Value,
+    spec: &Spec,
+    sources: &Sources,
+) -> Result<Vec<(String, Spec)>> {
+    if spec.variants.is_empty() {
+        return Ok(vec![("main".into(), spec.clone())]);
+    }
+    let mut base = value.clone();
+    if let Value::Mapping(m) = &mut base {
+        m.remove("variants");
+    }
+    let mut out = Vec::new();
+    for (k, v) in &spec.variants {
+        let name = k
+            .as_str()
+            .ok_or_else(|| {
+                Error::input(path, Some("variants"), "expected variant names as strings")
+            })?
+            .to_string();
+        let field = format!("variants.{name}");
+        if !super::validate::valid_name(&name) {
+            return Err(sources.error(
+                &field,
+                "expected a name of letters, digits, `_` and `-`".into(),
+            ));
+        }
+        let mut merged = base.clone();
+        match v {
+            Value::Mapping(over) => {
+                if over.contains_key("variants")
+                    || over.contains_key("name")
+                    || over.contains_key("extends")
+                {
+                    return Err(sources.error(
+                        &field,
+                        "a variant may not set `name`, `extends` or `variants`".into(),
+                    ));
+                }
+                let mut over = over.clone();
+                resolve_names(&base, &mut over, "roads", "road set", |r| {
+                    r.get("name").and_then(Value::as_str).map(str::to_owned)
+                })
+                .map_err(|m| sources.error(&format!("{field}.roads"), m))?;
+                resolve_names(&base, &mut over, "algorithms", "algorithm", |a| {
+                    a.as_mapping()
+                        .filter(|m| m.len() == 1)
+                        .and_then(|m| m.keys().next())
+                        .and_then(Value::as_str)
+                        .map(str::to_owned)
+                })
+                .map_err(|m| sources.error(&format!("{field}.algorithms"), m))?;
+                merge(&mut merged, &Value::Mapping(over));
+            }
+            Value::Null => {}
+            _ => return Err(sources.error(&field, "expected a mapping of keys to override".into())),
+        }
+        let vspec: Spec =
+            parse_value(merged).map_err(|e| yaml_error(path, e, Some(&format!("{field}: "))))?;
+        out.push((name, vspec));
+    }
+    Ok(out)
+}

@@ -1,0 +1,271 @@
+use super::*;
+use crate::model::{Limits, Metric, Suspension, Vehicle};
+use crate::problems::Grouping;
+
+fn load(text: &str) -> Result<Experiment> {
+    Experiment::from_text(Path::new("exp.yaml"), text, &[])
+}
+
+const MIN: &str = "name: t\nroads:\n  - name: r\n    segments:\n      - flat: {length: 300}\n";
+
+#[test]
+fn defaults_are_the_papers_study() {
+    let e = load(MIN).unwrap();
+    let s = &e.spec;
+    assert_eq!(s.vehicle, Vehicle::default());
+    assert_eq!(
+        s.simulation,
+        Simulation {
+            duration: 15.0,
+            dt: 0.001
+        }
+    );
+    assert_eq!(s.grouping, Grouping::FrontRear);
+    assert_eq!(s.bounds, Bounds::default());
+    assert_eq!(s.objectives, vec![Metric::J1, Metric::J2, Metric::J3]);
+    assert_eq!(s.constraints, Limits::default());
+    assert_eq!(e.variants.len(), 1);
+    assert_eq!(e.expectations_path(), Path::new("t.expected.yaml"));
+}
+
+#[test]
+fn unknown_keys_name_line_and_column() {
+    let e = load("name: t\nsimulation: {dtt: 0.1}\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("exp.yaml") && e.contains("line 2") && e.contains("unknown field `dtt`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn impossible_values_are_named() {
+    let cases = [
+        ("vehicle: {sprung_mass: -3}", "vehicle.sprung_mass"),
+        ("vehicle: {speed: .nan}", "vehicle.speed"),
+        ("simulation: {dt: 0}", "simulation.dt"),
+        ("simulation: {dt: 20}", "no longer than the duration"),
+        ("simulation: {duration: .inf}", "simulation.duration"),
+        ("bounds: {damping: [5000, 1000]}", "bounds.damping"),
+        ("constraints: {max_roll: 0}", "constraints.max_roll"),
+        ("designs: {x: {front_stiffness: 1}}", "designs.x"),
+        (
+            "designs: {x: {stiffness: -1, damping: 1000}}",
+            "designs.x.stiffness (line 6 column 15): expected a finite positive N/m value, got -1",
+        ),
+        (
+            "algorithms: [{nsga2: {population: 2, generations: 3}}]",
+            "population",
+        ),
+        ("seeds: []", "seeds"),
+    ];
+    for (extra, needle) in cases {
+        let e = load(&format!("{MIN}{extra}\n")).unwrap_err().to_string();
+        assert!(e.contains("exp.yaml") && e.contains(needle), "{extra}: {e}");
+    }
+    // A semantic error still points at the line.
+    let e = load(&format!("{MIN}vehicle:\n  sprung_mass: 0\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 7"), "{e}");
+    let e = load("name: t\n").unwrap_err().to_string();
+    assert!(e.contains("roads"), "{e}");
+    let e = load("roads: []\n").unwrap_err().to_string();
+    assert!(e.contains("missing field `name`"), "{e}");
+}
+
+#[test]
+fn overrides_and_variants() {
+    let text = format!("{MIN}algorithms:\n  - nsga2: {{population: 10, generations: 5}}\nvariants:\n  base: {{}}\n  uni: {{grouping: uniform, seeds: [4, 5]}}\n");
+    let e = Experiment::from_text(
+        Path::new("exp.yaml"),
+        &text,
+        &[
+            "algorithms.0.nsga2.population=20".into(),
+            "vehicle.speed=20".into(),
+        ],
+    )
+    .unwrap();
+    assert_eq!(e.variants.len(), 2);
+    assert_eq!(e.variants[1].name, "uni");
+    assert_eq!(e.variants[1].spec.grouping, Grouping::Uniform);
+    assert_eq!(e.variants[1].spec.seeds, vec![4, 5]);
+    assert_eq!(e.variants[0].spec.vehicle.speed, 20.0);
+    match &e.variants[1].spec.algorithms[0] {
+        AlgorithmSpec::Nsga2(p) => assert_eq!(p.population, 20),
+        _ => panic!(),
+    }
+    let bad = Experiment::from_text(
+        Path::new("exp.yaml"),
+        &text,
+        &["algorithms.3.nsga2.population=20".into()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        bad.contains("--set") && bad.contains("past the end"),
+        "{bad}"
+    );
+    let bad = Experiment::from_text(Path::new("exp.yaml"), &text, &["vehicle.sped=20".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(bad.contains("unknown field `sped`"), "{bad}");
+    let e = load(&format!("{MIN}  - name: q\n    segments: [{{flat: {{length: 400}}}}]\nvariants:\n  only_q: {{roads: [q]}}\n")).unwrap();
+    assert_eq!(e.variants[0].spec.roads.len(), 1);
+    assert_eq!(e.variants[0].spec.roads[0].name, "q");
+    let bad = load(&format!("{MIN}variants:\n  v: {{roads: [nope]}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        bad.contains("variants.v.roads")
+            && bad.contains("`nope`")
+            && bad.contains("expected one of r"),
+        "{bad}"
+    );
+    let bad = load(&format!("{MIN}variants:\n  v: {{grouping: diagonal}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        bad.contains("variants.v") && bad.contains("diagonal"),
+        "{bad}"
+    );
+}
+
+#[test]
+fn designs_resolve_by_their_variable_names() {
+    let e = load(&format!("{MIN}designs:\n  p: {{front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050}}\n  u: {{stiffness: 30000, damping: 2000}}\n")).unwrap();
+    let d = &e.main().car().unwrap().designs;
+    assert_eq!(d[0].suspension, Suspension::paper_optimized());
+    assert_eq!(d[1].suspension, Suspension::uniform(30000.0, 2000.0));
+}
+
+/// Writes files into a fresh folder and loads `main` from it.
+fn load_files(files: &[(&str, &str)], main: &str) -> (tempfile::TempDir, Result<Experiment>) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        let p = dir.path().join(name);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, text).unwrap();
+    }
+    let e = Experiment::load(&dir.path().join(main), &[]);
+    (dir, e)
+}
+
+const BASE: &str = "name: base\nroads:\n  - name: r\n    segments: [{flat: {length: 300}}]\n  - name: q\n    segments: [{flat: {length: 400}}]\nalgorithms:\n  - nsga2: {population: 150, generations: 200}\n  - weighted_sum_ga: {population: 150, generations: 200}\nseeds: [1, 2, 3]\nvehicle: {speed: 20}\nexpectations: base.expected.yaml\nvariants:\n  main: {roads: [r]}\n  other: {roads: [q], algorithms: [nsga2]}\n";
+
+#[test]
+fn a_spec_extends_another_and_overrides_what_it_writes() {
+    let child = "extends: base.yaml\nname: small\nalgorithms:\n  - nsga2: {population: 10, generations: 2}\n  - weighted_sum_ga: {population: 10, generations: 2}\nseeds: [7]\nvehicle: {sprung_mass: 1400}\n";
+    let (_d, e) = load_files(&[("base.yaml", BASE), ("small.yaml", child)], "small.yaml");
+    let e = e.unwrap();
+    assert_eq!(e.spec.name, "small");
+    // Its own expectations, not the base's.
+    assert!(e.expectations_path().ends_with("small.expected.yaml"));
+    assert_eq!(e.variants.len(), 2);
+    let (main, other) = (&e.variants[0].spec, &e.variants[1].spec);
+    // Mappings merge key by key: the base's speed stays, the mass is new.
+    assert_eq!(main.vehicle.speed, 20.0);
+    assert_eq!(main.vehicle.sprung_mass, 1400.0);
+    assert_eq!(main.seeds, vec![7]);
+    assert_eq!(main.roads.len(), 1);
+    assert_eq!(main.algorithms.len(), 2);
+    // A variant that names an algorithm gets the extending spec's budget.
+    assert_eq!(other.algorithms.len(), 1);
+    match &other.algorithms[0] {
+        AlgorithmSpec::Nsga2(p) => assert_eq!((p.population, p.generations), (10, 2)),
+        a => panic!("{a:?}"),
+    }
+    assert_eq!(other.roads[0].name, "q");
+    // Variants it lists replace the base's as a whole.
+    let child = "extends: base.yaml\nname: one\nvariants:\n  other: {roads: [q], algorithms: [weighted_sum_ga]}\n";
+    let (_d, e) = load_files(&[("base.yaml", BASE), ("one.yaml", child)], "one.yaml");
+    let e = e.unwrap();
+    assert_eq!(e.variants.len(), 1);
+    assert_eq!(e.variants[0].spec.algorithms[0].name(), "weighted_sum_ga");
+}
+
+#[test]
+fn errors_in_an_extended_spec_name_the_file_that_wrote_the_key() {
+    // An unknown key in the extending file: its own line and column.
+    let child = "extends: base.yaml\nname: small\nseedz: [1]\n";
+    let (_d, e) = load_files(&[("base.yaml", BASE), ("small.yaml", child)], "small.yaml");
+    let msg = e.unwrap_err().to_string();
+    assert!(
+        msg.contains("small.yaml") && msg.contains("line 3") && msg.contains("seedz"),
+        "{msg}"
+    );
+    // A bad value the base wrote: the base's file and line.
+    let bad_base = BASE.replace("vehicle: {speed: 20}", "vehicle: {speed: -20}");
+    let child = "extends: base.yaml\nname: small\n";
+    let (_d, e) = load_files(
+        &[("base.yaml", &bad_base), ("small.yaml", child)],
+        "small.yaml",
+    );
+    let msg = e.unwrap_err().to_string();
+    assert!(
+        msg.contains("base.yaml") && msg.contains("vehicle.speed (line 11 column 11)"),
+        "{msg}"
+    );
+    // A missing base, a cycle, and no name of its own.
+    let (_d, e) = load_files(
+        &[("small.yaml", "extends: nope.yaml\nname: s\n")],
+        "small.yaml",
+    );
+    let msg = e.unwrap_err().to_string();
+    assert!(
+        msg.contains("small.yaml: extends (line 1 column 1)") && msg.contains("nope.yaml"),
+        "{msg}"
+    );
+    let (_d, e) = load_files(
+        &[
+            ("a.yaml", "extends: b.yaml\nname: a\n"),
+            ("b.yaml", "extends: a.yaml\nname: b\n"),
+        ],
+        "a.yaml",
+    );
+    assert!(e.unwrap_err().to_string().contains("cycle"));
+    let (_d, e) = load_files(
+        &[("base.yaml", BASE), ("s.yaml", "extends: base.yaml\n")],
+        "s.yaml",
+    );
+    assert!(e.unwrap_err().to_string().contains("missing field `name`"));
+}
+
+#[test]
+fn road_files_of_a_base_in_another_folder_stay_relative_to_it() {
+    let base = "name: base\nroads:\n  - name: f\n    file: road.csv\n";
+    let (d, e) = load_files(
+        &[
+            ("lib/base.yaml", base),
+            ("lib/road.csv", "x,left,right\n0,0,0\n300,0,0\n"),
+            ("exp/child.yaml", "extends: ../lib/base.yaml\nname: child\n"),
+        ],
+        "exp/child.yaml",
+    );
+    let e = e.unwrap();
+    let file = e.variants[0].spec.roads[0].file.clone().unwrap();
+    assert_eq!(
+        std::fs::canonicalize(e.base_dir().join(file)).unwrap(),
+        std::fs::canonicalize(d.path().join("lib/road.csv")).unwrap()
+    );
+}
+
+#[test]
+fn a_variant_names_only_algorithms_and_designs_the_spec_has() {
+    let bad = format!("{MIN}algorithms: [{{nsga2: {{population: 10, generations: 1}}}}]\nvariants:\n  v: {{algorithms: [nsga3]}}\n");
+    let msg = load(&bad).unwrap_err().to_string();
+    assert!(
+        msg.contains("variants.v.algorithms")
+            && msg.contains("`nsga3` is not an algorithm")
+            && msg.contains("expected one of nsga2"),
+        "{msg}"
+    );
+    let msg = load(&format!("{MIN}paper: {{design: nope}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("paper.design") && msg.contains("`nope`"),
+        "{msg}"
+    );
+}

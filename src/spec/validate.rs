@@ -1,0 +1,393 @@
+//! Validation: every check serde cannot make (signs, ranges, consistency,
+//! names that must exist), each failing with the key and its line.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde_yaml::Value;
+
+use super::layering::Sources;
+use super::schema::{ProblemKind, Spec};
+use crate::error::{Error, Result};
+use crate::model::Suspension;
+use crate::optim::select::SelectionRule;
+use crate::problems::{Benchmark, Grouping};
+use crate::results::DesignId;
+
+use super::resolved::Variant;
+
+pub(super) fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// A design from variable values, by matching its keys to a grouping's variables.
+pub(super) fn design_from_map(
+    map: &BTreeMap<String, f64>,
+    path: &Path,
+    field: &str,
+) -> Result<Suspension> {
+    let keys: Vec<&String> = map.keys().collect();
+    for g in Grouping::ALL {
+        let mut vars = g.variables();
+        vars.sort();
+        if vars.iter().collect::<Vec<_>>() == keys {
+            let x: Vec<f64> = g.variables().iter().map(|v| map[v]).collect();
+            let s = g.suspension(&x);
+            s.validate()
+                .map_err(|m| Error::input(path, Some(field), m))?;
+            return Ok(s);
+        }
+    }
+    Err(Error::input(
+        path,
+        Some(field),
+        format!(
+            "expected the variables of one grouping, e.g. front_stiffness, rear_stiffness, front_damping, rear_damping \
+             (or stiffness, damping; left_…/right_…; stiffness_1…4, damping_1…4); got {}",
+            keys.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
+        ),
+    ))
+}
+
+/// A spring or damper value must be a finite positive number.
+fn check_design_value(var: &str, v: f64) -> std::result::Result<(), String> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        let unit = if var.contains("damping") {
+            "Ns/m"
+        } else {
+            "N/m"
+        };
+        Err(format!("expected a finite positive {unit} value, got {v}"))
+    }
+}
+
+/// Checks every value serde cannot: signs, ranges, consistency.
+pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
+    let path = sources.main_file();
+    // The number of objectives the optimisers will see.
+    let n_obj = match spec.problem.benchmark() {
+        None => spec.objectives.len(),
+        Some(kind) => spec.n_obj.unwrap_or(Benchmark::standard(kind).n_obj),
+    };
+    let err = |field: &str, msg: String| Err(sources.error(field, msg));
+    if !valid_name(&spec.name) {
+        return err(
+            "name",
+            format!(
+                "expected a name of letters, digits, `_` and `-` (it names folders), got `{}`",
+                spec.name
+            ),
+        );
+    }
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if let Err((field, v)) = spec.vehicle.validate() {
+        return err(
+            &format!("vehicle.{field}"),
+            format!("expected a finite positive number, got {v}"),
+        );
+    }
+    for (f, v) in [
+        ("simulation.duration", spec.simulation.duration),
+        ("simulation.dt", spec.simulation.dt),
+    ] {
+        if !positive(v) {
+            return err(
+                f,
+                format!("expected a finite positive number of seconds, got {v}"),
+            );
+        }
+    }
+    if spec.simulation.dt > spec.simulation.duration {
+        return err(
+            "simulation.dt",
+            format!(
+                "expected a step no longer than the duration ({} s), got {} s",
+                spec.simulation.duration, spec.simulation.dt
+            ),
+        );
+    }
+    let steps = spec.simulation.duration / spec.simulation.dt;
+    if (steps - steps.round()).abs() > 1e-6 * steps {
+        return err(
+            "simulation.dt",
+            format!(
+                "expected a step that divides the duration ({} s) into whole steps, got {} s",
+                spec.simulation.duration, spec.simulation.dt
+            ),
+        );
+    }
+    if steps > 1e8 {
+        return err(
+            "simulation.dt",
+            format!("{steps:.0} steps is more than this tool simulates (10⁸)"),
+        );
+    }
+    for (kind, b) in [
+        ("stiffness", spec.bounds.stiffness),
+        ("damping", spec.bounds.damping),
+    ] {
+        if !(positive(b[0]) && positive(b[1]) && b[0] < b[1]) {
+            return err(
+                &format!("bounds.{kind}"),
+                format!(
+                    "expected [low, high] with 0 < low < high, got [{}, {}]",
+                    b[0], b[1]
+                ),
+            );
+        }
+    }
+    let l = &spec.constraints;
+    for (f, v) in [
+        ("max_suspension_travel", l.max_suspension_travel),
+        ("max_roll", l.max_roll),
+        ("max_pitch", l.max_pitch),
+    ] {
+        if !positive(v) {
+            return err(
+                &format!("constraints.{f}"),
+                format!("expected a finite positive limit, got {v}"),
+            );
+        }
+    }
+    if spec.seeds.is_empty() {
+        return err("seeds", "expected at least one seed".into());
+    }
+    let mut seen = std::collections::BTreeSet::new();
+    for s in &spec.seeds {
+        if !seen.insert(s) {
+            return err("seeds", format!("seed {s} appears twice"));
+        }
+    }
+    for (i, a) in spec.algorithms.iter().enumerate() {
+        if let Err(m) = a.validate(n_obj) {
+            return err(&format!("algorithms[{i}].{}", a.name()), m);
+        }
+    }
+    let mut names = std::collections::BTreeSet::new();
+    for a in &spec.algorithms {
+        if !names.insert(a.name()) {
+            return err(
+                "algorithms",
+                format!("`{}` appears twice; give one entry per algorithm", a.name()),
+            );
+        }
+    }
+    if let SelectionRule::Weights(w) = &spec.selection {
+        if w.len() != n_obj || w.iter().any(|v| !v.is_finite() || *v < 0.0) {
+            return err(
+                "selection.weights",
+                format!("expected {} non-negative weights, one per objective", n_obj),
+            );
+        }
+    }
+    if spec.problem != ProblemKind::FullCar && spec.hypervolume_reference.is_some() {
+        return err(
+            "hypervolume_reference",
+            "benchmark problems use the standard reference point, 1.1 in every objective".into(),
+        );
+    }
+    if let Some(r) = &spec.hypervolume_reference {
+        if r.len() != n_obj || r.iter().any(|v| !positive(*v)) {
+            return err(
+                "hypervolume_reference",
+                format!("expected {} positive numbers, one per objective", n_obj),
+            );
+        }
+    }
+    match spec.problem {
+        ProblemKind::FullCar => {
+            if spec.objectives.is_empty() {
+                return err("objectives", "expected at least one objective".into());
+            }
+            let mut seen = std::collections::BTreeSet::new();
+            for o in &spec.objectives {
+                if !seen.insert(o.name()) {
+                    return err("objectives", format!("`{}` appears twice", o.name()));
+                }
+            }
+            if spec.roads.is_empty() {
+                return err(
+                    "roads",
+                    "expected at least one road set for the full-car problem".into(),
+                );
+            }
+            let mut seen = std::collections::BTreeSet::new();
+            for (i, r) in spec.roads.iter().enumerate() {
+                if !valid_name(&r.name) {
+                    return err(
+                        &format!("roads[{i}].name"),
+                        format!(
+                            "expected a name of letters, digits, `_` and `-`, got `{}`",
+                            r.name
+                        ),
+                    );
+                }
+                if !seen.insert(r.name.as_str()) {
+                    return err(
+                        &format!("roads[{i}].name"),
+                        format!("`{}` names two road sets", r.name),
+                    );
+                }
+                if let Some(st) = &r.stationary {
+                    if r.file.is_some() || !r.segments.is_empty() || !r.events.is_empty() {
+                        return err(
+                            &format!("roads[{i}].stationary"),
+                            "a stationary road set stands alone: expected no `file`, `segments` or `events` beside it".into(),
+                        );
+                    }
+                    if let Err(Error::Input { field, message, .. }) = st.road(path, i) {
+                        return err(&field.unwrap_or_default(), message);
+                    }
+                }
+            }
+            // Every design value, named as the user wrote it.
+            let mut designs: Vec<(String, &Value)> = Vec::new();
+            if let Some(b) = &spec.baseline {
+                for (k, v) in b {
+                    check_design_value(k, *v).or_else(|m| err(&format!("baseline.{k}"), m))?;
+                }
+            }
+            for (name, d) in &spec.designs {
+                if let (Some(name), Value::Mapping(vars)) = (name.as_str(), d) {
+                    for (k, v) in vars {
+                        if let Some(k) = k.as_str() {
+                            designs.push((format!("designs.{name}.{k}"), v));
+                        }
+                    }
+                }
+            }
+            for (field, v) in designs {
+                let var = field.rsplit('.').next().unwrap_or_default();
+                if let Some(x) = v.as_f64() {
+                    check_design_value(var, x).or_else(|m| err(&field, m))?;
+                }
+            }
+            for name in spec.designs.keys() {
+                if let Some(n) = name.as_str() {
+                    if !valid_name(n) || !DesignId::valid_name(n) {
+                        return err(
+                            &format!("designs.{n}"),
+                            format!(
+                                "expected a design name of letters, digits, `_` and `-`, other than `baseline`, got `{n}`"
+                            ),
+                        );
+                    }
+                }
+            }
+            if let Some(p) = &spec.paper {
+                if let Some(d) = &p.design {
+                    if !spec.designs.contains_key(d.as_str()) {
+                        let names: Vec<&str> =
+                            spec.designs.keys().filter_map(Value::as_str).collect();
+                        return err(
+                            "paper.design",
+                            format!(
+                                "expected the name of one of `designs:` ({}), got `{d}`",
+                                if names.is_empty() {
+                                    "none given".to_string()
+                                } else {
+                                    names.join(", ")
+                                }
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        kind => {
+            let b = Benchmark::standard(kind.benchmark().expect("benchmark"));
+            let n_var = spec.n_var.unwrap_or(b.n_var);
+            let n_obj = spec.n_obj.unwrap_or(b.n_obj);
+            if kind != ProblemKind::Dtlz2 && spec.n_obj.is_some_and(|m| m != 2) {
+                return err("n_obj", "ZDT problems have exactly 2 objectives".into());
+            }
+            if n_obj < 2 || n_var < n_obj {
+                return err(
+                    "n_var",
+                    format!("expected at least {n_obj} variables and 2 objectives"),
+                );
+            }
+            if kind != ProblemKind::Dtlz2 && n_var < 2 {
+                return err("n_var", "ZDT problems need at least 2 variables".into());
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Checks what an experiment to be run (not only evaluated) needs: every
+/// variant runs an algorithm.
+pub(super) fn runnable(path: &Path, declared: bool, variants: &[Variant]) -> Result<()> {
+    for v in variants {
+        if v.spec.algorithms.is_empty() {
+            return Err(Error::input(
+                path,
+                Some(&v.field(declared, "algorithms")),
+                "expected at least one algorithm to run",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks what needs the variants: `validation.on` names sampled road sets
+/// of the spec, and `report.road` is a road set the main (first) variant runs.
+pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -> Result<()> {
+    let declared = !spec.variants.is_empty();
+    for v in variants {
+        let Some(val) = &v.spec.validation else {
+            continue;
+        };
+        let field = v.field(declared, "validation.on");
+        for name in &val.on {
+            match spec.roads.iter().find(|r| &r.name == name) {
+                None => {
+                    let names: Vec<&str> = spec.roads.iter().map(|r| r.name.as_str()).collect();
+                    return Err(sources.error(
+                        &field,
+                        format!(
+                            "`{name}` is not a road set of the spec; expected one of {}",
+                            names.join(", ")
+                        ),
+                    ));
+                }
+                Some(r) if r.stationary.is_some() => {
+                    return Err(sources.error(
+                        &field,
+                        format!(
+                            "`{name}` is stationary: it has no realisations to validate on; \
+                             expected a sampled road set"
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    if let Some(r) = &spec.report.road {
+        if !spec.roads.iter().any(|x| &x.name == r) {
+            return Err(sources.error(
+                "report.road",
+                format!("expected the name of a road set, got `{r}`"),
+            ));
+        }
+        if let Some(main) = variants.first().and_then(|v| v.car()) {
+            if main.road(r).is_none() {
+                let names: Vec<&str> = main.roads.iter().map(|x| x.name()).collect();
+                return Err(sources.error(
+                    "report.road",
+                    format!(
+                        "expected a road set the main variant `{}` runs ({}), got `{r}`",
+                        variants[0].name,
+                        names.join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
