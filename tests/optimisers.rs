@@ -70,14 +70,12 @@ fn weighted_sum_finds_convex_minima_and_misses_non_convex_fronts() {
     // the weighted-sum front spreads along it.
     let p = Benchmark::standard(BenchmarkKind::Zdt1);
     let stop = AtomicBool::new(false);
-    let params = WeightedSumParams {
-        weights: Some(vec![vec![0.8, 0.2], vec![0.5, 0.5], vec![0.2, 0.8]]),
-        ..WeightedSumParams::new(90, 300)
-    };
+    let mut params = WeightedSumParams::new(90, 300);
+    params.own.weights = Some(vec![vec![0.8, 0.2], vec![0.5, 0.5], vec![0.2, 0.8]]);
     let r = weighted_sum::run(&p, &params, 4, &control(&stop)).unwrap();
     // The population is the weight vectors' sub-populations in order, each best first.
     let bests = r.population.chunks(30).map(|c| &c[0]);
-    for (ind, w) in bests.zip(params.weights.as_ref().unwrap()) {
+    for (ind, w) in bests.zip(params.own.weights.as_ref().unwrap()) {
         // On f2 = 1 − √f1 the minimum of w1 f1 + w2 f2 is at f1 = (w2 / 2 w1)², capped at 1.
         let f1_star = ((w[1] / (2.0 * w[0])).powi(2)).min(1.0);
         let f = &ind.eval.objectives;
@@ -263,7 +261,7 @@ fn nsga3_matches_pymoo_on_dtlz2() {
     let reference = vec![1.1; 3];
     let stop = AtomicBool::new(false);
     let mut params = Nsga3Params::new(92, 250);
-    params.partitions = Some(12);
+    params.own.partitions = Some(12);
     let (mut h3, mut h2) = (Vec::new(), Vec::new());
     for seed in 1..=5 {
         let r = nsga3::run(&p, &params, seed, &control(&stop)).unwrap();

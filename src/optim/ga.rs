@@ -1,8 +1,8 @@
-//! The pieces every real-coded GA here shares: default operator parameters,
-//! offspring by tournament, SBX and polynomial mutation, batch evaluation, and
-//! the generational loop ([`evolve`]) that owns the population, the history
-//! and the caller's control, while an algorithm supplies only its survival
-//! and its tournament ([`Survival`]).
+//! The pieces every real-coded GA here shares: offspring by tournament, SBX
+//! and polynomial mutation, batch evaluation, and the generational loop
+//! ([`evolve`]) that owns the population, the history and the caller's
+//! control, while an algorithm supplies its survival, its tournament and,
+//! where it breeds or reports otherwise, those ([`Survival`]).
 
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
@@ -11,19 +11,6 @@ use super::operators::{polynomial_mutation, random_point, sbx, tournament, Varia
 use super::{
     population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
 };
-
-/// pymoo's defaults for SBX and polynomial mutation.
-pub(crate) mod defaults {
-    pub fn crossover_eta() -> f64 {
-        15.0
-    }
-    pub fn crossover_prob() -> f64 {
-        0.9
-    }
-    pub fn mutation_eta() -> f64 {
-        20.0
-    }
-}
 
 /// Offspring of a population: binary tournaments, SBX and polynomial mutation.
 pub(crate) fn offspring(
@@ -73,13 +60,34 @@ pub(crate) fn evaluate(problem: &dyn Problem, xs: Vec<Vec<f64>>) -> Vec<Individu
 }
 
 /// What distinguishes one elitist GA from another: which of parents and
-/// offspring survive, and which of two members wins a tournament.
+/// offspring survive, which of two members wins a tournament, and (where it
+/// differs from one tournament over the whole population) how offspring are
+/// bred and which designs a selection rule chooses from.
 pub(crate) trait Survival {
-    /// Keeps `size` members of the evaluated `pool`, in the order they will be
-    /// indexed by [`Survival::better`].
+    /// Keeps `size` members of the evaluated `pool` (the population, then its
+    /// offspring), in the order they will be indexed by [`Survival::better`].
     fn survive(&mut self, rng: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual>;
     /// Whether member `a` of the survivors beats member `b` in a tournament.
     fn better(&self, a: usize, b: usize) -> bool;
+    /// `count` offspring of the survivors: by default binary tournaments over
+    /// the whole population, SBX and polynomial mutation.
+    fn breed(
+        &self,
+        rng: &mut Pcg64,
+        pop: &[Individual],
+        count: usize,
+        bounds: (&[f64], &[f64]),
+        v: &Variation,
+    ) -> Vec<Vec<f64>> {
+        offspring(rng, pop, count, bounds.0, bounds.1, v, |a, b| {
+            self.better(a, b)
+        })
+    }
+    /// The designs of the final population a selection rule chooses from: by
+    /// default its feasible non-dominated set, the front.
+    fn selectable(&self, pop: &[Individual]) -> Vec<Individual> {
+        report_front(pop)
+    }
 }
 
 /// The (μ + λ) loop: a random initial population, then each generation
@@ -110,9 +118,7 @@ pub(crate) fn evolve(
     (control.on_generation)(&history[0]);
     for generation in 1..=generations {
         control.stopped()?;
-        let children = offspring(&mut rng, &pop, p, &lo, &hi, variation, |a, b| {
-            survival.better(a, b)
-        });
+        let children = survival.breed(&mut rng, &pop, p, (&lo, &hi), variation);
         let children = evaluate(problem, children);
         evaluations += children.len() as u64;
         if control.keep_all {
@@ -126,7 +132,7 @@ pub(crate) fn evolve(
     }
     let front = report_front(&pop);
     Ok(RunResult {
-        selectable: front.clone(),
+        selectable: survival.selectable(&pop),
         front,
         population: pop,
         history,

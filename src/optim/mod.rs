@@ -6,6 +6,7 @@ pub mod hypervolume;
 pub mod nsga2;
 pub mod nsga3;
 pub mod operators;
+pub mod params;
 pub mod pareto;
 pub mod select;
 pub mod weighted_sum;

@@ -4,85 +4,28 @@
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{defaults, evolve, Survival};
-use super::operators::Variation;
+use super::ga::{evolve, Survival};
+use super::params::{GaSettings, OwnKeys};
 use super::pareto::{crowding_distance, sort_fronts};
 use super::{Control, Evaluation, Individual, Problem, RunResult, Stopped};
 
-/// Budget and operator parameters of a GA; the operators default to pymoo's.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// NSGA-II's parameters: the shared budget and operators (pymoo's defaults),
+/// and no keys of its own.
+pub type GaParams = GaSettings<Nsga2Keys>;
+
+/// NSGA-II has no keys beside the shared block.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct GaParams {
-    /// Population size.
-    pub population: usize,
-    /// Number of generations after the initial population.
-    pub generations: usize,
-    /// SBX distribution index η_c.
-    #[serde(default = "defaults::crossover_eta")]
-    pub crossover_eta: f64,
-    /// Probability that a pair of parents is crossed.
-    #[serde(default = "defaults::crossover_prob")]
-    pub crossover_prob: f64,
-    /// Polynomial-mutation distribution index η_m.
-    #[serde(default = "defaults::mutation_eta")]
-    pub mutation_eta: f64,
-    /// Per-variable mutation probability; omitted means 1/n.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mutation_prob: Option<f64>,
+pub struct Nsga2Keys {}
+
+impl OwnKeys for Nsga2Keys {
+    const KEYS: &'static [&'static str] = &[];
 }
 
 impl GaParams {
-    /// A GA with this budget and the default operators.
-    pub fn new(population: usize, generations: usize) -> Self {
-        GaParams {
-            population,
-            generations,
-            crossover_eta: defaults::crossover_eta(),
-            crossover_prob: defaults::crossover_prob(),
-            mutation_eta: defaults::mutation_eta(),
-            mutation_prob: None,
-        }
-    }
-
-    /// The operator parameters.
-    pub fn variation(&self) -> Variation {
-        Variation {
-            crossover_eta: self.crossover_eta,
-            crossover_prob: self.crossover_prob,
-            mutation_eta: self.mutation_eta,
-            mutation_prob: self.mutation_prob,
-        }
-    }
-
     /// Checks the budget and operator values, naming the first bad one.
     pub fn validate(&self) -> Result<(), String> {
-        if self.population < 4 {
-            return Err(format!(
-                "population: expected at least 4, got {}",
-                self.population
-            ));
-        }
-        for (name, v) in [
-            ("crossover_eta", self.crossover_eta),
-            ("mutation_eta", self.mutation_eta),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{name}: expected a non-negative number, got {v}"));
-            }
-        }
-        for (name, v) in [
-            ("crossover_prob", Some(self.crossover_prob)),
-            ("mutation_prob", self.mutation_prob),
-        ] {
-            if let Some(v) = v {
-                if !(0.0..=1.0).contains(&v) {
-                    return Err(format!(
-                        "{name}: expected a probability from 0 to 1, got {v}"
-                    ));
-                }
-            }
-        }
-        Ok(())
+        self.validate_budget()
     }
 }
 

@@ -12,22 +12,21 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{defaults, evolve, Survival};
-use super::nsga2::GaParams;
+use super::ga::{evolve, Survival};
 use super::operators::Variation;
+use super::params::{GaSettings, OwnKeys};
 use super::pareto::sort_fronts;
 use super::weighted_sum::simplex_lattice;
 use super::{Control, Evaluation, Individual, Problem, RunResult, Stopped};
 
-/// Budget, reference directions and operators of NSGA-III; the operators
-/// default to pymoo's NSGA-III (SBX η = 30 with probability 1, PM η = 20).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// NSGA-III's parameters: the shared budget and operators (pymoo's NSGA-III
+/// defaults: SBX η 30, crossover probability 1) and its reference directions.
+pub type Nsga3Params = GaSettings<Nsga3Keys>;
+
+/// NSGA-III's own keys.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Nsga3Params {
-    /// Population size.
-    pub population: usize,
-    /// Number of generations after the initial population.
-    pub generations: usize,
+pub struct Nsga3Keys {
     /// Das–Dennis divisions of the outer layer of reference directions;
     /// omitted: the most that give no more directions than the population.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -36,62 +35,24 @@ pub struct Nsga3Params {
     /// two-layer directions for many objectives); omitted: one layer.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub inner_partitions: Option<usize>,
-    /// SBX distribution index η_c.
-    #[serde(default = "crossover_eta")]
-    pub crossover_eta: f64,
-    /// Probability that a pair of parents is crossed.
-    #[serde(default = "crossover_prob")]
-    pub crossover_prob: f64,
-    /// Polynomial-mutation distribution index η_m.
-    #[serde(default = "defaults::mutation_eta")]
-    pub mutation_eta: f64,
-    /// Per-variable mutation probability; omitted means 1/n.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mutation_prob: Option<f64>,
 }
 
-fn crossover_eta() -> f64 {
-    30.0
-}
+impl OwnKeys for Nsga3Keys {
+    const KEYS: &'static [&'static str] = &["partitions", "inner_partitions"];
 
-fn crossover_prob() -> f64 {
-    1.0
+    fn default_variation() -> Variation {
+        Variation {
+            crossover_eta: 30.0,
+            crossover_prob: 1.0,
+            ..Variation::default()
+        }
+    }
 }
 
 impl Nsga3Params {
-    /// NSGA-III with this budget, automatic directions and pymoo's operators.
-    pub fn new(population: usize, generations: usize) -> Self {
-        Nsga3Params {
-            population,
-            generations,
-            partitions: None,
-            inner_partitions: None,
-            crossover_eta: crossover_eta(),
-            crossover_prob: crossover_prob(),
-            mutation_eta: defaults::mutation_eta(),
-            mutation_prob: None,
-        }
-    }
-
-    fn ga(&self) -> GaParams {
-        GaParams {
-            population: self.population,
-            generations: self.generations,
-            crossover_eta: self.crossover_eta,
-            crossover_prob: self.crossover_prob,
-            mutation_eta: self.mutation_eta,
-            mutation_prob: self.mutation_prob,
-        }
-    }
-
-    /// The operator parameters.
-    pub fn variation(&self) -> Variation {
-        self.ga().variation()
-    }
-
     /// The reference directions for `n_obj` objectives.
     pub fn directions(&self, n_obj: usize) -> Vec<Vec<f64>> {
-        let outer = self.partitions.unwrap_or_else(|| {
+        let outer = self.own.partitions.unwrap_or_else(|| {
             let mut h = 1;
             while simplex_lattice(n_obj, h + 1).len() <= self.population
                 && simplex_lattice(n_obj, h + 1).len() > simplex_lattice(n_obj, h).len()
@@ -100,13 +61,13 @@ impl Nsga3Params {
             }
             h
         });
-        reference_directions(n_obj, outer, self.inner_partitions)
+        reference_directions(n_obj, outer, self.own.inner_partitions)
     }
 
     /// Checks the budget, the operators and the directions for `n_obj` objectives.
     pub fn validate(&self, n_obj: usize) -> Result<(), String> {
-        self.ga().validate()?;
-        if self.partitions == Some(0) || self.inner_partitions == Some(0) {
+        self.validate_budget()?;
+        if self.own.partitions == Some(0) || self.own.inner_partitions == Some(0) {
             return Err("partitions: expected at least 1 division".into());
         }
         let n = self.directions(n_obj).len();

@@ -16,6 +16,7 @@ pub struct Variation {
     /// Polynomial-mutation distribution index η_m.
     pub mutation_eta: f64,
     /// Per-variable mutation probability; `None` means 1/n.
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub mutation_prob: Option<f64>,
 }
 

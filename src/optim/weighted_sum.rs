@@ -5,26 +5,25 @@
 //! feasible non-dominated set of its whole final population; its weight
 //! vectors' bests are the designs a selection rule chooses from.
 
-use rand::SeedableRng;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{defaults, evaluate, offspring};
-use super::nsga2::GaParams;
-use super::operators::random_point;
-use super::{population_stats, report_front, Control, Individual, Problem, RunResult, Stopped};
+use super::ga::{evolve, offspring, Survival};
+use super::operators::Variation;
+use super::params::{GaSettings, OwnKeys};
+use super::{report_front, Control, Individual, Problem, RunResult, Stopped};
 
 /// Smallest sub-population a weight vector gets when the lattice is chosen automatically.
 pub const MIN_SUBPOPULATION: usize = 10;
 
-/// A weighted-sum GA: the GA budget of NSGA-II, shared among weight vectors.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A weighted-sum GA's parameters: the shared budget and operators (the
+/// population divided among the weight vectors) and its weights.
+pub type WeightedSumParams = GaSettings<WeightedSumKeys>;
+
+/// The weighted-sum GA's own keys.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct WeightedSumParams {
-    /// Total population, divided among the weight vectors.
-    pub population: usize,
-    /// Number of generations after the initial population.
-    pub generations: usize,
+pub struct WeightedSumKeys {
     /// Divisions of the simplex lattice of weights; omitted: the most that leave
     /// every weight vector at least 10 individuals.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -32,49 +31,16 @@ pub struct WeightedSumParams {
     /// Explicit weight vectors, instead of a lattice.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub weights: Option<Vec<Vec<f64>>>,
-    /// SBX distribution index η_c.
-    #[serde(default = "defaults::crossover_eta")]
-    pub crossover_eta: f64,
-    /// Probability that a pair of parents is crossed.
-    #[serde(default = "defaults::crossover_prob")]
-    pub crossover_prob: f64,
-    /// Polynomial-mutation distribution index η_m.
-    #[serde(default = "defaults::mutation_eta")]
-    pub mutation_eta: f64,
-    /// Per-variable mutation probability; omitted means 1/n.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mutation_prob: Option<f64>,
+}
+
+impl OwnKeys for WeightedSumKeys {
+    const KEYS: &'static [&'static str] = &["divisions", "weights"];
 }
 
 impl WeightedSumParams {
-    /// A weighted-sum GA with this budget, an automatic lattice and default operators.
-    pub fn new(population: usize, generations: usize) -> Self {
-        WeightedSumParams {
-            population,
-            generations,
-            divisions: None,
-            weights: None,
-            crossover_eta: defaults::crossover_eta(),
-            crossover_prob: defaults::crossover_prob(),
-            mutation_eta: defaults::mutation_eta(),
-            mutation_prob: None,
-        }
-    }
-
-    fn ga(&self) -> GaParams {
-        GaParams {
-            population: self.population,
-            generations: self.generations,
-            crossover_eta: self.crossover_eta,
-            crossover_prob: self.crossover_prob,
-            mutation_eta: self.mutation_eta,
-            mutation_prob: self.mutation_prob,
-        }
-    }
-
     /// Checks the budget, the operators and the weights for `n_obj` objectives.
     pub fn validate(&self, n_obj: usize) -> Result<(), String> {
-        self.ga().validate()?;
+        self.validate_budget()?;
         let w = self.weight_vectors(n_obj);
         if w.is_empty() {
             return Err("weights: expected at least one weight vector".into());
@@ -101,10 +67,10 @@ impl WeightedSumParams {
 
     /// The weight vectors: the explicit list, or a simplex lattice.
     pub fn weight_vectors(&self, n_obj: usize) -> Vec<Vec<f64>> {
-        if let Some(w) = &self.weights {
+        if let Some(w) = &self.own.weights {
             return w.clone();
         }
-        let divisions = self.divisions.unwrap_or_else(|| {
+        let divisions = self.own.divisions.unwrap_or_else(|| {
             // Refine while every weight vector keeps its minimum share. With one
             // objective the lattice is one vector at every refinement: stop there.
             let mut h = 1;
@@ -169,70 +135,100 @@ fn sort_by_key(problem: &dyn Problem, w: &[f64], pop: &mut Vec<Individual>) {
     pop.extend(keyed.into_iter().map(|(_, i)| i));
 }
 
-/// Runs the weighted-sum GA from `seed`. All sub-populations advance together so
-/// that each generation is one batch of evaluations.
+/// Survival by weighted sum: the population is `weights.len()` sub-populations
+/// of `sub` members, one per weight vector, each kept sorted best first by
+/// the feasibility rule and its weighted sum.
+struct BySum<'a> {
+    problem: &'a dyn Problem,
+    weights: Vec<Vec<f64>>,
+    sub: usize,
+}
+
+impl Survival for BySum<'_> {
+    fn survive(&mut self, _: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual> {
+        // The pool is the population (sub-population by sub-population), then
+        // as many offspring in the same order; the initial pool has no offspring.
+        let mut parents = pool;
+        let children = if parents.len() > size {
+            parents.split_off(size)
+        } else {
+            Vec::new()
+        };
+        let (mut parents, mut children) = (parents.into_iter(), children.into_iter());
+        let mut out = Vec::with_capacity(size);
+        for w in &self.weights {
+            let mut p: Vec<Individual> = parents.by_ref().take(self.sub).collect();
+            p.extend(children.by_ref().take(self.sub));
+            sort_by_key(self.problem, w, &mut p);
+            p.truncate(self.sub);
+            out.extend(p);
+        }
+        out
+    }
+
+    /// Within one sub-population, sorted best first: the smaller index wins.
+    fn better(&self, a: usize, b: usize) -> bool {
+        a < b
+    }
+
+    /// Each sub-population breeds its own offspring, weight vector by weight vector.
+    fn breed(
+        &self,
+        rng: &mut Pcg64,
+        pop: &[Individual],
+        count: usize,
+        bounds: (&[f64], &[f64]),
+        v: &Variation,
+    ) -> Vec<Vec<f64>> {
+        let mut out = Vec::with_capacity(count);
+        for p in pop.chunks(self.sub) {
+            out.extend(offspring(
+                rng,
+                p,
+                self.sub,
+                bounds.0,
+                bounds.1,
+                v,
+                |a, b| self.better(a, b),
+            ));
+        }
+        out
+    }
+
+    /// Each weight vector's best: the designs its selection rule chooses from.
+    fn selectable(&self, pop: &[Individual]) -> Vec<Individual> {
+        let bests: Vec<Individual> = pop.chunks(self.sub).map(|p| p[0].clone()).collect();
+        report_front(&bests)
+    }
+}
+
+/// Runs the weighted-sum GA from `seed` on the shared generational loop: all
+/// sub-populations advance together, so each generation is one batch of
+/// evaluations; its front, as for every algorithm, is the feasible
+/// non-dominated set of the whole final population.
 pub fn run(
     problem: &dyn Problem,
     params: &WeightedSumParams,
     seed: u64,
     control: &Control,
 ) -> Result<RunResult, Stopped> {
-    let mut rng = Pcg64::seed_from_u64(seed);
-    let (lo, hi) = (problem.lower(), problem.upper());
     let weights = params.weight_vectors(problem.n_obj());
     let sub = params.population / weights.len();
-    let variation = params.ga().variation();
-    let initial: Vec<Vec<f64>> = (0..sub * weights.len())
-        .map(|_| random_point(&mut rng, &lo, &hi))
-        .collect();
-    let mut evaluated = evaluate(problem, initial);
-    let mut all = Vec::new();
-    if control.keep_all {
-        all.extend(evaluated.iter().cloned().map(|i| (0, i)));
-    }
-    let mut pops: Vec<Vec<Individual>> = Vec::with_capacity(weights.len());
-    for w in &weights {
-        let mut p: Vec<Individual> = evaluated.drain(..sub).collect();
-        sort_by_key(problem, w, &mut p);
-        pops.push(p);
-    }
-    let mut evaluations = (sub * weights.len()) as u64;
-    let bests = |pops: &[Vec<Individual>]| pops.iter().map(|p| p[0].clone()).collect::<Vec<_>>();
-    // Statistics and the front cover the whole population, as for every algorithm.
-    let whole = |pops: &[Vec<Individual>]| pops.iter().flatten().cloned().collect::<Vec<_>>();
-    let mut history = vec![population_stats(problem, &whole(&pops), 0, evaluations)];
-    (control.on_generation)(&history[0]);
-    for generation in 1..=params.generations {
-        control.stopped()?;
-        let mut children = Vec::with_capacity(sub * weights.len());
-        for p in &pops {
-            // Sorted best first, so a smaller index is the better contestant.
-            children.extend(offspring(&mut rng, p, sub, &lo, &hi, &variation, |a, b| {
-                a < b
-            }));
-        }
-        let mut evaluated = evaluate(problem, children);
-        evaluations += evaluated.len() as u64;
-        if control.keep_all {
-            all.extend(evaluated.iter().cloned().map(|i| (generation, i)));
-        }
-        for (w, p) in weights.iter().zip(pops.iter_mut()) {
-            p.extend(evaluated.drain(..sub));
-            sort_by_key(problem, w, p);
-            p.truncate(sub);
-        }
-        let stats = population_stats(problem, &whole(&pops), generation, evaluations);
-        (control.on_generation)(&stats);
-        history.push(stats);
-    }
-    let population = whole(&pops);
-    Ok(RunResult {
-        front: report_front(&population),
-        selectable: report_front(&bests(&pops)),
-        population,
-        history,
-        all,
-    })
+    let size = sub * weights.len();
+    let mut survival = BySum {
+        problem,
+        weights,
+        sub,
+    };
+    evolve(
+        problem,
+        size,
+        params.generations,
+        &params.variation(),
+        seed,
+        control,
+        &mut survival,
+    )
 }
 
 #[cfg(test)]
