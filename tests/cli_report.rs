@@ -1,0 +1,285 @@
+//! The command line's report and drift check: a byte-identical report with
+//! real figures, `check` catching a moved figure, damaged results files, the
+//! one-objective and no-feasible-seed cases, and the comparisons.
+
+mod common;
+
+use common::{bin, quick, run};
+use suspension_lab::results::Table;
+
+#[test]
+fn report_is_byte_identical_and_its_figures_are_real_pictures() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s]).code, 0);
+    let md = std::fs::read(d.join("reports/quick/report.md")).unwrap();
+    assert_eq!(run(d, &["report", s]).code, 0);
+    assert_eq!(
+        std::fs::read(d.join("reports/quick/report.md")).unwrap(),
+        md,
+        "same results, same report.md"
+    );
+    let text = String::from_utf8(md).unwrap();
+    for needle in [
+        "Table 1",
+        "paper: improvement",
+        "+19.7 %",
+        "Ablation",
+        "Reading",
+        "ambiguities",
+    ] {
+        assert!(text.contains(needle), "report.md lacks {needle}");
+    }
+    let mut figures = 0;
+    for e in std::fs::read_dir(d.join("reports/quick")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "png") {
+            figures += 1;
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            assert!(
+                text.contains(&format!("({name})")),
+                "{name} is not embedded in report.md"
+            );
+            let decoder = png::Decoder::new(std::fs::File::open(&p).unwrap());
+            let mut reader = decoder.read_info().unwrap();
+            let mut buf = vec![0; reader.output_buffer_size()];
+            let info = reader.next_frame(&mut buf).unwrap();
+            assert_eq!((info.width, info.height), (1200, 800), "{name}");
+            let px = &buf[..info.buffer_size()];
+            let non_white = px.chunks(3).filter(|c| c.iter().any(|&v| v < 200)).count();
+            assert!(
+                non_white > 5_000,
+                "{name} is nearly blank ({non_white} dark pixels)"
+            );
+        }
+    }
+    assert!(
+        figures >= 7,
+        "expected figures 3–5, attitude, Pareto, convergence and ablation; found {figures}"
+    );
+}
+
+#[test]
+fn check_fails_when_a_figure_moves() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s]).code, 0);
+    assert_eq!(run(d, &["check", s]).code, 0);
+    let exp = std::fs::read_to_string(d.join("quick.expected.yaml")).unwrap();
+    // Move one improvement by 5 percentage points.
+    let line = exp
+        .lines()
+        .find(|l| l.contains("paper_optimized.J1_improvement"))
+        .unwrap()
+        .to_string();
+    let value: f64 = line
+        .split("value: ")
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let moved = line.replace(
+        &format!(
+            "value: {}",
+            line.split("value: ")
+                .nth(1)
+                .unwrap()
+                .split(',')
+                .next()
+                .unwrap()
+                .trim()
+        ),
+        &format!("value: {}", value + 5.0),
+    );
+    std::fs::write(d.join("quick.expected.yaml"), exp.replace(&line, &moved)).unwrap();
+    let out = run(d, &["check", s]);
+    assert_eq!(out.code, 1, "{}", out.stdout);
+    let key = line.split(':').next().unwrap();
+    assert!(
+        out.stdout.contains("DRIFTED") && out.stderr.contains(key),
+        "{}\n{}",
+        out.stdout,
+        out.stderr
+    );
+}
+
+#[test]
+fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &[s, "--quiet"]).code, 0);
+    let file = d.join("results/quick/selected.parquet");
+    let mut t = Table::read_parquet(&file).unwrap();
+    t.columns.retain(|c| c.0 != "J1");
+    t.write_parquet(&file).unwrap();
+    for cmd in ["report", "check"] {
+        let out = run(d, &[cmd, s]);
+        assert_eq!(out.code, 2, "{cmd}: {}{}", out.stdout, out.stderr);
+        assert!(
+            out.stderr.contains("selected.parquet")
+                && out.stderr.contains("column `J1` is missing"),
+            "{cmd}: {}",
+            out.stderr
+        );
+        assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+    }
+    // A column of the wrong type, and a manifest that lists a file that is gone.
+    let file = d.join("results/quick/generations.parquet");
+    let mut t = Table::read_parquet(&file).unwrap();
+    for c in &mut t.columns {
+        if c.0 == "hypervolume" {
+            c.1 = suspension_lab::results::Values::Str(vec!["x".into(); c.1.len()]);
+        }
+    }
+    t.write_parquet(&file).unwrap();
+    let out = run(d, &["check", s]);
+    assert!(
+        out.code == 2
+            && out
+                .stderr
+                .contains("`hypervolume` has type string, expected f64"),
+        "{}",
+        out.stderr
+    );
+    std::fs::remove_file(d.join("results/quick/designs.parquet")).unwrap();
+    let out = run(d, &["report", s]);
+    assert!(
+        out.code == 2 && out.stderr.contains("designs.parquet") && out.stderr.contains("missing"),
+        "{}",
+        out.stderr
+    );
+}
+
+#[test]
+fn one_objective_with_the_weighted_sum_runs_and_reports() {
+    // This used to hang every command: the weight lattice never stopped growing.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let mut child = bin(d)
+        .args([
+            "run",
+            spec.to_str().unwrap(),
+            "--set",
+            "objectives=[J1]",
+            "--set",
+            "seeds=[1]",
+            "--set",
+            "variants={front_rear: {roads: [paper_road]}}",
+        ])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed() > std::time::Duration::from_secs(60) {
+            child.kill().unwrap();
+            panic!("objectives: [J1] with the weighted-sum GA did not finish in 60 s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert!(status.success());
+    let sel = Table::read_parquet(&d.join("results/quick/selected.parquet")).unwrap();
+    let algs = sel.str("algorithm").unwrap();
+    assert!(algs.iter().any(|a| a == "weighted_sum_ga"));
+    assert!(sel
+        .f64("J1_improvement")
+        .unwrap()
+        .iter()
+        .all(|v| v.is_finite()));
+}
+
+#[test]
+fn a_seed_without_a_feasible_design_is_counted_as_k_of_n() {
+    // A roll limit no design meets: every run's front is infeasible, so the
+    // means have none of the seeds, and the report must say so.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let out = run(
+        d,
+        &[
+            "run",
+            spec.to_str().unwrap(),
+            "--set",
+            "constraints.max_roll=0.001",
+            "--set",
+            "variants={front_rear: {roads: [paper_road]}}",
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let md = std::fs::read_to_string(d.join("reports/quick/report.md")).unwrap();
+    assert!(md.contains("mean of 0 of 2 seeds"), "{md}");
+    assert!(md.contains("(mean ± sd, 0 of 2 seeds)"), "{md}");
+    assert!(!md.contains("mean of 2 seeds"), "{md}");
+    assert!(md.contains("baseline no"), "{md}");
+}
+
+#[test]
+fn comparisons_hold_every_pair_and_agree_with_the_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    assert_eq!(run(d, &[spec.to_str().unwrap(), "--quiet"]).code, 0);
+    let res = d.join("results/quick");
+    let c = Table::read_parquet(&res.join("comparisons.parquet")).unwrap();
+    // Two variants run three algorithms on one road set each (front_rear on
+    // paper_road, expectation on d_expected, validated on paper_road): 2 × 3
+    // pairs × (hypervolume, J1–J3 in sample, J1–J3 out of sample).
+    assert_eq!(c.height(), 42);
+    let (metric, a, b) = (
+        c.str("metric").unwrap(),
+        c.str("algorithm_a").unwrap(),
+        c.str("algorithm_b").unwrap(),
+    );
+    let (p, ph, a12) = (
+        c.f64("p_value").unwrap(),
+        c.f64("p_holm").unwrap(),
+        c.f64("a12").unwrap(),
+    );
+    for i in 0..c.height() {
+        assert!(ph[i] >= p[i] && ph[i] <= 1.0 && (0.0..=1.0).contains(&a12[i]));
+    }
+    // The hypervolume rows are the test of the final generation's hypervolumes.
+    let g = Table::read_parquet(&res.join("generations.parquet")).unwrap();
+    let finals = |variant: &str, alg: &str| -> Vec<f64> {
+        let (v, al, gen, hv) = (
+            g.str("variant").unwrap(),
+            g.str("algorithm").unwrap(),
+            g.i64("generation").unwrap(),
+            g.f64("hypervolume").unwrap(),
+        );
+        let last = *gen.iter().max().unwrap();
+        (0..g.height())
+            .filter(|&i| v[i] == variant && al[i] == alg && gen[i] == last)
+            .map(|i| hv[i])
+            .collect()
+    };
+    let variant = c.str("variant").unwrap();
+    for i in (0..c.height()).filter(|&i| metric[i] == "hypervolume") {
+        let (fa, fb) = (finals(&variant[i], &a[i]), finals(&variant[i], &b[i]));
+        assert_eq!(fa.len(), 2);
+        let t = suspension_lab::stats::mann_whitney(&fa, &fb);
+        assert_eq!(t.p, p[i], "{} vs {}", a[i], b[i]);
+        assert_eq!(suspension_lab::stats::a12(&fa, &fb), a12[i]);
+    }
+    let algs: std::collections::BTreeSet<&str> = a.iter().chain(b).map(|s| s.as_str()).collect();
+    assert_eq!(
+        algs.into_iter().collect::<Vec<_>>(),
+        vec!["nsga2", "nsga3", "weighted_sum_ga"]
+    );
+}
