@@ -1,0 +1,332 @@
+//! The report's figures: for each, one function that lays out the data the
+//! analysis computed for it and hands it to a plot kind, and one place
+//! ([`Figure`]) that names its file and its caption. Time histories are in
+//! [`time`], the model's figures (frequency responses, output PSDs, the
+//! speed × class map) in [`model`].
+
+mod model;
+mod time;
+
+use std::path::Path;
+
+use crate::error::Result;
+use crate::results::DesignId;
+use crate::style::{palette, Marker, Rgb};
+
+use super::plot::{self, Category, Line, Panel, Points};
+use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, Who as ParetoSet};
+use crate::analysis::{Study, Who};
+
+pub use model::{frequency_response, output_psd, speed_class};
+pub use time::time_histories;
+
+/// Every figure the report embeds: its file name and caption are decided here.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Figure {
+    /// Fig. 3: road profile and chassis displacement.
+    RoadHeave,
+    /// Fig. 4: chassis vertical acceleration.
+    Accel,
+    /// Fig. 5: tire deflection with an enlarged detail.
+    Tire,
+    /// Pitch and roll histories.
+    Attitude,
+    /// Pairwise Pareto projections on a road set.
+    Pareto(String),
+    /// Hypervolume against evaluations on a road set (car) or of a variant (benchmark).
+    Convergence(String),
+    /// Final fronts of a benchmark variant against its true front.
+    Front(String),
+    /// Final hypervolumes of every run group, a panel per road set.
+    Ablation,
+    /// Out-of-sample improvements on a road set, a panel per objective.
+    OutOfSample(String),
+    /// Gains per unit road height against frequency of the model designs.
+    FrequencyResponse,
+    /// The output PSDs under a stationary road set.
+    OutputPsd(String),
+    /// The selected design's expected improvement over speed × ISO class.
+    SpeedClass,
+}
+
+impl Figure {
+    /// The PNG's file name within `reports/<name>/`.
+    pub fn file(&self) -> String {
+        match self {
+            Figure::RoadHeave => "fig3_road_heave.png".into(),
+            Figure::Accel => "fig4_accel.png".into(),
+            Figure::Tire => "fig5_tire.png".into(),
+            Figure::Attitude => "attitude.png".into(),
+            Figure::Pareto(road) => format!("pareto_{road}.png"),
+            Figure::Convergence(of) => format!("convergence_{of}.png"),
+            Figure::Front(variant) => format!("front_{variant}.png"),
+            Figure::Ablation => "ablation.png".into(),
+            Figure::OutOfSample(road) => format!("out_of_sample_{road}.png"),
+            Figure::FrequencyResponse => "frequency_response.png".into(),
+            Figure::OutputPsd(road) => format!("psd_{road}.png"),
+            Figure::SpeedClass => "speed_class.png".into(),
+        }
+    }
+
+    /// The caption the report gives it.
+    pub fn caption(&self) -> String {
+        match self {
+            Figure::RoadHeave => "Fig. 3: road profile and chassis displacement".into(),
+            Figure::Accel => "Fig. 4: chassis vertical acceleration".into(),
+            Figure::Tire => "Fig. 5: tire deflection, with an enlarged detail".into(),
+            Figure::Attitude => "Pitch and roll".into(),
+            Figure::Pareto(road) => format!("Pareto fronts on {road}"),
+            Figure::Convergence(of) => format!("Convergence on {of}"),
+            Figure::Front(v) => format!("Final fronts of {v} against the true front"),
+            Figure::Ablation => {
+                "Ablation: final hypervolume per variant and algorithm, one panel per road set"
+                    .into()
+            }
+            Figure::OutOfSample(road) => format!("Out-of-sample improvements on {road}"),
+            Figure::FrequencyResponse => "Gains per unit road height against frequency".into(),
+            Figure::OutputPsd(road) => format!("Output PSDs under {road}"),
+            Figure::SpeedClass => {
+                "Expected improvement of the selected design over speed and ISO class".into()
+            }
+        }
+    }
+
+    /// The Markdown line that embeds it.
+    pub fn embed(&self) -> String {
+        format!("![{}]({})", self.caption(), self.file())
+    }
+}
+
+/// The colour of a named design in the time histories and Pareto figures.
+pub(super) fn design_color(study: &Study, id: &DesignId) -> Rgb {
+    if id.is_baseline() {
+        palette::BASELINE
+    } else if study
+        .published
+        .as_ref()
+        .is_some_and(|p| id.named() == Some(&p.name))
+    {
+        palette::PUBLISHED
+    } else {
+        palette::OTHERS[0]
+    }
+}
+
+/// Pairwise projections of the fronts on one road set, with the baseline, the
+/// published design and every algorithm's selected designs marked.
+pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
+    let names: Vec<String> = p
+        .objectives
+        .iter()
+        .map(|m| format!("{} [{}]", m.name(), m.unit()))
+        .collect();
+    let sets: Vec<Points> = p
+        .sets
+        .iter()
+        .map(|(who, points)| {
+            let (label, color, marker) = match who {
+                ParetoSet::Front(a) => {
+                    let id = a.identity();
+                    (
+                        format!("{} fronts (all seeds)", id.label),
+                        id.color,
+                        id.marker,
+                    )
+                }
+                ParetoSet::Design(d) => {
+                    let (label, marker) = match d {
+                        DesignId::Baseline => ("baseline".to_string(), Marker::Cross),
+                        _ => (format!("{d} (published)"), Marker::Ring),
+                    };
+                    (label, design_color(study, d), marker)
+                }
+                ParetoSet::Selected(a) => {
+                    let id = a.identity();
+                    (
+                        format!("{} selected (per seed)", id.label),
+                        id.color,
+                        Marker::Square,
+                    )
+                }
+            };
+            Points {
+                label,
+                color,
+                marker,
+                points: points.clone(),
+            }
+        })
+        .collect();
+    let fig = Figure::Pareto(p.road.clone());
+    plot::pairwise(
+        &dir.join(fig.file()),
+        &format!("Pareto fronts, pairwise projections (road {})", p.road),
+        &names,
+        &sets,
+        None,
+    )?;
+    Ok(fig)
+}
+
+/// Hypervolume against evaluations of every algorithm of a variant on a road
+/// set: the median over seeds, shaded between the lowest and the highest.
+pub fn convergence(c: &Convergence, fig: Figure, dir: &Path) -> Result<Figure> {
+    let (variant, road) = (&c.variant, c.road.as_str());
+    let title = if road == crate::results::key::NONE {
+        format!("Convergence — hypervolume against evaluations (variant {variant})")
+    } else {
+        format!("Convergence — hypervolume against evaluations (road {road}, variant {variant})")
+    };
+    plot::stacked(
+        &dir.join(fig.file()),
+        &title,
+        &[Panel {
+            title: "median over seeds, shaded: range".into(),
+            x_label: "evaluations".into(),
+            y_label: if road == crate::results::key::NONE {
+                "hypervolume".into()
+            } else {
+                "hypervolume (baseline-normalised)".into()
+            },
+            lines: c
+                .curves
+                .iter()
+                .map(|k| Line {
+                    label: k.algorithm.label().into(),
+                    color: k.algorithm.identity().color,
+                    points: &k.median,
+                    faint: false,
+                })
+                .collect(),
+            axes: plot::Axes::Linear(None),
+            bands: c
+                .curves
+                .iter()
+                .map(|k| (k.algorithm.identity().color, k.band.clone()))
+                .collect(),
+        }],
+    )?;
+    Ok(fig)
+}
+
+/// The ablation: final hypervolume of every run group, one panel per road set,
+/// since hypervolumes of different road sets are not comparable (each is
+/// normalised by its own baseline).
+pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
+    let mut panels: Vec<(String, Vec<Category>)> = Vec::new();
+    for row in &study.ablation {
+        let g = &row.group;
+        let title = if g.road == crate::results::key::NONE {
+            "benchmarks".to_string()
+        } else {
+            format!("road {}", g.road)
+        };
+        let cat: Category = (
+            format!("{} · {}", g.variant, g.algorithm.label()),
+            g.algorithm.identity().color,
+            row.finals.clone(),
+        );
+        match panels.iter_mut().find(|p| p.0 == title) {
+            Some(p) => p.1.push(cat),
+            None => panels.push((title, vec![cat])),
+        }
+    }
+    let fig = Figure::Ablation;
+    plot::strips(
+        &dir.join(fig.file()),
+        "Ablation — final hypervolume per variant and algorithm (dots: seeds; box: quartiles; bar: median)",
+        "hypervolume",
+        &panels,
+    )?;
+    Ok(fig)
+}
+
+/// A benchmark variant's final fronts (first seed of each algorithm) against
+/// the true front.
+pub fn benchmark_front(b: &BenchmarkStudy, dir: &Path) -> Result<Figure> {
+    let names: Vec<String> = (1..=b.problem.n_obj).map(|k| format!("f{k}")).collect();
+    let sets: Vec<Points> = b
+        .fronts
+        .iter()
+        .map(|(a, points)| {
+            let id = a.identity();
+            Points {
+                label: format!("{} (first seed)", id.label),
+                color: id.color,
+                marker: id.marker,
+                points: points.clone(),
+            }
+        })
+        .collect();
+    let fig = Figure::Front(b.variant.clone());
+    plot::pairwise(
+        &dir.join(fig.file()),
+        &format!("{:?}: final fronts against the true front", b.problem.kind),
+        &names,
+        &sets,
+        Some(&b.true_front),
+    )?;
+    Ok(fig)
+}
+
+/// The out-of-sample improvements on one road set: per objective a panel, per
+/// design (published, each algorithm's selected) its (seed, realisation) values.
+pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Figure>> {
+    let rows: Vec<_> = study
+        .out_of_sample
+        .iter()
+        .filter(|o| o.road == road)
+        .collect();
+    let Some(first) = rows.first() else {
+        return Ok(None);
+    };
+    let panels: Vec<(String, Vec<Category>)> = first
+        .metrics
+        .iter()
+        .enumerate()
+        .map(|(k, h)| {
+            (
+                format!("{} improvement [%]", h.metric.name()),
+                rows.iter()
+                    .map(|o| {
+                        // Short labels, a word a line: four fit under a third of the width.
+                        let (label, color) = match &o.who {
+                            Who::Design(d) => (
+                                "published".to_string(),
+                                design_color(study, &DesignId::Named(d.clone())),
+                            ),
+                            // Tuned elsewhere: named by the road set; lighter
+                            // when that is a stationary road set's expectation.
+                            Who::Algorithm(a) if o.elsewhere() => (
+                                format!("{} · tuned to · {}", a.label(), o.tuned_on),
+                                if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
+                                    a.identity().color.lighter()
+                                } else {
+                                    a.identity().color
+                                },
+                            ),
+                            Who::Algorithm(a) => (
+                                a.label()
+                                    .replace(' ', " · ")
+                                    .replace("weighted-sum", "weighted · sum"),
+                                a.identity().color,
+                            ),
+                        };
+                        (label, color, o.values[k].clone())
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    let fig = Figure::OutOfSample(road.to_string());
+    plot::strips(
+        &dir.join(fig.file()),
+        &format!(
+            "Out of sample — {} fresh realisations of {road} (dots: seed × realisation)",
+            first.realisations
+        ),
+        "improvement [%]",
+        &panels,
+    )?;
+    Ok(Some(fig))
+}

@@ -1,0 +1,232 @@
+//! Pairwise projections of points in several objectives, with markers and a
+//! legend strip under the panels (Pareto fronts, benchmark fronts).
+
+use std::path::Path;
+
+use plotters::coord::types::RangedCoordf64;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{color, err, house_mesh, px, range, render, ticks, width, Area};
+use crate::error::Result;
+use crate::style::{Marker, Rgb};
+
+/// A named set of points in every objective.
+pub struct Points {
+    /// Legend text.
+    pub label: String,
+    /// Colour.
+    pub color: Rgb,
+    /// Marker.
+    pub marker: Marker,
+    /// One vector of objective values per point.
+    pub points: Vec<Vec<f64>>,
+}
+
+/// One layer of a marker, in pixel offsets from its point (drawing pixels).
+enum Prim {
+    Circle(i32, ShapeStyle),
+    Triangle(i32, ShapeStyle),
+    Polygon(Vec<(i32, i32)>, ShapeStyle),
+    Cross(i32, ShapeStyle),
+    Square(i32, ShapeStyle),
+}
+
+/// The layers of a marker: under the large ones, a black outline.
+fn layers(marker: Marker, c: RGBColor) -> Vec<Prim> {
+    match marker {
+        Marker::Dot => vec![Prim::Circle(px(3), c.mix(0.75).filled())],
+        Marker::Triangle => vec![Prim::Triangle(px(5), c.mix(0.85).filled())],
+        Marker::Diamond => vec![Prim::Polygon(
+            vec![(0, -px(5)), (px(5), 0), (0, px(5)), (-px(5), 0)],
+            c.mix(0.85).filled(),
+        )],
+        Marker::Cross => vec![Prim::Cross(px(8), c.stroke_width(width(3)))],
+        Marker::Square => vec![
+            Prim::Square(px(7), BLACK.filled()),
+            Prim::Square(px(5), c.filled()),
+        ],
+        Marker::Ring => vec![
+            Prim::Circle(px(9), BLACK.filled()),
+            Prim::Circle(px(7), c.filled()),
+        ],
+    }
+}
+
+/// Draws a marker at each point of a chart, layer by layer.
+fn draw_markers<DB: DrawingBackend>(
+    chart: &mut ChartContext<DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    points: &[(f64, f64)],
+    marker: Marker,
+    c: RGBColor,
+    path: &Path,
+) -> Result<()> {
+    let at = |p: &(f64, f64)| EmptyElement::at(*p);
+    for prim in layers(marker, c) {
+        match prim {
+            Prim::Circle(r, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Circle::new((0, 0), r, s)))
+                .map(|_| ()),
+            Prim::Triangle(r, s) => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| at(p) + TriangleMarker::new((0, 0), r, s)),
+                )
+                .map(|_| ()),
+            Prim::Polygon(v, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Polygon::new(v.clone(), s)))
+                .map(|_| ()),
+            Prim::Cross(r, s) => chart
+                .draw_series(points.iter().map(|p| at(p) + Cross::new((0, 0), r, s)))
+                .map(|_| ()),
+            Prim::Square(r, s) => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| at(p) + Rectangle::new([(-r, -r), (r, r)], s)),
+                )
+                .map(|_| ()),
+        }
+        .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// Draws one marker at a pixel position of an area (legends).
+fn draw_marker_at(
+    area: &Area,
+    p: (i32, i32),
+    marker: Marker,
+    c: RGBColor,
+    path: &Path,
+) -> Result<()> {
+    let at = || EmptyElement::at(p);
+    for prim in layers(marker, c) {
+        match prim {
+            Prim::Circle(r, s) => area.draw(&(at() + Circle::new((0, 0), r, s))),
+            Prim::Triangle(r, s) => area.draw(&(at() + TriangleMarker::new((0, 0), r, s))),
+            Prim::Polygon(v, s) => area.draw(&(at() + Polygon::new(v, s))),
+            Prim::Cross(r, s) => area.draw(&(at() + Cross::new((0, 0), r, s))),
+            Prim::Square(r, s) => area.draw(&(at() + Rectangle::new([(-r, -r), (r, r)], s))),
+        }
+        .map_err(err(path))?;
+    }
+    Ok(())
+}
+
+/// Pairwise projections of point sets: one panel per pair of objectives, with
+/// the legend in one row under them.
+pub fn pairwise(
+    path: &Path,
+    title: &str,
+    names: &[String],
+    sets: &[Points],
+    true_front: Option<&[Vec<f64>]>,
+) -> Result<()> {
+    render(path, title, |root| {
+        let h = root.dim_in_pixel().1 as i32;
+        let (plots, strip) = root.split_vertically(h - px(64));
+        draw_legend(&strip, sets, true_front.is_some(), path)?;
+        let m = names.len();
+        let pairs: Vec<(usize, usize)> = (0..m)
+            .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
+            .collect();
+        let cols = pairs.len().clamp(1, 3);
+        let rows = pairs.len().div_ceil(cols).max(1);
+        let areas = plots.split_evenly((rows, cols));
+        for (area, &(a, b)) in areas.iter().zip(&pairs) {
+            let pts: Vec<&Vec<f64>> = sets
+                .iter()
+                .flat_map(|s| s.points.iter())
+                .chain(true_front.into_iter().flatten())
+                .collect();
+            let (x0, x1) = range(pts.iter().map(|p| p[a]));
+            let (y0, y1) = range(pts.iter().map(|p| p[b]));
+            let mut chart = ChartBuilder::on(area)
+                .margin(px(14))
+                .x_label_area_size(px(48))
+                .y_label_area_size(px(84))
+                .build_cartesian_2d(x0..x1, y0..y1)
+                .map_err(err(path))?;
+            house_mesh(
+                &mut chart.configure_mesh(),
+                (14, 16),
+                RGBColor(220, 220, 220),
+            )
+            .x_desc(names[a].as_str())
+            .y_desc(names[b].as_str())
+            .x_label_formatter(&ticks(x0, x1))
+            .y_label_formatter(&ticks(y0, y1))
+            .x_labels(5)
+            .draw()
+            .map_err(err(path))?;
+            if let Some(tf) = true_front {
+                let c = RGBColor(150, 150, 150);
+                chart
+                    .draw_series(
+                        tf.iter()
+                            .map(|p| Circle::new((p[a], p[b]), px(1), c.filled())),
+                    )
+                    .map_err(err(path))?;
+            }
+            for s in sets {
+                let c = color(s.color);
+                let marker = s.marker;
+                let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p[a], p[b])).collect();
+                draw_markers(&mut chart, &pts, marker, c, path)?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// The legend of a scatter figure, in one row under its panels.
+fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> Result<()> {
+    let mut items: Vec<(String, RGBColor, Marker)> = sets
+        .iter()
+        .map(|s| (s.label.clone(), color(s.color), s.marker))
+        .collect();
+    if true_front {
+        items.insert(
+            0,
+            ("true front".into(), RGBColor(150, 150, 150), Marker::Dot),
+        );
+    }
+    let font = ("sans-serif", px(15)).into_font();
+    let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
+    let advance = |l: &str| -> i32 {
+        let text = area
+            .estimate_text_size(l, &style)
+            .map(|s| s.0 as i32)
+            .unwrap_or(px(8) * l.chars().count() as i32);
+        px(24) + text + px(22)
+    };
+    // As many items per row as fit, each row centred.
+    let width = area.dim_in_pixel().0 as i32 - px(20);
+    let mut rows: Vec<Vec<(String, RGBColor, Marker)>> = vec![Vec::new()];
+    let mut used = 0;
+    for item in items {
+        let a = advance(&item.0);
+        if used + a > width && !rows.last().expect("one row").is_empty() {
+            rows.push(Vec::new());
+            used = 0;
+        }
+        used += a;
+        rows.last_mut().expect("one row").push(item);
+    }
+    let row_height = px(26);
+    let top = (area.dim_in_pixel().1 as i32 - row_height * rows.len() as i32) / 2 + row_height / 2;
+    for (r, row) in rows.iter().enumerate() {
+        let total: i32 = row.iter().map(|i| advance(&i.0)).sum();
+        let mut x = ((area.dim_in_pixel().0 as i32 - total) / 2).max(px(10));
+        let y = top + row_height * r as i32;
+        for (label, c, marker) in row {
+            draw_marker_at(area, (x + px(10), y), *marker, *c, path)?;
+            area.draw(&Text::new(label.clone(), (x + px(24), y), style.clone()))
+                .map_err(err(path))?;
+            x += advance(label);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,166 @@
+//! Strip charts: per category one dot per value, a box between the
+//! quartiles, whiskers to the extremes and a bar at the median (ablation,
+//! out of sample).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::{color, err, house_mesh, px, range, render, ticks, width, Area};
+use crate::error::Result;
+use crate::style::Rgb;
+
+/// One category of a strip chart: its label (parts separated by ` · ` go on
+/// separate lines), colour and values.
+pub type Category = (String, Rgb, Vec<f64>);
+
+/// A strip chart in panels side by side, each with its own y axis: for each
+/// category one dot per value, a box between the quartiles, whiskers to the
+/// extremes and a bar at the median.
+pub fn strips(
+    path: &Path,
+    title: &str,
+    y_label: &str,
+    panels: &[(String, Vec<Category>)],
+) -> Result<()> {
+    render(path, title, |root| {
+        // More than four categories a panel: the panels one above the other,
+        // each the whole width, so that every label fits on a line or two.
+        if panels.iter().any(|p| p.1.len() > 4) {
+            let rows = root.split_evenly((panels.len(), 1));
+            for (area, (panel_title, categories)) in rows.iter().zip(panels) {
+                strip_panel(area, panel_title, y_label, categories, path, true)?;
+            }
+            return Ok(());
+        }
+        // Each panel's width: its categories plus one, for its own axis.
+        let weight = |p: &(String, Vec<Category>)| p.1.len() as f64 + 1.0;
+        let mut rest = root.clone();
+        for (k, (panel_title, categories)) in panels.iter().enumerate() {
+            let area = if k + 1 == panels.len() {
+                rest.clone()
+            } else {
+                let share = weight(&panels[k]) / panels[k..].iter().map(weight).sum::<f64>();
+                let (left, right) =
+                    rest.split_horizontally((rest.dim_in_pixel().0 as f64 * share).round() as i32);
+                rest = right;
+                left
+            };
+            strip_panel(
+                &area,
+                panel_title,
+                if k == 0 { y_label } else { "" },
+                categories,
+                path,
+                false,
+            )?;
+        }
+        Ok(())
+    })
+}
+
+fn strip_panel(
+    area: &Area,
+    title: &str,
+    y_label: &str,
+    categories: &[Category],
+    path: &Path,
+    wide: bool,
+) -> Result<()> {
+    let n = categories.len().max(1);
+    let (y0, y1) = range(categories.iter().flat_map(|c| c.2.iter().copied()));
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", px(20)))
+        .margin(px(if wide { 8 } else { 16 }))
+        .x_label_area_size(px(if wide { 44 } else { 80 }))
+        .y_label_area_size(px(90))
+        .build_cartesian_2d(-0.5f64..(n as f64 - 0.5), y0..y1)
+        .map_err(err(path))?;
+    house_mesh(
+        &mut chart.configure_mesh(),
+        (15, 17),
+        RGBColor(220, 220, 220),
+    )
+    .disable_x_mesh()
+    .x_labels(0)
+    .y_desc(y_label)
+    .y_label_formatter(&ticks(y0, y1))
+    .draw()
+    .map_err(err(path))?;
+    // Category labels: one short line per ` · `-separated part, centred under
+    // the column; on a wide panel the parts two to a line.
+    let style =
+        TextStyle::from(("sans-serif", px(14)).into_font()).pos(Pos::new(HPos::Center, VPos::Top));
+    for (i, (label, _, _)) in categories.iter().enumerate() {
+        let (cx, cy) = chart.backend_coord(&(i as f64, y0));
+        let (ox, oy) = area.get_base_pixel();
+        let parts: Vec<&str> = label.split(" · ").collect();
+        let lines: Vec<String> = if wide {
+            parts.chunks(2).map(|c| c.join(" ")).collect()
+        } else {
+            parts.iter().map(|p| p.to_string()).collect()
+        };
+        for (k, part) in lines.iter().enumerate() {
+            area.draw(&Text::new(
+                part.to_string(),
+                (cx - ox, cy - oy + px(8) + px(18) * k as i32),
+                style.clone(),
+            ))
+            .map_err(err(path))?;
+        }
+    }
+    for (i, (_, c, values)) in categories.iter().enumerate() {
+        let x = i as f64;
+        let c = color(*c);
+        let mut v: Vec<f64> = values.iter().copied().filter(|v| v.is_finite()).collect();
+        v.sort_by(f64::total_cmp);
+        if !v.is_empty() {
+            // A box from the lower to the upper quartile, whiskers to the extremes,
+            // a bar at the median.
+            let q = |p: f64| {
+                let h = p * (v.len() - 1) as f64;
+                let (lo, hi) = (h.floor() as usize, h.ceil() as usize);
+                v[lo] + (h - lo as f64) * (v[hi] - v[lo])
+            };
+            let (q1, med, q3) = (q(0.25), q(0.5), q(0.75));
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.25, q1), (x + 0.25, q3)],
+                    c.mix(0.15).filled(),
+                )))
+                .map_err(err(path))?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.25, q1), (x + 0.25, q3)],
+                    c.stroke_width(width(2)),
+                )))
+                .map_err(err(path))?;
+            for (from, to) in [(v[0], q1), (q3, v[v.len() - 1])] {
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(x, from), (x, to)],
+                        c.stroke_width(width(1)),
+                    )))
+                    .map_err(err(path))?;
+            }
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x - 0.3, med), (x + 0.3, med)],
+                    BLACK.stroke_width(width(3)),
+                )))
+                .map_err(err(path))?;
+        }
+        let k = values.len().max(1) as f64;
+        chart
+            .draw_series(values.iter().enumerate().map(|(j, v)| {
+                Circle::new(
+                    (x - 0.2 + 0.4 * (j as f64 + 0.5) / k, *v),
+                    px(4),
+                    c.mix(0.8).filled(),
+                )
+            }))
+            .map_err(err(path))?;
+    }
+    Ok(())
+}
