@@ -222,7 +222,7 @@ pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
 }
 
 fn study(exp: &Experiment, results_root: &Path) -> Result<Study> {
-    let res = crate::report::load(exp, results_root)?;
+    let res = crate::analysis::load(exp, results_root)?;
     Ok(Study::of(exp, &res))
 }
 

@@ -16,6 +16,8 @@ pub mod tuned;
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::{Metric, Suspension};
+use std::path::Path;
+
 use crate::results::Results;
 use crate::spec::{Experiment, PaperTable};
 
@@ -26,6 +28,15 @@ pub use tuned::{TunedMetric, TunedPair};
 
 use out_of_sample::out_of_sample;
 use tuned::tuned_pairs;
+
+/// Reads `results/<name>/` of an experiment, with a hint of the command that writes it.
+pub fn load(exp: &Experiment, results_root: &Path) -> crate::Result<Results> {
+    Results::load(
+        results_root,
+        &exp.spec.name,
+        &format!("suspension-lab run {}", exp.path.display()),
+    )
+}
 
 /// Everything the report and `check` say about one experiment.
 #[derive(Debug, Clone)]

@@ -19,19 +19,10 @@ use crate::spec::Experiment;
 use figures::Figure;
 use markdown::Figures;
 
-/// Reads `results/<name>/` of an experiment, with a hint of the command that writes it.
-pub fn load(exp: &Experiment, results_root: &Path) -> Result<Results> {
-    Results::load(
-        results_root,
-        &exp.spec.name,
-        &format!("suspension-lab run {}", exp.path.display()),
-    )
-}
-
 /// Writes `reports/<name>/` (report.md and the figures) from `results/<name>/`;
 /// returns the path of report.md. The folder is swapped in whole.
 pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Result<PathBuf> {
-    let res = load(exp, results_root)?;
+    let res = crate::analysis::load(exp, results_root)?;
     let study = Study::of(exp, &res);
     let target = reports_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;

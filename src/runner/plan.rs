@@ -67,7 +67,9 @@ impl RoadCache {
         self.roads(v)
             .iter()
             .map(|r| match &r.kind {
-                RoadKind::Stationary { road, peak_factor } => {
+                RoadKind::Stationary {
+                    road, peak_factor, ..
+                } => {
                     let key = self.key(v, r, 0);
                     let mut map = self.map.lock().expect("unpoisoned");
                     Ok(map

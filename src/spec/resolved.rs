@@ -105,6 +105,8 @@ pub enum RoadKind {
     },
     /// An ISO class as a stationary random process: expected values, no simulation.
     Stationary {
+        /// The ISO 8608 class it stands for.
+        class: char,
         /// The road's PSD, band and coherence.
         road: StationaryRoad,
         /// Peaks are estimated as this many standard deviations.
@@ -121,7 +123,17 @@ impl RoadSet {
     /// The stationary road and its peak factor; `None` for a sampled road set.
     pub fn stationary(&self) -> Option<(&StationaryRoad, f64)> {
         match &self.kind {
-            RoadKind::Stationary { road, peak_factor } => Some((road, *peak_factor)),
+            RoadKind::Stationary {
+                road, peak_factor, ..
+            } => Some((road, *peak_factor)),
+            RoadKind::Sampled { .. } => None,
+        }
+    }
+
+    /// The ISO class of a stationary road set; `None` for a sampled one.
+    pub fn class(&self) -> Option<char> {
+        match &self.kind {
+            RoadKind::Stationary { class, .. } => Some(*class),
             RoadKind::Sampled { .. } => None,
         }
     }
@@ -231,6 +243,7 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
         .map(|(i, r)| {
             let kind = match &r.stationary {
                 Some(st) => RoadKind::Stationary {
+                    class: st.class,
                     road: st.road(path, i)?,
                     peak_factor: st.peak_factor,
                 },

@@ -135,7 +135,7 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 }
                 ParetoSet::Design(d) => {
                     let (label, marker) = match d {
-                        DesignId::Baseline => ("baseline".to_string(), Marker::Cross),
+                        DesignId::Baseline => (d.to_string(), Marker::Cross),
                         _ => (format!("{d} (published)"), Marker::Ring),
                     };
                     (label, design_color(study, d), marker)

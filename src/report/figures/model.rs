@@ -177,7 +177,7 @@ pub fn output_psd(
     let (Some((r, _)), false) = (road.stationary(), res.responses.is_empty()) else {
         return Ok(None);
     };
-    let class = road.spec.stationary.map(|s| s.class).unwrap_or('?');
+    let class = road.class().unwrap_or('?');
     let v = exp.main().spec.vehicle.speed;
     let fig = Figure::OutputPsd(road.name().to_string());
     quantity_grid(

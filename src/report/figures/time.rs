@@ -46,7 +46,7 @@ pub fn time_histories(
 ) -> Result<Option<(String, Vec<Figure>)>> {
     let mut shown = vec![Shown {
         id: DesignId::Baseline,
-        legend: "baseline".into(),
+        legend: DesignId::Baseline.to_string(),
         color: palette::BASELINE,
     }];
     if let Some(p) = &study.published {
