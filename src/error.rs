@@ -63,5 +63,53 @@ impl Error {
     }
 }
 
+/// A token of user input as an error message shows it: escaped, and cut to
+/// at most 40 characters, so an error about a file never prints its content.
+pub fn token(s: &str) -> String {
+    let escaped: String = s.escape_debug().collect();
+    if escaped.chars().count() <= 40 {
+        escaped
+    } else {
+        format!("{}…", escaped.chars().take(39).collect::<String>())
+    }
+}
+
+/// Every backtick- or double-quote-delimited token of a parser's message,
+/// through [`token`].
+pub fn sanitise(message: &str) -> String {
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(i) = rest.find(['`', '"']) {
+        let q = rest.as_bytes()[i] as char;
+        out.push_str(&rest[..=i]);
+        rest = &rest[i + 1..];
+        match rest.find(q) {
+            Some(j) => {
+                out.push_str(&token(&rest[..j]));
+                out.push(q);
+                rest = &rest[j + 1..];
+            }
+            None => break,
+        }
+    }
+    out.push_str(&token_tail(rest));
+    out
+}
+
+/// The rest of a message after its last token, bounded like a token but longer.
+fn token_tail(s: &str) -> String {
+    if s.chars().count() <= 400 {
+        s.chars().filter(|c| !c.is_control()).collect()
+    } else {
+        format!(
+            "{}…",
+            s.chars()
+                .filter(|c| !c.is_control())
+                .take(399)
+                .collect::<String>()
+        )
+    }
+}
+
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;

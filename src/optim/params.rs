@@ -117,6 +117,19 @@ struct Budget {
     generations: usize,
 }
 
+/// One part of the keys, read as `T`; an error names the key it is about.
+fn part<T: DeserializeOwned, E: serde::de::Error>(keys: Map<String, Value>) -> Result<T, E> {
+    serde_path_to_error::deserialize(Value::Object(keys)).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        if path == "." || path == "?" {
+            E::custom(inner)
+        } else {
+            E::custom(format!("{path}: {inner}"))
+        }
+    })
+}
+
 impl<'de, X: OwnKeys> Deserialize<'de> for GaSettings<X> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let map = Map::<String, Value>::deserialize(d)?;
@@ -143,9 +156,9 @@ impl<'de, X: OwnKeys> Deserialize<'de> for GaSettings<X> {
             };
             to.insert(k, v);
         }
-        let b: Budget = serde_json::from_value(Value::Object(budget)).map_err(D::Error::custom)?;
-        let own: X = serde_json::from_value(Value::Object(own)).map_err(D::Error::custom)?;
-        let o: Operators = serde_json::from_value(Value::Object(ops)).map_err(D::Error::custom)?;
+        let b: Budget = part(budget)?;
+        let own: X = part(own)?;
+        let o: Operators = part(ops)?;
         let dv = X::default_variation();
         Ok(GaSettings {
             population: b.population,

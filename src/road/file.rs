@@ -6,9 +6,29 @@ use std::path::Path;
 use super::Profile;
 use crate::error::{Error, Result};
 
-/// Reads and checks a road file, naming the line and column of anything wrong.
+/// Largest road file read, in bytes (about ten million samples).
+pub const MAX_BYTES: u64 = 512 << 20;
+
+/// Reads and checks a road file, naming the line and column of anything wrong;
+/// a file larger than [`MAX_BYTES`] or not text says so instead of being read whole.
 pub fn read(path: &Path) -> Result<Profile> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    use std::io::Read;
+    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut bytes = Vec::new();
+    f.take(MAX_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > MAX_BYTES {
+        return Err(Error::input(
+            path,
+            None,
+            format!("larger than {} MiB: expected a road file", MAX_BYTES >> 20),
+        ));
+    }
+    let text = String::from_utf8(bytes)
+        .ok()
+        .filter(|t| !t.contains('\0'))
+        .ok_or_else(|| Error::input(path, None, "not a text file: expected CSV `x,left,right`"))?;
     parse(&text, path)
 }
 
@@ -28,7 +48,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Profile> {
             Some("line 1"),
             format!(
                 "expected the header `x,left,right`, got `{}`",
-                header.unwrap_or("")
+                crate::error::token(header.unwrap_or(""))
             ),
         ));
     }
@@ -60,7 +80,7 @@ pub fn parse(text: &str, path: &Path) -> Result<Profile> {
                     Error::input(
                         path,
                         Some(&format!("{where_}, column `{}`", cols[j])),
-                        format!("expected a finite number, got `{f}`"),
+                        format!("expected a finite number, got `{}`", crate::error::token(f)),
                     )
                 })?;
         }

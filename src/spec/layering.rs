@@ -7,26 +7,108 @@ use std::path::{Path, PathBuf};
 
 use serde_yaml::{Mapping, Value};
 
-use super::locate;
-use super::schema::{parse_str, parse_value, Spec};
-use crate::error::{Error, Result};
+use serde::de::DeserializeOwned;
 
-/// Turns a YAML error into an input error naming the file, with its line and column.
-fn yaml_error(path: &Path, e: serde_yaml::Error, prefix: Option<&str>) -> Error {
-    let field = e
-        .location()
-        .map(|l| format!("line {} column {}", l.line(), l.column()));
-    let msg = e.to_string();
-    // The parser appends " at line L column C"; the field already says it.
-    let msg = match msg.rfind(" at line ") {
-        Some(i) if field.is_some() => msg[..i].to_string(),
-        _ => msg,
-    };
-    Error::input(
-        path,
-        field.as_deref(),
-        format!("{}{msg}", prefix.unwrap_or("")),
-    )
+use super::limits::MAX_SPEC_BYTES;
+use super::locate;
+use super::schema::Spec;
+use crate::error::{sanitise, token, Error, Result};
+
+/// A parse error with the path of the key it is about (`roads[0].name`;
+/// empty at the top level).
+struct Tracked {
+    error: serde_yaml::Error,
+    path: String,
+}
+
+impl Tracked {
+    /// Its message without the parser's trailing position, tokens bounded.
+    fn message(&self) -> String {
+        let msg = self.error.to_string();
+        let mut msg = match msg.rfind(" at line ") {
+            Some(i) => &msg[..i],
+            None => &msg,
+        };
+        // The parser may start with the path the field already names.
+        if let Some((p, rest)) = msg.split_once(": ") {
+            if !self.path.is_empty() && self.path.starts_with(p) && !p.contains(' ') {
+                msg = rest;
+            }
+        }
+        sanitise(msg)
+    }
+
+    /// The error in the file whose text was parsed: the key and its line.
+    fn in_text(&self, path: &Path, text: &str) -> Error {
+        let at = self
+            .error
+            .location()
+            .map(|l| (l.line(), l.column()))
+            .or_else(|| locate::locate(text, &self.path));
+        let key = token(&self.path);
+        let field = match (self.path.is_empty(), at) {
+            (true, Some((l, c))) => format!("line {l} column {c}"),
+            (false, Some((l, c))) => format!("{key} (line {l} column {c})"),
+            (false, None) => key,
+            (true, None) => String::new(),
+        };
+        Error::input(
+            path,
+            (!field.is_empty()).then_some(field.as_str()),
+            self.message(),
+        )
+    }
+}
+
+/// Parses with enums written as one-key mappings, tracking the key path.
+fn tracked<'de, T: DeserializeOwned>(
+    de: impl serde::Deserializer<'de, Error = serde_yaml::Error>,
+) -> std::result::Result<T, Tracked> {
+    let mut track = serde_path_to_error::Track::new();
+    let de = serde_path_to_error::Deserializer::new(de, &mut track);
+    serde_yaml::with::singleton_map_recursive::deserialize(de).map_err(|error| {
+        let mut path = track.path().to_string();
+        if path == "?" || path == "." {
+            path.clear();
+        }
+        // An unknown key is the error's subject, not its place: name where it stands.
+        let message = error.to_string();
+        if let Some(name) = message
+            .find("unknown field `")
+            .and_then(|i| message[i + 15..].split('`').next())
+        {
+            if path == name || path.ends_with(&format!(".{name}")) {
+                path.truncate(path.len() - name.len());
+                path = path.trim_end_matches('.').to_string();
+            }
+        }
+        Tracked { error, path }
+    })
+}
+
+/// A spec file's text: at most [`MAX_SPEC_BYTES`], and text (a binary or
+/// endless file says so instead of being read whole).
+pub(super) fn read_text(path: &Path) -> Result<String> {
+    use std::io::Read;
+    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut bytes = Vec::new();
+    f.take(MAX_SPEC_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > MAX_SPEC_BYTES {
+        return Err(Error::input(
+            path,
+            None,
+            format!(
+                "larger than {} MiB: expected a YAML spec",
+                MAX_SPEC_BYTES >> 20
+            ),
+        ));
+    }
+    String::from_utf8(bytes)
+        .ok()
+        .filter(|t| !t.contains('\0'))
+        .ok_or_else(|| Error::input(path, None, "not a text file: expected a YAML spec"))
 }
 
 /// Sets `key.path=value` in a YAML tree; numeric segments index sequences.
@@ -107,7 +189,8 @@ fn resolve_names(
             *item = found.cloned().ok_or_else(|| {
                 let names: Vec<String> = defined.iter().filter_map(&name_of).collect();
                 format!(
-                    "`{name}` is not {} {what} of the spec; expected one of {}",
+                    "`{}` is not {} {what} of the spec; expected one of {}",
+                    token(name),
                     if what.starts_with('a') { "an" } else { "a" },
                     names.join(", ")
                 )
@@ -122,6 +205,19 @@ fn resolve_names(
 #[derive(Debug, Default)]
 pub(super) struct Sources {
     files: Vec<(PathBuf, String)>,
+    /// The `--set` overrides, in order: an error about a key one of them
+    /// wrote names the override.
+    overrides: Vec<String>,
+}
+
+/// A key path as its segments: `roads[0].step` and `roads.0.step` alike.
+fn segments(path: &str) -> Vec<String> {
+    path.replace('[', ".")
+        .replace(']', "")
+        .split(['.', ' ', '→'])
+        .filter(|s| !s.is_empty())
+        .map(str::to_owned)
+        .collect()
 }
 
 impl Sources {
@@ -133,8 +229,31 @@ impl Sources {
             .unwrap_or(Path::new(""))
     }
 
-    /// An input error at `field`, located in the first file that writes it.
+    /// The last override whose key is the start of `at`'s, or `at` of its.
+    fn culprit(&self, at: &[String]) -> Option<&str> {
+        if at.is_empty() {
+            return None;
+        }
+        self.overrides
+            .iter()
+            .rev()
+            .find(|o| {
+                let key = segments(o.split_once('=').map(|k| k.0).unwrap_or(o));
+                key.iter().zip(at).all(|(a, b)| a == b)
+            })
+            .map(String::as_str)
+    }
+
+    /// An input error at `field`: on the override that wrote it, else located
+    /// in the first file that writes it.
     pub(super) fn error(&self, field: &str, message: String) -> Error {
+        if let Some(o) = self.culprit(&segments(field)) {
+            return Error::input(
+                self.main_file(),
+                Some(&format!("--set {}", token(o))),
+                format!("{field}: {message}"),
+            );
+        }
         for (path, text) in &self.files {
             if let Some((l, c)) = locate::locate(text, field) {
                 return Error::input(
@@ -153,8 +272,15 @@ impl Sources {
 /// and column), and merges it over the spec it `extends`, recursively.
 pub(super) fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<Value> {
     // Parse once straight from the text so that errors carry line and column.
-    let own: Spec = parse_str(text).map_err(|e| yaml_error(path, e, None))?;
-    let mut value: Value = serde_yaml::from_str(text).map_err(|e| yaml_error(path, e, None))?;
+    let own: Spec =
+        tracked(serde_yaml::Deserializer::from_str(text)).map_err(|t| t.in_text(path, text))?;
+    let mut value: Value = serde_yaml::from_str(text).map_err(|error| {
+        Tracked {
+            error,
+            path: String::new(),
+        }
+        .in_text(path, text)
+    })?;
     sources.files.push((path.to_path_buf(), text.to_string()));
     let Some(parent) = own.extends else {
         return Ok(value);
@@ -178,11 +304,19 @@ pub(super) fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<
             format!("`{}` extends itself through a cycle", parent.display()),
         ));
     }
-    let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
+    let base_text = read_text(&base_path).map_err(|e| {
+        let why = match e {
+            Error::Io { source, .. } => source.to_string(),
+            Error::Input { message, .. } => message,
+            other => other.to_string(),
+        };
         Error::input(
             path,
             Some(&field()),
-            format!("cannot read `{}`: {e}", base_path.display()),
+            format!(
+                "cannot read `{}`: {why}",
+                token(&base_path.display().to_string())
+            ),
         )
     })?;
     let mut base = resolve(&base_path, &base_text, sources)?;
@@ -247,15 +381,44 @@ pub(super) fn layered(
     sources: &mut Sources,
 ) -> Result<(Value, Spec)> {
     let mut value = resolve(path, text, sources)?;
-    let spec: Spec = if overrides.is_empty() {
-        parse_value(value.clone()).map_err(|e| yaml_error(path, e, None))?
-    } else {
-        for o in overrides {
-            apply_override(&mut value, o)
-                .map_err(|m| Error::input(path, Some(&format!("--set {o}")), m))?;
+    for o in overrides {
+        let key = o.split_once('=').map(|k| k.0).unwrap_or(o);
+        if key == "extends" || key.starts_with("extends.") {
+            return Err(Error::input(
+                path,
+                Some(&format!("--set {}", token(o))),
+                "`extends` chooses the file the other keys are merged over, so it cannot be \
+                 overridden: write it in the spec",
+            ));
         }
-        parse_value(value.clone()).map_err(|e| yaml_error(path, e, Some("after --set: ")))?
-    };
+        apply_override(&mut value, o)
+            .map_err(|m| Error::input(path, Some(&format!("--set {}", token(o))), m))?;
+    }
+    sources.overrides = overrides.to_vec();
+    let spec: Spec = tracked(value.clone()).map_err(|t| {
+        let message = t.message();
+        // The key the error is about: its place, and an unknown key's name.
+        let mut at = segments(&t.path);
+        if let Some(name) = message
+            .strip_prefix("unknown field `")
+            .and_then(|r| r.split('`').next())
+        {
+            at.push(name.to_string());
+        }
+        match sources.culprit(&at) {
+            Some(o) => Error::input(
+                path,
+                Some(&format!("--set {}", token(o))),
+                if t.path.is_empty() {
+                    message
+                } else {
+                    format!("{}: {message}", t.path)
+                },
+            ),
+            None if t.path.is_empty() => Error::input(path, None, message),
+            None => sources.error(&t.path, message),
+        }
+    })?;
     Ok((value, spec))
 }
 
@@ -287,7 +450,7 @@ pub(super) fn variants(
         if !super::validate::valid_name(&name) {
             return Err(sources.error(
                 &field,
-                "expected a name of letters, digits, `_` and `-`".into(),
+                "expected a name of at most 100 letters, digits, `_` and `-`".into(),
             ));
         }
         let mut merged = base.clone();
@@ -320,8 +483,13 @@ pub(super) fn variants(
             Value::Null => {}
             _ => return Err(sources.error(&field, "expected a mapping of keys to override".into())),
         }
-        let vspec: Spec =
-            parse_value(merged).map_err(|e| yaml_error(path, e, Some(&format!("{field}: "))))?;
+        let vspec: Spec = tracked(merged).map_err(|t| {
+            if t.path.is_empty() {
+                Error::input(path, Some(&field), t.message())
+            } else {
+                sources.error(&format!("{field}.{}", t.path), t.message())
+            }
+        })?;
         out.push((name, vspec));
     }
     Ok(out)

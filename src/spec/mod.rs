@@ -6,6 +6,7 @@
 //! reads the raw YAML or validates again.
 
 mod layering;
+pub mod limits;
 mod locate;
 mod resolved;
 pub mod schema;
@@ -45,7 +46,7 @@ pub struct Experiment {
 impl Experiment {
     /// Loads, overrides, validates and resolves a spec file.
     pub fn load(path: &Path, overrides: &[String]) -> Result<Experiment> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = layering::read_text(path)?;
         Self::from_text(path, &text, overrides)
     }
 

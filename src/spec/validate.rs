@@ -18,6 +18,7 @@ use super::resolved::Variant;
 
 pub(super) fn valid_name(s: &str) -> bool {
     !s.is_empty()
+        && s.len() <= super::limits::MAX_NAME
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
 }
@@ -78,8 +79,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
         return err(
             "name",
             format!(
-                "expected a name of letters, digits, `_` and `-` (it names folders), got `{}`",
-                spec.name
+                "expected a name of at most 100 letters, digits, `_` and `-` (it names folders), got `{}`",
+                crate::error::token(&spec.name)
             ),
         );
     }
@@ -153,6 +154,21 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             );
         }
     }
+    if let Some(n) = spec.n_var.filter(|n| *n > 10_000) {
+        return err(
+            "n_var",
+            format!("expected at most 10000 variables, got {n}"),
+        );
+    }
+    if let Some(n) = spec.n_obj.filter(|n| *n > 100) {
+        return err("n_obj", format!("expected at most 100 objectives, got {n}"));
+    }
+    if spec.problem == ProblemKind::FullCar && spec.objectives.is_empty() {
+        return err("objectives", "expected at least one objective".into());
+    }
+    if let Err((field, message)) = super::limits::check(spec, n_obj) {
+        return err(&field, message);
+    }
     if spec.seeds.is_empty() {
         return err("seeds", "expected at least one seed".into());
     }
@@ -221,8 +237,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                     return err(
                         &format!("roads[{i}].name"),
                         format!(
-                            "expected a name of letters, digits, `_` and `-`, got `{}`",
-                            r.name
+                            "expected a name of at most 100 letters, digits, `_` and `-`, got `{}`",
+                            crate::error::token(&r.name)
                         ),
                     );
                 }
@@ -272,7 +288,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                         return err(
                             &format!("designs.{n}"),
                             format!(
-                                "expected a design name of letters, digits, `_` and `-`, other than `baseline`, got `{n}`"
+                                "expected a design name of at most 100 letters, digits, `_` and `-`, other than `baseline`, got `{}`",
+                                crate::error::token(n)
                             ),
                         );
                     }

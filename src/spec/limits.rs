@@ -1,0 +1,348 @@
+//! Bounded work: before anything is allocated, the sizes a spec asks for
+//! (samples per road, sinusoid terms, steps, reference directions and weight
+//! vectors, population × generations, realisations) are computed with
+//! checked arithmetic and refused, naming the key, where they cannot fit in
+//! this machine's memory or would run for hours on a value nobody means.
+//! `docs/spec.md` lists the limits.
+
+use crate::algorithms::AlgorithmSpec;
+use crate::road::{RoadSpec, Segment};
+
+use super::schema::Spec;
+
+/// Longest name of an experiment, variant, road set or design (it names folders and files).
+pub const MAX_NAME: usize = 100;
+/// Largest spec file read, in bytes.
+pub const MAX_SPEC_BYTES: u64 = 4 << 20;
+/// Most samples one generated road profile may have.
+pub const MAX_ROAD_SAMPLES: f64 = 2e7;
+/// Most sinusoids one ISO 8608 segment may sum.
+pub const MAX_TERMS: usize = 100_000;
+/// Most sinusoid evaluations (terms × samples) one segment may cost.
+pub const MAX_TERM_SAMPLES: f64 = 1e8;
+/// Most time steps of one simulation.
+pub const MAX_STEPS: f64 = 1e7;
+/// Largest population of a GA.
+pub const MAX_POPULATION: usize = 1_000_000;
+/// Most evaluations one run may make (population × (generations + 1)).
+pub const MAX_EVALUATIONS: f64 = 1e9;
+/// Most fresh realisations of the validation.
+pub const MAX_REALISATIONS: u64 = 100_000;
+/// Most reference directions or weight vectors an algorithm may ask for.
+pub const MAX_DIRECTIONS: u128 = 1_000_000;
+/// Spatial frequencies a band may span, cycles/m: from this …
+pub const MIN_BAND: f64 = 1e-6;
+/// … to this.
+pub const MAX_BAND: f64 = 1e3;
+/// Longest road, segment or event position in m.
+pub const MAX_LENGTH: f64 = 1e7;
+/// Largest seed: seeds are stored as 64-bit signed integers.
+pub const MAX_SEED: u64 = i64::MAX as u64;
+
+/// A size that does not fit: the key that asks for it and why.
+pub type Refusal = (String, String);
+
+/// Number of points of the simplex lattice with `m` coordinates in steps of
+/// `1/h`, C(h + m − 1, m − 1), or `None` above [`MAX_DIRECTIONS`].
+pub fn lattice_size(m: usize, h: usize) -> Option<u128> {
+    if m == 0 {
+        return Some(0);
+    }
+    let (n, k) = ((h as u128).checked_add(m as u128 - 1)?, m as u128 - 1);
+    let k = k.min(n - k);
+    let mut c: u128 = 1;
+    for i in 0..k {
+        c = c.checked_mul(n - i)? / (i + 1);
+        if c > MAX_DIRECTIONS {
+            return None;
+        }
+    }
+    Some(c)
+}
+
+/// This machine's available memory in bytes (`MemAvailable`), or 8 GiB where
+/// it cannot be read.
+pub fn available_memory() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1))
+                .and_then(|k| k.parse::<f64>().ok())
+        })
+        .map(|kib| kib * 1024.0)
+        .unwrap_or(8.0 * (1u64 << 30) as f64)
+}
+
+/// GiB, for messages.
+fn gib(bytes: f64) -> String {
+    format!("{:.1} GiB", bytes / (1u64 << 30) as f64)
+}
+
+/// A number as a message shows it: plainly where that is short, else in
+/// scientific notation.
+fn num(v: f64) -> String {
+    if v == 0.0 || (v.is_finite() && (1e-4..1e7).contains(&v.abs())) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+/// A finite number in `[lo, hi]`.
+fn within(v: f64, lo: f64, hi: f64) -> bool {
+    v.is_finite() && v >= lo && v <= hi
+}
+
+/// The samples a sampled road set's profile will have, or the refusal of the
+/// key that makes it too large.
+fn road_samples(r: &RoadSpec, i: usize) -> Result<f64, Refusal> {
+    let field = |f: &str| format!("roads[{i}].{f}");
+    if !within(r.step, 1e-6, 1e3) {
+        return Err((
+            field("step"),
+            format!(
+                "expected a sampling step from 1e-6 to 1000 m, got {}",
+                r.step
+            ),
+        ));
+    }
+    let mut total = 0.0;
+    for (s, seg) in r.segments.iter().enumerate() {
+        let (len, what) = match seg {
+            Segment::Iso8608(iso) => (iso.length, format!("segments[{s}].iso8608")),
+            Segment::Flat { length } => (*length, format!("segments[{s}].flat")),
+            Segment::Bump { length, .. } => (*length, format!("segments[{s}].bump")),
+        };
+        if !(len.is_finite() && len > 0.0 && len <= MAX_LENGTH) {
+            return Err((
+                field(&format!("{what}.length")),
+                format!(
+                    "expected a positive length of at most {MAX_LENGTH:e} m, got {}",
+                    num(len)
+                ),
+            ));
+        }
+        if let Segment::Iso8608(iso) = seg {
+            let [lo, hi] = iso.band;
+            if !(within(lo, MIN_BAND, MAX_BAND) && within(hi, MIN_BAND, MAX_BAND) && lo < hi) {
+                return Err((
+                    field(&format!("{what}.band")),
+                    format!(
+                        "expected [low, high] cycles/m with {MIN_BAND:e} ≤ low < high ≤ {MAX_BAND:e}, got [{}, {}]",
+                        num(lo),
+                        num(hi)
+                    ),
+                ));
+            }
+            if iso.terms > MAX_TERMS {
+                return Err((
+                    field(&format!("{what}.terms")),
+                    format!("expected at most {MAX_TERMS} sinusoids, got {}", iso.terms),
+                ));
+            }
+            let cost = iso.terms as f64 * (len / r.step);
+            if cost > MAX_TERM_SAMPLES {
+                return Err((
+                    field(&format!("{what}.terms")),
+                    format!(
+                        "{} sinusoids over {:.0} samples is {cost:.1e} evaluations, more than {MAX_TERM_SAMPLES:e}: fewer terms or a coarser `step`",
+                        iso.terms,
+                        len / r.step
+                    ),
+                ));
+            }
+        }
+        total += len;
+    }
+    for (e, ev) in r.events.iter().enumerate() {
+        if !(within(ev.position, 0.0, MAX_LENGTH) && within(ev.length, 0.0, MAX_LENGTH)) {
+            return Err((
+                field(&format!("events[{e}]")),
+                format!(
+                    "expected a position and a length from 0 to {MAX_LENGTH:e} m, got {} and {}",
+                    num(ev.position),
+                    num(ev.length)
+                ),
+            ));
+        }
+        total = f64::max(total, ev.position + ev.length);
+    }
+    let samples = total / r.step;
+    if samples > MAX_ROAD_SAMPLES {
+        return Err((
+            field(if r.segments.is_empty() {
+                "events"
+            } else {
+                "segments"
+            }),
+            format!(
+                "{total} m at a step of {} m is {samples:.1e} samples, more than {MAX_ROAD_SAMPLES:e}: a shorter road or a coarser `step`",
+                r.step
+            ),
+        ));
+    }
+    Ok(samples)
+}
+
+/// Checks every size the spec asks for; `n_obj` is the number of objectives
+/// the optimisers will see.
+pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
+    for s in &spec.seeds {
+        if *s > MAX_SEED {
+            return Err((
+                "seeds".into(),
+                format!("expected seeds from 0 to {MAX_SEED} (2⁶³ − 1), got {s}"),
+            ));
+        }
+    }
+    let steps = spec.simulation.duration / spec.simulation.dt;
+    if steps > MAX_STEPS {
+        return Err((
+            "simulation.dt".into(),
+            format!("{steps:.1e} steps is more than this tool simulates ({MAX_STEPS:e})"),
+        ));
+    }
+    let mut road_bytes = 0.0;
+    let mut sampled = 0.0;
+    for (i, r) in spec.roads.iter().enumerate() {
+        if let Some(st) = &r.stationary {
+            let [lo, hi] = st.band;
+            if !(within(lo, MIN_BAND, MAX_BAND) && within(hi, MIN_BAND, MAX_BAND) && lo < hi) {
+                return Err((
+                    format!("roads[{i}].stationary.band"),
+                    format!(
+                        "expected [low, high] cycles/m with {MIN_BAND:e} ≤ low < high ≤ {MAX_BAND:e}, got [{}, {}]",
+                        num(lo),
+                        num(hi)
+                    ),
+                ));
+            }
+            continue;
+        }
+        if r.file.is_some() {
+            sampled += 1.0;
+            road_bytes += steps * 32.0;
+            continue;
+        }
+        let samples = road_samples(r, i)?;
+        sampled += 1.0;
+        road_bytes += samples * 24.0 + steps * 32.0;
+    }
+    let runs = spec.seeds.len() as f64 * spec.roads.len().max(1) as f64;
+    let mut history_bytes = 0.0;
+    for (a, alg) in spec.algorithms.iter().enumerate() {
+        let key = format!("algorithms[{a}].{}", alg.name());
+        let (population, generations) = match alg {
+            AlgorithmSpec::Nsga2(p) => (p.population, p.generations),
+            AlgorithmSpec::Nsga3(p) => (p.population, p.generations),
+            AlgorithmSpec::WeightedSumGa(p) => (p.population, p.generations),
+        };
+        if population > MAX_POPULATION {
+            return Err((
+                format!("{key}.population"),
+                format!("expected at most {MAX_POPULATION}, got {population}"),
+            ));
+        }
+        let evaluations = population as f64 * (generations as f64 + 1.0);
+        if evaluations > MAX_EVALUATIONS {
+            return Err((
+                format!("{key}.generations"),
+                format!(
+                    "{population} × ({generations} + 1) is {evaluations:.1e} evaluations a run, more than {MAX_EVALUATIONS:e}"
+                ),
+            ));
+        }
+        let lattice = |h: Option<usize>, what: &str| -> Result<(), Refusal> {
+            match h {
+                Some(h) if lattice_size(n_obj, h).is_none() => Err((
+                    format!("{key}.{what}"),
+                    format!(
+                        "{h} divisions of {n_obj} objectives make more than {MAX_DIRECTIONS} vectors"
+                    ),
+                )),
+                _ => Ok(()),
+            }
+        };
+        match alg {
+            AlgorithmSpec::Nsga3(p) => {
+                lattice(p.own.partitions, "partitions")?;
+                lattice(p.own.inner_partitions, "inner_partitions")?;
+            }
+            AlgorithmSpec::WeightedSumGa(p) => {
+                lattice(p.own.divisions, "divisions")?;
+                if let Some(w) = &p.own.weights {
+                    if w.len() as u128 > MAX_DIRECTIONS {
+                        return Err((
+                            format!("{key}.weights"),
+                            format!("expected at most {MAX_DIRECTIONS} weight vectors"),
+                        ));
+                    }
+                }
+            }
+            AlgorithmSpec::Nsga2(_) => {}
+        }
+        // One statistics row a generation and run, and with `--history` no more.
+        history_bytes += runs * (generations as f64 + 1.0) * 256.0;
+    }
+    let mut validation_bytes = 0.0;
+    if let Some(v) = &spec.validation {
+        if v.realisations > MAX_REALISATIONS {
+            return Err((
+                "validation.realisations".into(),
+                format!(
+                    "expected at most {MAX_REALISATIONS}, got {}",
+                    v.realisations
+                ),
+            ));
+        }
+        let designs = 1.0 + spec.designs.len() as f64 + runs * spec.algorithms.len() as f64;
+        validation_bytes = (v.realisations as f64 + 1.0) * designs * sampled * 256.0;
+    }
+    // The time histories of the baseline, the named and the selected designs.
+    let traced = 1.0 + spec.designs.len() as f64 + spec.algorithms.len() as f64;
+    let trace_bytes = sampled * traced * steps * 18.0 * 8.0;
+    let need = road_bytes + history_bytes + validation_bytes + trace_bytes;
+    let have = available_memory();
+    if need > 0.5 * have {
+        let (key, part) = [
+            ("roads", road_bytes),
+            ("algorithms", history_bytes),
+            ("validation.realisations", validation_bytes),
+            ("simulation.dt", trace_bytes),
+        ]
+        .into_iter()
+        .fold(("roads", 0.0), |a, b| if b.1 > a.1 { b } else { a });
+        return Err((
+            key.into(),
+            format!(
+                "this study needs about {} of memory ({} of it for `{key}`); this machine has {} available",
+                gib(need),
+                gib(part),
+                gib(have)
+            ),
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_sizes_are_binomials_and_refuse_what_cannot_be_listed() {
+        use crate::optim::weighted_sum::simplex_lattice;
+        for (m, h) in [(2, 9), (3, 4), (3, 12), (5, 3), (1, 7)] {
+            assert_eq!(
+                lattice_size(m, h),
+                Some(simplex_lattice(m, h).len() as u128),
+                "{m} {h}"
+            );
+        }
+        assert_eq!(lattice_size(3, 1_000_000_000), None);
+        assert_eq!(lattice_size(40, 40), None);
+        assert_eq!(lattice_size(3, usize::MAX), None);
+    }
+}

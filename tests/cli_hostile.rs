@@ -1,0 +1,211 @@
+//! Hostile input: sizes nobody means, wrong types, unreadable or endless
+//! files and overrides that cannot apply each end in exit 2 and one clear
+//! line naming the key (or the override that wrote it), quickly, never a
+//! panic or an abort.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use common::{quick, run, write};
+
+/// Runs `evaluate` or `run` on quick.yaml with one override and checks the
+/// error: exit 2, one line, naming `needle`, within a few seconds.
+fn refused(dir: &std::path::Path, command: &str, args: &[&str], needle: &str) {
+    let t = Instant::now();
+    let mut all = vec![command];
+    all.extend_from_slice(args);
+    let out = run(dir, &all);
+    let lines: Vec<&str> = out
+        .stderr
+        .lines()
+        .filter(|l| !l.trim().is_empty())
+        .collect();
+    assert_eq!(out.code, 2, "{args:?}: {}", out.stderr);
+    assert_eq!(
+        lines.len(),
+        1,
+        "{args:?}: one line expected: {}",
+        out.stderr
+    );
+    assert!(lines[0].starts_with("error: "), "{args:?}: {}", lines[0]);
+    assert!(
+        lines[0].contains(needle),
+        "{args:?}: `{needle}` not in {}",
+        lines[0]
+    );
+    assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
+    assert!(
+        t.elapsed() < Duration::from_secs(20),
+        "{args:?} took {:?}",
+        t.elapsed()
+    );
+}
+
+#[test]
+fn sizes_nobody_means_are_refused_before_anything_is_allocated() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = quick(dir.path());
+    let s = spec.to_str().unwrap();
+    let cases = [
+        (
+            "roads.0.segments.0.iso8608.length=1e9",
+            "roads[0].segments[0].iso8608.length",
+        ),
+        ("roads.0.segments.0.iso8608.length=1e308", "at most 1e7 m"),
+        ("roads.0.step=1e-9", "roads[0].step"),
+        ("roads.0.segments.0.iso8608.terms=1000000000", "terms"),
+        ("roads.0.segments.0.iso8608.terms=90000", "evaluations"),
+        (
+            "algorithms.2.nsga3.partitions=1000000000",
+            "algorithms[2].nsga3.partitions",
+        ),
+        (
+            "algorithms.1.weighted_sum_ga.divisions=1000000000",
+            "divisions",
+        ),
+        ("algorithms.0.nsga2.population=1000000000000", "population"),
+        (
+            "algorithms.0.nsga2.population=18446744073709551615",
+            "population",
+        ),
+        (
+            "algorithms.0.nsga2.generations=1000000000000",
+            "generations",
+        ),
+        (
+            "validation.realisations=1000000000",
+            "validation.realisations",
+        ),
+        (
+            "validation.realisations=18446744073709551615",
+            "validation.realisations",
+        ),
+        (
+            "roads.3.stationary.band=[1e-320,2.83]",
+            "roads[3].stationary.band",
+        ),
+        (
+            "roads.3.stationary.band=[0.011,1e308]",
+            "roads[3].stationary.band",
+        ),
+        (
+            "roads.0.events=[{position: 1e12, height: 0.1, length: 1}]",
+            "roads[0].events[0]",
+        ),
+        ("simulation.dt=0.0000015", "memory"),
+        ("n_var=1000000000", "n_var"),
+    ];
+    for (set, needle) in cases {
+        refused(dir.path(), "run", &[s, "--quiet", "--set", set], needle);
+    }
+}
+
+#[test]
+fn every_error_names_its_key_or_its_override() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = quick(dir.path());
+    let s = spec.to_str().unwrap();
+    // Overrides are named as written, with the key they got wrong.
+    for (set, needle) in [
+        ("seeds=[-1]", "--set seeds=[-1]: seeds[0]"),
+        ("seeds=[9223372036854775808]", "seeds"),
+        (
+            "vehicel.speed=3",
+            "--set vehicel.speed=3: unknown field `vehicel`",
+        ),
+        (
+            "vehicle.sped=3",
+            "--set vehicle.sped=3: vehicle: unknown field `sped`",
+        ),
+        (
+            "algorithms.0.nsga2.population=abc",
+            "population: invalid type",
+        ),
+        ("objectives=[]", "objectives"),
+        ("extends=other.yaml", "--set extends=other.yaml"),
+        (
+            "roads.0.step=1e-9",
+            "--set roads.0.step=1e-9: roads[0].step",
+        ),
+    ] {
+        refused(dir.path(), "evaluate", &[s, "--set", set], needle);
+    }
+    // Wrong types in the file: the key and its line.
+    let road = "roads:\n  - name: r\n    segments:\n      - flat: {length: 300}\n";
+    let long = "x".repeat(101);
+    for (text, needle) in [
+        (format!("name: 42\n{road}"), "name (line 1 column"),
+        (
+            "name: a\nroads:\n  - name: 42\n    segments:\n      - flat: {length: 300}\n"
+                .to_string(),
+            "roads[0].name (line 3",
+        ),
+        (
+            "name: a\nroads:\n  - name: r\n    stationary: {class: 5}\n".to_string(),
+            "roads[0].stationary.class (line 4",
+        ),
+        (
+            format!("name: a\npaper: {{design: 42}}\n{road}"),
+            "paper.design (line 2",
+        ),
+        (
+            format!("name: a\nreport: {{road: 42}}\n{road}"),
+            "report.road (line 2",
+        ),
+        (format!("name: {long}\n{road}"), "at most 100"),
+        (
+            format!("name: a\ndesigns:\n  baseline: {{stiffness: 30000, damping: 2000}}\n{road}"),
+            "designs.baseline",
+        ),
+    ] {
+        let f = write(dir.path(), "bad.yaml", &text);
+        refused(dir.path(), "evaluate", &[f.to_str().unwrap()], needle);
+    }
+}
+
+#[test]
+fn files_that_are_not_specs_or_roads_say_so_and_never_print_their_content() {
+    let dir = tempfile::tempdir().unwrap();
+    let secret = "s3cr3t-token-that-must-not-be-printed-anywhere-at-all:0:0";
+    let shadow = write(dir.path(), "shadow", &format!("{secret}\n"));
+    let binary = dir.path().join("binary");
+    std::fs::write(&binary, [0u8, 159, 146, 150, 0, 1, 2]).unwrap();
+    let road = "roads:\n  - name: r\n    segments:\n      - flat: {length: 300}\n";
+    for (text, needle) in [
+        (
+            format!("extends: {}\nname: x\n", shadow.display()),
+            "expected struct Spec",
+        ),
+        (
+            format!("extends: {}\nname: x\n", binary.display()),
+            "not a text file",
+        ),
+        ("extends: /dev/zero\nname: x\n".to_string(), "larger than"),
+        (
+            format!(
+                "name: x\nroads:\n  - name: r\n    file: {}\n",
+                shadow.display()
+            ),
+            "x,left,right",
+        ),
+        (
+            format!(
+                "name: x\nroads:\n  - name: r\n    file: {}\n",
+                binary.display()
+            ),
+            "not a text file",
+        ),
+        (
+            format!("name: x\n{road}vehicle: {{{secret}: 1}}\n"),
+            "unknown field",
+        ),
+    ] {
+        let f = write(dir.path(), "spec.yaml", &text);
+        refused(dir.path(), "evaluate", &[f.to_str().unwrap()], needle);
+        let out = run(dir.path(), &["evaluate", f.to_str().unwrap()]);
+        // At most the offending token's first 40 characters.
+        assert!(!out.stderr.contains(&secret[..41]), "{}", out.stderr);
+    }
+    refused(dir.path(), "evaluate", &["/dev/zero"], "larger than");
+}
