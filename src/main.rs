@@ -189,14 +189,36 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 );
                 return Ok(ExitCode::SUCCESS);
             }
-            match runner::run(&exp, &opts)? {
-                Outcome::Ran { runs, seconds } => {
+            let reports = PathBuf::from("reports");
+            let finish =
+                |dir: &std::path::Path| report::write_from(&exp, dir, &reports).map(|_| ());
+            match runner::run(&exp, &opts, &finish)? {
+                Outcome::Ran {
+                    runs,
+                    seconds,
+                    repaired,
+                } => {
+                    if !repaired.is_empty() {
+                        eprintln!(
+                            "{}: results/{}/ had {} damaged or missing ({}): computed again",
+                            exp.spec.name,
+                            exp.spec.name,
+                            if repaired.len() == 1 {
+                                "a file"
+                            } else {
+                                "files"
+                            },
+                            repaired.join(", ")
+                        );
+                    }
                     eprintln!(
                         "{}: {runs} runs in {seconds:.1} s → results/{}/",
                         exp.spec.name, exp.spec.name
                     );
-                    let out = report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
-                    eprintln!("report → {}", out.display());
+                    eprintln!(
+                        "report → {}",
+                        reports.join(&exp.spec.name).join("report.md").display()
+                    );
                 }
                 Outcome::UpToDate => {
                     eprintln!("{}: results/{}/ is up to date (same spec, same binary); --force to recompute", exp.spec.name, exp.spec.name);
@@ -224,14 +246,19 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 history,
                 ..RunOptions::default()
             };
-            if let Outcome::Ran { runs, seconds } = runner::merge(&exp, &opts)? {
+            let reports = PathBuf::from("reports");
+            let finish =
+                |dir: &std::path::Path| report::write_from(&exp, dir, &reports).map(|_| ());
+            if let Outcome::Ran { runs, seconds, .. } = runner::merge(&exp, &opts, &finish)? {
                 eprintln!(
                     "{}: {runs} runs merged in {seconds:.1} s → results/{}/",
                     exp.spec.name, exp.spec.name
                 );
             }
-            let out = report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
-            eprintln!("report → {}", out.display());
+            eprintln!(
+                "report → {}",
+                reports.join(&exp.spec.name).join("report.md").display()
+            );
             Ok(ExitCode::SUCCESS)
         }
         Command::Slurm {

@@ -209,3 +209,72 @@ fn files_that_are_not_specs_or_roads_say_so_and_never_print_their_content() {
     }
     refused(dir.path(), "evaluate", &["/dev/zero"], "larger than");
 }
+
+#[test]
+fn damaged_or_foreign_results_are_never_reported_as_good() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    // A report that cannot be written leaves no results that look up to date.
+    std::fs::write(d.join("reports"), "a file where the reports folder goes").unwrap();
+    let out = run(d, &["run", s, "--quiet"]);
+    assert_ne!(out.code, 0, "{}", out.stderr);
+    assert!(
+        !d.join("results/quick/manifest.json").exists(),
+        "results committed without their report"
+    );
+    std::fs::remove_file(d.join("reports")).unwrap();
+    let out = run(d, &["run", s, "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stderr.contains("runs in"), "{}", out.stderr);
+    assert!(d.join("reports/quick/report.md").exists());
+    let res = d.join("results/quick");
+    // One flipped bit: report and check refuse, naming the file; run recomputes it.
+    let sel = res.join("selected.parquet");
+    let mut bytes = std::fs::read(&sel).unwrap();
+    let k = bytes.len() / 2;
+    bytes[k] ^= 1;
+    std::fs::write(&sel, &bytes).unwrap();
+    for cmd in ["report", "check"] {
+        refused(d, cmd, &[s], "selected.parquet: damaged");
+    }
+    let truncated = res.join("fronts.parquet");
+    let f = std::fs::OpenOptions::new()
+        .write(true)
+        .open(&truncated)
+        .unwrap();
+    f.set_len(100).unwrap();
+    let out = run(d, &["run", s, "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("damaged")
+            && out.stderr.contains("fronts.parquet")
+            && out.stderr.contains("selected.parquet"),
+        "{}",
+        out.stderr
+    );
+    let out = run(d, &["check", s]);
+    assert_eq!(out.code, 0, "{}{}", out.stdout, out.stderr);
+    let out = run(d, &["run", s, "--quiet"]);
+    assert!(out.stderr.contains("up to date"), "{}", out.stderr);
+    // Results of another spec or other overrides are not this spec's.
+    refused(
+        d,
+        "report",
+        &[s, "--set", "seeds=[5,6]"],
+        "made from another spec",
+    );
+    refused(
+        d,
+        "check",
+        &[s, "--set", "vehicle.speed=30"],
+        "made from another spec",
+    );
+    // A run killed before it cleaned up leaves a staging folder; the next run removes it.
+    let dead = d.join("results/.quick.staging-4194305");
+    std::fs::create_dir_all(&dead).unwrap();
+    let out = run(d, &["run", s, "--quiet", "--force"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(!dead.exists());
+}

@@ -122,6 +122,18 @@ fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
     let mut t = Table::read_parquet(&file).unwrap();
     t.columns.retain(|c| c.0 != "J1");
     t.write_parquet(&file).unwrap();
+    // Record the new file in the manifest, as a consistent but foreign writer
+    // would: past the integrity check, the schema check must name the column.
+    let record = |file: &std::path::Path| {
+        let m = d.join("results/quick/manifest.json");
+        let mut manifest: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
+        let name = file.file_name().unwrap().to_str().unwrap();
+        manifest["sha256"][name] =
+            serde_json::Value::String(suspension_lab::results::manifest::sha256_of(file).unwrap());
+        std::fs::write(&m, serde_json::to_string(&manifest).unwrap()).unwrap();
+    };
+    record(&file);
     for cmd in ["report", "check"] {
         let out = run(d, &[cmd, s]);
         assert_eq!(out.code, 2, "{cmd}: {}{}", out.stdout, out.stderr);
@@ -142,6 +154,7 @@ fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
         }
     }
     t.write_parquet(&file).unwrap();
+    record(&file);
     let out = run(d, &["check", s]);
     assert!(
         out.code == 2

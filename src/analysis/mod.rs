@@ -29,13 +29,31 @@ pub use tuned::{TunedMetric, TunedPair};
 use out_of_sample::out_of_sample;
 use tuned::tuned_pairs;
 
-/// Reads `results/<name>/` of an experiment, with a hint of the command that writes it.
+/// Reads `results/<name>/` of an experiment, with a hint of the command that
+/// writes it; results made from another spec (or the same with other `--set`
+/// overrides) are an error naming both hashes.
 pub fn load(exp: &Experiment, results_root: &Path) -> crate::Result<Results> {
-    Results::load(
-        results_root,
-        &exp.spec.name,
-        &format!("suspension-lab run {}", exp.path.display()),
-    )
+    load_dir(exp, &results_root.join(&exp.spec.name))
+}
+
+/// The same from a results folder itself (a staged one before it is swapped in).
+pub fn load_dir(exp: &Experiment, dir: &Path) -> crate::Result<Results> {
+    let hint = format!("suspension-lab run {}", exp.path.display());
+    let res = Results::load_dir(dir, &hint)?;
+    let want = exp.hash(res.manifest.history())?;
+    let got = &res.manifest.spec_hash;
+    if *got != want {
+        return Err(crate::Error::input(
+            dir,
+            None,
+            format!(
+                "made from another spec (hash {}), not this one (hash {}): rerun `{hint}` with the same --set overrides first",
+                &got[..12.min(got.len())],
+                &want[..12]
+            ),
+        ));
+    }
+    Ok(res)
 }
 
 /// Everything the report and `check` say about one experiment.

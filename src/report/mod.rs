@@ -22,7 +22,14 @@ use markdown::Figures;
 /// Writes `reports/<name>/` (report.md and the figures) from `results/<name>/`;
 /// returns the path of report.md. The folder is swapped in whole.
 pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Result<PathBuf> {
-    let res = crate::analysis::load(exp, results_root)?;
+    write_from(exp, &results_root.join(&exp.spec.name), reports_root)
+}
+
+/// The same from a results folder itself: how `run` renders the report from
+/// its staged results before swapping them in, so that results whose report
+/// failed never replace the old ones.
+pub fn write_from(exp: &Experiment, results: &Path, reports_root: &Path) -> Result<PathBuf> {
+    let res = crate::analysis::load_dir(exp, results)?;
     let study = Study::of(exp, &res);
     let target = reports_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;

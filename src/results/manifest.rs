@@ -2,6 +2,7 @@
 //! how long each run took (kept out of the Parquet files so that those are
 //! identical whatever the thread count).
 
+use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -53,12 +54,40 @@ pub struct Manifest {
     pub evaluations: u64,
     /// The result files written.
     pub files: Vec<String>,
+    /// SHA-256 of each file written (and of `timings.json`), by name: what
+    /// `run`, `report` and `check` verify before they trust a folder.
+    #[serde(default)]
+    pub sha256: BTreeMap<String, String>,
+}
+
+/// SHA-256 of a file's bytes, in hex.
+pub fn sha256_of(path: &Path) -> Result<String> {
+    use sha2::{Digest, Sha256};
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    Ok(format!("{:x}", Sha256::digest(&bytes)))
 }
 
 impl Manifest {
     /// True when the run kept every evaluated design (`--history`).
     pub fn history(&self) -> bool {
         self.files.iter().any(|f| f == super::PopulationRow::FILE)
+    }
+
+    /// The files of `dir` that are missing or whose SHA-256 is not the one
+    /// recorded (every listed file is recorded; a manifest without hashes,
+    /// from an older version, has every file damaged).
+    pub fn damaged(&self, dir: &Path) -> Vec<String> {
+        self.files
+            .iter()
+            .filter(|f| {
+                let p = dir.join(f);
+                match (self.sha256.get(*f), sha256_of(&p)) {
+                    (Some(want), Ok(got)) => *want != got,
+                    _ => true,
+                }
+            })
+            .cloned()
+            .collect()
     }
 
     /// Reads a manifest.

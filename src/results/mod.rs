@@ -106,7 +106,12 @@ impl Results {
     /// Reads `results/<name>/`: every file its manifest lists must be there and
     /// readable, or the error names it. `run_hint` is the command that makes them.
     pub fn load(root: &Path, name: &str, run_hint: &str) -> Result<Results> {
-        let dir = root.join(name);
+        Self::load_dir(&root.join(name), run_hint)
+    }
+
+    /// The same from the folder itself (a staged folder before it is swapped in).
+    pub fn load_dir(dir: &Path, run_hint: &str) -> Result<Results> {
+        let dir = dir.to_path_buf();
         let manifest_path = dir.join(manifest::MANIFEST);
         if !manifest_path.exists() {
             return Err(Error::input(
@@ -124,6 +129,15 @@ impl Results {
                     format!("listed in the manifest but missing: rerun `{run_hint} --force`"),
                 ));
             }
+        }
+        if let Some(f) = manifest.damaged(&dir).first() {
+            return Err(Error::input(
+                dir.join(f),
+                None,
+                format!(
+                    "damaged: its SHA-256 is not the one the manifest recorded; rerun `{run_hint}`"
+                ),
+            ));
         }
         let listed = |f: &str| manifest.files.iter().any(|x| x == f);
         Ok(Results {

@@ -28,6 +28,7 @@ impl Staging {
             .file_name()
             .and_then(|n| n.to_str())
             .unwrap_or("results");
+        remove_dead(parent, name);
         let dir = parent.join(format!(".{name}.staging-{}", std::process::id()));
         if dir.exists() {
             std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -60,6 +61,32 @@ impl Staging {
             std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
         }
         Ok(())
+    }
+}
+
+/// Removes the staging and old folders of `name` that processes which are no
+/// longer running left behind (killed before they could clean up). Where
+/// `/proc` cannot tell which processes run, nothing is removed.
+fn remove_dead(parent: &Path, name: &str) {
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    let prefixes = [format!(".{name}.staging-"), format!(".{name}.old-")];
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(f) = file.to_str() else { continue };
+        let pid = prefixes
+            .iter()
+            .find_map(|p| f.strip_prefix(p.as_str()))
+            .and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid {
+            if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = std::fs::remove_dir_all(e.path());
+            }
+        }
     }
 }
 
@@ -101,5 +128,25 @@ mod tests {
             1,
             "no staging or old folder left"
         );
+    }
+
+    #[test]
+    fn folders_of_dead_processes_are_removed_and_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("res");
+        // A pid above the kernel's limit never runs; this process's parent does.
+        let dead = dir.path().join(".res.staging-4194305");
+        let old = dir.path().join(".res.old-4194306");
+        let live = dir.path().join(format!(
+            ".res.staging-{}",
+            std::os::unix::process::parent_id()
+        ));
+        let other = dir.path().join(".other.staging-4194305");
+        for d in [&dead, &old, &live, &other] {
+            std::fs::create_dir_all(d).unwrap();
+        }
+        let s = Staging::new(&target).unwrap();
+        assert!(!dead.exists() && !old.exists());
+        assert!(live.exists() && other.exists() && s.dir.exists());
     }
 }

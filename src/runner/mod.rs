@@ -61,33 +61,45 @@ pub enum Outcome {
         runs: usize,
         /// Wall time in s.
         seconds: f64,
+        /// Files of the earlier results from the same spec and binary that
+        /// were damaged or missing, the reason they were computed again.
+        repaired: Vec<String>,
     },
     /// Matching results existed; nothing was recomputed.
     UpToDate,
 }
 
+/// What is done with a results folder once it is written and before it
+/// replaces the old one (the report is rendered from it there, so that a
+/// failed report leaves the old results and report in place).
+pub type Finish<'a> = &'a (dyn Fn(&std::path::Path) -> Result<()> + Sync);
+
 /// Runs every variant × algorithm × road set × seed of the experiment and writes
-/// `results/<name>/`; returns [`Outcome::UpToDate`] without work when the results
-/// there came from the same resolved spec and the same binary.
-pub fn run(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
+/// `results/<name>/`, calling `finish` on the staged folder before it is
+/// swapped in; returns [`Outcome::UpToDate`] without work when the results
+/// there came from the same resolved spec and the same binary and every file
+/// is as the manifest recorded it.
+pub fn run(exp: &Experiment, opts: &RunOptions, finish: Finish) -> Result<Outcome> {
     let target = opts.results_root.join(&exp.spec.name);
     let made = Made::now(exp, opts.history)?;
+    let mut repaired = Vec::new();
     if !opts.force {
         if let Ok(m) = Manifest::read(&target.join(MANIFEST)) {
-            if m.spec_hash == made.hash
-                && m.binary_sha256 == made.binary
-                && m.files.iter().all(|f| target.join(f).exists())
-            {
-                return Ok(Outcome::UpToDate);
+            if m.spec_hash == made.hash && m.binary_sha256 == made.binary {
+                repaired = m.damaged(&target);
+                if repaired.is_empty() {
+                    return Ok(Outcome::UpToDate);
+                }
             }
         }
     }
     let plan = Plan::of(exp)?;
     let all: Vec<usize> = (0..plan.jobs.len()).collect();
     let outputs = execute(exp, &plan, &all, opts, &|_, _, _| Ok(()))?;
-    let seconds = write_results(exp, &plan, &outputs, opts, made)?;
+    let seconds = write_results(exp, &plan, &outputs, opts, made, finish)?;
     Ok(Outcome::Ran {
         runs: plan.jobs.len(),
         seconds,
+        repaired,
     })
 }

@@ -82,7 +82,7 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
 
 /// Combines the shards' finished runs into `results/<name>/`, the same data a
 /// plain `run` writes; every run must be there, made from this spec and binary.
-pub fn merge(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
+pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Result<Outcome> {
     let made = Made::now(exp, opts.history)?;
     let plan = Plan::of(exp)?;
     let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
@@ -124,9 +124,10 @@ pub fn merge(exp: &Experiment, opts: &RunOptions) -> Result<Outcome> {
         }
         outputs.push((f.result, f.wall_time_s));
     }
-    let seconds = write_results(exp, &plan, &outputs, opts, made)?;
+    let seconds = write_results(exp, &plan, &outputs, opts, made, finish)?;
     Ok(Outcome::Ran {
         runs: plan.jobs.len(),
         seconds,
+        repaired: Vec::new(),
     })
 }

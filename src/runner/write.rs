@@ -8,7 +8,7 @@ use super::plan::Plan;
 use super::{provenance, rows, RunOptions};
 use crate::error::{Error, Result};
 use crate::optim::RunResult;
-use crate::results::manifest::{MANIFEST, TIMINGS};
+use crate::results::manifest::{self, MANIFEST, TIMINGS};
 use crate::results::{self, shards, Manifest, RunTiming, Staging};
 use crate::spec::Experiment;
 
@@ -43,6 +43,7 @@ pub(super) fn write_results(
     outputs: &[(RunResult, f64)],
     opts: &RunOptions,
     made: Made,
+    finish: super::Finish,
 ) -> Result<f64> {
     let target = opts.results_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;
@@ -116,6 +117,10 @@ pub(super) fn write_results(
                 .map_err(|err| Error::io(&to, err))?;
         }
     }
+    let mut sha256 = std::collections::BTreeMap::new();
+    for f in &files {
+        sha256.insert(f.clone(), manifest::sha256_of(&dir.join(f))?);
+    }
     let seconds = made.clock.elapsed().as_secs_f64();
     let total: u64 = plan.jobs.iter().map(|j| plan.budget(exp, j)).sum();
     let manifest = Manifest {
@@ -138,6 +143,7 @@ pub(super) fn write_results(
         runs: plan.jobs.len(),
         evaluations: total,
         files,
+        sha256,
     };
     let mpath = staging.dir.join(MANIFEST);
     std::fs::write(
@@ -145,6 +151,7 @@ pub(super) fn write_results(
         serde_json::to_string_pretty(&manifest).expect("serialisable"),
     )
     .map_err(|e| Error::io(&mpath, e))?;
+    finish(&staging.dir)?;
     staging.commit()?;
     Ok(seconds)
 }

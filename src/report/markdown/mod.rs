@@ -68,10 +68,6 @@ pub fn header(exp: &Experiment, res: &Results, out: &mut String) {
         m.kernel_isa,
         m.wall_time_s
     );
-    let current = exp.hash(m.history()).ok();
-    if current.as_deref() != Some(m.spec_hash.as_str()) {
-        let _ = writeln!(out, "> **Note.** The spec has changed since these results were computed; rerun `suspension-lab run {}` to bring them up to date.\n", exp.path.display());
-    }
 }
 
 /// The whole report of a car experiment.
