@@ -175,6 +175,47 @@ fn bad_shards_are_one_line_errors_naming_what_is_wrong() {
     assert!(err.contains("was made from another spec"), "{err}");
     // The merge of the right spec still works, and merge never touched results.
     assert_eq!(run(dir, &["merge", "quick.yaml"]).0, 0);
+    // A changed bit, or a run relabelled as another, is named, never merged.
+    let shards = dir.join("results/quick/shards");
+    let files: Vec<PathBuf> = std::fs::read_dir(&shards)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    let (a, b) = (&files[0], &files[1]);
+    let (text_a, text_b) = (
+        std::fs::read_to_string(a).unwrap(),
+        std::fs::read_to_string(b).unwrap(),
+    );
+    let digit = text_a.find("\"x\":[").unwrap() + 6;
+    let mut flipped = text_a.clone().into_bytes();
+    flipped[digit] = if flipped[digit] == b'1' { b'2' } else { b'1' };
+    std::fs::write(a, &flipped).unwrap();
+    let (code, err) = run(dir, &["merge", "quick.yaml"]);
+    assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+    assert!(
+        err.contains(a.file_name().unwrap().to_str().unwrap()) && err.contains("damaged"),
+        "{err}"
+    );
+    // b's content under a's name, its labels changed to a's.
+    let label = |t: &str, k: &str| -> String {
+        let v: serde_json::Value = serde_json::from_str(t).unwrap();
+        v[k].to_string()
+    };
+    let mut relabelled = text_b.clone();
+    for k in ["variant", "algorithm", "road", "seed"] {
+        relabelled = relabelled.replacen(
+            &format!("\"{k}\":{}", label(&text_b, k)),
+            &format!("\"{k}\":{}", label(&text_a, k)),
+            1,
+        );
+    }
+    std::fs::write(a, relabelled).unwrap();
+    let (code, err) = run(dir, &["merge", "quick.yaml"]);
+    assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+    assert!(err.contains("damaged"), "{err}");
+    std::fs::write(a, &text_a).unwrap();
+    assert_eq!(run(dir, &["merge", "quick.yaml"]).0, 0);
 }
 
 #[test]

@@ -121,6 +121,21 @@ struct StoredRun {
     selectable: Vec<StoredIndividual>,
     history: Vec<StoredStats>,
     all: Vec<(usize, StoredIndividual)>,
+    /// SHA-256 of this record written with this field empty: a changed bit or
+    /// a run relabelled as another is found on reading.
+    #[serde(default)]
+    sha256: String,
+}
+
+impl StoredRun {
+    /// The record's checksum: SHA-256 of its JSON with the checksum empty.
+    fn checksum(&mut self) -> String {
+        use sha2::{Digest, Sha256};
+        let kept = std::mem::take(&mut self.sha256);
+        let text = serde_json::to_string(&*self).expect("serialisable");
+        self.sha256 = kept;
+        format!("{:x}", Sha256::digest(text.as_bytes()))
+    }
 }
 
 /// What a shard file says a run was made from.
@@ -167,7 +182,10 @@ pub fn write(
             .iter()
             .map(|(g, i)| (*g, StoredIndividual::of(i)))
             .collect(),
+        sha256: String::new(),
     };
+    let mut stored = stored;
+    stored.sha256 = stored.checksum();
     let path = dir.join(file_name(key));
     let tmp = dir.join(format!(".{}.tmp-{}", file_name(key), std::process::id()));
     let text = serde_json::to_string(&stored).expect("serialisable");
@@ -194,13 +212,23 @@ pub fn read(dir: &Path, key: &RunKey) -> Result<Option<Finished>> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(Error::io(&path, e)),
     };
-    let s: StoredRun = serde_json::from_str(&text).map_err(|e| {
+    let mut s: StoredRun = serde_json::from_str(&text).map_err(|e| {
         Error::input(
             &path,
             None,
             format!("not a shard result this tool writes: {e}"),
         )
     })?;
+    if s.checksum() != s.sha256 {
+        return Err(Error::input(
+            &path,
+            None,
+            format!(
+                "damaged: its content is not what was written for {}; run its shard again",
+                describe(key)
+            ),
+        ));
+    }
     let g = &key.group;
     if s.variant != g.variant
         || s.algorithm != g.algorithm

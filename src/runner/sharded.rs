@@ -9,6 +9,7 @@ use super::plan::Plan;
 use super::write::{write_results, Made};
 use super::{Outcome, RunOptions};
 use crate::error::{Error, Result};
+use crate::optim::{Individual, Problem, RunResult};
 use crate::results::shards;
 use crate::spec::Experiment;
 
@@ -122,6 +123,14 @@ pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Resu
                 ),
             ));
         }
+        let problem = plan.problems[job.variant].get(job.road);
+        check_run(problem, plan.budget(exp, job), &f.result).map_err(|m| {
+            Error::input(
+                &path,
+                None,
+                format!("{}: {m}; run its shard again", shards::describe(&job.key)),
+            )
+        })?;
         outputs.push((f.result, f.wall_time_s));
     }
     let seconds = write_results(exp, &plan, &outputs, opts, made, finish)?;
@@ -130,4 +139,133 @@ pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Resu
         seconds,
         repaired: Vec::new(),
     })
+}
+
+/// Checks a run read from a shard against the problem it claims to have run
+/// on: every design has the problem's number of variables, finite and within
+/// the bounds, and objectives of the right length; the front and the
+/// selectable designs are feasible; the history counts generations and
+/// evaluations as a run does, within its budget; and a sample of the front's
+/// designs, evaluated again, gives the objectives written.
+fn check_run(problem: &dyn Problem, budget: u64, r: &RunResult) -> std::result::Result<(), String> {
+    let (lo, hi) = (problem.lower(), problem.upper());
+    let n_obj = problem.n_obj();
+    let design = |what: &str, k: usize, i: &Individual| -> std::result::Result<(), String> {
+        if i.x.len() != lo.len() {
+            return Err(format!(
+                "{what} {k} has {} design variables, expected {}",
+                i.x.len(),
+                lo.len()
+            ));
+        }
+        if let Some(j) = (0..lo.len()).find(|&j| !(i.x[j] >= lo[j] && i.x[j] <= hi[j])) {
+            return Err(format!(
+                "{what} {k}'s variable {} is {}, outside the bounds [{}, {}]",
+                j + 1,
+                i.x[j],
+                lo[j],
+                hi[j]
+            ));
+        }
+        if i.eval.objectives.len() != n_obj {
+            return Err(format!(
+                "{what} {k} has {} objectives, expected {n_obj}",
+                i.eval.objectives.len()
+            ));
+        }
+        if i.eval.violations.iter().any(|v| v.is_nan() || *v < 0.0) {
+            return Err(format!(
+                "{what} {k} has a violation that is not a number ≥ 0"
+            ));
+        }
+        Ok(())
+    };
+    for (what, set) in [
+        ("front point", &r.front),
+        ("selectable design", &r.selectable),
+    ] {
+        for (k, i) in set.iter().enumerate() {
+            design(what, k, i)?;
+            if !i.eval.feasible() {
+                return Err(format!("{what} {k} is not feasible"));
+            }
+        }
+    }
+    for (k, (_, i)) in r.all.iter().enumerate() {
+        design("evaluated design", k, i)?;
+    }
+    if r.history.is_empty() {
+        return Err("no generation recorded".into());
+    }
+    for (k, g) in r.history.iter().enumerate() {
+        let previous = k.checked_sub(1).map(|p| &r.history[p]);
+        if g.generation != k
+            || g.evaluations > budget
+            || previous.is_some_and(|p| g.evaluations <= p.evaluations)
+            || g.best.len() != n_obj
+            || !(0.0..=1.0).contains(&g.feasible_fraction)
+        {
+            return Err(format!("generation {k} is not as a run records it"));
+        }
+    }
+    // Re-evaluate the front's first, middle and last designs: same bits.
+    let n = r.front.len();
+    let mut sample: Vec<usize> = [0, n / 2, n.saturating_sub(1)]
+        .into_iter()
+        .filter(|&k| k < n)
+        .collect();
+    sample.dedup();
+    let xs: Vec<Vec<f64>> = sample.iter().map(|&k| r.front[k].x.clone()).collect();
+    for (&k, e) in sample.iter().zip(problem.evaluate(&xs)) {
+        let written = &r.front[k].eval.objectives;
+        if written
+            .iter()
+            .zip(&e.objectives)
+            .any(|(a, b)| a.to_bits() != b.to_bits())
+        {
+            return Err(format!(
+                "front point {k}'s objectives are not what its design evaluates to"
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::optim::nsga2::{self, GaParams};
+    use crate::optim::Control;
+    use crate::problems::benchmark::BenchmarkKind;
+    use crate::problems::Benchmark;
+
+    #[test]
+    fn a_run_that_is_not_what_its_problem_gives_is_refused_with_the_reason() {
+        let p = Benchmark::standard(BenchmarkKind::Zdt1);
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let control = Control {
+            on_generation: &|_| {},
+            stop: &stop,
+            keep_all: false,
+        };
+        let params = GaParams::new(20, 5);
+        let good = nsga2::run(&p, &params, 3, &control).unwrap();
+        let budget = 20 * 6;
+        assert_eq!(check_run(&p, budget, &good), Ok(()));
+        let bad = |f: &dyn Fn(&mut RunResult)| {
+            let mut r = good.clone();
+            f(&mut r);
+            check_run(&p, budget, &r).unwrap_err()
+        };
+        assert!(bad(&|r| r.front[0].x.truncate(1)).contains("1 design variables, expected 30"));
+        assert!(bad(&|r| r.front[0].x[2] = 1.5).contains("outside the bounds"));
+        assert!(bad(&|r| r.front[0].x[2] = f64::NAN).contains("outside the bounds"));
+        assert!(bad(&|r| r.front[0].eval.objectives.push(0.0)).contains("3 objectives"));
+        assert!(bad(&|r| r.front[0].eval.violations = vec![1.0]).contains("not feasible"));
+        let last = good.front.len() - 1;
+        assert!(bad(&|r| r.front[last].eval.objectives[0] += 1e-12)
+            .contains("not what its design evaluates to"));
+        assert!(bad(&|r| r.history[2].evaluations = 1_000_000).contains("generation 2"));
+        assert!(bad(&|r| r.history.clear()).contains("no generation"));
+    }
 }
