@@ -291,3 +291,70 @@ fn the_slurm_scripts_name_every_path_absolutely() {
     assert!(array.contains("#SBATCH --partition=long") && array.contains("#SBATCH --account=lab"));
     assert!(array.contains("#SBATCH --cpus-per-task=1"), "{array}");
 }
+
+#[test]
+fn job_scripts_cannot_be_hijacked_by_what_they_quote() {
+    let d = study();
+    let dir = d.path();
+    // A control character in any value or path is refused, naming where it came from.
+    for (args, needle) in [
+        (vec!["--partition", "a\ntouch pwned; exit 0"], "--partition"),
+        (vec!["--time", "1:00\r\n#SBATCH --x"], "--time"),
+        (
+            vec!["--sbatch-option", "--comment=x\ntouch pwned"],
+            "--sbatch-option",
+        ),
+        (vec!["--set", "description=a\ntouch pwned"], "--set"),
+    ] {
+        let mut all = vec!["slurm", "quick.yaml", "--shards", "2"];
+        all.extend(args);
+        let (code, err) = run(dir, &all);
+        assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+        assert!(
+            err.contains(needle) && err.contains("control character"),
+            "{err}"
+        );
+    }
+    let odd = dir.join("a\nb");
+    std::fs::create_dir_all(&odd).unwrap();
+    for f in ["quick.yaml", "paper.yaml"] {
+        std::fs::copy(dir.join(f), odd.join(f)).unwrap();
+    }
+    let (code, err) = run(&odd, &["slurm", "quick.yaml", "--shards", "2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("path") && err.contains("control character"),
+        "{err}"
+    );
+    // Quotes, $(…) and backticks are quoted: the script runs its shard and nothing else.
+    let (code, err) = run(
+        dir,
+        &[
+            "slurm",
+            "quick.yaml",
+            "--shards",
+            "2",
+            "--partition",
+            "a'b $(touch pwned1)",
+            "--time",
+            "`touch pwned2`",
+            "--sbatch-option",
+            "--comment=$(touch pwned3) 'x'",
+            "--set",
+            "description=it's `touch pwned4` $(touch pwned5)",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    let script = dir.join("slurm/quick/array.sh");
+    let o = Command::new("bash")
+        .arg(&script)
+        .env("SLURM_ARRAY_TASK_ID", "0")
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for k in 1..=5 {
+        assert!(!dir.join(format!("pwned{k}")).exists(), "pwned{k}");
+    }
+    assert!(dir.join("results/quick/shards").is_dir());
+}

@@ -45,6 +45,24 @@ fn quote(s: &str) -> String {
     }
 }
 
+/// A value for a job script: refused if it holds a control character (a
+/// newline would start a line of its own), else shell-quoted. `what` names
+/// the flag, key or path it came from.
+fn safe(exp: &Experiment, what: &str, v: &str) -> Result<String> {
+    if let Some(c) = v.chars().find(|c| c.is_control()) {
+        return Err(Error::input(
+            &exp.path,
+            Some(what),
+            format!(
+                "`{}` holds the control character {:?}; a job script takes none",
+                crate::error::token(v),
+                c
+            ),
+        ));
+    }
+    Ok(quote(v))
+}
+
 fn absolute(p: &Path) -> Result<PathBuf> {
     std::fs::canonicalize(p).map_err(|e| Error::io(p, e))
 }
@@ -65,40 +83,64 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let s = opts.settings.over(exp.spec.slurm.as_ref());
     let cpus = s.cpus_per_task.unwrap_or(1);
-    let mut extra: Vec<String> = opts
-        .sets
-        .iter()
-        .flat_map(|k| ["--set".to_string(), k.clone()])
-        .collect();
-    if opts.history {
-        extra.push("--history".into());
+    let mut extra = String::new();
+    for k in &opts.sets {
+        extra.push_str(&format!(" --set {}", safe(exp, "--set", k)?));
     }
-    let extra: String = extra.iter().map(|a| format!(" {}", quote(a))).collect();
+    if opts.history {
+        extra.push_str(" --history");
+    }
+    // Every value and path the scripts hold, checked and quoted once.
+    let path_of = |what: &str, p: &Path| safe(exp, what, &p.display().to_string());
+    let (q_spec, q_cwd, q_bin) = (
+        path_of("the spec's path", &spec)?,
+        path_of("the working folder", &cwd)?,
+        path_of("the binary's path", &binary)?,
+    );
+    let logs = dir.display().to_string();
+    safe(exp, "the working folder", &logs)?;
+    let mut sbatch = Vec::new();
+    if let Some(p) = &s.partition {
+        sbatch.push(format!("--partition={}", safe(exp, "--partition", p)?));
+    }
+    if let Some(t) = &s.time {
+        sbatch.push(format!("--time={}", safe(exp, "--time", t)?));
+    }
+    for o in &s.options {
+        // `--key=value`: the value quoted, the key as it is when it is a plain flag.
+        let quoted = match o.split_once('=') {
+            Some((k, v))
+                if k.starts_with("--")
+                    && k[2..]
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '-') =>
+            {
+                format!("{k}={}", safe(exp, "--sbatch-option", v)?)
+            }
+            _ => safe(exp, "--sbatch-option", o)?,
+        };
+        sbatch.push(quoted);
+    }
     let header = |job: &str, array: Option<usize>, cpus: usize, log: &str| {
         let mut h = format!(
             "#!/bin/bash\n\
-             # Written by `suspension-lab slurm {spec} --shards {n}`.\n\
+             # Written by suspension-lab slurm {q_spec} --shards {n}.\n\
              #SBATCH --job-name={job}\n",
-            spec = spec.display(),
             n = opts.shards
         );
         if let Some(n) = array {
             h.push_str(&format!("#SBATCH --array=0-{}\n", n - 1));
         }
         h.push_str(&format!("#SBATCH --cpus-per-task={cpus}\n"));
-        h.push_str(&format!("#SBATCH --output={}\n", dir.join(log).display()));
-        if let Some(p) = &s.partition {
-            h.push_str(&format!("#SBATCH --partition={p}\n"));
-        }
-        if let Some(t) = &s.time {
-            h.push_str(&format!("#SBATCH --time={t}\n"));
-        }
-        for o in &s.options {
+        h.push_str(&format!(
+            "#SBATCH --output={}\n",
+            quote(&format!("{logs}/{log}"))
+        ));
+        for o in &sbatch {
             h.push_str(&format!("#SBATCH {o}\n"));
         }
         h.push_str(&format!(
-            "set -euo pipefail\ncd {}\nexport CI=1 RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-1}}\"\n",
-            quote(&cwd.display().to_string())
+            "set -euo pipefail\ncd {q_cwd}\nexport CI=1 RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-1}}\"\n"
         ));
         h
     };
@@ -113,15 +155,15 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
             "shard-%a.log"
         ),
         n = opts.shards,
-        bin = quote(&binary.display().to_string()),
-        spec = quote(&spec.display().to_string()),
+        bin = q_bin,
+        spec = q_spec,
     );
     let merge = format!(
         "{}# After every shard: results/{name}/ exactly as a plain run, then the report.\n\
          exec {bin} merge {spec} --quiet{extra}\n",
         header(&format!("{name}-merge"), None, 1, "merge.log"),
-        bin = quote(&binary.display().to_string()),
-        spec = quote(&spec.display().to_string()),
+        bin = q_bin,
+        spec = q_spec,
     );
     let scripts = Scripts {
         array: dir.join("array.sh"),
