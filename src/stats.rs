@@ -212,6 +212,17 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     out
 }
 
+/// Distinct values in order of first appearance.
+pub fn distinct<T: PartialEq + Clone>(items: impl Iterator<Item = T>) -> Vec<T> {
+    let mut out: Vec<T> = Vec::new();
+    for i in items {
+        if !out.contains(&i) {
+            out.push(i);
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -82,16 +82,7 @@ pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
     (means[49], means[1949])
 }
 
-/// Distinct values in order of first appearance.
-pub fn distinct<T: PartialEq + Clone>(items: impl Iterator<Item = T>) -> Vec<T> {
-    let mut out: Vec<T> = Vec::new();
-    for i in items {
-        if !out.contains(&i) {
-            out.push(i);
-        }
-    }
-    out
-}
+pub use crate::stats::distinct;
 
 #[cfg(test)]
 mod tests {

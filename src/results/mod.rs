@@ -207,13 +207,10 @@ impl Results {
 
     /// Every group, in order of first appearance in `generations.parquet`.
     pub fn groups(&self) -> Vec<RunGroup> {
-        let mut out: Vec<RunGroup> = Vec::new();
-        for r in &self.generations {
-            if !out.contains(&r.key.group) {
-                out.push(r.key.group.clone());
-            }
-        }
-        out
+        crate::stats::distinct(self.generations.iter().map(|r| &r.key.group))
+            .into_iter()
+            .cloned()
+            .collect()
     }
 
     /// The time history of one design on a road set, if it was recorded.

@@ -74,20 +74,14 @@ fn response_lines(
     value: fn(&crate::model::stationary::Gains) -> f64,
     map: &dyn Fn(f64, f64) -> f64,
 ) -> Vec<ModelLine> {
-    let mut names: Vec<DesignId> = Vec::new();
-    for r in &res.responses {
-        if !names.contains(&r.design) {
-            names.push(r.design.clone());
-        }
-    }
-    names
+    crate::stats::distinct(res.responses.iter().map(|r| &r.design))
         .into_iter()
         .map(|n| {
-            let (legend, color) = model_look(exp, study, &n);
+            let (legend, color) = model_look(exp, study, n);
             let pts = res
                 .responses
                 .iter()
-                .filter(|r| r.design == n)
+                .filter(|r| &r.design == n)
                 .map(|r| (r.frequency, map(r.frequency, value(&r.gains))))
                 .collect();
             (legend, color, n.is_baseline(), pts)

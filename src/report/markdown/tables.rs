@@ -156,13 +156,7 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
         );
         let _ = writeln!(out, "|---|---|---:|{}", "---:|".repeat(vars.len()));
         // Road sets in order, then algorithms in order, as the runs were written.
-        let mut roads: Vec<&str> = Vec::new();
-        for s in &groups {
-            if !roads.contains(&s.group.road.as_str()) {
-                roads.push(&s.group.road);
-            }
-        }
-        for road in roads {
+        for road in crate::stats::distinct(groups.iter().map(|s| s.group.road.as_str())) {
             for s in groups.iter().filter(|s| s.group.road == road) {
                 let cells: Vec<String> = s
                     .variables

@@ -32,13 +32,8 @@ pub fn describe(s: &Suspension) -> String {
 
 /// The distinct damper values of a design ("3 650 / 4 050").
 pub(super) fn dampers(s: &Suspension) -> String {
-    let mut v: Vec<f64> = Vec::new();
-    for d in s.damping {
-        if !v.contains(&d) {
-            v.push(d);
-        }
-    }
-    v.iter()
+    crate::stats::distinct(s.damping.into_iter())
+        .iter()
         .map(|x| grouped(*x))
         .collect::<Vec<_>>()
         .join(" / ")
