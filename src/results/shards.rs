@@ -127,15 +127,21 @@ struct StoredRun {
     sha256: String,
 }
 
-impl StoredRun {
-    /// The record's checksum: SHA-256 of its JSON with the checksum empty.
-    fn checksum(&mut self) -> String {
-        use sha2::{Digest, Sha256};
-        let kept = std::mem::take(&mut self.sha256);
-        let text = serde_json::to_string(&*self).expect("serialisable");
-        self.sha256 = kept;
-        format!("{:x}", Sha256::digest(text.as_bytes()))
-    }
+/// The field that holds a record's checksum, last in its JSON.
+const CHECKSUM: &str = "\"sha256\":\"";
+
+/// SHA-256 of a record's JSON text as written with its checksum empty (the
+/// text itself, so that no float's parsing can change it).
+fn checksum(text_without: &str) -> String {
+    use sha2::{Digest, Sha256};
+    format!("{:x}", Sha256::digest(text_without.as_bytes()))
+}
+
+/// A record's text with its checksum emptied, and the checksum it held.
+fn split_checksum(text: &str) -> Option<(String, &str)> {
+    let i = text.rfind(CHECKSUM)? + CHECKSUM.len();
+    let j = i + text[i..].find('"')?;
+    Some((format!("{}{}", &text[..i], &text[j..]), &text[i..j]))
 }
 
 /// What a shard file says a run was made from.
@@ -184,11 +190,13 @@ pub fn write(
             .collect(),
         sha256: String::new(),
     };
-    let mut stored = stored;
-    stored.sha256 = stored.checksum();
     let path = dir.join(file_name(key));
     let tmp = dir.join(format!(".{}.tmp-{}", file_name(key), std::process::id()));
-    let text = serde_json::to_string(&stored).expect("serialisable");
+    let empty = serde_json::to_string(&stored).expect("serialisable");
+    let sum = checksum(&empty);
+    let (head, tail) =
+        empty.split_at(empty.rfind(CHECKSUM).expect("the last field") + CHECKSUM.len());
+    let text = format!("{head}{sum}{tail}");
     std::fs::write(&tmp, text).map_err(|e| Error::io(&tmp, e))?;
     std::fs::rename(&tmp, &path).map_err(|e| Error::io(&path, e))?;
     Ok(())
@@ -212,14 +220,16 @@ pub fn read(dir: &Path, key: &RunKey) -> Result<Option<Finished>> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(Error::io(&path, e)),
     };
-    let mut s: StoredRun = serde_json::from_str(&text).map_err(|e| {
+    let s: StoredRun = serde_json::from_str(&text).map_err(|e| {
         Error::input(
             &path,
             None,
             format!("not a shard result this tool writes: {e}"),
         )
     })?;
-    if s.checksum() != s.sha256 {
+    let intact = split_checksum(&text)
+        .is_some_and(|(without, sum)| sum == s.sha256 && checksum(&without) == sum);
+    if !intact {
         return Err(Error::input(
             &path,
             None,
