@@ -12,24 +12,30 @@ pub const MAX_BYTES: u64 = 512 << 20;
 /// Reads and checks a road file, naming the line and column of anything wrong;
 /// a file larger than [`MAX_BYTES`] or not text says so instead of being read whole.
 pub fn read(path: &Path) -> Result<Profile> {
+    let text = read_text(path, MAX_BYTES, "CSV `x,left,right`")?;
+    parse(&text, path)
+}
+
+/// A file's text, read at most `max` bytes: a larger (or endless) file, or
+/// one that is not text, is an error saying so and what was `expected`.
+pub fn read_text(path: &Path, max: u64, expected: &str) -> Result<String> {
     use std::io::Read;
     let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut bytes = Vec::new();
-    f.take(MAX_BYTES + 1)
+    f.take(max + 1)
         .read_to_end(&mut bytes)
         .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > MAX_BYTES {
+    if bytes.len() as u64 > max {
         return Err(Error::input(
             path,
             None,
-            format!("larger than {} MiB: expected a road file", MAX_BYTES >> 20),
+            format!("larger than {} MiB: expected {expected}", max >> 20),
         ));
     }
-    let text = String::from_utf8(bytes)
+    String::from_utf8(bytes)
         .ok()
         .filter(|t| !t.contains('\0'))
-        .ok_or_else(|| Error::input(path, None, "not a text file: expected CSV `x,left,right`"))?;
-    parse(&text, path)
+        .ok_or_else(|| Error::input(path, None, format!("not a text file: expected {expected}")))
 }
 
 /// Parses road-file text; `path` names the file in errors.

@@ -89,26 +89,7 @@ fn tracked<'de, T: DeserializeOwned>(
 /// A spec file's text: at most [`MAX_SPEC_BYTES`], and text (a binary or
 /// endless file says so instead of being read whole).
 pub(super) fn read_text(path: &Path) -> Result<String> {
-    use std::io::Read;
-    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut bytes = Vec::new();
-    f.take(MAX_SPEC_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > MAX_SPEC_BYTES {
-        return Err(Error::input(
-            path,
-            None,
-            format!(
-                "larger than {} MiB: expected a YAML spec",
-                MAX_SPEC_BYTES >> 20
-            ),
-        ));
-    }
-    String::from_utf8(bytes)
-        .ok()
-        .filter(|t| !t.contains('\0'))
-        .ok_or_else(|| Error::input(path, None, "not a text file: expected a YAML spec"))
+    crate::road::file::read_text(path, MAX_SPEC_BYTES, "a YAML spec")
 }
 
 /// Sets `key.path=value` in a YAML tree; numeric segments index sequences.
