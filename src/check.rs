@@ -266,6 +266,16 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
         .map(|(f, v)| (f.key(), v))
         .collect();
     let path = exp.expectations_path();
+    if !path.exists() {
+        return Err(Error::input(
+            &path,
+            None,
+            format!(
+                "no expectations yet: run `suspension-lab check {} --update` to write them from these results, and commit the file",
+                exp.path.display()
+            ),
+        ));
+    }
     let expected = read_expectations(&path)?;
     let mut table = format!(
         "{:<60} {:>11} {:>11} {:>9}  verdict\n",

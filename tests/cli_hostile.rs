@@ -258,6 +258,12 @@ fn damaged_or_foreign_results_are_never_reported_as_good() {
     assert_eq!(out.code, 0, "{}{}", out.stdout, out.stderr);
     let out = run(d, &["run", s, "--quiet"]);
     assert!(out.stderr.contains("up to date"), "{}", out.stderr);
+    // No expectations yet: say how to write them.
+    let expected = d.join("quick.expected.yaml");
+    let kept = std::fs::read(&expected).unwrap();
+    std::fs::remove_file(&expected).unwrap();
+    refused(d, "check", &[s], "no expectations yet");
+    std::fs::write(&expected, kept).unwrap();
     // Results of another spec or other overrides are not this spec's.
     refused(
         d,
