@@ -55,13 +55,54 @@ pub struct SpeedMap {
     pub baseline_broken: usize,
 }
 
+/// One design's curves: its identity and, per quantity, (frequency in Hz,
+/// value) points.
+pub type DesignCurves = (DesignId, [Vec<(f64, f64)>; 4]);
+
+/// Curves of the four quantities the model figures show, per design: the
+/// gains per unit road height, or the output PSDs under a stationary road set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Curves {
+    /// The stationary road set and its ISO class for output PSDs; `None` for the gains.
+    pub under: Option<(String, char)>,
+    /// The speed they hold at, m/s.
+    pub speed: f64,
+    /// Per design, in the file's order: body acceleration, tire deflection
+    /// (Σ wheels), pitch and roll, each as (frequency in Hz, value) points.
+    pub designs: Vec<DesignCurves>,
+}
+
+/// The four quantities of the model figures, from a design's gains.
+pub const QUANTITIES: [fn(&Gains) -> f64; 4] = [|g| g.accel, |g| g.tire, |g| g.pitch, |g| g.roll];
+
 /// What the model says of the model designs.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ModelStudy {
     /// Each model design's frequency-response summary, in the file's order.
     pub gains: Vec<GainRow>,
+    /// The gains of every model design, when the results have them.
+    pub responses: Option<Curves>,
+    /// The output PSDs under each stationary road set of the spec.
+    pub psds: Vec<Curves>,
     /// The speed × class map, when there is one.
     pub speed_map: Option<SpeedMap>,
+}
+
+/// Each model design's curves, `map(frequency, gain)` of each quantity.
+fn curves(res: &Results, map: &dyn Fn(f64, f64) -> f64) -> Vec<DesignCurves> {
+    distinct(res.responses.iter().map(|r| &r.design))
+        .into_iter()
+        .map(|d| {
+            let points = QUANTITIES.map(|value| {
+                res.responses
+                    .iter()
+                    .filter(|r| &r.design == d)
+                    .map(|r| (r.frequency, map(r.frequency, value(&r.gains))))
+                    .collect()
+            });
+            (d.clone(), points)
+        })
+        .collect()
 }
 
 impl ModelStudy {
@@ -85,8 +126,38 @@ impl ModelStudy {
                 }
             })
             .collect();
+        let speed = exp.main().spec.vehicle.speed;
+        let (responses, psds) = if res.responses.is_empty() {
+            (None, Vec::new())
+        } else {
+            let roads = exp
+                .base
+                .car()
+                .map(|c| c.roads.as_slice())
+                .unwrap_or_default();
+            let psds = roads
+                .iter()
+                .filter_map(|r| {
+                    let (road, _) = r.stationary()?;
+                    Some(Curves {
+                        under: Some((r.name().to_string(), r.class().unwrap_or('?'))),
+                        speed,
+                        // The gains are amplitude ratios; the PSD is gain² × the road's.
+                        designs: curves(res, &|f, g| g * g * road.temporal_psd(f, speed)),
+                    })
+                })
+                .collect();
+            let responses = Curves {
+                under: None,
+                speed,
+                designs: curves(res, &|_, g| g),
+            };
+            (Some(responses), psds)
+        };
         ModelStudy {
             gains,
+            responses,
+            psds,
             speed_map: speed_map(exp, res),
         }
     }

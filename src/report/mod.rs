@@ -87,19 +87,10 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             figs.others.push(f);
         }
     }
-    if let Some(f) = figures::frequency_response(exp, res, study, dir)? {
+    if let Some(f) = figures::frequency_response(exp, study, dir)? {
         figs.model.push(f);
     }
-    for r in exp
-        .base
-        .car()
-        .map(|c| c.roads.as_slice())
-        .unwrap_or_default()
-    {
-        if let Some(f) = figures::output_psd(exp, res, study, r, dir)? {
-            figs.model.push(f);
-        }
-    }
+    figs.model.extend(figures::output_psds(exp, study, dir)?);
     if let Some(f) = figures::speed_class(exp, study, dir)? {
         figs.model.push(f);
     }

@@ -17,7 +17,7 @@ use super::plot::{self, Category, Line, Panel, Points};
 use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, Who as ParetoSet};
 use crate::analysis::{Study, Who};
 
-pub use model::{frequency_response, output_psd, speed_class};
+pub use model::{frequency_response, output_psds, speed_class};
 pub use time::time_histories;
 
 /// Every figure the report embeds: its file name and caption are decided here.

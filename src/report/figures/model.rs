@@ -5,9 +5,10 @@ use std::path::Path;
 
 use super::super::plot::{self, Line, Panel};
 use super::{design_color, Figure};
+use crate::analysis::model::Curves;
 use crate::analysis::Study;
 use crate::error::Result;
-use crate::results::{DesignId, Results};
+use crate::results::DesignId;
 use crate::style::Rgb;
 
 /// How a design of the model-only files is drawn: its legend and colour
@@ -45,85 +46,54 @@ fn model_look(exp: &crate::spec::Experiment, study: &Study, id: &DesignId) -> (S
     (legend, design_color(study, id))
 }
 
-/// The four quantities the gain and PSD figures show: title, gain unit, PSD
-/// unit, value.
-type Quantity = (
-    &'static str,
-    &'static str,
-    &'static str,
-    fn(&crate::model::stationary::Gains) -> f64,
-);
-
-const QUANTITIES: [Quantity; 4] = [
-    ("Body acceleration", "(m/s²)/m", "(m/s²)²/Hz", |g| {
-        g.accel
-    }),
-    ("Tire deflection (Σ wheels)", "m/m", "m²/Hz", |g| g.tire),
-    ("Pitch", "rad/m", "rad²/Hz", |g| g.pitch),
-    ("Roll", "rad/m", "rad²/Hz", |g| g.roll),
+/// The titles and units of the four quantities, in the order of
+/// [`crate::analysis::model::QUANTITIES`]:
+/// title, gain unit, PSD unit.
+const LABELS: [(&str, &str, &str); 4] = [
+    ("Body acceleration", "(m/s²)/m", "(m/s²)²/Hz"),
+    ("Tire deflection (Σ wheels)", "m/m", "m²/Hz"),
+    ("Pitch", "rad/m", "rad²/Hz"),
+    ("Roll", "rad/m", "rad²/Hz"),
 ];
 
-/// One design's line in the model figures: legend, colour, faint, points.
-type ModelLine = (String, Rgb, bool, Vec<(f64, f64)>);
-
-/// Each model design's points of one quantity, as `map(f, gain)`.
-fn response_lines(
-    exp: &crate::spec::Experiment,
-    res: &Results,
-    study: &Study,
-    value: fn(&crate::model::stationary::Gains) -> f64,
-    map: &dyn Fn(f64, f64) -> f64,
-) -> Vec<ModelLine> {
-    crate::stats::distinct(res.responses.iter().map(|r| &r.design))
-        .into_iter()
-        .map(|n| {
-            let (legend, color) = model_look(exp, study, n);
-            let pts = res
-                .responses
-                .iter()
-                .filter(|r| &r.design == n)
-                .map(|r| (r.frequency, map(r.frequency, value(&r.gains))))
-                .collect();
-            (legend, color, n.is_baseline(), pts)
-        })
-        .collect()
-}
-
-/// Draws a 2 × 2 grid of log–log panels, one per quantity.
-#[allow(clippy::too_many_arguments)]
+/// Draws a 2 × 2 grid of log–log panels, one per quantity, every design a line
+/// (legends on the first panel only, one legend for the figure).
 fn quantity_grid(
     exp: &crate::spec::Experiment,
-    res: &Results,
     study: &Study,
+    c: &Curves,
     fig: &Figure,
     title: &str,
-    unit: &dyn Fn(&Quantity) -> String,
-    map: &dyn Fn(f64, f64) -> f64,
     dir: &Path,
 ) -> Result<()> {
-    let data: Vec<Vec<ModelLine>> = QUANTITIES
+    let looks: Vec<(String, Rgb)> = c
+        .designs
         .iter()
-        .map(|q| response_lines(exp, res, study, q.3, map))
+        .map(|(id, _)| model_look(exp, study, id))
         .collect();
-    let panels: Vec<Panel> = QUANTITIES
+    let panels: Vec<Panel> = LABELS
         .iter()
-        .zip(&data)
         .enumerate()
-        .map(|(k, (q, lines))| Panel {
-            title: q.0.to_string(),
+        .map(|(k, (name, gain, psd))| Panel {
+            title: name.to_string(),
             x_label: "frequency [Hz]".into(),
-            y_label: unit(q),
-            lines: lines
+            y_label: match c.under {
+                None => format!("gain [{gain}]"),
+                Some(_) => format!("PSD [{psd}]"),
+            },
+            lines: c
+                .designs
                 .iter()
-                .map(|(legend, color, faint, pts)| Line {
+                .zip(&looks)
+                .map(|((id, points), (legend, color))| Line {
                     label: if k == 0 {
                         legend.clone()
                     } else {
                         String::new()
                     },
                     color: *color,
-                    points: pts.as_slice(),
-                    faint: *faint,
+                    points: points[k].as_slice(),
+                    faint: id.is_baseline(),
                 })
                 .collect(),
             axes: plot::Axes::LogLog((0.5, 30.0)),
@@ -136,59 +106,41 @@ fn quantity_grid(
 /// The gains of every model design (`frequency_response.parquet`), 0.5–30 Hz.
 pub fn frequency_response(
     exp: &crate::spec::Experiment,
-    res: &Results,
     study: &Study,
     dir: &Path,
 ) -> Result<Option<Figure>> {
-    if res.responses.is_empty() {
+    let Some(c) = &study.model.responses else {
         return Ok(None);
-    }
+    };
     let fig = Figure::FrequencyResponse;
-    quantity_grid(
-        exp,
-        res,
-        study,
-        &fig,
-        &format!(
-            "Gains per unit road height at {} m/s (independent tracks, rear wheels (a+b)/v later)",
-            exp.main().spec.vehicle.speed
-        ),
-        &|q| format!("gain [{}]", q.1),
-        &|_, g| g,
-        dir,
-    )?;
+    let title = format!(
+        "Gains per unit road height at {} m/s (independent tracks, rear wheels (a+b)/v later)",
+        c.speed
+    );
+    quantity_grid(exp, study, c, &fig, &title, dir)?;
     Ok(Some(fig))
 }
 
-/// The output PSDs (gain² × the road's temporal PSD) under a stationary road set.
-pub fn output_psd(
+/// The output PSDs (gain² × the road's temporal PSD) under each stationary road set.
+pub fn output_psds(
     exp: &crate::spec::Experiment,
-    res: &Results,
     study: &Study,
-    road: &crate::spec::RoadSet,
     dir: &Path,
-) -> Result<Option<Figure>> {
-    let (Some((r, _)), false) = (road.stationary(), res.responses.is_empty()) else {
-        return Ok(None);
-    };
-    let class = road.class().unwrap_or('?');
-    let v = exp.main().spec.vehicle.speed;
-    let fig = Figure::OutputPsd(road.name().to_string());
-    quantity_grid(
-        exp,
-        res,
-        study,
-        &fig,
-        &format!(
-            "Output PSDs under {} (ISO class {class}) at {v} m/s: gain² × the road's PSD",
-            road.name()
-        ),
-        &|q| format!("PSD [{}]", q.2),
-        // The gains are amplitude ratios; the PSD is gain² × the road's.
-        &|f, g| g * g * r.temporal_psd(f, v),
-        dir,
-    )?;
-    Ok(Some(fig))
+) -> Result<Vec<Figure>> {
+    let mut out = Vec::new();
+    for c in &study.model.psds {
+        let Some((road, class)) = &c.under else {
+            continue;
+        };
+        let fig = Figure::OutputPsd(road.clone());
+        let title = format!(
+            "Output PSDs under {road} (ISO class {class}) at {} m/s: gain² × the road's PSD",
+            c.speed
+        );
+        quantity_grid(exp, study, c, &fig, &title, dir)?;
+        out.push(fig);
+    }
+    Ok(out)
 }
 
 /// Heat maps of the main variant's first algorithm's selected design's
