@@ -21,8 +21,8 @@ use crate::error::{Error, Result};
 pub use layering::apply_override;
 pub use resolved::{CarSetup, NamedDesign, RoadKind, RoadSet, Setup, Variant};
 pub use schema::{
-    parse_str, parse_value, AlgorithmSpec, Bounds, PaperTable, ProblemKind, ReportOptions,
-    Simulation, SlurmSpec, Spec, Validation,
+    AlgorithmSpec, Bounds, PaperTable, ProblemKind, ReportOptions, Simulation, SlurmSpec, Spec,
+    Validation,
 };
 
 /// A loaded experiment: where it came from, the spec as written and its

@@ -15,7 +15,7 @@ use crate::model::stationary::StationaryRoad;
 use crate::model::{Suspension, Vehicle};
 use crate::problems::Benchmark;
 use crate::results::DesignId;
-use crate::road::{Profile, RoadSpec};
+use crate::road::RoadSpec;
 
 /// One variant of an experiment, fully resolved.
 #[derive(Debug, Clone, Serialize)]
@@ -141,12 +141,6 @@ impl RoadSet {
     /// The peak factor of a stationary road set; `None` for a sampled one.
     pub fn peak_factor(&self) -> Option<f64> {
         self.stationary().map(|s| s.1)
-    }
-
-    /// The profile of a sampled road set (`base` is the spec's folder); a
-    /// stationary one is an error naming it.
-    pub fn profile(&self, base: &Path, spec_file: &Path) -> Result<Profile> {
-        self.spec.profile(base, spec_file, self.index)
     }
 
     /// The file its profile comes from (the spec itself for generated roads).

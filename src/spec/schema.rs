@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
-use serde_yaml::{Mapping, Value};
+use serde_yaml::Mapping;
 
 pub use crate::algorithms::AlgorithmSpec;
 use crate::model::{Limits, Metric, Vehicle};
@@ -277,18 +277,4 @@ impl Spec {
     pub fn published_design(&self) -> Option<&str> {
         self.paper.as_ref()?.design.as_deref()
     }
-}
-
-/// Deserialises YAML text with enums written as one-key mappings (`- flat: {length: 3}`).
-pub fn parse_str<T: serde::de::DeserializeOwned>(
-    text: &str,
-) -> std::result::Result<T, serde_yaml::Error> {
-    serde_yaml::with::singleton_map_recursive::deserialize(serde_yaml::Deserializer::from_str(text))
-}
-
-/// The same from a YAML tree.
-pub fn parse_value<T: serde::de::DeserializeOwned>(
-    value: Value,
-) -> std::result::Result<T, serde_yaml::Error> {
-    serde_yaml::with::singleton_map_recursive::deserialize(value)
 }
