@@ -67,10 +67,15 @@ impl DesignId {
         }
     }
 
-    /// The algorithm of a selected design; `None` for the others.
-    pub fn algorithm(&self) -> Option<AlgorithmKind> {
+    /// The algorithm and seed of one seed's selected design; `None` for the
+    /// others (an algorithm's representative design names no seed).
+    pub fn seeded(&self) -> Option<(AlgorithmKind, u64)> {
         match self {
-            DesignId::Selected { algorithm, .. } => Some(*algorithm),
+            DesignId::Selected {
+                algorithm,
+                seed: Some(s),
+                ..
+            } => Some((*algorithm, *s)),
             _ => None,
         }
     }
@@ -183,6 +188,8 @@ mod tests {
         ] {
             assert!(bad.parse::<DesignId>().is_err(), "{bad}");
         }
+        assert_eq!(ids[3].seeded(), Some((AlgorithmKind::WeightedSumGa, 17)));
+        assert_eq!((ids[0].seeded(), ids[2].seeded()), (None, None));
         assert!(!DesignId::valid_name("baseline") && !DesignId::valid_name("a/b"));
         assert!(DesignId::valid_name("sport"));
     }

@@ -50,14 +50,7 @@ pub struct GeneralisationRow {
 impl GeneralisationRow {
     /// The algorithm and seed of a selected design; `None` for the others.
     pub fn selected(&self) -> Option<(AlgorithmKind, u64)> {
-        match &self.design {
-            DesignId::Selected {
-                algorithm,
-                seed: Some(s),
-                ..
-            } => Some((*algorithm, *s)),
-            _ => None,
-        }
+        self.design.seeded()
     }
 
     /// The improvement of one metric.
@@ -122,15 +115,7 @@ impl Record for GeneralisationRow {
                             Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
                         };
                         let d = design[i].clone();
-                        let named = match &d {
-                            DesignId::Selected {
-                                algorithm,
-                                seed: Some(s),
-                                ..
-                            } => Some((*algorithm, *s)),
-                            _ => None,
-                        };
-                        if named != written {
+                        if d.seeded() != written {
                             return Err(c.error(format!(
                                 "row {i}: design `{d}` disagrees with its `algorithm` and `seed` columns"
                             )));
