@@ -54,15 +54,29 @@ fn lane_design(lane: usize, n: usize) -> usize {
 }
 
 /// Advances a batch of designs one step and shows their physical state.
+///
+/// The matrices live in the stepper and the state is a value the kernel keeps
+/// in registers: nothing in the time loop goes through memory but the inputs
+/// and the matrices' loads.
 trait Stepper {
+    /// The batch's state in the stepper's own coordinates.
+    type State: Copy;
+    /// The state at rest (every design starts in static equilibrium).
+    fn rest(&self) -> Self::State;
     /// `x ← Φ x + G0 u_k + G1 u_{k+1}` in the stepper's own coordinates.
-    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]);
+    fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State;
     /// The state in the paper's coordinates `[q; q̇]`.
-    fn physical(&self) -> [Lanes; STATES];
+    fn physical(x: &Self::State) -> [Lanes; STATES];
     /// The outputs at the current sample, whose road heights are `u`.
     #[inline(always)]
-    fn observe(&self, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
-        observe(springs, geo, &self.physical(), u)
+    fn observe(x: &Self::State, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
+        observe(springs, geo, &Self::physical(x), u)
+    }
+    /// Lane 0's suspension deflection at each wheel, as the trace records it.
+    #[inline(always)]
+    fn travel0(x: &Self::State, geo: &Geometry) -> [f64; 4] {
+        let x = Self::physical(x);
+        std::array::from_fn(|w| deflection(geo, &x, w, 0))
     }
 }
 
@@ -71,7 +85,6 @@ struct Dense {
     phi: [[Lanes; STATES]; STATES],
     g0: [[Lanes; INPUTS]; STATES],
     g1: [[Lanes; INPUTS]; STATES],
-    x: [Lanes; STATES],
 }
 
 impl Dense {
@@ -80,7 +93,6 @@ impl Dense {
             phi: [[[0.0; LANES]; STATES]; STATES],
             g0: [[[0.0; LANES]; INPUTS]; STATES],
             g1: [[[0.0; LANES]; INPUTS]; STATES],
-            x: [[0.0; LANES]; STATES],
         });
         for lane in 0..LANES {
             let d = Discrete::new(vehicle, &designs[lane_design(lane, designs.len())], dt);
@@ -137,13 +149,17 @@ fn recurrence<const N: usize, const M: usize>(
 }
 
 impl Stepper for Dense {
-    #[inline(always)]
-    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) {
-        self.x = recurrence(&self.phi, &self.g0, &self.g1, &self.x, u0, u1);
+    type State = [Lanes; STATES];
+    fn rest(&self) -> Self::State {
+        [[0.0; LANES]; STATES]
     }
     #[inline(always)]
-    fn physical(&self) -> [Lanes; STATES] {
-        self.x
+    fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State {
+        recurrence(&self.phi, &self.g0, &self.g1, x, u0, u1)
+    }
+    #[inline(always)]
+    fn physical(x: &Self::State) -> [Lanes; STATES] {
+        *x
     }
 }
 
@@ -155,8 +171,6 @@ struct SplitBatch {
     aphi: [[Lanes; ANTI]; ANTI],
     ag0: [[Lanes; 2]; ANTI],
     ag1: [[Lanes; 2]; ANTI],
-    s: [Lanes; SYM],
-    a: [Lanes; ANTI],
 }
 
 impl SplitBatch {
@@ -168,8 +182,6 @@ impl SplitBatch {
             aphi: [[[0.0; LANES]; ANTI]; ANTI],
             ag0: [[[0.0; LANES]; 2]; ANTI],
             ag1: [[[0.0; LANES]; 2]; ANTI],
-            s: [[0.0; LANES]; SYM],
-            a: [[0.0; LANES]; ANTI],
         });
         for lane in 0..LANES {
             let d = Split::new(vehicle, &designs[lane_design(lane, designs.len())], dt);
@@ -205,16 +217,35 @@ fn split_input(u: &[f64; INPUTS]) -> ([f64; 2], [f64; 2]) {
     )
 }
 
+/// The axles' symmetric and antisymmetric deflections `(S_f, S_r, A_f, A_r)` of
+/// one lane, from the split coordinates.
+#[inline(always)]
+fn split_deflections(geo: &Geometry, s: &[Lanes; SYM], q: &[Lanes; ANTI], l: usize) -> [f64; 4] {
+    let (c, a, b) = (geo.arms[0].0, geo.arms[0].1, -geo.arms[2].1);
+    [
+        s[2][l] - s[0][l] + a * s[1][l],
+        s[3][l] - s[0][l] - b * s[1][l],
+        q[1][l] + c * q[0][l],
+        q[2][l] + c * q[0][l],
+    ]
+}
+
 impl Stepper for SplitBatch {
+    type State = ([Lanes; SYM], [Lanes; ANTI]);
+
+    fn rest(&self) -> Self::State {
+        ([[0.0; LANES]; SYM], [[0.0; LANES]; ANTI])
+    }
+
     /// The outputs straight from the split coordinates: with `S` the symmetric and
     /// `A` the antisymmetric part of an axle's deflection, `δ = S ± A`, so the sums
     /// of squares are `2(S² + A²)`, the peak is `|S| + |A|`, and the antisymmetric
     /// parts cancel in the heave force.
     #[inline(always)]
-    fn observe(&self, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
+    fn observe(x: &Self::State, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
         let (vs, va) = split_input(u);
-        let (c, a, b) = (geo.arms[0].0, geo.arms[0].1, -geo.arms[2].1);
-        let (s, q) = (&self.s, &self.a);
+        let (a, b) = (geo.arms[0].1, -geo.arms[2].1);
+        let (s, q) = x;
         let mut st = Step {
             accel: [0.0; LANES],
             accel2: [0.0; LANES],
@@ -222,15 +253,11 @@ impl Stepper for SplitBatch {
             angle2: [0.0; LANES],
             travel2: [0.0; LANES],
             travel_abs: [0.0; LANES],
-            travel0: [0.0; 4],
             roll: q[0],
             pitch: s[1],
         };
         for l in 0..LANES {
-            let sf = s[2][l] - s[0][l] + a * s[1][l];
-            let sr = s[3][l] - s[0][l] - b * s[1][l];
-            let af = q[1][l] + c * q[0][l];
-            let ar = q[2][l] + c * q[0][l];
+            let [sf, sr, af, ar] = split_deflections(geo, s, q, l);
             let sfd = s[6][l] - s[4][l] + a * s[5][l];
             let srd = s[7][l] - s[4][l] - b * s[5][l];
             let force = springs.stiffness[0][l] * sf
@@ -249,35 +276,41 @@ impl Stepper for SplitBatch {
             st.travel2[l] = 2.0 * (sf * sf + af * af + sr * sr + ar * ar);
             st.travel_abs[l] = (sf.abs() + af.abs()).max(sr.abs() + ar.abs());
             st.angle2[l] = q[0][l] * q[0][l] + s[1][l] * s[1][l];
-            if l == 0 {
-                st.travel0 = [sf + af, sf - af, sr - ar, sr + ar];
-            }
         }
         st
     }
 
     #[inline(always)]
-    fn advance(&mut self, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) {
-        let ((s0, a0), (s1, a1)) = (split_input(u0), split_input(u1));
-        self.s = recurrence(&self.sphi, &self.sg0, &self.sg1, &self.s, &s0, &s1);
-        self.a = recurrence(&self.aphi, &self.ag0, &self.ag1, &self.a, &a0, &a1);
+    fn travel0(x: &Self::State, geo: &Geometry) -> [f64; 4] {
+        let [sf, sr, af, ar] = split_deflections(geo, &x.0, &x.1, 0);
+        [sf + af, sf - af, sr - ar, sr + ar]
     }
+
     #[inline(always)]
-    fn physical(&self) -> [Lanes; STATES] {
-        let mut x = [[0.0; LANES]; STATES];
+    fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State {
+        let ((s0, a0), (s1, a1)) = (split_input(u0), split_input(u1));
+        (
+            recurrence(&self.sphi, &self.sg0, &self.sg1, &x.0, &s0, &s1),
+            recurrence(&self.aphi, &self.ag0, &self.ag1, &x.1, &a0, &a1),
+        )
+    }
+
+    #[inline(always)]
+    fn physical(x: &Self::State) -> [Lanes; STATES] {
+        let mut out = [[0.0; LANES]; STATES];
         for (off, (s, a)) in [(0, (0, 0)), (DOF, (4, 3))] {
-            let (s, a) = (&self.s[s..s + 4], &self.a[a..a + 3]);
+            let (s, a) = (&x.0[s..s + 4], &x.1[a..a + 3]);
             for l in 0..LANES {
-                x[off][l] = s[0][l];
-                x[off + ROLL][l] = a[0][l];
-                x[off + PITCH][l] = s[1][l];
-                x[off + WHEEL][l] = s[2][l] + a[1][l];
-                x[off + WHEEL + 1][l] = s[2][l] - a[1][l];
-                x[off + WHEEL + 2][l] = s[3][l] - a[2][l];
-                x[off + WHEEL + 3][l] = s[3][l] + a[2][l];
+                out[off][l] = s[0][l];
+                out[off + ROLL][l] = a[0][l];
+                out[off + PITCH][l] = s[1][l];
+                out[off + WHEEL][l] = s[2][l] + a[1][l];
+                out[off + WHEEL + 1][l] = s[2][l] - a[1][l];
+                out[off + WHEEL + 2][l] = s[3][l] - a[2][l];
+                out[off + WHEEL + 3][l] = s[3][l] + a[2][l];
             }
         }
-        x
+        out
     }
 }
 
@@ -345,9 +378,15 @@ struct Step {
     angle2: Lanes,
     travel2: Lanes,
     travel_abs: Lanes,
-    travel0: [f64; 4],
     roll: Lanes,
     pitch: Lanes,
+}
+
+/// The suspension deflection of `wheel` in lane `l` (the paper's spring argument).
+#[inline(always)]
+fn deflection(geo: &Geometry, x: &[Lanes; STATES], wheel: usize, l: usize) -> f64 {
+    let (s, lv) = geo.arms[wheel];
+    x[WHEEL + wheel][l] - x[0][l] + s * x[ROLL][l] + lv * x[PITCH][l]
 }
 
 /// The outputs at one sample: accelerations, deflections and their squares.
@@ -360,14 +399,13 @@ fn observe(springs: &Springs, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INP
         angle2: [0.0; LANES],
         travel2: [0.0; LANES],
         travel_abs: [0.0; LANES],
-        travel0: [0.0; 4],
         roll: x[ROLL],
         pitch: x[PITCH],
     };
     for (wheel, &(s, lv)) in geo.arms.iter().enumerate() {
         let mut delta: Lanes = [0.0; LANES];
         for l in 0..LANES {
-            delta[l] = x[WHEEL + wheel][l] - x[0][l] + s * x[ROLL][l] + lv * x[PITCH][l];
+            delta[l] = deflection(geo, x, wheel, l);
             let rate = x[DOF + WHEEL + wheel][l] - x[DOF][l]
                 + s * x[DOF + ROLL][l]
                 + lv * x[DOF + PITCH][l];
@@ -378,7 +416,6 @@ fn observe(springs: &Springs, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INP
             st.travel2[l] += delta[l] * delta[l];
         }
         lanes_abs_max(&mut st.travel_abs, &delta);
-        st.travel0[wheel] = delta[0];
     }
     for l in 0..LANES {
         st.accel[l] *= geo.inv_sprung_mass;
@@ -417,36 +454,47 @@ fn weigh(f: &WkFilter, w: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &
     y
 }
 
-/// The kernel proper; `WK` adds the ISO 2631 filter, `trace` records lane 0.
-/// Returns the trapezoidal sums and peaks, and the final step's integrands
-/// (whose finiteness tells whether the simulation stayed finite).
-#[inline(always)]
-fn kernel<const WK: bool, S: Stepper>(
-    stepper: &mut S,
-    springs: &Springs,
-    geo: &Geometry,
-    inputs: &[[f64; INPUTS]],
-    wk: Option<&WkFilter>,
-    mut trace: Option<&mut Vec<StepOut>>,
-) -> (Sums, Sums) {
-    let n = inputs.len();
-    let mut sums = Sums::default();
-    let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
-    let mut accel_prev: Lanes = [0.0; LANES];
-    let mut ends = [Sums::default(); 2];
-    for k in 0..n {
+/// What the time loop carries from one sample to the next besides the state.
+struct Accumulator {
+    sums: Sums,
+    w: [Lanes; WK_ORDER],
+    accel_prev: Lanes,
+}
+
+impl Accumulator {
+    /// One sample's outputs (advancing to it first when `k > 0`), added to the
+    /// sums; returns the sample's integrands.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn sample<const WK: bool, const TRACE: bool, S: Stepper>(
+        &mut self,
+        k: usize,
+        x: &mut S::State,
+        stepper: &S,
+        springs: &Springs,
+        geo: &Geometry,
+        inputs: &[[f64; INPUTS]],
+        wk: Option<&WkFilter>,
+        trace: &mut Vec<StepOut>,
+    ) -> Sums {
         if k > 0 {
-            stepper.advance(&inputs[k - 1], &inputs[k]);
+            *x = stepper.advance(x, &inputs[k - 1], &inputs[k]);
         }
-        let st = stepper.observe(springs, geo, &inputs[k]);
+        let st = S::observe(x, springs, geo, &inputs[k]);
         let wk2 = if WK {
             let f = wk.expect("the kernel is asked for Wk only with a filter");
-            let y = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &st.accel);
-            accel_prev = st.accel;
+            let y = weigh(
+                f,
+                &mut self.w,
+                (k > 0).then_some(&self.accel_prev),
+                &st.accel,
+            );
+            self.accel_prev = st.accel;
             y
         } else {
             [0.0; LANES]
         };
+        let sums = &mut self.sums;
         for l in 0..LANES {
             sums.accel2[l] += st.accel2[l];
             sums.tire2[l] += st.tire2[l];
@@ -457,27 +505,56 @@ fn kernel<const WK: bool, S: Stepper>(
         lanes_abs_max(&mut sums.max_travel, &st.travel_abs);
         lanes_abs_max(&mut sums.max_roll, &st.roll);
         lanes_abs_max(&mut sums.max_pitch, &st.pitch);
-        if k == 0 || k + 1 == n {
-            ends[(k != 0) as usize] = Sums {
-                accel2: st.accel2,
-                tire2: st.tire2,
-                angle2: st.angle2,
-                travel2: st.travel2,
-                wk2,
-                ..Sums::default()
-            };
-        }
-        if let Some(t) = trace.as_deref_mut() {
-            let x = stepper.physical();
-            t.push(StepOut {
-                x: std::array::from_fn(|i| x[i][0]),
+        if TRACE {
+            let p = S::physical(x);
+            trace.push(StepOut {
+                x: std::array::from_fn(|i| p[i][0]),
                 accel: st.accel[0],
-                travel: st.travel0,
+                travel: S::travel0(x, geo),
             });
         }
+        Sums {
+            accel2: st.accel2,
+            tire2: st.tire2,
+            angle2: st.angle2,
+            travel2: st.travel2,
+            wk2,
+            ..Sums::default()
+        }
     }
+}
+
+/// The kernel proper; `WK` adds the ISO 2631 filter, `TRACE` records lane 0.
+/// Returns the trapezoidal sums and peaks, and the final step's integrands
+/// (whose finiteness tells whether the simulation stayed finite).
+///
+/// The first and last samples are taken outside the loop (they count half in
+/// the trapezoidal rule and the first has no step before it), so the loop body
+/// has no branch, no call and no store but the trace's.
+#[inline(always)]
+fn kernel<const WK: bool, const TRACE: bool, S: Stepper>(
+    stepper: &S,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+    trace: &mut Vec<StepOut>,
+) -> (Sums, Sums) {
+    let n = inputs.len();
+    let mut acc = Accumulator {
+        sums: Sums::default(),
+        w: [[0.0; LANES]; WK_ORDER],
+        accel_prev: [0.0; LANES],
+    };
+    let mut x = stepper.rest();
+    let (s, g, i) = (stepper, springs, geo);
+    let first = acc.sample::<WK, TRACE, S>(0, &mut x, s, g, i, inputs, wk, trace);
+    for k in 1..n - 1 {
+        acc.sample::<WK, TRACE, S>(k, &mut x, s, g, i, inputs, wk, trace);
+    }
+    let last = acc.sample::<WK, TRACE, S>(n - 1, &mut x, s, g, i, inputs, wk, trace);
+    let mut sums = acc.sums;
     // Trapezoidal rule: the end points count half.
-    let [first, last] = ends;
     for l in 0..LANES {
         sums.accel2[l] -= 0.5 * (first.accel2[l] + last.accel2[l]);
         sums.tire2[l] -= 0.5 * (first.tire2[l] + last.tire2[l]);
@@ -490,28 +567,28 @@ fn kernel<const WK: bool, S: Stepper>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,fma")]
-unsafe fn kernel_avx512<const WK: bool, S: Stepper>(
-    stepper: &mut S,
+unsafe fn kernel_avx512<const WK: bool, const TRACE: bool, S: Stepper>(
+    stepper: &S,
     springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
-    trace: Option<&mut Vec<StepOut>>,
+    trace: &mut Vec<StepOut>,
 ) -> (Sums, Sums) {
-    kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace)
+    kernel::<WK, TRACE, S>(stepper, springs, geo, inputs, wk, trace)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn kernel_avx2<const WK: bool, S: Stepper>(
-    stepper: &mut S,
+unsafe fn kernel_avx2<const WK: bool, const TRACE: bool, S: Stepper>(
+    stepper: &S,
     springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
-    trace: Option<&mut Vec<StepOut>>,
+    trace: &mut Vec<StepOut>,
 ) -> (Sums, Sums) {
-    kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace)
+    kernel::<WK, TRACE, S>(stepper, springs, geo, inputs, wk, trace)
 }
 
 /// The instruction sets the kernel can run with.
@@ -556,37 +633,44 @@ pub fn isa() -> Isa {
 /// Runs the kernel with the instruction set [`isa`] chose. The variants differ
 /// only in vector width and in whether `mul_add` is one instruction or an
 /// equally rounded library call, never in the result.
-fn dispatch<const WK: bool, S: Stepper>(
-    stepper: &mut S,
+fn dispatch<const WK: bool, const TRACE: bool, S: Stepper>(
+    stepper: &S,
     springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
-    trace: Option<&mut Vec<StepOut>>,
+    trace: &mut Vec<StepOut>,
 ) -> (Sums, Sums) {
     match isa() {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` picks AVX-512 only when the processor has AVX-512F and FMA.
-        Isa::Avx512 => unsafe { kernel_avx512::<WK, S>(stepper, springs, geo, inputs, wk, trace) },
+        Isa::Avx512 => unsafe {
+            kernel_avx512::<WK, TRACE, S>(stepper, springs, geo, inputs, wk, trace)
+        },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: `isa` picks AVX2 only when the processor has AVX2 and FMA.
-        Isa::Avx2 => unsafe { kernel_avx2::<WK, S>(stepper, springs, geo, inputs, wk, trace) },
-        _ => kernel::<WK, S>(stepper, springs, geo, inputs, wk, trace),
+        Isa::Avx2 => unsafe {
+            kernel_avx2::<WK, TRACE, S>(stepper, springs, geo, inputs, wk, trace)
+        },
+        _ => kernel::<WK, TRACE, S>(stepper, springs, geo, inputs, wk, trace),
     }
 }
 
-/// Runs one batch with its stepper, with or without the Wk filter.
+/// Runs one batch with its stepper, with or without the Wk filter and the trace.
 fn run_batch<S: Stepper>(
-    stepper: &mut S,
+    stepper: &S,
     springs: &Springs,
     geo: &Geometry,
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     trace: Option<&mut Vec<StepOut>>,
 ) -> (Sums, Sums) {
-    match wk {
-        Some(f) => dispatch::<true, S>(stepper, springs, geo, inputs, Some(f), trace),
-        None => dispatch::<false, S>(stepper, springs, geo, inputs, None, trace),
+    let (s, g, i) = (stepper, springs, geo);
+    match (wk.is_some(), trace) {
+        (true, Some(t)) => dispatch::<true, true, S>(s, g, i, inputs, wk, t),
+        (false, Some(t)) => dispatch::<false, true, S>(s, g, i, inputs, wk, t),
+        (true, None) => dispatch::<true, false, S>(s, g, i, inputs, wk, &mut Vec::new()),
+        (false, None) => dispatch::<false, false, S>(s, g, i, inputs, wk, &mut Vec::new()),
     }
 }
 
@@ -640,7 +724,7 @@ impl<'a> Simulator<'a> {
         let wk = self.wk.as_ref();
         let (sums, last) = if split {
             run_batch(
-                &mut *SplitBatch::new(&self.vehicle, designs, self.dt),
+                &*SplitBatch::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
                 self.inputs,
@@ -649,7 +733,7 @@ impl<'a> Simulator<'a> {
             )
         } else {
             run_batch(
-                &mut *Dense::new(&self.vehicle, designs, self.dt),
+                &*Dense::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
                 self.inputs,
