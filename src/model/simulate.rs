@@ -425,30 +425,32 @@ fn observe(springs: &Springs, geo: &Geometry, x: &[Lanes; STATES], u: &[f64; INP
     st
 }
 
-/// The Wk filter state after one more sample, and the weighted acceleration.
+/// The Wk filter's (shifted, modal) state after one more sample, and the
+/// squared weighted acceleration. The first sample sets the state at rest,
+/// `z_0 = −g1 a_0`; each later one advances the four 2×2 blocks, whose input
+/// term comes first as it does not depend on the state.
 #[inline(always)]
-fn weigh(f: &WkFilter, w: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &Lanes) -> Lanes {
+fn weigh(f: &WkFilter, z: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &Lanes) -> Lanes {
     if let Some(prev) = prev {
         let mut next: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
-        for i in 0..WK_ORDER {
-            for j in 0..WK_ORDER {
-                for l in 0..LANES {
-                    next[i][l] = f.phi[i][j].mul_add(w[j][l], next[i][l]);
-                }
-            }
+        for (b, &[p00, p01, p10, p11]) in f.blocks.iter().enumerate() {
+            let (r, s) = (2 * b, 2 * b + 1);
             for l in 0..LANES {
-                next[i][l] = f.g0[i].mul_add(prev[l], next[i][l]);
-                next[i][l] = f.g1[i].mul_add(accel[l], next[i][l]);
+                next[r][l] = p01.mul_add(z[s][l], p00.mul_add(z[r][l], f.h[r] * prev[l]));
+                next[s][l] = p11.mul_add(z[s][l], p10.mul_add(z[r][l], f.h[s] * prev[l]));
             }
         }
-        *w = next;
+        *z = next;
+    } else {
+        for i in 0..WK_ORDER {
+            for l in 0..LANES {
+                z[i][l] = -f.g1[i] * accel[l];
+            }
+        }
     }
     let mut y = [0.0; LANES];
     for l in 0..LANES {
-        y[l] = f.d * accel[l];
-        for (i, wi) in w.iter().enumerate() {
-            y[l] = f.c[i].mul_add(wi[l], y[l]);
-        }
+        y[l] = ((z[0][l] + z[2][l]) + (z[4][l] + z[6][l])) + f.e * accel[l];
         y[l] *= y[l];
     }
     y
