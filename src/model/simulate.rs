@@ -22,6 +22,7 @@ pub const LANES: usize = 8;
 type Lanes = [f64; LANES];
 
 /// Spring and damper values of each lane, which the outputs need.
+#[repr(C, align(64))]
 struct Springs {
     stiffness: [Lanes; 4],
     damping: [Lanes; 4],
@@ -81,6 +82,9 @@ trait Stepper {
 }
 
 /// Any design: the full 14-state system, laid out state-major (`phi[i][j][lane]`).
+/// Aligned to a cache line, as every field is a whole number of lanes' vectors:
+/// each of the loop's 512-bit loads then reads one line, not two.
+#[repr(C, align(64))]
 struct Dense {
     phi: [[Lanes; STATES]; STATES],
     g0: [[Lanes; INPUTS]; STATES],
@@ -163,7 +167,9 @@ impl Stepper for Dense {
     }
 }
 
-/// Left–right symmetric designs: two decoupled subsystems (see [`Split`]).
+/// Left–right symmetric designs: two decoupled subsystems (see [`Split`]),
+/// aligned to a cache line like [`Dense`].
+#[repr(C, align(64))]
 struct SplitBatch {
     sphi: [[Lanes; SYM]; SYM],
     sg0: [[Lanes; 2]; SYM],
