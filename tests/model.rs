@@ -516,6 +516,48 @@ fn the_split_symmetric_path_agrees_with_the_dense_system() {
 }
 
 #[test]
+fn a_symmetric_design_gives_the_same_bits_in_any_lane_batch_and_in_its_trace() {
+    // The split path runs in two passes; the trace takes the single traced
+    // loop for its histories but must report the passes' metrics. A design's
+    // bits must not depend on its lane or on the batch it shares.
+    let v = Vehicle::default();
+    let u = inputs_for(
+        &paper_road(Tracks::Independent, Track::Left),
+        &v,
+        0.001,
+        15.0,
+    );
+    let sim = Simulator::new(v, 0.001, &u, true);
+    let target = Suspension::front_rear(47_000.0, 33_000.0, 2_300.0, 3_700.0);
+    let alone = sim.evaluate(&[target])[0];
+    let others: Vec<Suspension> = (0..12)
+        .map(|i| Suspension::front_rear(20_000.0 + 3_000.0 * i as f64, 40_000.0, 1_500.0, 2_500.0))
+        .collect();
+    for lane in [0, 5, 7, 8, 11] {
+        let mut batch = others.clone();
+        batch.insert(lane, target);
+        assert_eq!(
+            sim.evaluate(&batch)[lane],
+            alone,
+            "design at position {lane}"
+        );
+    }
+    let (traced, t) = sim.trace(&target);
+    assert_eq!(traced, alone);
+    // The histories are the same motion: the RMS of the traced acceleration
+    // (trapezoidal, as the metrics) agrees with J1 to rounding.
+    let n = t.accel.len();
+    let sum: f64 = t.accel.iter().map(|a| a * a).sum::<f64>()
+        - 0.5 * (t.accel[0].powi(2) + t.accel[n - 1].powi(2));
+    let j1 = (sum / (n - 1) as f64).sqrt();
+    assert!(
+        (j1 / alone.j1 - 1.0).abs() < 1e-12,
+        "trace J1 {j1} vs {}",
+        alone.j1
+    );
+}
+
+#[test]
 fn stationary_expected_values_match_simulations_of_the_same_class_within_their_sampling_error() {
     stationary_against_simulation(Tracks::Independent, None);
 }

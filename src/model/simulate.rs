@@ -64,7 +64,8 @@ trait Stepper {
     type State: Copy;
     /// The state at rest (every design starts in static equilibrium).
     fn rest(&self) -> Self::State;
-    /// `x ← Φ x + G0 u_k + G1 u_{k+1}` in the stepper's own coordinates.
+    /// `x ← Φ x + G0 u_k + G1 u_{k+1}` in the stepper's own coordinates (and
+    /// inputs: the split path reads [`split_input`] rows).
     fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State;
     /// The state in the paper's coordinates `[q; q̇]`.
     fn physical(x: &Self::State) -> [Lanes; STATES];
@@ -114,11 +115,30 @@ impl Dense {
     }
 }
 
-/// `next = Φ x + G0 u0 + G1 u1` for one subsystem. The column loop is outside the
-/// row loop so that the rows accumulate as independent FMA chains; each lane
-/// still sums every row in the same order.
+/// `next += Φ x`, column by column (a closure here would not be inlined into
+/// the kernels' instruction sets, and `mul_add` would become a library call).
 #[inline(always)]
-fn recurrence<const N: usize, const M: usize>(
+fn products<const N: usize>(phi: &[[Lanes; N]; N], x: &[Lanes; N], next: &mut [Lanes; N]) {
+    for j in 0..N {
+        let xj = x[j];
+        for i in 0..N {
+            for l in 0..LANES {
+                next[i][l] = phi[i][j][l].mul_add(xj[l], next[i][l]);
+            }
+        }
+    }
+}
+
+/// `next = Φ x + G0 u0 + G1 u1` for one subsystem. The column loop is outside
+/// the row loop so that the rows accumulate as independent FMA chains; each
+/// lane sums every row in the same order. With `INPUTS_FIRST` the input terms
+/// come first: they do not depend on the state, so the processor computes them
+/// while the previous step is still finishing, and the chain from one step's
+/// state to the next is only the `N` products `Φ x`. That is what the split
+/// path's passes, each over one small subsystem, gain from (3 %, measured);
+/// the dense 14-state loop loses 20 % with it and keeps the products first.
+#[inline(always)]
+fn recurrence<const INPUTS_FIRST: bool, const N: usize, const M: usize>(
     phi: &[[Lanes; N]; N],
     g0: &[[Lanes; M]; N],
     g1: &[[Lanes; M]; N],
@@ -127,13 +147,8 @@ fn recurrence<const N: usize, const M: usize>(
     u1: &[f64; M],
 ) -> [Lanes; N] {
     let mut next: [Lanes; N] = [[0.0; LANES]; N];
-    for j in 0..N {
-        let xj = x[j];
-        for i in 0..N {
-            for l in 0..LANES {
-                next[i][l] = phi[i][j][l].mul_add(xj[l], next[i][l]);
-            }
-        }
+    if !INPUTS_FIRST {
+        products(phi, x, &mut next);
     }
     for j in 0..M {
         for i in 0..N {
@@ -149,6 +164,9 @@ fn recurrence<const N: usize, const M: usize>(
             }
         }
     }
+    if INPUTS_FIRST {
+        products(phi, x, &mut next);
+    }
     next
 }
 
@@ -159,7 +177,7 @@ impl Stepper for Dense {
     }
     #[inline(always)]
     fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State {
-        recurrence(&self.phi, &self.g0, &self.g1, x, u0, u1)
+        recurrence::<false, STATES, INPUTS>(&self.phi, &self.g0, &self.g1, x, u0, u1)
     }
     #[inline(always)]
     fn physical(x: &Self::State) -> [Lanes; STATES] {
@@ -214,13 +232,22 @@ impl SplitBatch {
     }
 }
 
-/// The split inputs `(v_sym, v_anti)` of a row of wheel heights.
+/// The split inputs `[v_sym front, v_sym rear, v_anti front, v_anti rear]` of a
+/// row of wheel heights: what the split path reads instead of the row, computed
+/// once per simulator rather than twice per step and batch.
+fn split_input(u: &[f64; INPUTS]) -> [f64; INPUTS] {
+    [
+        0.5 * (u[0] + u[1]),
+        0.5 * (u[2] + u[3]),
+        0.5 * (u[0] - u[1]),
+        0.5 * (u[3] - u[2]),
+    ]
+}
+
+/// The symmetric and antisymmetric halves of a split input row.
 #[inline(always)]
-fn split_input(u: &[f64; INPUTS]) -> ([f64; 2], [f64; 2]) {
-    (
-        [0.5 * (u[0] + u[1]), 0.5 * (u[2] + u[3])],
-        [0.5 * (u[0] - u[1]), 0.5 * (u[3] - u[2])],
-    )
+fn halves(u: &[f64; INPUTS]) -> ([f64; 2], [f64; 2]) {
+    ([u[0], u[1]], [u[2], u[3]])
 }
 
 /// The axles' symmetric and antisymmetric deflections `(S_f, S_r, A_f, A_r)` of
@@ -249,7 +276,7 @@ impl Stepper for SplitBatch {
     /// parts cancel in the heave force.
     #[inline(always)]
     fn observe(x: &Self::State, springs: &Springs, geo: &Geometry, u: &[f64; INPUTS]) -> Step {
-        let (vs, va) = split_input(u);
+        let (vs, va) = halves(u);
         let (a, b) = (geo.arms[0].1, -geo.arms[2].1);
         let (s, q) = x;
         let mut st = Step {
@@ -294,10 +321,10 @@ impl Stepper for SplitBatch {
 
     #[inline(always)]
     fn advance(&self, x: &Self::State, u0: &[f64; INPUTS], u1: &[f64; INPUTS]) -> Self::State {
-        let ((s0, a0), (s1, a1)) = (split_input(u0), split_input(u1));
+        let ((s0, a0), (s1, a1)) = (halves(u0), halves(u1));
         (
-            recurrence(&self.sphi, &self.sg0, &self.sg1, &x.0, &s0, &s1),
-            recurrence(&self.aphi, &self.ag0, &self.ag1, &x.1, &a0, &a1),
+            recurrence::<false, SYM, 2>(&self.sphi, &self.sg0, &self.sg1, &x.0, &s0, &s1),
+            recurrence::<false, ANTI, 2>(&self.aphi, &self.ag0, &self.ag1, &x.1, &a0, &a1),
         )
     }
 
@@ -373,6 +400,13 @@ fn lanes_abs_max(acc: &mut Lanes, v: &Lanes) {
     for l in 0..LANES {
         acc[l] = acc[l].max(v[l].abs());
     }
+}
+
+/// The larger of two values, as `f64::max` gives them for the non-negative
+/// sums of absolute values the peak travel compares.
+#[inline(always)]
+fn peak(a: f64, b: f64) -> f64 {
+    a.max(b)
 }
 
 /// Integrands of one time step, per lane.
@@ -682,6 +716,200 @@ fn run_batch<S: Stepper>(
     }
 }
 
+/// The split path without a trace, in two passes over the samples: the
+/// heave–pitch subsystem first, then the roll subsystem. The two are decoupled
+/// and every output but the peak suspension travel is a sum of a part from
+/// each, so each pass holds only its own state and sums in registers (the
+/// single loop over both spilled its sums every step). The heave–pitch pass
+/// leaves `|S_f|` and `|S_r|` of each sample in `peaks` for the roll pass, which
+/// forms the peak travel `max(|S_f| + |A_f|, |S_r| + |A_r|)` from them.
+#[inline(always)]
+fn split_passes<const WK: bool>(
+    batch: &SplitBatch,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+    peaks: &mut Vec<[Lanes; 2]>,
+) -> (Sums, Sums) {
+    let n = inputs.len();
+    let (c, a, b) = (geo.arms[0].0, geo.arms[0].1, -geo.arms[2].1);
+    let mut sums = Sums::default();
+    if peaks.len() < n {
+        peaks.resize(n, [[0.0; LANES]; 2]);
+    }
+
+    // Heave and pitch: the body acceleration (and its Wk weighting), the
+    // symmetric halves of the tire and suspension deflections, the pitch.
+    let mut s = [[0.0; LANES]; SYM];
+    let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
+    let mut accel_prev: Lanes = [0.0; LANES];
+    let mut ends = [[[0.0; LANES]; 5]; 2];
+    let (kf, cf, kr, cr) = (
+        &springs.stiffness[0],
+        &springs.damping[0],
+        &springs.stiffness[2],
+        &springs.damping[2],
+    );
+    for k in 0..n {
+        let (vs, _) = halves(&inputs[k]);
+        if k > 0 {
+            let ((s0, _), (s1, _)) = (halves(&inputs[k - 1]), halves(&inputs[k]));
+            s = recurrence::<true, SYM, 2>(&batch.sphi, &batch.sg0, &batch.sg1, &s, &s0, &s1);
+        }
+        let mut accel = [0.0; LANES];
+        let mut step = [[0.0; LANES]; 5];
+        let mut peak_s = [[0.0; LANES]; 2];
+        for l in 0..LANES {
+            let sf = s[2][l] - s[0][l] + a * s[1][l];
+            let sr = s[3][l] - s[0][l] - b * s[1][l];
+            let sfd = s[6][l] - s[4][l] + a * s[5][l];
+            let srd = s[7][l] - s[4][l] - b * s[5][l];
+            let force = kf[l] * sf + cf[l] * sfd + kr[l] * sr + cr[l] * srd;
+            accel[l] = 2.0 * force * geo.inv_sprung_mass;
+            let (p0, p2) = (s[2][l] - vs[0], s[3][l] - vs[1]);
+            step[0][l] = accel[l] * accel[l];
+            step[1][l] = p0 * p0 + p2 * p2;
+            step[2][l] = s[1][l] * s[1][l];
+            step[3][l] = sf * sf + sr * sr;
+            peak_s[0][l] = sf.abs();
+            peak_s[1][l] = sr.abs();
+        }
+        if WK {
+            let f = wk.expect("the kernel is asked for Wk only with a filter");
+            step[4] = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &accel);
+            accel_prev = accel;
+        }
+        for l in 0..LANES {
+            sums.accel2[l] += step[0][l];
+            sums.tire2[l] += step[1][l];
+            sums.angle2[l] += step[2][l];
+            sums.travel2[l] += step[3][l];
+            sums.wk2[l] += step[4][l];
+        }
+        lanes_abs_max(&mut sums.max_pitch, &s[1]);
+        peaks[k] = peak_s;
+        if k == 0 || k + 1 == n {
+            ends[(k != 0) as usize] = step;
+        }
+    }
+    let last_accel2 = ends[1][0];
+    let mut half = [[0.0; LANES]; 5];
+    for (i, h) in half.iter_mut().enumerate() {
+        for l in 0..LANES {
+            h[l] = 0.5 * (ends[0][i][l] + ends[1][i][l]);
+        }
+    }
+
+    // Roll: the antisymmetric halves, the roll, and the peak travel.
+    let mut q = [[0.0; LANES]; ANTI];
+    let mut anti = Sums::default();
+    let mut ends = [[[0.0; LANES]; 3]; 2];
+    for k in 0..n {
+        let (_, va) = halves(&inputs[k]);
+        if k > 0 {
+            let ((_, a0), (_, a1)) = (halves(&inputs[k - 1]), halves(&inputs[k]));
+            q = recurrence::<true, ANTI, 2>(&batch.aphi, &batch.ag0, &batch.ag1, &q, &a0, &a1);
+        }
+        let mut step = [[0.0; LANES]; 3];
+        let mut travel_abs = [0.0; LANES];
+        let peak_s = &peaks[k];
+        for l in 0..LANES {
+            let af = q[1][l] + c * q[0][l];
+            let ar = q[2][l] + c * q[0][l];
+            let (p1, p3) = (q[1][l] - va[0], q[2][l] - va[1]);
+            step[0][l] = p1 * p1 + p3 * p3;
+            step[1][l] = q[0][l] * q[0][l];
+            step[2][l] = af * af + ar * ar;
+            travel_abs[l] = peak(peak_s[0][l] + af.abs(), peak_s[1][l] + ar.abs());
+        }
+        for l in 0..LANES {
+            anti.tire2[l] += step[0][l];
+            anti.angle2[l] += step[1][l];
+            anti.travel2[l] += step[2][l];
+        }
+        lanes_abs_max(&mut sums.max_roll, &q[0]);
+        lanes_abs_max(&mut sums.max_travel, &travel_abs);
+        if k == 0 || k + 1 == n {
+            ends[(k != 0) as usize] = step;
+        }
+    }
+    // Trapezoidal rule per pass (the end points count half), then the halves
+    // joined: `δ = S ± A` makes the sums of squares `2(S² + A²)`.
+    for l in 0..LANES {
+        let anti_half = |i: usize| 0.5 * (ends[0][i][l] + ends[1][i][l]);
+        sums.accel2[l] -= half[0][l];
+        sums.wk2[l] -= half[4][l];
+        sums.tire2[l] = 2.0 * ((sums.tire2[l] - half[1][l]) + (anti.tire2[l] - anti_half(0)));
+        sums.angle2[l] = (sums.angle2[l] - half[2][l]) + (anti.angle2[l] - anti_half(1));
+        sums.travel2[l] = 2.0 * ((sums.travel2[l] - half[3][l]) + (anti.travel2[l] - anti_half(2)));
+    }
+    let last = Sums {
+        accel2: last_accel2,
+        ..Sums::default()
+    };
+    (sums, last)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,fma")]
+unsafe fn split_passes_avx512<const WK: bool>(
+    batch: &SplitBatch,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+    peaks: &mut Vec<[Lanes; 2]>,
+) -> (Sums, Sums) {
+    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn split_passes_avx2<const WK: bool>(
+    batch: &SplitBatch,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+    peaks: &mut Vec<[Lanes; 2]>,
+) -> (Sums, Sums) {
+    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks)
+}
+
+/// Runs [`split_passes`] with the instruction set [`isa`] chose, with or
+/// without the Wk filter, and a buffer for the peaks kept per thread.
+fn run_split(
+    batch: &SplitBatch,
+    springs: &Springs,
+    geo: &Geometry,
+    inputs: &[[f64; INPUTS]],
+    wk: Option<&WkFilter>,
+) -> (Sums, Sums) {
+    thread_local! {
+        static PEAKS: std::cell::RefCell<Vec<[Lanes; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    PEAKS.with_borrow_mut(|p| {
+        let (b, s, g, u) = (batch, springs, geo, inputs);
+        match (isa(), wk.is_some()) {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `isa` picks AVX-512 only when the processor has AVX-512F and FMA.
+            (Isa::Avx512, true) => unsafe { split_passes_avx512::<true>(b, s, g, u, wk, p) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            (Isa::Avx512, false) => unsafe { split_passes_avx512::<false>(b, s, g, u, wk, p) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `isa` picks AVX2 only when the processor has AVX2 and FMA.
+            (Isa::Avx2, true) => unsafe { split_passes_avx2::<true>(b, s, g, u, wk, p) },
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as above.
+            (Isa::Avx2, false) => unsafe { split_passes_avx2::<false>(b, s, g, u, wk, p) },
+            (_, true) => split_passes::<true>(b, s, g, u, wk, p),
+            (_, false) => split_passes::<false>(b, s, g, u, wk, p),
+        }
+    })
+}
+
 /// Simulates designs of one vehicle over one set of precomputed wheel inputs.
 ///
 /// Holds everything that does not depend on the design, so that evaluating a
@@ -691,6 +919,8 @@ pub struct Simulator<'a> {
     vehicle: Vehicle,
     dt: f64,
     inputs: &'a [[f64; INPUTS]],
+    /// The inputs as the split path reads them, one [`split_input`] row per sample.
+    split: Vec<[f64; INPUTS]>,
     wk: Option<WkFilter>,
 }
 
@@ -704,6 +934,7 @@ impl<'a> Simulator<'a> {
             vehicle,
             dt,
             inputs,
+            split: inputs.iter().map(split_input).collect(),
             wk: with_wk.then(|| WkFilter::new(dt)),
         }
     }
@@ -730,12 +961,20 @@ impl<'a> Simulator<'a> {
         let springs = Springs::new(designs);
         let geo = self.geometry();
         let wk = self.wk.as_ref();
-        let (sums, last) = if split {
+        let (sums, last) = if split && trace.is_none() {
+            run_split(
+                &SplitBatch::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                &self.split,
+                wk,
+            )
+        } else if split {
             run_batch(
                 &*SplitBatch::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
-                self.inputs,
+                &self.split,
                 wk,
                 trace,
             )
@@ -815,13 +1054,14 @@ impl<'a> Simulator<'a> {
             .collect()
     }
 
-    /// Metrics and full time histories of one design.
+    /// Metrics (those [`Simulator::evaluate`] gives) and full time histories of one design.
     pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
         let mut steps = Vec::with_capacity(self.inputs.len());
         let split = is_symmetric(&self.vehicle, design);
-        let metrics = self
-            .run(std::slice::from_ref(design), split, Some(&mut steps))
-            .remove(0);
+        self.run(std::slice::from_ref(design), split, Some(&mut steps));
+        // The traced loop sums a split design's outputs in another order than
+        // the two passes do; the metrics returned are `evaluate`'s, to the bit.
+        let metrics = self.evaluate(std::slice::from_ref(design)).remove(0);
         let mut t = Trace::default();
         for (k, (s, u)) in steps.iter().zip(self.inputs).enumerate() {
             t.time.push(k as f64 * self.dt);
