@@ -91,7 +91,7 @@ fn symmetric_batch_with_wk(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
-/// Building the discrete system of one design (matrix exponential of 22×22).
+/// Building the discrete system of one design (the dense 14-state hold).
 #[divan::bench]
 fn discretise_one_design() -> suspension_lab::model::discrete::Discrete {
     suspension_lab::model::discrete::Discrete::new(
@@ -165,4 +165,10 @@ fn stationary_one_design_dense(bencher: Bencher) {
 #[divan::bench]
 fn stationary_quadrature() -> suspension_lab::model::stationary::Quadrature {
     suspension_lab::model::stationary::Quadrature::new(&Vehicle::default(), &class_d())
+}
+
+/// Building the split system of one front/rear design (two fixed-size holds).
+#[divan::bench]
+fn discretise_one_split_design() -> suspension_lab::model::discrete::Split {
+    suspension_lab::model::discrete::Split::new(&Vehicle::default(), &Suspension::baseline(), 0.001)
 }
