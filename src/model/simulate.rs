@@ -731,6 +731,7 @@ fn split_passes<const WK: bool>(
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     peaks: &mut Vec<[Lanes; 2]>,
+    accels: &mut Vec<Lanes>,
 ) -> (Sums, Sums) {
     let n = inputs.len();
     let (c, a, b) = (geo.arms[0].0, geo.arms[0].1, -geo.arms[2].1);
@@ -738,13 +739,14 @@ fn split_passes<const WK: bool>(
     if peaks.len() < n {
         peaks.resize(n, [[0.0; LANES]; 2]);
     }
+    if WK && accels.len() < n {
+        accels.resize(n, [0.0; LANES]);
+    }
 
-    // Heave and pitch: the body acceleration (and its Wk weighting), the
+    // Heave and pitch: the body acceleration (kept for the Wk pass), the
     // symmetric halves of the tire and suspension deflections, the pitch.
     let mut s = [[0.0; LANES]; SYM];
-    let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
-    let mut accel_prev: Lanes = [0.0; LANES];
-    let mut ends = [[[0.0; LANES]; 5]; 2];
+    let mut ends = [[[0.0; LANES]; 4]; 2];
     let (kf, cf, kr, cr) = (
         &springs.stiffness[0],
         &springs.damping[0],
@@ -758,7 +760,7 @@ fn split_passes<const WK: bool>(
             s = recurrence::<true, SYM, 2>(&batch.sphi, &batch.sg0, &batch.sg1, &s, &s0, &s1);
         }
         let mut accel = [0.0; LANES];
-        let mut step = [[0.0; LANES]; 5];
+        let mut step = [[0.0; LANES]; 4];
         let mut peak_s = [[0.0; LANES]; 2];
         for l in 0..LANES {
             let sf = s[2][l] - s[0][l] + a * s[1][l];
@@ -776,16 +778,13 @@ fn split_passes<const WK: bool>(
             peak_s[1][l] = sr.abs();
         }
         if WK {
-            let f = wk.expect("the kernel is asked for Wk only with a filter");
-            step[4] = weigh(f, &mut w, (k > 0).then_some(&accel_prev), &accel);
-            accel_prev = accel;
+            accels[k] = accel;
         }
         for l in 0..LANES {
             sums.accel2[l] += step[0][l];
             sums.tire2[l] += step[1][l];
             sums.angle2[l] += step[2][l];
             sums.travel2[l] += step[3][l];
-            sums.wk2[l] += step[4][l];
         }
         lanes_abs_max(&mut sums.max_pitch, &s[1]);
         peaks[k] = peak_s;
@@ -794,7 +793,7 @@ fn split_passes<const WK: bool>(
         }
     }
     let last_accel2 = ends[1][0];
-    let mut half = [[0.0; LANES]; 5];
+    let mut half = [[0.0; LANES]; 4];
     for (i, h) in half.iter_mut().enumerate() {
         for l in 0..LANES {
             h[l] = 0.5 * (ends[0][i][l] + ends[1][i][l]);
@@ -839,10 +838,27 @@ fn split_passes<const WK: bool>(
     for l in 0..LANES {
         let anti_half = |i: usize| 0.5 * (ends[0][i][l] + ends[1][i][l]);
         sums.accel2[l] -= half[0][l];
-        sums.wk2[l] -= half[4][l];
         sums.tire2[l] = 2.0 * ((sums.tire2[l] - half[1][l]) + (anti.tire2[l] - anti_half(0)));
         sums.angle2[l] = (sums.angle2[l] - half[2][l]) + (anti.angle2[l] - anti_half(1));
         sums.travel2[l] = 2.0 * ((sums.travel2[l] - half[3][l]) + (anti.travel2[l] - anti_half(2)));
+    }
+    if WK {
+        // Wk: a pass of its own over the accelerations, whose eight filter
+        // states then stay in registers (in the heave–pitch pass they spilled).
+        let f = wk.expect("the kernel is asked for Wk only with a filter");
+        let mut w: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
+        let first = weigh(f, &mut w, None, &accels[0]);
+        let mut wk2 = first;
+        let mut last = first;
+        for k in 1..n {
+            last = weigh(f, &mut w, Some(&accels[k - 1]), &accels[k]);
+            for l in 0..LANES {
+                wk2[l] += last[l];
+            }
+        }
+        for l in 0..LANES {
+            sums.wk2[l] = wk2[l] - 0.5 * (first[l] + last[l]);
+        }
     }
     let last = Sums {
         accel2: last_accel2,
@@ -860,8 +876,9 @@ unsafe fn split_passes_avx512<const WK: bool>(
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     peaks: &mut Vec<[Lanes; 2]>,
+    accels: &mut Vec<Lanes>,
 ) -> (Sums, Sums) {
-    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks)
+    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks, accels)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -873,8 +890,9 @@ unsafe fn split_passes_avx2<const WK: bool>(
     inputs: &[[f64; INPUTS]],
     wk: Option<&WkFilter>,
     peaks: &mut Vec<[Lanes; 2]>,
+    accels: &mut Vec<Lanes>,
 ) -> (Sums, Sums) {
-    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks)
+    split_passes::<WK>(batch, springs, geo, inputs, wk, peaks, accels)
 }
 
 /// Runs [`split_passes`] with the instruction set [`isa`] chose, with or
@@ -887,25 +905,26 @@ fn run_split(
     wk: Option<&WkFilter>,
 ) -> (Sums, Sums) {
     thread_local! {
-        static PEAKS: std::cell::RefCell<Vec<[Lanes; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
+        static BUFFERS: std::cell::RefCell<(Vec<[Lanes; 2]>, Vec<Lanes>)> =
+            const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
     }
-    PEAKS.with_borrow_mut(|p| {
+    BUFFERS.with_borrow_mut(|(p, acc)| {
         let (b, s, g, u) = (batch, springs, geo, inputs);
         match (isa(), wk.is_some()) {
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `isa` picks AVX-512 only when the processor has AVX-512F and FMA.
-            (Isa::Avx512, true) => unsafe { split_passes_avx512::<true>(b, s, g, u, wk, p) },
+            (Isa::Avx512, true) => unsafe { split_passes_avx512::<true>(b, s, g, u, wk, p, acc) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            (Isa::Avx512, false) => unsafe { split_passes_avx512::<false>(b, s, g, u, wk, p) },
+            (Isa::Avx512, false) => unsafe { split_passes_avx512::<false>(b, s, g, u, wk, p, acc) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: `isa` picks AVX2 only when the processor has AVX2 and FMA.
-            (Isa::Avx2, true) => unsafe { split_passes_avx2::<true>(b, s, g, u, wk, p) },
+            (Isa::Avx2, true) => unsafe { split_passes_avx2::<true>(b, s, g, u, wk, p, acc) },
             #[cfg(target_arch = "x86_64")]
             // SAFETY: as above.
-            (Isa::Avx2, false) => unsafe { split_passes_avx2::<false>(b, s, g, u, wk, p) },
-            (_, true) => split_passes::<true>(b, s, g, u, wk, p),
-            (_, false) => split_passes::<false>(b, s, g, u, wk, p),
+            (Isa::Avx2, false) => unsafe { split_passes_avx2::<false>(b, s, g, u, wk, p, acc) },
+            (_, true) => split_passes::<true>(b, s, g, u, wk, p, acc),
+            (_, false) => split_passes::<false>(b, s, g, u, wk, p, acc),
         }
     })
 }
