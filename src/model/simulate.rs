@@ -722,7 +722,10 @@ fn run_batch<S: Stepper>(
 /// each, so each pass holds only its own state and sums in registers (the
 /// single loop over both spilled its sums every step). The heave–pitch pass
 /// leaves `|S_f|` and `|S_r|` of each sample in `peaks` for the roll pass, which
-/// forms the peak travel `max(|S_f| + |A_f|, |S_r| + |A_r|)` from them.
+/// forms the peak travel `max(|S_f| + |A_f|, |S_r| + |A_r|)` from them. With
+/// the Wk filter the heave–pitch pass also leaves the body acceleration in
+/// `accels`, and a third pass runs the filter over it (its eight states
+/// spilled when it ran in the heave–pitch pass).
 #[inline(always)]
 fn split_passes<const WK: bool>(
     batch: &SplitBatch,
