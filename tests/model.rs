@@ -477,12 +477,8 @@ fn the_split_symmetric_path_agrees_with_the_dense_system() {
     // A symmetric design takes the decoupled (8 + 6 state) path; the dense
     // 14-state path simulates the same equations in other coordinates.
     let v = Vehicle::default();
-    let u = inputs_for(
-        &paper_road(Tracks::Independent, Track::Left),
-        &v,
-        0.001,
-        15.0,
-    );
+    let spec = paper_road(Tracks::Independent, Track::Left);
+    let u = inputs_for(&spec, &v, 0.001, 15.0);
     let sim = Simulator::new(v, 0.001, &u, true);
     let designs = [
         Suspension::baseline(),
@@ -521,12 +517,8 @@ fn a_symmetric_design_gives_the_same_bits_in_any_lane_batch_and_in_its_trace() {
     // loop for its histories but must report the passes' metrics. A design's
     // bits must not depend on its lane or on the batch it shares.
     let v = Vehicle::default();
-    let u = inputs_for(
-        &paper_road(Tracks::Independent, Track::Left),
-        &v,
-        0.001,
-        15.0,
-    );
+    let spec = paper_road(Tracks::Independent, Track::Left);
+    let u = inputs_for(&spec, &v, 0.001, 15.0);
     let sim = Simulator::new(v, 0.001, &u, true);
     let target = Suspension::front_rear(47_000.0, 33_000.0, 2_300.0, 3_700.0);
     let alone = sim.evaluate(&[target])[0];

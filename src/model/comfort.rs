@@ -209,19 +209,26 @@ fn modal_basis(a: &DMatrix<f64>) -> DMatrix<f64> {
     t
 }
 
+/// The cascade's hold in its modal basis: the cascade itself, the basis `T`
+/// and its inverse, and the full `T⁻¹ Φ T` (block-diagonal up to rounding).
+fn modal_hold(dt: f64) -> (WkCascade, DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+    let (a, ..) = wk_state_space();
+    let cascade = WkCascade::new(dt);
+    let t = modal_basis(&a);
+    let ti = t
+        .clone()
+        .try_inverse()
+        .expect("the modal basis is invertible");
+    let phi = DMatrix::from_fn(WK_ORDER, WK_ORDER, |i, j| cascade.phi[i][j]);
+    let phi_m = &ti * &phi * &t;
+    (cascade, t, ti, phi_m)
+}
+
 impl WkFilter {
     /// Builds the discretised Wk filter for a time step `dt` in seconds.
     pub fn new(dt: f64) -> Self {
-        let (a, ..) = wk_state_space();
-        let cascade = WkCascade::new(dt);
-        let t = modal_basis(&a);
-        let ti = t
-            .clone()
-            .try_inverse()
-            .expect("the modal basis is invertible");
-        let phi = DMatrix::from_fn(WK_ORDER, WK_ORDER, |i, j| cascade.phi[i][j]);
+        let (cascade, t, ti, phi_m) = modal_hold(dt);
         let col = |v: &[f64; WK_ORDER]| DMatrix::from_fn(WK_ORDER, 1, |i, _| v[i]);
-        let phi_m = &ti * &phi * &t;
         let (g0, g1) = (&ti * col(&cascade.g0), &ti * col(&cascade.g1));
         let h = &phi_m * &g1 + &g0;
         let c = DMatrix::from_fn(1, WK_ORDER, |_, j| cascade.c[j]) * &t;
@@ -245,15 +252,7 @@ impl WkFilter {
     /// The largest entry of the modal `Φ` outside its 2×2 blocks, relative to
     /// the largest inside: rounding only, if the basis is right.
     pub fn off_block_residual(dt: f64) -> f64 {
-        let (a, ..) = wk_state_space();
-        let cascade = WkCascade::new(dt);
-        let t = modal_basis(&a);
-        let ti = t
-            .clone()
-            .try_inverse()
-            .expect("the modal basis is invertible");
-        let phi = DMatrix::from_fn(WK_ORDER, WK_ORDER, |i, j| cascade.phi[i][j]);
-        let m = &ti * &phi * &t;
+        let (.., m) = modal_hold(dt);
         let (mut inside, mut outside) = (0.0_f64, 0.0_f64);
         for i in 0..WK_ORDER {
             for j in 0..WK_ORDER {

@@ -1,0 +1,398 @@
+//! The time loop: several designs advanced together, one per SIMD lane, over
+//! the same precomputed wheel inputs, accumulating the paper's metrics.
+//!
+//! Every lane does exactly the same sequence of correctly rounded IEEE
+//! operations (explicit fused multiply-adds, which hardware and the software
+//! fallback round identically; no reassociation), so a design's result does
+//! not depend on which lane or batch it ran in, on the instruction set the
+//! dispatcher picks, or on the number of threads.
+
+// Lane loops (`for l in 0..LANES`) index several arrays at once on purpose:
+// that is the shape LLVM turns into one vector instruction per line.
+#![allow(clippy::needless_range_loop)]
+
+use super::comfort::{WkFilter, WK_ORDER};
+use super::discrete::{is_symmetric, Discrete, Split, ANTI, SYM};
+use super::metrics::Metrics;
+use super::vehicle::{Suspension, Vehicle, DOF, INPUTS, PITCH, ROLL, STATES, WHEEL};
+
+/// Number of designs advanced together by one call of the kernel.
+pub const LANES: usize = 8;
+
+type Lanes = [f64; LANES];
+
+/// Spring and damper values of each lane, which the outputs need.
+#[repr(C, align(64))]
+struct Springs {
+    stiffness: [Lanes; 4],
+    damping: [Lanes; 4],
+}
+
+impl Springs {
+    fn new(designs: &[Suspension]) -> Self {
+        let mut s = Springs {
+            stiffness: [[0.0; LANES]; 4],
+            damping: [[0.0; LANES]; 4],
+        };
+        for lane in 0..LANES {
+            let d = &designs[lane_design(lane, designs.len())];
+            for w in 0..4 {
+                s.stiffness[w][lane] = d.stiffness[w];
+                s.damping[w][lane] = d.damping[w];
+            }
+        }
+        s
+    }
+}
+
+/// The design a lane runs: unused lanes repeat the first, so that they stay finite.
+fn lane_design(lane: usize, n: usize) -> usize {
+    if lane < n {
+        lane
+    } else {
+        0
+    }
+}
+
+/// Defines `$avx512` and `$avx2`: `$inner` compiled for AVX-512F or AVX2 with
+/// FMA, so that its lane loops become vector instructions and `mul_add` one
+/// instruction each. Callers check [`isa`] first; the variants differ in vector
+/// width only, never in the result.
+macro_rules! isa_variants {
+    ($avx512:ident, $avx2:ident => $inner:ident::<$($p:ident),*> [$($generics:tt)*]
+     ($($arg:ident: $ty:ty),* $(,)?) -> $ret:ty) => {
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx512f,fma")]
+        unsafe fn $avx512<$($generics)*>($($arg: $ty),*) -> $ret {
+            $inner::<$($p),*>($($arg),*)
+        }
+
+        #[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn $avx2<$($generics)*>($($arg: $ty),*) -> $ret {
+            $inner::<$($p),*>($($arg),*)
+        }
+    };
+}
+
+mod kernel;
+mod passes;
+mod steppers;
+
+use kernel::run_batch;
+use passes::run_split;
+use steppers::*;
+
+/// Sums and peaks the kernel accumulates per lane; [`Metrics`] is made from them.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sums {
+    accel2: Lanes,
+    tire2: Lanes,
+    angle2: Lanes,
+    travel2: Lanes,
+    wk2: Lanes,
+    max_travel: Lanes,
+    max_roll: Lanes,
+    max_pitch: Lanes,
+}
+
+/// One time step's outputs of lane 0, as the trace records them.
+#[derive(Debug, Clone, Copy)]
+struct StepOut {
+    x: [f64; STATES],
+    accel: f64,
+    travel: [f64; 4],
+}
+
+/// Time histories of one design: what the report's figures 3–5 plot.
+#[derive(Debug, Clone, Default)]
+pub struct Trace {
+    /// Time of each sample in s.
+    pub time: Vec<f64>,
+    /// Road height under each wheel (1 FL, 2 FR, 3 RR, 4 RL) in m.
+    pub road: [Vec<f64>; 4],
+    /// Body heave displacement `x_c` in m.
+    pub heave: Vec<f64>,
+    /// Roll angle `θx` in rad.
+    pub roll: Vec<f64>,
+    /// Pitch angle `θy` in rad.
+    pub pitch: Vec<f64>,
+    /// Body vertical acceleration `ẍ_c` in m/s².
+    pub accel: Vec<f64>,
+    /// Tire deflection `x_wi − x_ri` of each wheel in m.
+    pub tire_deflection: [Vec<f64>; 4],
+    /// Suspension deflection of each wheel (the paper's spring argument) in m.
+    pub suspension_deflection: [Vec<f64>; 4],
+}
+
+/// Lever arms of the four wheels, shared by every lane.
+struct Geometry {
+    arms: [(f64, f64); 4],
+    inv_sprung_mass: f64,
+}
+
+#[inline(always)]
+fn lanes_abs_max(acc: &mut Lanes, v: &Lanes) {
+    for l in 0..LANES {
+        acc[l] = acc[l].max(v[l].abs());
+    }
+}
+
+/// The larger of two values, as `f64::max` gives them for the non-negative
+/// sums of absolute values the peak travel compares.
+#[inline(always)]
+fn peak(a: f64, b: f64) -> f64 {
+    a.max(b)
+}
+
+/// Integrands of one time step, per lane.
+#[derive(Clone, Copy)]
+struct Step {
+    accel: Lanes,
+    accel2: Lanes,
+    tire2: Lanes,
+    angle2: Lanes,
+    travel2: Lanes,
+    travel_abs: Lanes,
+    roll: Lanes,
+    pitch: Lanes,
+}
+
+/// The Wk filter's (shifted, modal) state after one more sample, and the
+/// squared weighted acceleration. The first sample sets the state at rest,
+/// `z_0 = −g1 a_0`; each later one advances the four 2×2 blocks, whose input
+/// term comes first as it does not depend on the state.
+#[inline(always)]
+fn weigh(f: &WkFilter, z: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &Lanes) -> Lanes {
+    if let Some(prev) = prev {
+        let mut next: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
+        for (b, &[p00, p01, p10, p11]) in f.blocks.iter().enumerate() {
+            let (r, s) = (2 * b, 2 * b + 1);
+            for l in 0..LANES {
+                next[r][l] = p01.mul_add(z[s][l], p00.mul_add(z[r][l], f.h[r] * prev[l]));
+                next[s][l] = p11.mul_add(z[s][l], p10.mul_add(z[r][l], f.h[s] * prev[l]));
+            }
+        }
+        *z = next;
+    } else {
+        for i in 0..WK_ORDER {
+            for l in 0..LANES {
+                z[i][l] = -f.g1[i] * accel[l];
+            }
+        }
+    }
+    let mut y = [0.0; LANES];
+    for l in 0..LANES {
+        y[l] = ((z[0][l] + z[2][l]) + (z[4][l] + z[6][l])) + f.e * accel[l];
+        y[l] *= y[l];
+    }
+    y
+}
+
+/// The instruction sets the kernel can run with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX-512F with FMA: eight lanes per instruction.
+    Avx512,
+    /// AVX2 with FMA: four lanes per instruction.
+    Avx2,
+    /// Portable code; `mul_add` may be a library call.
+    Portable,
+}
+
+/// The instruction set the kernel uses: the widest this processor has, unless
+/// `SUSPENSION_LAB_ISA` names a narrower one (`avx2`, `portable`), which tests
+/// and benchmarks use to show every path gives the same bits.
+pub fn isa() -> Isa {
+    static CHOICE: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+    *CHOICE.get_or_init(|| {
+        let wanted = std::env::var("SUSPENSION_LAB_ISA").unwrap_or_default();
+        #[cfg(target_arch = "x86_64")]
+        {
+            let fma = std::is_x86_feature_detected!("fma");
+            let avx512 = fma && std::is_x86_feature_detected!("avx512f");
+            let avx2 = fma && std::is_x86_feature_detected!("avx2");
+            match wanted.as_str() {
+                "portable" => Isa::Portable,
+                "avx2" if avx2 => Isa::Avx2,
+                _ if avx512 && wanted != "avx2" => Isa::Avx512,
+                _ if avx2 => Isa::Avx2,
+                _ => Isa::Portable,
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            let _ = wanted;
+            Isa::Portable
+        }
+    })
+}
+
+/// Simulates designs of one vehicle over one set of precomputed wheel inputs.
+///
+/// Holds everything that does not depend on the design, so that evaluating a
+/// design costs one discretisation and one pass of the time loop.
+#[derive(Debug, Clone)]
+pub struct Simulator<'a> {
+    vehicle: Vehicle,
+    dt: f64,
+    inputs: &'a [[f64; INPUTS]],
+    /// The inputs as the split path reads them, one [`split_input`] row per sample.
+    split: Vec<[f64; INPUTS]>,
+    wk: Option<WkFilter>,
+}
+
+impl<'a> Simulator<'a> {
+    /// A simulator for `vehicle` stepping at `dt` over `inputs` (one row per
+    /// sample, `inputs[k]` at time `k·dt`); `with_wk` also computes the ISO 2631
+    /// weighted acceleration, at some extra cost per step.
+    pub fn new(vehicle: Vehicle, dt: f64, inputs: &'a [[f64; INPUTS]], with_wk: bool) -> Self {
+        assert!(inputs.len() >= 2, "a simulation needs at least two samples");
+        Simulator {
+            vehicle,
+            dt,
+            inputs,
+            split: inputs.iter().map(split_input).collect(),
+            wk: with_wk.then(|| WkFilter::new(dt)),
+        }
+    }
+
+    /// The simulated duration `T` in s.
+    pub fn duration(&self) -> f64 {
+        (self.inputs.len() - 1) as f64 * self.dt
+    }
+
+    fn geometry(&self) -> Geometry {
+        Geometry {
+            arms: std::array::from_fn(|w| self.vehicle.lever_arms(w)),
+            inv_sprung_mass: 1.0 / self.vehicle.sprung_mass,
+        }
+    }
+
+    /// Simulates up to [`LANES`] designs that are all symmetric (`split`) or not.
+    fn run(
+        &self,
+        designs: &[Suspension],
+        split: bool,
+        trace: Option<&mut Vec<StepOut>>,
+    ) -> Vec<Metrics> {
+        let springs = Springs::new(designs);
+        let geo = self.geometry();
+        let wk = self.wk.as_ref();
+        let (sums, last) = if split && trace.is_none() {
+            run_split(
+                &SplitBatch::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                &self.split,
+                wk,
+            )
+        } else if split {
+            run_batch(
+                &*SplitBatch::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                &self.split,
+                wk,
+                trace,
+            )
+        } else {
+            run_batch(
+                &*Dense::new(&self.vehicle, designs, self.dt),
+                &springs,
+                &geo,
+                self.inputs,
+                wk,
+                trace,
+            )
+        };
+        let scale = self.dt / self.duration();
+        (0..designs.len())
+            .map(|l| {
+                let rms = |s: f64| (s * scale).max(0.0).sqrt();
+                let finite = [
+                    sums.accel2[l],
+                    sums.tire2[l],
+                    sums.angle2[l],
+                    sums.travel2[l],
+                    sums.wk2[l],
+                    last.accel2[l],
+                ]
+                .iter()
+                .all(|v| v.is_finite());
+                Metrics {
+                    j1: rms(sums.accel2[l]),
+                    j2: rms(sums.tire2[l]),
+                    j3: rms(sums.angle2[l]),
+                    rms_suspension_travel: rms(sums.travel2[l]),
+                    wk_accel: if self.wk.is_some() {
+                        rms(sums.wk2[l])
+                    } else {
+                        f64::NAN
+                    },
+                    max_suspension_travel: sums.max_travel[l],
+                    max_roll: sums.max_roll[l],
+                    max_pitch: sums.max_pitch[l],
+                    finite,
+                }
+                .or_nan_if_diverged()
+            })
+            .collect()
+    }
+
+    /// Metrics of each design, simulated [`LANES`] at a time on this thread.
+    ///
+    /// Left–right symmetric designs take the split path and the others the dense
+    /// one; which path a design takes depends on the design alone, never on the
+    /// others in its batch, so its result is the same in any batch.
+    pub fn evaluate(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        let mut out: Vec<Option<Metrics>> = vec![None; designs.len()];
+        for split in [true, false] {
+            let idx: Vec<usize> = (0..designs.len())
+                .filter(|&i| is_symmetric(&self.vehicle, &designs[i]) == split)
+                .collect();
+            for chunk in idx.chunks(LANES) {
+                let batch: Vec<Suspension> = chunk.iter().map(|&i| designs[i]).collect();
+                for (&i, m) in chunk.iter().zip(self.run(&batch, split, None)) {
+                    out[i] = Some(m);
+                }
+            }
+        }
+        out.into_iter()
+            .map(|m| m.expect("every design simulated"))
+            .collect()
+    }
+
+    /// Metrics of each design through the dense 14-state path only: the reference
+    /// the split path is tested against.
+    pub fn evaluate_dense(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        designs
+            .chunks(LANES)
+            .flat_map(|c| self.run(c, false, None))
+            .collect()
+    }
+
+    /// Metrics (those [`Simulator::evaluate`] gives) and full time histories of one design.
+    pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
+        let mut steps = Vec::with_capacity(self.inputs.len());
+        let split = is_symmetric(&self.vehicle, design);
+        self.run(std::slice::from_ref(design), split, Some(&mut steps));
+        // The traced loop sums a split design's outputs in another order than
+        // the two passes do; the metrics returned are `evaluate`'s, to the bit.
+        let metrics = self.evaluate(std::slice::from_ref(design)).remove(0);
+        let mut t = Trace::default();
+        for (k, (s, u)) in steps.iter().zip(self.inputs).enumerate() {
+            t.time.push(k as f64 * self.dt);
+            t.heave.push(s.x[0]);
+            t.roll.push(s.x[ROLL]);
+            t.pitch.push(s.x[PITCH]);
+            t.accel.push(s.accel);
+            for w in 0..4 {
+                t.road[w].push(u[w]);
+                t.tire_deflection[w].push(s.x[WHEEL + w] - u[w]);
+                t.suspension_deflection[w].push(s.travel[w]);
+            }
+        }
+        (metrics, t)
+    }
+}
