@@ -63,6 +63,7 @@ fn nsga2_20_generations_population_150(bencher: Bencher) {
         on_generation: &|_| {},
         stop: &stop,
         keep_all: false,
+        keep_fronts: false,
     };
     let params = GaParams::new(150, GENERATIONS);
     bencher.bench(|| nsga2::run(&Cheap, &params, 1, &control).unwrap());
@@ -76,6 +77,7 @@ fn weighted_sum_20_generations_population_150(bencher: Bencher) {
         on_generation: &|_| {},
         stop: &stop,
         keep_all: false,
+        keep_fronts: false,
     };
     let params = WeightedSumParams::new(150, GENERATIONS);
     bencher.bench(|| weighted_sum::run(&Cheap, &params, 1, &control).unwrap());
@@ -89,6 +91,7 @@ fn nsga3_20_generations_population_150(bencher: Bencher) {
         on_generation: &|_| {},
         stop: &stop,
         keep_all: false,
+        keep_fronts: false,
     };
     let params = Nsga3Params::new(150, GENERATIONS);
     bencher.bench(|| nsga3::run(&Cheap, &params, 1, &control).unwrap());

@@ -16,6 +16,7 @@ fn control(stop: &AtomicBool) -> Control<'_> {
         on_generation: &|_| {},
         stop,
         keep_all: false,
+        keep_fronts: false,
     }
 }
 

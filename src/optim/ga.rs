@@ -114,7 +114,13 @@ pub(crate) fn evolve(
     }
     let mut pop = survival.survive(&mut rng, first, p);
     let mut evaluations = p as u64;
-    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
+    let mut history = vec![population_stats(
+        problem,
+        &pop,
+        0,
+        evaluations,
+        control.keep_fronts,
+    )];
     (control.on_generation)(&history[0]);
     for generation in 1..=generations {
         control.stopped()?;
@@ -126,7 +132,7 @@ pub(crate) fn evolve(
         }
         pop.extend(children);
         pop = survival.survive(&mut rng, pop, p);
-        let stats = population_stats(problem, &pop, generation, evaluations);
+        let stats = population_stats(problem, &pop, generation, evaluations, control.keep_fronts);
         (control.on_generation)(&stats);
         history.push(stats);
     }

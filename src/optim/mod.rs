@@ -8,6 +8,7 @@ pub mod nsga3;
 pub mod operators;
 pub mod params;
 pub mod pareto;
+pub mod reference;
 pub mod select;
 pub mod weighted_sum;
 
@@ -86,6 +87,11 @@ pub struct GenerationStats {
     pub best: Vec<f64>,
     /// Fraction of the population that is feasible.
     pub feasible_fraction: f64,
+    /// The population's feasible non-dominated objectives in normalised
+    /// space, when [`Control::keep_fronts`] asks (for distances to a
+    /// reference front); empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub front: Vec<Vec<f64>>,
 }
 
 /// The result of one optimisation run.
@@ -115,6 +121,9 @@ pub struct Control<'a> {
     pub stop: &'a AtomicBool,
     /// Keep every evaluated population in [`RunResult::all`].
     pub keep_all: bool,
+    /// Keep each generation's feasible non-dominated objectives in
+    /// [`GenerationStats::front`].
+    pub keep_fronts: bool,
 }
 
 /// The run was stopped through [`Control::stop`].
@@ -132,12 +141,14 @@ impl Control<'_> {
 }
 
 /// Statistics of a population: hypervolume of its feasible non-dominated set,
-/// best feasible objectives and feasible fraction.
+/// best feasible objectives and feasible fraction, and that set itself when
+/// `keep_front`.
 pub fn population_stats(
     problem: &dyn Problem,
     pop: &[Individual],
     generation: usize,
     evaluations: u64,
+    keep_front: bool,
 ) -> GenerationStats {
     let m = problem.n_obj();
     let feasible: Vec<&Individual> = pop.iter().filter(|i| i.eval.feasible()).collect();
@@ -154,12 +165,21 @@ pub fn population_stats(
         .map(|i| problem.normalise(&i.eval.objectives))
         .collect();
     let hv = hypervolume::hypervolume(&pts, &problem.reference_point());
+    let front = if keep_front {
+        pareto::non_dominated_unique(&pts)
+            .into_iter()
+            .map(|k| pts[k].clone())
+            .collect()
+    } else {
+        Vec::new()
+    };
     GenerationStats {
         generation,
         evaluations,
         hypervolume: hv,
         best,
         feasible_fraction: feasible.len() as f64 / pop.len().max(1) as f64,
+        front,
     }
 }
 

@@ -211,3 +211,203 @@ mod tests {
         assert!(igd(&shifted, &r) > 0.1);
     }
 }
+
+/// IGD+ (Ishibuchi et al. 2015): the mean, over the reference front, of the
+/// distance from each reference point to the nearest point of `front`,
+/// counting only the amounts by which that point is worse (`max(a − z, 0)`),
+/// so that a front which dominates the reference scores 0. Weakly Pareto
+/// compliant, unlike IGD. Infinite for an empty front.
+pub fn igd_plus(front: &[Vec<f64>], reference: &[Vec<f64>]) -> f64 {
+    if front.is_empty() {
+        return f64::INFINITY;
+    }
+    if reference.is_empty() {
+        return f64::NAN;
+    }
+    // The front by objective, contiguous, so that the inner loop over its
+    // points vectorises.
+    let m = reference[0].len();
+    let n = front.len();
+    let mut cols = vec![0.0; m * n];
+    for (i, a) in front.iter().enumerate() {
+        for k in 0..m {
+            cols[k * n + i] = a[k];
+        }
+    }
+    let mut d2 = vec![0.0; n];
+    let total: f64 = reference
+        .iter()
+        .map(|z| {
+            d2.iter_mut().for_each(|d| *d = 0.0);
+            for (k, zk) in z.iter().enumerate() {
+                let col = &cols[k * n..(k + 1) * n];
+                for (d, a) in d2.iter_mut().zip(col) {
+                    let e = (a - zk).max(0.0);
+                    *d += e * e;
+                }
+            }
+            d2.iter().copied().fold(f64::INFINITY, f64::min).sqrt()
+        })
+        .sum();
+    total / reference.len() as f64
+}
+
+/// A key that orders `f64`s as `total_cmp` does.
+fn ordered(v: f64) -> u64 {
+    let b = v.to_bits();
+    if b >> 63 == 1 {
+        !b
+    } else {
+        b | (1 << 63)
+    }
+}
+
+/// Indices of the non-dominated points with duplicates dropped (of equal
+/// points the first kept), in lexicographic order of the points. Points are
+/// visited in that order, where no later point can dominate an earlier one,
+/// and each is kept unless a kept point weakly dominates it; with three
+/// objectives that question is one look-up in the staircase of the kept
+/// points' last two objectives (`O(n log n)`), otherwise a scan of the kept.
+pub fn non_dominated_unique(points: &[Vec<f64>]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        points[a]
+            .iter()
+            .zip(&points[b])
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.cmp(&b))
+    });
+    let mut kept: Vec<usize> = Vec::new();
+    if points.first().is_some_and(|p| p.len() == 3) {
+        // f2 → f3 of the kept points' 2-D non-dominated staircase: f3 falls as f2 grows.
+        let mut stair: std::collections::BTreeMap<u64, f64> = std::collections::BTreeMap::new();
+        for i in order {
+            let (y, z) = (points[i][1], points[i][2]);
+            let below = stair.range(..=ordered(y)).next_back().map(|(_, &f3)| f3);
+            if below.is_some_and(|f3| f3 <= z) {
+                continue;
+            }
+            kept.push(i);
+            // Entries from y on whose f3 is at least z are now covered by (y, z).
+            let covered: Vec<u64> = stair
+                .range(ordered(y)..)
+                .take_while(|(_, &f3)| f3 >= z)
+                .map(|(&k, _)| k)
+                .collect();
+            for k in covered {
+                stair.remove(&k);
+            }
+            stair.insert(ordered(y), z);
+        }
+        return kept;
+    }
+    for i in order {
+        let p = &points[i];
+        if !kept
+            .iter()
+            .any(|&k| points[k] == *p || dominates(&points[k], p))
+        {
+            kept.push(i);
+        }
+    }
+    kept
+}
+
+#[cfg(test)]
+mod indicator_tests {
+    use super::*;
+
+    #[test]
+    fn igd_plus_counts_only_what_is_worse() {
+        // Ishibuchi et al.'s example (their IGD+ of A is 1.48): reference
+        // {(0,10),(1,6),(2,2),(6,1),(10,0)}, A = {(2,4),(3,3),(4,2)}; d+ per
+        // reference point by hand: 2, 1, √2 (to (3,3)), 1, 2.
+        let z = vec![
+            vec![0.0, 10.0],
+            vec![1.0, 6.0],
+            vec![2.0, 2.0],
+            vec![6.0, 1.0],
+            vec![10.0, 0.0],
+        ];
+        let a = vec![vec![2.0, 4.0], vec![3.0, 3.0], vec![4.0, 2.0]];
+        let expected = (2.0 + 1.0 + 2f64.sqrt() + 1.0 + 2.0) / 5.0;
+        assert!((igd_plus(&a, &z) - expected).abs() < 1e-12);
+        // A front that dominates every reference point scores 0, where IGD does not.
+        let better: Vec<Vec<f64>> = z.iter().map(|p| vec![p[0] - 0.5, p[1] - 0.5]).collect();
+        assert_eq!(igd_plus(&better, &z), 0.0);
+        assert!(igd(&better, &z) > 0.5);
+        assert_eq!(igd_plus(&z, &z), 0.0);
+        assert!(igd_plus(&a, &z) <= igd(&a, &z));
+        assert_eq!(igd_plus(&[], &z), f64::INFINITY);
+    }
+
+    #[test]
+    fn igd_plus_is_weakly_pareto_compliant() {
+        // B is A with every point moved worse: IGD+ cannot improve.
+        let z: Vec<Vec<f64>> = (0..=20)
+            .map(|i| {
+                let t = i as f64 / 20.0;
+                vec![t, 1.0 - t.sqrt()]
+            })
+            .collect();
+        let a: Vec<Vec<f64>> = (0..7)
+            .map(|i| {
+                let t = i as f64 / 6.0;
+                vec![t + 0.01, 1.02 - t.sqrt()]
+            })
+            .collect();
+        let b: Vec<Vec<f64>> = a.iter().map(|p| vec![p[0] + 0.03, p[1]]).collect();
+        assert!(igd_plus(&a, &z) < igd_plus(&b, &z));
+    }
+
+    #[test]
+    fn unique_filter_agrees_with_the_quadratic_one() {
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((rng >> 33) % 8) as f64
+        };
+        for m in [2, 3, 4] {
+            let pts: Vec<Vec<f64>> = (0..300).map(|_| (0..m).map(|_| next()).collect()).collect();
+            let mut slow: Vec<Vec<f64>> = non_dominated(&pts)
+                .into_iter()
+                .map(|i| pts[i].clone())
+                .collect();
+            slow.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            slow.dedup();
+            let mut fast: Vec<Vec<f64>> = non_dominated_unique(&pts)
+                .into_iter()
+                .map(|i| pts[i].clone())
+                .collect();
+            fast.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            assert_eq!(fast, slow, "{m} objectives");
+        }
+        let pts: Vec<Vec<f64>> = (0..300).map(|_| vec![next(), next(), next()]).collect();
+        let mut slow: Vec<Vec<f64>> = non_dominated(&pts)
+            .into_iter()
+            .map(|i| pts[i].clone())
+            .collect();
+        slow.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        slow.dedup();
+        let mut fast: Vec<Vec<f64>> = non_dominated_unique(&pts)
+            .into_iter()
+            .map(|i| pts[i].clone())
+            .collect();
+        fast.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(fast, slow);
+        // The first of equal points is the one kept.
+        let dup = vec![vec![1.0, 1.0], vec![0.0, 2.0], vec![1.0, 1.0]];
+        assert_eq!(non_dominated_unique(&dup), vec![1, 0]);
+        let dup3 = vec![
+            vec![1.0, 1.0, 1.0],
+            vec![0.0, 2.0, 2.0],
+            vec![1.0, 1.0, 1.0],
+            vec![-0.5, 3.0, -1.0],
+        ];
+        assert_eq!(non_dominated_unique(&dup3), vec![3, 1, 0]);
+    }
+}

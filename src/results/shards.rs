@@ -105,6 +105,8 @@ struct StoredStats {
     hypervolume: u64,
     best: Vec<u64>,
     feasible_fraction: u64,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    front: Vec<Vec<u64>>,
 }
 
 /// One finished run as its shard file holds it.
@@ -181,6 +183,7 @@ pub fn write(
                 hypervolume: g.hypervolume.to_bits(),
                 best: bits(&g.best),
                 feasible_fraction: g.feasible_fraction.to_bits(),
+                front: g.front.iter().map(|p| bits(p)).collect(),
             })
             .collect(),
         all: result
@@ -270,6 +273,7 @@ pub fn read(dir: &Path, key: &RunKey) -> Result<Option<Finished>> {
                     hypervolume: f64::from_bits(h.hypervolume),
                     best: floats(&h.best),
                     feasible_fraction: f64::from_bits(h.feasible_fraction),
+                    front: h.front.iter().map(|p| floats(p)).collect(),
                 })
                 .collect(),
             all: s.all.iter().map(|(g, i)| (*g, i.individual())).collect(),

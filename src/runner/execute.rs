@@ -17,7 +17,8 @@ use crate::spec::Experiment;
 /// The flag Ctrl-C sets; every run checks it once per generation.
 pub static STOP: AtomicBool = AtomicBool::new(false);
 
-fn hidden(quiet: bool) -> bool {
+/// True when progress bars are not drawn (asked, in CI, or no terminal).
+pub(super) fn hidden(quiet: bool) -> bool {
     use std::io::IsTerminal;
     quiet || std::env::var_os("CI").is_some() || !std::io::stderr().is_terminal()
 }
@@ -90,6 +91,7 @@ pub(super) fn execute(
                 on_generation: &on_generation,
                 stop: &STOP,
                 keep_all: opts.history,
+                keep_fronts: v.spec.reference.is_some(),
             };
             let t = Instant::now();
             let r = alg.run(problem, job.key.seed, &control);

@@ -247,6 +247,7 @@ mod tests {
             on_generation: &|_| {},
             stop: &stop,
             keep_all: false,
+            keep_fronts: false,
         };
         let params = GaParams::new(20, 5);
         let good = nsga2::run(&p, &params, 3, &control).unwrap();

@@ -30,6 +30,8 @@ pub const MAX_EVALUATIONS: f64 = 1e9;
 pub const MAX_REALISATIONS: u64 = 100_000;
 /// Most reference directions or weight vectors an algorithm may ask for.
 pub const MAX_DIRECTIONS: u128 = 1_000_000;
+/// Most grid points a reference front may evaluate per road set.
+pub const MAX_REFERENCE_POINTS: u64 = 10_000_000;
 /// Spatial frequencies a band may span, cycles/m: from this …
 pub const MIN_BAND: f64 = 1e-6;
 /// … to this.
@@ -285,6 +287,33 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
         }
         // One statistics row a generation and run, and with `--history` no more.
         history_bytes += runs * (generations as f64 + 1.0) * 256.0;
+    }
+    if let Some(r) = &spec.reference {
+        let n_var = match spec.benchmark() {
+            Some(b) => b.n_var,
+            None => spec.grouping.variables().len(),
+        };
+        if r.grid < 2 {
+            return Err((
+                "reference.grid".into(),
+                format!(
+                    "expected at least 2 values per variable (the bounds), got {}",
+                    r.grid
+                ),
+            ));
+        }
+        match crate::optim::reference::grid_size(r.grid, n_var) {
+            Some(n) if n <= MAX_REFERENCE_POINTS => {}
+            _ => {
+                return Err((
+                    "reference.grid".into(),
+                    format!(
+                        "{}^{n_var} grid points ({n_var} design variables) is more than {MAX_REFERENCE_POINTS:.0e} a road set",
+                        r.grid
+                    ),
+                ))
+            }
+        }
     }
     let mut validation_bytes = 0.0;
     if let Some(v) = &spec.validation {

@@ -123,6 +123,16 @@ pub struct Validation {
     pub on: Vec<String>,
 }
 
+/// The `reference:` block: the reference front of each of a variant's road
+/// sets, from a grid over the design variables' bounds, refined and joined
+/// with every run's final front.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Grid values per design variable, the bounds included (at least 2).
+    pub grid: usize,
+}
+
 /// The `slurm:` block: `sbatch` settings of the job array (flags of `slurm`
 /// take precedence).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
@@ -245,6 +255,9 @@ pub struct Spec {
     /// named design simulated on fresh realisations of each road set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<Validation>,
+    /// The reference front each road set's runs are measured against.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceSpec>,
     /// How `slurm` writes its job scripts (not part of what results depend on).
     #[serde(default, skip_serializing)]
     pub slurm: Option<SlurmSpec>,
