@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
-use crate::results::comparisons::{ComparisonRow, HYPERVOLUME};
+use crate::results::comparisons::{ComparisonRow, HV_FRACTION, HYPERVOLUME, IGD_PLUS};
 use crate::results::selected::improvement_column;
 use crate::results::{GeneralisationRow, GenerationRow, SelectedRow};
 use crate::stats::{a12, holm, mann_whitney};
@@ -20,7 +20,8 @@ use super::tables::final_generations;
 /// final hypervolume of each run, on each objective's improvement of the
 /// selected designs (`objectives` of each variant by name; seeds without a
 /// feasible design have no value), and, with validation, on each seed's mean
-/// improvement over the fresh realisations (`<metric>_improvement_out_of_sample`).
+/// improvement over the fresh realisations (`<metric>_improvement_out_of_sample`);
+/// with a reference front, on the final `hv_fraction` and `igd_plus`.
 /// Pairs whose seeds differ are left out.
 pub fn compare(
     generations: &[GenerationRow],
@@ -55,6 +56,29 @@ pub fn compare(
                 .map(|(_, f)| f.values().map(|r| r.hypervolume).collect())
                 .collect(),
         )];
+        // Distances to the reference front, where the cell has one.
+        let has_reference = algs
+            .iter()
+            .all(|(_, f)| !f.is_empty() && f.values().all(|r| !r.hv_fraction.is_nan()));
+        if has_reference {
+            metrics.push((
+                HV_FRACTION.to_string(),
+                algs.iter()
+                    .map(|(_, f)| f.values().map(|r| r.hv_fraction).collect())
+                    .collect(),
+            ));
+            metrics.push((
+                IGD_PLUS.to_string(),
+                algs.iter()
+                    .map(|(_, f)| {
+                        f.values()
+                            .map(|r| r.igd_plus)
+                            .filter(|v| v.is_finite())
+                            .collect()
+                    })
+                    .collect(),
+            ));
+        }
         let car = selected
             .iter()
             .any(|s| &s.key.group.variant == variant && s.key.group.is_car());

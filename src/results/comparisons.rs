@@ -13,8 +13,8 @@ use super::Record;
 
 /// Column names of this file.
 pub mod cols {
-    /// What is compared: `hypervolume`, `<metric>_improvement`, or
-    /// `<metric>_improvement_out_of_sample`.
+    /// What is compared: `hypervolume`, `hv_fraction`, `igd_plus`,
+    /// `<metric>_improvement`, or `<metric>_improvement_out_of_sample`.
     pub const METRIC: &str = "metric";
     /// The first algorithm.
     pub const ALGORITHM_A: &str = "algorithm_a";
@@ -42,6 +42,10 @@ pub mod cols {
 
 /// The name of the final-hypervolume metric.
 pub const HYPERVOLUME: &str = "hypervolume";
+/// The final hypervolume over the reference front's.
+pub const HV_FRACTION: &str = "hv_fraction";
+/// The final IGD+ to the reference front.
+pub const IGD_PLUS: &str = "igd_plus";
 
 /// One pair of algorithms compared on one metric of one variant and road set.
 #[derive(Debug, Clone, PartialEq)]

@@ -14,6 +14,11 @@ pub mod cols {
     pub const HYPERVOLUME: &str = "hypervolume";
     /// Fraction of the population that is feasible.
     pub const FEASIBLE_FRACTION: &str = "feasible_fraction";
+    /// The hypervolume over the reference front's (NaN without a reference).
+    pub const HV_FRACTION: &str = "hv_fraction";
+    /// IGD+ to the reference front, normalised space (NaN without a
+    /// reference, infinite where no member is feasible).
+    pub const IGD_PLUS: &str = "igd_plus";
     /// Prefix of the best-value columns (`best_J1`, `best_f1`, …).
     pub const BEST_PREFIX: &str = "best_";
 }
@@ -31,6 +36,12 @@ pub struct GenerationRow {
     pub hypervolume: f64,
     /// Fraction of the population that is feasible.
     pub feasible_fraction: f64,
+    /// `hypervolume` over the reference front's, same reference point (NaN
+    /// where the variant has no reference).
+    pub hv_fraction: f64,
+    /// IGD+ of the feasible non-dominated set to the reference front (NaN
+    /// without a reference; infinite where no member is feasible).
+    pub igd_plus: f64,
     /// Best feasible value of each objective in the population, by objective name
     /// (NaN where none is feasible). Read back, every `best_*` column of the file.
     pub best: Vec<(String, f64)>,
@@ -45,6 +56,8 @@ impl Record for GenerationRow {
         b.i(cols::EVALUATIONS, self.evaluations as i64);
         b.f(cols::HYPERVOLUME, self.hypervolume);
         b.f(cols::FEASIBLE_FRACTION, self.feasible_fraction);
+        b.f(cols::HV_FRACTION, self.hv_fraction);
+        b.f(cols::IGD_PLUS, self.igd_plus);
         for (name, v) in &self.best {
             b.f(&format!("{}{name}", cols::BEST_PREFIX), *v);
         }
@@ -57,6 +70,7 @@ impl Record for GenerationRow {
         let evaluations = c.count(cols::EVALUATIONS)?;
         let hv = c.f64(cols::HYPERVOLUME)?;
         let ff = c.f64(cols::FEASIBLE_FRACTION)?;
+        let (hvf, igd) = (c.f64(cols::HV_FRACTION)?, c.f64(cols::IGD_PLUS)?);
         let best = c.f64_where(|n| n.starts_with(cols::BEST_PREFIX))?;
         (0..c.height())
             .map(|i| {
@@ -66,6 +80,8 @@ impl Record for GenerationRow {
                     evaluations: evaluations[i],
                     hypervolume: hv[i],
                     feasible_fraction: ff[i],
+                    hv_fraction: hvf[i],
+                    igd_plus: igd[i],
                     best: best
                         .iter()
                         .map(|(n, v)| (n[cols::BEST_PREFIX.len()..].to_string(), v[i]))

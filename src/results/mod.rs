@@ -17,6 +17,7 @@ pub mod generations;
 pub mod key;
 pub mod manifest;
 pub mod population;
+pub mod reference;
 pub mod responses;
 pub mod selected;
 pub mod shards;
@@ -36,6 +37,7 @@ pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
 pub use manifest::{Manifest, RunTiming};
 pub use population::PopulationRow;
+pub use reference::ReferenceRow;
 pub use responses::{ResponseRow, SpeedClassRow};
 pub use selected::SelectedRow;
 pub use staging::Staging;
@@ -98,6 +100,8 @@ pub struct Results {
     pub responses: Vec<ResponseRow>,
     /// Expected improvements over speed × ISO class (car problems).
     pub speed_class: Vec<SpeedClassRow>,
+    /// The reference fronts (empty where no variant has `reference:`).
+    pub reference: Vec<ReferenceRow>,
     /// Wall time of each run.
     pub timings: Vec<RunTiming>,
 }
@@ -170,6 +174,11 @@ impl Results {
                 Vec::new()
             },
             comparisons: if listed(ComparisonRow::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            reference: if listed(ReferenceRow::FILE) {
                 read(&dir)?
             } else {
                 Vec::new()

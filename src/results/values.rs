@@ -4,6 +4,7 @@
 
 use crate::error::Result;
 use crate::model::{Metric, Metrics};
+use crate::problems::Grouping;
 
 use super::key::RunGroup;
 use super::table::{Builder, Columns};
@@ -122,7 +123,12 @@ impl<'a> DesignColumns<'a> {
 
     /// The variables of row `i` of a run of `group`.
     pub fn variables(&self, group: &RunGroup, i: usize) -> Result<Vec<f64>> {
-        match group.grouping {
+        self.variables_of(group.grouping, i)
+    }
+
+    /// The variables of row `i` of a design of `grouping` (a benchmark's: `None`).
+    pub fn variables_of(&self, grouping: Option<Grouping>, i: usize) -> Result<Vec<f64>> {
+        match grouping {
             Some(g) => g
                 .variables()
                 .iter()
@@ -134,7 +140,12 @@ impl<'a> DesignColumns<'a> {
 
     /// The scores of row `i` of a run of `group`.
     pub fn scores(&mut self, group: &RunGroup, i: usize) -> Result<Scores> {
-        if group.is_car() {
+        self.scores_of(group.is_car(), i)
+    }
+
+    /// The scores of row `i`: every car metric when `car`, else a benchmark's objectives.
+    pub fn scores_of(&mut self, car: bool, i: usize) -> Result<Scores> {
+        if car {
             if self.metrics.is_none() {
                 self.metrics = Some(MetricColumns::new(self.cols)?);
             }

@@ -8,6 +8,7 @@ pub mod evaluate;
 mod execute;
 mod plan;
 pub mod provenance;
+mod reference;
 mod rows;
 mod sharded;
 pub mod slurm;

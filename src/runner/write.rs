@@ -47,7 +47,14 @@ pub(super) fn write_results(
 ) -> Result<f64> {
     let target = opts.results_root.join(&exp.spec.name);
     let staging = Staging::new(&target)?;
-    let rows = rows::Rows { exp, plan, outputs };
+    let refs = super::reference::references(exp, plan, outputs, super::execute::hidden(opts.quiet));
+    let distances = super::reference::distances(plan, outputs, &refs);
+    let rows = rows::Rows {
+        exp,
+        plan,
+        outputs,
+        distances: &distances,
+    };
     let dir = &staging.dir;
     let generations = rows.generations();
     let selected = rows.selected()?;
@@ -85,6 +92,11 @@ pub(super) fn write_results(
     }
     if !generalisation.is_empty() {
         files.push(results::write(dir, &generalisation)?);
+    }
+    // No row where no grid point nor run was feasible: the file is left out.
+    let reference = rows.reference(&refs);
+    if !reference.is_empty() {
+        files.push(results::write(dir, &reference)?);
     }
     if opts.history {
         files.push(results::write(dir, &rows.population())?);

@@ -13,7 +13,7 @@ use crate::error::Result;
 use crate::model::{Metric, Metrics};
 use crate::optim::select::{improvement, select};
 use crate::optim::RunResult;
-use crate::results::{FrontRow, GenerationRow, PopulationRow, Scores, SelectedRow};
+use crate::results::{FrontRow, GenerationRow, PopulationRow, ReferenceRow, Scores, SelectedRow};
 use crate::spec::Experiment;
 
 /// The finished runs of an experiment, in plan order, with what they ran on.
@@ -21,6 +21,8 @@ pub(in crate::runner) struct Rows<'a> {
     pub exp: &'a Experiment,
     pub plan: &'a Plan,
     pub outputs: &'a [(RunResult, f64)],
+    /// Each run's `(hv_fraction, igd_plus)` per generation, in plan order.
+    pub distances: &'a [Vec<(f64, f64)>],
 }
 
 impl Rows<'_> {
@@ -86,15 +88,17 @@ impl Rows<'_> {
     /// `generations.parquet`.
     pub fn generations(&self) -> Vec<GenerationRow> {
         let mut rows = Vec::new();
-        for (j, r) in self.runs() {
+        for ((j, r), d) in self.runs().zip(self.distances) {
             let names = self.objective_names(j);
-            for g in &r.history {
+            for (g, &(hv_fraction, igd_plus)) in r.history.iter().zip(d) {
                 rows.push(GenerationRow {
                     key: j.key.clone(),
                     generation: g.generation,
                     evaluations: g.evaluations,
                     hypervolume: g.hypervolume,
                     feasible_fraction: g.feasible_fraction,
+                    hv_fraction,
+                    igd_plus,
                     best: names.iter().cloned().zip(g.best.iter().copied()).collect(),
                 });
             }
@@ -178,6 +182,44 @@ impl Rows<'_> {
             });
         }
         Ok(rows)
+    }
+
+    /// `reference.parquet`: every point of every reference front, with every
+    /// car metric simulated again (the search kept only the objectives).
+    pub fn reference(&self, refs: &[super::reference::Reference]) -> Vec<ReferenceRow> {
+        let mut rows = Vec::new();
+        for x in refs {
+            let v = &self.exp.variants[x.variant];
+            let (grouping, road) = match &self.plan.problems[x.variant] {
+                Problems::Car(p) => (Some(v.spec.grouping), p[x.road].road.name().to_string()),
+                Problems::Bench(_) => (None, crate::results::key::NONE.to_string()),
+            };
+            let metrics = match &self.plan.problems[x.variant] {
+                Problems::Car(p) => {
+                    let p = &p[x.road];
+                    let designs: Vec<crate::model::Suspension> = x
+                        .points
+                        .iter()
+                        .map(|(_, i)| p.grouping.suspension(&i.x))
+                        .collect();
+                    Some(p.all_metrics(&designs))
+                }
+                Problems::Bench(_) => None,
+            };
+            for (k, (source, ind)) in x.points.iter().enumerate() {
+                rows.push(ReferenceRow {
+                    variant: v.name.clone(),
+                    grouping,
+                    road: road.clone(),
+                    source: *source,
+                    variables: ind.x.clone(),
+                    scores: Self::scores(metrics.as_ref().map(|m| &m[k]), &ind.eval.objectives),
+                    feasible: ind.eval.feasible(),
+                    search: x.search,
+                });
+            }
+        }
+        rows
     }
 
     /// `population.parquet`: every evaluated design.

@@ -1,0 +1,200 @@
+//! `reference.parquet`: the reference front of each road set of a variant with
+//! `reference:`, one row per point, with where the point came from and what
+//! the search that made the front cost.
+
+use crate::algorithms::AlgorithmKind;
+use crate::error::Result;
+use crate::optim::reference::Stop;
+use crate::problems::Grouping;
+
+use super::key::{col, parse_algorithm, parse_grouping, NONE};
+use super::table::{Builder, Columns};
+use super::values::{DesignColumns, Scores};
+use super::Record;
+
+/// Column names of this file besides the variables and scores.
+pub mod cols {
+    /// `grid` (the grid and its refinement) or the algorithm whose run found the point.
+    pub const SOURCE: &str = "source";
+    /// Grid values per design variable.
+    pub const GRID: &str = "grid";
+    /// Designs the grid and its refinement evaluated for this front.
+    pub const EVALUATIONS: &str = "evaluations";
+    /// Of them, on the grid.
+    pub const GRID_EVALUATIONS: &str = "grid_evaluations";
+    /// Refinement rounds.
+    pub const ROUNDS: &str = "rounds";
+    /// Hypervolume of the grid's front before refinement, normalised space.
+    pub const GRID_HYPERVOLUME: &str = "grid_hypervolume";
+    /// Hypervolume of the refined grid front, before the runs' fronts are joined.
+    pub const REFINED_HYPERVOLUME: &str = "refined_hypervolume";
+    /// Hypervolume of the whole reference front, normalised space (the
+    /// denominator of `hv_fraction`).
+    pub const HYPERVOLUME: &str = "hypervolume";
+    /// The relative hypervolume growth of the refinement's last round.
+    pub const LAST_GROWTH: &str = "last_growth";
+    /// Why the refinement stopped: `converged`, `front_cap`, `evaluation_cap` or `round_cap`.
+    pub const STOPPED: &str = "stopped";
+    /// The `source` of a grid point.
+    pub const GRID_SOURCE: &str = "grid";
+}
+
+/// Where a reference point came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ReferenceSource {
+    /// The grid over the bounds and its refinement.
+    Grid,
+    /// A run's final front.
+    Algorithm(AlgorithmKind),
+}
+
+impl ReferenceSource {
+    /// Its `source` cell.
+    pub fn name(self) -> &'static str {
+        match self {
+            ReferenceSource::Grid => cols::GRID_SOURCE,
+            ReferenceSource::Algorithm(a) => a.name(),
+        }
+    }
+}
+
+/// What the search for one reference front cost and found (the same on
+/// every row of that front).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSearch {
+    /// Grid values per design variable.
+    pub grid: usize,
+    /// Designs evaluated, grid and refinement.
+    pub evaluations: u64,
+    /// Of them, on the grid.
+    pub grid_evaluations: u64,
+    /// Refinement rounds.
+    pub rounds: usize,
+    /// Hypervolume of the grid's front, normalised space.
+    pub grid_hypervolume: f64,
+    /// Hypervolume of the refined grid front.
+    pub refined_hypervolume: f64,
+    /// Hypervolume of the joined reference front.
+    pub hypervolume: f64,
+    /// The relative hypervolume growth of the refinement's last round.
+    pub last_growth: f64,
+    /// Why the refinement stopped.
+    pub stopped: Stop,
+}
+
+/// One point of a reference front.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceRow {
+    /// The variant.
+    pub variant: String,
+    /// Its grouping (`None` for a benchmark).
+    pub grouping: Option<Grouping>,
+    /// The road set (`none` for a benchmark).
+    pub road: String,
+    /// Where the point came from.
+    pub source: ReferenceSource,
+    /// The design variables, named by the grouping.
+    pub variables: Vec<f64>,
+    /// Every car metric, or the benchmark's objectives.
+    pub scores: Scores,
+    /// Within every limit (true for every point: the front is of feasible designs).
+    pub feasible: bool,
+    /// What the search cost.
+    pub search: ReferenceSearch,
+}
+
+impl Record for ReferenceRow {
+    const FILE: &'static str = "reference.parquet";
+
+    fn write(&self, b: &mut Builder) {
+        b.s(col::VARIANT, &self.variant);
+        b.s(
+            col::GROUPING,
+            self.grouping.map(|g| g.name()).unwrap_or(NONE),
+        );
+        b.s(col::ROAD, &self.road);
+        b.s(cols::SOURCE, self.source.name());
+        let names = match self.grouping {
+            Some(g) => g.variables(),
+            None => (1..=self.variables.len())
+                .map(|i| format!("x{i}"))
+                .collect(),
+        };
+        for (n, v) in names.iter().zip(&self.variables) {
+            b.f(n, *v);
+        }
+        self.scores.write(b);
+        b.b(col::FEASIBLE, self.feasible);
+        let s = &self.search;
+        b.i(cols::GRID, s.grid as i64);
+        b.i(cols::EVALUATIONS, s.evaluations as i64);
+        b.i(cols::GRID_EVALUATIONS, s.grid_evaluations as i64);
+        b.i(cols::ROUNDS, s.rounds as i64);
+        b.f(cols::GRID_HYPERVOLUME, s.grid_hypervolume);
+        b.f(cols::REFINED_HYPERVOLUME, s.refined_hypervolume);
+        b.f(cols::HYPERVOLUME, s.hypervolume);
+        b.f(cols::LAST_GROWTH, s.last_growth);
+        b.s(cols::STOPPED, s.stopped.name());
+        b.end();
+    }
+
+    fn read(c: &Columns) -> Result<Vec<Self>> {
+        let (variant, grouping, road, source) = (
+            c.str(col::VARIANT)?,
+            c.str(col::GROUPING)?,
+            c.str(col::ROAD)?,
+            c.str(cols::SOURCE)?,
+        );
+        let mut designs = DesignColumns::new(c)?;
+        let feasible = c.bool(col::FEASIBLE)?;
+        let (grid, evaluations, grid_evaluations, rounds) = (
+            c.count(cols::GRID)?,
+            c.count(cols::EVALUATIONS)?,
+            c.count(cols::GRID_EVALUATIONS)?,
+            c.count(cols::ROUNDS)?,
+        );
+        let (ghv, rhv, hv) = (
+            c.f64(cols::GRID_HYPERVOLUME)?,
+            c.f64(cols::REFINED_HYPERVOLUME)?,
+            c.f64(cols::HYPERVOLUME)?,
+        );
+        let (growth, stopped) = (c.f64(cols::LAST_GROWTH)?, c.str(cols::STOPPED)?);
+        (0..c.height())
+            .map(|i| {
+                let g = parse_grouping(c, &grouping[i])?;
+                let stop = Stop::from_name(&stopped[i]).ok_or_else(|| {
+                    c.error(format!(
+                        "column `{}`: unknown value `{}`; expected converged, front_cap, evaluation_cap or round_cap",
+                        cols::STOPPED,
+                        stopped[i]
+                    ))
+                })?;
+                let source = if source[i] == cols::GRID_SOURCE {
+                    ReferenceSource::Grid
+                } else {
+                    ReferenceSource::Algorithm(parse_algorithm(c, &source[i])?)
+                };
+                Ok(ReferenceRow {
+                    variant: variant[i].clone(),
+                    grouping: g,
+                    road: road[i].clone(),
+                    source,
+                    variables: designs.variables_of(g, i)?,
+                    scores: designs.scores_of(g.is_some(), i)?,
+                    feasible: feasible[i],
+                    search: ReferenceSearch {
+                        grid: grid[i] as usize,
+                        evaluations: evaluations[i],
+                        grid_evaluations: grid_evaluations[i],
+                        rounds: rounds[i] as usize,
+                        grid_hypervolume: ghv[i],
+                        refined_hypervolume: rhv[i],
+                        hypervolume: hv[i],
+                        last_growth: growth[i],
+                        stopped: stop,
+                    },
+                })
+            })
+            .collect()
+    }
+}
