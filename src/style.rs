@@ -46,6 +46,8 @@ pub mod palette {
     pub const PURPLE: Rgb = Rgb(204, 121, 167);
     /// Bluish green (selected designs).
     pub const GREEN: Rgb = Rgb(0, 158, 115);
+    /// A reference front, drawn under everything else.
+    pub const REFERENCE: Rgb = Rgb(200, 200, 200);
     /// Road profiles.
     pub const ROAD: Rgb = Rgb(120, 85, 60);
     /// Further series, in order: sky blue, black, yellow.

@@ -77,6 +77,8 @@ impl Convergence {
 /// A set of points of a Pareto projection: whose, and their objective values.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Who {
+    /// The road set's reference front (grid, refinement and every run joined).
+    Reference,
     /// An algorithm's feasible front points, every seed.
     Front(AlgorithmKind),
     /// A named design or the baseline.
@@ -119,6 +121,15 @@ impl Pareto {
             .map(|s| &s.group)
             .collect();
         let mut sets = Vec::new();
+        let reference: Vec<Vec<f64>> = res
+            .reference
+            .iter()
+            .filter(|r| r.variant == variant && r.road == road)
+            .map(|r| r.scores.objectives(objectives))
+            .collect();
+        if !reference.is_empty() {
+            sets.push((Who::Reference, reference));
+        }
         for g in &groups {
             sets.push((
                 Who::Front(g.algorithm),

@@ -10,6 +10,7 @@ pub mod comparisons;
 pub mod figures;
 pub mod model;
 pub mod out_of_sample;
+pub mod reference;
 pub mod stats;
 pub mod tables;
 pub mod tuned;
@@ -91,6 +92,8 @@ pub struct Study {
     pub convergence: Vec<figures::Convergence>,
     /// Every benchmark variant against its true front.
     pub benchmarks: Vec<figures::BenchmarkStudy>,
+    /// Every reference front and each algorithm's distance to it.
+    pub references: Vec<reference::ReferenceStudy>,
 }
 
 impl Study {
@@ -156,6 +159,7 @@ impl Study {
                 .collect()
         };
         Study {
+            references: reference::ReferenceStudy::all(res),
             pareto,
             convergence,
             benchmarks,

@@ -95,6 +95,7 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         figs.model.push(f);
     }
     figs.ablation = Some(figures::ablation(study, dir)?);
+    figs.reference = reference_figures(study, dir)?;
     Ok(markdown::car(exp, res, study, &figs))
 }
 
@@ -109,5 +110,15 @@ fn benchmark_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) 
         )?);
     }
     figs.ablation = Some(figures::ablation(study, dir)?);
+    figs.reference = reference_figures(study, dir)?;
     Ok(markdown::benchmark(exp, res, study, &figs))
+}
+
+/// Draws the distance figure of every reference front.
+fn reference_figures(study: &Study, dir: &Path) -> Result<Vec<Figure>> {
+    study
+        .references
+        .iter()
+        .map(|r| figures::distance(r, dir))
+        .collect()
 }

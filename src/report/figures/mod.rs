@@ -15,6 +15,7 @@ use crate::style::{palette, Marker, Rgb};
 
 use super::plot::{self, Category, Line, Panel, Points};
 use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, Who as ParetoSet};
+use crate::analysis::reference::ReferenceStudy;
 use crate::analysis::{Study, Who};
 
 pub use model::{frequency_response, output_psds, speed_class};
@@ -37,6 +38,9 @@ pub enum Figure {
     Convergence(String),
     /// Final fronts of a benchmark variant against its true front.
     Front(String),
+    /// Hypervolume fraction of the reference front against evaluations, of a
+    /// variant on a road set (`none` for a benchmark).
+    Distance(String, String),
     /// Final hypervolumes of every run group, a panel per road set.
     Ablation,
     /// Out-of-sample improvements on a road set, a panel per objective.
@@ -60,6 +64,10 @@ impl Figure {
             Figure::Pareto(road) => format!("pareto_{road}.png"),
             Figure::Convergence(of) => format!("convergence_{of}.png"),
             Figure::Front(variant) => format!("front_{variant}.png"),
+            Figure::Distance(variant, road) if road == crate::results::key::NONE => {
+                format!("distance_{variant}.png")
+            }
+            Figure::Distance(variant, road) => format!("distance_{variant}_{road}.png"),
             Figure::Ablation => "ablation.png".into(),
             Figure::OutOfSample(road) => format!("out_of_sample_{road}.png"),
             Figure::FrequencyResponse => "frequency_response.png".into(),
@@ -78,6 +86,12 @@ impl Figure {
             Figure::Pareto(road) => format!("Pareto fronts on {road}"),
             Figure::Convergence(of) => format!("Convergence on {of}"),
             Figure::Front(v) => format!("Final fronts of {v} against the true front"),
+            Figure::Distance(v, road) if road == crate::results::key::NONE => {
+                format!("Hypervolume fraction of the reference front, variant {v}")
+            }
+            Figure::Distance(v, road) => {
+                format!("Hypervolume fraction of the reference front on {road}, variant {v}")
+            }
             Figure::Ablation => {
                 "Ablation: final hypervolume per variant and algorithm, one panel per road set"
                     .into()
@@ -125,6 +139,11 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
         .iter()
         .map(|(who, points)| {
             let (label, color, marker) = match who {
+                ParetoSet::Reference => (
+                    "reference front (grid, refined, and every run)".to_string(),
+                    palette::REFERENCE,
+                    Marker::Dot,
+                ),
                 ParetoSet::Front(a) => {
                     let id = a.identity();
                     (
@@ -203,6 +222,87 @@ pub fn convergence(c: &Convergence, fig: Figure, dir: &Path) -> Result<Figure> {
                 .curves
                 .iter()
                 .map(|k| (k.algorithm.identity().color, k.band.clone()))
+                .collect(),
+        }],
+    )?;
+    Ok(fig)
+}
+
+/// Every algorithm's hypervolume as a fraction of the reference front's
+/// against evaluations (log axis): the median over seeds, shaded between the
+/// lowest and the highest, with the 99 % and 99.9 % lines of the budget table.
+pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
+    let fig = Figure::Distance(r.variant.clone(), r.road.clone());
+    let xs = r.curves.iter().flat_map(|c| c.median.iter().map(|p| p.0));
+    let x0 = xs.clone().fold(f64::INFINITY, f64::min).max(1.0);
+    let x1 = xs.fold(0.0, f64::max).max(x0 * 10.0);
+    // The y range starts where the slowest median passes a tenth of the way
+    // up, so that the approach to 1 is visible rather than the first generations.
+    let lows: Vec<f64> = r
+        .curves
+        .iter()
+        .filter_map(|c| c.median.iter().map(|p| p.1).find(|v| v.is_finite()))
+        .collect();
+    let lo = lows.iter().copied().fold(1.0, f64::min);
+    let y0 = (lo.max(0.0) * 0.98).min(0.95);
+    let clip = |v: f64| v.max(y0);
+    let targets: Vec<Vec<(f64, f64)>> = crate::analysis::reference::TARGETS
+        .iter()
+        .map(|t| vec![(x0, *t), (x1, *t)])
+        .collect();
+    type Clipped = (Vec<(f64, f64)>, Vec<(f64, f64, f64)>);
+    let curves: Vec<Clipped> = r
+        .curves
+        .iter()
+        .map(|c| {
+            (
+                c.median.iter().map(|p| (p.0, clip(p.1))).collect(),
+                c.band.iter().map(|p| (p.0, clip(p.1), clip(p.2))).collect(),
+            )
+        })
+        .collect();
+    let mut lines: Vec<Line> = r
+        .curves
+        .iter()
+        .zip(&curves)
+        .map(|(c, (m, _))| Line {
+            label: c.algorithm.label().into(),
+            color: c.algorithm.identity().color,
+            points: m,
+            faint: false,
+        })
+        .collect();
+    for (t, pts) in crate::analysis::reference::TARGETS.iter().zip(&targets) {
+        lines.push(Line {
+            label: format!("{:.1} %", t * 100.0).replace(".0 %", " %"),
+            color: palette::BASELINE,
+            points: pts,
+            faint: true,
+        });
+    }
+    let title = if r.road == crate::results::key::NONE {
+        format!("Distance to the reference front (variant {})", r.variant)
+    } else {
+        format!(
+            "Distance to the reference front (road {}, variant {})",
+            r.road, r.variant
+        )
+    };
+    plot::stacked(
+        &dir.join(fig.file()),
+        &title,
+        &[Panel {
+            title: "median over seeds, shaded: range; values below the axis drawn at its foot"
+                .into(),
+            x_label: "evaluations".into(),
+            y_label: "hypervolume / reference front's".into(),
+            lines,
+            axes: plot::Axes::LogX((x0, x1)),
+            bands: r
+                .curves
+                .iter()
+                .zip(&curves)
+                .map(|(c, (_, b))| (c.algorithm.identity().color, b.clone()))
                 .collect(),
         }],
     )?;

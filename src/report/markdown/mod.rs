@@ -9,6 +9,7 @@
 
 mod model;
 mod reading;
+mod reference;
 mod tables;
 mod words;
 
@@ -39,6 +40,8 @@ pub struct Figures {
     pub ablation: Option<Figure>,
     /// The model-only figures: frequency responses, output PSDs, speed × class.
     pub model: Vec<Figure>,
+    /// The distance to each reference front, in the study's order.
+    pub reference: Vec<Figure>,
 }
 
 /// The header: name, description, where the numbers come from and provenance.
@@ -178,6 +181,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     out_of_sample_table(study, &mut out);
     frequency_section(exp, study, figures, &mut out);
     ablation_table(exp, study, &mut out);
+    reference::reference_section(study, &figures.reference, &mut out);
     comparison_table(res, &mut out);
 
     let _ = writeln!(out, "## Figures\n");
@@ -222,6 +226,7 @@ pub fn benchmark(exp: &Experiment, res: &Results, study: &Study, figures: &Figur
     }
     let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT.\n");
     ablation_table(exp, study, &mut out);
+    reference::reference_section(study, &figures.reference, &mut out);
     comparison_table(res, &mut out);
     let _ = writeln!(out, "## Figures\n");
     for f in figures.others.iter().chain(&figures.ablation) {

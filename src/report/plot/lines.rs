@@ -18,6 +18,9 @@ pub enum Axes {
     /// Logarithmic x and y over this x range; points with a non-positive y
     /// are left out.
     LogLog((f64, f64)),
+    /// Logarithmic x over this range (positive), linear y over the data's range
+    /// (bands included).
+    LogX((f64, f64)),
 }
 
 /// One panel of lines.
@@ -95,13 +98,13 @@ pub fn stacked(path: &Path, title: &str, panels: &[Panel]) -> Result<(), crate::
 fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
     let look = match p.axes {
         Axes::Linear(_) => &LINEAR,
-        Axes::LogLog(_) => &LOG,
+        Axes::LogLog(_) | Axes::LogX(_) => &LOG,
     };
     let (x0, x1) = match p.axes {
         Axes::Linear(r) => {
             r.unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))))
         }
-        Axes::LogLog(r) => r,
+        Axes::LogLog(r) | Axes::LogX(r) => r,
     };
     let log = matches!(p.axes, Axes::LogLog(_));
     let shown = |q: &(f64, f64)| q.0 >= x0 && q.0 <= x1 && (!log || q.1 > 0.0);
@@ -161,6 +164,40 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
                         .flat_map(|b| b.1.iter().flat_map(|q| [q.1, q.2])),
                 ),
         );
+        if matches!(p.axes, Axes::LogX(_)) {
+            let mut chart = builder()
+                .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
+                .map_err(err(path))?;
+            house_mesh(
+                &mut chart.configure_mesh(),
+                look.text,
+                RGBColor(225, 225, 225),
+            )
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .light_line_style(WHITE.mix(0.0))
+            .x_label_formatter(&|v| {
+                if *v >= 1e4 {
+                    format!("{:.0}k", v / 1e3)
+                } else {
+                    format!("{v:.0}")
+                }
+            })
+            .y_label_formatter(&ticks(y0, y1))
+            .draw()
+            .map_err(err(path))?;
+            for (c, band) in &p.bands {
+                let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
+                poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
+                chart
+                    .draw_series(std::iter::once(Polygon::new(
+                        poly,
+                        color(*c).mix(0.18).filled(),
+                    )))
+                    .map_err(err(path))?;
+            }
+            return draw_lines(&mut chart, p, look, &shown, path);
+        }
         let mut chart = builder()
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(err(path))?;

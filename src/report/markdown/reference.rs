@@ -1,0 +1,164 @@
+//! The section on the reference fronts: how each was found, which source
+//! contributes its points, and each algorithm's distance to it with the
+//! evaluations it needed against the budget it was given.
+
+use std::fmt::Write as _;
+
+use super::super::figures::Figure;
+use super::super::format::{grouped, sig};
+use crate::analysis::reference::Reach;
+use crate::analysis::Study;
+use crate::optim::reference::{Stop, GROWTH, MAX_FRONT, MIN_REFINE_BUDGET};
+
+/// Evaluations as the table shows them.
+fn evals(v: u64) -> String {
+    grouped(v as f64)
+}
+
+/// One reach cell: median (range over the seeds that reached it), and how many did.
+fn reach_cell(r: &Reach, seeds: usize) -> String {
+    match (r.median, r.range) {
+        (Some(m), Some((lo, hi))) if r.reached == seeds => {
+            format!("{} ({}–{})", evals(m), evals(lo), evals(hi))
+        }
+        (Some(m), Some((lo, hi))) => format!(
+            "{} ({}–{}; {} of {} seeds)",
+            evals(m),
+            evals(lo),
+            evals(hi),
+            r.reached,
+            seeds
+        ),
+        (None, Some((lo, _))) => format!(
+            "not reached by most ({} of {} seeds, from {})",
+            r.reached,
+            seeds,
+            evals(lo)
+        ),
+        _ => format!("not reached (0 of {seeds})"),
+    }
+}
+
+/// An exponent in superscript digits.
+fn superscript(n: usize) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string()
+        .chars()
+        .map(|c| DIGITS[c.to_digit(10).expect("a digit") as usize])
+        .collect()
+}
+
+/// Why the refinement stopped, with the last round's growth.
+fn stop_words(s: Stop, growth: f64) -> String {
+    let g = format!("{growth:.1e}");
+    match s {
+        Stop::Converged => format!("the refinement converged (the first round at a halved step grew the hypervolume by {g})"),
+        Stop::FrontCap => format!("the refinement stopped at its cap of {} front points, its last round still growing the hypervolume by {g}: the reference's hypervolume is a lower bound on the true front's, short of it by about that much or more", grouped(MAX_FRONT as f64)),
+        Stop::EvaluationCap => format!("the refinement stopped at its budget (as many designs as the grid, at least {}), its last round still growing the hypervolume by {g}: a lower bound on the true front's", grouped(MIN_REFINE_BUDGET as f64)),
+        Stop::RoundCap => format!("the refinement stopped at its cap of rounds, its last round growing the hypervolume by {g}"),
+    }
+}
+
+fn percent_share(v: f64) -> String {
+    if (1.0 - v).abs() < 5e-5 {
+        format!("{:.3} %", v * 100.0)
+    } else {
+        format!("{:.2} %", v * 100.0)
+    }
+}
+
+/// `## Distance to the reference front`, one part per reference front, its
+/// figure embedded; nothing where the study has none.
+pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
+    if study.references.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Distance to the reference front\n");
+    let _ = writeln!(out, "Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {GROWTH:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.\n");
+    for (r, fig) in study.references.iter().zip(figures) {
+        let s = &r.search;
+        let heading = if r.road == crate::results::key::NONE {
+            format!("variant {}", r.variant)
+        } else {
+            format!("{} (variant {})", r.road, r.variant)
+        };
+        let _ = writeln!(out, "### {heading}\n");
+        let sources: Vec<String> = r
+            .by_source
+            .iter()
+            .map(|(src, n)| {
+                format!(
+                    "{n} from {}",
+                    match src {
+                        crate::results::reference::ReferenceSource::Grid =>
+                            "the grid search".to_string(),
+                        crate::results::reference::ReferenceSource::Algorithm(a) =>
+                            format!("{}'s runs", a.label()),
+                    }
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "A grid of {} values per variable ({}{} = {} designs) and {} refinement rounds ({} designs): {} evaluations in all; {}. The front has {} points: {}. Its hypervolume is {} (the grid alone {}, refined {}).\n",
+            s.grid,
+            s.grid,
+            superscript(r.n_var),
+            evals(s.grid_evaluations),
+            s.rounds,
+            evals(s.evaluations - s.grid_evaluations),
+            evals(s.evaluations),
+            stop_words(s.stopped, s.last_growth),
+            evals(r.points as u64),
+            sources.join(", "),
+            sig(s.hypervolume),
+            sig(s.grid_hypervolume),
+            sig(s.refined_hypervolume),
+        );
+        let _ = writeln!(out, "| algorithm | seeds | budget (evaluations) | evaluations to 99 % of the reference hypervolume: median (range) | to 99.9 % | final hypervolume fraction: median (range) | final IGD+: median (range) |");
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+        for b in &r.budgets {
+            let (f, flo, fhi) = b.final_fraction;
+            let (d, dlo, dhi) = b.final_igd_plus;
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} ({}–{}) | {} ({}–{}) |",
+                b.algorithm.label(),
+                b.seeds,
+                evals(b.budget),
+                reach_cell(&b.reach[0], b.seeds),
+                reach_cell(&b.reach[1], b.seeds),
+                percent_share(f),
+                percent_share(flo),
+                percent_share(fhi),
+                sig(d),
+                sig(dlo),
+                sig(dhi),
+            );
+        }
+        let _ = writeln!(out);
+        for b in &r.budgets {
+            let (f, _, _) = b.final_fraction;
+            let first = &b.reach[0];
+            let bought = match first.median {
+                Some(m) => format!(
+                    "reached 99 % of the reference hypervolume after {} evaluations (median over seeds, {:.0} % of its budget of {})",
+                    evals(m),
+                    m as f64 / b.budget.max(1) as f64 * 100.0,
+                    evals(b.budget)
+                ),
+                None => format!(
+                    "did not reach 99 % of the reference hypervolume in most runs within its budget of {}",
+                    evals(b.budget)
+                ),
+            };
+            let _ = writeln!(
+                out,
+                "- {} {bought}; its final fronts hold {} of it (median).",
+                b.algorithm.label(),
+                percent_share(f)
+            );
+        }
+        let _ = writeln!(out, "\n{}\n", fig.embed());
+    }
+}
