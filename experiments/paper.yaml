@@ -76,6 +76,7 @@ variants:
   front_rear:                           # the paper's study, its designs validated
     roads: [paper_road]                 # on its own road and on d_random
     validation: {on: [paper_road, d_random]}
+    reference: {grid: 20}               # the front to measure the runs against: 20⁴ designs, refined
   other_roads:                          # the same on other road sets
     roads: [iso_c, long_wave]
     algorithms: [nsga2]
@@ -90,3 +91,4 @@ variants:
   expectation:                          # tuned to class D's expected values, then
     roads: [d_expected]                 # validated on the same fresh realisations
     validation: {on: [paper_road, d_random]}  # as front_rear's designs
+    reference: {grid: 20}

@@ -13,3 +13,26 @@ algorithms:
   - nsga3: {population: 24, generations: 10}
 seeds: [1, 2]
 validation: {realisations: 3}
+# paper.yaml's variants, with the reference fronts on a coarse grid (6⁴
+# designs, refined) so that CI runs the path in seconds. A spec that lists
+# variants runs those, not its base's, so the list is repeated here whole.
+variants:
+  front_rear:
+    roads: [paper_road]
+    validation: {on: [paper_road, d_random]}
+    reference: {grid: 6}
+  other_roads:
+    roads: [iso_c, long_wave]
+    algorithms: [nsga2]
+  uniform:
+    grouping: uniform
+    roads: [paper_road]
+    algorithms: [nsga2]
+  per_wheel:
+    grouping: per_wheel
+    roads: [paper_road]
+    algorithms: [nsga2]
+  expectation:
+    roads: [d_expected]
+    validation: {on: [paper_road, d_random]}
+    reference: {grid: 6}
