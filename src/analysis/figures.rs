@@ -26,6 +26,25 @@ pub struct Curve {
     pub band: Vec<(f64, f64, f64)>,
 }
 
+impl Curve {
+    /// The curve of values recorded at each evaluation count, one per seed:
+    /// the median (the upper of two middle values) and the range.
+    pub fn over_seeds(algorithm: AlgorithmKind, by_eval: BTreeMap<u64, Vec<f64>>) -> Curve {
+        let mut median = Vec::new();
+        let mut band = Vec::new();
+        for (e, mut v) in by_eval {
+            v.sort_by(f64::total_cmp);
+            median.push((e as f64, v[v.len() / 2]));
+            band.push((e as f64, v[0], v[v.len() - 1]));
+        }
+        Curve {
+            algorithm,
+            median,
+            band,
+        }
+    }
+}
+
 /// The convergence figure of one variant on one road set (`none` for a benchmark).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Convergence {
@@ -52,18 +71,7 @@ impl Convergence {
                         .or_default()
                         .push(r.hypervolume);
                 }
-                let mut median = Vec::new();
-                let mut band = Vec::new();
-                for (e, mut v) in by_eval {
-                    v.sort_by(f64::total_cmp);
-                    median.push((e as f64, v[v.len() / 2]));
-                    band.push((e as f64, v[0], v[v.len() - 1]));
-                }
-                Curve {
-                    algorithm: g.algorithm,
-                    median,
-                    band,
-                }
+                Curve::over_seeds(g.algorithm, by_eval)
             })
             .collect();
         Convergence {

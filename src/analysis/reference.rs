@@ -125,18 +125,7 @@ impl ReferenceStudy {
                     r.igd_plus,
                 ));
             }
-            let mut median = Vec::new();
-            let mut band = Vec::new();
-            for (e, mut v) in by_eval {
-                v.sort_by(f64::total_cmp);
-                median.push((e as f64, v[v.len() / 2]));
-                band.push((e as f64, v[0], v[v.len() - 1]));
-            }
-            curves.push(Curve {
-                algorithm: g.algorithm,
-                median,
-                band,
-            });
+            curves.push(Curve::over_seeds(g.algorithm, by_eval));
             let seeds = by_seed.len();
             let budget = by_seed
                 .values()

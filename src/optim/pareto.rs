@@ -386,19 +386,6 @@ mod indicator_tests {
             fast.sort_by(|a, b| a.partial_cmp(b).unwrap());
             assert_eq!(fast, slow, "{m} objectives");
         }
-        let pts: Vec<Vec<f64>> = (0..300).map(|_| vec![next(), next(), next()]).collect();
-        let mut slow: Vec<Vec<f64>> = non_dominated(&pts)
-            .into_iter()
-            .map(|i| pts[i].clone())
-            .collect();
-        slow.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        slow.dedup();
-        let mut fast: Vec<Vec<f64>> = non_dominated_unique(&pts)
-            .into_iter()
-            .map(|i| pts[i].clone())
-            .collect();
-        fast.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        assert_eq!(fast, slow);
         // The first of equal points is the one kept.
         let dup = vec![vec![1.0, 1.0], vec![0.0, 2.0], vec![1.0, 1.0]];
         assert_eq!(non_dominated_unique(&dup), vec![1, 0]);

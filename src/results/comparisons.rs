@@ -47,6 +47,12 @@ pub const HV_FRACTION: &str = "hv_fraction";
 /// The final IGD+ to the reference front.
 pub const IGD_PLUS: &str = "igd_plus";
 
+/// True for the metrics where the smaller value is the better (IGD+); every
+/// other metric compared is better larger (hypervolumes, improvements).
+pub fn smaller_is_better(metric: &str) -> bool {
+    metric == IGD_PLUS
+}
+
 /// One pair of algorithms compared on one metric of one variant and road set.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ComparisonRow {

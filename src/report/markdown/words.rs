@@ -64,7 +64,9 @@ pub fn p_value(p: f64) -> String {
 /// level after Holm's adjustment, or that n seeds cannot tell.
 pub fn verdict(c: &ComparisonRow) -> String {
     if c.p_holm < 0.05 {
-        let winner = if c.a12 > 0.5 {
+        // A12 > ½: A tends to the larger values, the better unless smaller is.
+        let larger_wins = !crate::results::comparisons::smaller_is_better(&c.metric);
+        let winner = if (c.a12 > 0.5) == larger_wins {
             c.algorithm_a
         } else {
             c.algorithm_b
@@ -90,5 +92,40 @@ pub(super) fn who_label(who: &Who) -> String {
     match who {
         Who::Design(d) => format!("{d} (published)"),
         Who::Algorithm(a) => format!("{} selected", a.label()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithms::AlgorithmKind;
+
+    fn row(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
+        ComparisonRow {
+            variant: "v".into(),
+            road: "r".into(),
+            metric: metric.into(),
+            algorithm_a: AlgorithmKind::Nsga2,
+            algorithm_b: AlgorithmKind::Nsga3,
+            n_a: 5,
+            n_b: 5,
+            median_a: 0.0,
+            median_b: 0.0,
+            u: 0.0,
+            p_value: p_holm,
+            exact: true,
+            p_holm,
+            a12,
+        }
+    }
+
+    #[test]
+    fn the_verdict_knows_which_way_each_metric_is_better() {
+        // A tends to the larger values in both rows.
+        assert_eq!(verdict(&row("hypervolume", 1.0, 0.01)), "NSGA-II better");
+        assert_eq!(verdict(&row("hv_fraction", 1.0, 0.01)), "NSGA-II better");
+        assert_eq!(verdict(&row("igd_plus", 1.0, 0.01)), "NSGA-III better");
+        assert_eq!(verdict(&row("igd_plus", 0.0, 0.01)), "NSGA-II better");
+        assert_eq!(verdict(&row("igd_plus", 0.0, 0.2)), "cannot tell with 5 seeds");
     }
 }

@@ -186,16 +186,7 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
             .y_label_formatter(&ticks(y0, y1))
             .draw()
             .map_err(err(path))?;
-            for (c, band) in &p.bands {
-                let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
-                poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
-                chart
-                    .draw_series(std::iter::once(Polygon::new(
-                        poly,
-                        color(*c).mix(0.18).filled(),
-                    )))
-                    .map_err(err(path))?;
-            }
+            draw_bands(&mut chart, p, path)?;
             return draw_lines(&mut chart, p, look, &shown, path);
         }
         let mut chart = builder()
@@ -212,18 +203,32 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
         .y_label_formatter(&ticks(y0, y1))
         .draw()
         .map_err(err(path))?;
-        for (c, band) in &p.bands {
-            let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
-            poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
-            chart
-                .draw_series(std::iter::once(Polygon::new(
-                    poly,
-                    color(*c).mix(0.18).filled(),
-                )))
-                .map_err(err(path))?;
-        }
+        draw_bands(&mut chart, p, path)?;
         draw_lines(&mut chart, p, look, &shown, path)
     }
+}
+
+/// The panel's shaded bands, each between its lower and upper values.
+fn draw_bands<'a, X, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    p: &Panel,
+    path: &Path,
+) -> Result<(), crate::Error>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
+    for (c, band) in &p.bands {
+        let mut poly: Vec<(f64, f64)> = band.iter().map(|q| (q.0, q.2)).collect();
+        poly.extend(band.iter().rev().map(|q| (q.0, q.1)));
+        chart
+            .draw_series(std::iter::once(Polygon::new(
+                poly,
+                color(*c).mix(0.18).filled(),
+            )))
+            .map_err(err(path))?;
+    }
+    Ok(())
 }
 
 /// The panel's lines (the points `shown` keeps, finite) and, where a line is
