@@ -13,4 +13,4 @@ description: >
   at the 0.05 level after Holm's adjustment, where 5 seeds cannot.
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]
 variants:
-  front_rear: {roads: [paper_road]}
+  front_rear: {roads: [paper_road], reference: {grid: 20}}   # and how close each gets to the best front found
