@@ -48,6 +48,23 @@ fn asymmetric(n: usize) -> Vec<Suspension> {
         .collect()
 }
 
+/// Front/rear designs spread over the paper's bounds (a low-discrepancy
+/// sequence), as a generation's population is.
+fn spread(n: usize) -> Vec<Suspension> {
+    (0..n)
+        .map(|i| {
+            let f = (i as f64 * 0.618_033_988_75).fract();
+            let g = (i as f64 * 0.754_877_666_25).fract();
+            Suspension::front_rear(
+                20_000.0 + 40_000.0 * f,
+                20_000.0 + 40_000.0 * g,
+                1_000.0 + 4_000.0 * g,
+                1_000.0 + 4_000.0 * f,
+            )
+        })
+        .collect()
+}
+
 /// A full batch of paper-style designs, one per SIMD lane (divan's item rate
 /// is designs per second; divide the time by 8 for one design).
 #[divan::bench]
@@ -112,18 +129,7 @@ fn population_of_150_on_paper_road(bencher: Bencher) {
         .inputs(&exp, v)
         .unwrap();
     let sim = Simulator::new(v.spec.vehicle, v.spec.simulation.dt, &inputs[0].u, false);
-    let d: Vec<Suspension> = (0..150)
-        .map(|i| {
-            let f = (i as f64 * 0.618_033_988_75).fract();
-            let g = (i as f64 * 0.754_877_666_25).fract();
-            Suspension::front_rear(
-                20_000.0 + 40_000.0 * f,
-                20_000.0 + 40_000.0 * g,
-                1_000.0 + 4_000.0 * g,
-                1_000.0 + 4_000.0 * f,
-            )
-        })
-        .collect();
+    let d = spread(150);
     bencher
         .counter(divan::counter::ItemsCount::new(150usize))
         .bench(|| sim.evaluate(divan::black_box(&d)));
@@ -171,4 +177,36 @@ fn stationary_quadrature() -> suspension_lab::model::stationary::Quadrature {
 #[divan::bench]
 fn discretise_one_split_design() -> suspension_lab::model::discrete::Split {
     suspension_lab::model::discrete::Split::new(&Vehicle::default(), &Suspension::baseline(), 0.001)
+}
+
+/// What `evaluate` pays per design with every output (the Wk filter
+/// included): 2 000 front/rear designs on the paper's road, the simulator
+/// built inside the timing, on one thread. Issue 19's target: within 1.3× of
+/// `symmetric_batch`'s per-design time.
+#[divan::bench(sample_count = 20)]
+fn evaluate_2000_designs_every_output(bencher: Bencher) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let exp = suspension_lab::spec::Experiment::load(&dir.join("paper.yaml"), &[]).unwrap();
+    let v = &exp.variants[0];
+    let road = suspension_lab::runner::RoadCache::default()
+        .excitations(&exp, v)
+        .unwrap()
+        .remove(0);
+    let d = spread(2000);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    bencher
+        .counter(divan::counter::ItemsCount::new(2000usize))
+        .bench(|| {
+            pool.install(|| {
+                road.metrics(
+                    &v.spec.vehicle,
+                    v.spec.simulation.dt,
+                    divan::black_box(&d),
+                    true,
+                )
+            })
+        });
 }
