@@ -126,6 +126,9 @@ mod tests {
         assert_eq!(verdict(&row("hv_fraction", 1.0, 0.01)), "NSGA-II better");
         assert_eq!(verdict(&row("igd_plus", 1.0, 0.01)), "NSGA-III better");
         assert_eq!(verdict(&row("igd_plus", 0.0, 0.01)), "NSGA-II better");
-        assert_eq!(verdict(&row("igd_plus", 0.0, 0.2)), "cannot tell with 5 seeds");
+        assert_eq!(
+            verdict(&row("igd_plus", 0.0, 0.2)),
+            "cannot tell with 5 seeds"
+        );
     }
 }
