@@ -231,10 +231,15 @@ fn a_seed_without_a_feasible_design_is_counted_as_k_of_n() {
             "--set",
             "constraints.max_roll=0.001",
             "--set",
-            "variants={front_rear: {roads: [paper_road]}}",
+            "variants={front_rear: {roads: [paper_road], reference: {grid: 3}}}",
         ],
     );
     assert_eq!(out.code, 0, "{}", out.stderr);
+    // No feasible design on the grid nor in any run: no reference front, and
+    // the distances are NaN rather than a division by a zero hypervolume.
+    assert!(!d.join("results/quick/reference.parquet").exists());
+    let g = Table::read_parquet(&d.join("results/quick/generations.parquet")).unwrap();
+    assert!(g.f64("hv_fraction").unwrap().iter().all(|v| v.is_nan()));
     let md = std::fs::read_to_string(d.join("reports/quick/report.md")).unwrap();
     assert!(md.contains("mean of 0 of 2 seeds"), "{md}");
     assert!(md.contains("(mean ± sd, 0 of 2 seeds)"), "{md}");

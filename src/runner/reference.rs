@@ -83,6 +83,11 @@ pub(super) fn references(
                     (source, i)
                 })
                 .collect();
+            // No feasible design anywhere: no front to measure against (the
+            // runs' distances stay NaN, and the report says nothing of it).
+            if points.is_empty() {
+                continue;
+            }
             let normalised: Vec<Vec<f64>> = points
                 .iter()
                 .map(|(_, i)| problem.normalise(&i.eval.objectives))
