@@ -15,6 +15,10 @@ problem: full_car
 vehicle: {speed: 15}                      # every other parameter: the paper's
 simulation: {duration: 15.0, dt: 0.001}
 roads:
+  # Every random road set has a seed of its own (1, 2, 3, 4), so no two share
+  # their phases at any realisation: realisation r of a segment draws from the
+  # stream of (seed, r). Two sets given the same seed, class and band would be
+  # the same road (a paired comparison, on purpose only).
   # The paper's words: "random broad-band excitation followed by a single road
   # bump, 15 s". Broad-band: ISO 8608 class D (a poor road; the class whose
   # baseline indices come nearest the paper's 1.83 m/s², 0.019 m, 0.034 rad
@@ -42,10 +46,13 @@ roads:
   - name: d_expected
     stationary: {class: D}
   # The same class sampled, 240 m, no bump: a road set to validate on, where
-  # the expectation is the whole truth (paper_road adds a bump it knows nothing of).
+  # the expectation is the whole truth (paper_road adds a bump it knows nothing
+  # of). Seed 4, not paper_road's 1: with seed 1 its realisations would be
+  # paper_road's random part, and paper_road's training sample would count as
+  # out of sample here.
   - name: d_random
     segments:
-      - iso8608: {class: D, length: 240, seed: 1}
+      - iso8608: {class: D, length: 240, seed: 4}
 grouping: front_rear
 bounds: {stiffness: [20000, 60000], damping: [1000, 5000]}
 objectives: [J1, J2, J3]
@@ -67,7 +74,7 @@ paper:
 report: {road: paper_road}
 # After the optimisation, every selected design, the baseline and the published
 # design on 30 fresh realisations of each road set (each random segment
-# re-seeded with its seed + r): what holds beyond the sample tuned to.
+# drawing from the stream of (its seed, r)): what holds beyond the sample tuned to.
 validation: {realisations: 30}
 # Each variant overrides a few keys of the spec above; the first is the main one.
 # Road sets and algorithms named in a variant are the ones defined above, with

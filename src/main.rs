@@ -93,6 +93,10 @@ enum Command {
         /// One JSON object per line instead of a table.
         #[arg(long)]
         json: bool,
+        /// Realisation r of every sampled road set (0, the default: the road as
+        /// written; r > 0: the one the out-of-sample validation calls r).
+        #[arg(long, value_name = "R", default_value_t = 0)]
+        realisation: u64,
         /// Override a spec key.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
@@ -293,9 +297,14 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Evaluate { spec, json, set } => {
+        Command::Evaluate {
+            spec,
+            json,
+            realisation,
+            set,
+        } => {
             let exp = Experiment::load(&spec, &set)?;
-            let lines = runner::evaluate::evaluate(&exp)?;
+            let lines = runner::evaluate::evaluate(&exp, realisation)?;
             if json {
                 for l in &lines {
                     println!("{}", serde_json::to_string(l).expect("serialisable"));

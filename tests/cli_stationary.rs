@@ -22,18 +22,12 @@ fn validation_rows_reproduce_an_evaluate_of_the_reseeded_road_bit_for_bit() {
     );
     // quick.yaml validates on realisations 1…3 (and 0, the road as written).
     assert_eq!(*real.iter().max().unwrap(), 3);
-    // Realisation r of paper_road re-seeds its ISO segment (seed 1) with 1 + r:
-    // `evaluate` of that road must give the same numbers, to the last bit.
+    // `evaluate --realisation r` of paper_road must give the numbers of the
+    // validation's realisation r, to the last bit.
     for r in [0i64, 2] {
         let out = run(
             d,
-            &[
-                "evaluate",
-                s,
-                "--json",
-                "--set",
-                &format!("roads.0.segments.0.iso8608.seed={}", 1 + r),
-            ],
+            &["evaluate", s, "--json", "--realisation", &r.to_string()],
         );
         assert_eq!(out.code, 0, "{}", out.stderr);
         let mut compared = 0;

@@ -1,6 +1,7 @@
 //! `generalisation.parquet`: the designs simulated on fresh realisations of
-//! each road set (`validation: {realisations: R}`), realisation r re-seeding
-//! every random segment with its seed + r (r = 0: the road as written).
+//! each road set (`validation: {realisations: R}`), realisation r drawing
+//! every random segment's phases from the stream of (its seed, r) (r = 0: the
+//! road as written).
 
 use crate::algorithms::AlgorithmKind;
 use crate::error::Result;

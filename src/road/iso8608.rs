@@ -50,6 +50,39 @@ pub struct IsoSegment {
     /// default); a narrower band makes, for example, a long-wave road.
     #[serde(default = "default_band")]
     pub band: [f64; 2],
+    /// Which realisation of the seed's road this is: 0 is the road as written,
+    /// r > 0 draws its phases from a stream of its own for (seed, r). Set by
+    /// [`crate::road::RoadSpec::realisation`], never by a spec.
+    #[serde(skip_deserializing, skip_serializing_if = "is_zero")]
+    pub realisation: u64,
+}
+
+fn is_zero(r: &u64) -> bool {
+    *r == 0
+}
+
+/// The random-number generator of realisation `r` of a segment seeded `seed`.
+///
+/// Realisation 0 is the seed's own generator (the road as written). Realisation
+/// r > 0 runs on a PCG stream (the generator's increment) chosen by the pair
+/// (seed, r), from a state mixed from both, so two different pairs never share
+/// a sequence: a seed's realisation r is not another seed's realisation r'.
+pub fn phase_rng(seed: u64, r: u64) -> Pcg64 {
+    if r == 0 {
+        return Pcg64::seed_from_u64(seed);
+    }
+    let mix = |mut z: u64| {
+        // SplitMix64's finaliser.
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    };
+    let state = ((mix(seed) as u128) << 64) | mix(r ^ mix(seed)) as u128;
+    // Pcg64 makes the increment `stream << 1 | 1`: r in the low bits, the seed
+    // in the high ones (all but its top bit).
+    let stream = ((seed as u128) << 63) | r as u128;
+    Pcg64::new(state, stream)
 }
 
 fn default_band() -> [f64; 2] {
@@ -136,7 +169,7 @@ impl IsoSegment {
             .iter()
             .map(|&n| (2.0 * psd(gd0, n) * dn).sqrt())
             .collect();
-        let mut rng = Pcg64::seed_from_u64(self.seed);
+        let mut rng = phase_rng(self.seed, self.realisation);
         let two_pi = 2.0 * std::f64::consts::PI;
         let left: Vec<f64> = (0..self.terms)
             .map(|_| two_pi * rng.random::<f64>())
@@ -217,7 +250,46 @@ mod tests {
             taper: 0.0,
             terms: 1000,
             band: default_band(),
+            realisation: 0,
         }
+    }
+
+    #[test]
+    fn realisations_draw_from_their_own_streams() {
+        // Realisation 0 is the seed's own generator, as a spec has always meant.
+        let base = segment('C', 100.0, Tracks::Independent);
+        let mut rng = Pcg64::seed_from_u64(11);
+        let first: f64 = 2.0 * std::f64::consts::PI * rng.random::<f64>();
+        assert_eq!(base.components().2[0][0], first);
+        // No (seed, r) pair shares its phases with another: under the old
+        // seed + r rule seed 1's realisation 1 was seed 2's road.
+        let mut seen: Vec<((u64, u64), Vec<f64>)> = Vec::new();
+        for seed in 0..6u64 {
+            for r in 0..6u64 {
+                let seg = IsoSegment {
+                    seed,
+                    realisation: r,
+                    terms: 8,
+                    ..base.clone()
+                };
+                let phases = seg.components().2[0].clone();
+                for (who, other) in &seen {
+                    assert!(
+                        phases.iter().zip(other).all(|(a, b)| a != b),
+                        "(seed {seed}, r {r}) shares a phase with {who:?}"
+                    );
+                }
+                seen.push(((seed, r), phases));
+            }
+        }
+        // Equal pairs give equal phases (paired roads on purpose).
+        let again = IsoSegment {
+            seed: 3,
+            realisation: 4,
+            terms: 8,
+            ..base.clone()
+        };
+        assert_eq!(again.components(), again.clone().components());
     }
 
     fn sampled(seg: &IsoSegment, step: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {

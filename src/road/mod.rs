@@ -304,14 +304,14 @@ pub struct WheelInputs {
 }
 
 impl RoadSpec {
-    /// Realisation `r` of this road set: every random segment re-seeded with its
-    /// seed + r (r = 0 is the road as written). Files and deterministic segments
-    /// stay as they are.
+    /// Realisation `r` of this road set: every random segment draws its phases
+    /// from the stream of (its seed, r), see [`iso8608::phase_rng`] (r = 0 is
+    /// the road as written). Files and deterministic segments stay as they are.
     pub fn realisation(&self, r: u64) -> RoadSpec {
         let mut out = self.clone();
         for s in &mut out.segments {
             if let Segment::Iso8608(iso) = s {
-                iso.seed = iso.seed.wrapping_add(r);
+                iso.realisation = r;
             }
         }
         out

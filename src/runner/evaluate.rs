@@ -43,8 +43,9 @@ pub struct EvalLine {
 }
 
 /// Simulates `baseline` and every named design of the experiment's base spec on
-/// each of the road sets it declares.
-pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
+/// each of the road sets it declares, at realisation `realisation` of the
+/// sampled ones (0: the roads as written).
+pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
     // The base spec: every road set it declares, whatever its variants select.
     let v = &exp.base;
     let Some(car) = v.car() else {
@@ -59,7 +60,7 @@ pub fn evaluate(exp: &Experiment) -> Result<Vec<EvalLine>> {
     let cache = RoadCache::default();
     let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
     let mut out = Vec::new();
-    for road in cache.excitations(exp, v)? {
+    for road in cache.excitations_at(exp, v, realisation)? {
         let p = car_problem(v, road);
         for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             out.push(line(

@@ -64,6 +64,17 @@ impl RoadCache {
 
     /// What each of the variant's road sets drives the car with.
     pub fn excitations(&self, exp: &Experiment, v: &Variant) -> Result<Vec<Excitation>> {
+        self.excitations_at(exp, v, 0)
+    }
+
+    /// The same at realisation `r` of every sampled road set (stationary road
+    /// sets have no realisations and stay as they are).
+    pub fn excitations_at(
+        &self,
+        exp: &Experiment,
+        v: &Variant,
+        realisation: u64,
+    ) -> Result<Vec<Excitation>> {
         self.roads(v)
             .iter()
             .map(|r| match &r.kind {
@@ -84,9 +95,12 @@ impl RoadCache {
                         })
                         .clone())
                 }
-                RoadKind::Sampled { .. } => {
-                    Ok(Excitation::Sampled(self.realisation(exp, v, r, 0)?))
-                }
+                RoadKind::Sampled { .. } => Ok(Excitation::Sampled(self.realisation(
+                    exp,
+                    v,
+                    r,
+                    realisation,
+                )?)),
             })
             .collect()
     }

@@ -113,8 +113,8 @@ pub struct PaperTable {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Validation {
-    /// Realisations r = 1 … R of each road set, each random segment re-seeded
-    /// with its seed + r.
+    /// Realisations r = 1 … R of each road set, each random segment drawing
+    /// its phases from the stream of (its seed, r).
     pub realisations: u64,
     /// Road sets of the spec (by name) to validate on instead of the ones
     /// optimised on: how a design tuned to a stationary road set meets
