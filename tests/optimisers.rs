@@ -253,34 +253,76 @@ fn same_seed_same_bits_on_one_and_two_threads() {
 }
 
 #[test]
-fn nsga3_matches_pymoo_on_dtlz2() {
-    // pymoo's NSGA-III on DTLZ2 (3 objectives, 12 variables), population 92,
-    // 91 Das–Dennis directions (12 partitions), 250 generations, 5 seeds,
-    // reference point 1.1: mean hypervolume 0.7441; its NSGA-II at the same
-    // population 0.694. The true front's is 0.8074 (π/6 scaled; analytic).
-    let p = Benchmark::standard(BenchmarkKind::Dtlz2);
-    let reference = vec![1.1; 3];
+fn nsga3_matches_pymoo_on_dtlz2_plain_and_scaled() {
+    // pymoo 0.6.1.5's NSGA-III and NSGA-II on DTLZ2 (3 objectives, 12
+    // variables), population 92, 91 Das–Dennis directions (12 partitions), 250
+    // generations, 5 seeds, duplicates eliminated, reference point 1.1 × each
+    // objective's factor: once as is and once with the objectives scaled by
+    // 1, 10 and 100, where NSGA-III's normalisation decides where its niches
+    // lie. Figures from tests/data/pymoo_dtlz2.py, kept in pymoo_dtlz2.json.
+    let data: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pymoo_dtlz2.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    let mean = |v: &serde_json::Value| {
+        let v: Vec<f64> = v
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        v.iter().sum::<f64>() / v.len() as f64
+    };
     let stop = AtomicBool::new(false);
     let mut params = Nsga3Params::new(92, 250);
     params.own.partitions = Some(12);
-    let (mut h3, mut h2) = (Vec::new(), Vec::new());
-    for seed in 1..=5 {
-        let r = nsga3::run(&p, &params, seed, &control(&stop)).unwrap();
-        h3.push(hypervolume(&front_objectives(&r), &reference));
-        h2.push(hypervolume(
-            &front_objectives(&nsga2_run(&p, 92, 250, seed)),
-            &reference,
-        ));
+    let mut plain = None;
+    for case in data["cases"].as_array().unwrap() {
+        let scale: Vec<f64> = case["objective_scale"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        let p = Benchmark {
+            scale: scale.clone(),
+            ..Benchmark::standard(BenchmarkKind::Dtlz2)
+        };
+        let reference = p.reference_point();
+        let volume: f64 = scale.iter().product();
+        let (mut h3, mut h2) = (Vec::new(), Vec::new());
+        for seed in 1..=5 {
+            let r = nsga3::run(&p, &params, seed, &control(&stop)).unwrap();
+            h3.push(hypervolume(&front_objectives(&r), &reference) / volume);
+            h2.push(
+                hypervolume(&front_objectives(&nsga2_run(&p, 92, 250, seed)), &reference) / volume,
+            );
+        }
+        let m3 = h3.iter().sum::<f64>() / 5.0;
+        let m2 = h2.iter().sum::<f64>() / 5.0;
+        let (p3, p2) = (mean(&case["nsga3"]) / volume, mean(&case["nsga2"]) / volume);
+        eprintln!(
+            "DTLZ2 × {scale:?}, hypervolume / Π factors: NSGA-III {m3:.4} (pymoo {p3:.4}), NSGA-II {m2:.4} (pymoo {p2:.4})"
+        );
+        assert!(
+            (m3 - p3).abs() < 0.003,
+            "scale {scale:?}: NSGA-III {m3:.4} against pymoo's {p3:.4}: {h3:?}"
+        );
+        assert!(
+            (m2 - p2).abs() < 0.01,
+            "scale {scale:?}: NSGA-II {m2:.4} against pymoo's {p2:.4}: {h2:?}"
+        );
+        assert!(
+            m3 > m2 + 0.02,
+            "NSGA-III must beat NSGA-II on DTLZ2: {m3:.4} vs {m2:.4}"
+        );
+        // Normalised, NSGA-III's niches do not care about the scale.
+        match plain {
+            None => plain = Some(m3),
+            Some(m) => assert!((m3 - m).abs() < 0.003, "scaled {m3:.4}, plain {m:.4}"),
+        }
     }
-    let m3 = h3.iter().sum::<f64>() / 5.0;
-    let m2 = h2.iter().sum::<f64>() / 5.0;
-    eprintln!("DTLZ2: NSGA-III {m3:.4} (pymoo 0.7441), NSGA-II at 92 {m2:.4} (pymoo 0.694)");
-    assert!(
-        (m3 - 0.7441).abs() < 0.005,
-        "NSGA-III mean hypervolume {m3:.4}: {h3:?}"
-    );
-    assert!(
-        m3 > m2 + 0.02,
-        "NSGA-III must beat NSGA-II on DTLZ2: {m3:.4} vs {m2:.4}"
-    );
 }

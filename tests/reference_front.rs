@@ -116,6 +116,7 @@ fn on_zdt1_the_reference_lies_on_the_true_front_and_bounds_every_run() {
         kind: suspension_lab::problems::benchmark::BenchmarkKind::Zdt1,
         n_var: 2,
         n_obj: 2,
+        scale: Vec::new(),
     };
     for r in &res.reference {
         let f = r.scores.objectives(&[]);

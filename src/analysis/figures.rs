@@ -266,7 +266,7 @@ impl BenchmarkStudy {
             }
             out.push(BenchmarkStudy {
                 variant: v.name.clone(),
-                problem: *b,
+                problem: b.clone(),
                 true_front: tf,
                 fronts,
                 rows,

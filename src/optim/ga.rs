@@ -45,6 +45,50 @@ pub(crate) fn offspring(
     out
 }
 
+/// How many rounds of mating [`distinct_offspring`] tries before it settles for
+/// fewer offspring: pymoo's `n_max_iterations` (100) and its first round.
+const MATING_ROUNDS: usize = 101;
+
+/// Two designs pymoo's `DefaultDuplicateElimination` calls the same: at a
+/// Euclidean distance of at most 10⁻¹⁶.
+fn duplicate(a: &[f64], b: &[f64]) -> bool {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
+        <= 1e-16
+}
+
+/// Offspring as [`offspring`], without duplicates, as pymoo's
+/// `eliminate_duplicates=True`: a child equal to a member of the population or
+/// to an earlier child is dropped and mating repeats for the ones missing, for
+/// at most [`MATING_ROUNDS`] rounds (after which fewer than `count` remain).
+pub(crate) fn distinct_offspring(
+    rng: &mut Pcg64,
+    pop: &[Individual],
+    count: usize,
+    lo: &[f64],
+    hi: &[f64],
+    v: &Variation,
+    better: impl Fn(usize, usize) -> bool,
+) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = Vec::with_capacity(count);
+    for _ in 0..MATING_ROUNDS {
+        if out.len() >= count {
+            break;
+        }
+        for child in offspring(rng, pop, count - out.len(), lo, hi, v, &better) {
+            let seen = pop.iter().any(|p| duplicate(&p.x, &child))
+                || out.iter().any(|o| duplicate(o, &child));
+            if !seen {
+                out.push(child);
+            }
+        }
+    }
+    out
+}
+
 /// Evaluates designs through the problem and pairs them with their results.
 pub(crate) fn evaluate(problem: &dyn Problem, xs: Vec<Vec<f64>>) -> Vec<Individual> {
     let evals: Vec<Evaluation> = problem.evaluate(&xs);
@@ -69,6 +113,11 @@ pub(crate) trait Survival {
     fn survive(&mut self, rng: &mut Pcg64, pool: Vec<Individual>, size: usize) -> Vec<Individual>;
     /// Whether member `a` of the survivors beats member `b` in a tournament.
     fn better(&self, a: usize, b: usize) -> bool;
+    /// Whether offspring that duplicate the population or each other are
+    /// dropped and bred again ([`distinct_offspring`]); by default not.
+    fn eliminates_duplicates(&self) -> bool {
+        false
+    }
     /// `count` offspring of the survivors: by default binary tournaments over
     /// the whole population, SBX and polynomial mutation.
     fn breed(
@@ -79,9 +128,12 @@ pub(crate) trait Survival {
         bounds: (&[f64], &[f64]),
         v: &Variation,
     ) -> Vec<Vec<f64>> {
-        offspring(rng, pop, count, bounds.0, bounds.1, v, |a, b| {
-            self.better(a, b)
-        })
+        let better = |a, b| self.better(a, b);
+        if self.eliminates_duplicates() {
+            distinct_offspring(rng, pop, count, bounds.0, bounds.1, v, better)
+        } else {
+            offspring(rng, pop, count, bounds.0, bounds.1, v, better)
+        }
     }
     /// The designs of the final population a selection rule chooses from: by
     /// default its feasible non-dominated set, the front.
@@ -144,4 +196,49 @@ pub(crate) fn evolve(
         history,
         all,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn clones(x: &[f64], n: usize) -> Vec<Individual> {
+        (0..n)
+            .map(|_| Individual {
+                x: x.to_vec(),
+                eval: Evaluation {
+                    objectives: vec![0.0],
+                    violations: Vec::new(),
+                },
+            })
+            .collect()
+    }
+
+    #[test]
+    fn duplicates_are_bred_again_as_pymoo_does() {
+        // Identical parents: crossover cannot move them, so a child is new only
+        // where mutation touched it; without elimination many are copies.
+        let (lo, hi) = (vec![0.0; 4], vec![1.0; 4]);
+        let pop = clones(&[0.5; 4], 10);
+        let v = Variation::default();
+        let mut rng = Pcg64::seed_from_u64(3);
+        let plain = offspring(&mut rng, &pop, 40, &lo, &hi, &v, |a, b| a < b);
+        assert!(plain.iter().any(|c| duplicate(c, &pop[0].x)));
+        let mut rng = Pcg64::seed_from_u64(3);
+        let kids = distinct_offspring(&mut rng, &pop, 40, &lo, &hi, &v, |a, b| a < b);
+        assert_eq!(kids.len(), 40);
+        for (i, c) in kids.iter().enumerate() {
+            assert!(!duplicate(c, &pop[0].x), "child {i} copies a parent");
+            assert!(
+                !kids[..i].iter().any(|o| duplicate(o, c)),
+                "child {i} copies an earlier child"
+            );
+        }
+        // Where nothing can differ (a single point), mating gives up after its
+        // rounds with fewer children instead of looping for ever.
+        let pinned = vec![0.5; 4];
+        let pop = clones(&pinned, 4);
+        let none = distinct_offspring(&mut rng, &pop, 8, &pinned, &pinned, &v, |a, b| a < b);
+        assert!(none.is_empty());
+    }
 }

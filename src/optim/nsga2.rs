@@ -81,6 +81,10 @@ impl Survival for RankAndCrowding {
         let (r, c) = (&self.ranks, &self.crowd);
         r[a] < r[b] || (r[a] == r[b] && c[a] > c[b])
     }
+
+    fn eliminates_duplicates(&self) -> bool {
+        true
+    }
 }
 
 /// Runs NSGA-II on `problem` from `seed`; a pure function of its arguments.

@@ -114,7 +114,8 @@ impl Normaliser {
     }
 
     /// Updates the ideal, worst and extreme points with the candidates `f`
-    /// (their first front `nd`) and returns the nadir estimate.
+    /// (every feasible member of the pool; `nd` their first front) and returns
+    /// the nadir estimate, as pymoo 0.6.1.5's `HyperplaneNormalization`.
     fn update(&mut self, f: &[&[f64]], nd: &[usize]) -> Vec<f64> {
         let m = self.ideal.len();
         for p in f {
@@ -123,7 +124,7 @@ impl Normaliser {
                 self.worst[k] = self.worst[k].max(p[k]);
             }
         }
-        // Extreme points: per axis, the candidate (or previous extreme) that
+        // Extreme points: per axis, the front member (or previous extreme) that
         // minimises the achievement scalarising function with weights e_k
         // (1e-6 elsewhere); differences below 1e-3 count as 0, as in pymoo.
         let mut pool: Vec<Vec<f64>> = self.extremes.clone().unwrap_or_default();
@@ -153,46 +154,76 @@ impl Normaliser {
             })
             .collect();
         self.extremes = Some(extremes.clone());
-        let worst_of_population: Vec<f64> = (0..m)
-            .map(|k| f.iter().map(|p| p[k]).fold(f64::NEG_INFINITY, f64::max))
-            .collect();
-        let worst_of_front: Vec<f64> = (0..m)
-            .map(|k| {
-                nd.iter()
-                    .map(|&i| f[i][k])
-                    .fold(f64::NEG_INFINITY, f64::max)
-            })
-            .collect();
-        // The hyperplane through the extreme points; its intercepts give the
-        // nadir. pymoo passes the worst of the population where its signature
-        // says front and the other way round; so do we, to be the same algorithm.
-        let intercepts = || -> Option<Vec<f64>> {
-            let a = DMatrix::from_fn(m, m, |i, k| extremes[i][k] - self.ideal[k]);
-            let b = DVector::from_element(m, 1.0);
-            let plane = a.clone().lu().solve(&b)?;
-            let back = &a * &plane;
-            if back.iter().any(|v| (v - 1.0).abs() > 1e-8 + 1e-5) {
-                return None;
+        let worst_of = |members: &mut dyn Iterator<Item = &[f64]>| {
+            let mut w = vec![f64::NEG_INFINITY; m];
+            for p in members {
+                for k in 0..m {
+                    w[k] = w[k].max(p[k]);
+                }
             }
-            let icpt: Vec<f64> = plane.iter().map(|p| 1.0 / p).collect();
-            if icpt.iter().any(|v| !(v.is_finite() && *v > 1e-6)) {
-                return None;
-            }
-            Some(icpt)
+            w
         };
-        let mut nadir = match intercepts() {
-            Some(icpt) => (0..m)
-                .map(|k| (self.ideal[k] + icpt[k]).min(self.worst[k]))
-                .collect(),
-            None => worst_of_population,
-        };
-        for k in 0..m {
-            if nadir[k] - self.ideal[k] <= 1e-6 {
-                nadir[k] = worst_of_front[k];
-            }
-        }
-        nadir
+        let worst_of_population = worst_of(&mut f.iter().copied());
+        let worst_of_front = worst_of(&mut nd.iter().map(|&i| f[i]));
+        nadir_point(
+            &extremes,
+            &self.ideal,
+            &self.worst,
+            &worst_of_front,
+            &worst_of_population,
+        )
     }
+}
+
+/// pymoo 0.6.1.5's `get_nadir_point`: the ideal point plus the intercepts of
+/// the hyperplane through the extreme points, each capped at the worst point
+/// seen so far (an infinite intercept, a plane parallel to an axis, is capped
+/// too); where the plane cannot be solved, does not reproduce, or has an
+/// intercept at or below 10⁻⁶ (negative ones included), the worst of the first
+/// front; on any axis whose range is then at most 10⁻⁶, the worst of the
+/// population.
+fn nadir_point(
+    extremes: &[Vec<f64>],
+    ideal: &[f64],
+    worst: &[f64],
+    worst_of_front: &[f64],
+    worst_of_population: &[f64],
+) -> Vec<f64> {
+    let m = ideal.len();
+    let intercepts = || -> Option<Vec<f64>> {
+        let a = DMatrix::from_fn(m, m, |i, k| extremes[i][k] - ideal[k]);
+        let b = DVector::from_element(m, 1.0);
+        let plane = a.clone().lu().solve(&b)?;
+        let back = &a * &plane;
+        // numpy's allclose: |a − b| ≤ atol + rtol·|b|, NaN never close.
+        if !back.iter().all(|v| (v - 1.0).abs() <= 1e-8 + 1e-5) {
+            return None;
+        }
+        let icpt: Vec<f64> = plane.iter().map(|p| 1.0 / p).collect();
+        if icpt.iter().any(|v| *v <= 1e-6) {
+            return None;
+        }
+        Some(icpt)
+    };
+    let mut nadir = match intercepts() {
+        Some(icpt) => (0..m)
+            .map(|k| {
+                let n = ideal[k] + icpt[k];
+                if n > worst[k] {
+                    worst[k]
+                } else {
+                    n
+                }
+            })
+            .collect(),
+        None => worst_of_front.to_vec(),
+    };
+    for k in 0..m {
+        if nadir[k] - ideal[k] <= 1e-6 {
+            nadir[k] = worst_of_population[k];
+        }
+    }
+    nadir
 }
 
 /// Each point's nearest reference direction (perpendicular distance in the
@@ -322,14 +353,15 @@ fn survive(
             used += 1;
         }
         fronts.truncate(used);
+        // The normalisation sees every feasible candidate (pymoo updates it
+        // before cutting the fronts), its extremes the first front.
+        let candidates: Vec<&[f64]> = evals.iter().map(|e| e.objectives.as_slice()).collect();
+        let nadir = norm.update(&candidates, &fronts[0]);
         let members: Vec<usize> = fronts.iter().flatten().copied().collect();
         let f: Vec<&[f64]> = members
             .iter()
             .map(|&k| pool[feasible[k]].eval.objectives.as_slice())
             .collect();
-        // Positions within `members` of the first front.
-        let nd: Vec<usize> = (0..fronts[0].len()).collect();
-        let nadir = norm.update(&f, &nd);
         let (niche, dist) = associate(&f, dirs, &norm.ideal, &nadir);
         let last_start = members.len() - fronts[used - 1].len();
         if count == target {
@@ -387,6 +419,10 @@ impl Survival for Niching {
 
     fn better(&self, a: usize, b: usize) -> bool {
         self.violation[a] < self.violation[b]
+    }
+
+    fn eliminates_duplicates(&self) -> bool {
+        true
     }
 }
 
@@ -472,11 +508,71 @@ mod tests {
         for v in nadir {
             assert!((v - 2.0).abs() < 1e-9, "{v}");
         }
-        // A degenerate set (all extremes the same point) falls back to the worst.
-        let same = [[1.0, 1.0, 1.0]];
-        let f: Vec<&[f64]> = same.iter().map(|p| p.as_slice()).collect();
+    }
+
+    #[test]
+    fn the_worst_point_is_taken_over_every_feasible_candidate() {
+        // A front whose hyperplane has intercepts 3 while its own members reach
+        // only 2; a dominated candidate reaches 2.5: the nadir is capped there,
+        // at the worst of all candidates (pymoo 0.6.1.5), not of the front.
+        let pts: Vec<Vec<f64>> = vec![
+            vec![2.0, 1.0, 0.0],
+            vec![0.0, 2.0, 1.0],
+            vec![1.0, 0.0, 2.0],
+            vec![2.5, 2.5, 2.5],
+        ];
+        let f: Vec<&[f64]> = pts.iter().map(|p| p.as_slice()).collect();
         let mut n = Normaliser::new(3);
-        let nadir = n.update(&f, &[0]);
-        assert!(nadir.iter().all(|v| v.is_finite()));
+        assert_eq!(n.update(&f, &[0, 1, 2]), vec![2.5; 3]);
+        assert_eq!(n.worst, vec![2.5; 3]);
+    }
+
+    #[test]
+    fn each_nadir_fallback_is_pymoos() {
+        let ideal = [0.0; 3];
+        let worst = [5.0, 6.0, 7.0];
+        let front = [1.0, 2.0, 3.0];
+        let population = [4.0, 4.5, 4.8];
+        let nadir = |e: Vec<Vec<f64>>| nadir_point(&e, &ideal, &worst, &front, &population);
+        // Intercepts 2: the ideal plus the intercepts.
+        let plane = vec![
+            vec![2.0, 0.0, 0.0],
+            vec![0.0, 2.0, 0.0],
+            vec![0.0, 0.0, 2.0],
+        ];
+        assert_eq!(nadir(plane), vec![2.0, 2.0, 2.0]);
+        // Intercepts beyond the worst point are capped at it.
+        let wide = vec![
+            vec![9.0, 0.0, 0.0],
+            vec![0.0, 9.0, 0.0],
+            vec![0.0, 0.0, 9.0],
+        ];
+        assert_eq!(nadir(wide), worst.to_vec());
+        // A singular plane (every extreme the same point): the worst of the front.
+        assert_eq!(nadir(vec![vec![1.0, 1.0, 1.0]; 3]), front.to_vec());
+        // A negative intercept (x1 + x2 − 2·x3 = 1): the worst of the front.
+        let tilted = vec![
+            vec![1.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0],
+            vec![1.0, 1.0, 0.5],
+        ];
+        assert_eq!(nadir(tilted), front.to_vec());
+        // A plane parallel to the third axis (x1 + x2 = 1): its infinite
+        // intercept is capped at the worst point, not rejected.
+        let parallel = vec![
+            vec![1.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0],
+            vec![1.0, 0.0, 1.0],
+        ];
+        assert_eq!(nadir(parallel), vec![1.0, 1.0, 7.0]);
+        // A range of at most 1e-6 on an axis: the worst of the population there.
+        let flat = nadir_point(
+            &vec![vec![1.0, 1.0, 1.0]; 3],
+            &ideal,
+            &worst,
+            &[1.0, 2.0, 0.0],
+            &population,
+        );
+        assert_eq!(flat, vec![1.0, 2.0, 4.8]);
     }
 }

@@ -21,7 +21,7 @@ pub enum BenchmarkKind {
 }
 
 /// A benchmark problem of a given size.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Benchmark {
     /// The problem.
     pub kind: BenchmarkKind,
@@ -29,6 +29,8 @@ pub struct Benchmark {
     pub n_var: usize,
     /// Number of objectives (ZDT: 2, DTLZ2: 3 by default).
     pub n_obj: usize,
+    /// Factor each objective is multiplied by (`objective_scale`); empty: all 1.
+    pub scale: Vec<f64>,
 }
 
 impl Benchmark {
@@ -39,17 +41,33 @@ impl Benchmark {
                 kind,
                 n_var: 12,
                 n_obj: 3,
+                scale: Vec::new(),
             },
             _ => Benchmark {
                 kind,
                 n_var: 30,
                 n_obj: 2,
+                scale: Vec::new(),
             },
         }
     }
 
-    /// The objectives of one design.
+    /// The factor of objective `k` (1 without `objective_scale`).
+    pub fn factor(&self, k: usize) -> f64 {
+        self.scale.get(k).copied().unwrap_or(1.0)
+    }
+
+    /// The objectives of one design, each multiplied by its factor.
     pub fn objectives(&self, x: &[f64]) -> Vec<f64> {
+        let mut f = self.raw_objectives(x);
+        for (k, v) in f.iter_mut().enumerate() {
+            *v *= self.factor(k);
+        }
+        f
+    }
+
+    /// The problem's own objectives of one design, unscaled.
+    fn raw_objectives(&self, x: &[f64]) -> Vec<f64> {
         use std::f64::consts::PI;
         match self.kind {
             BenchmarkKind::Zdt1 | BenchmarkKind::Zdt2 | BenchmarkKind::Zdt3 => {
@@ -82,10 +100,16 @@ impl Benchmark {
         }
     }
 
-    /// The true front's hypervolume against the reference point 1.1 in every
-    /// objective: analytic for DTLZ2 (the cube less the unit-sphere orthant), and
-    /// by integrating the front's attainment staircase for ZDT.
+    /// The true front's hypervolume against the reference point 1.1 times each
+    /// objective's factor ([`Problem::reference_point`]): analytic for DTLZ2
+    /// (the cube less the unit-sphere orthant), and by integrating the front's
+    /// attainment staircase for ZDT; scaling multiplies it by the factors' product.
     pub fn true_hypervolume(&self) -> f64 {
+        let product: f64 = (0..self.n_obj).map(|k| self.factor(k)).product();
+        product * self.unscaled_true_hypervolume()
+    }
+
+    fn unscaled_true_hypervolume(&self) -> f64 {
         match self.kind {
             BenchmarkKind::Dtlz2 => {
                 let m = self.n_obj as i32;
@@ -114,8 +138,19 @@ impl Benchmark {
         }
     }
 
-    /// Points on the true Pareto front, about `n` of them, for IGD.
+    /// Points on the true Pareto front, about `n` of them, for IGD (scaled as
+    /// the objectives are).
     pub fn true_front(&self, n: usize) -> Vec<Vec<f64>> {
+        let mut front = self.unscaled_true_front(n);
+        for p in &mut front {
+            for (k, v) in p.iter_mut().enumerate() {
+                *v *= self.factor(k);
+            }
+        }
+        front
+    }
+
+    fn unscaled_true_front(&self, n: usize) -> Vec<Vec<f64>> {
         match self.kind {
             BenchmarkKind::Zdt1 => (0..n)
                 .map(|i| i as f64 / (n - 1) as f64)
@@ -189,6 +224,11 @@ impl Problem for Benchmark {
             })
             .collect()
     }
+    /// 1.1 in every objective, times its factor: the standard point in the
+    /// units the scaled objectives are written in.
+    fn reference_point(&self) -> Vec<f64> {
+        (0..self.n_obj).map(|k| 1.1 * self.factor(k)).collect()
+    }
 }
 
 #[cfg(test)]
@@ -237,6 +277,7 @@ mod tests {
             kind: BenchmarkKind::Dtlz2,
             n_var: 11,
             n_obj: 2,
+            scale: Vec::new(),
         };
         assert!((b.true_hypervolume() - (1.21 - std::f64::consts::FRAC_PI_4)).abs() < 1e-12);
     }

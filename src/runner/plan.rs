@@ -194,7 +194,7 @@ impl Plan {
                         .map(|w| car_problem(v, w))
                         .collect(),
                 )),
-                Setup::Benchmark(b) => Ok(Problems::Bench(*b)),
+                Setup::Benchmark(b) => Ok(Problems::Bench(b.clone())),
             })
             .collect::<Result<Vec<_>>>()?;
         let mut jobs = Vec::new();

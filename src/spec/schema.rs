@@ -202,6 +202,10 @@ pub struct Spec {
     /// Number of objectives of DTLZ2 (3 if omitted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub n_obj: Option<usize>,
+    /// A benchmark's factor per objective: each objective is multiplied by it
+    /// before the optimiser sees it (all 1 if omitted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective_scale: Option<Vec<f64>>,
     /// Vehicle parameters; omitted ones keep the paper's values.
     #[serde(default)]
     pub vehicle: Vehicle,
@@ -283,6 +287,7 @@ impl Spec {
             kind,
             n_var: self.n_var.unwrap_or(std.n_var),
             n_obj: self.n_obj.unwrap_or(std.n_obj),
+            scale: self.objective_scale.clone().unwrap_or_default(),
         })
     }
 

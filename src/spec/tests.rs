@@ -269,3 +269,29 @@ fn a_variant_names_only_algorithms_and_designs_the_spec_has() {
         "{msg}"
     );
 }
+
+#[test]
+fn objective_scale_is_for_benchmarks_one_positive_factor_per_objective() {
+    let e = load("name: t\nproblem: dtlz2\nobjective_scale: [1, 10, 100]\n").unwrap();
+    let b = e.spec.benchmark().unwrap();
+    assert_eq!(b.scale, vec![1.0, 10.0, 100.0]);
+    // Each objective carries its factor, the reference point too.
+    let x = vec![0.5; 12];
+    let plain =
+        crate::problems::Benchmark::standard(crate::problems::benchmark::BenchmarkKind::Dtlz2);
+    let (f, g) = (b.objectives(&x), plain.objectives(&x));
+    assert_eq!(f, vec![g[0], 10.0 * g[1], 100.0 * g[2]]);
+    use crate::optim::Problem;
+    assert_eq!(b.reference_point(), vec![1.1, 11.0, 110.00000000000001]);
+    for (text, want) in [
+        ("name: t\nproblem: dtlz2\nobjective_scale: [1, 10]\n", "expected 3 finite positive factors"),
+        ("name: t\nproblem: zdt1\nobjective_scale: [1, -2]\n", "expected 2 finite positive factors"),
+        (
+            "name: t\nobjective_scale: [1, 1, 1]\nroads:\n  - name: r\n    segments:\n      - flat: {length: 300}\n",
+            "only benchmark problems",
+        ),
+    ] {
+        let e = load(text).unwrap_err().to_string();
+        assert!(e.contains("objective_scale") && e.contains(want), "{e}");
+    }
+}

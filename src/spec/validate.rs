@@ -206,6 +206,22 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             "benchmark problems use the standard reference point, 1.1 in every objective".into(),
         );
     }
+    if let Some(scale) = &spec.objective_scale {
+        if spec.problem == ProblemKind::FullCar {
+            return err(
+                "objective_scale",
+                "only benchmark problems (zdt1–3, dtlz2) scale their objectives".into(),
+            );
+        }
+        if scale.len() != n_obj || scale.iter().any(|v| !positive(*v)) {
+            return err(
+                "objective_scale",
+                format!(
+                    "expected {n_obj} finite positive factors, one per objective, got {scale:?}"
+                ),
+            );
+        }
+    }
     if let Some(r) = &spec.hypervolume_reference {
         if r.len() != n_obj || r.iter().any(|v| !positive(*v)) {
             return err(
