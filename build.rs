@@ -1,4 +1,7 @@
-//! Records the git commit and whether the tree was dirty, for the manifest.
+//! Records the git commit and whether the tree was dirty, for the manifest,
+//! and which wide kernels the building processor runs (`cpu_avx2`,
+//! `cpu_avx512`), so that a test of a kernel this processor lacks is reported
+//! as ignored instead of passing without having compared anything.
 
 use std::process::Command;
 
@@ -9,7 +12,28 @@ fn git(args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
+/// Sets `cpu_avx2` and `cpu_avx512` where the processor building (and, built
+/// for itself, testing) the crate has them with FMA, as the kernels need.
+fn cpu_features() {
+    println!("cargo:rustc-check-cfg=cfg(cpu_avx2)");
+    println!("cargo:rustc-check-cfg=cfg(cpu_avx512)");
+    if std::env::var("TARGET").ok() != std::env::var("HOST").ok() {
+        return;
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        let fma = std::is_x86_feature_detected!("fma");
+        if fma && std::is_x86_feature_detected!("avx2") {
+            println!("cargo:rustc-cfg=cpu_avx2");
+        }
+        if fma && std::is_x86_feature_detected!("avx512f") {
+            println!("cargo:rustc-cfg=cpu_avx512");
+        }
+    }
+}
+
 fn main() {
+    cpu_features();
     println!("cargo:rerun-if-changed=.git/HEAD");
     println!("cargo:rerun-if-changed=.git/index");
     println!("cargo:rerun-if-changed=src");

@@ -4,7 +4,7 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use common::{bin, parquet_files, quick, root, run, write};
@@ -390,30 +390,27 @@ fn results_are_identical_on_one_and_two_threads() {
     assert_eq!(m["threads"], 1);
 }
 
-/// The kernels this processor can run, widest first, and the ones it cannot.
-fn instruction_sets() -> (Vec<&'static str>, Vec<&'static str>) {
-    let mut have = Vec::new();
-    let mut lack = Vec::new();
-    #[cfg(target_arch = "x86_64")]
-    {
-        let fma = std::is_x86_feature_detected!("fma");
-        for (name, ok) in [
-            ("avx512", fma && std::is_x86_feature_detected!("avx512f")),
-            ("avx2", fma && std::is_x86_feature_detected!("avx2")),
-        ] {
-            if ok {
-                have.push(name);
-            } else {
-                lack.push(name);
-            }
-        }
-    }
-    have.push("portable");
-    (have, lack)
+/// `evaluate --json` of a per-wheel design on the reference road with the
+/// kernel `isa` forced.
+fn evaluate_with(dir: &Path, spec: &Path, isa: &str) -> String {
+    let o = bin(dir)
+        .env("SUSPENSION_LAB_ISA", isa)
+        .args(["evaluate", spec.to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    String::from_utf8(o.stdout).unwrap()
 }
 
-#[test]
-fn every_instruction_set_gives_the_same_bits() {
+/// The wide kernel `isa` gives the portable kernel's bits. Asking for a kernel
+/// the processor lacks falls back to a narrower one and would compare a kernel
+/// with itself, so the callers are ignored (reported as such) where the
+/// building processor lacks it (build.rs), and fail if the running one does.
+fn same_bits_as_portable(isa: &str, available: bool) {
+    assert!(
+        available,
+        "built on a processor with {isa}, running on one without: rebuild here"
+    );
     let dir = tempfile::tempdir().unwrap();
     std::fs::copy(
         root().join("tests/data/iso_c_left_bump.csv"),
@@ -421,34 +418,36 @@ fn every_instruction_set_gives_the_same_bits() {
     )
     .unwrap();
     let spec = write(dir.path(), "ref.yaml", &format!("{REF_SPEC}  odd: {{stiffness_1: 30000, stiffness_2: 31000, stiffness_3: 40000, stiffness_4: 41000, damping_1: 2000, damping_2: 2100, damping_3: 2200, damping_4: 2300}}\n"));
-    let (have, lack) = instruction_sets();
-    for isa in &lack {
-        // Asking for a kernel the processor lacks falls back to a narrower one,
-        // so it would only compare a kernel with itself: say so and leave it out.
-        eprintln!("skipped {isa}: this processor does not have it");
-    }
-    if have.len() < 2 {
-        eprintln!("skipped: only the portable kernel runs here, nothing to compare it with");
-    }
-    let outs: Vec<(&str, String)> = have
-        .iter()
-        .map(|isa| {
-            let o = bin(dir.path())
-                .env("SUSPENSION_LAB_ISA", isa)
-                .args(["evaluate", spec.to_str().unwrap(), "--json"])
-                .output()
-                .unwrap();
-            assert!(o.status.success());
-            (*isa, String::from_utf8(o.stdout).unwrap())
-        })
-        .collect();
-    eprintln!(
-        "compared: {}",
-        outs.iter().map(|o| o.0).collect::<Vec<_>>().join(", ")
-    );
-    for (isa, out) in &outs[1..] {
-        assert_eq!(&outs[0].1, out, "{} and {isa} differ", outs[0].0);
-    }
+    let wide = evaluate_with(dir.path(), &spec, isa);
+    let portable = evaluate_with(dir.path(), &spec, "portable");
+    assert!(wide.lines().count() >= 3, "{wide}");
+    assert_eq!(wide, portable, "{isa} and portable differ");
+}
+
+#[test]
+#[cfg_attr(
+    not(cpu_avx2),
+    ignore = "this processor lacks AVX2 with FMA: no wide kernel to compare"
+)]
+fn the_avx2_kernel_gives_the_portable_bits() {
+    #[cfg(target_arch = "x86_64")]
+    let ok = std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let ok = false;
+    same_bits_as_portable("avx2", ok);
+}
+
+#[test]
+#[cfg_attr(
+    not(cpu_avx512),
+    ignore = "this processor lacks AVX-512F with FMA: no AVX-512 kernel to compare"
+)]
+fn the_avx512_kernel_gives_the_portable_bits() {
+    #[cfg(target_arch = "x86_64")]
+    let ok = std::is_x86_feature_detected!("fma") && std::is_x86_feature_detected!("avx512f");
+    #[cfg(not(target_arch = "x86_64"))]
+    let ok = false;
+    same_bits_as_portable("avx512", ok);
 }
 
 #[test]

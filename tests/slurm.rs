@@ -1,7 +1,9 @@
 //! A real one-node Slurm cluster (started by scripts/slurm-cluster.sh, as
 //! .ci/run does): the quick study submitted as a 3-task job array with its merge
-//! job after it gives the Parquet files of a plain local run. Without Slurm
-//! the test says it is skipped, except under CI, where it fails.
+//! job after it gives the Parquet files of a plain local run. It needs a
+//! cluster, so plain `cargo test` reports it as ignored; .ci/run starts the
+//! cluster and runs it with `cargo test --test slurm -- --ignored`, where a
+//! cluster that is not up fails it.
 
 use std::process::Command;
 use std::time::{Duration, Instant};
@@ -36,16 +38,12 @@ fn state(id: &str) -> Option<String> {
 }
 
 #[test]
+#[ignore = "needs a Slurm cluster: bash scripts/slurm-cluster.sh start, then cargo test --test slurm -- --ignored"]
 fn a_job_array_of_three_shards_and_its_merge_equal_a_plain_run() {
-    if !cluster_is_up() {
-        if std::env::var_os("CI").is_some() {
-            panic!(
-                "CI must run the Slurm test: start the cluster with scripts/slurm-cluster.sh start"
-            );
-        }
-        eprintln!("skipped: no Slurm cluster here (start one with scripts/slurm-cluster.sh start)");
-        return;
-    }
+    assert!(
+        cluster_is_up(),
+        "no Slurm cluster is up: start one with bash scripts/slurm-cluster.sh start"
+    );
     let plain = study();
     let o = Command::cargo_bin("suspension-lab")
         .unwrap()

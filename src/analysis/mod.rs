@@ -84,6 +84,8 @@ pub struct Study {
     /// Designs tuned to a road set against designs tuned to another (the
     /// expectation) on the same fresh realisations.
     pub tuned: Vec<TunedPair>,
+    /// The stationary road sets (expected values, no sample to tune to).
+    pub stationary: Vec<String>,
     /// What the linear model says of the model designs, no road sample.
     pub model: model::ModelStudy,
     /// The Pareto projections of every Table-1 road set.
@@ -122,7 +124,8 @@ impl Study {
         let design_improvements = tables::design_improvements(exp, res, &objectives);
         let ablation = tables::ablation(res);
 
-        let out_of_sample = out_of_sample(res, &roads, published.as_ref(), &objectives);
+        let out_of_sample =
+            out_of_sample(&res.generalisation, &roads, published.as_ref(), &objectives);
         let stationary: Vec<String> = exp
             .base
             .car()
@@ -165,6 +168,7 @@ impl Study {
             benchmarks,
             out_of_sample,
             tuned,
+            stationary,
             objectives,
             table_metrics,
             paper: main.paper.clone(),

@@ -5,7 +5,7 @@
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
-use crate::results::{GeneralisationRow, Results};
+use crate::results::GeneralisationRow;
 
 use super::stats::{bootstrap_interval, distinct, Stat};
 use super::tables::{Published, RoadTable};
@@ -78,9 +78,11 @@ impl OutOfSample {
     }
 }
 
-/// The out-of-sample figures of every Table-1 road set.
+/// The out-of-sample figures of every Table-1 road set from the rows of
+/// `generalisation.parquet`. Realisation 0, the road the designs were tuned
+/// to, enters only the "as tuned" figure, never an out-of-sample one.
 pub fn out_of_sample(
-    res: &Results,
+    generalisation: &[GeneralisationRow],
     roads: &[RoadTable],
     published: Option<&Published>,
     objectives: &[Metric],
@@ -90,15 +92,14 @@ pub fn out_of_sample(
         // The rows of designs tuned on this table's road set, by the road set
         // validated on; the named designs' rows are where the road is its own.
         let validated = distinct(
-            res.generalisation
+            generalisation
                 .iter()
                 .filter(|g| g.variant == t.variant && g.tuned_on == t.road)
                 .map(|g| g.road.clone()),
         );
         for road in validated {
             let here = road == t.road;
-            let rows: Vec<&GeneralisationRow> = res
-                .generalisation
+            let rows: Vec<&GeneralisationRow> = generalisation
                 .iter()
                 .filter(|g| g.variant == t.variant && g.road == road)
                 .filter(|g| g.tuned_on == t.road || g.selected().is_none())
@@ -222,4 +223,57 @@ pub fn held_for<'a>(all: &'a [OutOfSample], t: &RoadTable) -> Vec<&'a OutOfSampl
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Metrics, Suspension};
+    use crate::results::DesignId;
+
+    #[test]
+    fn realisation_zero_never_counts_as_out_of_sample() {
+        // A design that wins by 50 % on the road it was tuned to (r = 0) and
+        // loses 5 % on every fresh realisation must look like a loser out of
+        // sample: no mean, interval or pair may take in realisation 0.
+        let rows: Vec<GeneralisationRow> = (0..=4u64)
+            .map(|r| {
+                let gain = if r == 0 { 50.0 } else { -5.0 - r as f64 };
+                GeneralisationRow {
+                    variant: "v".into(),
+                    road: "r".into(),
+                    tuned_on: "r".into(),
+                    design: DesignId::Named("p".into()),
+                    realisation: r,
+                    metrics: Metrics::from_values([1.0; 8]),
+                    feasible: true,
+                    improvement: [gain; 8],
+                }
+            })
+            .collect();
+        let table = RoadTable {
+            road: "r".into(),
+            variant: "v".into(),
+            baseline: None,
+            published: None,
+            selected: Vec::new(),
+            peak_factor: None,
+        };
+        let published = Published {
+            name: "p".into(),
+            suspension: Suspension::paper_optimized(),
+        };
+        let study = out_of_sample(&rows, &[table], Some(&published), &[Metric::J1]);
+        assert_eq!(study.len(), 1);
+        let o = &study[0];
+        assert_eq!(o.realisations, 4);
+        let h = o.metrics[0];
+        assert_eq!(h.in_sample, 50.0);
+        assert_eq!(h.out, -7.5, "the mean of -6, -7, -8, -9");
+        assert!(h.high < 0.0, "interval [{}, {}]", h.low, h.high);
+        assert_eq!(o.per_realisation[0], vec![-6.0, -7.0, -8.0, -9.0]);
+        assert_eq!(o.values[0], vec![-6.0, -7.0, -8.0, -9.0]);
+        assert_eq!(o.all_improve, (0, 4));
+        assert_eq!(o.per_seed[0], vec![-7.5]);
+    }
 }

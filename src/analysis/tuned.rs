@@ -47,17 +47,24 @@ pub struct TunedMetric {
     pub high: f64,
     /// Two-sided Mann–Whitney p-value of the per-seed means.
     pub p_value: f64,
+    /// Holm's adjustment of `p_value` within its family: the objectives of
+    /// one algorithm, validated road set and pair of tunings.
+    pub p_holm: f64,
     /// Vargha–Delaney A12 of the per-seed means: P(elsewhere > here).
     pub a12: f64,
+    /// Median of the expectation-tuned seeds' means minus the sample-tuned
+    /// seeds' median, percentage points: the size A12 says nothing of.
+    pub median_difference: f64,
 }
 
 impl TunedMetric {
     /// Which tuning holds better, decided only where both noises agree: the
     /// road's (the interval over realisations excludes 0) and the optimiser's
-    /// (the rank test over seeds, p < 0.05). `Some(true)`: the expectation;
-    /// `Some(false)`: the sample; `None`: cannot tell.
+    /// (the rank test over seeds, Holm-adjusted within the family, p < 0.05).
+    /// `Some(true)`: the expectation; `Some(false)`: the sample; `None`:
+    /// cannot tell.
     pub fn expectation_better(&self) -> Option<bool> {
-        if self.p_value.is_nan() || self.p_value >= 0.05 {
+        if self.p_holm.is_nan() || self.p_holm >= 0.05 {
             return None;
         }
         if self.low > 0.0 {
@@ -84,7 +91,7 @@ pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPai
             if h.realisations != e.realisations {
                 continue;
             }
-            let metrics: Vec<TunedMetric> = e
+            let mut metrics: Vec<TunedMetric> = e
                 .metrics
                 .iter()
                 .enumerate()
@@ -117,10 +124,17 @@ pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPai
                         low,
                         high,
                         p_value: test.p,
+                        p_holm: f64::NAN,
                         a12: crate::stats::a12(&ea, &ha),
+                        median_difference: super::stats::median(&ea) - super::stats::median(&ha),
                     })
                 })
                 .collect();
+            // The family: this pair's objectives.
+            let p: Vec<f64> = metrics.iter().map(|m| m.p_value).collect();
+            for (m, adjusted) in metrics.iter_mut().zip(crate::stats::holm(&p)) {
+                m.p_holm = adjusted;
+            }
             let finite = |o: &OutOfSample| {
                 o.per_seed
                     .first()
@@ -189,5 +203,47 @@ mod tests {
         assert_eq!(m.expectation_better(), None);
         // Without a stationary road set there is nothing to pair.
         assert!(tuned_pairs(&[here.clone(), entry("other", 1.0, [0.0; 5])], &[]).is_empty());
+    }
+
+    fn three(mut e: OutOfSample, seeds: [[f64; 5]; 3]) -> OutOfSample {
+        let m = e.metrics[0];
+        let r = e.per_realisation[0].clone();
+        e.metrics = [Metric::J1, Metric::J2, Metric::J3]
+            .iter()
+            .map(|&metric| Holdout { metric, ..m })
+            .collect();
+        e.per_realisation = vec![r; 3];
+        e.per_seed = seeds.iter().map(|s| s.to_vec()).collect();
+        e
+    }
+
+    #[test]
+    fn the_verdict_is_holm_adjusted_within_the_pairs_objectives() {
+        // J1: one overlap (U = 1, p = 4/252 = 0.016, ×3 = 0.048): decided.
+        // J2: two overlaps (U = 2, p = 8/252 = 0.032, below 0.05 raw, ×3 or
+        // ×2 above it): not decided, as the raw rule would have it.
+        // J3: no difference.
+        let low = [1.0, 2.0, 3.0, 4.0, 5.0];
+        let here = three(entry("sampled", 0.0, low), [low; 3]);
+        let there = three(
+            entry("expected", 1.0, low),
+            [
+                [4.5, 6.0, 7.0, 8.0, 9.0],
+                [4.5, 4.8, 6.0, 7.0, 8.0],
+                [1.0, 2.0, 3.0, 4.0, 5.0],
+            ],
+        );
+        let pair = &tuned_pairs(&[here, there], &["expected".to_string()])[0];
+        let [j1, j2, j3] = [pair.metrics[0], pair.metrics[1], pair.metrics[2]];
+        assert!((j1.p_value - 4.0 / 252.0).abs() < 1e-12, "{}", j1.p_value);
+        assert!((j2.p_value - 8.0 / 252.0).abs() < 1e-12, "{}", j2.p_value);
+        assert!(j2.p_value < 0.05 && j2.p_holm >= 0.05, "{}", j2.p_holm);
+        assert!((j1.p_holm - 12.0 / 252.0).abs() < 1e-12);
+        assert_eq!(j1.expectation_better(), Some(true));
+        assert_eq!(j2.expectation_better(), None);
+        assert_eq!(j3.expectation_better(), None);
+        // The size beside A12: medians 7 and 3, 6 and 3.
+        assert_eq!((j1.median_difference, j2.median_difference), (4.0, 3.0));
+        assert_eq!(j1.a12, 24.0 / 25.0);
     }
 }

@@ -22,6 +22,16 @@ pub fn pct(v: f64) -> String {
     }
 }
 
+/// A difference of percentages in percentage points, one decimal and its sign
+/// ("+0.4 pt").
+pub fn points(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:+.1} pt")
+    } else {
+        "–".into()
+    }
+}
+
 /// A whole number with thin groups of three digits (27 800), as the report writes
 /// spring and damper values.
 pub fn grouped(v: f64) -> String {

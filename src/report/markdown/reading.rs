@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use super::super::format::{pct, sig};
-use super::words::{dampers, p_value, who_subject, with_article};
+use super::words::{dampers, median_gap, p_value, who_subject, with_article};
 use crate::algorithms::AlgorithmKind;
 use crate::analysis::{Stat, Study};
 use crate::model::{Metric, Suspension};
@@ -84,9 +84,10 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
             };
             let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
             let numbers = format!(
-                "mean final hypervolume {} against {}; Mann–Whitney p = {}, Holm-adjusted {}; A12 = {:.2}, {}",
+                "mean final hypervolume {} against {}, medians {} apart; Mann–Whitney p = {}, Holm-adjusted {}; A12 = {:.2}, {}",
                 sig(hv(c.algorithm_a)),
                 sig(hv(c.algorithm_b)),
+                median_gap(c),
                 p_value(c.p_value),
                 p_value(c.p_holm),
                 c.a12,
@@ -114,35 +115,76 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
         }
     }
     for o in &study.out_of_sample {
-        let held_in = o.metrics.iter().all(|h| h.in_sample > 0.0);
-        let fails: Vec<String> = o
+        // Each index on its own: holds where the interval over fresh
+        // realisations lies above 0, does not hold where it lies below,
+        // cannot tell where it straddles 0.
+        let verdicts: Vec<String> = o
             .metrics
             .iter()
-            .filter(|h| h.low <= 0.0 || h.low.is_nan())
             .map(|h| {
                 format!(
-                    "{} {} [{}, {}]",
+                    "{} {} ({} [{}, {}])",
                     h.metric.name(),
+                    holdout_verdict(h.low, h.high),
                     pct(h.out),
                     pct(h.low),
                     pct(h.high)
                 )
             })
             .collect();
-        if held_in && !fails.is_empty() {
+        let all_hold = o.metrics.iter().all(|h| h.low > 0.0);
+        let held_in = o.metrics.iter().all(|h| h.in_sample > 0.0);
+        if !held_in || all_hold {
+            continue;
+        }
+        let tuned_in = o
+            .metrics
+            .iter()
+            .map(|h| format!("{} {}", h.metric.name(), pct(h.in_sample)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let pairs = format!(
+            "every index better in {} of {} (seed, realisation) pairs",
+            o.all_improve.0, o.all_improve.1
+        );
+        if study.stationary.contains(&o.tuned_on) {
             let _ = writeln!(
                 out,
-                "- On `{}` {} improves every index on the road it was tuned to, but out of sample not every improvement holds: {} over {} fresh realisations, every index better in only {} of {} (seed, realisation) pairs. Read its in-sample gain as partly the sample's.",
+                "- {} tuned to the expectation of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}. An expectation has no sample to overfit: what does not carry over is what the expectation leaves out of `{}`.",
+                capitalise(&who_subject(&o.who)),
+                o.tuned_on,
+                o.realisations,
+                o.road,
+                verdicts.join(", "),
+                o.road
+            );
+        } else if o.elsewhere() {
+            let _ = writeln!(
+                out,
+                "- {} tuned to the sample of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}.",
+                capitalise(&who_subject(&o.who)),
+                o.tuned_on,
+                o.realisations,
+                o.road,
+                verdicts.join(", ")
+            );
+        } else {
+            let _ = writeln!(
+                out,
+                "- On `{}` {} improves every index on the sample it was tuned to ({tuned_in}); on {} fresh realisations: {}; {pairs}. Read its in-sample gain as partly the sample's.",
                 o.road,
                 who_subject(&o.who),
-                fails.join(", "),
                 o.realisations,
-                o.all_improve.0,
-                o.all_improve.1
+                verdicts.join(", ")
             );
         }
     }
     for t in &study.tuned {
+        let verdict_of = |m: &crate::analysis::TunedMetric| match m.expectation_better() {
+            Some(true) => "expectation-tuned better",
+            Some(false) => "sample-tuned better",
+            None => "cannot tell",
+        };
         let parts: Vec<String> = t
             .metrics
             .iter()
@@ -152,42 +194,34 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
                     m.metric.name(),
                     pct(m.elsewhere),
                     pct(m.here),
-                    match m.expectation_better() {
-                        Some(true) => "expectation better",
-                        Some(false) => "sample better",
-                        None => "cannot tell",
-                    }
+                    verdict_of(m)
                 )
             })
             .collect();
-        let better = t
-            .metrics
-            .iter()
-            .filter(|m| m.expectation_better() == Some(true))
-            .count();
-        let worse = t
-            .metrics
-            .iter()
-            .filter(|m| m.expectation_better() == Some(false))
-            .count();
-        let verdict = match (better, worse) {
-            (0, 0) => format!(
-                "the two cannot be told apart with {} seeds each",
+        let decided: Vec<Option<bool>> = t.metrics.iter().map(|m| m.expectation_better()).collect();
+        // A summary only where every index says the same; otherwise the
+        // indices speak for themselves.
+        let summary = if decided.iter().all(|d| *d == Some(true)) {
+            "; the expectation-tuned designs hold better on every index".to_string()
+        } else if decided.iter().all(|d| *d == Some(false)) {
+            "; the sample-tuned designs hold better on every index".to_string()
+        } else if decided.iter().all(|d| d.is_none()) {
+            format!(
+                "; {} seeds each cannot tell the two apart on any index",
                 t.seeds.0.min(t.seeds.1)
-            ),
-            (_, 0) => "the designs tuned to the expectation hold better".to_string(),
-            (0, _) => "the designs tuned to the sample hold better".to_string(),
-            _ => "each is better on a different index: another trade-off, not a better design"
-                .to_string(),
+            )
+        } else {
+            String::new()
         };
         let _ = writeln!(
             out,
-            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}; {verdict}.",
+            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}{summary} (Holm within these {} indices).",
             t.road,
             t.algorithm.label(),
             t.elsewhere,
             t.sample,
-            parts.join(", ")
+            parts.join(", "),
+            t.metrics.len()
         );
     }
     let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
@@ -199,4 +233,25 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
     let _ = writeln!(out, "- **J2** sums the squared tire deflections of the four wheels inside the root, as printed (not their mean).");
     let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out, as in the paper's equations.");
     let _ = writeln!(out, "- **\"A balanced weighting of three objectives\"**: NSGA-II has no weights; the balance enters only in choosing one design from the front (the selection rule above).");
+}
+
+/// What an out-of-sample interval allows one to say of an improvement: it
+/// holds (above 0), does not hold (below 0), or cannot tell (straddles 0).
+pub(super) fn holdout_verdict(low: f64, high: f64) -> &'static str {
+    if low > 0.0 {
+        "holds"
+    } else if high < 0.0 {
+        "does not hold"
+    } else {
+        "cannot tell"
+    }
+}
+
+/// The first letter in upper case.
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
+        None => String::new(),
+    }
 }

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::super::format::{pct, sig};
-use super::words::{describe, native_grouping, p_value, verdict, who_label};
+use super::super::format::{pct, points, sig};
+use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label};
 use crate::analysis::{RoadTable, Stat, Study};
 use crate::results::Results;
 use crate::spec::Experiment;
@@ -249,12 +249,15 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
     let _ = writeln!(out, "### Tuned to the expectation or to the sample\n");
     let _ = writeln!(
         out,
-        "The same algorithm, budget and seeds, once optimised on a sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of a sampled road set (`validation.on`). Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed). Called better only where the interval excludes 0 (the road's noise) and p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\".\n",
+        "The same algorithm, budget and seeds, once optimised on a sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of a sampled road set (`validation.on`). Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed) beside the difference of the two medians over seeds (percentage points). Called better only where the interval excludes 0 (the road's noise) and Holm's adjusted p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\". Each index is decided on its own.\n",
         study.tuned[0].seeds.0.min(study.tuned[0].seeds.1),
         p_value(crate::stats::smallest_p(study.tuned[0].seeds.0, study.tuned[0].seeds.1))
     );
-    let _ = writeln!(out, "| validated on | tuned to the sample of | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | A12 | reading |");
-    let _ = writeln!(out, "|---|---|---|---|---|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(out, "| validated on | tuned to the sample of | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | p (Holm) | A12 (median difference) | reading |");
+    let _ = writeln!(
+        out,
+        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|"
+    );
     for t in &study.tuned {
         for m in &t.metrics {
             let reading = match m.expectation_better() {
@@ -264,7 +267,7 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {:.2} | {reading} |",
+                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} | {:.2} ({}) | {reading} |",
                 t.road,
                 t.sample,
                 t.elsewhere,
@@ -276,11 +279,18 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
                 pct(m.low),
                 pct(m.high),
                 p_value(m.p_value),
-                m.a12
+                p_value(m.p_holm),
+                m.a12,
+                points(m.median_difference)
             );
         }
     }
-    out.push('\n');
+    let _ = writeln!(
+        out,
+        "\nHolm's family: the {} objectives of one algorithm on one validated road set (each row group of {} above); the adjustment is not carried across algorithms or road sets, whose questions differ.\n",
+        study.tuned[0].metrics.len(),
+        study.tuned[0].metrics.len()
+    );
 }
 
 /// The ablation table and the wall times (car and benchmark reports).
@@ -341,18 +351,18 @@ pub(super) fn comparison_table(res: &Results, out: &mut String) {
         .unwrap_or(0);
     let _ = writeln!(
         out,
-        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is). An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
+        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is), beside the size of the difference: A's median minus B's, in percentage points for improvements, else in the metric's units with its share of B's median. An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
         p_value(crate::stats::smallest_p(n, n))
     );
-    let _ = writeln!(out, "| variant | road | metric | A | B | seeds | median A | median B | p | p (Holm) | A12 | reading |");
+    let _ = writeln!(out, "| variant | road | metric | A | B | seeds | median A | median B | A − B | p | p (Holm) | A12 | reading |");
     let _ = writeln!(
         out,
-        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|"
+        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
     );
     for c in &res.comparisons {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {:.2} ({}) | {} |",
+            "| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {:.2} ({}) | {} |",
             c.variant,
             c.road,
             c.metric,
@@ -362,6 +372,7 @@ pub(super) fn comparison_table(res: &Results, out: &mut String) {
             c.n_b,
             sig(c.median_a),
             sig(c.median_b),
+            median_gap(c),
             p_value(c.p_value),
             p_value(c.p_holm),
             c.a12,

@@ -60,6 +60,27 @@ pub fn p_value(p: f64) -> String {
     }
 }
 
+/// The size of a comparison's difference, A's median minus B's, in the
+/// metric's own units: percentage points for improvements, else the value with
+/// its share of B's median ("+0.0023 (+1.3 %)").
+pub fn median_gap(c: &ComparisonRow) -> String {
+    let d = c.median_a - c.median_b;
+    if !d.is_finite() {
+        return "–".into();
+    }
+    if c.metric.contains("improvement") {
+        super::super::format::points(d)
+    } else {
+        let rel = 100.0 * d / c.median_b.abs();
+        let sign = if d >= 0.0 { "+" } else { "" };
+        format!(
+            "{sign}{} ({})",
+            super::super::format::sig(d),
+            super::super::format::pct(rel)
+        )
+    }
+}
+
 /// What a comparison allows one to say: which algorithm is better at the 0.05
 /// level after Holm's adjustment, or that n seeds cannot tell.
 pub fn verdict(c: &ComparisonRow) -> String {
