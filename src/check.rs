@@ -115,22 +115,41 @@ impl Figure {
     }
 
     /// How far it may move before `check` calls it drifted, when expectations
-    /// are written: tight for the model alone, looser for what an optimiser found.
+    /// are written: tight for the model alone, looser for what an optimiser
+    /// found, and always below the differences the report decides on. Runs
+    /// are bit-reproducible, so a figure moves only when the model, the
+    /// optimisers or the data do. The smallest hypervolume gap the committed
+    /// paper report calls decided is 0.0009 (NSGA-II over NSGA-III on
+    /// `paper_road`, [`SMALLEST_DECIDED_HYPERVOLUME_GAP`]); out-of-sample
+    /// improvements as small as 0.1 points are stated, and an improvement may
+    /// in addition never change sign ([`check`]).
     pub fn tolerance(&self) -> f64 {
         match self {
             Figure::Design { .. } => 0.05,
-            Figure::Selected { .. } => 1.0,
+            Figure::Selected { .. } => 0.5,
             Figure::OutOfSample { algorithm, .. } => {
                 if *algorithm {
-                    1.0
+                    0.1
                 } else {
                     0.05
                 }
             }
-            Figure::Hypervolume { .. } => 0.005,
+            Figure::Hypervolume { .. } => 1e-4,
         }
     }
+
+    /// True for an improvement (percent), whose sign `check` also guards.
+    pub fn is_improvement(key: &str) -> bool {
+        !key.ends_with(".hypervolume")
+    }
 }
+
+/// The smallest gap between two algorithms' median final hypervolumes that
+/// the committed paper report calls decided: the hypervolume tolerance must
+/// stay well below it (tested).
+pub const SMALLEST_DECIDED_HYPERVOLUME_GAP: f64 = 0.0009;
+
+impl Figure {}
 
 /// The result of a check: the printed table and the figures that drifted.
 #[derive(Debug, Clone, PartialEq)]
@@ -277,15 +296,29 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
         ));
     }
     let expected = read_expectations(&path)?;
+    Ok(compare(&figs, &expected, &path))
+}
+
+/// Compares figures with expectations: a figure is within tolerance when it
+/// lies within its expectation's tolerance and, for an improvement, has the
+/// expectation's sign (a gain that turns into a loss has drifted, however
+/// small).
+pub fn compare(
+    figs: &BTreeMap<String, f64>,
+    expected: &BTreeMap<String, Expectation>,
+    path: &Path,
+) -> CheckOutcome {
     let mut table = format!(
         "{:<60} {:>11} {:>11} {:>9}  verdict\n",
         "figure", "expected", "got", "tolerance"
     );
     let mut drifted = Vec::new();
-    for (k, e) in &expected {
+    for (k, e) in expected {
         let got = figs.get(k).copied();
+        let same_sign =
+            |g: f64| !Figure::is_improvement(k) || e.value == 0.0 || g.signum() == e.value.signum();
         let ok = got.is_some_and(|g| {
-            (g - e.value).abs() <= e.tolerance || (g.is_nan() && e.value.is_nan())
+            ((g - e.value).abs() <= e.tolerance && same_sign(g)) || (g.is_nan() && e.value.is_nan())
         });
         let verdict = match got {
             None => "MISSING",
@@ -322,7 +355,7 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
         expected.len(),
         path.display()
     );
-    Ok(CheckOutcome { table, drifted })
+    CheckOutcome { table, drifted }
 }
 
 #[cfg(test)]
@@ -347,13 +380,67 @@ mod tests {
             metric: Metric::J2,
         };
         assert_eq!(s.key(), "v.r.nsga2.J2_improvement");
-        assert_eq!(s.tolerance(), 1.0);
+        assert_eq!(s.tolerance(), 0.5);
         let h = Figure::Hypervolume {
             variant: "v".into(),
             road: "r".into(),
             algorithm: AlgorithmKind::WeightedSumGa,
         };
         assert_eq!(h.key(), "v.r.weighted_sum_ga.hypervolume");
-        assert_eq!(h.tolerance(), 0.005);
+        assert_eq!(h.tolerance(), 1e-4);
+    }
+
+    fn one(key: &str, value: f64, tolerance: f64) -> BTreeMap<String, Expectation> {
+        BTreeMap::from([(key.to_string(), Expectation { value, tolerance })])
+    }
+
+    #[test]
+    fn moving_a_hypervolume_by_the_smallest_decided_gap_fails_check() {
+        let h = Figure::Hypervolume {
+            variant: "front_rear".into(),
+            road: "paper_road".into(),
+            algorithm: AlgorithmKind::Nsga3,
+        };
+        let expected = one(&h.key(), 0.1773, h.tolerance());
+        let at = |v: f64| {
+            compare(
+                &BTreeMap::from([(h.key(), v)]),
+                &expected,
+                Path::new("e.yaml"),
+            )
+        };
+        assert!(at(0.1773).drifted.is_empty());
+        // The expectations file rounds to four decimals: that much must pass.
+        assert!(at(0.17735).drifted.is_empty());
+        // NSGA-III moved onto NSGA-II's hypervolume: a decided gap vanishes.
+        let moved = at(0.1773 + SMALLEST_DECIDED_HYPERVOLUME_GAP);
+        assert_eq!(moved.drifted, vec![h.key()], "{}", moved.table);
+        assert!(h.tolerance() < SMALLEST_DECIDED_HYPERVOLUME_GAP / 4.0);
+    }
+
+    #[test]
+    fn an_improvement_that_changes_sign_has_drifted_however_small() {
+        let o = Figure::OutOfSample {
+            variant: "front_rear".into(),
+            road: "paper_road".into(),
+            who: "nsga2".into(),
+            algorithm: true,
+            metric: Metric::J1,
+        };
+        let expected = one(&o.key(), 0.05, o.tolerance());
+        let at = |v: f64| {
+            compare(
+                &BTreeMap::from([(o.key(), v)]),
+                &expected,
+                Path::new("e.yaml"),
+            )
+            .drifted
+        };
+        assert!(at(0.12).is_empty());
+        assert_eq!(at(-0.03), vec![o.key()], "within 0.1 but a loss now");
+        assert_eq!(at(0.3), vec![o.key()], "beyond the tolerance");
+        // A missing figure is reported too.
+        let none = compare(&BTreeMap::new(), &expected, Path::new("e.yaml"));
+        assert_eq!(none.drifted, vec![o.key()]);
     }
 }
