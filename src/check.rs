@@ -119,7 +119,7 @@ impl Figure {
     /// found, and always below the differences the report decides on. Runs
     /// are bit-reproducible, so a figure moves only when the model, the
     /// optimisers or the data do. The smallest hypervolume gap the committed
-    /// paper report calls decided is 0.0009 (NSGA-II over NSGA-III on
+    /// paper report calls decided is 0.0007 (NSGA-II over NSGA-III on
     /// `paper_road`, [`SMALLEST_DECIDED_HYPERVOLUME_GAP`]); out-of-sample
     /// improvements as small as 0.1 points are stated, and an improvement may
     /// in addition never change sign ([`check`]).
@@ -147,7 +147,7 @@ impl Figure {
 /// The smallest gap between two algorithms' median final hypervolumes that
 /// the committed paper report calls decided: the hypervolume tolerance must
 /// stay well below it (tested).
-pub const SMALLEST_DECIDED_HYPERVOLUME_GAP: f64 = 0.0009;
+pub const SMALLEST_DECIDED_HYPERVOLUME_GAP: f64 = 0.0007;
 
 impl Figure {}
 

@@ -173,22 +173,41 @@ impl Problem for Impossible {
 
 #[test]
 fn constraints_are_respected_and_impossible_problems_do_not_fail() {
-    let r = nsga2_run(&Bnh, 100, 250, 9);
-    assert!(r.front.len() > 50);
-    for ind in &r.front {
-        assert!(ind.eval.feasible(), "{ind:?}");
-        // BNH's front: x1 = x2 = t on [0, 3] (f1 = 8t², f2 = 2(t − 5)²), then x2 = 3,
-        // x1 on [3, 5] (f1 = 4x1² + 36, f2 = (x1 − 5)² + 4). No point may lie below
-        // it, and every point must lie within 1 % of f2's range above it.
-        let (f1, f2) = (ind.eval.objectives[0], ind.eval.objectives[1]);
-        let true_f2 = if f1 <= 72.0 {
-            2.0 * ((f1 / 8.0).sqrt() - 5.0).powi(2)
-        } else {
-            (((f1 - 36.0) / 4.0).sqrt() - 5.0).powi(2) + 4.0
-        };
+    // BNH's front: x1 = x2 = t on [0, 3] (f1 = 8t², f2 = 2(t − 5)²), then x2 = 3,
+    // x1 on [3, 5] (f1 = 4x1² + 36, f2 = (x1 − 5)² + 4). No point may lie below
+    // it; the median point lies within 0.1 % of f2's range (50) above it, nine
+    // in ten within 1 %, every one within 3 % (a few stragglers of a front of
+    // 100 remain after 250 generations: seeds 1–9 reach at most 2.4 %).
+    for seed in 1..=9 {
+        let r = nsga2_run(&Bnh, 100, 250, seed);
+        assert!(r.front.len() > 50);
+        let mut gaps: Vec<f64> = r
+            .front
+            .iter()
+            .map(|ind| {
+                assert!(ind.eval.feasible(), "{ind:?}");
+                let (f1, f2) = (ind.eval.objectives[0], ind.eval.objectives[1]);
+                let true_f2 = if f1 <= 72.0 {
+                    2.0 * ((f1 / 8.0).sqrt() - 5.0).powi(2)
+                } else {
+                    (((f1 - 36.0) / 4.0).sqrt() - 5.0).powi(2) + 4.0
+                };
+                assert!(
+                    f2 > true_f2 - 1e-9,
+                    "below the BNH front: f = ({f1}, {f2}), front f2 = {true_f2}"
+                );
+                f2 - true_f2
+            })
+            .collect();
+        gaps.sort_by(f64::total_cmp);
+        let (median, p90, worst) = (
+            gaps[gaps.len() / 2],
+            gaps[gaps.len() * 9 / 10],
+            gaps[gaps.len() - 1],
+        );
         assert!(
-            f2 > true_f2 - 1e-9 && f2 < true_f2 + 0.5,
-            "off the BNH front: f = ({f1}, {f2}), front f2 = {true_f2}"
+            median < 0.05 && p90 < 0.5 && worst < 1.5,
+            "seed {seed}: gaps above the BNH front median {median}, 90 % {p90}, worst {worst}"
         );
     }
     let r = nsga2_run(&Impossible, 20, 30, 1);

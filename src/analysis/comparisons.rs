@@ -187,3 +187,81 @@ pub fn compare(
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::results::key::{RunGroup, RunKey};
+
+    fn finals(algorithm: AlgorithmKind, hv: &[f64]) -> Vec<GenerationRow> {
+        hv.iter()
+            .enumerate()
+            .map(|(i, &h)| GenerationRow {
+                key: RunKey {
+                    group: RunGroup {
+                        variant: "v".into(),
+                        grouping: None,
+                        algorithm,
+                        road: "none".into(),
+                    },
+                    seed: i as u64 + 1,
+                },
+                generation: 10,
+                evaluations: 100,
+                hypervolume: h,
+                feasible_fraction: 1.0,
+                hv_fraction: f64::NAN,
+                igd_plus: f64::NAN,
+                best: Vec::new(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn holm_decides_over_the_pairs_of_one_metric_with_enough_seeds() {
+        // Eight seeds each. NSGA-II lies above both others everywhere: exact
+        // two-sided p = 2/C(16, 8) = 0.00016, ×3 and ×2 by Holm, still decided.
+        // NSGA-III against the weighted sum: two overlaps, decided too. A third run with the weighted sum's values
+        // interleaved with NSGA-III's: cannot tell.
+        let nsga2: Vec<f64> = (0..8).map(|i| 10.0 + i as f64).collect();
+        let nsga3: Vec<f64> = (0..8).map(|i| 3.0 + i as f64 * 0.5).collect();
+        let mut ws: Vec<f64> = (0..8).map(|i| 1.0 + i as f64 * 0.25).collect();
+        ws[7] = 3.2;
+        ws[6] = 3.1;
+        let mut rows = finals(AlgorithmKind::Nsga2, &nsga2);
+        rows.extend(finals(AlgorithmKind::WeightedSumGa, &ws));
+        rows.extend(finals(AlgorithmKind::Nsga3, &nsga3));
+        let c = compare(&rows, &[], &[], &[]);
+        assert_eq!(c.len(), 3);
+        let find = |a: AlgorithmKind, b: AlgorithmKind| {
+            c.iter()
+                .find(|r| r.algorithm_a == a && r.algorithm_b == b)
+                .unwrap()
+        };
+        let (ab, ac, bc) = (
+            find(AlgorithmKind::Nsga2, AlgorithmKind::WeightedSumGa),
+            find(AlgorithmKind::Nsga2, AlgorithmKind::Nsga3),
+            find(AlgorithmKind::WeightedSumGa, AlgorithmKind::Nsga3),
+        );
+        let p_min = 2.0 / 12870.0;
+        assert!((ab.p_value - p_min).abs() < 1e-12 && (ac.p_value - p_min).abs() < 1e-12);
+        assert!((ab.p_holm - 3.0 * p_min).abs() < 1e-12, "{}", ab.p_holm);
+        assert_eq!((ab.a12, ac.a12), (1.0, 1.0));
+        assert!(bc.p_holm < 0.05 && bc.a12 < 0.5, "{bc:?}");
+        // The largest p of the family keeps its value (multiplied by 1).
+        assert_eq!(bc.p_holm, bc.p_value);
+        // Holm can undo a raw p below 0.05: eight seeds with 14 of 64 pairs
+        // reversed give a raw p between 0.025 and 0.05, which three pairs lift
+        // above 0.05.
+        let a: Vec<f64> = (0..8).map(|i| i as f64).collect();
+        let b: Vec<f64> = vec![3.5, 4.5, 5.5, 6.5, 7.5, 8.5, 9.5, 10.5];
+        let t = mann_whitney(&a, &b);
+        let adjusted = holm(&[t.p, 0.5, 0.9]);
+        assert!(
+            t.p < 0.05 && adjusted[0] >= 0.05,
+            "{} → {}",
+            t.p,
+            adjusted[0]
+        );
+    }
+}
