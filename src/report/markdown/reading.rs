@@ -215,7 +215,7 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
         };
         let _ = writeln!(
             out,
-            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}{summary} (Holm within these {} indices).",
+            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}{summary}. Each index is decided on its own, Holm-adjusted within these {}.",
             t.road,
             t.algorithm.label(),
             t.elsewhere,
