@@ -224,7 +224,14 @@ pub fn benchmark(exp: &Experiment, res: &Results, study: &Study, figures: &Figur
             sig(Stat::of(&r.igd).mean)
         );
     }
-    let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT.\n");
+    let scaled = exp
+        .variants
+        .iter()
+        .filter_map(|v| v.spec.objective_scale.as_ref())
+        .next()
+        .map(|s| format!(" (objectives scaled by {s:?} with `objective_scale`: the point is 1.1 times each factor, the objectives' own units)"))
+        .unwrap_or_default();
+    let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective{scaled}; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT, scaled by the factors' product.\n");
     ablation_table(exp, study, &mut out);
     reference::reference_section(study, &figures.reference, &mut out);
     comparison_table(res, &mut out);

@@ -296,7 +296,23 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
 /// The ablation table and the wall times (car and benchmark reports).
 pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Ablation\n");
-    let _ = writeln!(out, "Final hypervolume of each run (baseline-normalised objectives, reference point {} per objective), over seeds.\n", exp.main().spec.hypervolume_reference.as_ref().map(|r| format!("{r:?}")).unwrap_or_else(|| "1.5".into()));
+    let space = if exp.is_car() {
+        format!(
+            "baseline-normalised objectives, reference point {} per objective",
+            exp.main()
+                .spec
+                .hypervolume_reference
+                .as_ref()
+                .map(|r| format!("{r:?}"))
+                .unwrap_or_else(|| "1.5".into())
+        )
+    } else {
+        "the problem's objectives; reference point 1.1 per objective, times its `objective_scale` factor".to_string()
+    };
+    let _ = writeln!(
+        out,
+        "Final hypervolume of each run ({space}), over seeds.\n"
+    );
     let _ = writeln!(out, "| variant | grouping | algorithm | road | seeds | hypervolume mean ± sd | best | evaluations per run | front size (mean) |");
     let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|");
     for r in &study.ablation {
