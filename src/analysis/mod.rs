@@ -7,6 +7,7 @@
 //! The report renders these values and nothing else.
 
 pub mod comparisons;
+pub mod engineering;
 pub mod figures;
 pub mod model;
 pub mod out_of_sample;
@@ -88,6 +89,9 @@ pub struct Study {
     pub stationary: Vec<String>,
     /// What the linear model says of the model designs, no road sample.
     pub model: model::ModelStudy,
+    /// The ride and wheel-hop modes and static deflections of the baseline,
+    /// the named designs and each algorithm's median-seed selected design.
+    pub modes: Vec<engineering::DesignModes>,
     /// The Pareto projections of every Table-1 road set.
     pub pareto: Vec<figures::Pareto>,
     /// The convergence of every Table-1 road set (car) or benchmark variant.
@@ -179,6 +183,7 @@ impl Study {
             ablation,
             design_improvements,
             model: model::ModelStudy::of(exp, res),
+            modes: engineering::design_modes(exp, res),
         }
     }
 

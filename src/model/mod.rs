@@ -4,6 +4,7 @@
 pub mod comfort;
 pub mod discrete;
 pub mod metrics;
+pub mod modes;
 pub mod simulate;
 pub mod stationary;
 pub mod vehicle;

@@ -9,6 +9,81 @@ use super::Figures;
 use crate::analysis::Study;
 use crate::spec::Experiment;
 
+/// The ride and wheel-hop modes of each model design: natural frequency and
+/// damping ratio from the eigenvalues, and the springs' static deflection.
+fn modes_table(study: &Study, out: &mut String) {
+    if study.modes.is_empty() {
+        return;
+    }
+    use crate::model::modes::{mode_of, ModeKind};
+    let kinds = [
+        ModeKind::Heave,
+        ModeKind::Pitch,
+        ModeKind::Roll,
+        ModeKind::FrontHop,
+        ModeKind::RearHop,
+    ];
+    let _ = writeln!(
+        out,
+        "Natural frequency and damping ratio ζ of each mode, from the eigenvalues of the model's state matrix (a mode is named by what holds most of its kinetic energy), and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).\n"
+    );
+    let mut head = "| design".to_string();
+    for k in kinds {
+        head.push_str(&format!(" | {} [Hz] (ζ)", k.label()));
+    }
+    let _ = writeln!(out, "{head} | static deflection [mm] |");
+    let _ = writeln!(out, "|---{}|---:|", "|---:".repeat(kinds.len()));
+    for d in &study.modes {
+        let mut row = format!("| {}", d.design);
+        for k in kinds {
+            match mode_of(&d.modes, k) {
+                Some(m) => row.push_str(&format!(" | {:.2} ({:.2})", m.frequency, m.damping_ratio)),
+                None => row.push_str(" | –"),
+            }
+        }
+        let (f, r) = d.static_deflection;
+        let _ = writeln!(out, "{row} | {:.0} / {:.0} |", 1e3 * f, 1e3 * r);
+    }
+    out.push('\n');
+    let margins: Vec<_> = study
+        .modes
+        .iter()
+        .filter_map(|d| d.margins.as_ref().map(|m| (d, m)))
+        .collect();
+    let Some((_, first)) = margins.first() else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "On `{}`: the ISO 2631-1 frequency-weighted RMS vertical acceleration (Wk) with the standard's comfort reaction (Annex C; its bands overlap), each peak as a share of its limit, the limits a peak reaches within 1 % (they bind), and the design variables within 1 % of the bounds' span from a bound.\n",
+        first.road
+    );
+    let _ = writeln!(out, "| design | Wk-weighted RMS [m/s²] | ISO 2631-1 comfort | peak travel [% of limit] | peak roll [% of limit] | peak pitch [% of limit] | limits that bind | on a bound |");
+    let _ = writeln!(out, "|---|---:|---|---:|---:|---:|---|---|");
+    for (d, m) in margins {
+        let list = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {:.3} | {} | {:.0} % | {:.0} % | {:.0} % | {} | {} |",
+            d.design,
+            m.wk_accel,
+            crate::analysis::engineering::comfort_band(m.wk_accel),
+            m.shares[0],
+            m.shares[1],
+            m.shares[2],
+            list(&m.binding.iter().map(|s| s.to_string()).collect::<Vec<_>>()),
+            list(&m.at_bounds)
+        );
+    }
+    out.push('\n');
+}
+
 /// The frequency responses, output PSDs and the speed × class map: what the
 /// linear model says without a road sample.
 pub(super) fn frequency_section(
@@ -26,6 +101,7 @@ pub(super) fn frequency_section(
         "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.\n",
         exp.main().spec.vehicle.speed
     );
+    modes_table(study, out);
     let _ = writeln!(out, "| design | body mode: accel gain peak | accel gain, 2–8 Hz, vs baseline | wheel hop: tire gain peak | tire gain, 8–15 Hz, vs baseline |");
     let _ = writeln!(out, "|---|---:|---:|---:|---:|");
     for g in &study.model.gains {

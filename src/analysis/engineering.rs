@@ -1,0 +1,260 @@
+//! What a suspension engineer reads first of each design: the ride (heave,
+//! pitch, roll) and wheel-hop modes with their damping ratios, from the
+//! model's eigenvalues, the springs' static deflection under the body's
+//! weight, and on the report's road set the ISO 2631-1 comfort band, the
+//! peaks as shares of their limits, the limits that bind and the variables
+//! that sit on a bound.
+
+use crate::model::modes::{modes, static_deflection, Mode};
+use crate::model::{Limits, Metric, Metrics, Suspension};
+use crate::problems::Grouping;
+use crate::results::{DesignId, Results, Scores};
+use crate::spec::schema::Bounds;
+use crate::spec::Experiment;
+
+/// A design's figures on the report's road set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Margins {
+    /// The road set.
+    pub road: String,
+    /// ISO 2631-1 frequency-weighted RMS vertical acceleration (Wk), m/s².
+    pub wk_accel: f64,
+    /// Peak suspension travel, roll and pitch as % of their limits.
+    pub shares: [f64; 3],
+    /// The limits a peak reaches within 1 %: they bind.
+    pub binding: Vec<&'static str>,
+    /// Design variables within 1 % of the bounds' span from a bound (or
+    /// beyond it), as "front_stiffness at the lower bound".
+    pub at_bounds: Vec<String>,
+}
+
+/// ISO 2631-1 Annex C's comfort reactions for a frequency-weighted RMS
+/// acceleration (m/s²); the standard's bands overlap, so a value in two is
+/// "a little uncomfortable to fairly uncomfortable".
+pub fn comfort_band(a: f64) -> String {
+    const BANDS: [(f64, f64, &str); 6] = [
+        (0.0, 0.315, "not uncomfortable"),
+        (0.315, 0.63, "a little uncomfortable"),
+        (0.5, 1.0, "fairly uncomfortable"),
+        (0.8, 1.6, "uncomfortable"),
+        (1.25, 2.5, "very uncomfortable"),
+        (2.0, f64::INFINITY, "extremely uncomfortable"),
+    ];
+    if !a.is_finite() {
+        return "–".into();
+    }
+    let hit: Vec<&str> = BANDS
+        .iter()
+        .filter(|(lo, hi, _)| a >= *lo && a < *hi)
+        .map(|b| b.2)
+        .collect();
+    match hit.as_slice() {
+        [one] => one.to_string(),
+        [first, second] => format!("{first} to {second}"),
+        _ => "–".into(),
+    }
+}
+
+/// The limits a design's peaks reach within 1 %.
+pub fn binding(m: &Metrics, limits: &Limits) -> Vec<&'static str> {
+    [
+        (
+            "travel",
+            m.max_suspension_travel,
+            limits.max_suspension_travel,
+        ),
+        ("roll", m.max_roll, limits.max_roll),
+        ("pitch", m.max_pitch, limits.max_pitch),
+    ]
+    .into_iter()
+    .filter(|(_, v, l)| *v >= 0.99 * l)
+    .map(|x| x.0)
+    .collect()
+}
+
+/// The design variables (in `grouping`'s names, per wheel where the design
+/// does not fit it) within 1 % of the bounds' span from a bound, or beyond it.
+pub fn at_bounds(s: &Suspension, grouping: Grouping, bounds: &Bounds) -> Vec<String> {
+    let (g, x) = match grouping.variables_of(s) {
+        Some(x) => (grouping, x),
+        None => (
+            Grouping::PerWheel,
+            Grouping::PerWheel
+                .variables_of(s)
+                .expect("every design fits"),
+        ),
+    };
+    let springs = g.springs();
+    g.variables()
+        .iter()
+        .zip(&x)
+        .enumerate()
+        .filter_map(|(i, (name, &v))| {
+            let [lo, hi] = if i < springs {
+                bounds.stiffness
+            } else {
+                bounds.damping
+            };
+            let near = 0.01 * (hi - lo);
+            if v <= lo + near {
+                Some(format!("{name} at the lower bound"))
+            } else if v >= hi - near {
+                Some(format!("{name} at the upper bound"))
+            } else {
+                None
+            }
+        })
+        .collect()
+}
+
+/// One design's modes and static deflections.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignModes {
+    /// The design: the baseline, a named one, or an algorithm's selected
+    /// design of its median seed (`<variant>/<algorithm>`).
+    pub design: DesignId,
+    /// Its springs and dampers.
+    pub suspension: Suspension,
+    /// Its oscillatory modes, lowest frequency first.
+    pub modes: Vec<Mode>,
+    /// Static deflection of the front and the rear springs, m.
+    pub static_deflection: (f64, f64),
+    /// On the report's road set, where the results have the design there.
+    pub margins: Option<Margins>,
+}
+
+/// The modes of the baseline, every named design and, per algorithm of the
+/// main variant, the selected design of its median seed on the report's road
+/// set by the balanced score (the worst of its objectives' improvements; the
+/// lower middle for an even count), the rule the frequency responses use.
+pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
+    let Some(car) = exp.main().car() else {
+        return Vec::new();
+    };
+    let vehicle = exp.main().spec.vehicle;
+    let objectives: &[Metric] = &exp.main().spec.objectives;
+    let main = &exp.main().name;
+    let shown = exp.shown_road.clone().unwrap_or_default();
+    let mut designs: Vec<(DesignId, Suspension, Option<Metrics>)> = car
+        .evaluated()
+        .into_iter()
+        .map(|(id, s)| {
+            let m = res
+                .designs
+                .iter()
+                .find(|d| &d.variant == main && d.road == shown && d.design == id)
+                .map(|d| d.metrics);
+            (id, s, m)
+        })
+        .collect();
+    for a in exp.main().spec.algorithms.iter().map(|a| a.kind()) {
+        let mut picks: Vec<(f64, Suspension, Option<Metrics>)> = res
+            .selected
+            .iter()
+            .filter(|s| {
+                let g = &s.key.group;
+                &g.variant == main
+                    && Some(&g.road) == exp.shown_road.as_ref()
+                    && g.algorithm == a
+                    && s.feasible
+            })
+            .filter_map(|s| {
+                let grouping = s.key.group.grouping?;
+                let score = objectives
+                    .iter()
+                    .map(|m| s.improvement_of(*m))
+                    .fold(f64::INFINITY, f64::min);
+                let metrics = match &s.scores {
+                    Scores::Car(m) => Some(*m),
+                    Scores::Benchmark(_) => None,
+                };
+                Some((score, grouping.suspension(&s.variables), metrics))
+            })
+            .collect();
+        picks.sort_by(|x, y| x.0.total_cmp(&y.0));
+        if let Some((_, s, m)) = picks.get(picks.len().saturating_sub(1) / 2) {
+            designs.push((DesignId::representative(main, a), *s, *m));
+        }
+    }
+    let spec = &exp.main().spec;
+    designs
+        .into_iter()
+        .map(|(design, suspension, metrics)| DesignModes {
+            modes: modes(&vehicle, &suspension),
+            static_deflection: static_deflection(&vehicle, &suspension),
+            margins: metrics.map(|m| {
+                let l = &spec.constraints;
+                Margins {
+                    road: shown.clone(),
+                    wk_accel: m.wk_accel,
+                    shares: [
+                        100.0 * m.max_suspension_travel / l.max_suspension_travel,
+                        100.0 * m.max_roll / l.max_roll,
+                        100.0 * m.max_pitch / l.max_pitch,
+                    ],
+                    binding: binding(&m, l),
+                    at_bounds: at_bounds(&suspension, spec.grouping, &spec.bounds),
+                }
+            }),
+            design,
+            suspension,
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn comfort_bands_follow_iso_2631_annex_c_overlaps_included() {
+        assert_eq!(comfort_band(0.2), "not uncomfortable");
+        assert_eq!(comfort_band(0.4), "a little uncomfortable");
+        assert_eq!(
+            comfort_band(0.55),
+            "a little uncomfortable to fairly uncomfortable"
+        );
+        assert_eq!(comfort_band(0.7), "fairly uncomfortable");
+        assert_eq!(comfort_band(0.9), "fairly uncomfortable to uncomfortable");
+        assert_eq!(comfort_band(1.4), "uncomfortable to very uncomfortable");
+        assert_eq!(
+            comfort_band(2.2),
+            "very uncomfortable to extremely uncomfortable"
+        );
+        assert_eq!(comfort_band(3.0), "extremely uncomfortable");
+        assert_eq!(comfort_band(f64::NAN), "–");
+    }
+
+    #[test]
+    fn a_bound_within_one_percent_of_the_span_is_flagged_and_so_is_a_limit() {
+        let b = Bounds {
+            stiffness: [20_000.0, 60_000.0],
+            damping: [1_000.0, 5_000.0],
+        };
+        // The weighted sum's front stiffness is exactly the lower bound; a
+        // damper at 4 994 of 5 000 is within 1 % (40 Ns/m) of the upper one;
+        // 20 401 N/m is 1.0025 % of the span above the lower bound: not flagged.
+        let s = Suspension::front_rear(20_000.0, 20_401.0, 4_994.0, 3_000.0);
+        assert_eq!(
+            at_bounds(&s, Grouping::FrontRear, &b),
+            vec![
+                "front_stiffness at the lower bound".to_string(),
+                "front_damping at the upper bound".to_string()
+            ]
+        );
+        // A design that does not fit the grouping is read per wheel.
+        let odd = Suspension {
+            stiffness: [30_000.0, 31_000.0, 40_000.0, 70_000.0],
+            damping: [2_000.0; 4],
+        };
+        assert_eq!(
+            at_bounds(&odd, Grouping::FrontRear, &b),
+            vec!["stiffness_4 at the upper bound".to_string()]
+        );
+        let limits = Limits::default();
+        let mut m = Metrics::from_values([0.0; 8]);
+        m.max_suspension_travel = 0.149;
+        m.max_roll = 0.09;
+        assert_eq!(binding(&m, &limits), vec!["travel"]);
+    }
+}

@@ -1,0 +1,260 @@
+//! The car's vibration modes: the undamped natural frequencies and mode
+//! shapes of `M q̈ + K q = 0` (the eigenvalues of `M⁻¹K`), each mode named by
+//! what holds most of its kinetic energy (body heave, pitch or roll, or the
+//! front or rear wheels), with its damping ratio from the dampers projected
+//! on the mode.
+
+use nalgebra::{DMatrix, SymmetricEigen};
+
+use super::vehicle::{Suspension, Vehicle, DOF, HEAVE, PITCH, ROLL, WHEEL};
+
+/// What moves most in a mode, by its share of the modal kinetic energy.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum ModeKind {
+    /// Body heave: the ride mode an engineer tunes first.
+    Heave,
+    /// Body pitch.
+    Pitch,
+    /// Body roll.
+    Roll,
+    /// The front wheels hopping (in phase or against each other).
+    FrontHop,
+    /// The rear wheels hopping.
+    RearHop,
+}
+
+impl ModeKind {
+    /// Its name in tables.
+    pub fn label(self) -> &'static str {
+        match self {
+            ModeKind::Heave => "heave",
+            ModeKind::Pitch => "pitch",
+            ModeKind::Roll => "roll",
+            ModeKind::FrontHop => "front wheel hop",
+            ModeKind::RearHop => "rear wheel hop",
+        }
+    }
+}
+
+/// One mode of the undamped car.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mode {
+    /// What moves most.
+    pub kind: ModeKind,
+    /// Undamped natural frequency, Hz.
+    pub frequency: f64,
+    /// Damping ratio `φᵀCφ / (2ω φᵀMφ)`: exact where the damping is
+    /// proportional (the mode decoupled), the modal approximation otherwise.
+    pub damping_ratio: f64,
+    /// The share of the modal kinetic energy in the body (heave, roll, pitch).
+    pub body_share: f64,
+}
+
+/// The seven modes of a design on a vehicle, lowest frequency first. The
+/// three body kinds go to the modes that hold the most of each body
+/// coordinate's energy (each kind once); the other four are wheel hop, front
+/// or rear by where their wheel energy lies.
+pub fn modes(vehicle: &Vehicle, design: &Suspension) -> Vec<Mode> {
+    let m = vehicle.mass_matrix();
+    let (c, k) = vehicle.damping_stiffness(design);
+    // M is diagonal and positive: K̃ = M^(−½) K M^(−½) is symmetric, its unit
+    // eigenvectors ψ give the mass-normalised shapes φ = M^(−½) ψ, and ψᵢ² is
+    // coordinate i's share of the mode's kinetic energy.
+    let r: Vec<f64> = (0..DOF).map(|i| 1.0 / m[(i, i)].sqrt()).collect();
+    let kt = DMatrix::from_fn(DOF, DOF, |i, j| r[i] * k[(i, j)] * r[j]);
+    let eig = SymmetricEigen::new(kt);
+    let shares: Vec<Vec<f64>> = (0..DOF)
+        .map(|j| (0..DOF).map(|i| eig.eigenvectors[(i, j)].powi(2)).collect())
+        .collect();
+    // Body kinds: repeatedly the largest remaining (mode, coordinate) share.
+    let mut kinds: Vec<Option<ModeKind>> = vec![None; DOF];
+    let mut body = vec![
+        (HEAVE, ModeKind::Heave),
+        (PITCH, ModeKind::Pitch),
+        (ROLL, ModeKind::Roll),
+    ];
+    while !body.is_empty() {
+        let mut best = (0, 0, f64::NEG_INFINITY);
+        for (j, share) in shares.iter().enumerate() {
+            if kinds[j].is_some() {
+                continue;
+            }
+            for (b, (coord, _)) in body.iter().enumerate() {
+                if share[*coord] > best.2 {
+                    best = (j, b, share[*coord]);
+                }
+            }
+        }
+        kinds[best.0] = Some(body.remove(best.1).1);
+    }
+    let mut out: Vec<Mode> = (0..DOF)
+        .map(|j| {
+            let s = &shares[j];
+            let kind =
+                kinds[j].unwrap_or(if s[WHEEL] + s[WHEEL + 1] >= s[WHEEL + 2] + s[WHEEL + 3] {
+                    ModeKind::FrontHop
+                } else {
+                    ModeKind::RearHop
+                });
+            let w = eig.eigenvalues[j].max(0.0).sqrt();
+            let phi: Vec<f64> = (0..DOF).map(|i| r[i] * eig.eigenvectors[(i, j)]).collect();
+            let modal_c: f64 = (0..DOF)
+                .flat_map(|a| (0..DOF).map(move |b| (a, b)))
+                .map(|(a, b)| phi[a] * c[(a, b)] * phi[b])
+                .sum();
+            Mode {
+                kind,
+                frequency: w / (2.0 * std::f64::consts::PI),
+                damping_ratio: modal_c / (2.0 * w),
+                body_share: s[HEAVE] + s[ROLL] + s[PITCH],
+            }
+        })
+        .collect();
+    out.sort_by(|x, y| x.frequency.total_cmp(&y.frequency));
+    out
+}
+
+/// The first mode of a kind, if the design has one.
+pub fn mode_of(modes: &[Mode], kind: ModeKind) -> Option<&Mode> {
+    modes.iter().find(|m| m.kind == kind)
+}
+
+/// The static deflection of the front and of the rear springs under the
+/// body's weight, m: each axle carries the sprung weight in proportion to the
+/// other axle's distance from the centre of gravity, split over its two
+/// springs (the unsprung masses rest on the tires, not the springs).
+pub fn static_deflection(vehicle: &Vehicle, design: &Suspension) -> (f64, f64) {
+    let weight = vehicle.sprung_mass * 9.81;
+    let l = vehicle.a + vehicle.b;
+    let front = weight * vehicle.b / l / 2.0;
+    let rear = weight * vehicle.a / l / 2.0;
+    let kf = 0.5 * (design.stiffness[0] + design.stiffness[1]);
+    let kr = 0.5 * (design.stiffness[2] + design.stiffness[3]);
+    (front / kf, rear / kr)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_car_on_rigid_tires_has_the_textbook_body_modes() {
+        // a = b and c = d decouple heave, pitch and roll; tires 10⁵ times the
+        // springs pin the wheels, so the body modes tend to the fixed-wheel
+        // values ω² = Σk/m, Σk·a²/J_y, Σk·c²/J_x, ζ = Σb·l²/(2√(Σk·l²·J)).
+        let v = Vehicle {
+            a: 1.3,
+            b: 1.3,
+            c: 0.75,
+            d: 0.75,
+            tire_stiffness: 3.5e9,
+            ..Vehicle::default()
+        };
+        let (k, b) = (35_000.0, 1_500.0);
+        let s = Suspension::uniform(k, b);
+        let modes = modes(&v, &s);
+        assert_eq!(modes.len(), 7, "{modes:?}");
+        let two_pi = 2.0 * std::f64::consts::PI;
+        for (kind, l, inertia) in [
+            (ModeKind::Heave, 1.0, v.sprung_mass),
+            (ModeKind::Pitch, v.a, v.pitch_inertia),
+            (ModeKind::Roll, v.c, v.roll_inertia),
+        ] {
+            let m = mode_of(&modes, kind).unwrap_or_else(|| panic!("{kind:?}: {modes:?}"));
+            let kk = 4.0 * k * l * l;
+            let f = (kk / inertia).sqrt() / two_pi;
+            let zeta = 4.0 * b * l * l / (2.0 * (kk * inertia).sqrt());
+            assert!(
+                (m.frequency / f - 1.0).abs() < 1e-4,
+                "{kind:?}: {} Hz against {f}",
+                m.frequency
+            );
+            assert!(
+                (m.damping_ratio / zeta - 1.0).abs() < 1e-3,
+                "{kind:?}: ζ {} against {zeta}",
+                m.damping_ratio
+            );
+            assert!(m.body_share > 0.99);
+        }
+    }
+
+    #[test]
+    fn the_papers_car_has_ride_modes_near_1_hz_and_wheel_hop_near_its_quarter_car_value() {
+        let v = Vehicle::default();
+        let s = Suspension::baseline();
+        let modes = modes(&v, &s);
+        assert_eq!(modes.len(), 7, "{modes:?}");
+        // Three body modes below 3 Hz, four wheel modes above 5 Hz.
+        let body: Vec<&Mode> = modes.iter().filter(|m| m.body_share > 0.9).collect();
+        assert_eq!(body.len(), 3, "{modes:?}");
+        assert!(
+            body.iter().all(|m| m.frequency > 0.5 && m.frequency < 3.0),
+            "{modes:?}"
+        );
+        // Wheel hop: the wheel between its spring and its tire, the body
+        // almost still: √((k + k_t)/m_u)/2π, within 5 %.
+        let hop = ((s.stiffness[0] + v.tire_stiffness) / v.unsprung_mass).sqrt()
+            / (2.0 * std::f64::consts::PI);
+        for kind in [ModeKind::FrontHop, ModeKind::RearHop] {
+            let m = mode_of(&modes, kind).unwrap();
+            assert!(
+                (m.frequency / hop - 1.0).abs() < 0.05,
+                "{kind:?}: {} against {hop}",
+                m.frequency
+            );
+        }
+        // The modal damping sums to the trace of M⁻¹C (Σ 2ζω = tr(ΦᵀCΦ) =
+        // tr(M⁻¹C) with mass-normalised shapes).
+        let (c, _) = v.damping_stiffness(&s);
+        let mass = v.mass_matrix();
+        let trace: f64 = (0..DOF).map(|i| c[(i, i)] / mass[(i, i)]).sum();
+        let sum: f64 = modes
+            .iter()
+            .map(|m| 2.0 * m.damping_ratio * m.frequency * 2.0 * std::f64::consts::PI)
+            .sum();
+        assert!((sum / trace - 1.0).abs() < 1e-9, "{sum} against {trace}");
+        // Every kind is there: one of each body kind, two of each hop.
+        let count = |k: ModeKind| modes.iter().filter(|m| m.kind == k).count();
+        assert_eq!(
+            [
+                ModeKind::Heave,
+                ModeKind::Pitch,
+                ModeKind::Roll,
+                ModeKind::FrontHop,
+                ModeKind::RearHop
+            ]
+            .map(count),
+            [1, 1, 1, 2, 2]
+        );
+    }
+
+    #[test]
+    fn a_heavily_damped_design_keeps_its_body_modes() {
+        // The published design's dampers put roll and pitch near critical
+        // damping (by hand with the wheels held: roll 2.5 Hz, ζ ≈ 0.99; pitch
+        // 2.4 Hz, ζ ≈ 0.96), where the damped system's eigenvalues turn real
+        // (a first version that named complex eigenvalues lost both modes).
+        // The undamped modes still name them; the tires' compliance lowers
+        // frequency and ζ below the held-wheel values (2.25–2.29 Hz, 0.77–0.79).
+        let modes = modes(&Vehicle::default(), &Suspension::paper_optimized());
+        for kind in [ModeKind::Pitch, ModeKind::Roll] {
+            let m = mode_of(&modes, kind).unwrap();
+            assert!(m.frequency > 2.0 && m.frequency < 2.6, "{kind:?}: {m:?}");
+            assert!(
+                m.damping_ratio > 0.7 && m.damping_ratio < 1.0,
+                "{kind:?}: {m:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn static_deflection_shares_the_weight_by_the_lever_arms() {
+        let v = Vehicle::default();
+        let s = Suspension::front_rear(20_000.0, 40_000.0, 1_500.0, 1_500.0);
+        let (f, r) = static_deflection(&v, &s);
+        // Moments about the centre of gravity balance: 2·k_f·δ_f·a = 2·k_r·δ_r·b,
+        // and the forces carry the weight.
+        assert!((2.0 * 20_000.0 * f * v.a - 2.0 * 40_000.0 * r * v.b).abs() < 1e-6);
+        assert!((2.0 * 20_000.0 * f + 2.0 * 40_000.0 * r - v.sprung_mass * 9.81).abs() < 1e-6);
+    }
+}
