@@ -67,6 +67,57 @@ fn evaluate_json_agrees_with_the_independent_simulation() {
 }
 
 #[test]
+fn the_evaluate_table_shows_improvements_and_marks_estimated_peaks() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    let json = run(d, &["evaluate", s, "--json"]);
+    assert_eq!(json.code, 0, "{}", json.stderr);
+    let lines: Vec<serde_json::Value> = json
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // The JSON lines carry no table-only field.
+    assert!(lines.iter().all(|l| l.get("peak_sigmas").is_none()));
+    let table = run(d, &["evaluate", s]).stdout;
+    let of = |road: &str, design: &str| {
+        lines
+            .iter()
+            .find(|l| l["road"] == road && l["design"] == design)
+            .unwrap()["J1"]
+            .as_f64()
+            .unwrap()
+    };
+    // The published design's J1 change on paper_road, as the table prints it.
+    let (b, p) = (
+        of("paper_road", "baseline"),
+        of("paper_road", "paper_optimized"),
+    );
+    let expected = format!("({:+.1} %)", 100.0 * (b - p) / b);
+    let row = table
+        .lines()
+        .find(|l| l.starts_with("paper_road") && l.contains("paper_optimized"))
+        .unwrap();
+    assert!(row.contains(&expected), "{expected} not in {row}");
+    // The baseline has nothing to improve on.
+    let base = table
+        .lines()
+        .find(|l| l.starts_with("paper_road") && l.contains("baseline"))
+        .unwrap();
+    assert!(!base.contains('%'), "{base}");
+    // A stationary road set's peaks are marked as 3-σ estimates; a sampled one's are not.
+    let st = table.lines().find(|l| l.starts_with("d_expected")).unwrap();
+    assert!(st.contains('~'), "{st}");
+    assert!(!row.contains('~'), "{row}");
+    assert!(
+        table.contains("d_expected: stationary, expected values; its peaks are 3-σ estimates"),
+        "{table}"
+    );
+}
+
+#[test]
 fn every_bad_input_gets_a_clear_error_and_no_panic() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

@@ -40,6 +40,11 @@ pub struct EvalLine {
     /// Why the design is infeasible, when it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub infeasible_because: Option<String>,
+    /// On a stationary road set, how many standard deviations its peaks are
+    /// (estimates, not maxima); the table says so, the JSON line does not
+    /// change.
+    #[serde(skip)]
+    pub peak_sigmas: Option<f64>,
 }
 
 /// Simulates `baseline` and every named design of the experiment's base spec on
@@ -61,14 +66,15 @@ pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
     let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
     let mut out = Vec::new();
     for road in cache.excitations_at(exp, v, realisation)? {
+        let sigmas = match &road {
+            crate::problems::full_car::Excitation::Stationary(p) => Some(p.peak_factor),
+            crate::problems::full_car::Excitation::Sampled(_) => None,
+        };
         let p = car_problem(v, road);
         for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
-            out.push(line(
-                p.road.name(),
-                &id.to_string(),
-                &m,
-                &v.spec.constraints,
-            ));
+            let mut l = line(p.road.name(), &id.to_string(), &m, &v.spec.constraints);
+            l.peak_sigmas = sigmas;
+            out.push(l);
         }
     }
     Ok(out)
@@ -89,31 +95,53 @@ fn line(road: &str, design: &str, m: &Metrics, limits: &Limits) -> EvalLine {
         rms_suspension_travel: m.rms_suspension_travel,
         wk_accel: m.wk_accel,
         infeasible_because: limits.reason(m),
+        peak_sigmas: None,
     }
 }
 
-/// A readable table of evaluation lines.
+/// A readable table of evaluation lines: each design's J1–J3 with its
+/// improvement over the baseline of the same road set (positive is better),
+/// the peaks (marked where a stationary road set's are k-σ estimates), Wk and
+/// feasibility.
 pub fn table(lines: &[EvalLine]) -> String {
     let mut s = format!(
-        "{:<16} {:<18} {:>9} {:>9} {:>9} {:>10} {:>9} {:>9} {:>9}  feasible\n",
+        "{:<16} {:<18} {:>18} {:>18} {:>18} {:>10} {:>9} {:>9} {:>9}  feasible\n",
         "road",
         "design",
-        "J1 m/s²",
-        "J2 m",
-        "J3 rad",
+        "J1 m/s² (vs base)",
+        "J2 m (vs base)",
+        "J3 rad (vs base)",
         "travel m",
         "roll rad",
         "pitch rad",
         "Wk m/s²"
     );
+    let mut estimated = Vec::new();
     for l in lines {
+        let base = lines
+            .iter()
+            .find(|b| b.road == l.road && b.design == "baseline");
+        let with = |v: f64, b: Option<f64>, digits: usize| match b {
+            Some(b) if l.design != "baseline" => {
+                format!("{v:.digits$} ({:+.1} %)", 100.0 * (b - v) / b)
+            }
+            _ => format!("{v:.digits$}"),
+        };
+        let mark = if let Some(k) = l.peak_sigmas {
+            if !estimated.iter().any(|(r, _)| r == &l.road) {
+                estimated.push((l.road.clone(), k));
+            }
+            "~"
+        } else {
+            " "
+        };
         s.push_str(&format!(
-            "{:<16} {:<18} {:>9.4} {:>9.5} {:>9.5} {:>10.4} {:>9.4} {:>9.4} {:>9.4}  {}\n",
+            "{:<16} {:<18} {:>18} {:>18} {:>18} {:>9.4}{mark} {:>8.4}{mark} {:>8.4}{mark} {:>9.4}  {}\n",
             l.road,
             l.design,
-            l.j1,
-            l.j2,
-            l.j3,
+            with(l.j1, base.map(|b| b.j1), 4),
+            with(l.j2, base.map(|b| b.j2), 5),
+            with(l.j3, base.map(|b| b.j3), 5),
             l.max_suspension_travel,
             l.max_roll,
             l.max_pitch,
@@ -122,6 +150,11 @@ pub fn table(lines: &[EvalLine]) -> String {
                 None => "yes".to_string(),
                 Some(r) => format!("no ({r})"),
             }
+        ));
+    }
+    for (road, k) in estimated {
+        s.push_str(&format!(
+            "~ {road}: stationary, expected values; its peaks are {k}-σ estimates, not maxima\n"
         ));
     }
     s
