@@ -42,3 +42,74 @@ fn report_md_snapshot() {
         .collect();
     insta::assert_snapshot!(stable);
 }
+
+#[test]
+fn another_cars_report_knows_nothing_of_the_paper_and_shows_its_named_design() {
+    // experiments/examples/small_car.yaml: another car, its own baseline and a
+    // named design `sport`, no `paper:` block; a small budget.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
+    std::fs::copy(
+        root.join("experiments/examples/small_car.yaml"),
+        d.join("car.yaml"),
+    )
+    .unwrap();
+    let out = Command::cargo_bin("suspension-lab")
+        .unwrap()
+        .current_dir(d)
+        .env("CI", "1")
+        .args([
+            "run",
+            "car.yaml",
+            "--set",
+            "algorithms=[{nsga2: {population: 10, generations: 3}}]",
+            "--set",
+            "seeds=[1, 2]",
+            "--set",
+            "validation.realisations=2",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let md = std::fs::read_to_string(d.join("reports/small_car/report.md")).unwrap();
+    assert!(
+        !md.to_lowercase().contains("paper")
+            && !md.contains("Table 1")
+            && !md.contains("published"),
+        "paper wording in another car's report:\n{md}"
+    );
+    // The named design wherever the baseline is: the designs table, the
+    // feasibility line, out of sample, the modes and the margins.
+    let sections = [
+        "## Designs — road `class_c`",
+        "Feasible within the limits",
+        "## Out of sample",
+        "Natural frequency and damping ratio",
+        "On `class_c`: the ISO 2631-1",
+    ];
+    for s in sections {
+        let at = md.find(s).unwrap_or_else(|| panic!("no `{s}`:\n{md}"));
+        let next = md[at + s.len()..]
+            .find("\n## ")
+            .map_or(md.len(), |n| at + s.len() + n);
+        assert!(
+            md[at..next].contains("sport"),
+            "`sport` missing after `{s}`"
+        );
+    }
+    // One run group: no ablation to compare, only its run time; the limits
+    // the conventions state are the spec's.
+    assert!(!md.contains("## Ablation") && md.contains("## Run time"));
+    assert!(md.contains("max |θx| (0.08 rad)"), "{md}");
+    let stable: String = md
+        .lines()
+        .filter(|l| !l.contains("this run"))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    insta::assert_snapshot!(stable);
+}

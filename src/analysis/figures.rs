@@ -147,8 +147,18 @@ impl Pareto {
                     .collect(),
             ));
         }
+        // The baseline, the published design, then every other named design.
         let mut designs = vec![DesignId::Baseline];
         designs.extend(published.map(|p| DesignId::Named(p.name.clone())));
+        for d in res
+            .designs
+            .iter()
+            .filter(|d| d.variant == variant && d.road == road)
+        {
+            if d.design.named().is_some() && !designs.contains(&d.design) {
+                designs.push(d.design.clone());
+            }
+        }
         for id in designs {
             if let Some(d) = res.design(variant, road, &id) {
                 let point = objectives.iter().map(|m| m.of(&d.metrics)).collect();

@@ -13,8 +13,8 @@ use super::tables::{Published, RoadTable};
 /// Whose out-of-sample figures a row holds.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Who {
-    /// A named design (the published one).
-    Design(String),
+    /// A named design, and whether it is the published one.
+    Design(String, bool),
     /// An algorithm's selected designs, over its seeds.
     Algorithm(AlgorithmKind),
 }
@@ -23,7 +23,7 @@ impl Who {
     /// Its name in check keys: the design's name or the algorithm's.
     pub fn key(&self) -> String {
         match self {
-            Who::Design(d) => d.clone(),
+            Who::Design(d, _) => d.clone(),
             Who::Algorithm(a) => a.name().to_string(),
         }
     }
@@ -105,18 +105,32 @@ pub fn out_of_sample(
                 .filter(|g| g.tuned_on == t.road || g.selected().is_none())
                 .collect();
             let realisations = rows.iter().map(|g| g.realisation).max().unwrap_or(0) as usize;
-            let mut whos: Vec<Who> = published
-                .filter(|_| here)
-                .map(|p| Who::Design(p.name.clone()))
-                .into_iter()
-                .collect();
+            // Every named design where the road is its own, the published first.
+            let mut names: Vec<String> = distinct(
+                rows.iter()
+                    .filter(|g| g.selected().is_none())
+                    .filter_map(|g| g.design.named().map(str::to_string)),
+            );
+            let published_name = published.map(|p| p.name.clone());
+            names.sort_by_key(|n| Some(n) != published_name.as_ref());
+            let mut whos: Vec<Who> = if here {
+                names
+                    .into_iter()
+                    .map(|n| {
+                        let is = Some(&n) == published_name.as_ref();
+                        Who::Design(n, is)
+                    })
+                    .collect()
+            } else {
+                Vec::new()
+            };
             whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
             for who in whos {
                 let mine: Vec<&GeneralisationRow> = rows
                     .iter()
                     .copied()
                     .filter(|g| match (&who, g.selected()) {
-                        (Who::Design(d), None) => g.design.named() == Some(d.as_str()),
+                        (Who::Design(d, _), None) => g.design.named() == Some(d.as_str()),
                         (Who::Algorithm(a), Some((b, _))) => *a == b,
                         _ => false,
                     })
@@ -140,7 +154,7 @@ pub fn out_of_sample(
                         .find(|s| s.group.algorithm == *a)
                         .map(|s| s.metric(m).1.mean)
                         .unwrap_or(f64::NAN),
-                    Who::Design(_) => t.published_improvement(m),
+                    Who::Design(d, _) => t.named_improvement(d, m),
                 };
                 let per_realisation: Vec<Vec<f64>> = objectives
                     .iter()
@@ -256,6 +270,7 @@ mod tests {
             variant: "v".into(),
             baseline: None,
             published: None,
+            named: Vec::new(),
             selected: Vec::new(),
             peak_factor: None,
         };

@@ -48,6 +48,8 @@ pub struct RoadTable {
     pub baseline: Option<DesignRow>,
     /// The published design on this road set.
     pub published: Option<DesignRow>,
+    /// The other named designs (`designs:` but the published one) on this road set.
+    pub named: Vec<DesignRow>,
     /// Each algorithm's selected designs, in the order the spec lists them.
     pub selected: Vec<SelectedStats>,
     /// The peak factor when the road set is stationary (expected values, peaks
@@ -56,6 +58,20 @@ pub struct RoadTable {
 }
 
 impl RoadTable {
+    /// A named design's (the published one's or another's) improvement of one
+    /// metric over the baseline.
+    pub fn named_improvement(&self, name: &str, m: Metric) -> f64 {
+        let row = self
+            .published
+            .iter()
+            .chain(&self.named)
+            .find(|d| d.design.named() == Some(name));
+        match (&self.baseline, row) {
+            (Some(b), Some(p)) => improvement(m.of(&b.metrics), m.of(&p.metrics)),
+            _ => f64::NAN,
+        }
+    }
+
     /// The published design's improvement of one metric over the baseline.
     pub fn published_improvement(&self, m: Metric) -> f64 {
         match (&self.baseline, &self.published) {
@@ -184,6 +200,17 @@ pub fn road_tables(
                     published: published
                         .and_then(|p| res.design(&v.name, &road, &DesignId::Named(p.name.clone())))
                         .cloned(),
+                    named: v
+                        .car()
+                        .map(|c| c.designs.as_slice())
+                        .unwrap_or_default()
+                        .iter()
+                        .filter(|d| published.map(|p| p.name != d.name).unwrap_or(true))
+                        .filter_map(|d| {
+                            res.design(&v.name, &road, &DesignId::Named(d.name.clone()))
+                                .cloned()
+                        })
+                        .collect(),
                     selected: selected
                         .iter()
                         .filter(|s| s.group.variant == v.name && s.group.road == road)

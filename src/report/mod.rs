@@ -94,7 +94,10 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
     if let Some(f) = figures::speed_class(exp, study, dir)? {
         figs.model.push(f);
     }
-    figs.ablation = Some(figures::ablation(study, dir)?);
+    // One run group compares nothing: no ablation figure.
+    if study.ablation.len() >= 2 {
+        figs.ablation = Some(figures::ablation(study, dir)?);
+    }
     figs.reference = reference_figures(study, dir)?;
     Ok(markdown::car(exp, res, study, &figs))
 }
@@ -109,7 +112,10 @@ fn benchmark_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) 
             dir,
         )?);
     }
-    figs.ablation = Some(figures::ablation(study, dir)?);
+    // One run group compares nothing: no ablation figure.
+    if study.ablation.len() >= 2 {
+        figs.ablation = Some(figures::ablation(study, dir)?);
+    }
     figs.reference = reference_figures(study, dir)?;
     Ok(markdown::benchmark(exp, res, study, &figs))
 }

@@ -155,7 +155,14 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 ParetoSet::Design(d) => {
                     let (label, marker) = match d {
                         DesignId::Baseline => (d.to_string(), Marker::Cross),
-                        _ => (format!("{d} (published)"), Marker::Ring),
+                        _ if study
+                            .published
+                            .as_ref()
+                            .is_some_and(|p| d.named() == Some(&p.name)) =>
+                        {
+                            (format!("{d} (published)"), Marker::Ring)
+                        }
+                        _ => (d.to_string(), Marker::Ring),
                     };
                     (label, design_color(study, d), marker)
                 }
@@ -391,8 +398,12 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                     .map(|o| {
                         // Short labels, a word a line: four fit under a third of the width.
                         let (label, color) = match &o.who {
-                            Who::Design(d) => (
-                                "published".to_string(),
+                            Who::Design(d, published) => (
+                                if *published {
+                                    "published".to_string()
+                                } else {
+                                    d.clone()
+                                },
                                 design_color(study, &DesignId::Named(d.clone())),
                             ),
                             // Tuned elsewhere: named by the road set; lighter

@@ -170,7 +170,12 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     }
     let _ = writeln!(
         out,
-        "\nImprovements are (baseline − design)/baseline, the paper's sign: positive is better.\n"
+        "\nImprovements are (baseline − design)/baseline{}: positive is better.\n",
+        if study.paper.is_some() {
+            ", the paper's sign"
+        } else {
+            ""
+        }
     );
 
     for t in &study.roads {

@@ -224,10 +224,28 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
             t.metrics.len()
         );
     }
-    let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest: the paper's \"balanced improvement across all objectives\". Where that worst improvement is negative, no design on the front improves every index at once.");
+    let paper = study.paper.is_some();
+    let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest{}. Where that worst improvement is negative, no design on the front improves every index at once.", if paper { ": the paper's \"balanced improvement across all objectives\"" } else { "" });
+    let l = &exp.main().spec.constraints;
+    if !paper {
+        // Another car: the model's conventions, without the paper's wording.
+        let _ = writeln!(out, "\n### Conventions\n");
+        let _ = writeln!(out, "- **J1** is the RMS of the body's vertical acceleration ẍ_c, J2 the root of the summed squared tire deflections of the four wheels, J3 the RMS of pitch and roll together.");
+        let _ = writeln!(out, "- **Limits**: `max_roll` bounds max |θx| ({} rad), `max_pitch` max |θy| ({} rad), `max_suspension_travel` the largest spring deflection ({} m); a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.", l.max_roll, l.max_pitch, l.max_suspension_travel);
+        let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out of the dynamics (it only sets the static deflection).");
+        return;
+    }
     let _ = writeln!(out, "\n### How the paper's ambiguities were resolved\n");
     let _ = writeln!(out, "- **J1** is printed as the RMS of ẋ_c but named chassis acceleration and given in m/s²: this tool uses the body's vertical acceleration ẍ_c.");
-    let _ = writeln!(out, "- **The constraints' angle names are swapped** in the paper (\"pitch |θx|\", \"roll |θy|\", while θx is roll and θy pitch everywhere else): `max_roll` is max |θx|, `max_pitch` is max |θy|. Both limits are 0.1 rad, so the swap cannot change a result.");
+    let swap = if l.max_roll == l.max_pitch {
+        format!(
+            "Both limits are {} rad here, so the swap cannot change a result.",
+            l.max_roll
+        )
+    } else {
+        format!("The limits differ here ({} rad roll, {} rad pitch), so the reading matters: this one follows the angles' definitions, not the constraint's labels.", l.max_roll, l.max_pitch)
+    };
+    let _ = writeln!(out, "- **The constraints' angle names are swapped** in the paper (\"pitch |θx|\", \"roll |θy|\", while θx is roll and θy pitch everywhere else): `max_roll` is max |θx|, `max_pitch` is max |θy|. {swap}");
     let _ = writeln!(out, "- **The limits** are written as strict inequalities (\"< 0.15 m\"); here a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.");
     let _ = writeln!(out, "- **The road** is described only as \"random broad-band excitation followed by a single road bump, 15 s\": the spec states the road set used (see `roads:` in `{}`), with the rear wheels seeing the front profile (a + b)/v later, as the paper says.", exp.path.display());
     let _ = writeln!(out, "- **J2** sums the squared tire deflections of the four wheels inside the root, as printed (not their mean).");

@@ -19,8 +19,14 @@ pub(super) fn table_one(
     let published = t.published.is_some();
     let _ = writeln!(
         out,
-        "## Table 1 — road `{}` (variant `{}`)\n",
-        t.road, t.variant
+        "## {} — road `{}` (variant `{}`)\n",
+        if paper.is_some() {
+            "Table 1"
+        } else {
+            "Designs"
+        },
+        t.road,
+        t.variant
     );
     if let Some(k) = t.peak_factor {
         let _ = writeln!(
@@ -32,6 +38,10 @@ pub(super) fn table_one(
     let mut rule = "|---|---:".to_string();
     if published {
         head.push_str(" | paper's design | improvement");
+        rule.push_str("|---:|---:");
+    }
+    for d in &t.named {
+        let _ = write!(head, " | {} | improvement", d.design);
         rule.push_str("|---:|---:");
     }
     for s in &t.selected {
@@ -62,6 +72,15 @@ pub(super) fn table_one(
                 " | {} | {}",
                 sig(m.of(&p.metrics)),
                 pct(t.published_improvement(*m))
+            );
+        }
+        for d in &t.named {
+            let name = d.design.named().unwrap_or_default();
+            let _ = write!(
+                line,
+                " | {} | {}",
+                sig(m.of(&d.metrics)),
+                pct(t.named_improvement(name, *m))
             );
         }
         for s in &t.selected {
@@ -108,12 +127,23 @@ pub(super) fn table_one(
     if published {
         let _ = write!(out, ", paper's design {}", yes(&t.published));
     }
+    for d in &t.named {
+        let _ = write!(out, ", {} {}", d.design, yes(&Some(d.clone())));
+    }
     let _ = writeln!(out, ".\n");
 }
 
 pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String) {
     let main = exp.main();
-    let _ = writeln!(out, "## Selected designs against the paper's\n");
+    let _ = writeln!(
+        out,
+        "## {}\n",
+        if exp.spec.paper.is_some() {
+            "Selected designs against the paper's"
+        } else {
+            "Selected designs"
+        }
+    );
     let _ = write!(
         out,
         "Selection rule: `{}`. Mean ± sd over the seeds whose front has a feasible design",
@@ -198,7 +228,7 @@ pub(super) fn out_of_sample_table(study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Out of sample\n");
     let _ = writeln!(
         out,
-        "The baseline, the published design and every run's selected design simulated again on {} fresh realisations of each road set: realisation r draws every random segment's phases from a stream of its own for (its seed, r), so no two seeds share a realisation (r = 0 is the road the optimiser saw). As tuned: on the road set optimised on, mean over seeds: realisation 0, or for designs tuned to a stationary road set (`validation: {{on: [...]}}`) their expected improvement there. Out of sample: the mean over realisations 1 … {} of the mean over seeds, with a 95 % percentile-bootstrap interval over realisations. Every index better: the (seed, realisation) pairs out of sample on which every objective improves on the baseline of the same realisation. Rows: `generalisation.parquet`.\n",
+        "The baseline, the named designs and every run's selected design simulated again on {} fresh realisations of each road set: realisation r draws every random segment's phases from a stream of its own for (its seed, r), so no two seeds share a realisation (r = 0 is the road the optimiser saw). As tuned: on the road set optimised on, mean over seeds: realisation 0, or for designs tuned to a stationary road set (`validation: {{on: [...]}}`) their expected improvement there. Out of sample: the mean over realisations 1 … {} of the mean over seeds, with a 95 % percentile-bootstrap interval over realisations. Every index better: the (seed, realisation) pairs out of sample on which every objective improves on the baseline of the same realisation. Rows: `generalisation.parquet`.\n",
         first.realisations, first.realisations
     );
     let mut head = "| road | tuned on | design".to_string();
@@ -295,6 +325,12 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
 
 /// The ablation table and the wall times (car and benchmark reports).
 pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
+    if study.ablation.len() < 2 {
+        // One run group compares nothing: only its run time.
+        let _ = writeln!(out, "## Run time\n");
+        wall_times(study, out);
+        return;
+    }
     let _ = writeln!(out, "## Ablation\n");
     let space = if exp.is_car() {
         format!(
@@ -334,7 +370,13 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
             r.front_size
         );
     }
-    let _ = writeln!(out, "\nWall time per run (runs share the machine's cores, so these are wall, not CPU, seconds):\n");
+    out.push('\n');
+    wall_times(study, out);
+}
+
+/// Each run group's mean wall time per run.
+fn wall_times(study: &Study, out: &mut String) {
+    let _ = writeln!(out, "Wall time per run (runs share the machine's cores, so these are wall, not CPU, seconds):\n");
     let _ = writeln!(
         out,
         "| variant | algorithm | road | mean wall time per run |\n|---|---|---|---:|"

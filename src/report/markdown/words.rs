@@ -103,7 +103,8 @@ pub fn verdict(c: &ComparisonRow) -> String {
 /// Whose out-of-sample figures, as the subject of a sentence.
 pub(super) fn who_subject(who: &Who) -> String {
     match who {
-        Who::Design(d) => format!("the published design {d}"),
+        Who::Design(d, true) => format!("the published design {d}"),
+        Who::Design(d, false) => format!("the design {d}"),
         Who::Algorithm(a) => format!("{}'s selected design", a.label()),
     }
 }
@@ -111,7 +112,8 @@ pub(super) fn who_subject(who: &Who) -> String {
 /// Whose out-of-sample figures, as tables name them.
 pub(super) fn who_label(who: &Who) -> String {
     match who {
-        Who::Design(d) => format!("{d} (published)"),
+        Who::Design(d, true) => format!("{d} (published)"),
+        Who::Design(d, false) => d.clone(),
         Who::Algorithm(a) => format!("{} selected", a.label()),
     }
 }
