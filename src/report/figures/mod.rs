@@ -79,9 +79,11 @@ impl Figure {
     /// The caption the report gives it.
     pub fn caption(&self) -> String {
         match self {
-            Figure::RoadHeave => "Fig. 3: road profile and chassis displacement".into(),
-            Figure::Accel => "Fig. 4: chassis vertical acceleration".into(),
-            Figure::Tire => "Fig. 5: tire deflection, with an enlarged detail".into(),
+            Figure::RoadHeave => {
+                "Road profile and chassis displacement (the paper's Fig. 3)".into()
+            }
+            Figure::Accel => "Chassis vertical acceleration (the paper's Fig. 4)".into(),
+            Figure::Tire => "Tire deflection, with an enlarged detail (the paper's Fig. 5)".into(),
             Figure::Attitude => "Pitch and roll".into(),
             Figure::Pareto(road) => format!("Pareto fronts on {road}"),
             Figure::Convergence(of) => format!("Convergence on {of}"),
@@ -108,6 +110,20 @@ impl Figure {
     /// The Markdown line that embeds it.
     pub fn embed(&self) -> String {
         format!("![{}]({})", self.caption(), self.file())
+    }
+
+    /// The same for a report without the paper: no reference to its figures.
+    pub fn embed_for(&self, paper: bool) -> String {
+        if paper {
+            return self.embed();
+        }
+        let caption = self.caption();
+        let caption = caption
+            .split(" (the paper's Fig.")
+            .next()
+            .unwrap_or(&caption)
+            .to_string();
+        format!("![{}]({})", caption, self.file())
     }
 }
 

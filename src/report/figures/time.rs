@@ -56,6 +56,20 @@ pub fn time_histories(
             color: palette::PUBLISHED,
         });
     }
+    // Every other named design the results traced on this road.
+    for t in res.timeseries.iter().filter(|t| t.road == road) {
+        let is_published = study
+            .published
+            .as_ref()
+            .is_some_and(|p| t.design.named() == Some(&p.name));
+        if t.design.named().is_some() && !is_published && !shown.iter().any(|s| s.id == t.design) {
+            shown.push(Shown {
+                id: t.design.clone(),
+                legend: t.design.to_string(),
+                color: super::design_color(study, &t.design),
+            });
+        }
+    }
     if let Some(a) = algorithms.first() {
         shown.push(Shown {
             id: DesignId::representative(variant, *a),
@@ -97,7 +111,11 @@ pub fn time_histories(
     let heave = series(&|r| &r.trace.heave);
     plot::stacked(
         &dir.join(Figure::RoadHeave.file()),
-        &format!("Fig. 3 — road profile and chassis displacement (road {road})"),
+        &title(
+            study,
+            3,
+            &format!("road profile and chassis displacement (road {road})"),
+        ),
         &[
             Panel {
                 title: "road height under the front wheels".into(),
@@ -137,7 +155,11 @@ pub fn time_histories(
     let accel = series(&|r| &r.trace.accel);
     plot::stacked(
         &dir.join(Figure::Accel.file()),
-        &format!("Fig. 4 — chassis vertical acceleration, a measure of ride comfort (road {road})"),
+        &title(
+            study,
+            4,
+            &format!("chassis vertical acceleration, a measure of ride comfort (road {road})"),
+        ),
         &[
             Panel {
                 title: "whole run".into(),
@@ -162,7 +184,13 @@ pub fn time_histories(
     let tire = series(&|r| &r.trace.tire_deflection[0]);
     plot::stacked(
         &dir.join(Figure::Tire.file()),
-        &format!("Fig. 5 — tire deflection at the front-left wheel, a measure of road holding (road {road})"),
+        &title(
+            study,
+            5,
+            &format!(
+                "tire deflection at the front-left wheel, a measure of road holding (road {road})"
+            ),
+        ),
         &[
             Panel {
                 title: "whole run".into(),
@@ -241,4 +269,28 @@ pub fn time_histories(
             Figure::Attitude,
         ],
     )))
+}
+
+/// "Fig. N — " where the spec reproduces the paper (its figure numbers), else
+/// nothing: another car's report has no paper to number after.
+fn fig_number(study: &Study, n: u8) -> String {
+    if study.paper.is_some() {
+        format!("Fig. {n} — ")
+    } else {
+        String::new()
+    }
+}
+
+/// A time-history title: the paper's figure number first where there is one,
+/// else the text with a capital.
+fn title(study: &Study, n: u8, text: &str) -> String {
+    let prefix = fig_number(study, n);
+    if prefix.is_empty() {
+        let mut c = text.chars();
+        c.next()
+            .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+            .unwrap_or_default()
+    } else {
+        format!("{prefix}{text}")
+    }
 }

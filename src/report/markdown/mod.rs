@@ -193,11 +193,11 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     if let Some((sentence, figs)) = &figures.time {
         let _ = writeln!(out, "{sentence}\n");
         for f in figs {
-            let _ = writeln!(out, "{}\n", f.embed());
+            let _ = writeln!(out, "{}\n", f.embed_for(study.paper.is_some()));
         }
     }
     for f in figures.others.iter().chain(&figures.ablation) {
-        let _ = writeln!(out, "{}\n", f.embed());
+        let _ = writeln!(out, "{}\n", f.embed_for(study.paper.is_some()));
     }
 
     reading::reading(exp, res, study, &mut out);
