@@ -6,6 +6,15 @@ use std::process::Command;
 
 use assert_cmd::cargo::CommandCargoExt;
 
+/// The report without the lines that differ between runs by design (they say
+/// "this run").
+fn stable(md: &str) -> String {
+    md.lines()
+        .filter(|l| !l.contains("this run"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
 #[test]
 fn report_md_snapshot() {
     let dir = tempfile::tempdir().unwrap();
@@ -34,12 +43,7 @@ fn report_md_snapshot() {
         String::from_utf8_lossy(&out.stderr)
     );
     let md = std::fs::read_to_string(d.join("reports/snap/report.md")).unwrap();
-    // Lines that differ between runs by design say "this run".
-    let stable: String = md
-        .lines()
-        .filter(|l| !l.contains("this run"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let stable = stable(&md);
     insta::assert_snapshot!(stable);
 }
 
@@ -106,10 +110,6 @@ fn another_cars_report_knows_nothing_of_the_paper_and_shows_its_named_design() {
     // the conventions state are the spec's.
     assert!(!md.contains("## Ablation") && md.contains("## Run time"));
     assert!(md.contains("max |θx| (0.08 rad)"), "{md}");
-    let stable: String = md
-        .lines()
-        .filter(|l| !l.contains("this run"))
-        .map(|l| format!("{l}\n"))
-        .collect();
+    let stable = stable(&md);
     insta::assert_snapshot!(stable);
 }

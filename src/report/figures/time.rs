@@ -271,26 +271,15 @@ pub fn time_histories(
     )))
 }
 
-/// "Fig. N — " where the spec reproduces the paper (its figure numbers), else
-/// nothing: another car's report has no paper to number after.
-fn fig_number(study: &Study, n: u8) -> String {
-    if study.paper.is_some() {
-        format!("Fig. {n} — ")
-    } else {
-        String::new()
-    }
-}
-
-/// A time-history title: the paper's figure number first where there is one,
-/// else the text with a capital.
+/// A time-history title: the paper's figure number first where the spec
+/// reproduces the paper, else the text with a capital (another car's report
+/// has no paper to number after).
 fn title(study: &Study, n: u8, text: &str) -> String {
-    let prefix = fig_number(study, n);
-    if prefix.is_empty() {
-        let mut c = text.chars();
-        c.next()
-            .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
-            .unwrap_or_default()
-    } else {
-        format!("{prefix}{text}")
+    if study.paper.is_some() {
+        return format!("Fig. {n} — {text}");
     }
+    let mut c = text.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
 }
