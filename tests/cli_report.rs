@@ -241,10 +241,15 @@ fn a_seed_without_a_feasible_design_is_counted_as_k_of_n() {
     let g = Table::read_parquet(&d.join("results/quick/generations.parquet")).unwrap();
     assert!(g.f64("hv_fraction").unwrap().iter().all(|v| v.is_nan()));
     let md = std::fs::read_to_string(d.join("reports/quick/report.md")).unwrap();
-    assert!(md.contains("mean of 0 of 2 seeds"), "{md}");
-    assert!(md.contains("(mean ± sd, 0 of 2 seeds)"), "{md}");
-    assert!(!md.contains("mean of 2 seeds"), "{md}");
-    assert!(md.contains("baseline no"), "{md}");
+    assert!(md.contains("No run found a feasible design"), "{md}");
+    assert!(md.contains("NSGA-II selected (0 of 2 seeds)"), "{md}");
+    assert!(!md.contains("(2 of 2 seeds)"), "{md}");
+    // The baseline breaks the roll limit too: its peaks row says so.
+    assert!(
+        md.lines()
+            .any(|l| l.starts_with("| baseline |") && l.ends_with("| no |")),
+        "{md}"
+    );
 }
 
 #[test]

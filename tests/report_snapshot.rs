@@ -87,11 +87,12 @@ fn another_cars_report_knows_nothing_of_the_paper_and_shows_its_named_design() {
             && !md.contains("published"),
         "paper wording in another car's report:\n{md}"
     );
-    // The named design wherever the baseline is: the designs table, the
-    // feasibility line, out of sample, the modes and the margins.
+    // The named design wherever the baseline is: every road set, the
+    // designs and peaks tables, out of sample, the modes and the margins.
     let sections = [
+        "## Every road set",
         "## Designs — road `class_c`",
-        "Feasible within the limits",
+        "| design | max_suspension_travel [m]",
         "## Out of sample",
         "Natural frequency and damping ratio",
         "On `class_c`: the ISO 2631-1",
@@ -109,6 +110,10 @@ fn another_cars_report_knows_nothing_of_the_paper_and_shows_its_named_design() {
     // One run group: no ablation to compare, only its run time; the limits
     // the conventions state are the spec's.
     assert!(!md.contains("## Ablation") && md.contains("## Run time"));
+    // The report opens with the verdict: the design to build as its values.
+    let verdict = md.find("## Verdict").expect("a verdict");
+    assert!(verdict < md.find("## Designs").unwrap());
+    assert!(md[verdict..].contains("**Build**: front springs "), "{md}");
     assert!(md.contains("max |θx| (0.08 rad)"), "{md}");
     let stable = stable(&md);
     insta::assert_snapshot!(stable);

@@ -5,10 +5,11 @@
 //! peaks as shares of their limits, the limits that bind and the variables
 //! that sit on a bound.
 
+use crate::algorithms::AlgorithmKind;
 use crate::model::modes::{modes, static_deflection, Mode};
 use crate::model::{Limits, Metric, Metrics, Suspension};
 use crate::problems::Grouping;
-use crate::results::{DesignId, Results, Scores};
+use crate::results::{DesignId, Results, Scores, SelectedRow};
 use crate::spec::schema::Bounds;
 use crate::spec::Experiment;
 
@@ -107,6 +108,42 @@ pub fn at_bounds(s: &Suspension, grouping: Grouping, bounds: &Bounds) -> Vec<Str
         .collect()
 }
 
+/// An algorithm's representative run on one road set of a variant: of its
+/// seeds' feasible selected designs, the median by the balanced score (the
+/// worst of the objectives' improvements; the lower middle for an even
+/// count), with the number of seeds it is the median of. The report's time
+/// histories, frequency responses, modes and verdict all show this design.
+pub fn median_seed<'a>(
+    res: &'a Results,
+    variant: &str,
+    road: &str,
+    algorithm: AlgorithmKind,
+    objectives: &[Metric],
+) -> Option<(&'a SelectedRow, usize)> {
+    let mut picks: Vec<(f64, &SelectedRow)> = res
+        .selected
+        .iter()
+        .filter(|s| {
+            let g = &s.key.group;
+            g.variant == variant
+                && g.road == road
+                && g.algorithm == algorithm
+                && s.feasible
+                && g.grouping.is_some()
+        })
+        .map(|s| {
+            let score = objectives
+                .iter()
+                .map(|m| s.improvement_of(*m))
+                .fold(f64::INFINITY, f64::min);
+            (score, s)
+        })
+        .collect();
+    picks.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let n = picks.len();
+    picks.get(n.saturating_sub(1) / 2).map(|p| (p.1, n))
+}
+
 /// One design's modes and static deflections.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignModes {
@@ -148,32 +185,18 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
         })
         .collect();
     for a in exp.main().spec.algorithms.iter().map(|a| a.kind()) {
-        let mut picks: Vec<(f64, Suspension, Option<Metrics>)> = res
-            .selected
-            .iter()
-            .filter(|s| {
-                let g = &s.key.group;
-                &g.variant == main
-                    && Some(&g.road) == exp.shown_road.as_ref()
-                    && g.algorithm == a
-                    && s.feasible
-            })
-            .filter_map(|s| {
-                let grouping = s.key.group.grouping?;
-                let score = objectives
-                    .iter()
-                    .map(|m| s.improvement_of(*m))
-                    .fold(f64::INFINITY, f64::min);
-                let metrics = match &s.scores {
-                    Scores::Car(m) => Some(*m),
-                    Scores::Benchmark(_) => None,
-                };
-                Some((score, grouping.suspension(&s.variables), metrics))
-            })
-            .collect();
-        picks.sort_by(|x, y| x.0.total_cmp(&y.0));
-        if let Some((_, s, m)) = picks.get(picks.len().saturating_sub(1) / 2) {
-            designs.push((DesignId::representative(main, a), *s, *m));
+        if let Some((s, _)) = median_seed(res, main, &shown, a, objectives) {
+            let metrics = match &s.scores {
+                Scores::Car(m) => Some(*m),
+                Scores::Benchmark(_) => None,
+            };
+            if let Some(grouping) = s.key.group.grouping {
+                designs.push((
+                    DesignId::representative(main, a),
+                    grouping.suspension(&s.variables),
+                    metrics,
+                ));
+            }
         }
     }
     let spec = &exp.main().spec;

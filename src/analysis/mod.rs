@@ -15,6 +15,7 @@ pub mod reference;
 pub mod stats;
 pub mod tables;
 pub mod tuned;
+pub mod verdict;
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::{Metric, Suspension};
@@ -92,6 +93,8 @@ pub struct Study {
     /// The ride and wheel-hop modes and static deflections of the baseline,
     /// the named designs and each algorithm's median-seed selected design.
     pub modes: Vec<engineering::DesignModes>,
+    /// The design the report opens with and how it holds (car experiments).
+    pub verdict: Option<verdict::Verdict>,
     /// The Pareto projections of every Table-1 road set.
     pub pareto: Vec<figures::Pareto>,
     /// The convergence of every Table-1 road set (car) or benchmark variant.
@@ -165,7 +168,10 @@ impl Study {
                 .map(|b| figures::Convergence::of(res, &b.variant, crate::results::key::NONE))
                 .collect()
         };
+        let modes = engineering::design_modes(exp, res);
         Study {
+            verdict: verdict::verdict(exp, res, &modes),
+            modes,
             references: reference::ReferenceStudy::all(res),
             pareto,
             convergence,
@@ -183,7 +189,6 @@ impl Study {
             ablation,
             design_improvements,
             model: model::ModelStudy::of(exp, res),
-            modes: engineering::design_modes(exp, res),
         }
     }
 

@@ -132,6 +132,21 @@ impl Metric {
         }
     }
 
+    /// What it measures, in an engineer's words ("ride comfort, RMS body
+    /// acceleration").
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Metric::J1 => "ride comfort, RMS body heave acceleration",
+            Metric::J2 => "road holding, RMS tyre deflection",
+            Metric::J3 => "attitude, RMS pitch and roll",
+            Metric::RmsSuspensionTravel => "RMS suspension travel",
+            Metric::WkAccel => "ISO 2631-1 weighted RMS acceleration",
+            Metric::MaxSuspensionTravel => "peak suspension travel",
+            Metric::MaxRoll => "peak roll",
+            Metric::MaxPitch => "peak pitch",
+        }
+    }
+
     /// Its unit, for tables and axis labels.
     pub fn unit(self) -> &'static str {
         match self {

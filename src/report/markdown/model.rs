@@ -4,7 +4,7 @@
 use std::fmt::Write as _;
 
 use super::super::figures::Figure;
-use super::super::format::{pct, sig};
+use super::super::format::{pct, sig3};
 use super::Figures;
 use crate::analysis::Study;
 use crate::spec::Experiment;
@@ -37,7 +37,11 @@ fn modes_table(study: &Study, out: &mut String) {
         let mut row = format!("| {}", d.design);
         for k in kinds {
             match mode_of(&d.modes, k) {
-                Some(m) => row.push_str(&format!(" | {:.2} ({:.2})", m.frequency, m.damping_ratio)),
+                Some(m) => row.push_str(&format!(
+                    " | {} ({:.2})",
+                    sig3(m.frequency),
+                    m.damping_ratio
+                )),
                 None => row.push_str(" | –"),
             }
         }
@@ -70,9 +74,9 @@ fn modes_table(study: &Study, out: &mut String) {
         };
         let _ = writeln!(
             out,
-            "| {} | {:.3} | {} | {:.0} % | {:.0} % | {:.0} % | {} | {} |",
+            "| {} | {} | {} | {:.0} % | {:.0} % | {:.0} % | {} | {} |",
             d.design,
-            m.wk_accel,
+            sig3(m.wk_accel),
             crate::analysis::engineering::comfort_band(m.wk_accel),
             m.shares[0],
             m.shares[1],
@@ -109,10 +113,10 @@ pub(super) fn frequency_section(
             out,
             "| {} | {} (m/s²)/m at {:.2} Hz | {:.2}× | {} m/m at {:.1} Hz | {:.2}× |",
             g.design,
-            sig(g.body_peak),
+            sig3(g.body_peak),
             g.body_frequency,
             g.accel_ratio,
-            sig(g.tire_peak),
+            sig3(g.tire_peak),
             g.tire_frequency,
             g.tire_ratio
         );
@@ -153,7 +157,7 @@ pub(super) fn frequency_section(
     let design = &map.design;
     let _ = writeln!(
         out,
-        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: along each column the map is constant (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.\n",
+        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: the figure draws one line per index over speed (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.\n",
         map.algorithm.label(),
         map.classes.0,
         map.classes.1,
@@ -169,7 +173,7 @@ pub(super) fn frequency_section(
         if broken.is_empty() {
             "the selected design breaks no limit anywhere on the map".to_string()
         } else {
-            format!("the selected design breaks one on {cells} of {} cells (×: {})", rows.len(), broken.join("; "))
+            format!("the selected design breaks one on {cells} of {} (class, speed) cells ({}; the figure's strip)", rows.len(), broken.join("; "))
         },
         if baseline_broken > 0 {
             format!("; the baseline on {baseline_broken}")

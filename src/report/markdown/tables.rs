@@ -3,30 +3,30 @@
 
 use std::fmt::Write as _;
 
-use super::super::format::{pct, points, sig};
-use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label};
+use super::super::format::{grouped, mean_sd, mean_sd4, pct, pct_sd, points, sig, sig3};
+use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label, winner};
+use crate::algorithms::AlgorithmKind;
 use crate::analysis::{RoadTable, Stat, Study};
+use crate::model::Metric;
 use crate::results::Results;
 use crate::spec::Experiment;
 
+/// One road set's designs: their objectives with the improvements, then their
+/// peaks against the limits, one row per design; with `paper:`, Table 1 side
+/// by side with the paper's numbers first.
 pub(super) fn table_one(
     study: &Study,
     t: &RoadTable,
     main: &crate::spec::Variant,
     out: &mut String,
 ) {
-    let paper = study.paper.as_ref();
-    let published = t.published.is_some();
+    if study.paper.is_some() && t.published.is_some() {
+        paper_table(study, t, out);
+    }
     let _ = writeln!(
         out,
-        "## {} — road `{}` (variant `{}`)\n",
-        if paper.is_some() {
-            "Table 1"
-        } else {
-            "Designs"
-        },
-        t.road,
-        t.variant
+        "## Designs — road `{}` (variant `{}`)\n",
+        t.road, t.variant
     );
     if let Some(k) = t.peak_factor {
         let _ = writeln!(
@@ -34,103 +34,223 @@ pub(super) fn table_one(
             "A stationary road set: every value is an expected value from the frequency response, not a simulation, and the peaks the limits bound are {k} standard deviations.\n"
         );
     }
-    let mut head = "| metric | baseline".to_string();
-    let mut rule = "|---|---:".to_string();
-    if published {
-        head.push_str(" | paper's design | improvement");
-        rule.push_str("|---:|---:");
+    // Each row: a label, the values per metric and the improvements, as text.
+    struct Row {
+        label: String,
+        raw: Vec<f64>,
+        values: Vec<String>,
+        gains: Vec<String>,
+        feasible: String,
     }
-    for d in &t.named {
-        let _ = write!(head, " | {} | improvement", d.design);
-        rule.push_str("|---:|---:");
+    let metric_of = |d: &crate::results::DesignRow, m: Metric| m.of(&d.metrics);
+    let mut rows = Vec::new();
+    let yes = |f: bool| if f { "yes" } else { "no" }.to_string();
+    if let Some(b) = &t.baseline {
+        rows.push(Row {
+            label: "baseline".into(),
+            raw: study
+                .table_metrics
+                .iter()
+                .map(|m| metric_of(b, *m))
+                .collect(),
+            values: study
+                .table_metrics
+                .iter()
+                .map(|m| sig3(metric_of(b, *m)))
+                .collect(),
+            gains: study
+                .table_metrics
+                .iter()
+                .map(|_| "–".to_string())
+                .collect(),
+            feasible: yes(b.feasible),
+        });
+    }
+    for d in t.published.iter().chain(&t.named) {
+        let name = d.design.named().unwrap_or_default();
+        let label = if t.published.as_ref() == Some(d) {
+            format!("{name} (published)")
+        } else {
+            name.to_string()
+        };
+        rows.push(Row {
+            label,
+            raw: study
+                .table_metrics
+                .iter()
+                .map(|m| metric_of(d, *m))
+                .collect(),
+            values: study
+                .table_metrics
+                .iter()
+                .map(|m| sig3(metric_of(d, *m)))
+                .collect(),
+            gains: study
+                .table_metrics
+                .iter()
+                .map(|m| pct(t.named_improvement(name, *m)))
+                .collect(),
+            feasible: yes(d.feasible),
+        });
     }
     for s in &t.selected {
-        let _ = write!(
-            head,
-            " | {} selected (mean ± sd, {}) | improvement",
-            s.group.algorithm.label(),
-            s.metric(study.objectives[0]).1.seeds()
-        );
+        rows.push(Row {
+            label: format!(
+                "{} selected ({})",
+                s.group.algorithm.label(),
+                s.metric(study.objectives[0]).1.seeds()
+            ),
+            raw: study
+                .table_metrics
+                .iter()
+                .map(|m| s.metric(*m).0.mean)
+                .collect(),
+            values: study
+                .table_metrics
+                .iter()
+                .map(|m| {
+                    let v = s.metric(*m).0;
+                    mean_sd(v.mean, v.sd)
+                })
+                .collect(),
+            gains: study
+                .table_metrics
+                .iter()
+                .map(|m| {
+                    let i = s.metric(*m).1;
+                    pct_sd(i.mean, i.sd)
+                })
+                .collect(),
+            feasible: format!("{} of {}", s.feasible.k, s.feasible.n),
+        });
+    }
+    let k = study.objectives.len();
+    let (objectives, peaks) = study.table_metrics.split_at(k);
+    let mut head = "| design".to_string();
+    let mut rule = "|---".to_string();
+    for m in objectives {
+        let _ = write!(head, " | {} [{}] | {} gain", m.name(), m.unit(), m.name());
         rule.push_str("|---:|---:");
     }
-    if paper.is_some() {
-        head.push_str(" | paper: baseline | paper: optimised | paper: improvement");
-        rule.push_str("|---:|---:|---:");
-    }
     let _ = writeln!(out, "{head} |\n{rule}|");
-    for m in &study.table_metrics {
-        let name = m.name();
-        let bv = t
-            .baseline
-            .as_ref()
-            .map(|d| m.of(&d.metrics))
-            .unwrap_or(f64::NAN);
-        let mut line = format!("| {name} [{}] | {}", m.unit(), sig(bv));
-        if let Some(p) = &t.published {
-            let _ = write!(
-                line,
-                " | {} | {}",
-                sig(m.of(&p.metrics)),
-                pct(t.published_improvement(*m))
-            );
-        }
-        for d in &t.named {
-            let name = d.design.named().unwrap_or_default();
-            let _ = write!(
-                line,
-                " | {} | {}",
-                sig(m.of(&d.metrics)),
-                pct(t.named_improvement(name, *m))
-            );
-        }
-        for s in &t.selected {
-            let (v, i): (Stat, Stat) = s.metric(*m);
-            let _ = write!(
-                line,
-                " | {} ± {} | {} ± {:.1}",
-                sig(v.mean),
-                sig(v.sd),
-                pct(i.mean),
-                i.sd
-            );
-        }
-        if let Some(p) = paper {
-            let get = |map: &std::collections::BTreeMap<String, f64>, f: fn(f64) -> String| {
-                map.get(name).map(|v| f(*v)).unwrap_or_else(|| "–".into())
-            };
-            let _ = write!(
-                line,
-                " | {} | {} | {}",
-                get(&p.baseline, sig),
-                get(&p.optimized, sig),
-                get(&p.improvement, pct)
-            );
+    for r in &rows {
+        let mut line = format!("| {}", r.label);
+        for j in 0..k {
+            let _ = write!(line, " | {} | {}", r.values[j], r.gains[j]);
         }
         let _ = writeln!(out, "{line} |");
     }
-    let yes = |d: &Option<crate::results::DesignRow>| {
-        if d.as_ref().is_some_and(|d| d.feasible) {
-            "yes"
-        } else {
-            "no"
-        }
-    };
     let c = &main.spec.constraints;
-    let _ = write!(
+    let limit = |m: Metric| match m {
+        Metric::MaxSuspensionTravel => c.max_suspension_travel,
+        Metric::MaxRoll => c.max_roll,
+        Metric::MaxPitch => c.max_pitch,
+        _ => f64::NAN,
+    };
+    let _ = writeln!(
         out,
-        "\nFeasible within the limits ({} m travel, {} rad roll, {} rad pitch; a peak at its limit is feasible): baseline {}",
-        c.max_suspension_travel,
-        c.max_roll,
-        c.max_pitch,
-        yes(&t.baseline)
+        "\nGain: (baseline − design)/baseline, positive is better; selected designs as mean ± sd over the seeds with a feasible design.\n"
     );
-    if published {
-        let _ = write!(out, ", paper's design {}", yes(&t.published));
+    let mut head = "| design".to_string();
+    let mut rule = "|---".to_string();
+    for m in peaks {
+        let _ = write!(
+            head,
+            " | {} [{}] | % of {} {}",
+            m.name(),
+            m.unit(),
+            limit(*m),
+            m.unit()
+        );
+        rule.push_str("|---:|---:");
     }
-    for d in &t.named {
-        let _ = write!(out, ", {} {}", d.design, yes(&Some(d.clone())));
+    let _ = writeln!(out, "{head} | feasible |\n{rule}|---|");
+    for r in &rows {
+        let mut line = format!("| {}", r.label);
+        for (j, m) in peaks.iter().enumerate() {
+            let v = &r.values[k + j];
+            // A selected design's share is its mean's.
+            let share = 100.0 * r.raw[k + j] / limit(*m);
+            let _ = write!(
+                line,
+                " | {v} | {}",
+                if share.is_finite() {
+                    format!("{share:.0} %")
+                } else {
+                    "–".into()
+                }
+            );
+        }
+        let _ = writeln!(out, "{line} | {} |", r.feasible);
     }
-    let _ = writeln!(out, ".\n");
+    let _ = writeln!(
+        out,
+        "\nFeasible: every peak within its limit (a peak at its limit is feasible); for selected designs, the seeds whose front had a feasible design.\n"
+    );
+}
+
+/// Table 1 as the paper prints it, beside the same figures on one road set.
+fn paper_table(study: &Study, t: &RoadTable, out: &mut String) {
+    let Some(p) = &study.paper else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "## Table 1 against the paper — road `{}` (variant `{}`)\n",
+        t.road, t.variant
+    );
+    let _ = writeln!(
+        out,
+        "| metric | paper: baseline | paper: optimised | paper: improvement | baseline | published design | improvement |\n|---|---:|---:|---:|---:|---:|---:|"
+    );
+    let get = |map: &std::collections::BTreeMap<String, f64>, f: fn(f64) -> String, m: Metric| {
+        map.get(m.name())
+            .map(|v| f(*v))
+            .unwrap_or_else(|| "–".into())
+    };
+    for m in &study.objectives {
+        let of = |d: &Option<crate::results::DesignRow>| {
+            d.as_ref()
+                .map(|d| sig3(m.of(&d.metrics)))
+                .unwrap_or_else(|| "–".into())
+        };
+        let _ = writeln!(
+            out,
+            "| {} [{}] | {} | {} | {} | {} | {} | {} |",
+            m.name(),
+            m.unit(),
+            get(&p.baseline, sig3, *m),
+            get(&p.optimized, sig3, *m),
+            get(&p.improvement, pct, *m),
+            of(&t.baseline),
+            of(&t.published),
+            pct(t.published_improvement(*m))
+        );
+    }
+    let all = study
+        .objectives
+        .iter()
+        .all(|m| t.published_improvement(*m) > 0.0);
+    let _ = writeln!(
+        out,
+        "\n{}\n",
+        if all {
+            "Every index improves, as in the paper."
+        } else {
+            "Not every index improves: the paper's claim does not reproduce on this road set."
+        }
+    );
+}
+
+/// The unit of a design variable by its name: springs in N/m, dampers in Ns/m.
+pub(super) fn variable_unit(name: &str) -> &'static str {
+    if name.contains("stiffness") {
+        "N/m"
+    } else if name.contains("damping") {
+        "Ns/m"
+    } else {
+        "–"
+    }
 }
 
 pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String) {
@@ -179,10 +299,14 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
             v.name,
             v.spec.grouping.name()
         );
+        let heads: Vec<String> = vars
+            .iter()
+            .map(|n| format!("{n} [{}]", variable_unit(n)))
+            .collect();
         let _ = writeln!(
             out,
             "| algorithm | road | feasible | {} |",
-            vars.join(" | ")
+            heads.join(" | ")
         );
         let _ = writeln!(out, "|---|---|---:|{}", "---:|".repeat(vars.len()));
         // Road sets in order, then algorithms in order, as the runs were written.
@@ -191,7 +315,7 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
                 let cells: Vec<String> = s
                     .variables
                     .iter()
-                    .map(|(_, st)| format!("{} ± {}", sig(st.mean), sig(st.sd)))
+                    .map(|(_, st)| mean_sd(st.mean, st.sd))
                     .collect();
                 let _ = writeln!(
                     out,
@@ -213,7 +337,10 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
             let _ = writeln!(
                 out,
                 "| *paper* | – | – | {} |",
-                x.iter().map(|v| sig(*v)).collect::<Vec<_>>().join(" | ")
+                x.iter()
+                    .map(|v| grouped(*v))
+                    .collect::<Vec<_>>()
+                    .join(" | ")
             );
         }
         out.push('\n');
@@ -236,11 +363,10 @@ pub(super) fn out_of_sample_table(study: &Study, out: &mut String) {
     for h in &first.metrics {
         let _ = write!(
             head,
-            " | {} as tuned | {} out of sample [95 %]",
-            h.metric.name(),
+            " | {} gain [%]: as tuned → out of sample [95 %]",
             h.metric.name()
         );
-        rule.push_str("|---:|---:");
+        rule.push_str("|---:");
     }
     let _ = writeln!(out, "{head} | every index better |\n{rule}|---:|");
     for o in &study.out_of_sample {
@@ -257,11 +383,8 @@ pub(super) fn out_of_sample_table(study: &Study, out: &mut String) {
         for h in &o.metrics {
             let _ = write!(
                 line,
-                " | {} | {} [{}, {}]",
-                pct(h.in_sample),
-                pct(h.out),
-                pct(h.low),
-                pct(h.high)
+                " | {:+.1} → {:+.1} [{:+.1}, {:+.1}]",
+                h.in_sample, h.out, h.low, h.high
             );
         }
         let _ = writeln!(out, "{line} | {} of {} |", o.all_improve.0, o.all_improve.1);
@@ -283,12 +406,17 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
         study.tuned[0].seeds.0.min(study.tuned[0].seeds.1),
         p_value(crate::stats::smallest_p(study.tuned[0].seeds.0, study.tuned[0].seeds.1))
     );
-    let _ = writeln!(out, "| validated on | tuned to the sample of | tuned to the expectation of | algorithm | objective | tuned to the sample | tuned to the expectation | difference [95 %] | p (seeds) | p (Holm) | A12 (median difference) | reading |");
-    let _ = writeln!(
-        out,
-        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---|"
-    );
     for t in &study.tuned {
+        let _ = writeln!(
+            out,
+            "{} on fresh realisations of `{}`: tuned to the sample of `{}` against tuned to the expectation of `{}`.\n",
+            t.algorithm.label(),
+            t.road,
+            t.sample,
+            t.elsewhere
+        );
+        let _ = writeln!(out, "| objective | sample-tuned gain | expectation-tuned gain | difference [95 %] | p (seeds); Holm | A12 (median difference) | reading |");
+        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---|");
         for m in &t.metrics {
             let reading = match m.expectation_better() {
                 Some(true) => "expectation better",
@@ -297,11 +425,7 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {} | {} | {} | {} | {} | {} [{}, {}] | {} | {} | {:.2} ({}) | {reading} |",
-                t.road,
-                t.sample,
-                t.elsewhere,
-                t.algorithm.label(),
+                "| {} | {} | {} | {} [{}, {}] | {}; {} | {:.2} ({}) | {reading} |",
                 m.metric.name(),
                 pct(m.here),
                 pct(m.elsewhere),
@@ -314,11 +438,11 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
                 points(m.median_difference)
             );
         }
+        out.push('\n');
     }
     let _ = writeln!(
         out,
-        "\nHolm's family: the {} objectives of one algorithm on one validated road set (each row group of {} above); the adjustment is not carried across algorithms or road sets, whose questions differ.\n",
-        study.tuned[0].metrics.len(),
+        "Holm's family: the {} objectives of one algorithm on one validated road set (each table above); the adjustment is not carried across algorithms or road sets, whose questions differ.\n",
         study.tuned[0].metrics.len()
     );
 }
@@ -349,22 +473,21 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
         out,
         "Final hypervolume of each run ({space}), over seeds.\n"
     );
-    let _ = writeln!(out, "| variant | grouping | algorithm | road | seeds | hypervolume mean ± sd | best | evaluations per run | front size (mean) |");
-    let _ = writeln!(out, "|---|---|---|---|---:|---:|---:|---:|---:|");
+    let _ = writeln!(out, "| variant (grouping) | algorithm | road | seeds | hypervolume mean ± sd | best | evaluations per run | front size (mean) |");
+    let _ = writeln!(out, "|---|---|---|---:|---:|---:|---:|---:|");
     for r in &study.ablation {
         let g = &r.group;
         let s = Stat::of(&r.finals);
         let best = r.finals.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} ± {} | {} | {} | {:.1} |",
+            "| {} ({}) | {} | {} | {} | {} | {} | {} | {:.1} |",
             g.variant,
             g.grouping.map(|g| g.name()).unwrap_or("none"),
             g.algorithm.label(),
             g.road,
             r.finals.len(),
-            sig(s.mean),
-            sig(s.sd),
+            mean_sd4(s.mean, s.sd),
             sig(best),
             r.evaluations,
             r.front_size
@@ -395,7 +518,8 @@ fn wall_times(study: &Study, out: &mut String) {
     out.push('\n');
 }
 
-/// The algorithm comparison: rank tests and effect sizes of every pair.
+/// The algorithm comparison in brief: per metric, the pairs the rank test
+/// decides and how many it cannot; the full table is [`comparison_appendix`].
 pub(super) fn comparison_table(res: &Results, out: &mut String) {
     if res.comparisons.is_empty() {
         return;
@@ -409,18 +533,65 @@ pub(super) fn comparison_table(res: &Results, out: &mut String) {
         .unwrap_or(0);
     let _ = writeln!(
         out,
-        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is), beside the size of the difference: A's median minus B's, in percentage points for improvements, else in the metric's units with its share of B's median. An algorithm is called better only where the adjusted p-value is below 0.05. With {n} seeds per algorithm the smallest two-sided p-value the exact test can give is {}.\n",
+        "Per metric, the pairs of algorithms a two-sided Mann–Whitney test over their seeds decides after Holm's adjustment (p < 0.05), with the road sets where it does; every pair with its effect size A12 and the medians' difference is in the appendix. With {n} seeds per algorithm the smallest p-value the exact test can give is {}.\n",
         p_value(crate::stats::smallest_p(n, n))
     );
-    let _ = writeln!(out, "| variant | road | metric | A | B | seeds | median A | median B | A − B | p | p (Holm) | A12 | reading |");
+    let _ = writeln!(out, "| metric | decided | cannot tell |\n|---|---|---:|");
+    for metric in crate::stats::distinct(res.comparisons.iter().map(|c| c.metric.as_str())) {
+        let rows: Vec<_> = res
+            .comparisons
+            .iter()
+            .filter(|c| c.metric == metric)
+            .collect();
+        // Each decided pair once, with the road sets where it was decided.
+        let mut decided: Vec<((AlgorithmKind, AlgorithmKind), Vec<String>)> = Vec::new();
+        for c in &rows {
+            if let Some(w) = winner(c) {
+                let place = c.road.clone();
+                match decided.iter_mut().find(|d| d.0 == w) {
+                    Some(d) => d.1.push(place),
+                    None => decided.push((w, vec![place])),
+                }
+            }
+        }
+        let decided: Vec<String> = decided
+            .iter()
+            .map(|((w, l), roads)| {
+                format!("{} over {} ({})", w.label(), l.label(), roads.join(", "))
+            })
+            .collect();
+        let n_decided: usize = rows.iter().filter(|c| winner(c).is_some()).count();
+        let _ = writeln!(
+            out,
+            "| {metric} | {} | {} of {} |",
+            if decided.is_empty() {
+                "–".to_string()
+            } else {
+                format!("better: {}", decided.join("; "))
+            },
+            rows.len() - n_decided,
+            rows.len()
+        );
+    }
+    out.push('\n');
+}
+
+/// Every pair's rank test, the appendix the comparison summary points to.
+pub(super) fn comparison_appendix(res: &Results, out: &mut String) {
+    if res.comparisons.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Appendix: every algorithm comparison\n");
     let _ = writeln!(
         out,
-        "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---|"
+        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is), beside the size of the difference: A's median minus B's, in percentage points for improvements, else in the metric's units with its share of B's median. An algorithm is called better only where the adjusted p-value is below 0.05.\n"
     );
+    let _ = writeln!(out, "| variant/road | metric | A vs B (seeds) | medians A; B | A − B | p; Holm | A12 | reading |");
+    let _ = writeln!(out, "|---|---|---|---:|---:|---:|---:|---|");
     for c in &res.comparisons {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {}/{} | {} | {} | {} | {} | {} | {:.2} ({}) | {} |",
+            "| {}/{} | {} | {} vs {} ({}/{}) | {}; {} | {} | {}; {} | {:.2} ({}) | {} |",
             c.variant,
             c.road,
             c.metric,

@@ -2,6 +2,7 @@
 //! p-values and what a comparison allows one to say.
 
 use super::super::format::grouped;
+use crate::algorithms::AlgorithmKind;
 use crate::analysis::Who;
 use crate::model::Suspension;
 use crate::problems::Grouping;
@@ -81,18 +82,26 @@ pub fn median_gap(c: &ComparisonRow) -> String {
     }
 }
 
+/// The better and the worse algorithm of a comparison the rank test decides
+/// at the 0.05 level after Holm's adjustment; `None` where it cannot tell.
+pub(super) fn winner(c: &ComparisonRow) -> Option<(AlgorithmKind, AlgorithmKind)> {
+    if c.p_holm >= 0.05 {
+        return None;
+    }
+    // A12 > ½: A tends to the larger values, the better unless smaller is.
+    let larger_wins = !crate::results::comparisons::smaller_is_better(&c.metric);
+    Some(if (c.a12 > 0.5) == larger_wins {
+        (c.algorithm_a, c.algorithm_b)
+    } else {
+        (c.algorithm_b, c.algorithm_a)
+    })
+}
+
 /// What a comparison allows one to say: which algorithm is better at the 0.05
 /// level after Holm's adjustment, or that n seeds cannot tell.
 pub fn verdict(c: &ComparisonRow) -> String {
-    if c.p_holm < 0.05 {
-        // A12 > ½: A tends to the larger values, the better unless smaller is.
-        let larger_wins = !crate::results::comparisons::smaller_is_better(&c.metric);
-        let winner = if (c.a12 > 0.5) == larger_wins {
-            c.algorithm_a
-        } else {
-            c.algorithm_b
-        };
-        format!("{} better", winner.label())
+    if let Some((w, _)) = winner(c) {
+        format!("{} better", w.label())
     } else if c.n_a == c.n_b {
         format!("cannot tell with {} seeds", c.n_a)
     } else {

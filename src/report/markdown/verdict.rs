@@ -1,0 +1,246 @@
+//! The report's first screen: the design to build as its variables, which
+//! rule picked it, what it gains on each index in sample and out of sample,
+//! how far it stays from the limits, its comfort band, and one sentence on
+//! the algorithms.
+
+use std::fmt::Write as _;
+
+use super::super::format::{grouped, pct, sig3};
+use super::words::{p_value, with_article};
+use crate::analysis::engineering::comfort_band;
+use crate::analysis::verdict::Verdict;
+use crate::analysis::Study;
+use crate::optim::select::improvement;
+
+/// A design variable in words with its unit ("front springs 27 800 N/m").
+fn variable(name: &str, v: f64) -> String {
+    let unit = if name.contains("stiffness") {
+        "N/m"
+    } else if name.contains("damping") {
+        "Ns/m"
+    } else {
+        ""
+    };
+    let words = name
+        .replace("_stiffness", " springs")
+        .replace("_damping", " dampers")
+        .replace("stiffness_", "spring ")
+        .replace("damping_", "damper ")
+        .replace('_', " ");
+    format!("{words} {} {unit}", grouped(v))
+        .trim_end()
+        .to_string()
+}
+
+/// What a selection rule does, for the sentence that names it.
+fn rule_words(rule: &str) -> &'static str {
+    match rule {
+        "balanced" => "the feasible design whose worst improvement over the baseline is largest",
+        "knee" => "the knee, farthest below the plane through the front's extremes",
+        _ => "the design closest to the ideal point by the spec's weights",
+    }
+}
+
+/// One sentence on whether the design delivers: per objective, its gain on
+/// fresh realisations holds (interval above 0), is within noise, or does not
+/// hold (interval below 0); without validation, its in-sample gains.
+fn conclusion(v: &Verdict) -> String {
+    let names = |f: &dyn Fn(&crate::analysis::verdict::VerdictIndex) -> bool| -> Vec<&str> {
+        v.indices
+            .iter()
+            .filter(|i| f(i))
+            .map(|i| i.metric.name())
+            .collect()
+    };
+    let list = |n: &[&str]| match n {
+        [] => String::new(),
+        [one] => one.to_string(),
+        [rest @ .., last] => format!("{} and {last}", rest.join(", ")),
+    };
+    if v.delivery.is_none() {
+        let better = names(&|i| i.in_sample > 0.0);
+        return if better.len() == v.indices.len() {
+            "It improves every index on the road it was tuned to; no validation says whether that holds on others.".into()
+        } else {
+            format!(
+                "On the road it was tuned to it improves {} only; no validation says whether that holds on others.",
+                if better.is_empty() { "nothing".into() } else { list(&better) }
+            )
+        };
+    }
+    let holds = names(&|i| i.out.is_some_and(|o| o.1 > 0.0));
+    let noise = names(&|i| i.within_noise());
+    let fails = names(&|i| i.out.is_some_and(|o| o.2 < 0.0));
+    if holds.len() == v.indices.len() {
+        return "On fresh roads it improves every index, each with a 95 % interval above zero."
+            .into();
+    }
+    let mut parts = Vec::new();
+    if !holds.is_empty() {
+        parts.push(format!("on fresh roads it improves {}", list(&holds)));
+    }
+    if !noise.is_empty() {
+        parts.push(format!("{} within noise", list(&noise)));
+    }
+    if !fails.is_empty() {
+        parts.push(format!("{} worse than the baseline", list(&fails)));
+    }
+    let mut s = parts.join("; ");
+    if let Some(c) = s.get(..1) {
+        s = c.to_uppercase() + &s[1..];
+    }
+    format!("{s}.")
+}
+
+/// The opening section of a car report; nothing for a study without a
+/// feasible selected design.
+pub(super) fn verdict_section(study: &Study, out: &mut String) {
+    let Some(v) = &study.verdict else {
+        let _ = writeln!(
+            out,
+            "## Verdict\n\nNo run found a feasible design: there is nothing to build. The limits may be tighter than any design in the bounds can meet.\n"
+        );
+        return;
+    };
+    let _ = writeln!(out, "## Verdict\n");
+    let vars: Vec<String> = v.variables.iter().map(|(n, x)| variable(n, *x)).collect();
+    let _ = writeln!(out, "**Build**: {}.\n", vars.join(", "));
+    let _ = writeln!(out, "**{}**\n", conclusion(v));
+    let _ = writeln!(
+        out,
+        "This is {}'s selected design of seed {} on `{}`, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.\n",
+        v.algorithm.label(),
+        v.seed,
+        v.road,
+        v.selection,
+        rule_words(&v.selection),
+        v.seeds
+    );
+    let seeds_col = format!("in sample ({} seeds' range)", v.seeds);
+    match &v.delivery {
+        Some(d) => {
+            let _ = writeln!(
+                out,
+                "| index | {seeds_col} | out of sample, {} fresh realisations [95 %] |\n|---|---:|---:|",
+                d.realisations
+            );
+        }
+        None => {
+            let _ = writeln!(out, "| index | {seeds_col} |\n|---|---:|");
+        }
+    }
+    for i in &v.indices {
+        let mut line = format!(
+            "| {} ({}) | {} ({} to {})",
+            i.metric.name(),
+            i.metric.meaning(),
+            pct(i.in_sample),
+            pct(i.seeds_range.0),
+            pct(i.seeds_range.1)
+        );
+        if let Some((m, lo, hi)) = i.out {
+            let _ = write!(
+                line,
+                " | {} [{}, {}]{}",
+                pct(m),
+                pct(lo),
+                pct(hi),
+                if i.within_noise() {
+                    ", within noise"
+                } else if hi < 0.0 {
+                    ", worse"
+                } else {
+                    ""
+                }
+            );
+        }
+        let _ = writeln!(out, "{line} |");
+    }
+    out.push('\n');
+    let mut said = Vec::new();
+    if let Some(d) = &v.delivery {
+        said.push(format!(
+            "Every index better than the baseline on {} of {} fresh realisations; within every limit on {} of {}.",
+            d.all_improve, d.realisations, d.feasible, d.realisations
+        ));
+    } else {
+        said.push("The spec has no `validation:`, so nothing says how the design does on roads it was not tuned to.".into());
+    }
+    if let Some(m) = &v.margins {
+        let bound = if m.at_bounds.is_empty() {
+            "no variable is within 1 % of a bound".to_string()
+        } else {
+            format!(
+                "{}, so the optimum may lie beyond the bounds",
+                m.at_bounds.join(", ")
+            )
+        };
+        let binding = if m.binding.is_empty() {
+            "no limit binds".to_string()
+        } else {
+            format!("the {} limit binds", m.binding.join(" and "))
+        };
+        said.push(format!(
+            "Margins on `{}`: peak travel {:.0} %, roll {:.0} %, pitch {:.0} % of their limits; {binding}; {bound}.",
+            m.road, m.shares[0], m.shares[1], m.shares[2]
+        ));
+        let j1_better = v
+            .indices
+            .iter()
+            .any(|i| i.metric == crate::model::Metric::J1 && i.in_sample > 0.0);
+        if let Some(b) = &v.baseline_margins {
+            let change = improvement(b.wk_accel, m.wk_accel);
+            said.push(format!(
+                "ISO 2631-1 weighted RMS acceleration {} m/s², {} (baseline {} m/s², {}): {}.",
+                sig3(m.wk_accel),
+                comfort_band(m.wk_accel),
+                sig3(b.wk_accel),
+                comfort_band(b.wk_accel),
+                if change > 0.0 {
+                    format!("{} better", pct(change).trim_start_matches('+'))
+                } else if j1_better {
+                    format!(
+                        "{} worse although J1 improves: J1 weighs every frequency alike, ISO 2631-1 weighs 4–12.5 Hz, where people feel vertical vibration most, so a lower J1 is not by itself a more comfortable ride",
+                        pct(-change).trim_start_matches('+')
+                    )
+                } else {
+                    format!("{} worse", pct(-change).trim_start_matches('+'))
+                }
+            ));
+        }
+    }
+    for s in said {
+        let _ = writeln!(out, "{s}\n");
+    }
+    if !v.comparisons.is_empty() {
+        let parts: Vec<String> = v
+            .comparisons
+            .iter()
+            .map(|c| {
+                let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
+                if c.p_holm < 0.05 {
+                    let (w, l) = if c.a12 > 0.5 { (la, lb) } else { (lb, la) };
+                    format!(
+                        "{}'s fronts cover more of the trade-off than {}'s (Holm p = {})",
+                        with_article(w),
+                        with_article(l),
+                        p_value(c.p_holm)
+                    )
+                } else {
+                    format!(
+                        "{} and {} cannot be told apart by their fronts (Holm p = {})",
+                        with_article(la),
+                        with_article(lb),
+                        p_value(c.p_holm)
+                    )
+                }
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "Algorithms on `{}`, at equal evaluations: {}.\n",
+            v.road,
+            parts.join("; ")
+        );
+    }
+}
