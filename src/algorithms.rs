@@ -60,7 +60,7 @@ impl AlgorithmKind {
             AlgorithmKind::WeightedSumGa => Identity {
                 name: "weighted_sum_ga",
                 label: "weighted-sum GA",
-                color: palette::VERMILLION,
+                color: palette::GREEN,
                 marker: Marker::Triangle,
             },
             AlgorithmKind::Nsga3 => Identity {

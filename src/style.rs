@@ -40,16 +40,15 @@ pub mod palette {
     pub const PUBLISHED: Rgb = Rgb(230, 159, 0);
     /// Blue (NSGA-II).
     pub const BLUE: Rgb = Rgb(0, 114, 178);
-    /// Vermillion (the weighted-sum GA).
-    pub const VERMILLION: Rgb = Rgb(213, 94, 0);
     /// Reddish purple (NSGA-III).
     pub const PURPLE: Rgb = Rgb(204, 121, 167);
-    /// Bluish green (selected designs).
+    /// Bluish green (the weighted-sum GA: far from the published design's orange).
     pub const GREEN: Rgb = Rgb(0, 158, 115);
     /// A reference front, drawn under everything else.
     pub const REFERENCE: Rgb = Rgb(200, 200, 200);
     /// Road profiles.
     pub const ROAD: Rgb = Rgb(120, 85, 60);
-    /// Further series, in order: sky blue, black, yellow.
-    pub const OTHERS: [Rgb; 3] = [Rgb(86, 180, 233), Rgb(0, 0, 0), Rgb(240, 228, 66)];
+    /// Further series, in order: black (other named designs, far from
+    /// NSGA-II's blue), sky blue, vermillion.
+    pub const OTHERS: [Rgb; 3] = [Rgb(0, 0, 0), Rgb(86, 180, 233), Rgb(213, 94, 0)];
 }

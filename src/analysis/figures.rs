@@ -4,9 +4,11 @@
 
 use std::collections::BTreeMap;
 
+use super::engineering::median_seed;
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
 use crate::optim::pareto::igd;
+use crate::optim::select::improvement;
 use crate::problems::Benchmark;
 use crate::results::key::NONE;
 use crate::results::{DesignId, Results, RunGroup, TraceRecord};
@@ -91,7 +93,8 @@ pub enum Who {
     Front(AlgorithmKind),
     /// A named design or the baseline.
     Design(DesignId),
-    /// An algorithm's selected design of each seed.
+    /// An algorithm's representative selected design (its median seed, the
+    /// one the verdict and the time histories show).
     Selected(AlgorithmKind),
 }
 
@@ -106,8 +109,13 @@ pub struct Pareto {
     pub road: String,
     /// The objectives, the projections' axes.
     pub objectives: Vec<Metric>,
-    /// Each set with its points' objective values.
+    /// Each set with its points: each objective's improvement over the
+    /// baseline in % where there is a baseline (`improvement`), else the
+    /// objective values.
     pub sets: Vec<(Who, Vec<Vec<f64>>)>,
+    /// True when the points are improvements over the baseline (positive is
+    /// better), false when they are objective values.
+    pub improvement: bool,
 }
 
 impl Pareto {
@@ -166,18 +174,35 @@ impl Pareto {
             }
         }
         for g in &groups {
-            sets.push((
-                Who::Selected(g.algorithm),
-                res.selected_of(g)
-                    .map(|r| r.scores.objectives(objectives))
-                    .collect(),
-            ));
+            if let Some((r, _)) = median_seed(res, variant, road, g.algorithm, objectives) {
+                sets.push((
+                    Who::Selected(g.algorithm),
+                    vec![r.scores.objectives(objectives)],
+                ));
+            }
+        }
+        // As improvements over the baseline on this road set, where it has one.
+        let baseline = res.design(variant, road, &DesignId::Baseline).map(|d| {
+            objectives
+                .iter()
+                .map(|m| m.of(&d.metrics))
+                .collect::<Vec<f64>>()
+        });
+        if let Some(b) = &baseline {
+            for (_, points) in &mut sets {
+                for p in points.iter_mut() {
+                    for (v, b) in p.iter_mut().zip(b) {
+                        *v = improvement(*b, *v);
+                    }
+                }
+            }
         }
         Some(Pareto {
             variant: variant.to_string(),
             road: road.to_string(),
             objectives: objectives.to_vec(),
             sets,
+            improvement: baseline.is_some(),
         })
     }
 }

@@ -95,7 +95,7 @@ impl Figure {
                 format!("Hypervolume fraction of the reference front on {road}, variant {v}")
             }
             Figure::Ablation => {
-                "Ablation: final hypervolume per variant and algorithm, one panel per road set"
+                "Ablation: final hypervolume of each seed per road set, algorithms apart from the other variants"
                     .into()
             }
             Figure::OutOfSample(road) => format!("Out-of-sample improvements on {road}"),
@@ -148,12 +148,19 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
     let names: Vec<String> = p
         .objectives
         .iter()
-        .map(|m| format!("{} [{}]", m.name(), m.unit()))
+        .map(|m| {
+            if p.improvement {
+                format!("{} gain over the baseline [%]", m.name())
+            } else {
+                format!("{} [{}]", m.name(), m.unit())
+            }
+        })
         .collect();
     let sets: Vec<Points> = p
         .sets
         .iter()
         .map(|(who, points)| {
+            let mut tag = None;
             let (label, color, marker) = match who {
                 ParetoSet::Reference => (
                     "reference front (grid, refined, and every run)".to_string(),
@@ -184,8 +191,9 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 }
                 ParetoSet::Selected(a) => {
                     let id = a.identity();
+                    tag = Some(id.label.to_string());
                     (
-                        format!("{} selected (per seed)", id.label),
+                        format!("{} selected (median seed)", id.label),
                         id.color,
                         Marker::Square,
                     )
@@ -196,13 +204,22 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 color,
                 marker,
                 points: points.clone(),
+                tag,
             }
         })
         .collect();
     let fig = Figure::Pareto(p.road.clone());
     plot::pairwise(
         &dir.join(fig.file()),
-        &format!("Pareto fronts, pairwise projections (road {})", p.road),
+        &format!(
+            "Pareto fronts, pairwise projections (road {}){}",
+            p.road,
+            if p.improvement {
+                ": gain over the baseline, up and right is better"
+            } else {
+                ""
+            }
+        ),
         &names,
         &sets,
         None,
@@ -332,34 +349,66 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
     Ok(fig)
 }
 
-/// The ablation: final hypervolume of every run group, one panel per road set,
-/// since hypervolumes of different road sets are not comparable (each is
-/// normalised by its own baseline).
+/// The ablation: final hypervolume of every run group, per road set (the
+/// hypervolumes of different road sets are not comparable: each is normalised
+/// by its own baseline), with the algorithms of a road set's first variant in
+/// one panel and the other variants (groupings, other settings) beside that
+/// variant's first algorithm in another; at most three panels a row.
 pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let mut panels: Vec<(String, Vec<Category>)> = Vec::new();
-    for row in &study.ablation {
-        let g = &row.group;
-        let title = if g.road == crate::results::key::NONE {
+    let roads = crate::stats::distinct(study.ablation.iter().map(|r| r.group.road.clone()));
+    for road in roads {
+        let rows: Vec<_> = study
+            .ablation
+            .iter()
+            .filter(|r| r.group.road == road)
+            .collect();
+        let place = if road == crate::results::key::NONE {
             "benchmarks".to_string()
         } else {
-            format!("road {}", g.road)
+            road.clone()
         };
-        let cat: Category = (
-            format!("{} · {}", g.variant, g.algorithm.label()),
-            g.algorithm.identity().color,
-            row.finals.clone(),
-        );
-        match panels.iter_mut().find(|p| p.0 == title) {
-            Some(p) => p.1.push(cat),
-            None => panels.push((title, vec![cat])),
+        let (variant, algorithm) = (rows[0].group.variant.clone(), rows[0].group.algorithm);
+        let cat = |r: &crate::analysis::AblationRow, label: String| -> Category {
+            (label, r.group.algorithm.identity().color, r.finals.clone())
+        };
+        let algorithms: Vec<Category> = rows
+            .iter()
+            .filter(|r| r.group.variant == variant)
+            .map(|r| cat(r, r.group.algorithm.label().replace(' ', " · ")))
+            .collect();
+        let others: Vec<_> = rows.iter().filter(|r| r.group.variant != variant).collect();
+        if others.is_empty() {
+            panels.push((format!("{place}: {variant}"), algorithms));
+            continue;
         }
+        if algorithms.len() > 1 {
+            panels.push((format!("{place}: algorithms, {variant}"), algorithms));
+        }
+        let variants: Vec<Category> = rows
+            .iter()
+            .filter(|r| r.group.variant == variant && r.group.algorithm == algorithm)
+            .chain(others)
+            .map(|r| {
+                cat(
+                    r,
+                    format!("{} · {}", r.group.variant, r.group.algorithm.label()),
+                )
+            })
+            .collect();
+        panels.push((
+            format!("{place}: variants, {}", algorithm.label()),
+            variants,
+        ));
     }
+    let rows: Vec<Vec<(String, Vec<Category>)>> = panels.chunks(3).map(|c| c.to_vec()).collect();
     let fig = Figure::Ablation;
     plot::strips(
         &dir.join(fig.file()),
-        "Ablation — final hypervolume per variant and algorithm (dots: seeds; box: quartiles; bar: median)",
+        "Ablation — final hypervolume of each seed (box: quartiles; bar: median)",
         "hypervolume",
-        &panels,
+        &rows,
+        false,
     )?;
     Ok(fig)
 }
@@ -378,6 +427,7 @@ pub fn benchmark_front(b: &BenchmarkStudy, dir: &Path) -> Result<Figure> {
                 color: id.color,
                 marker: id.marker,
                 points: points.clone(),
+                tag: None,
             }
         })
         .collect();
@@ -403,47 +453,74 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
     let Some(first) = rows.first() else {
         return Ok(None);
     };
-    let panels: Vec<(String, Vec<Category>)> = first
-        .metrics
+    // Named designs (the published one may lose 40 % where the selected
+    // designs gain 2 %) in a row of their own, on their own scale.
+    let named: Vec<_> = rows
         .iter()
-        .enumerate()
-        .map(|(k, h)| {
-            (
-                format!("{} improvement [%]", h.metric.name()),
-                rows.iter()
-                    .map(|o| {
-                        // Short labels, a word a line: four fit under a third of the width.
-                        let (label, color) = match &o.who {
-                            Who::Design(d, published) => (
-                                if *published {
-                                    "published".to_string()
-                                } else {
-                                    d.clone()
-                                },
-                                design_color(study, &DesignId::Named(d.clone())),
-                            ),
-                            // Tuned elsewhere: named by the road set; lighter
-                            // when that is a stationary road set's expectation.
-                            Who::Algorithm(a) if o.elsewhere() => (
-                                format!("{} · tuned to · {}", a.label(), o.tuned_on),
-                                if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
-                                    a.identity().color.lighter()
-                                } else {
-                                    a.identity().color
-                                },
-                            ),
-                            Who::Algorithm(a) => (
-                                a.label()
-                                    .replace(' ', " · ")
-                                    .replace("weighted-sum", "weighted · sum"),
-                                a.identity().color,
-                            ),
-                        };
-                        (label, color, o.values[k].clone())
-                    })
-                    .collect(),
-            )
-        })
+        .filter(|o| matches!(o.who, Who::Design(..)))
+        .collect();
+    let selected: Vec<_> = rows
+        .iter()
+        .filter(|o| matches!(o.who, Who::Algorithm(_)))
+        .collect();
+    let panels_of =
+        |these: &[&&crate::analysis::OutOfSample], what: &str| -> Vec<(String, Vec<Category>)> {
+            first
+                .metrics
+                .iter()
+                .enumerate()
+                .map(|(k, h)| {
+                    (
+                        format!("{} gain [%], {what}", h.metric.name()),
+                        these
+                            .iter()
+                            .map(|o| {
+                                // Short labels, a word a line: four fit under a third of the width.
+                                let (label, color) = match &o.who {
+                                    Who::Design(d, published) => (
+                                        if *published {
+                                            "published".to_string()
+                                        } else {
+                                            d.clone()
+                                        },
+                                        design_color(study, &DesignId::Named(d.clone())),
+                                    ),
+                                    // Tuned elsewhere: named by the road set; lighter
+                                    // when that is a stationary road set's expectation.
+                                    Who::Algorithm(a) if o.elsewhere() => (
+                                        format!("{} · tuned to · {}", a.label(), o.tuned_on),
+                                        if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
+                                            a.identity().color.lighter()
+                                        } else {
+                                            a.identity().color
+                                        },
+                                    ),
+                                    Who::Algorithm(a) => (
+                                        a.label()
+                                            .replace(' ', " · ")
+                                            .replace("weighted-sum", "weighted · sum"),
+                                        a.identity().color,
+                                    ),
+                                };
+                                (label, color, o.values[k].clone())
+                            })
+                            .collect(),
+                    )
+                })
+                .collect()
+        };
+    // One row per objective: the named designs' panel beside the selected
+    // designs', each on its own scale.
+    let parts: Vec<Vec<(String, Vec<Category>)>> = [
+        (named.as_slice(), "named designs"),
+        (selected.as_slice(), "selected designs"),
+    ]
+    .iter()
+    .filter(|(these, _)| !these.is_empty())
+    .map(|(these, what)| panels_of(these, what))
+    .collect();
+    let rows: Vec<Vec<(String, Vec<Category>)>> = (0..first.metrics.len())
+        .map(|k| parts.iter().map(|p| p[k].clone()).collect())
         .collect();
     let fig = Figure::OutOfSample(road.to_string());
     plot::strips(
@@ -453,7 +530,8 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
             first.realisations
         ),
         "improvement [%]",
-        &panels,
+        &rows,
+        true,
     )?;
     Ok(Some(fig))
 }

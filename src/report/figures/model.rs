@@ -66,10 +66,24 @@ fn quantity_grid(
     title: &str,
     dir: &Path,
 ) -> Result<()> {
-    let looks: Vec<(String, Rgb)> = c
+    // At most five designs in colour (the baseline, the named designs, then
+    // the main variant's selected ones, in order); the rest grey, under them.
+    const HIGHLIGHTED: usize = 5;
+    let mut looks: Vec<(String, Rgb)> = c
         .designs
         .iter()
         .map(|(id, _)| model_look(exp, study, id))
+        .collect();
+    let others = looks.len().saturating_sub(HIGHLIGHTED);
+    for l in looks.iter_mut().skip(HIGHLIGHTED) {
+        *l = (
+            format!("{others} more designs (grey)"),
+            crate::style::palette::REFERENCE,
+        );
+    }
+    // Grey lines first, so the highlighted ones are drawn over them.
+    let order: Vec<usize> = (HIGHLIGHTED..looks.len())
+        .chain(0..HIGHLIGHTED.min(looks.len()))
         .collect();
     let panels: Vec<Panel> = LABELS
         .iter()
@@ -81,19 +95,20 @@ fn quantity_grid(
                 None => format!("gain [{gain}]"),
                 Some(_) => format!("PSD [{psd}]"),
             },
-            lines: c
-                .designs
+            lines: order
                 .iter()
-                .zip(&looks)
-                .map(|((id, points), (legend, color))| Line {
-                    label: if k == 0 {
-                        legend.clone()
-                    } else {
-                        String::new()
-                    },
-                    color: *color,
-                    points: points[k].as_slice(),
-                    faint: id.is_baseline(),
+                .map(|&i| {
+                    let ((id, points), (legend, color)) = (&c.designs[i], &looks[i]);
+                    Line {
+                        label: if k == 0 {
+                            legend.clone()
+                        } else {
+                            String::new()
+                        },
+                        color: *color,
+                        points: points[k].as_slice(),
+                        faint: id.is_baseline() || i >= HIGHLIGHTED,
+                    }
                 })
                 .collect(),
             axes: plot::Axes::LogLog((0.5, 30.0)),
@@ -161,53 +176,75 @@ pub fn speed_class(
     classes.sort();
     classes.dedup();
     let cell = |c: char, v: f64| rows.iter().find(|r| r.class == c && r.speed == v);
-    // A value per (class, speed) cell, rows bottom to top, `missing` where a
-    // cell has no row.
-    fn grid_of<T: Copy>(
-        classes: &[char],
-        speeds: &[f64],
-        value: &dyn Fn(char, f64) -> Option<T>,
-        missing: T,
-    ) -> Vec<Vec<T>> {
-        classes
-            .iter()
-            .map(|c| {
-                speeds
-                    .iter()
-                    .map(|v| value(*c, *v).unwrap_or(missing))
-                    .collect()
-            })
-            .collect()
-    }
-    let panels: Vec<plot::HeatPanel> = ["J1", "J2", "J3"]
-        .iter()
-        .enumerate()
-        .map(|(k, j)| plot::HeatPanel {
-            title: format!("{j} improvement [%]"),
-            x_label: "speed [m/s]".into(),
-            y_label: "ISO class".into(),
-            columns: speeds.iter().map(|v| format!("{v}")).collect(),
-            rows: classes.iter().map(|c| c.to_string()).collect(),
-            values: grid_of(
-                &classes,
-                &speeds,
-                &|c, v| cell(c, v).map(|r| r.improvement[k]),
-                f64::NAN,
-            ),
-            marked: grid_of(
-                &classes,
-                &speeds,
-                &|c, v| cell(c, v).map(|r| !r.feasible),
-                false,
-            ),
+    // The model is linear and every class has the same spectrum shape, so an
+    // improvement does not depend on the class: one line per index over
+    // speed (the mean over classes), and the class only in the strip of
+    // whether the peak estimates keep within the limits.
+    let lines: Vec<Vec<(f64, f64)>> = (0..3)
+        .map(|k| {
+            speeds
+                .iter()
+                .map(|v| {
+                    let vals: Vec<f64> = classes
+                        .iter()
+                        .filter_map(|c| cell(*c, *v).map(|r| r.improvement[k]))
+                        .collect();
+                    (*v, vals.iter().sum::<f64>() / vals.len().max(1) as f64)
+                })
+                .collect()
         })
         .collect();
+    let colors = [
+        crate::style::palette::BLUE,
+        crate::style::palette::GREEN,
+        crate::style::palette::PURPLE,
+    ];
+    let panel = Panel {
+        title: "expected improvement over the baseline (the same on every class)".into(),
+        x_label: "speed [m/s]".into(),
+        y_label: "improvement [%]".into(),
+        lines: ["J1", "J2", "J3"]
+            .iter()
+            .zip(&lines)
+            .zip(colors)
+            .map(|((j, points), color)| Line {
+                label: j.to_string(),
+                color,
+                points,
+                faint: false,
+            })
+            .collect(),
+        axes: plot::Axes::Linear(Some((speeds[0], speeds[speeds.len() - 1]))),
+        bands: vec![],
+    };
+    let flags = plot::Flags {
+        title: "within the limits (3-σ peak estimates), per ISO class".into(),
+        x: speeds.clone(),
+        rows: classes
+            .iter()
+            .rev()
+            .map(|c| {
+                (
+                    format!("class {c}"),
+                    speeds
+                        .iter()
+                        .map(|v| cell(*c, *v).is_some_and(|r| r.feasible))
+                        .collect(),
+                )
+            })
+            .collect(),
+        words: (
+            "within every limit".into(),
+            "a peak estimate breaks a limit".into(),
+        ),
+    };
     let (legend, _) = model_look(exp, study, design);
     let fig = Figure::SpeedClass;
-    plot::heat_maps(
+    plot::lines_and_flags(
         &dir.join(fig.file()),
-        &format!("{legend}: expected improvement on stationary ISO roads (×: a peak estimate breaks a limit)"),
-        &panels,
+        &format!("{legend}: expected improvement on stationary ISO roads against speed"),
+        &panel,
+        &flags,
     )?;
     Ok(Some(fig))
 }

@@ -130,7 +130,7 @@ pub fn time_histories(
                     },
                     Line {
                         label: "front right".into(),
-                        color: palette::OTHERS[0],
+                        color: palette::OTHERS[1],
                         points: &road_fr,
                         faint: true,
                     },

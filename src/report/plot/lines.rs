@@ -4,11 +4,15 @@
 use std::path::Path;
 
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::scatter::legend_rows;
 use super::{
-    color, draw_segments, draw_series_legend, err, house_mesh, px, range, render, ticks, width,
-    Area, Band, Line,
+    color, draw_segments, err, house_mesh, px, range, render, ticks, width, Area, Band, Line, SIZE,
 };
+
+/// Output width in pixels, for how many legend entries fit in a row.
+const SIZE_W: usize = SIZE.0 as usize;
 
 /// The axes of a panel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -40,7 +44,7 @@ pub struct Panel<'a> {
 }
 
 /// How a panel of each kind of axes is drawn: caption and label sizes,
-/// margins, line widths and where the legend goes.
+/// margins and line widths.
 struct Look {
     caption: i32,
     margin: i32,
@@ -48,9 +52,6 @@ struct Look {
     text: (i32, i32),
     widths: (u32, u32),
     faint_mix: f64,
-    /// The legend: in the upper right (else the lower left), and its font,
-    /// margin and entry width.
-    legend: (bool, (i32, i32, i32)),
 }
 
 const LINEAR: Look = Look {
@@ -60,7 +61,6 @@ const LINEAR: Look = Look {
     text: (15, 17),
     widths: (1, 2),
     faint_mix: 0.6,
-    legend: (true, (15, 8, 30)),
 };
 
 const LOG: Look = Look {
@@ -70,7 +70,6 @@ const LOG: Look = Look {
     text: (14, 16),
     widths: (2, 3),
     faint_mix: 1.0,
-    legend: (false, (13, 6, 28)),
 };
 
 /// Draws panels in a grid of `columns` into one PNG.
@@ -81,10 +80,137 @@ pub fn grid(
     panels: &[Panel],
 ) -> Result<(), crate::Error> {
     render(path, title, |root| {
+        // Every labelled line once, in order: the legend goes in a strip under
+        // the panels, where it covers no data.
+        let mut items: Vec<(String, RGBColor, Option<crate::style::Marker>)> = Vec::new();
+        for l in panels.iter().flat_map(|p| &p.lines) {
+            if !l.label.is_empty() && !items.iter().any(|i| i.0 == l.label) {
+                items.push((l.label.clone(), color(l.color), None));
+            }
+        }
+        // Grey lines (the designs not highlighted) are drawn first, under the
+        // rest, but listed last.
+        let grey = color(crate::style::palette::REFERENCE);
+        items.sort_by_key(|i| i.1 == grey);
+        let body = if items.is_empty() {
+            root.clone()
+        } else {
+            let per_row = (SIZE_W / 230).max(1);
+            let strip = px(20 + 26 * items.len().div_ceil(per_row) as i32);
+            let h = root.dim_in_pixel().1 as i32;
+            let (body, strip_area) = root.split_vertically(h - strip);
+            legend_rows(&strip_area, &items, path)?;
+            body
+        };
         let rows = panels.len().div_ceil(columns.max(1));
-        let areas = root.split_evenly((rows.max(1), columns.max(1)));
+        let areas = body.split_evenly((rows.max(1), columns.max(1)));
         for (a, p) in areas.iter().zip(panels) {
             draw_panel(a, p, path)?;
+        }
+        Ok(())
+    })
+}
+
+/// Yes/no flags per row over the x values of a line panel: a strip of cells
+/// under it (for instance: whether a design keeps within the limits on each
+/// ISO class at each speed).
+pub struct Flags {
+    /// The strip's title.
+    pub title: String,
+    /// The x value of each column, the line panel's x.
+    pub x: Vec<f64>,
+    /// One row per label, top to bottom: a flag per column.
+    pub rows: Vec<(String, Vec<bool>)>,
+    /// The legend words for a set and an unset flag.
+    pub words: (String, String),
+}
+
+/// One line panel over a strip of flags on the same x axis, in one PNG; the
+/// legend under both.
+pub fn lines_and_flags(
+    path: &Path,
+    title: &str,
+    panel: &Panel,
+    flags: &Flags,
+) -> Result<(), crate::Error> {
+    render(path, title, |root| {
+        let (yes, no) = (RGBColor(200, 230, 201), RGBColor(213, 94, 0));
+        let mut items: Vec<(String, RGBColor, Option<crate::style::Marker>)> = panel
+            .lines
+            .iter()
+            .filter(|l| !l.label.is_empty())
+            .map(|l| (l.label.clone(), color(l.color), None))
+            .collect();
+        items.push((
+            flags.words.0.clone(),
+            yes,
+            Some(crate::style::Marker::Square),
+        ));
+        items.push((
+            flags.words.1.clone(),
+            no,
+            Some(crate::style::Marker::Square),
+        ));
+        let h = root.dim_in_pixel().1 as i32;
+        let (body, strip) = root.split_vertically(h - px(50));
+        legend_rows(&strip, &items, path)?;
+        let bh = body.dim_in_pixel().1 as i32;
+        let cells = px(40 + 26 * flags.rows.len() as i32);
+        let (top, bottom) = body.split_vertically(bh - cells);
+        draw_panel(&top, panel, path)?;
+        let (x0, x1) = match panel.axes {
+            Axes::Linear(Some(r)) | Axes::LogLog(r) | Axes::LogX(r) => r,
+            Axes::Linear(None) => range(flags.x.iter().copied()),
+        };
+        let n = flags.rows.len().max(1);
+        let mut chart = ChartBuilder::on(&bottom)
+            .caption(&flags.title, ("sans-serif", px(16)))
+            .margin(px(LINEAR.margin))
+            .margin_top(px(2))
+            .x_label_area_size(px(4))
+            .y_label_area_size(px(LINEAR.label_areas.1))
+            .build_cartesian_2d(x0..x1, 0f64..n as f64)
+            .map_err(err(path))?;
+        // Each row's label left of it, where the line panel has its y labels.
+        let style = TextStyle::from(("sans-serif", px(14)).into_font())
+            .pos(Pos::new(HPos::Right, VPos::Center));
+        let (ox, oy) = bottom.get_base_pixel();
+        for (r, (label, _)) in flags.rows.iter().enumerate() {
+            let (cx, cy) = chart.backend_coord(&(x0, (n - 1 - r) as f64 + 0.5));
+            bottom
+                .draw(&Text::new(
+                    label.clone(),
+                    (cx - ox - px(8), cy - oy),
+                    style.clone(),
+                ))
+                .map_err(err(path))?;
+        }
+        // Each flag a cell half-way to its neighbours.
+        let edge = |j: usize| -> (f64, f64) {
+            let x = flags.x[j];
+            let left = if j == 0 {
+                x0
+            } else {
+                0.5 * (flags.x[j - 1] + x)
+            };
+            let right = if j + 1 == flags.x.len() {
+                x1
+            } else {
+                0.5 * (x + flags.x[j + 1])
+            };
+            (left, right)
+        };
+        for (r, (_, row)) in flags.rows.iter().enumerate() {
+            let y = (n - 1 - r) as f64;
+            chart
+                .draw_series(row.iter().enumerate().map(|(j, f)| {
+                    let (l, rr) = edge(j);
+                    Rectangle::new(
+                        [(l, y + 0.1), (rr, y + 0.9)],
+                        if *f { yes } else { no }.filled(),
+                    )
+                }))
+                .map_err(err(path))?;
         }
         Ok(())
     })
@@ -142,14 +268,8 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
         // No minor lines: on a log axis they crowd into a grey band.
         .light_line_style(WHITE.mix(0.0))
         .y_labels(6)
-        .x_label_formatter(&|v| {
-            if *v >= 1.0 {
-                format!("{v:.0}")
-            } else {
-                format!("{v:.1}")
-            }
-        })
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| log_tick(*v, &[1.0, 2.0, 5.0]))
+        .y_label_formatter(&|v| log_tick(*v, &[1.0]))
         .draw()
         .map_err(err(path))?;
         draw_lines(&mut chart, p, look, &shown, path)
@@ -208,6 +328,36 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
     }
 }
 
+/// A log axis's tick label: the value where its mantissa is one of `keep`
+/// (powers of ten as 10 with a superscript exponent beyond 0.01–1000, else
+/// plain), nothing elsewhere, so labels never crowd or collide.
+fn log_tick(v: f64, keep: &[f64]) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return String::new();
+    }
+    let e = v.log10().floor();
+    let m = v / 10f64.powf(e);
+    let Some(k) = keep
+        .iter()
+        .chain(&[10.0])
+        .find(|k| (m - **k).abs() < 1e-6 * **k)
+    else {
+        return String::new();
+    };
+    let (k, e) = if *k == 10.0 { (1.0, e + 1.0) } else { (*k, e) };
+    if k == 1.0 && !(-2.0..=3.0).contains(&e) {
+        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+        let digits: String = format!("{}", e.abs() as i64)
+            .chars()
+            .map(|c| SUP[c.to_digit(10).unwrap_or(0) as usize])
+            .collect();
+        return format!("10{}{digits}", if e < 0.0 { "⁻" } else { "" });
+    }
+    let x = k * 10f64.powf(e);
+    let d = (-e).max(0.0) as usize;
+    format!("{x:.d$}")
+}
+
 /// The panel's shaded bands, each between its lower and upper values.
 fn draw_bands<'a, X, Y>(
     chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
@@ -258,15 +408,25 @@ where
             .copied()
             .filter(|q| shown(q) && q.1.is_finite())
             .collect();
-        draw_segments(chart, &pts, style, &l.label, path)?;
-    }
-    if p.lines.iter().any(|l| !l.label.is_empty()) {
-        let position = if look.legend.0 {
-            SeriesLabelPosition::UpperRight
-        } else {
-            SeriesLabelPosition::LowerLeft
-        };
-        draw_series_legend(chart, position, look.legend.1, path)?;
+        draw_segments(chart, &pts, style, path)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::log_tick;
+
+    #[test]
+    fn log_ticks_label_powers_of_ten_and_the_kept_mantissas_only() {
+        assert_eq!(log_tick(100.0, &[1.0]), "100");
+        assert_eq!(log_tick(1e-4, &[1.0]), "10⁻⁴");
+        assert_eq!(log_tick(1e5, &[1.0]), "10⁵");
+        assert_eq!(log_tick(0.01, &[1.0]), "0.01");
+        assert_eq!(log_tick(9.0, &[1.0, 2.0, 5.0]), "");
+        assert_eq!(log_tick(0.5, &[1.0, 2.0, 5.0]), "0.5");
+        assert_eq!(log_tick(20.0, &[1.0, 2.0, 5.0]), "20");
+        assert_eq!(log_tick(3e-3, &[1.0]), "");
+        assert_eq!(log_tick(0.0, &[1.0]), "");
+    }
 }

@@ -1,7 +1,7 @@
 //! Drawing: line panels on linear or log axes ([`lines`]), pairwise scatter
-//! projections ([`scatter`]), strip charts ([`strips`]) and heat maps
-//! ([`heat`]) as PNG, through plotters' bitmap backend with an embedded
-//! DejaVu font, so every machine draws the same pictures. Each takes the data
+//! projections ([`scatter`]) and strip charts ([`strips`]) as PNG, through
+//! plotters' bitmap backend with an embedded DejaVu font, so every machine
+//! draws the same pictures. Each takes the data
 //! of one figure and draws it; none computes what the figure shows.
 //!
 //! Every figure is drawn at [`SUPERSAMPLE`] times its size and averaged down,
@@ -9,7 +9,6 @@
 //! across 1 100 pixels) reads as a smooth curve instead of a staircase of
 //! pixel-snapped one-pixel segments.
 
-mod heat;
 mod lines;
 mod scatter;
 mod strips;
@@ -26,8 +25,7 @@ use plotters::style::FontStyle;
 use crate::error::{Error, Result};
 use crate::style::Rgb;
 
-pub use heat::{heat_maps, HeatPanel};
-pub use lines::{grid, stacked, Axes, Panel};
+pub use lines::{grid, lines_and_flags, stacked, Axes, Flags, Panel};
 pub use scatter::{pairwise, Points};
 pub use strips::{strips, Category};
 
@@ -150,41 +148,15 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The legend of a chart's labelled series in a framed, nearly opaque box;
-/// font size, margin and entry width in output pixels.
-fn draw_series_legend<'a, X, Y>(
-    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
-    position: SeriesLabelPosition,
-    (font, margin, area): (i32, i32, i32),
-    path: &Path,
-) -> Result<()>
-where
-    X: Ranged<ValueType = f64>,
-    Y: Ranged<ValueType = f64>,
-{
-    chart
-        .configure_series_labels()
-        .position(position)
-        .label_font(("sans-serif", px(font)))
-        .margin(px(margin))
-        .legend_area_size(px(area))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(180, 180, 180).stroke_width(width(1)))
-        .draw()
-        .map_err(err(path))
-}
-
 /// Draws a line one element per segment: plotters fills a wide polyline as one
 /// polygon around the whole path, and where a jagged signal makes that polygon
 /// cross itself the overlaps are left unfilled (a hollow, doubled line). A
 /// single segment's outline is a convex quad and fills solid; a dot of the
-/// line's width at each vertex rounds the joints. A non-empty `label` enters
-/// the legend.
+/// line's width at each vertex rounds the joints.
 fn draw_segments<X, Y>(
     chart: &mut ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, Y>>,
     pts: &[(f64, f64)],
     style: ShapeStyle,
-    label: &str,
     path: &Path,
 ) -> Result<()>
 where
@@ -192,17 +164,12 @@ where
     Y: Ranged<ValueType = f64>,
 {
     let w = style.stroke_width as i32;
-    let series = chart
+    chart
         .draw_series(
             pts.windows(2)
                 .map(|s| PathElement::new(vec![s[0], s[1]], style)),
         )
         .map_err(err(path))?;
-    if !label.is_empty() {
-        series
-            .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + px(24), y)], style));
-    }
     if w > 2 {
         let joint = ShapeStyle {
             filled: true,

@@ -21,25 +21,36 @@ pub struct Points {
     pub marker: Marker,
     /// One vector of objective values per point.
     pub points: Vec<Vec<f64>>,
+    /// Text written beside each point (the selected designs' algorithm), if any.
+    pub tag: Option<String>,
 }
 
 /// One layer of a marker, in pixel offsets from its point (drawing pixels).
 enum Prim {
     Circle(i32, ShapeStyle),
-    Triangle(i32, ShapeStyle),
-    Polygon(Vec<(i32, i32)>, ShapeStyle),
     Cross(i32, ShapeStyle),
     Square(i32, ShapeStyle),
+    /// A closed outline: see-through, so a front drawn later hides nothing.
+    Outline(Vec<(i32, i32)>, ShapeStyle),
 }
 
 /// The layers of a marker: under the large ones, a black outline.
 fn layers(marker: Marker, c: RGBColor) -> Vec<Prim> {
     match marker {
         Marker::Dot => vec![Prim::Circle(px(3), c.mix(0.75).filled())],
-        Marker::Triangle => vec![Prim::Triangle(px(5), c.mix(0.85).filled())],
-        Marker::Diamond => vec![Prim::Polygon(
-            vec![(0, -px(5)), (px(5), 0), (0, px(5)), (-px(5), 0)],
-            c.mix(0.85).filled(),
+        Marker::Triangle => vec![Prim::Outline(
+            vec![(0, -px(6)), (px(5), px(4)), (-px(5), px(4)), (0, -px(6))],
+            c.stroke_width(width(2)),
+        )],
+        Marker::Diamond => vec![Prim::Outline(
+            vec![
+                (0, -px(4)),
+                (px(4), 0),
+                (0, px(4)),
+                (-px(4), 0),
+                (0, -px(4)),
+            ],
+            c.mix(0.7).stroke_width(width(1)),
         )],
         Marker::Cross => vec![Prim::Cross(px(8), c.stroke_width(width(3)))],
         Marker::Square => vec![
@@ -67,16 +78,6 @@ fn draw_markers<DB: DrawingBackend>(
             Prim::Circle(r, s) => chart
                 .draw_series(points.iter().map(|p| at(p) + Circle::new((0, 0), r, s)))
                 .map(|_| ()),
-            Prim::Triangle(r, s) => chart
-                .draw_series(
-                    points
-                        .iter()
-                        .map(|p| at(p) + TriangleMarker::new((0, 0), r, s)),
-                )
-                .map(|_| ()),
-            Prim::Polygon(v, s) => chart
-                .draw_series(points.iter().map(|p| at(p) + Polygon::new(v.clone(), s)))
-                .map(|_| ()),
             Prim::Cross(r, s) => chart
                 .draw_series(points.iter().map(|p| at(p) + Cross::new((0, 0), r, s)))
                 .map(|_| ()),
@@ -85,6 +86,13 @@ fn draw_markers<DB: DrawingBackend>(
                     points
                         .iter()
                         .map(|p| at(p) + Rectangle::new([(-r, -r), (r, r)], s)),
+                )
+                .map(|_| ()),
+            Prim::Outline(v, s) => chart
+                .draw_series(
+                    points
+                        .iter()
+                        .map(|p| at(p) + PathElement::new(v.clone(), s)),
                 )
                 .map(|_| ()),
         }
@@ -105,10 +113,9 @@ fn draw_marker_at(
     for prim in layers(marker, c) {
         match prim {
             Prim::Circle(r, s) => area.draw(&(at() + Circle::new((0, 0), r, s))),
-            Prim::Triangle(r, s) => area.draw(&(at() + TriangleMarker::new((0, 0), r, s))),
-            Prim::Polygon(v, s) => area.draw(&(at() + Polygon::new(v, s))),
             Prim::Cross(r, s) => area.draw(&(at() + Cross::new((0, 0), r, s))),
             Prim::Square(r, s) => area.draw(&(at() + Rectangle::new([(-r, -r), (r, r)], s))),
+            Prim::Outline(v, s) => area.draw(&(at() + PathElement::new(v, s))),
         }
         .map_err(err(path))?;
     }
@@ -176,6 +183,71 @@ pub fn pairwise(
                 let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p[a], p[b])).collect();
                 draw_markers(&mut chart, &pts, marker, c, path)?;
             }
+            // Tags last, over every marker: each at the first of a few places
+            // around its point where it overlaps no earlier tag and no tagged
+            // point (greedy, in drawing pixels).
+            let tagged: Vec<(i32, i32)> = sets
+                .iter()
+                .filter(|s| s.tag.is_some())
+                .flat_map(|s| s.points.iter().map(|p| chart.backend_coord(&(p[a], p[b]))))
+                .collect();
+            let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
+            let (lo_x, hi_x) = (
+                chart.backend_coord(&(x0, y0)).0,
+                chart.backend_coord(&(x1, y0)).0,
+            );
+            for s in sets.iter().filter(|s| s.tag.is_some()) {
+                let tag = s.tag.clone().unwrap_or_default();
+                let c = color(s.color);
+                let (w, h) = (px(7) * tag.chars().count() as i32 + px(4), px(19));
+                for p in &s.points {
+                    let (cx, cy) = chart.backend_coord(&(p[a], p[b]));
+                    let candidates = [
+                        (px(12), -px(14)),
+                        (px(12), px(14)),
+                        (-px(12) - w, -px(14)),
+                        (-px(12) - w, px(14)),
+                        (px(12), -px(32)),
+                        (-px(12) - w, -px(32)),
+                        (px(12), px(32)),
+                        (-px(12) - w, px(32)),
+                    ];
+                    let free = |(dx, dy): (i32, i32)| {
+                        let (l, t) = (cx + dx, cy + dy - h / 2);
+                        let (r, bt) = (l + w, t + h);
+                        l >= lo_x
+                            && r <= hi_x
+                            && placed
+                                .iter()
+                                .all(|q| r < q.0 || l > q.2 || bt < q.1 || t > q.3)
+                            && tagged.iter().all(|m| {
+                                m.0 < l - px(7)
+                                    || m.0 > r + px(7)
+                                    || m.1 < t - px(7)
+                                    || m.1 > bt + px(7)
+                            })
+                    };
+                    let (dx, dy) = candidates
+                        .iter()
+                        .copied()
+                        .find(|o| free(*o))
+                        .unwrap_or(candidates[0]);
+                    placed.push((cx + dx, cy + dy - h / 2, cx + dx + w, cy + dy + h / 2));
+                    let style = TextStyle::from(("sans-serif", px(14)).into_font())
+                        .pos(Pos::new(HPos::Left, VPos::Center))
+                        .color(&c);
+                    chart
+                        .draw_series(std::iter::once(
+                            EmptyElement::at((p[a], p[b]))
+                                + Rectangle::new(
+                                    [(dx - px(3), dy - h / 2), (dx + w, dy + h / 2)],
+                                    WHITE.mix(0.8).filled(),
+                                )
+                                + Text::new(tag.clone(), (dx, dy), style),
+                        ))
+                        .map_err(err(path))?;
+                }
+            }
         }
         Ok(())
     })
@@ -183,16 +255,30 @@ pub fn pairwise(
 
 /// The legend of a scatter figure, in one row under its panels.
 fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> Result<()> {
-    let mut items: Vec<(String, RGBColor, Marker)> = sets
+    let mut items: Vec<(String, RGBColor, Option<Marker>)> = sets
         .iter()
-        .map(|s| (s.label.clone(), color(s.color), s.marker))
+        .map(|s| (s.label.clone(), color(s.color), Some(s.marker)))
         .collect();
     if true_front {
         items.insert(
             0,
-            ("true front".into(), RGBColor(150, 150, 150), Marker::Dot),
+            (
+                "true front".into(),
+                RGBColor(150, 150, 150),
+                Some(Marker::Dot),
+            ),
         );
     }
+    legend_rows(area, &items, path)
+}
+
+/// A legend of markers (`Some`) or line swatches (`None`) in centred rows
+/// across an area of its own, outside every panel's data.
+pub(super) fn legend_rows(
+    area: &Area,
+    items: &[(String, RGBColor, Option<Marker>)],
+    path: &Path,
+) -> Result<()> {
     let font = ("sans-serif", px(15)).into_font();
     let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
     let advance = |l: &str| -> i32 {
@@ -200,15 +286,15 @@ fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> R
             .estimate_text_size(l, &style)
             .map(|s| s.0 as i32)
             .unwrap_or(px(8) * l.chars().count() as i32);
-        px(24) + text + px(22)
+        px(30) + text + px(22)
     };
     // As many items per row as fit, each row centred.
-    let width = area.dim_in_pixel().0 as i32 - px(20);
-    let mut rows: Vec<Vec<(String, RGBColor, Marker)>> = vec![Vec::new()];
+    let width_px = area.dim_in_pixel().0 as i32 - px(20);
+    let mut rows: Vec<Vec<&(String, RGBColor, Option<Marker>)>> = vec![Vec::new()];
     let mut used = 0;
     for item in items {
         let a = advance(&item.0);
-        if used + a > width && !rows.last().expect("one row").is_empty() {
+        if used + a > width_px && !rows.last().expect("one row").is_empty() {
             rows.push(Vec::new());
             used = 0;
         }
@@ -222,8 +308,16 @@ fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> R
         let mut x = ((area.dim_in_pixel().0 as i32 - total) / 2).max(px(10));
         let y = top + row_height * r as i32;
         for (label, c, marker) in row {
-            draw_marker_at(area, (x + px(10), y), *marker, *c, path)?;
-            area.draw(&Text::new(label.clone(), (x + px(24), y), style.clone()))
+            match marker {
+                Some(m) => draw_marker_at(area, (x + px(10), y), *m, *c, path)?,
+                None => area
+                    .draw(&PathElement::new(
+                        vec![(x - px(2), y), (x + px(24), y)],
+                        c.stroke_width(width(3)),
+                    ))
+                    .map_err(err(path))?,
+            }
+            area.draw(&Text::new(label.clone(), (x + px(30), y), style.clone()))
                 .map_err(err(path))?;
             x += advance(label);
         }

@@ -15,49 +15,89 @@ use crate::style::Rgb;
 /// separate lines), colour and values.
 pub type Category = (String, Rgb, Vec<f64>);
 
-/// A strip chart in panels side by side, each with its own y axis: for each
+/// Strip charts in rows of panels side by side, each panel with its own y
+/// axis (so a row of designs far from the rest keeps its own scale): for each
 /// category one dot per value, a box between the quartiles, whiskers to the
-/// extremes and a bar at the median.
+/// extremes and a bar at the median. With `zero`, every panel's range takes
+/// in 0 and a line marks it (improvements: above the line is better).
 pub fn strips(
     path: &Path,
     title: &str,
     y_label: &str,
-    panels: &[(String, Vec<Category>)],
+    rows: &[Vec<(String, Vec<Category>)>],
+    zero: bool,
 ) -> Result<()> {
     render(path, title, |root| {
-        // More than four categories a panel: the panels one above the other,
-        // each the whole width, so that every label fits on a line or two.
-        if panels.iter().any(|p| p.1.len() > 4) {
-            let rows = root.split_evenly((panels.len(), 1));
-            for (area, (panel_title, categories)) in rows.iter().zip(panels) {
-                strip_panel(area, panel_title, y_label, categories, path, true)?;
-            }
-            return Ok(());
-        }
-        // Each panel's width: its categories plus one, for its own axis.
-        let weight = |p: &(String, Vec<Category>)| p.1.len() as f64 + 1.0;
-        let mut rest = root.clone();
-        for (k, (panel_title, categories)) in panels.iter().enumerate() {
-            let area = if k + 1 == panels.len() {
-                rest.clone()
-            } else {
-                let share = weight(&panels[k]) / panels[k..].iter().map(weight).sum::<f64>();
-                let (left, right) =
-                    rest.split_horizontally((rest.dim_in_pixel().0 as f64 * share).round() as i32);
-                rest = right;
-                left
-            };
-            strip_panel(
-                &area,
-                panel_title,
-                if k == 0 { y_label } else { "" },
-                categories,
-                path,
-                false,
-            )?;
+        let areas = root.split_evenly((rows.len().max(1), 1));
+        for (row_area, panels) in areas.iter().zip(rows) {
+            strip_row(row_area, y_label, panels, zero, path)?;
         }
         Ok(())
     })
+}
+
+/// One row of panels.
+fn strip_row(
+    root: &Area,
+    y_label: &str,
+    panels: &[(String, Vec<Category>)],
+    zero: bool,
+    path: &Path,
+) -> Result<()> {
+    // Each panel's width: its categories plus one, for its own axis (a
+    // panel of one category as wide as one of two, for its title).
+    let weight = |p: &(String, Vec<Category>)| p.1.len().max(2) as f64 + 1.0;
+    // Too many categories for one row: the panels one above the other, each
+    // the whole width, so that every label fits on a line or two.
+    if panels.iter().any(|p| p.1.len() > 7) || panels.iter().map(weight).sum::<f64>() > 12.0 {
+        let rows = root.split_evenly((panels.len(), 1));
+        for (area, (panel_title, categories)) in rows.iter().zip(panels) {
+            strip_panel(area, panel_title, y_label, categories, path, true, zero)?;
+        }
+        return Ok(());
+    }
+    let mut rest = root.clone();
+    for (k, (panel_title, categories)) in panels.iter().enumerate() {
+        let area = if k + 1 == panels.len() {
+            rest.clone()
+        } else {
+            let share = weight(&panels[k]) / panels[k..].iter().map(weight).sum::<f64>();
+            let (left, right) =
+                rest.split_horizontally((rest.dim_in_pixel().0 as f64 * share).round() as i32);
+            rest = right;
+            left
+        };
+        strip_panel(
+            &area,
+            panel_title,
+            if k == 0 { y_label } else { "" },
+            categories,
+            path,
+            false,
+            zero,
+        )?;
+    }
+    Ok(())
+}
+
+/// The y range of a panel: the data's, at least 5 % of the largest magnitude
+/// wide (so run-to-run noise in the fourth digit does not fill the panel), and
+/// with `zero` reaching 0.
+fn honest_range(values: impl Iterator<Item = f64> + Clone, zero: bool) -> (f64, f64) {
+    let (mut lo, mut hi) = range(values.clone().chain(zero.then_some(0.0)));
+    if zero {
+        return (lo, hi);
+    }
+    let big = values.fold(
+        0.0f64,
+        |m, v| if v.is_finite() { m.max(v.abs()) } else { m },
+    );
+    let min_span = 0.05 * big;
+    if hi - lo < min_span {
+        let mid = 0.5 * (lo + hi);
+        (lo, hi) = (mid - min_span / 2.0, mid + min_span / 2.0);
+    }
+    (lo, hi)
 }
 
 fn strip_panel(
@@ -67,9 +107,10 @@ fn strip_panel(
     categories: &[Category],
     path: &Path,
     wide: bool,
+    zero: bool,
 ) -> Result<()> {
     let n = categories.len().max(1);
-    let (y0, y1) = range(categories.iter().flat_map(|c| c.2.iter().copied()));
+    let (y0, y1) = honest_range(categories.iter().flat_map(|c| c.2.iter().copied()), zero);
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", px(20)))
         .margin(px(if wide { 8 } else { 16 }))
@@ -84,6 +125,7 @@ fn strip_panel(
     )
     .disable_x_mesh()
     .x_labels(0)
+    .y_labels(6)
     .y_desc(y_label)
     .y_label_formatter(&ticks(y0, y1))
     .draw()
@@ -109,6 +151,14 @@ fn strip_panel(
             ))
             .map_err(err(path))?;
         }
+    }
+    if zero && y0 < 0.0 && y1 > 0.0 {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(-0.5, 0.0), (n as f64 - 0.5, 0.0)],
+                RGBColor(60, 60, 60).stroke_width(width(2)),
+            )))
+            .map_err(err(path))?;
     }
     for (i, (_, c, values)) in categories.iter().enumerate() {
         let x = i as f64;
