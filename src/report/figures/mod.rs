@@ -187,6 +187,9 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                         }
                         _ => (d.to_string(), Marker::Ring),
                     };
+                    if !d.is_baseline() {
+                        tag = d.named().map(str::to_string);
+                    }
                     (label, design_color(study, d), marker)
                 }
                 ParetoSet::Selected(a) => {

@@ -299,32 +299,18 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
             v.name,
             v.spec.grouping.name()
         );
-        let heads: Vec<String> = vars
-            .iter()
-            .map(|n| format!("{n} [{}]", variable_unit(n)))
-            .collect();
-        let _ = writeln!(
-            out,
-            "| algorithm | road | feasible | {} |",
-            heads.join(" | ")
-        );
-        let _ = writeln!(out, "|---|---|---:|{}", "---:|".repeat(vars.len()));
         // Road sets in order, then algorithms in order, as the runs were written.
+        let mut rows: Vec<(String, String, Vec<String>)> = Vec::new();
         for road in crate::stats::distinct(groups.iter().map(|s| s.group.road.as_str())) {
             for s in groups.iter().filter(|s| s.group.road == road) {
-                let cells: Vec<String> = s
-                    .variables
-                    .iter()
-                    .map(|(_, st)| mean_sd(st.mean, st.sd))
-                    .collect();
-                let _ = writeln!(
-                    out,
-                    "| {} | {road} | {}/{} | {} |",
-                    s.group.algorithm.label(),
-                    s.feasible.k,
-                    s.feasible.n,
-                    cells.join(" | ")
-                );
+                rows.push((
+                    format!("{} on {road}", s.group.algorithm.label()),
+                    format!("{}/{}", s.feasible.k, s.feasible.n),
+                    s.variables
+                        .iter()
+                        .map(|(_, st)| mean_sd(st.mean, st.sd))
+                        .collect(),
+                ));
             }
         }
         // The published design, in the grouping it is written in.
@@ -334,14 +320,43 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
             .filter(|p| native_grouping(&p.suspension) == v.spec.grouping)
             .and_then(|p| v.spec.grouping.variables_of(&p.suspension))
         {
+            rows.push((
+                "*paper*".into(),
+                "–".into(),
+                x.iter().map(|v| grouped(*v)).collect(),
+            ));
+        }
+        let heads: Vec<String> = vars
+            .iter()
+            .map(|n| format!("{n} [{}]", variable_unit(n)))
+            .collect();
+        if vars.len() + 2 <= 8 {
+            let _ = writeln!(out, "| selected by | feasible | {} |", heads.join(" | "));
+            let _ = writeln!(out, "|---|---:|{}", "---:|".repeat(vars.len()));
+            for (who, feasible, cells) in &rows {
+                let _ = writeln!(out, "| {who} | {feasible} | {} |", cells.join(" | "));
+            }
+        } else {
+            // Too many variables for a row: one row per variable instead.
             let _ = writeln!(
                 out,
-                "| *paper* | – | – | {} |",
-                x.iter()
-                    .map(|v| grouped(*v))
+                "| variable | {} |",
+                rows.iter()
+                    .map(|r| format!("{} ({} feasible)", r.0, r.1))
                     .collect::<Vec<_>>()
                     .join(" | ")
             );
+            let _ = writeln!(out, "|---|{}", "---:|".repeat(rows.len()));
+            for (k, h) in heads.iter().enumerate() {
+                let _ = writeln!(
+                    out,
+                    "| {h} | {} |",
+                    rows.iter()
+                        .map(|r| r.2[k].clone())
+                        .collect::<Vec<_>>()
+                        .join(" | ")
+                );
+            }
         }
         out.push('\n');
     }

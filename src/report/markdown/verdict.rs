@@ -244,3 +244,73 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::algorithms::AlgorithmKind;
+    use crate::analysis::verdict::{Delivery, VerdictIndex};
+    use crate::model::{Metric, Suspension};
+
+    fn verdict(outs: [(f64, f64, f64); 3], validated: bool) -> Verdict {
+        let indices = [Metric::J1, Metric::J2, Metric::J3]
+            .iter()
+            .zip(outs)
+            .map(|(m, o)| VerdictIndex {
+                metric: *m,
+                in_sample: 2.0,
+                seeds_range: (1.0, 3.0),
+                out: validated.then_some(o),
+            })
+            .collect();
+        Verdict {
+            variant: "v".into(),
+            road: "r".into(),
+            algorithm: AlgorithmKind::Nsga2,
+            seed: 1,
+            seeds: 5,
+            selection: "balanced".into(),
+            variables: vec![("front_stiffness".into(), 27_812.0)],
+            suspension: Suspension::paper_optimized(),
+            indices,
+            delivery: validated.then_some(Delivery {
+                realisations: 30,
+                all_improve: 20,
+                feasible: 30,
+            }),
+            margins: None,
+            baseline_margins: None,
+            comparisons: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_conclusion_reads_each_index_by_where_its_interval_lies() {
+        let all = verdict([(1.0, 0.2, 1.8), (0.5, 0.1, 0.9), (3.0, 2.0, 4.0)], true);
+        assert!(
+            conclusion(&all).contains("improves every index"),
+            "{}",
+            conclusion(&all)
+        );
+        let mixed = verdict(
+            [(0.6, -0.1, 1.2), (0.8, 0.7, 0.9), (-2.0, -3.0, -1.0)],
+            true,
+        );
+        assert_eq!(
+            conclusion(&mixed),
+            "On fresh roads it improves J2; J1 within noise; J3 worse than the baseline."
+        );
+        let unvalidated = verdict([(0.0, 0.0, 0.0); 3], false);
+        assert!(conclusion(&unvalidated).contains("no validation"));
+    }
+
+    #[test]
+    fn a_design_variable_is_written_in_words_with_its_unit() {
+        assert_eq!(
+            variable("front_stiffness", 27_812.0),
+            "front springs 27 812 N/m"
+        );
+        assert_eq!(variable("rear_damping", 1_830.4), "rear dampers 1 830 Ns/m");
+        assert_eq!(variable("stiffness_3", 30_000.0), "spring 3 30 000 N/m");
+    }
+}

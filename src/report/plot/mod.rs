@@ -215,4 +215,7 @@ where
         .bold_line_style(bold.stroke_width(width(1)))
         .light_line_style(RGBColor(240, 240, 240).stroke_width(width(1)))
         .axis_style(BLACK.stroke_width(width(1)))
+        // Ticks long enough to read as ticks: at the default size, drawn at
+        // the supersampled scale, they shrink to a stray dot after each label.
+        .set_all_tick_mark_size(px(5))
 }
