@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use super::engineering::median_seed;
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
-use crate::optim::pareto::igd;
+use crate::optim::pareto::{igd, non_dominated_unique};
 use crate::optim::select::improvement;
 use crate::problems::Benchmark;
 use crate::results::key::NONE;
@@ -89,7 +89,8 @@ impl Convergence {
 pub enum Who {
     /// The road set's reference front (grid, refinement and every run joined).
     Reference,
-    /// An algorithm's feasible front points, every seed.
+    /// An algorithm's feasible front points over every seed, the
+    /// non-dominated ones.
     Front(AlgorithmKind),
     /// A named design or the baseline.
     Design(DesignId),
@@ -146,13 +147,18 @@ impl Pareto {
         if !reference.is_empty() {
             sets.push((Who::Reference, reference));
         }
+        // Each algorithm's non-dominated points over all its seeds' fronts:
+        // the trade-off it found, without the seeds' dominated spread.
         for g in &groups {
+            let points: Vec<Vec<f64>> = res
+                .fronts_of(g)
+                .filter(|r| r.feasible)
+                .map(|r| r.scores.objectives(objectives))
+                .collect();
+            let kept = non_dominated_unique(&points);
             sets.push((
                 Who::Front(g.algorithm),
-                res.fronts_of(g)
-                    .filter(|r| r.feasible)
-                    .map(|r| r.scores.objectives(objectives))
-                    .collect(),
+                kept.into_iter().map(|i| points[i].clone()).collect(),
             ));
         }
         // The baseline, the published design, then every other named design.

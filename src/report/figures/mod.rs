@@ -85,7 +85,9 @@ impl Figure {
             Figure::Accel => "Chassis vertical acceleration (the paper's Fig. 4)".into(),
             Figure::Tire => "Tire deflection, with an enlarged detail (the paper's Fig. 5)".into(),
             Figure::Attitude => "Pitch and roll".into(),
-            Figure::Pareto(road) => format!("Pareto fronts on {road}"),
+            Figure::Pareto(road) => format!(
+                "Pareto fronts on {road}: each algorithm's non-dominated points over all its seeds"
+            ),
             Figure::Convergence(of) => format!("Convergence on {of}"),
             Figure::Front(v) => format!("Final fronts of {v} against the true front"),
             Figure::Distance(v, road) if road == crate::results::key::NONE => {
@@ -170,7 +172,7 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 ParetoSet::Front(a) => {
                     let id = a.identity();
                     (
-                        format!("{} fronts (all seeds)", id.label),
+                        format!("{} front (all seeds)", id.label),
                         id.color,
                         id.marker,
                     )

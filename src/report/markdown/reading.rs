@@ -5,8 +5,7 @@
 use std::fmt::Write as _;
 
 use super::super::format::{pct, sig};
-use super::words::{dampers, median_gap, p_value, who_subject, with_article};
-use crate::algorithms::AlgorithmKind;
+use super::words::{dampers, median_gap, p_value, who_subject, winner, with_article};
 use crate::analysis::{Stat, Study};
 use crate::model::{Metric, Suspension};
 use crate::results::comparisons::HYPERVOLUME;
@@ -70,49 +69,61 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
             }
         }
     }
+    // The fronts compared, one line per road set: the mean final
+    // hypervolumes once, then each pair the rank test decides or cannot.
     for t in &study.roads {
-        for c in res
+        let pairs: Vec<_> = res
             .comparisons
             .iter()
             .filter(|c| c.variant == t.variant && c.road == t.road && c.metric == HYPERVOLUME)
-        {
-            let hv = |a: AlgorithmKind| {
-                study
-                    .ablation_of(&t.variant, &t.road, a)
-                    .map(|r| Stat::of(&r.finals).mean)
-                    .unwrap_or(f64::NAN)
-            };
-            let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
-            let numbers = format!(
-                "mean final hypervolume {} against {}, medians {} apart; Mann–Whitney p = {}, Holm-adjusted {}; A12 = {:.2}, {}",
-                sig(hv(c.algorithm_a)),
-                sig(hv(c.algorithm_b)),
-                median_gap(c),
-                p_value(c.p_value),
-                p_value(c.p_holm),
-                c.a12,
-                crate::stats::a12_label(c.a12)
-            );
-            if c.p_holm < 0.05 {
-                let (w, l) = if c.a12 > 0.5 { (la, lb) } else { (lb, la) };
-                let _ = writeln!(
-                    out,
-                    "- On `{}` {w}'s fronts cover more of the trade-off than {}'s at the same number of evaluations ({la} against {lb}: {numbers}).",
-                    t.road,
-                    with_article(l)
-                );
-            } else {
-                let _ = writeln!(
-                    out,
-                    "- On `{}` {} cannot tell {la} and {} apart by their fronts ({numbers}; with {} seeds each the smallest p-value possible is {}).",
-                    t.road,
-                    if c.n_a == c.n_b { format!("{} seeds", c.n_a) } else { format!("{} and {} seeds", c.n_a, c.n_b) },
-                    with_article(lb),
-                    c.n_a.min(c.n_b),
-                    p_value(crate::stats::smallest_p(c.n_a, c.n_b))
-                );
-            }
+            .collect();
+        if pairs.is_empty() {
+            continue;
         }
+        let means: Vec<String> = study
+            .ablation
+            .iter()
+            .filter(|r| r.group.variant == t.variant && r.group.road == t.road)
+            .map(|r| {
+                format!(
+                    "{} {}",
+                    r.group.algorithm.label(),
+                    sig(Stat::of(&r.finals).mean)
+                )
+            })
+            .collect();
+        let parts: Vec<String> = pairs
+            .iter()
+            .map(|c| match winner(c) {
+                Some((w, l)) => format!(
+                    "{} covers more of the trade-off than {} (medians {} apart, Holm-adjusted p = {}, A12 = {:.2})",
+                    w.label(),
+                    with_article(l.label()),
+                    median_gap(c),
+                    p_value(c.p_holm),
+                    c.a12
+                ),
+                None => format!(
+                    "{} cannot tell {} and {} apart (Holm-adjusted p = {}; the smallest possible is {})",
+                    if c.n_a == c.n_b {
+                        format!("{} seeds", c.n_a)
+                    } else {
+                        format!("{} and {} seeds", c.n_a, c.n_b)
+                    },
+                    c.algorithm_a.label(),
+                    with_article(c.algorithm_b.label()),
+                    p_value(c.p_holm),
+                    p_value(crate::stats::smallest_p(c.n_a, c.n_b))
+                ),
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "- On `{}`, by the final fronts at the same number of evaluations (mean hypervolume {}): {}.",
+            t.road,
+            means.join(", "),
+            parts.join("; ")
+        );
     }
     for o in &study.out_of_sample {
         // Each index on its own: holds where the interval over fresh
@@ -179,49 +190,61 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
             );
         }
     }
-    for t in &study.tuned {
-        let verdict_of = |m: &crate::analysis::TunedMetric| match m.expectation_better() {
-            Some(true) => "expectation-tuned better",
-            Some(false) => "sample-tuned better",
-            None => "cannot tell",
-        };
-        let parts: Vec<String> = t
-            .metrics
+    // The tuned pairs, one line per validated road set: each algorithm's
+    // indices decided on their own (Holm within its indices).
+    let groups = crate::stats::distinct(
+        study
+            .tuned
             .iter()
-            .map(|m| {
-                format!(
-                    "{} {} against {} ({})",
-                    m.metric.name(),
-                    pct(m.elsewhere),
-                    pct(m.here),
-                    verdict_of(m)
-                )
+            .map(|t| (t.road.clone(), t.sample.clone(), t.elsewhere.clone())),
+    );
+    for (road, sample, elsewhere) in groups {
+        let these: Vec<_> = study
+            .tuned
+            .iter()
+            .filter(|t| t.road == road && t.sample == sample && t.elsewhere == elsewhere)
+            .collect();
+        let parts: Vec<String> = these
+            .iter()
+            .map(|t| {
+                let decided: Vec<Option<bool>> =
+                    t.metrics.iter().map(|m| m.expectation_better()).collect();
+                let said = if decided.iter().all(|d| d.is_none()) {
+                    format!(
+                        "{} seeds each cannot tell the two apart on any index",
+                        t.seeds.0.min(t.seeds.1)
+                    )
+                } else if decided.iter().all(|d| *d == Some(true)) {
+                    "the expectation-tuned designs hold better on every index".to_string()
+                } else if decided.iter().all(|d| *d == Some(false)) {
+                    "the sample-tuned designs hold better on every index".to_string()
+                } else {
+                    t.metrics
+                        .iter()
+                        .map(|m| {
+                            format!(
+                                "{} {} against {} ({})",
+                                m.metric.name(),
+                                pct(m.elsewhere),
+                                pct(m.here),
+                                match m.expectation_better() {
+                                    Some(true) => "expectation-tuned better",
+                                    Some(false) => "sample-tuned better",
+                                    None => "cannot tell",
+                                }
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                format!("{}: {said}", t.algorithm.label())
             })
             .collect();
-        let decided: Vec<Option<bool>> = t.metrics.iter().map(|m| m.expectation_better()).collect();
-        // A summary only where every index says the same; otherwise the
-        // indices speak for themselves.
-        let summary = if decided.iter().all(|d| *d == Some(true)) {
-            "; the expectation-tuned designs hold better on every index".to_string()
-        } else if decided.iter().all(|d| *d == Some(false)) {
-            "; the sample-tuned designs hold better on every index".to_string()
-        } else if decided.iter().all(|d| d.is_none()) {
-            format!(
-                "; {} seeds each cannot tell the two apart on any index",
-                t.seeds.0.min(t.seeds.1)
-            )
-        } else {
-            String::new()
-        };
         let _ = writeln!(
             out,
-            "- On fresh realisations of `{}`, {}'s designs tuned to the expectation of `{}` against those tuned to the sample of `{}`: {}{summary}. Each index is decided on its own, Holm-adjusted within these {}.",
-            t.road,
-            t.algorithm.label(),
-            t.elsewhere,
-            t.sample,
-            parts.join(", "),
-            t.metrics.len()
+            "- On fresh realisations of `{road}`, designs tuned to the expectation of `{elsewhere}` against those tuned to the sample of `{sample}` (the tables above): {}. Each index is decided on its own, Holm-adjusted within an algorithm's {}.",
+            parts.join("; "),
+            these.first().map(|t| t.metrics.len()).unwrap_or(0)
         );
     }
     let paper = study.paper.is_some();

@@ -14,12 +14,9 @@ use crate::optim::select::improvement;
 
 /// A design variable in words with its unit ("front springs 27 800 N/m").
 fn variable(name: &str, v: f64) -> String {
-    let unit = if name.contains("stiffness") {
-        "N/m"
-    } else if name.contains("damping") {
-        "Ns/m"
-    } else {
-        ""
+    let unit = match super::tables::variable_unit(name) {
+        "–" => "",
+        u => u,
     };
     let words = name
         .replace("_stiffness", " springs")

@@ -6,13 +6,10 @@ use std::path::Path;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::scatter::legend_rows;
+use super::scatter::{legend_height, legend_rows};
 use super::{
-    color, draw_segments, err, house_mesh, px, range, render, ticks, width, Area, Band, Line, SIZE,
+    color, draw_segments, err, house_mesh, px, range, render, ticks, width, Area, Band, Line,
 };
-
-/// Output width in pixels, for how many legend entries fit in a row.
-const SIZE_W: usize = SIZE.0 as usize;
 
 /// The axes of a panel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,8 +92,7 @@ pub fn grid(
         let body = if items.is_empty() {
             root.clone()
         } else {
-            let per_row = (SIZE_W / 230).max(1);
-            let strip = px(20 + 26 * items.len().div_ceil(per_row) as i32);
+            let strip = legend_height(root, &items);
             let h = root.dim_in_pixel().1 as i32;
             let (body, strip_area) = root.split_vertically(h - strip);
             legend_rows(&strip_area, &items, path)?;
@@ -152,7 +148,7 @@ pub fn lines_and_flags(
             Some(crate::style::Marker::Square),
         ));
         let h = root.dim_in_pixel().1 as i32;
-        let (body, strip) = root.split_vertically(h - px(50));
+        let (body, strip) = root.split_vertically(h - legend_height(root, &items));
         legend_rows(&strip, &items, path)?;
         let bh = body.dim_in_pixel().1 as i32;
         let cells = px(40 + 26 * flags.rows.len() as i32);

@@ -133,8 +133,9 @@ pub fn pairwise(
 ) -> Result<()> {
     render(path, title, |root| {
         let h = root.dim_in_pixel().1 as i32;
-        let (plots, strip) = root.split_vertically(h - px(64));
-        draw_legend(&strip, sets, true_front.is_some(), path)?;
+        let items = legend_items(sets, true_front.is_some());
+        let (plots, strip) = root.split_vertically(h - legend_height(root, &items));
+        legend_rows(&strip, &items, path)?;
         let m = names.len();
         let pairs: Vec<(usize, usize)> = (0..m)
             .flat_map(|a| (a + 1..m).map(move |b| (a, b)))
@@ -253,8 +254,8 @@ pub fn pairwise(
     })
 }
 
-/// The legend of a scatter figure, in one row under its panels.
-fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> Result<()> {
+/// The legend entries of a scatter figure.
+fn legend_items(sets: &[Points], true_front: bool) -> Vec<(String, RGBColor, Option<Marker>)> {
     let mut items: Vec<(String, RGBColor, Option<Marker>)> = sets
         .iter()
         .map(|s| (s.label.clone(), color(s.color), Some(s.marker)))
@@ -269,7 +270,47 @@ fn draw_legend(area: &Area, sets: &[Points], true_front: bool, path: &Path) -> R
             ),
         );
     }
-    legend_rows(area, &items, path)
+    items
+}
+
+/// The legend's text style.
+fn legend_style() -> TextStyle<'static> {
+    TextStyle::from(("sans-serif", px(15)).into_font()).pos(Pos::new(HPos::Left, VPos::Center))
+}
+
+/// The width one legend entry takes: its swatch, its text and a gap.
+fn legend_advance(area: &Area, label: &str) -> i32 {
+    let text = area
+        .estimate_text_size(label, &legend_style())
+        .map(|s| s.0 as i32)
+        .unwrap_or(px(8) * label.chars().count() as i32);
+    px(30) + text + px(22)
+}
+
+/// The legend's entries in rows: as many a row as fit the area's width.
+fn legend_layout<'i>(
+    area: &Area,
+    items: &'i [(String, RGBColor, Option<Marker>)],
+) -> Vec<Vec<&'i (String, RGBColor, Option<Marker>)>> {
+    let width_px = area.dim_in_pixel().0 as i32 - px(20);
+    let mut rows: Vec<Vec<&(String, RGBColor, Option<Marker>)>> = vec![Vec::new()];
+    let mut used = 0;
+    for item in items {
+        let a = legend_advance(area, &item.0);
+        if used + a > width_px && !rows.last().expect("one row").is_empty() {
+            rows.push(Vec::new());
+            used = 0;
+        }
+        used += a;
+        rows.last_mut().expect("one row").push(item);
+    }
+    rows
+}
+
+/// The height of a strip that holds the legend of `items` across `area`'s
+/// width, in drawing pixels.
+pub(super) fn legend_height(area: &Area, items: &[(String, RGBColor, Option<Marker>)]) -> i32 {
+    px(14) + px(26) * legend_layout(area, items).len() as i32
 }
 
 /// A legend of markers (`Some`) or line swatches (`None`) in centred rows
@@ -279,28 +320,9 @@ pub(super) fn legend_rows(
     items: &[(String, RGBColor, Option<Marker>)],
     path: &Path,
 ) -> Result<()> {
-    let font = ("sans-serif", px(15)).into_font();
-    let style = TextStyle::from(font.clone()).pos(Pos::new(HPos::Left, VPos::Center));
-    let advance = |l: &str| -> i32 {
-        let text = area
-            .estimate_text_size(l, &style)
-            .map(|s| s.0 as i32)
-            .unwrap_or(px(8) * l.chars().count() as i32);
-        px(30) + text + px(22)
-    };
-    // As many items per row as fit, each row centred.
-    let width_px = area.dim_in_pixel().0 as i32 - px(20);
-    let mut rows: Vec<Vec<&(String, RGBColor, Option<Marker>)>> = vec![Vec::new()];
-    let mut used = 0;
-    for item in items {
-        let a = advance(&item.0);
-        if used + a > width_px && !rows.last().expect("one row").is_empty() {
-            rows.push(Vec::new());
-            used = 0;
-        }
-        used += a;
-        rows.last_mut().expect("one row").push(item);
-    }
+    let style = legend_style();
+    let advance = |l: &str| legend_advance(area, l);
+    let rows = legend_layout(area, items);
     let row_height = px(26);
     let top = (area.dim_in_pixel().1 as i32 - row_height * rows.len() as i32) / 2 + row_height / 2;
     for (r, row) in rows.iter().enumerate() {
