@@ -5,7 +5,7 @@
 //! algorithms compare on that road.
 
 use crate::algorithms::AlgorithmKind;
-use crate::model::{Metric, Suspension};
+use crate::model::Metric;
 use crate::results::comparisons::HYPERVOLUME;
 use crate::results::{ComparisonRow, DesignId, Results};
 use crate::spec::Experiment;
@@ -65,8 +65,6 @@ pub struct Verdict {
     pub selection: String,
     /// The design variables by name, in the grouping's order.
     pub variables: Vec<(String, f64)>,
-    /// Its springs and dampers per wheel.
-    pub suspension: Suspension,
     /// Per objective.
     pub indices: Vec<VerdictIndex>,
     /// Out of sample, where the spec validates.
@@ -147,7 +145,6 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
             .into_iter()
             .zip(row.variables.iter().copied())
             .collect(),
-        suspension: grouping.suspension(&row.variables),
         margins: margins_of(&DesignId::representative(&main.name, algorithm)),
         baseline_margins: margins_of(&DesignId::Baseline),
         comparisons: res

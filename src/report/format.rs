@@ -1,6 +1,15 @@
 //! How the report writes numbers: significant digits, signed percentages,
 //! grouped thousands.
 
+/// The decimals that show `v` to `figures` significant figures (none where
+/// the integer part has as many digits or more).
+fn decimals(v: f64, figures: i32) -> usize {
+    if v == 0.0 || !v.is_finite() {
+        return 0;
+    }
+    (figures - 1 - v.abs().log10().floor() as i32).clamp(0, 9) as usize
+}
+
 /// A number with four significant digits.
 pub fn sig(v: f64) -> String {
     if !v.is_finite() {
@@ -9,79 +18,55 @@ pub fn sig(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 8) as usize;
+    let digits = decimals(v, 4).min(8);
     format!("{v:.digits$}")
 }
 
-/// The decimals that show `v` to three significant figures (0 from 100 up).
-fn decimals3(v: f64) -> usize {
-    if v == 0.0 || !v.is_finite() {
-        return 0;
+/// A mean and its sd, each written by `show`; an sd below half of `unit`, the
+/// last digit shown, as less than it, and one of exactly 0 (or none) left out.
+fn with_sd(mean: f64, sd: f64, unit: f64, show: impl Fn(f64) -> String) -> String {
+    if sd == 0.0 || !sd.is_finite() {
+        show(mean)
+    } else if sd < unit / 2.0 {
+        format!("{} ± <{}", show(mean), show(unit))
+    } else {
+        format!("{} ± {}", show(mean), show(sd))
     }
-    (2 - v.abs().log10().floor() as i32).clamp(0, 9) as usize
+}
+
+/// A mean ± sd with the mean to `figures` significant figures and the sd in
+/// the same digits; from 1 000 up rounded to the mean's third figure and
+/// grouped (27 800 ± 1 200).
+fn mean_sd_figures(mean: f64, sd: f64, figures: i32) -> String {
+    if !mean.is_finite() {
+        return "–".into();
+    }
+    if figures == 3 && mean.abs() >= 1000.0 {
+        let step = 10f64.powi(mean.abs().log10().floor() as i32 - 2);
+        return with_sd(mean, sd, step, |x| grouped((x / step).round() * step));
+    }
+    let d = decimals(mean, figures);
+    with_sd(mean, sd, 10f64.powi(-(d as i32)), |x| format!("{x:.d$}"))
 }
 
 /// A number with three significant figures, the report's tables' precision;
 /// from 1 000 up rounded to three figures and grouped (27 800).
 pub fn sig3(v: f64) -> String {
-    if !v.is_finite() {
-        return "–".into();
-    }
-    if v.abs() >= 1000.0 {
-        let step = 10f64.powi(v.abs().log10().floor() as i32 - 2);
-        return grouped((v / step).round() * step);
-    }
-    let d = decimals3(v);
-    format!("{v:.d$}")
+    mean_sd_figures(v, 0.0, 3)
 }
 
 /// A mean with three significant figures and its standard deviation in the
 /// same digits ("1.17 ± 0.01"); a deviation below the last digit is written
-/// as less than it ("0.0125 ± <0.0001"), one of exactly 0 as ± 0.
+/// as less than it ("0.0125 ± <0.0001"), one of exactly 0 not at all.
 pub fn mean_sd(mean: f64, sd: f64) -> String {
-    if !mean.is_finite() {
-        return "–".into();
-    }
-    if mean.abs() >= 1000.0 {
-        let step = 10f64.powi(mean.abs().log10().floor() as i32 - 2);
-        let s = (sd / step).round() * step;
-        return if sd == 0.0 || !sd.is_finite() {
-            sig3(mean)
-        } else if s == 0.0 {
-            format!("{} ± <{}", sig3(mean), grouped(step))
-        } else {
-            format!("{} ± {}", sig3(mean), grouped(s))
-        };
-    }
-    mean_sd_decimals(mean, sd, decimals3(mean))
+    mean_sd_figures(mean, sd, 3)
 }
 
 /// A mean ± sd written with four significant figures in the mean and the sd
 /// in the same digits, for quantities whose differences lie in the fourth
 /// digit (hypervolumes).
 pub fn mean_sd4(mean: f64, sd: f64) -> String {
-    if !mean.is_finite() {
-        return "–".into();
-    }
-    let d = if mean == 0.0 {
-        0
-    } else {
-        (3 - mean.abs().log10().floor() as i32).clamp(0, 9) as usize
-    };
-    mean_sd_decimals(mean, sd, d)
-}
-
-/// A mean and its sd with `d` decimals each; an sd below half the last digit
-/// as less than it.
-fn mean_sd_decimals(mean: f64, sd: f64, d: usize) -> String {
-    let unit = 10f64.powi(-(d as i32));
-    if sd == 0.0 || !sd.is_finite() {
-        format!("{mean:.d$}")
-    } else if sd < unit / 2.0 {
-        format!("{mean:.d$} ± <{unit:.d$}")
-    } else {
-        format!("{mean:.d$} ± {sd:.d$}")
-    }
+    mean_sd_figures(mean, sd, 4)
 }
 
 /// A signed percentage with one decimal and its standard deviation in the

@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 use super::figures::Figure;
 use super::format::{mean_sd4, pct, sig};
 use crate::analysis::out_of_sample::held_for;
-use crate::analysis::{OutOfSample, Stat, Study};
+use crate::analysis::{OutOfSample, Stat, Study, Who};
 use crate::results::Results;
 use crate::spec::Experiment;
 
@@ -105,16 +105,20 @@ fn road_summary(study: &Study, out: &mut String) {
             let named = t
                 .published
                 .iter()
-                .chain(&t.named)
-                .filter_map(|d| d.design.named());
-            for name in named {
+                .map(|d| (d, true))
+                .chain(t.named.iter().map(|d| (d, false)));
+            for (d, is_published) in named {
+                let Some(name) = d.design.named() else {
+                    continue;
+                };
+                let label = words::who_label(&Who::Design(name.to_string(), is_published));
                 let cells: Vec<String> = objectives
                     .iter()
                     .map(|m| pct(t.named_improvement(name, *m)))
                     .collect();
                 let _ = writeln!(
                     out,
-                    "| {} | {name} | {}{} |",
+                    "| {} | {label} | {}{} |",
                     t.road,
                     cells.join(" | "),
                     if validated { " | –" } else { "" }

@@ -247,7 +247,7 @@ mod tests {
     use super::*;
     use crate::algorithms::AlgorithmKind;
     use crate::analysis::verdict::{Delivery, VerdictIndex};
-    use crate::model::{Metric, Suspension};
+    use crate::model::Metric;
 
     fn verdict(outs: [(f64, f64, f64); 3], validated: bool) -> Verdict {
         let indices = [Metric::J1, Metric::J2, Metric::J3]
@@ -268,7 +268,6 @@ mod tests {
             seeds: 5,
             selection: "balanced".into(),
             variables: vec![("front_stiffness".into(), 27_812.0)],
-            suspension: Suspension::paper_optimized(),
             indices,
             delivery: validated.then_some(Delivery {
                 realisations: 30,
