@@ -36,3 +36,16 @@ variants:
     roads: [d_expected]
     validation: {on: [paper_road, d_random]}
     reference: {grid: 6}
+  duty_cycle:                           # one design for two loads × two speeds × two
+    roads: [paper_road]                 # realisations: the scenario path, in seconds
+    algorithms: [nsga2]
+    scenarios:
+      realisations: 2
+      loads:
+        - {name: driver, weight: 0.6}
+        - {name: loaded, weight: 0.4, vehicle: {sprung_mass: 1850, pitch_inertia: 2450, a: 1.7, b: 2.1}}
+      speeds:
+        - {speed: 12, weight: 0.5}
+        - {speed: 15, weight: 0.5}
+      statistic: mean
+      constraints: all

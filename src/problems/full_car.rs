@@ -12,6 +12,8 @@ use crate::model::{Limits, Metric, Metrics, Simulator, Suspension, Vehicle, LANE
 use crate::optim::{Evaluation, Problem};
 use crate::road::WheelInputs;
 
+use super::scenarios::Aggregate;
+
 /// How the eight suspension values are tied to design variables.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
@@ -168,15 +170,31 @@ impl Excitation {
     }
 }
 
-/// The full-car problem on one road set.
+/// One condition a design is evaluated in: a road set's realisation (or its
+/// stationary expectation) at one speed, under one load.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// What the road drives the car with at this case's speed.
+    pub excitation: Excitation,
+    /// The vehicle under this case's load, at its speed.
+    pub vehicle: Vehicle,
+    /// Its weight among the run's cases (they sum to 1).
+    pub weight: f64,
+}
+
+/// The full-car problem on one road set, over one or many conditions.
 #[derive(Debug, Clone)]
 pub struct FullCar {
-    /// The vehicle.
+    /// The vehicle of the first case (the spec's, without `scenarios:`).
     pub vehicle: Vehicle,
     /// Time step in s.
     pub dt: f64,
-    /// The road set, shared by every evaluation.
+    /// The first case's road: the road set as written (its name names the problem).
     pub road: Excitation,
+    /// Every condition a design is evaluated in; one without `scenarios:`.
+    pub cases: Vec<Case>,
+    /// How the cases' metrics become one design's.
+    pub aggregate: Aggregate,
     /// How variables map to the suspension.
     pub grouping: Grouping,
     /// Lower bound of each variable.
@@ -195,12 +213,13 @@ pub struct FullCar {
 }
 
 impl FullCar {
-    /// The problem for a road set; the baseline's objectives are simulated here.
+    /// The problem for a road set over its cases (never empty); the
+    /// baseline's objectives are simulated here.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
-        vehicle: Vehicle,
+        cases: Vec<Case>,
+        aggregate: Aggregate,
         dt: f64,
-        road: Excitation,
         grouping: Grouping,
         bounds: ([f64; 2], [f64; 2]),
         objectives: Vec<Metric>,
@@ -215,9 +234,11 @@ impl FullCar {
         upper.extend(vec![bounds.1[1]; springs]);
         let n_obj = objectives.len();
         let mut p = FullCar {
-            vehicle,
+            vehicle: cases[0].vehicle,
             dt,
-            road,
+            road: cases[0].excitation.clone(),
+            cases,
+            aggregate,
             grouping,
             lower,
             upper,
@@ -237,15 +258,46 @@ impl FullCar {
     }
 
     /// Evaluates suspensions in parallel (simulated, [`LANES`] per task, or
-    /// expected values); result `i` is design `i`'s.
+    /// expected values), over every case; result `i` is design `i`'s.
     pub fn simulate(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        self.road
-            .metrics(&self.vehicle, self.dt, designs, self.needs_wk())
+        self.over_cases(designs, self.needs_wk())
     }
 
     /// Every metric of each design, the Wk-weighted acceleration included.
     pub fn all_metrics(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        self.road.metrics(&self.vehicle, self.dt, designs, true)
+        self.over_cases(designs, true)
+    }
+
+    /// Every metric of each design in each case, Wk included: result `[c][i]`
+    /// is design `i` in case `c`.
+    pub fn case_metrics(&self, designs: &[Suspension]) -> Vec<Vec<Metrics>> {
+        self.cases
+            .par_iter()
+            .map(|c| c.excitation.metrics(&c.vehicle, self.dt, designs, true))
+            .collect()
+    }
+
+    /// The cases' weights, in order.
+    pub fn weights(&self) -> Vec<f64> {
+        self.cases.iter().map(|c| c.weight).collect()
+    }
+
+    fn over_cases(&self, designs: &[Suspension], wk: bool) -> Vec<Metrics> {
+        if let [c] = self.cases.as_slice() {
+            return c.excitation.metrics(&c.vehicle, self.dt, designs, wk);
+        }
+        let per: Vec<Vec<Metrics>> = self
+            .cases
+            .par_iter()
+            .map(|c| c.excitation.metrics(&c.vehicle, self.dt, designs, wk))
+            .collect();
+        let weights = self.weights();
+        (0..designs.len())
+            .map(|i| {
+                let of: Vec<Metrics> = per.iter().map(|c| c[i]).collect();
+                self.aggregate.metrics(&of, &weights, &self.limits)
+            })
+            .collect()
     }
 
     /// Simulates variable vectors of this problem's grouping.

@@ -3,6 +3,8 @@
 
 pub mod benchmark;
 pub mod full_car;
+pub mod scenarios;
 
 pub use benchmark::Benchmark;
-pub use full_car::{Excitation, FullCar, Grouping};
+pub use full_car::{Case, Excitation, FullCar, Grouping};
+pub use scenarios::{Aggregate, Feasibility, Statistic};

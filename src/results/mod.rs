@@ -19,6 +19,7 @@ pub mod manifest;
 pub mod population;
 pub mod reference;
 pub mod responses;
+pub mod scenarios;
 pub mod selected;
 pub mod shards;
 pub mod staging;
@@ -39,6 +40,7 @@ pub use manifest::{Manifest, RunTiming};
 pub use population::PopulationRow;
 pub use reference::ReferenceRow;
 pub use responses::{ResponseRow, SpeedClassRow};
+pub use scenarios::ScenarioRow;
 pub use selected::SelectedRow;
 pub use staging::Staging;
 pub use table::{Columns, Table, Values};
@@ -102,6 +104,8 @@ pub struct Results {
     pub speed_class: Vec<SpeedClassRow>,
     /// The reference fronts (empty where no variant has `reference:`).
     pub reference: Vec<ReferenceRow>,
+    /// The designs in each scenario (empty where no variant has `scenarios:`).
+    pub scenarios: Vec<ScenarioRow>,
     /// Wall time of each run.
     pub timings: Vec<RunTiming>,
 }
@@ -179,6 +183,11 @@ impl Results {
                 Vec::new()
             },
             reference: if listed(ReferenceRow::FILE) {
+                read(&dir)?
+            } else {
+                Vec::new()
+            },
+            scenarios: if listed(ScenarioRow::FILE) {
                 read(&dir)?
             } else {
                 Vec::new()

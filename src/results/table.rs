@@ -17,6 +17,8 @@ pub enum Values {
     F64(Vec<f64>),
     /// Integers.
     I64(Vec<i64>),
+    /// Integers where some cells hold none (null in the file).
+    OptI64(Vec<Option<i64>>),
     /// Text.
     Str(Vec<String>),
     /// Booleans.
@@ -29,6 +31,7 @@ impl Values {
         match self {
             Values::F64(v) => v.len(),
             Values::I64(v) => v.len(),
+            Values::OptI64(v) => v.len(),
             Values::Str(v) => v.len(),
             Values::Bool(v) => v.len(),
         }
@@ -44,6 +47,7 @@ impl Values {
         match self {
             Values::F64(_) => "f64",
             Values::I64(_) => "int64",
+            Values::OptI64(_) => "int64 with nulls",
             Values::Str(_) => "string",
             Values::Bool(_) => "bool",
         }
@@ -124,6 +128,7 @@ impl Table {
             .map(|(name, v)| match v {
                 Values::F64(x) => Column::new(name.as_str().into(), x),
                 Values::I64(x) => Column::new(name.as_str().into(), x),
+                Values::OptI64(x) => Column::new(name.as_str().into(), x),
                 Values::Str(x) => Column::new(name.as_str().into(), x),
                 Values::Bool(x) => Column::new(name.as_str().into(), x),
             })
@@ -162,13 +167,12 @@ impl Table {
                 }
                 DataType::Int64 | DataType::Int32 | DataType::UInt32 | DataType::UInt64 => {
                     let s = c.cast(&DataType::Int64).map_err(err)?;
-                    Values::I64(
-                        s.i64()
-                            .map_err(err)?
-                            .iter()
-                            .map(|v| v.unwrap_or(0))
-                            .collect(),
-                    )
+                    let v: Vec<Option<i64>> = s.i64().map_err(err)?.iter().collect();
+                    if v.iter().any(Option::is_none) {
+                        Values::OptI64(v)
+                    } else {
+                        Values::I64(v.into_iter().map(|x| x.unwrap_or(0)).collect())
+                    }
                 }
                 DataType::Boolean => Values::Bool(
                     c.bool()
@@ -210,6 +214,7 @@ fn pad(v: &mut Values, n: usize) {
     match v {
         Values::F64(c) => c.resize(n, f64::NAN),
         Values::I64(c) => c.resize(n, 0),
+        Values::OptI64(c) => c.resize(n, None),
         Values::Str(c) => c.resize(n, String::new()),
         Values::Bool(c) => c.resize(n, false),
     }
@@ -242,6 +247,13 @@ impl Builder {
     /// Sets an integer cell of the current row.
     pub fn i(&mut self, name: &str, v: i64) {
         if let Values::I64(c) = self.col(name, || Values::I64(Vec::new())) {
+            c.push(v)
+        }
+    }
+
+    /// Sets an integer cell of the current row that may hold none (null in the file).
+    pub fn oi(&mut self, name: &str, v: Option<i64>) {
+        if let Values::OptI64(c) = self.col(name, || Values::OptI64(Vec::new())) {
             c.push(v)
         }
     }
@@ -343,6 +355,20 @@ impl Columns {
         })
     }
 
+    /// A required integer column whose cells may be null (a column without
+    /// nulls reads as one whose every cell holds a value).
+    pub fn opt_i64(&self, name: &str) -> Result<Vec<Option<i64>>> {
+        match self.table.get(name) {
+            Some(Values::I64(x)) => Ok(x.iter().copied().map(Some).collect()),
+            _ => self
+                .typed(name, "int64", |v| match v {
+                    Values::OptI64(x) => Some(x.as_slice()),
+                    _ => None,
+                })
+                .map(<[Option<i64>]>::to_vec),
+        }
+    }
+
     /// A required text column.
     pub fn str(&self, name: &str) -> Result<&[String]> {
         self.typed(name, "string", |v| match v {
@@ -438,5 +464,27 @@ mod tests {
         assert_eq!(r.i64("b").unwrap(), &[1, 2, 3]);
         assert_eq!(r.str("c").unwrap()[2], "z");
         assert_eq!(r.bool("d").unwrap(), &[true, false, true]);
+    }
+
+    #[test]
+    fn null_integers_survive_the_round_trip() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut b = Builder::default();
+        b.oi("seed", Some(3));
+        b.end();
+        b.oi("seed", None);
+        b.end();
+        let p = dir.path().join("n.parquet");
+        b.finish().write_parquet(&p).unwrap();
+        let c = Columns::read(&p).unwrap();
+        assert_eq!(c.opt_i64("seed").unwrap(), vec![Some(3), None]);
+        // Without nulls the column is a plain integer column, read either way.
+        let mut b = Builder::default();
+        b.oi("seed", Some(4));
+        b.end();
+        b.finish().write_parquet(&p).unwrap();
+        let c = Columns::read(&p).unwrap();
+        assert_eq!(c.opt_i64("seed").unwrap(), vec![Some(4)]);
+        assert_eq!(c.i64("seed").unwrap(), &[4]);
     }
 }

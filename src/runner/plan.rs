@@ -5,13 +5,14 @@
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::stationary::Prepared;
+use crate::model::Vehicle;
 use crate::optim::Problem;
-use crate::problems::{Benchmark, Excitation, FullCar};
+use crate::problems::{Benchmark, Case, Excitation, FullCar};
 use crate::results::{RunGroup, RunKey};
 use crate::road::WheelInputs;
-use crate::spec::{Experiment, RoadKind, RoadSet, Setup, Variant};
+use crate::spec::{Condition, Experiment, RoadKind, RoadSet, Scenarios, Setup, Variant};
 
 /// One optimisation run of the plan: where its pieces are, and its identity.
 #[derive(Debug, Clone)]
@@ -68,7 +69,8 @@ impl RoadCache {
     }
 
     /// The same at realisation `r` of every sampled road set (stationary road
-    /// sets have no realisations and stay as they are).
+    /// sets have no realisations and stay as they are), for the variant's
+    /// vehicle as written.
     pub fn excitations_at(
         &self,
         exp: &Experiment,
@@ -77,32 +79,44 @@ impl RoadCache {
     ) -> Result<Vec<Excitation>> {
         self.roads(v)
             .iter()
-            .map(|r| match &r.kind {
-                RoadKind::Stationary {
-                    road, peak_factor, ..
-                } => {
-                    let key = self.key(v, r, 0);
-                    let mut map = self.map.lock().expect("unpoisoned");
-                    Ok(map
-                        .entry(key)
-                        .or_insert_with(|| {
-                            Excitation::Stationary(Arc::new(Prepared::new(
-                                r.name(),
-                                *road,
-                                *peak_factor,
-                                &v.spec.vehicle,
-                            )))
-                        })
-                        .clone())
-                }
-                RoadKind::Sampled { .. } => Ok(Excitation::Sampled(self.realisation(
-                    exp,
-                    v,
-                    r,
-                    realisation,
-                )?)),
-            })
+            .map(|r| self.excitation(exp, v, r, realisation, &v.spec.vehicle))
             .collect()
+    }
+
+    /// What road set `road` drives `vehicle` with at road realisation `r`
+    /// (stationary: its expectation, whatever `r`).
+    pub fn excitation(
+        &self,
+        exp: &Experiment,
+        v: &Variant,
+        road: &RoadSet,
+        r: u64,
+        vehicle: &Vehicle,
+    ) -> Result<Excitation> {
+        match &road.kind {
+            RoadKind::Stationary {
+                road: st,
+                peak_factor,
+                ..
+            } => {
+                let key = self.key(v, road, 0, vehicle);
+                let mut map = self.map.lock().expect("unpoisoned");
+                Ok(map
+                    .entry(key)
+                    .or_insert_with(|| {
+                        Excitation::Stationary(Arc::new(Prepared::new(
+                            road.name(),
+                            *st,
+                            *peak_factor,
+                            vehicle,
+                        )))
+                    })
+                    .clone())
+            }
+            RoadKind::Sampled { .. } => Ok(Excitation::Sampled(
+                self.inputs_for(exp, v, road, r, vehicle)?,
+            )),
+        }
     }
 
     /// The wheel inputs of realisation `r` of a sampled road set (0: the road
@@ -115,7 +129,19 @@ impl RoadCache {
         road: &RoadSet,
         r: u64,
     ) -> Result<Arc<WheelInputs>> {
-        let key = self.key(v, road, r);
+        self.inputs_for(exp, v, road, r, &v.spec.vehicle)
+    }
+
+    /// The same for another vehicle (a load, a speed) on the variant's time grid.
+    pub fn inputs_for(
+        &self,
+        exp: &Experiment,
+        v: &Variant,
+        road: &RoadSet,
+        r: u64,
+        vehicle: &Vehicle,
+    ) -> Result<Arc<WheelInputs>> {
+        let key = self.key(v, road, r, vehicle);
         if let Some(Excitation::Sampled(w)) = self.map.lock().expect("unpoisoned").get(&key) {
             return Ok(w.clone());
         }
@@ -126,8 +152,8 @@ impl RoadCache {
         let w = Arc::new(WheelInputs::new(
             road.name(),
             &profile,
-            s.vehicle.speed,
-            s.vehicle.wheelbase(),
+            vehicle.speed,
+            vehicle.wheelbase(),
             s.simulation.dt,
             s.simulation.steps(),
             road.source().unwrap_or(&exp.path),
@@ -139,6 +165,73 @@ impl RoadCache {
         Ok(w)
     }
 
+    /// The variant's scenarios of one road set on scenario realisations
+    /// `realisations` (each with the road realisation it is), every one with
+    /// what drives the car in it. A road too short for a speed of
+    /// `scenarios.speeds` is an error naming that key.
+    pub fn cases(
+        &self,
+        exp: &Experiment,
+        v: &Variant,
+        road: &RoadSet,
+        realisations: &[(u64, u64)],
+    ) -> Result<(Vec<Case>, Vec<Condition>)> {
+        let sc = &v.car().expect("a car variant").scenarios;
+        let labels: Vec<u64> = realisations.iter().map(|r| r.0).collect();
+        let conditions = sc.conditions(&labels);
+        let cases = conditions
+            .iter()
+            .map(|c| {
+                let r = realisations
+                    .iter()
+                    .find(|x| x.0 == c.realisation)
+                    .expect("one of them")
+                    .1;
+                let excitation =
+                    self.excitation(exp, v, road, r, &c.vehicle).map_err(|e| {
+                        match sc.speeds[c.speed].index {
+                            Some(i) => Error::input(
+                                &exp.path,
+                                Some(&v.field(
+                                    exp.declares_variants(),
+                                    &format!("scenarios.speeds[{i}]"),
+                                )),
+                                format!(
+                                    "road set `{}` at {} m/s: {}",
+                                    road.name(),
+                                    c.vehicle.speed,
+                                    match &e {
+                                        Error::Input { message, .. } => message.clone(),
+                                        other => other.to_string(),
+                                    }
+                                ),
+                            ),
+                            None => e,
+                        }
+                    })?;
+                Ok(Case {
+                    excitation,
+                    vehicle: c.vehicle,
+                    weight: c.weight,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Ok((cases, conditions))
+    }
+
+    /// The scenario realisations a run on `road` is evaluated on, each with
+    /// its road realisation: 0 … K − 1 of the scenarios' stream for a random
+    /// sampled road set, only 0 for any other.
+    pub fn training(v: &Variant, road: &RoadSet) -> Vec<(u64, u64)> {
+        let k = v.car().expect("a car variant").scenarios.realisations;
+        if road.stationary().is_some() || !road.spec.is_random() {
+            return vec![(0, 0)];
+        }
+        (0..k)
+            .map(|k| (k, Scenarios::road_realisation(k)))
+            .collect()
+    }
+
     fn roads<'a>(&self, v: &'a Variant) -> &'a [RoadSet] {
         match &v.problem {
             Setup::Car(c) => &c.roads,
@@ -146,21 +239,33 @@ impl RoadCache {
         }
     }
 
-    fn key(&self, v: &Variant, road: &RoadSet, r: u64) -> String {
-        let s = &v.spec;
-        serde_json::to_string(&(road.spec.realisation(r), s.vehicle, s.simulation))
+    fn key(&self, v: &Variant, road: &RoadSet, r: u64, vehicle: &Vehicle) -> String {
+        serde_json::to_string(&(road.spec.realisation(r), vehicle, v.spec.simulation))
             .expect("serialisable")
     }
 }
 
-/// The full-car problem of a variant on one road set.
+/// The full-car problem of a variant on one road set as written (the
+/// vehicle as written, one case).
 pub fn car_problem(v: &Variant, road: Excitation) -> FullCar {
+    let car = v.car().expect("a car variant");
+    let case = Case {
+        excitation: road,
+        vehicle: car.vehicle,
+        weight: 1.0,
+    };
+    problem_over(v, vec![case])
+}
+
+/// The full-car problem of a variant on one road set over its cases, with
+/// the variant's statistic and feasibility rule.
+pub fn problem_over(v: &Variant, cases: Vec<Case>) -> FullCar {
     let s = &v.spec;
     let car = v.car().expect("a car variant");
     FullCar::new(
-        car.vehicle,
+        cases,
+        car.scenarios.aggregate,
         s.simulation.dt,
-        road,
         s.grouping,
         (s.bounds.stiffness, s.bounds.damping),
         s.objectives.clone(),
@@ -187,12 +292,14 @@ impl Plan {
             .variants
             .iter()
             .map(|v| match &v.problem {
-                Setup::Car(_) => Ok(Problems::Car(
-                    roads
-                        .excitations(exp, v)?
-                        .into_iter()
-                        .map(|w| car_problem(v, w))
-                        .collect(),
+                Setup::Car(car) => Ok(Problems::Car(
+                    car.roads
+                        .iter()
+                        .map(|r| {
+                            let (cases, _) = roads.cases(exp, v, r, &RoadCache::training(v, r))?;
+                            Ok(problem_over(v, cases))
+                        })
+                        .collect::<Result<Vec<_>>>()?,
                 )),
                 Setup::Benchmark(b) => Ok(Problems::Bench(b.clone())),
             })

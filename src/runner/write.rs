@@ -93,6 +93,10 @@ pub(super) fn write_results(
     if !generalisation.is_empty() {
         files.push(results::write(dir, &generalisation)?);
     }
+    let scenarios = rows.scenarios();
+    if !scenarios.is_empty() {
+        files.push(results::write(dir, &scenarios)?);
+    }
     // No row where no grid point nor run was feasible: the file is left out.
     let reference = rows.reference(&refs);
     if !reference.is_empty() {

@@ -332,7 +332,18 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     // The time histories of the baseline, the named and the selected designs.
     let traced = 1.0 + spec.designs.len() as f64 + spec.algorithms.len() as f64;
     let trace_bytes = sampled * traced * steps * 18.0 * 8.0;
-    let need = road_bytes + history_bytes + validation_bytes + trace_bytes;
+    // The wheel inputs of every scenario of every sampled road set, kept for
+    // the whole run: (steps + 1) × 4 heights each.
+    let scenario_bytes = match &spec.scenarios {
+        Some(sc) => {
+            let n = sc.realisations as f64
+                * sc.loads.len().max(1) as f64
+                * sc.speeds.len().max(1) as f64;
+            n * sampled * (steps + 1.0) * 32.0
+        }
+        None => 0.0,
+    };
+    let need = road_bytes + history_bytes + validation_bytes + trace_bytes + scenario_bytes;
     let have = available_memory();
     if need > 0.5 * have {
         let (key, part) = [
@@ -340,6 +351,7 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
             ("algorithms", history_bytes),
             ("validation.realisations", validation_bytes),
             ("simulation.dt", trace_bytes),
+            ("scenarios.realisations", scenario_bytes),
         ]
         .into_iter()
         .fold(("roads", 0.0), |a, b| if b.1 > a.1 { b } else { a });

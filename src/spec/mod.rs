@@ -9,6 +9,7 @@ mod layering;
 pub mod limits;
 mod locate;
 mod resolved;
+pub mod scenarios;
 pub mod schema;
 #[cfg(test)]
 mod tests;
@@ -20,6 +21,7 @@ use crate::error::{Error, Result};
 
 pub use layering::apply_override;
 pub use resolved::{CarSetup, NamedDesign, RoadKind, RoadSet, Setup, Variant};
+pub use scenarios::{Condition, Scenarios, ScenariosSpec};
 pub use schema::{
     AlgorithmSpec, Bounds, PaperTable, ProblemKind, ReportOptions, Simulation, SlurmSpec, Spec,
     Validation,

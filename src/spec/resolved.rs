@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use super::scenarios::Scenarios;
 use super::schema::Spec;
 use super::validate::design_from_map;
 use crate::error::{Error, Result};
@@ -63,6 +64,9 @@ pub struct CarSetup {
     pub reference_point: Option<Vec<f64>>,
     /// The variant's road sets, in its order.
     pub roads: Vec<RoadSet>,
+    /// The conditions every design is evaluated in: `scenarios:`, or the
+    /// vehicle as written on the road as written.
+    pub scenarios: Scenarios,
 }
 
 impl CarSetup {
@@ -263,5 +267,9 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
         published,
         reference_point: spec.hypervolume_reference.clone(),
         roads,
+        scenarios: match &spec.scenarios {
+            Some(s) => super::scenarios::resolve(s, &spec.vehicle),
+            None => Scenarios::single(spec.vehicle),
+        },
     })
 }

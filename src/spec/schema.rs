@@ -259,6 +259,10 @@ pub struct Spec {
     /// named design simulated on fresh realisations of each road set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<Validation>,
+    /// One design for many conditions: realisations, loads and speeds, and
+    /// the statistic over them that the optimiser minimises.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scenarios: Option<super::scenarios::ScenariosSpec>,
     /// The reference front each road set's runs are measured against.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceSpec>,

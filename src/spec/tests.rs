@@ -295,3 +295,101 @@ fn objective_scale_is_for_benchmarks_one_positive_factor_per_objective() {
         assert!(e.contains("objective_scale") && e.contains(want), "{e}");
     }
 }
+
+const RANDOM: &str = "name: t\nroads:\n  - name: r\n    segments:\n      - iso8608: {class: C, length: 300, seed: 1}\n";
+
+#[test]
+fn scenarios_resolve_to_weighted_conditions() {
+    let e = load(&format!(
+        "{RANDOM}scenarios:\n  realisations: 3\n  loads:\n    - {{name: driver, weight: 3}}\n    - {{name: loaded, weight: 1, vehicle: {{sprung_mass: 1850, a: 1.7, b: 2.1}}}}\n  speeds:\n    - {{speed: 10}}\n    - {{speed: 15, weight: 3}}\n  statistic: {{cvar: 0.8}}\n  constraints: {{probability: 0.9}}\n"
+    ))
+    .unwrap();
+    let sc = &e.main().car().unwrap().scenarios;
+    assert_eq!(sc.realisations, 3);
+    assert_eq!(sc.loads[0].name, "driver");
+    assert_eq!(sc.loads[1].vehicle.sprung_mass, 1850.0);
+    // What the load does not say is the variant's vehicle.
+    assert_eq!(
+        sc.loads[1].vehicle.pitch_inertia,
+        Vehicle::default().pitch_inertia
+    );
+    assert_eq!(
+        sc.aggregate.statistic,
+        crate::problems::Statistic::Cvar(0.8)
+    );
+    assert_eq!(
+        sc.aggregate.feasibility,
+        crate::problems::Feasibility::Probability(0.9)
+    );
+    let c = sc.conditions(&[0, 1, 2]);
+    assert_eq!(c.len(), 12);
+    let total: f64 = c.iter().map(|c| c.weight).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    // driver (3/4) at 15 m/s (3/4) on one of three realisations.
+    assert!((c[1].weight - 0.75 * 0.75 / 3.0).abs() < 1e-15);
+    assert_eq!(c[1].vehicle.speed, 15.0);
+    assert_eq!(c[2].vehicle.a, 1.7);
+    // Realisations of the scenarios are never the validation's.
+    assert_eq!(super::scenarios::Scenarios::road_realisation(0), 0);
+    assert!(super::scenarios::Scenarios::road_realisation(1) > limits::MAX_REALISATIONS);
+    // Without the block: one condition, the vehicle as written.
+    let e = load(RANDOM).unwrap();
+    let sc = &e.main().car().unwrap().scenarios;
+    assert!(!sc.is_many());
+    assert_eq!(sc.conditions(&[0]).len(), 1);
+}
+
+#[test]
+fn bad_scenarios_are_named() {
+    let cases = [
+        ("scenarios: {realisations: 0}", "scenarios.realisations"),
+        (
+            "scenarios: {realisations: 1000, speeds: [{speed: 10}, {speed: 12}], loads: [{name: a}, {name: b}, {name: c}, {name: d}, {name: e}, {name: f}]}",
+            "12000 scenarios a road set",
+        ),
+        ("scenarios: {speeds: [{speed: -1}]}", "scenarios.speeds[0].speed"),
+        (
+            "scenarios: {speeds: [{speed: 10, weight: 0}]}",
+            "scenarios.speeds[0].weight",
+        ),
+        (
+            "scenarios: {loads: [{name: a}, {name: a}]}",
+            "`a` names two loads",
+        ),
+        ("scenarios: {loads: [{name: a, weight: .nan}]}", "scenarios.loads[0].weight"),
+        (
+            "scenarios: {loads: [{name: a, vehicle: {sprung_mass: -5}}]}",
+            "scenarios.loads[0].vehicle",
+        ),
+        (
+            "scenarios: {loads: [{name: a, vehicle: {wheels: 6}}]}",
+            "unknown field `wheels`",
+        ),
+        ("scenarios: {statistic: {cvar: 1.0}}", "scenarios.statistic.cvar"),
+        ("scenarios: {statistic: median}", "scenarios"),
+        (
+            "scenarios: {constraints: {probability: 0}}",
+            "scenarios.constraints.probability",
+        ),
+        ("scenarios: {realisation: 2}", "unknown field `realisation`"),
+    ];
+    for (extra, want) in cases {
+        let e = load(&format!("{RANDOM}{extra}\n")).unwrap_err().to_string();
+        assert!(e.contains(want), "{extra}: {e}");
+        assert!(e.contains("exp.yaml"), "{extra}: {e}");
+    }
+    // Every scenario's wheel inputs are kept: sizes that do not fit are refused.
+    let e = load(&format!(
+        "{RANDOM}simulation: {{duration: 15, dt: 0.0001}}\nscenarios: {{realisations: 10000}}\n"
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("scenarios.realisations") && e.contains("memory"),
+        "{e}"
+    );
+    let e = load("name: t\nproblem: zdt1\nscenarios: {realisations: 2}\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("scenarios") && e.contains("full-car"), "{e}");
+}

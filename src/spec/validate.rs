@@ -230,6 +230,17 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             );
         }
     }
+    if let Some(sc) = &spec.scenarios {
+        if spec.problem != ProblemKind::FullCar {
+            return err(
+                "scenarios",
+                "only the full-car problem has roads, loads and speeds to vary".into(),
+            );
+        }
+        if let Err((field, m)) = super::scenarios::check(sc, &spec.vehicle) {
+            return err(&field, m);
+        }
+    }
     match spec.problem {
         ProblemKind::FullCar => {
             if spec.objectives.is_empty() {

@@ -6,12 +6,12 @@ use rayon::prelude::*;
 
 use super::Rows;
 use crate::error::Result;
-use crate::model::{Metric, Metrics, Simulator, Suspension};
+use crate::model::{Metric, Simulator, Suspension};
 use crate::optim::select::improvement;
-use crate::results::{DesignId, DesignRow, GeneralisationRow, TraceRecord};
+use crate::results::{DesignId, DesignRow, GeneralisationRow, ScenarioRow, TraceRecord};
 use crate::spec::RoadSet;
 
-use super::super::plan::Problems;
+use super::super::plan::{problem_over, Problems, RoadCache};
 
 /// A design validated on a road set: its identity, the road set it was tuned
 /// on, and its springs and dampers.
@@ -80,6 +80,57 @@ impl Rows<'_> {
         rows
     }
 
+    /// `scenarios.parquet`: for each variant with more than one scenario, the
+    /// baseline, the named designs and every run's selected design in each
+    /// scenario of each road set it runs on (the values its statistic was
+    /// taken over).
+    pub fn scenarios(&self) -> Vec<ScenarioRow> {
+        let choices = self.choices();
+        let mut rows = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
+                continue;
+            };
+            if !car.scenarios.is_many() {
+                continue;
+            }
+            for (ri, p) in ps.iter().enumerate() {
+                let road = &car.roads[ri];
+                let mut designs = car.evaluated();
+                for (k, j) in self.plan.jobs.iter().enumerate() {
+                    if let (true, Some(c)) = (j.variant == vi && j.road == ri, choices[k]) {
+                        let g = &j.key.group;
+                        designs.push((
+                            DesignId::seed(&g.variant, g.algorithm, j.key.seed),
+                            p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+                        ));
+                    }
+                }
+                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
+                let labels: Vec<u64> = RoadCache::training(v, road).iter().map(|r| r.0).collect();
+                let conditions = car.scenarios.conditions(&labels);
+                let per_case = p.case_metrics(&suspensions);
+                for (i, (id, _)) in designs.iter().enumerate() {
+                    for (c, m) in conditions.iter().zip(&per_case) {
+                        let m = m[i];
+                        rows.push(ScenarioRow {
+                            variant: v.name.clone(),
+                            road: road.name().to_string(),
+                            design: id.clone(),
+                            realisation: road.stationary().is_none().then_some(c.realisation),
+                            load: car.scenarios.loads[c.load].name.clone(),
+                            speed: c.vehicle.speed,
+                            weight: c.weight,
+                            feasible: p.limits.feasible(&m),
+                            metrics: m,
+                        });
+                    }
+                }
+            }
+        }
+        rows
+    }
+
     /// `generalisation.parquet`: for each variant with `validation:`, the
     /// baseline, the named designs and every run's selected design on
     /// realisations 0 … R of each road set validated on (only 0 for a road set
@@ -140,7 +191,6 @@ impl Rows<'_> {
                     }
                 }
             }
-            let (vehicle, dt) = (v.spec.vehicle, v.spec.simulation.dt);
             let limits = v.spec.constraints;
             for (road, designs) in targets {
                 let last = if road.spec.is_random() {
@@ -153,13 +203,12 @@ impl Rows<'_> {
                     .into_par_iter()
                     .map(|r| {
                         // Variants validated on the same road set share its
-                        // realisations, and realisation 0 is the road the runs saw.
-                        let inputs = self.plan.roads.realisation(self.exp, v, road, r)?;
-                        let sim = Simulator::new(vehicle, dt, &inputs.u, true);
-                        let metrics: Vec<Metrics> = suspensions
-                            .chunks(crate::model::LANES)
-                            .flat_map(|c| sim.evaluate(c))
-                            .collect();
+                        // realisations, and realisation 0 is the road the runs
+                        // saw. With `scenarios:`, each realisation is taken
+                        // under every load and speed, by the same statistic.
+                        let (cases, _) = self.plan.roads.cases(self.exp, v, road, &[(r, r)])?;
+                        let p = problem_over(v, cases);
+                        let metrics = p.all_metrics(&suspensions);
                         let base = metrics[0];
                         Ok(designs
                             .iter()

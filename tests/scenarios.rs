@@ -1,0 +1,252 @@
+//! `scenarios:` from the command line: every scenario row is what `evaluate`
+//! simulates for that load, speed and realisation, to the last bit; a design's
+//! objectives, peaks and improvements are the statistic over those rows; one
+//! scenario changes no bit; the validation takes the same statistic over the
+//! loads and speeds of each fresh realisation; a road too short for a speed is
+//! an error naming the key.
+
+mod common;
+
+use common::{run, write};
+use suspension_lab::results::Table;
+
+/// A random road set and a stationary one, a named design, a tiny NSGA-II, and `extra`.
+fn spec(extra: &str) -> String {
+    format!(
+        "name: t
+vehicle: {{speed: 15}}
+roads:
+  - name: r
+    segments:
+      - iso8608: {{class: C, length: 260, seed: 1}}
+  - name: s
+    stationary: {{class: C}}
+algorithms:
+  - nsga2: {{population: 8, generations: 2}}
+seeds: [1]
+designs:
+  soft: {{front_stiffness: 25000, rear_stiffness: 27000, front_damping: 2000, rear_damping: 2200}}
+{extra}"
+    )
+}
+
+const SCENARIOS: &str = "scenarios:
+  realisations: 2
+  loads:
+    - {name: driver, weight: 3}
+    - {name: loaded, weight: 1, vehicle: {sprung_mass: 1850, pitch_inertia: 2450, a: 1.7, b: 2.1}}
+  speeds:
+    - {speed: 10}
+    - {speed: 15, weight: 3}
+  statistic: rms
+  constraints: all
+";
+
+/// The text serde_json prints for field `k` of a JSON line: the shortest text
+/// that round-trips, so equal text is equal bits.
+fn field<'a>(line: &'a str, k: &str) -> &'a str {
+    line.split(&format!("\"{k}\":"))
+        .nth(1)
+        .and_then(|s| s.split([',', '}']).next())
+        .unwrap()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * a.abs().max(b.abs())
+}
+
+#[test]
+fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!("{SCENARIOS}validation: {{realisations: 2}}\n")),
+    );
+    let out = run(d, &["t.yaml", "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let t = Table::read_parquet(&d.join("results/t/scenarios.parquet")).unwrap();
+    let (road, design, load, speed, weight, j1) = (
+        t.str("road").unwrap(),
+        t.str("design").unwrap(),
+        t.str("load").unwrap(),
+        t.f64("speed").unwrap(),
+        t.f64("weight").unwrap(),
+        t.f64("J1").unwrap(),
+    );
+    let real = t.get("realisation").unwrap();
+    let realisation = |i: usize| match real {
+        suspension_lab::results::Values::OptI64(v) => v[i],
+        suspension_lab::results::Values::I64(v) => Some(v[i]),
+        _ => panic!("realisation is an integer column"),
+    };
+    // Baseline, soft and one selected design, on 2 × 2 × 2 scenarios of r and
+    // 2 × 2 of s (a stationary road set has no realisations).
+    assert_eq!(t.height(), 3 * (8 + 4));
+    for (i, r) in road.iter().enumerate() {
+        assert_eq!(realisation(i).is_none(), r == "s", "row {i}");
+    }
+    // Each design's weights sum to 1 on each road set.
+    for r in ["r", "s"] {
+        for des in ["baseline", "soft"] {
+            let w: f64 = (0..t.height())
+                .filter(|&i| road[i] == r && design[i] == des)
+                .map(|i| weight[i])
+                .sum();
+            assert!(close(w, 1.0), "{r} {des}: {w}");
+        }
+    }
+    // The loaded car at 10 m/s on realisation 0 (the road as written) is what
+    // `evaluate` simulates for that vehicle, bit for bit.
+    let sets = [
+        "--set",
+        "vehicle.sprung_mass=1850",
+        "--set",
+        "vehicle.pitch_inertia=2450",
+        "--set",
+        "vehicle.a=1.7",
+        "--set",
+        "vehicle.b=2.1",
+        "--set",
+        "vehicle.speed=10",
+    ];
+    let mut args = vec!["evaluate", "t.yaml", "--json"];
+    args.extend(sets);
+    let ev = run(d, &args);
+    assert_eq!(ev.code, 0, "{}", ev.stderr);
+    let mut compared = 0;
+    for line in ev.stdout.lines() {
+        let e: serde_json::Value = serde_json::from_str(line).unwrap();
+        let i = (0..t.height())
+            .find(|&i| {
+                e["road"] == road[i].as_str()
+                    && e["design"] == design[i].as_str()
+                    && load[i] == "loaded"
+                    && speed[i] == 10.0
+                    && realisation(i).unwrap_or(0) == 0
+            })
+            .unwrap_or_else(|| panic!("no scenario row for {line}"));
+        assert_eq!(
+            field(line, "J1"),
+            serde_json::to_string(&j1[i]).unwrap(),
+            "{line}"
+        );
+        for k in ["J2", "J3", "max_suspension_travel", "wk_accel"] {
+            let v = t.f64(k).unwrap()[i];
+            assert_eq!(
+                field(line, k),
+                serde_json::to_string(&v).unwrap(),
+                "{k}: {line}"
+            );
+        }
+        compared += 1;
+    }
+    assert_eq!(compared, 4, "baseline and soft on r and s");
+    // A design's metrics in designs.parquet are the statistic (rms) of its
+    // scenario rows; its peaks the largest (`constraints: all`).
+    let designs = Table::read_parquet(&d.join("results/t/designs.parquet")).unwrap();
+    let stat = |r: &str, des: &str, k: &str| {
+        let v = t.f64(k).unwrap();
+        let rows: Vec<usize> = (0..t.height())
+            .filter(|&i| road[i] == r && design[i] == des)
+            .collect();
+        let rms = rows
+            .iter()
+            .map(|&i| weight[i] * v[i] * v[i])
+            .sum::<f64>()
+            .sqrt();
+        let most = rows.iter().map(|&i| v[i]).fold(f64::MIN, f64::max);
+        (rms, most)
+    };
+    for i in 0..designs.height() {
+        let (r, des) = (
+            &designs.str("road").unwrap()[i],
+            &designs.str("design").unwrap()[i],
+        );
+        for k in ["J1", "J2", "J3", "wk_accel"] {
+            let want = stat(r, des, k).0;
+            assert!(close(designs.f64(k).unwrap()[i], want), "{r} {des} {k}");
+        }
+        let most = stat(r, des, "max_roll").1;
+        assert_eq!(designs.f64("max_roll").unwrap()[i], most, "{r} {des}");
+    }
+    // The selected design's objectives and improvements are over the same scenarios.
+    let sel = Table::read_parquet(&d.join("results/t/selected.parquet")).unwrap();
+    for i in 0..sel.height() {
+        let r = &sel.str("road").unwrap()[i];
+        let id = format!("main/nsga2/seed{}", sel.i64("seed").unwrap()[i]);
+        for k in ["J1", "J2", "J3"] {
+            let (s, b) = (stat(r, &id, k).0, stat(r, "baseline", k).0);
+            assert!(close(sel.f64(k).unwrap()[i], s), "{r} {k}");
+            let imp = sel.f64(&format!("{k}_improvement")).unwrap()[i];
+            assert!((imp - 100.0 * (b - s) / b).abs() < 1e-9, "{r} {k}: {imp}");
+        }
+    }
+    // The validation's realisation 2 is the rms over the loads and speeds of
+    // realisation 2, each as `evaluate --realisation 2` simulates it.
+    let g = Table::read_parquet(&d.join("results/t/generalisation.parquet")).unwrap();
+    let gi = (0..g.height())
+        .find(|&i| g.str("design").unwrap()[i] == "soft" && g.i64("realisation").unwrap()[i] == 2)
+        .expect("soft on realisation 2");
+    let mut sum = 0.0;
+    for (load, lw, over) in [("driver", 0.75, &[][..]), ("loaded", 0.25, &sets[..8])] {
+        for (v, sw) in [(10, 0.25), (15, 0.75)] {
+            let speed = format!("vehicle.speed={v}");
+            let mut args = vec!["evaluate", "t.yaml", "--json", "--realisation", "2"];
+            args.extend(over);
+            args.extend(["--set", &speed]);
+            let ev = run(d, &args);
+            assert_eq!(ev.code, 0, "{load}: {}", ev.stderr);
+            let line = ev
+                .stdout
+                .lines()
+                .find(|l| l.contains("\"road\":\"r\"") && l.contains("\"design\":\"soft\""))
+                .unwrap();
+            let j1: f64 = field(line, "J1").parse().unwrap();
+            sum += lw * sw * j1 * j1;
+        }
+    }
+    assert!(close(g.f64("J1").unwrap()[gi], sum.sqrt()));
+}
+
+#[test]
+fn one_scenario_changes_no_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "t.yaml", &spec(""));
+    assert_eq!(run(d, &["t.yaml", "--quiet"]).code, 0);
+    let plain = common::parquet(&d.join("results/t"));
+    write(
+        d,
+        "t.yaml",
+        &spec("scenarios: {realisations: 1, statistic: worst, constraints: {probability: 0.5}}\n"),
+    );
+    let out = run(d, &["t.yaml", "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let one = common::parquet(&d.join("results/t"));
+    assert!(!one.iter().any(|(f, _)| f == "scenarios.parquet"));
+    assert_eq!(plain, one, "a single scenario is the spec as written");
+}
+
+#[test]
+fn a_road_too_short_for_a_speed_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // 260 m of road: 15 s at 15 m/s is 225 m, at 20 m/s 300 m.
+    write(
+        d,
+        "t.yaml",
+        &spec("scenarios: {speeds: [{speed: 15}, {speed: 20}]}\n"),
+    );
+    let out = run(d, &["t.yaml", "--quiet"]);
+    assert_ne!(out.code, 0);
+    assert!(
+        out.stderr.contains("t.yaml")
+            && out.stderr.contains("scenarios.speeds[1]")
+            && out.stderr.contains("20 m/s"),
+        "{}",
+        out.stderr
+    );
+    assert!(!d.join("results/t").exists());
+}
