@@ -210,3 +210,44 @@ fn evaluate_2000_designs_every_output(bencher: Bencher) {
             })
         });
 }
+
+/// One batch of eight front/rear designs in every scenario of
+/// `experiments/robust.yaml`'s duty cycle (4 realisations × 2 loads × 3
+/// speeds of the paper's road), on this thread: divan's item rate is design ×
+/// scenario evaluations per second, the figure to set beside
+/// `symmetric_batch`'s designs per second.
+#[divan::bench(sample_count = 20)]
+fn duty_cycle_batch_of_8_in_24_scenarios(bencher: Bencher) {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments");
+    let exp = suspension_lab::spec::Experiment::load(&dir.join("robust.yaml"), &[]).unwrap();
+    let v = exp
+        .variants
+        .iter()
+        .find(|v| v.name == "duty_cycle")
+        .expect("robust.yaml has a duty cycle");
+    let road = &v.car().unwrap().roads[0];
+    let cache = suspension_lab::runner::RoadCache::default();
+    let (cases, _) = cache
+        .cases(
+            &exp,
+            v,
+            road,
+            &suspension_lab::runner::RoadCache::training(v, road),
+        )
+        .unwrap();
+    let sims: Vec<Simulator> = cases
+        .iter()
+        .map(|c| {
+            let u = &c.excitation.sampled().expect("a sampled road").u;
+            Simulator::new(c.vehicle, v.spec.simulation.dt, u, false)
+        })
+        .collect();
+    let d = spread(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES * sims.len()))
+        .bench(|| {
+            sims.iter()
+                .map(|s| s.evaluate(divan::black_box(&d)).len())
+                .sum::<usize>()
+        });
+}

@@ -12,6 +12,7 @@ pub mod figures;
 pub mod model;
 pub mod out_of_sample;
 pub mod reference;
+pub mod robust;
 pub mod stats;
 pub mod tables;
 pub mod tuned;
@@ -103,6 +104,8 @@ pub struct Study {
     pub benchmarks: Vec<figures::BenchmarkStudy>,
     /// Every reference front and each algorithm's distance to it.
     pub references: Vec<reference::ReferenceStudy>,
+    /// Promise against delivery where variants tune to different scenarios.
+    pub robustness: Vec<robust::Robustness>,
 }
 
 impl Study {
@@ -131,8 +134,21 @@ impl Study {
         let design_improvements = tables::design_improvements(exp, res, &objectives);
         let ablation = tables::ablation(res);
 
-        let out_of_sample =
-            out_of_sample(&res.generalisation, &roads, published.as_ref(), &objectives);
+        // Variants whose designs were tuned to many scenarios: their promise is
+        // the selected designs' statistic, not realisation 0 of the validation.
+        let many: Vec<String> = exp
+            .variants
+            .iter()
+            .filter(|v| v.car().is_some_and(|c| c.scenarios.is_many()))
+            .map(|v| v.name.clone())
+            .collect();
+        let out_of_sample = out_of_sample(
+            &res.generalisation,
+            &roads,
+            published.as_ref(),
+            &objectives,
+            &many,
+        );
         let stationary: Vec<String> = exp
             .base
             .car()
@@ -173,6 +189,7 @@ impl Study {
             verdict: verdict::verdict(exp, res, &modes),
             modes,
             references: reference::ReferenceStudy::all(res),
+            robustness: robust::robustness(exp, res, &objectives),
             pareto,
             convergence,
             benchmarks,

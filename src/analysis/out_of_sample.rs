@@ -80,12 +80,16 @@ impl OutOfSample {
 
 /// The out-of-sample figures of every Table-1 road set from the rows of
 /// `generalisation.parquet`. Realisation 0, the road the designs were tuned
-/// to, enters only the "as tuned" figure, never an out-of-sample one.
+/// to, enters only the "as tuned" figure, never an out-of-sample one. For the
+/// variants in `many` (tuned to many scenarios) the "as tuned" figure is the
+/// statistic over those scenarios, as `selected.parquet` and
+/// `designs.parquet` hold it.
 pub fn out_of_sample(
     generalisation: &[GeneralisationRow],
     roads: &[RoadTable],
     published: Option<&Published>,
     objectives: &[Metric],
+    many: &[String],
 ) -> Vec<OutOfSample> {
     let mut out = Vec::new();
     for t in roads {
@@ -147,7 +151,7 @@ pub fn out_of_sample(
                 // On the road tuned to: realisation 0 here, else the run's own
                 // (expected) improvement on the road set it was optimised on.
                 let tuned = |m: Metric| match &who {
-                    _ if here => per_r(m, 0),
+                    _ if here && !many.contains(&t.variant) => per_r(m, 0),
                     Who::Algorithm(a) => t
                         .selected
                         .iter()
@@ -278,7 +282,7 @@ mod tests {
             name: "p".into(),
             suspension: Suspension::paper_optimized(),
         };
-        let study = out_of_sample(&rows, &[table], Some(&published), &[Metric::J1]);
+        let study = out_of_sample(&rows, &[table], Some(&published), &[Metric::J1], &[]);
         assert_eq!(study.len(), 1);
         let o = &study[0];
         assert_eq!(o.realisations, 4);

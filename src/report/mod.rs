@@ -99,6 +99,9 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         figs.ablation = Some(figures::ablation(study, dir)?);
     }
     figs.reference = reference_figures(study, dir)?;
+    for r in &study.robustness {
+        figs.promise.push(figures::promise_delivery(r, dir)?);
+    }
     Ok(markdown::car(exp, res, study, &figs))
 }
 

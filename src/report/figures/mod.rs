@@ -51,6 +51,9 @@ pub enum Figure {
     OutputPsd(String),
     /// The selected design's expected improvement over speed × ISO class.
     SpeedClass,
+    /// Promise (gain as tuned) and delivery (gain out of sample) against the
+    /// realisations tuned to, on a road set.
+    PromiseDelivery(String),
 }
 
 impl Figure {
@@ -73,6 +76,7 @@ impl Figure {
             Figure::FrequencyResponse => "frequency_response.png".into(),
             Figure::OutputPsd(road) => format!("psd_{road}.png"),
             Figure::SpeedClass => "speed_class.png".into(),
+            Figure::PromiseDelivery(road) => format!("promise_delivery_{road}.png"),
         }
     }
 
@@ -106,6 +110,9 @@ impl Figure {
             Figure::SpeedClass => {
                 "Expected improvement of the selected design over speed and ISO class".into()
             }
+            Figure::PromiseDelivery(road) => format!(
+                "Promise (gain as tuned) against delivery (gain on fresh realisations) by the realisations tuned to, on {road}"
+            ),
         }
     }
 
@@ -539,4 +546,134 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
         true,
     )?;
     Ok(Some(fig))
+}
+
+/// Promise and delivery against K, the realisations tuned to, one panel per
+/// objective: the promise (mean over seeds, shaded: the seeds' range) and the
+/// delivery (mean over fresh realisations, shaded: its 95 % interval) of the
+/// single-condition tunings; a duty-cycle tuning as a short stroke at its K.
+pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> Result<Figure> {
+    let fig = Figure::PromiseDelivery(r.road.clone());
+    let ks = r.by_realisations();
+    let duty: Vec<&crate::analysis::robust::Tuning> =
+        r.tunings.iter().filter(|t| t.conditions > 1).collect();
+    let kmax = r
+        .tunings
+        .iter()
+        .map(|t| t.realisations)
+        .max()
+        .unwrap_or(1)
+        .max(2) as f64;
+    let n = ks
+        .first()
+        .or(duty.first())
+        .map(|t| t.gaps.len())
+        .unwrap_or(0);
+    let delivery_color = palette::OTHERS[2];
+    // Per objective: promise, delivery, zero, and each duty cycle's two strokes.
+    let mut data: Vec<Vec<Vec<(f64, f64)>>> = Vec::new();
+    let mut bands: Vec<Vec<crate::report::plot::Band>> = Vec::new();
+    for k in 0..n {
+        let at = |t: &crate::analysis::robust::Tuning| t.realisations as f64;
+        let mut lines = vec![
+            ks.iter().map(|t| (at(t), t.gaps[k].promise)).collect(),
+            ks.iter().map(|t| (at(t), t.gaps[k].delivery)).collect(),
+            vec![(0.8, 0.0), (kmax * 1.25, 0.0)],
+        ];
+        for t in &duty {
+            let x = at(t);
+            lines.push(vec![
+                (x * 0.85, t.gaps[k].promise),
+                (x * 1.15, t.gaps[k].promise),
+            ]);
+            lines.push(vec![
+                (x * 0.85, t.gaps[k].delivery),
+                (x * 1.15, t.gaps[k].delivery),
+            ]);
+        }
+        data.push(lines);
+        let mut these = vec![
+            (
+                palette::BLUE.lighter(),
+                ks.iter()
+                    .map(|t| (at(t), t.gaps[k].promise_range.0, t.gaps[k].promise_range.1))
+                    .collect(),
+            ),
+            (
+                delivery_color.lighter(),
+                ks.iter()
+                    .map(|t| (at(t), t.gaps[k].interval.0, t.gaps[k].interval.1))
+                    .collect(),
+            ),
+        ];
+        for t in &duty {
+            let (x, (lo, hi)) = (at(t), t.gaps[k].interval);
+            these.push((
+                palette::OTHERS[1].lighter(),
+                vec![(x * 0.85, lo, hi), (x * 1.15, lo, hi)],
+            ));
+        }
+        bands.push(these);
+    }
+    let panels: Vec<Panel> = (0..n)
+        .map(|k| {
+            let metric = ks.first().or(duty.first()).expect("a tuning").gaps[k].metric;
+            let mut lines = vec![
+                Line {
+                    label: "promise: gain as tuned (shaded: range over seeds)".into(),
+                    color: palette::BLUE,
+                    points: &data[k][0],
+                    faint: false,
+                },
+                Line {
+                    label: format!(
+                        "delivery: gain on {} fresh realisations (shaded: 95 % interval)",
+                        r.realisations
+                    ),
+                    color: delivery_color,
+                    points: &data[k][1],
+                    faint: false,
+                },
+                Line {
+                    label: "baseline".into(),
+                    color: palette::BASELINE,
+                    points: &data[k][2],
+                    faint: true,
+                },
+            ];
+            for (i, t) in duty.iter().enumerate() {
+                lines.push(Line {
+                    label: format!("{}: promise", t.variant),
+                    color: palette::OTHERS[0],
+                    points: &data[k][3 + 2 * i],
+                    faint: false,
+                });
+                lines.push(Line {
+                    label: format!("{}: delivery", t.variant),
+                    color: palette::OTHERS[1],
+                    points: &data[k][4 + 2 * i],
+                    faint: false,
+                });
+            }
+            Panel {
+                title: format!("{} gain", metric.name()),
+                x_label: "realisations tuned to, K".into(),
+                y_label: format!("{} gain over the baseline [%]", metric.name()),
+                lines,
+                axes: plot::Axes::LogX((0.8, kmax * 1.25)),
+                bands: bands[k].clone(),
+            }
+        })
+        .collect();
+    plot::grid(
+        &dir.join(fig.file()),
+        &format!(
+            "Promise against delivery — {} on {}, by the realisations tuned to",
+            r.algorithm.label(),
+            r.road
+        ),
+        n.clamp(1, 3),
+        &panels,
+    )?;
+    Ok(fig)
 }

@@ -11,6 +11,7 @@
 mod model;
 mod reading;
 mod reference;
+mod scenarios;
 mod tables;
 mod verdict;
 mod words;
@@ -44,6 +45,8 @@ pub struct Figures {
     pub model: Vec<Figure>,
     /// The distance to each reference front, in the study's order.
     pub reference: Vec<Figure>,
+    /// Promise against delivery, one per road set and algorithm tuned to scenarios.
+    pub promise: Vec<Figure>,
 }
 
 /// The title and the spec's description.
@@ -187,6 +190,8 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     verdict::verdict_section(study, &mut out);
     road_summary(study, &mut out);
     provenance(exp, res, &mut out);
+    scenarios::scenarios_section(exp, res, &mut out);
+    scenarios::promise_section(study, &figures.promise, &mut out);
 
     for t in &study.roads {
         table_one(study, t, main, &mut out);

@@ -1,0 +1,292 @@
+//! The scenarios section: for each variant with `scenarios:`, what its
+//! objectives are the statistic of (realisations × loads × speeds, weighted),
+//! how each load differs from the vehicle, and, per load and speed, the
+//! selected designs' gains and how often they stay within the limits.
+
+use std::fmt::Write as _;
+
+use super::super::figures::Figure;
+use super::super::format::pct;
+use crate::analysis::robust::{Robustness, Tuning};
+use crate::analysis::Study;
+use crate::model::Metric;
+use crate::problems::Feasibility;
+use crate::results::{Results, ScenarioRow};
+use crate::spec::{Experiment, Variant};
+
+/// How a load's vehicle differs from the variant's: `sprung_mass 1850` …
+fn load_words(v: &Variant, load: &crate::spec::scenarios::Load) -> String {
+    let (Ok(serde_json::Value::Object(base)), Ok(serde_json::Value::Object(this))) = (
+        serde_json::to_value(v.spec.vehicle),
+        serde_json::to_value(load.vehicle),
+    ) else {
+        return String::new();
+    };
+    let diff: Vec<String> = this
+        .iter()
+        .filter(|(k, x)| base.get(*k) != Some(x) && k.as_str() != "speed")
+        .map(|(k, x)| match x.as_f64() {
+            Some(f) => format!("{k} {f}"),
+            None => format!("{k} {x}"),
+        })
+        .collect();
+    if diff.is_empty() {
+        "the vehicle as written".into()
+    } else {
+        diff.join(", ")
+    }
+}
+
+/// `## Scenarios`, when some variant has more than one scenario.
+pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
+    let many: Vec<&Variant> = exp
+        .variants
+        .iter()
+        .filter(|v| v.car().is_some_and(|c| c.scenarios.is_many()))
+        .collect();
+    if many.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "## Scenarios\n");
+    for v in many {
+        let car = v.car().expect("a car variant");
+        let sc = &car.scenarios;
+        let agg = sc.aggregate;
+        let objectives: Vec<&str> = v.spec.objectives.iter().map(|m| m.name()).collect();
+        let speeds: Vec<String> = sc
+            .speeds
+            .iter()
+            .map(|s| match s.speed {
+                Some(x) => format!("{x} m/s ({:.0} %)", 100.0 * s.weight),
+                None => format!("{} m/s", v.spec.vehicle.speed),
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "Variant `{}` tunes one design to {} realisation{} × {} load{} × {} speed{} of each sampled road set (a stationary road set: the loads × speeds of its expectation). Its {} in every table are the **{}** over them, weights multiplied, and its gains are (statistic(baseline) − statistic(design))/statistic(baseline). {} The realisations are the road as written and realisations 1 … K − 1 of a stream the validation never draws from. Speeds: {}.\n",
+            v.name,
+            sc.realisations,
+            if sc.realisations == 1 { "" } else { "s" },
+            sc.loads.len(),
+            if sc.loads.len() == 1 { "" } else { "s" },
+            sc.speeds.len(),
+            if sc.speeds.len() == 1 { "" } else { "s" },
+            objectives.join(", "),
+            agg.statistic.label(),
+            match agg.feasibility {
+                Feasibility::All => "A design is feasible when every scenario is within every limit; its peaks are the largest over the scenarios.".to_string(),
+                Feasibility::Probability(p) => format!("A design is feasible when the scenarios within every limit weigh at least {p}; its peaks are those of the scenario at that share."),
+            },
+            speeds.join(", ")
+        );
+        let _ = writeln!(
+            out,
+            "| load | weight | differs from the vehicle in |\n|---|---:|---|"
+        );
+        for l in &sc.loads {
+            let _ = writeln!(
+                out,
+                "| {} | {:.0} % | {} |",
+                l.name,
+                100.0 * l.weight,
+                load_words(v, l)
+            );
+        }
+        out.push('\n');
+        for road in &car.roads {
+            by_condition(v, road.name(), &res.scenarios, &v.spec.objectives, out);
+        }
+    }
+}
+
+/// One road set's table: per load and speed, the selected designs' mean gain
+/// over seeds and realisations, and the share of (seed, realisation) pairs
+/// within every limit.
+fn by_condition(
+    v: &Variant,
+    road: &str,
+    rows: &[ScenarioRow],
+    objectives: &[Metric],
+    out: &mut String,
+) {
+    let (runs, cells) = crate::analysis::robust::by_condition(&v.name, road, rows, objectives);
+    if cells.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "Road set `{road}`, the selected designs ({runs} run{}) by load and speed, gains over the baseline in the same scenarios, mean over runs and realisations:\n",
+        if runs == 1 { "" } else { "s" }
+    );
+    let mut head = "| load | speed | weight".to_string();
+    let mut rule = "|---|---:|---:".to_string();
+    for m in objectives {
+        let _ = write!(head, " | {} gain", m.name());
+        rule.push_str("|---:");
+    }
+    let _ = writeln!(out, "{head} | within limits |\n{rule}|---:|");
+    for c in &cells {
+        let g: Vec<String> = c.gains.iter().map(|x| pct(*x)).collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} m/s | {:.0} % | {} | {} of {} |",
+            c.load,
+            c.speed,
+            100.0 * c.weight,
+            g.join(" | "),
+            c.feasible,
+            c.pairs
+        );
+    }
+    out.push('\n');
+}
+
+/// What a tuning was tuned to, in words: `1 realisation`, `8 realisations`,
+/// `4 realisations × 6 loads and speeds`.
+fn tuned_to(t: &Tuning) -> String {
+    let r = format!(
+        "{} realisation{}",
+        t.realisations,
+        if t.realisations == 1 { "" } else { "s" }
+    );
+    if t.conditions > 1 {
+        format!("{r} × {} loads and speeds", t.conditions)
+    } else {
+        r
+    }
+}
+
+/// `## Promise against delivery`: per road set and algorithm tuned to
+/// scenarios, each variant's gain as tuned beside its gain on fresh
+/// realisations, the rank tests against the single-sample variant, where the
+/// gap closes, and the figure.
+pub fn promise_section(study: &Study, figures: &[Figure], out: &mut String) {
+    if study.robustness.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        out,
+        "## Promise against delivery
+"
+    );
+    for r in &study.robustness {
+        promise_table(r, out);
+        if let Some(f) = figures
+            .iter()
+            .find(|f| **f == Figure::PromiseDelivery(r.road.clone()))
+        {
+            let _ = writeln!(
+                out,
+                "{}
+",
+                f.embed()
+            );
+        }
+    }
+}
+
+fn promise_table(r: &Robustness, out: &mut String) {
+    let Some(first) = r.tunings.first() else {
+        return;
+    };
+    let _ = writeln!(
+        out,
+        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).\n",
+        r.algorithm.label(),
+        r.road,
+        r.realisations
+    );
+    let mut head = "| variant | tuned to".to_string();
+    let mut rule = "|---|---".to_string();
+    for g in &first.gaps {
+        let _ = write!(head, " | {} promise → delivery", g.metric.name());
+        rule.push_str("|---:");
+    }
+    let _ = writeln!(
+        out,
+        "{head} | every index better | within limits |\n{rule}|---:|---:|"
+    );
+    for t in &r.tunings {
+        let cells: Vec<String> = t
+            .gaps
+            .iter()
+            .map(|g| {
+                format!(
+                    "{:+.1} → {:+.1} [{:+.1}, {:+.1}]{}",
+                    g.promise,
+                    g.delivery,
+                    g.interval.0,
+                    g.interval.1,
+                    if g.kept() { " ✓" } else { "" }
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} of {} | {} of {} |",
+            t.variant,
+            tuned_to(t),
+            cells.join(" | "),
+            t.all_improve.0,
+            t.all_improve.1,
+            t.feasible.0,
+            t.feasible.1
+        );
+    }
+    out.push('\n');
+    if let Some(reference) = &r.reference {
+        let decided: Vec<String> = r
+            .tests
+            .iter()
+            .filter(|x| x.p_holm < 0.05)
+            .map(|x| {
+                format!(
+                    "`{}` {} {} (Holm p = {:.3}, A12 = {:.2})",
+                    x.variant,
+                    if x.a12 > 0.5 {
+                        "delivers more"
+                    } else {
+                        "delivers less"
+                    },
+                    x.metric.name(),
+                    x.p_holm,
+                    x.a12
+                )
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "Against `{reference}` (tuned to one realisation, as the paper is), by a two-sided Mann–Whitney test over the seeds' mean delivered gains, Holm-adjusted over the {} other single-condition variants per index (a duty cycle delivers under its own loads and speeds, so it is not tested against them): {}.\n",
+            r.tunings.iter().filter(|t| t.conditions == 1).count().saturating_sub(1),
+            if decided.is_empty() {
+                format!("no difference is decided at 5 % ({} tests, {} seeds a side)", r.tests.len(), first.per_seed.first().map(|s| s.len()).unwrap_or(0))
+            } else {
+                decided.join("; ")
+            }
+        );
+    }
+    let ks = r.by_realisations();
+    if ks.len() >= 2 {
+        let gap = |t: &Tuning| {
+            t.gaps
+                .iter()
+                .map(|g| format!("{} {:+.1} pp", g.metric.name(), g.promise - g.delivery))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let (lo, hi) = (ks[0], ks[ks.len() - 1]);
+        let _ = writeln!(
+            out,
+            "Promise minus delivery at K = {}: {}; at K = {}: {}. {}\n",
+            lo.realisations,
+            gap(lo),
+            hi.realisations,
+            gap(hi),
+            match r.gap_closes_at() {
+                Some(k) if k == lo.realisations => "Every delivery's interval reaches its promise at every K: the single-sample designs already keep their word here.".to_string(),
+                Some(k) => format!("From K = {k} on, every delivery's interval reaches its promise: that is where the gap closes."),
+                None => "No K closes the gap for every index: at the largest K some promise is still above its delivery's interval.".to_string(),
+            }
+        );
+    }
+}
