@@ -162,7 +162,7 @@ pub fn out_of_sample(
                 };
                 let per_realisation: Vec<Vec<f64>> = objectives
                     .iter()
-                    .map(|&m| (1..=realisations as u64).map(|r| per_r(m, r)).collect())
+                    .map(|&m| realisation_means(&mine, m, realisations as u64))
                     .collect();
                 let metrics = objectives
                     .iter()
@@ -184,23 +184,7 @@ pub fn out_of_sample(
                     .iter()
                     .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
                     .count();
-                let seeds = distinct(fresh.iter().map(|g| g.selected().map(|s| s.1)));
-                let per_seed = objectives
-                    .iter()
-                    .map(|m| {
-                        seeds
-                            .iter()
-                            .map(|s| {
-                                let v: Vec<f64> = fresh
-                                    .iter()
-                                    .filter(|g| g.selected().map(|x| x.1) == *s)
-                                    .map(|g| g.improvement_of(*m))
-                                    .collect();
-                                Stat::of(&v).mean
-                            })
-                            .collect()
-                    })
-                    .collect();
+                let per_seed = objectives.iter().map(|&m| seed_means(&fresh, m)).collect();
                 out.push(OutOfSample {
                     variant: t.variant.clone(),
                     road: road.clone(),
@@ -220,6 +204,37 @@ pub fn out_of_sample(
         }
     }
     out
+}
+
+/// Per realisation 1 … `last`, the mean over the rows' seeds of their
+/// improvement of `m` on it.
+pub(super) fn realisation_means(rows: &[&GeneralisationRow], m: Metric, last: u64) -> Vec<f64> {
+    (1..=last)
+        .map(|r| {
+            let v: Vec<f64> = rows
+                .iter()
+                .filter(|g| g.realisation == r)
+                .map(|g| g.improvement_of(m))
+                .collect();
+            Stat::of(&v).mean
+        })
+        .collect()
+}
+
+/// Per seed, in order of appearance, the mean of the rows' improvement of
+/// `m` (the rows of fresh realisations: each seed's mean out of sample).
+pub(super) fn seed_means(fresh: &[&GeneralisationRow], m: Metric) -> Vec<f64> {
+    distinct(fresh.iter().map(|g| g.selected().map(|s| s.1)))
+        .iter()
+        .map(|s| {
+            let v: Vec<f64> = fresh
+                .iter()
+                .filter(|g| g.selected().map(|x| x.1) == *s)
+                .map(|g| g.improvement_of(m))
+                .collect();
+            Stat::of(&v).mean
+        })
+        .collect()
 }
 
 /// The out-of-sample entries the summary states for one Table-1 road set:

@@ -12,6 +12,7 @@ use crate::results::{DesignId, GeneralisationRow, Results, ScenarioRow};
 use crate::spec::Experiment;
 use crate::stats::{a12, holm, mann_whitney};
 
+use super::out_of_sample::{realisation_means, seed_means};
 use super::stats::{bootstrap_interval, distinct, Stat};
 
 /// One objective of one tuning: promise and delivery.
@@ -156,7 +157,6 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
             }
             let r_max = fresh.iter().map(|g| g.realisation).max().unwrap_or(0);
             realisations = r_max as usize;
-            let seeds = distinct(fresh.iter().map(|g| g.selected().map(|s| s.1)));
             let promised: Vec<&crate::results::SelectedRow> = res
                 .selected
                 .iter()
@@ -171,16 +171,7 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
             for &m in objectives {
                 let p: Vec<f64> = promised.iter().map(|s| s.improvement_of(m)).collect();
                 let finite: Vec<f64> = p.iter().copied().filter(|x| x.is_finite()).collect();
-                let means: Vec<f64> = (1..=r_max)
-                    .map(|r| {
-                        let v: Vec<f64> = fresh
-                            .iter()
-                            .filter(|g| g.realisation == r)
-                            .map(|g| g.improvement_of(m))
-                            .collect();
-                        Stat::of(&v).mean
-                    })
-                    .collect();
+                let means = realisation_means(&fresh, m, r_max);
                 gaps.push(Gap {
                     metric: m,
                     promise: Stat::of(&p).mean,
@@ -191,19 +182,7 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
                     delivery: Stat::of(&means).mean,
                     interval: bootstrap_interval(&means),
                 });
-                per_seed.push(
-                    seeds
-                        .iter()
-                        .map(|s| {
-                            let v: Vec<f64> = fresh
-                                .iter()
-                                .filter(|g| g.selected().map(|x| x.1) == *s)
-                                .map(|g| g.improvement_of(m))
-                                .collect();
-                            Stat::of(&v).mean
-                        })
-                        .collect(),
-                );
+                per_seed.push(seed_means(&fresh, m));
             }
             let every = fresh
                 .iter()
