@@ -39,6 +39,7 @@ variants:
   duty_cycle:                           # one design for two loads × two speeds × two
     roads: [paper_road]                 # realisations: the scenario path, in seconds
     algorithms: [nsga2]
+    seeds: [1]
     scenarios:
       realisations: 2
       loads:

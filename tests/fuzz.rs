@@ -39,7 +39,8 @@ fn setting(name: &str, default: u64) -> u64 {
         .unwrap_or(default)
 }
 
-/// Runs the binary under a 6 GiB address-space limit and a 30 s timeout;
+/// Runs the binary under a 6 GiB address-space limit and a 60 s timeout (the
+/// first quick run takes about 25 s on two cores, more on a loaded machine);
 /// asserts it ended as the contract says. Returns the exit code.
 fn check(dir: &Path, args: &[String], case: &str) -> i32 {
     let bin = assert_cmd::cargo::cargo_bin("suspension-lab");
@@ -51,7 +52,7 @@ fn check(dir: &Path, args: &[String], case: &str) -> i32 {
     let mut child = Command::new("bash")
         .arg("-c")
         .arg(format!(
-            "ulimit -v 6291456; exec timeout -s KILL 30 {}",
+            "ulimit -v 6291456; exec timeout -s KILL 60 {}",
             quoted.join(" ")
         ))
         .current_dir(dir)
