@@ -38,8 +38,7 @@ variants:
     reference: {grid: 6}
   duty_cycle:                           # one design for two loads × two speeds × two
     roads: [paper_road]                 # realisations: the scenario path, in seconds
-    algorithms: [nsga2]
-    seeds: [1]
+    algorithms: [{nsga2: {population: 12, generations: 6}}]
     scenarios:
       realisations: 2
       loads:

@@ -48,11 +48,62 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
         return;
     }
     let _ = writeln!(out, "## Scenarios\n");
-    for v in many {
+    let rule = |v: &Variant| {
+        let agg = v.car().expect("a car variant").scenarios.aggregate;
+        let objectives: Vec<&str> = v.spec.objectives.iter().map(|m| m.name()).collect();
+        format!(
+            "{} in every table are the **{}** over the scenarios, weights multiplied, and the gains are (statistic(baseline) − statistic(design))/statistic(baseline). {}",
+            objectives.join(", "),
+            agg.statistic.label(),
+            match agg.feasibility {
+                Feasibility::All => "A design is feasible when every scenario is within every limit; its peaks are the largest over the scenarios.".to_string(),
+                Feasibility::Probability(p) => format!("A design is feasible when the scenarios within every limit weigh at least {p}; its peaks are those of the scenario at that share."),
+            }
+        )
+    };
+    let conditions = |v: &Variant| {
+        let sc = &v.car().expect("a car variant").scenarios;
+        sc.loads.len() * sc.speeds.len()
+    };
+    // Variants that vary only the realisations: one paragraph for all of them.
+    let only_roads: Vec<&Variant> = many
+        .iter()
+        .copied()
+        .filter(|v| conditions(v) == 1)
+        .collect();
+    if let Some(first) = only_roads.first() {
+        let names: Vec<String> = only_roads.iter().map(|v| format!("`{}`", v.name)).collect();
+        let ks: Vec<String> = only_roads
+            .iter()
+            .map(|v| {
+                v.car()
+                    .expect("a car variant")
+                    .scenarios
+                    .realisations
+                    .to_string()
+            })
+            .collect();
+        let same_rule = only_roads.iter().all(|v| rule(v) == rule(first));
+        let _ = writeln!(
+            out,
+            "{} tune{} one design to K = {} realisations of each random sampled road set at once: the road as written and realisations 1 … K − 1 of a stream the validation never draws from. {}\n",
+            names.join(", "),
+            if names.len() == 1 { "s" } else { "" },
+            ks.join(", "),
+            if same_rule {
+                format!("Their {}", rule(first))
+            } else {
+                only_roads
+                    .iter()
+                    .map(|v| format!("`{}`: {}", v.name, rule(v)))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            }
+        );
+    }
+    for v in many.into_iter().filter(|v| conditions(v) > 1) {
         let car = v.car().expect("a car variant");
         let sc = &car.scenarios;
-        let agg = sc.aggregate;
-        let objectives: Vec<&str> = v.spec.objectives.iter().map(|m| m.name()).collect();
         let speeds: Vec<String> = sc
             .speeds
             .iter()
@@ -63,7 +114,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             .collect();
         let _ = writeln!(
             out,
-            "Variant `{}` tunes one design to {} realisation{} × {} load{} × {} speed{} of each sampled road set (a stationary road set: the loads × speeds of its expectation). Its {} in every table are the **{}** over them, weights multiplied, and its gains are (statistic(baseline) − statistic(design))/statistic(baseline). {} The realisations are the road as written and realisations 1 … K − 1 of a stream the validation never draws from. Speeds: {}.\n",
+            "`{}` tunes one design to a duty cycle: {} realisation{} (the road as written and realisations of a stream the validation never draws from) × {} load{} × {} speed{} ({}) of each sampled road set; a stationary road set: the loads × speeds of its expectation. Its {}\n",
             v.name,
             sc.realisations,
             if sc.realisations == 1 { "" } else { "s" },
@@ -71,13 +122,8 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             if sc.loads.len() == 1 { "" } else { "s" },
             sc.speeds.len(),
             if sc.speeds.len() == 1 { "" } else { "s" },
-            objectives.join(", "),
-            agg.statistic.label(),
-            match agg.feasibility {
-                Feasibility::All => "A design is feasible when every scenario is within every limit; its peaks are the largest over the scenarios.".to_string(),
-                Feasibility::Probability(p) => format!("A design is feasible when the scenarios within every limit weigh at least {p}; its peaks are those of the scenario at that share."),
-            },
-            speeds.join(", ")
+            speeds.join(", "),
+            rule(v)
         );
         let _ = writeln!(
             out,
