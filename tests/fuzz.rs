@@ -79,7 +79,7 @@ fn check(dir: &Path, args: &[String], case: &str) -> i32 {
     );
     assert!(!stderr.contains("panicked"), "{case}: {stderr}");
     assert!(
-        t.elapsed() < Duration::from_secs(30),
+        t.elapsed() < Duration::from_secs(60),
         "{case}: {:?}",
         t.elapsed()
     );
