@@ -9,7 +9,7 @@ use std::process::Command;
 use assert_cmd::cargo::CommandCargoExt;
 
 mod common;
-use common::{parquet, study};
+use common::{parquet, quick_runs, study};
 
 fn bin(dir: &Path) -> Command {
     let mut c = Command::cargo_bin("suspension-lab").unwrap();
@@ -53,7 +53,7 @@ fn any_split_merged_equals_a_plain_run() {
                 .and_then(|k| k.parse::<usize>().ok())
                 .unwrap_or_else(|| panic!("{err}"));
         }
-        assert_eq!(runs, 20, "every run in exactly one of {n} shards");
+        assert_eq!(runs, quick_runs(), "every run in exactly one of {n} shards");
         let (code, err) = run(d.path(), &["merge", "quick.yaml"]);
         assert_eq!(code, 0, "{err}");
         let got = parquet(&d.path().join("results/quick"));
@@ -67,7 +67,7 @@ fn any_split_merged_equals_a_plain_run() {
             std::fs::read_dir(d.path().join("results/quick/shards"))
                 .unwrap()
                 .count(),
-            20
+            quick_runs()
         );
     }
 }
@@ -76,7 +76,7 @@ fn any_split_merged_equals_a_plain_run() {
 fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
     let d = study();
     let dir = d.path();
-    // A budget at which the 20 runs take seconds, so the kill lands midway.
+    // A budget at which the runs take seconds, so the kill lands midway.
     let sets = [
         "--set",
         "algorithms=[{nsga2: {population: 60, generations: 120}}, {weighted_sum_ga: {population: 60, generations: 120}}, {nsga3: {population: 60, generations: 120}}]",
@@ -113,14 +113,19 @@ fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
         })
         .collect();
     assert!(
-        before.len() >= 2 && before.len() < 20,
-        "killed midway: {} of 20 finished",
-        before.len()
+        before.len() >= 2 && before.len() < quick_runs(),
+        "killed midway: {} of {} finished",
+        before.len(),
+        quick_runs()
     );
     let (code, err) = run(dir, &args);
     assert_eq!(code, 0, "{err}");
     assert!(
-        err.contains(&format!("20 runs, {} finished before", before.len())),
+        err.contains(&format!(
+            "{} runs, {} finished before",
+            quick_runs(),
+            before.len()
+        )),
         "{err}"
     );
     for (p, bytes, mtime) in &before {
@@ -132,7 +137,7 @@ fn a_killed_shard_started_again_redoes_only_the_unfinished_runs() {
         );
         assert_eq!(&std::fs::metadata(p).unwrap().modified().unwrap(), mtime);
     }
-    assert_eq!(count(&shards), 20);
+    assert_eq!(count(&shards), quick_runs());
     // No temporary file of the killed write is left to confuse a merge.
     let mut merge = vec!["merge", "quick.yaml"];
     merge.extend(sets);

@@ -112,7 +112,11 @@ fn a_job_array_of_three_shards_and_its_merge_equal_a_plain_run() {
         "the merge wrote no results"
     );
     let shards = std::fs::read_dir(results.join("shards")).unwrap().count();
-    assert_eq!(shards, 20, "every run came back from an array task");
+    assert_eq!(
+        shards,
+        common::quick_runs(),
+        "every run came back from an array task"
+    );
     let (a, b) = (
         parquet(&plain.path().join("results/quick")),
         parquet(&results),

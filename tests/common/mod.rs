@@ -98,3 +98,17 @@ pub fn parquet_files(dir: &Path) -> Vec<(String, Table)> {
     }
     out
 }
+
+/// How many optimisation runs experiments/quick.yaml makes: every variant's
+/// algorithms × road sets × seeds, counted from the resolved spec.
+pub fn quick_runs() -> usize {
+    let exp = suspension_lab::spec::Experiment::load(&root().join("experiments/quick.yaml"), &[])
+        .unwrap();
+    exp.variants
+        .iter()
+        .map(|v| {
+            let roads = v.car().map(|c| c.roads.len()).unwrap_or(1);
+            v.spec.algorithms.len() * roads * v.spec.seeds.len()
+        })
+        .sum()
+}
