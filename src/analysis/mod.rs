@@ -106,6 +106,8 @@ pub struct Study {
     pub references: Vec<reference::ReferenceStudy>,
     /// Promise against delivery where variants tune to different scenarios.
     pub robustness: Vec<robust::Robustness>,
+    /// The variants tuned to more than one scenario.
+    pub scenario_variants: Vec<String>,
 }
 
 impl Study {
@@ -149,6 +151,7 @@ impl Study {
             &objectives,
             &many,
         );
+        let scenario_variants = many;
         let stationary: Vec<String> = exp
             .base
             .car()
@@ -190,6 +193,7 @@ impl Study {
             modes,
             references: reference::ReferenceStudy::all(res),
             robustness: robust::robustness(exp, res, &objectives),
+            scenario_variants,
             pareto,
             convergence,
             benchmarks,
@@ -207,6 +211,16 @@ impl Study {
             design_improvements,
             model: model::ModelStudy::of(exp, res),
         }
+    }
+
+    /// The ablation rows whose hypervolumes compare: a variant tuned to
+    /// scenarios measures another objective (its statistic, against the
+    /// baseline's), so it stands in the promise against delivery instead.
+    pub fn compared_ablation(&self) -> Vec<&AblationRow> {
+        self.ablation
+            .iter()
+            .filter(|r| !self.scenario_variants.contains(&r.group.variant))
+            .collect()
     }
 
     /// The ablation row of a group, if it ran.
