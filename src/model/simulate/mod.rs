@@ -7,7 +7,7 @@
 //! not depend on which lane or batch it ran in, on the instruction set the
 //! dispatcher picks, or on the number of threads.
 
-// Lane loops (`for l in 0..LANES`) index several arrays at once on purpose:
+// Lane loops (`for l in 0..W`) index several arrays at once on purpose:
 // that is the shape LLVM turns into one vector instruction per line.
 #![allow(clippy::needless_range_loop)]
 
@@ -19,22 +19,23 @@ use super::vehicle::{Suspension, Vehicle, DOF, INPUTS, PITCH, ROLL, STATES, WHEE
 /// Number of designs advanced together by one call of the kernel.
 pub const LANES: usize = 8;
 
-type Lanes = [f64; LANES];
+/// One value per lane of a sub-batch of `W` designs: a kernel's vector.
+type Lanes<const W: usize> = [f64; W];
 
 /// Spring and damper values of each lane, which the outputs need.
 #[repr(C, align(64))]
-struct Springs {
-    stiffness: [Lanes; 4],
-    damping: [Lanes; 4],
+struct Springs<const W: usize> {
+    stiffness: [Lanes<W>; 4],
+    damping: [Lanes<W>; 4],
 }
 
-impl Springs {
+impl<const W: usize> Springs<W> {
     fn new(designs: &[Suspension]) -> Self {
         let mut s = Springs {
-            stiffness: [[0.0; LANES]; 4],
-            damping: [[0.0; LANES]; 4],
+            stiffness: [[0.0; W]; 4],
+            damping: [[0.0; W]; 4],
         };
-        for lane in 0..LANES {
+        for lane in 0..W {
             let d = &designs[lane_design(lane, designs.len())];
             for w in 0..4 {
                 s.stiffness[w][lane] = d.stiffness[w];
@@ -84,16 +85,33 @@ use passes::run_split;
 use steppers::*;
 
 /// Sums and peaks the kernel accumulates per lane; [`Metrics`] is made from them.
-#[derive(Debug, Clone, Copy, Default)]
-struct Sums {
-    accel2: Lanes,
-    tire2: Lanes,
-    angle2: Lanes,
-    travel2: Lanes,
-    wk2: Lanes,
-    max_travel: Lanes,
-    max_roll: Lanes,
-    max_pitch: Lanes,
+#[derive(Debug, Clone, Copy)]
+struct Sums<const W: usize> {
+    accel2: Lanes<W>,
+    tire2: Lanes<W>,
+    angle2: Lanes<W>,
+    travel2: Lanes<W>,
+    wk2: Lanes<W>,
+    max_travel: Lanes<W>,
+    max_roll: Lanes<W>,
+    max_pitch: Lanes<W>,
+}
+
+impl<const W: usize> Sums<W> {
+    /// Every sum and peak zero: where the kernel starts.
+    fn zero() -> Self {
+        let z = [0.0; W];
+        Sums {
+            accel2: z,
+            tire2: z,
+            angle2: z,
+            travel2: z,
+            wk2: z,
+            max_travel: z,
+            max_roll: z,
+            max_pitch: z,
+        }
+    }
 }
 
 /// One time step's outputs of lane 0, as the trace records them.
@@ -131,31 +149,41 @@ struct Geometry {
     inv_sprung_mass: f64,
 }
 
+/// `acc ← max(acc, |v|)` lane by lane. Written as a comparison, which is one
+/// instruction, rather than `f64::max`, whose NaN rule costs two more: the
+/// results are the same, as `acc` starts at 0 and only ever takes a non-NaN
+/// `|v|` (a NaN `|v|` leaves it, as `f64::max` does).
 #[inline(always)]
-fn lanes_abs_max(acc: &mut Lanes, v: &Lanes) {
-    for l in 0..LANES {
-        acc[l] = acc[l].max(v[l].abs());
+fn lanes_abs_max<const W: usize>(acc: &mut Lanes<W>, v: &Lanes<W>) {
+    for l in 0..W {
+        let a = v[l].abs();
+        acc[l] = if a > acc[l] { a } else { acc[l] };
     }
 }
 
-/// The larger of two values, as `f64::max` gives them for the non-negative
-/// sums of absolute values the peak travel compares.
+/// The larger of two non-negative sums of absolute values, as one comparison.
+/// Where `f64::max` would differ (one of them NaN), a deflection is NaN, its
+/// square makes the travel's sum NaN and the design counts as diverged either way.
 #[inline(always)]
 fn peak(a: f64, b: f64) -> f64 {
-    a.max(b)
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 
 /// Integrands of one time step, per lane.
 #[derive(Clone, Copy)]
-struct Step {
-    accel: Lanes,
-    accel2: Lanes,
-    tire2: Lanes,
-    angle2: Lanes,
-    travel2: Lanes,
-    travel_abs: Lanes,
-    roll: Lanes,
-    pitch: Lanes,
+struct Step<const W: usize> {
+    accel: Lanes<W>,
+    accel2: Lanes<W>,
+    tire2: Lanes<W>,
+    angle2: Lanes<W>,
+    travel2: Lanes<W>,
+    travel_abs: Lanes<W>,
+    roll: Lanes<W>,
+    pitch: Lanes<W>,
 }
 
 /// The Wk filter's (shifted, modal) state after one more sample, and the
@@ -163,12 +191,17 @@ struct Step {
 /// `z_0 = −g1 a_0`; each later one advances the four 2×2 blocks, whose input
 /// term comes first as it does not depend on the state.
 #[inline(always)]
-fn weigh(f: &WkFilter, z: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &Lanes) -> Lanes {
+fn weigh<const W: usize>(
+    f: &WkFilter,
+    z: &mut [Lanes<W>; WK_ORDER],
+    prev: Option<&Lanes<W>>,
+    accel: &Lanes<W>,
+) -> Lanes<W> {
     if let Some(prev) = prev {
-        let mut next: [Lanes; WK_ORDER] = [[0.0; LANES]; WK_ORDER];
+        let mut next: [Lanes<W>; WK_ORDER] = [[0.0; W]; WK_ORDER];
         for (b, &[p00, p01, p10, p11]) in f.blocks.iter().enumerate() {
             let (r, s) = (2 * b, 2 * b + 1);
-            for l in 0..LANES {
+            for l in 0..W {
                 next[r][l] = p01.mul_add(z[s][l], p00.mul_add(z[r][l], f.h[r] * prev[l]));
                 next[s][l] = p11.mul_add(z[s][l], p10.mul_add(z[r][l], f.h[s] * prev[l]));
             }
@@ -176,13 +209,13 @@ fn weigh(f: &WkFilter, z: &mut [Lanes; WK_ORDER], prev: Option<&Lanes>, accel: &
         *z = next;
     } else {
         for i in 0..WK_ORDER {
-            for l in 0..LANES {
+            for l in 0..W {
                 z[i][l] = -f.g1[i] * accel[l];
             }
         }
     }
-    let mut y = [0.0; LANES];
-    for l in 0..LANES {
+    let mut y = [0.0; W];
+    for l in 0..W {
         y[l] = ((z[0][l] + z[2][l]) + (z[4][l] + z[6][l])) + f.e * accel[l];
         y[l] *= y[l];
     }
@@ -269,19 +302,49 @@ impl<'a> Simulator<'a> {
         }
     }
 
-    /// Simulates up to [`LANES`] designs that are all symmetric (`split`) or not.
+    /// Simulates up to [`LANES`] designs that are all symmetric (`split`) or not,
+    /// in sub-batches as wide as the instruction set's vectors: eight lanes with
+    /// AVX-512, four with AVX2 (whose sixteen registers then hold a subsystem's
+    /// state and its next step, where eight lanes spilled them every step).
+    /// A lane's arithmetic does not depend on the width, so neither do the bits.
     fn run(
         &self,
         designs: &[Suspension],
         split: bool,
         trace: Option<&mut Vec<StepOut>>,
     ) -> Vec<Metrics> {
-        let springs = Springs::new(designs);
+        match isa() {
+            Isa::Avx512 => self.run_width::<8>(designs, split, trace),
+            _ => self.run_width::<4>(designs, split, trace),
+        }
+    }
+
+    /// [`Simulator::run`] in sub-batches of `W` designs.
+    fn run_width<const W: usize>(
+        &self,
+        designs: &[Suspension],
+        split: bool,
+        mut trace: Option<&mut Vec<StepOut>>,
+    ) -> Vec<Metrics> {
+        designs
+            .chunks(W)
+            .flat_map(|c| self.run_lanes::<W>(c, split, trace.as_deref_mut()))
+            .collect()
+    }
+
+    /// Simulates up to `W` designs in one call of a kernel.
+    fn run_lanes<const W: usize>(
+        &self,
+        designs: &[Suspension],
+        split: bool,
+        trace: Option<&mut Vec<StepOut>>,
+    ) -> Vec<Metrics> {
+        let springs = Springs::<W>::new(designs);
         let geo = self.geometry();
         let wk = self.wk.as_ref();
         let (sums, last) = if split && trace.is_none() {
             run_split(
-                &SplitBatch::new(&self.vehicle, designs, self.dt),
+                &SplitBatch::<W>::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
                 &self.split,
@@ -289,7 +352,7 @@ impl<'a> Simulator<'a> {
             )
         } else if split {
             run_batch(
-                &*SplitBatch::new(&self.vehicle, designs, self.dt),
+                &*SplitBatch::<W>::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
                 &self.split,
@@ -298,7 +361,7 @@ impl<'a> Simulator<'a> {
             )
         } else {
             run_batch(
-                &*Dense::new(&self.vehicle, designs, self.dt),
+                &*Dense::<W>::new(&self.vehicle, designs, self.dt),
                 &springs,
                 &geo,
                 self.inputs,
@@ -394,5 +457,84 @@ impl<'a> Simulator<'a> {
             }
         }
         (metrics, t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Road heights with some roll in them, so that both subsystems move.
+    fn inputs() -> Vec<[f64; INPUTS]> {
+        (0..3000)
+            .map(|k| {
+                let t = k as f64 * 1e-3;
+                let h = |f: f64, p: f64| 0.01 * (std::f64::consts::TAU * f * t + p).sin();
+                [h(1.3, 0.0), h(1.1, 0.4), h(1.3, 1.2), h(0.9, 2.0)]
+            })
+            .collect()
+    }
+
+    /// Six designs: symmetric ones for the split path, then asymmetric ones
+    /// for the dense path, with no two alike.
+    fn designs(symmetric: bool) -> Vec<Suspension> {
+        (0..6)
+            .map(|i| {
+                let f = i as f64 / 6.0;
+                let mut s = Suspension::front_rear(
+                    20_000.0 + 30_000.0 * f,
+                    50_000.0 - 20_000.0 * f,
+                    1_000.0 + 3_000.0 * f,
+                    2_500.0,
+                );
+                if !symmetric {
+                    s.stiffness[1] *= 1.1 + 0.01 * i as f64;
+                    s.damping[3] *= 0.9;
+                }
+                s
+            })
+            .collect()
+    }
+
+    /// The bits of every metric.
+    fn bits(m: &[Metrics]) -> Vec<[u64; 8]> {
+        m.iter()
+            .map(|m| {
+                [
+                    m.j1,
+                    m.j2,
+                    m.j3,
+                    m.rms_suspension_travel,
+                    m.wk_accel,
+                    m.max_suspension_travel,
+                    m.max_roll,
+                    m.max_pitch,
+                ]
+                .map(f64::to_bits)
+            })
+            .collect()
+    }
+
+    /// A sub-batch's width (eight lanes for AVX-512, four for AVX2) changes no
+    /// bit of any design, on either path, with and without the Wk filter.
+    #[test]
+    fn every_sub_batch_width_gives_the_same_bits() {
+        let u = inputs();
+        for wk in [false, true] {
+            let sim = Simulator::new(Vehicle::default(), 1e-3, &u, wk);
+            for symmetric in [true, false] {
+                let d = designs(symmetric);
+                assert_eq!(is_symmetric(&sim.vehicle, &d[1]), symmetric);
+                let eight = bits(&sim.run_width::<8>(&d, symmetric, None));
+                let four = bits(&sim.run_width::<4>(&d, symmetric, None));
+                let two = bits(&sim.run_width::<2>(&d, symmetric, None));
+                assert!(sim
+                    .run_width::<4>(&d, symmetric, None)
+                    .iter()
+                    .all(|m| m.finite));
+                assert_eq!(eight, four, "wk {wk}, symmetric {symmetric}");
+                assert_eq!(eight, two, "wk {wk}, symmetric {symmetric}");
+            }
+        }
     }
 }
