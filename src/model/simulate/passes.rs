@@ -133,17 +133,10 @@ pub(super) fn split_passes<const W: usize, const WK: bool>(
 
     // Heave and pitch: the body acceleration (kept for the Wk pass), the
     // symmetric halves of the tire and suspension deflections, the pitch.
-    let mut s = [[0.0; W]; SYM];
+    let rest = [[0.0; W]; SYM];
+    let mut s = rest;
     let mut hp = [[0.0; W]; 4];
-    let first = heave_pitch_out(&s, &halves(&inputs[0]).0, springs, geo);
-    add_lanes(&mut hp, &first.step);
-    lanes_abs_max(&mut sums.max_pitch, &s[1]);
-    peaks[0] = first.peak;
-    if WK {
-        accels[0] = first.accel;
-    }
-    for k in 1..n {
-        s = batch.heave_pitch(&s, &inputs[k - 1], &inputs[k]);
+    for k in 0..n {
         let o = heave_pitch_out(&s, &halves(&inputs[k]).0, springs, geo);
         add_lanes(&mut hp, &o.step);
         lanes_abs_max(&mut sums.max_pitch, &s[1]);
@@ -151,7 +144,12 @@ pub(super) fn split_passes<const W: usize, const WK: bool>(
         if WK {
             accels[k] = o.accel;
         }
+        if k + 1 == n {
+            break;
+        }
+        s = batch.heave_pitch(&s, &inputs[k], &inputs[k + 1]);
     }
+    let first = heave_pitch_out(&rest, &halves(&inputs[0]).0, springs, geo);
     let last = heave_pitch_out(&s, &halves(&inputs[n - 1]).0, springs, geo).step;
     let last_accel2 = last[0];
     let mut half = [[0.0; W]; 4];
@@ -163,19 +161,20 @@ pub(super) fn split_passes<const W: usize, const WK: bool>(
     [sums.accel2, sums.tire2, sums.angle2, sums.travel2] = hp;
 
     // Roll: the antisymmetric halves, the roll, and the peak travel.
-    let mut q = [[0.0; W]; ANTI];
+    let rest = [[0.0; W]; ANTI];
+    let mut q = rest;
     let mut anti = [[0.0; W]; 3];
-    let (first, travel_abs) = roll_out(&q, &halves(&inputs[0]).1, &peaks[0], geo);
-    add_lanes(&mut anti, &first);
-    lanes_abs_max(&mut sums.max_roll, &q[0]);
-    lanes_abs_max(&mut sums.max_travel, &travel_abs);
-    for k in 1..n {
-        q = batch.roll(&q, &inputs[k - 1], &inputs[k]);
+    for k in 0..n {
         let (step, travel_abs) = roll_out(&q, &halves(&inputs[k]).1, &peaks[k], geo);
         add_lanes(&mut anti, &step);
         lanes_abs_max(&mut sums.max_roll, &q[0]);
         lanes_abs_max(&mut sums.max_travel, &travel_abs);
+        if k + 1 == n {
+            break;
+        }
+        q = batch.roll(&q, &inputs[k], &inputs[k + 1]);
     }
+    let first = roll_out(&rest, &halves(&inputs[0]).1, &peaks[0], geo).0;
     let last = roll_out(&q, &halves(&inputs[n - 1]).1, &peaks[n - 1], geo).0;
     // Trapezoidal rule per pass (the end points count half), then the halves
     // joined: `δ = S ± A` makes the sums of squares `2(S² + A²)`.
