@@ -6,16 +6,6 @@
 
 use super::*;
 
-/// The split path without a trace, in two passes over the samples: the
-/// heave–pitch subsystem first, then the roll subsystem. The two are decoupled
-/// and every output but the peak suspension travel is a sum of a part from
-/// each, so each pass holds only its own state and sums in registers (the
-/// single loop over both spilled its sums every step). The heave–pitch pass
-/// leaves `|S_f|` and `|S_r|` of each sample in `peaks` for the roll pass, which
-/// forms the peak travel `max(|S_f| + |A_f|, |S_r| + |A_r|)` from them. With
-/// the Wk filter the heave–pitch pass also leaves the body acceleration in
-/// `accels`, and a third pass runs the filter over it (its eight states
-/// spilled when it ran in the heave–pitch pass).
 /// What the heave–pitch pass reads from one sample's state.
 struct HeavePitchOut<const W: usize> {
     /// The body acceleration.
@@ -113,9 +103,13 @@ fn add_lanes<const W: usize, const N: usize>(acc: &mut [Lanes<W>; N], v: &[Lanes
 /// `accels`, and a third pass runs the filter over it (its eight states
 /// spilled when it ran in the heave–pitch pass).
 ///
-/// Each pass takes its first sample (the state at rest) before its loop and
-/// reads the last sample's integrands again after it, so that the loop body
-/// has no branch: with one, the compiler took the state apart into scalars.
+/// Each iteration reads its sample's outputs before it advances the state: the
+/// outputs' registers are free again when the step needs both the old and the
+/// new state, so fewer values spill. The first and last samples' integrands,
+/// which the trapezoidal rule counts half, are read again after the loop. (A
+/// branch on the first sample before the outputs made the compiler take the
+/// state apart into scalars; running the passes block by block, so that the
+/// buffers stay in the level-1 cache, made it unroll and spill: 12 % slower.)
 #[inline(always)]
 pub(super) fn split_passes<const W: usize, const WK: bool>(
     batch: &SplitBatch<W>,
