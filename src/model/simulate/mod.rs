@@ -525,13 +525,11 @@ mod tests {
             for symmetric in [true, false] {
                 let d = designs(symmetric);
                 assert_eq!(is_symmetric(&sim.vehicle, &d[1]), symmetric);
+                let four = sim.run_width::<4>(&d, symmetric, None);
+                assert!(four.iter().all(|m| m.finite));
+                let four = bits(&four);
                 let eight = bits(&sim.run_width::<8>(&d, symmetric, None));
-                let four = bits(&sim.run_width::<4>(&d, symmetric, None));
                 let two = bits(&sim.run_width::<2>(&d, symmetric, None));
-                assert!(sim
-                    .run_width::<4>(&d, symmetric, None)
-                    .iter()
-                    .all(|m| m.finite));
                 assert_eq!(eight, four, "wk {wk}, symmetric {symmetric}");
                 assert_eq!(eight, two, "wk {wk}, symmetric {symmetric}");
             }

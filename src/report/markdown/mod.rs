@@ -71,11 +71,12 @@ pub fn provenance(exp: &Experiment, res: &Results, out: &mut String) {
     );
     let _ = writeln!(
         out,
-        "Provenance of this run: suspension-lab {}, commit {}{}, {} threads on {} cores, kernel {}, {:.1} s wall time.\n",
+        "Provenance of this run: suspension-lab {}, commit {}{}, {} thread{} on {} cores, kernel {}, {:.1} s wall time.\n",
         m.crate_version,
         m.git_commit.as_deref().map(|c| &c[..12.min(c.len())]).unwrap_or("unknown"),
         if m.git_dirty == Some(true) { " (dirty)" } else { "" },
         m.threads,
+        if m.threads == 1 { "" } else { "s" },
         m.cores,
         m.kernel_isa,
         m.wall_time_s
