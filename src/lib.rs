@@ -13,16 +13,22 @@
 pub mod algorithms;
 pub mod analysis;
 pub mod check;
-pub mod error;
-pub mod model;
+pub mod problems;
 pub mod report;
 pub mod results;
-pub mod road;
 pub mod runner;
 pub mod spec;
-pub mod stats;
 pub mod style;
 
+/// The car, its time loop and its roads: the `suspension-model` crate.
+pub use suspension_model as model;
+/// The error every floor reports, re-exported from `suspension-model`.
+pub use suspension_model::error;
+/// Road profiles and the wheel inputs they give, from `suspension-model`.
+pub use suspension_model::road;
+/// The optimisers, Pareto tools and hypervolume: the `suspension-optim` crate.
+pub use suspension_optim as optim;
+/// Rank tests and effect sizes, from `suspension-optim`.
+pub use suspension_optim::stats;
+
 pub use error::{Error, Result};
-pub mod optim;
-pub mod problems;

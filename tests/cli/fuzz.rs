@@ -7,13 +7,11 @@
 //! `FUZZ_SEED` and `FUZZ_CASES` choose the cases (defaults: seed 1, 40 of
 //! each kind, which CI runs in well under a minute).
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use common::{quick, root};
+use crate::common::{quick, root};
 
 /// SplitMix64: a small seeded generator, so a failing case can be replayed.
 struct Rng(u64);

@@ -497,7 +497,7 @@ mod tests {
     }
 
     /// The bits of every metric.
-    fn bits(m: &[Metrics]) -> Vec<[u64; 8]> {
+    fn bits(m: &[Metrics]) -> Vec<[u64; crate::Metric::COUNT]> {
         m.iter()
             .map(|m| {
                 [

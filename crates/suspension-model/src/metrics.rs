@@ -3,7 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
-/// What one simulation of one design measures, as CONTRACT.md defines it.
+/// What one simulation of one design measures, as docs/spec.md ("Metrics")
+/// defines it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// J1: RMS body vertical acceleration `ẍ_c` in m/s².
@@ -29,7 +30,7 @@ pub struct Metrics {
 impl Metrics {
     /// Metrics from their values in [`Metric::ALL`]'s order; finite when J1–J3 are
     /// (the Wk value is NaN where it was not computed).
-    pub fn from_values(v: [f64; 8]) -> Metrics {
+    pub fn from_values(v: [f64; Metric::COUNT]) -> Metrics {
         Metrics {
             j1: v[0],
             j2: v[1],
@@ -44,7 +45,7 @@ impl Metrics {
     }
 
     /// The values in [`Metric::ALL`]'s order.
-    pub fn values(&self) -> [f64; 8] {
+    pub fn values(&self) -> [f64; Metric::COUNT] {
         Metric::ALL.map(|m| m.of(self))
     }
 
@@ -101,8 +102,12 @@ pub enum Metric {
 }
 
 impl Metric {
+    /// How many metrics one simulation measures: the length of every metric
+    /// array (results rows, improvements, bit patterns).
+    pub const COUNT: usize = 8;
+
     /// Every metric, in the order results files store them.
-    pub const ALL: [Metric; 8] = [
+    pub const ALL: [Metric; Metric::COUNT] = [
         Metric::J1,
         Metric::J2,
         Metric::J3,

@@ -3,11 +3,9 @@
 //! line naming the key (or the override that wrote it), quickly, never a
 //! panic or an abort.
 
-mod common;
-
 use std::time::{Duration, Instant};
 
-use common::{quick, run, write};
+use crate::common::{quick, run, write};
 
 /// Runs `evaluate` or `run` on quick.yaml with one override and checks the
 /// error: exit 2, one line, naming `needle`, within a few seconds.

@@ -5,9 +5,7 @@
 //! loads and speeds of each fresh realisation; a road too short for a speed is
 //! an error naming the key.
 
-mod common;
-
-use common::{run, write};
+use crate::common::{run, write};
 use suspension_lab::results::Table;
 
 /// A random road set and a stationary one, a named design, a tiny NSGA-II, and `extra`.
@@ -216,7 +214,7 @@ fn one_scenario_changes_no_bit() {
     let d = dir.path();
     write(d, "t.yaml", &spec(""));
     assert_eq!(run(d, &["t.yaml", "--quiet"]).code, 0);
-    let plain = common::parquet(&d.join("results/t"));
+    let plain = crate::common::parquet(&d.join("results/t"));
     write(
         d,
         "t.yaml",
@@ -224,7 +222,7 @@ fn one_scenario_changes_no_bit() {
     );
     let out = run(d, &["t.yaml", "--quiet"]);
     assert_eq!(out.code, 0, "{}", out.stderr);
-    let one = common::parquet(&d.join("results/t"));
+    let one = crate::common::parquet(&d.join("results/t"));
     assert!(!one.iter().any(|(f, _)| f == "scenarios.parquet"));
     assert_eq!(plain, one, "a single scenario is the spec as written");
 }

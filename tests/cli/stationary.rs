@@ -2,9 +2,7 @@
 //! for bit, expected values from the frequency response, the frequency
 //! responses and the speed × class map against the stationary model.
 
-mod common;
-
-use common::{quick, run, write};
+use crate::common::{quick, run, write};
 use suspension_lab::results::Table;
 
 #[test]

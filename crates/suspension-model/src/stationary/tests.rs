@@ -2,7 +2,7 @@
 //! limits.
 
 use super::*;
-use crate::model::vehicle::{INPUTS, STATES};
+use crate::vehicle::{INPUTS, STATES};
 
 /// The same integral another way: the 14-state first-order model's
 /// `C (jωI − A)⁻¹ B` by nalgebra's LU, on a fine uniform trapezoid grid.

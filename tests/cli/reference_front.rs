@@ -4,11 +4,9 @@
 //! search, join, `reference.parquet`, `hv_fraction`, `igd_plus`) on
 //! benchmarks whose true fronts are known.
 
-mod common;
-
 use std::path::Path;
 
-use common::{bin, root};
+use crate::common::{bin, root};
 use suspension_lab::optim::hypervolume::hypervolume;
 use suspension_lab::optim::pareto::{dominates, igd_plus};
 use suspension_lab::optim::reference::{front_hypervolume, grid_front, grid_only};

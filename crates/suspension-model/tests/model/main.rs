@@ -1,18 +1,23 @@
 //! The full-car model against independent derivations: rigid-body statics,
 //! symmetry, the Lyapunov covariance of the same linear system under a shaped
 //! random road, convergence in the time step, and a fine-step Runge–Kutta
-//! integration of the paper's equations written out term by term.
+//! integration of the paper's equations written out term by term; and, in
+//! [`reference`], against an independent exact simulation of the paper's
+//! equations. They need nothing above the model: `cargo test -p
+//! suspension-model` builds neither polars nor plotters.
+
+mod reference;
 
 use std::path::Path;
 
 use nalgebra::DMatrix;
 use rand::SeedableRng;
 use rand_distr_free::standard_normal;
-use suspension_lab::model::{Simulator, Suspension, Vehicle};
-use suspension_lab::road::iso8608::{IsoSegment, Tracks};
-use suspension_lab::road::{
+use suspension_model::road::iso8608::{IsoSegment, Tracks};
+use suspension_model::road::{
     Event, EventKind, Profile, RoadSpec, Segment, Shape, Track, WheelInputs,
 };
+use suspension_model::{Simulator, Suspension, Vehicle};
 
 /// A standard normal variate by Box–Muller from the project's own generator.
 mod rand_distr_free {
@@ -558,13 +563,13 @@ fn stationary_expected_values_match_simulations_of_the_same_class_within_their_s
 #[test]
 fn fully_coherent_tracks_match_simulations_of_identical_tracks() {
     // ρ = 0: γ ≡ 1, the tracks the same road, as the generator's `identical`.
-    use suspension_lab::model::stationary::Coherence;
+    use suspension_model::stationary::Coherence;
     stationary_against_simulation(Tracks::Identical, Some(Coherence::Exponential(0.0)));
 }
 
 fn stationary_against_simulation(
     tracks: Tracks,
-    coherence: Option<suspension_lab::model::stationary::Coherence>,
+    coherence: Option<suspension_model::stationary::Coherence>,
 ) {
     // ISO class C over the whole band, independent tracks, simulated on 16
     // realisations (seeds) of 120 s each. One realisation's mean squares are
@@ -575,7 +580,7 @@ fn stationary_against_simulation(
     // expected mean square must lie within three standard errors of the
     // realisations' mean, plus 1 % for the generator's Riemann sum (Δf = 0.04
     // Hz at 15 m/s) and the start's transient.
-    use suspension_lab::model::stationary::{expected, StationaryRoad};
+    use suspension_model::stationary::{expected, StationaryRoad};
     let v = Vehicle::default();
     let duration = 120.0;
     let designs = [
@@ -644,44 +649,4 @@ fn stationary_against_simulation(
             );
         }
     }
-}
-
-#[test]
-fn no_two_road_sets_of_the_paper_spec_share_a_realisation() {
-    // Every random segment's phases for realisations 0…R of every road set of
-    // paper.yaml: a shared phase vector would make two sets (or two
-    // realisations) the same road up to its class's scale.
-    let exp = suspension_lab::spec::Experiment::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("experiments/paper.yaml"),
-        &[],
-    )
-    .unwrap();
-    let r_max = exp.spec.validation.as_ref().map_or(30, |v| v.realisations);
-    let mut seen: Vec<(String, u64, Vec<f64>)> = Vec::new();
-    let mut random_sets = 0;
-    for set in exp.base.car().unwrap().roads.iter() {
-        if !set.spec.is_random() {
-            continue;
-        }
-        random_sets += 1;
-        for r in 0..=r_max {
-            for seg in &set.spec.realisation(r).segments {
-                if let Segment::Iso8608(iso) = seg {
-                    let phases = iso.components().2[0][..16].to_vec();
-                    for (name, r2, other) in &seen {
-                        assert!(
-                            phases != *other,
-                            "{} realisation {r} is {name} realisation {r2} up to scale",
-                            set.name()
-                        );
-                    }
-                    seen.push((set.name().to_string(), r, phases));
-                }
-            }
-        }
-    }
-    assert!(
-        random_sets >= 3,
-        "paper.yaml has {random_sets} random road sets"
-    );
 }

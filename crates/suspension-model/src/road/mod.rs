@@ -164,7 +164,7 @@ fn default_step() -> f64 {
     0.01
 }
 
-/// A road set's `stationary:` block (CONTRACT.md): an ISO class's PSD on a
+/// A road set's `stationary:` block (docs/spec.md, "Road sets"): an ISO class's PSD on a
 /// band, independent tracks unless a coherence is given, and the factor k of
 /// the peak estimate k·σ that the limits are checked against.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -183,7 +183,7 @@ pub struct Stationary {
     pub peak_factor: f64,
     /// How the tracks cohere (`{exponential: ρ}`); independent without it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub coherence: Option<crate::model::stationary::Coherence>,
+    pub coherence: Option<crate::stationary::Coherence>,
 }
 
 fn stationary_band() -> [f64; 2] {
@@ -205,7 +205,7 @@ impl Stationary {
         &self,
         spec_file: &Path,
         index: usize,
-    ) -> Result<crate::model::stationary::StationaryRoad> {
+    ) -> Result<crate::stationary::StationaryRoad> {
         let field = |f: &str| format!("roads[{index}].stationary.{f}");
         let gd0 = iso8608::class_gd0(self.class).ok_or_else(|| {
             Error::input(
@@ -234,7 +234,7 @@ impl Stationary {
                 ));
             }
         }
-        if let Some(crate::model::stationary::Coherence::Exponential(rho)) = self.coherence {
+        if let Some(crate::stationary::Coherence::Exponential(rho)) = self.coherence {
             if !(rho.is_finite() && rho >= 0.0) {
                 return Err(Error::input(
                     spec_file,
@@ -243,7 +243,7 @@ impl Stationary {
                 ));
             }
         }
-        Ok(crate::model::stationary::StationaryRoad {
+        Ok(crate::stationary::StationaryRoad {
             gd0,
             band: self.band,
             waviness: self.waviness,

@@ -2,12 +2,10 @@
 //! every bad input's error, and `run` on experiments/quick.yaml: documented
 //! results, threads, instruction sets and interrupts.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::{bin, parquet_files, quick, root, run, write};
+use crate::common::{bin, parquet_files, quick, root, run, write};
 use suspension_lab::optim::pareto::dominates;
 use suspension_lab::results::Table;
 

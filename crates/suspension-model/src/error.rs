@@ -32,6 +32,14 @@ pub enum Error {
         /// What went wrong.
         message: String,
     },
+    /// Drawing a figure failed (a font, a backend or the PNG encoder).
+    #[error("{}: drawing failed: {message}", path.display())]
+    Drawing {
+        /// The figure's file.
+        path: PathBuf,
+        /// What the drawing library said.
+        message: String,
+    },
     /// The run was stopped by the user before it finished; earlier results are untouched.
     #[error("interrupted: nothing was written over earlier results")]
     Interrupted,

@@ -8,8 +8,7 @@ use std::process::Command;
 
 use assert_cmd::cargo::CommandCargoExt;
 
-mod common;
-use common::{parquet, quick_runs, study};
+use crate::common::{parquet, quick_runs, study};
 
 fn bin(dir: &Path) -> Command {
     let mut c = Command::cargo_bin("suspension-lab").unwrap();

@@ -1,6 +1,8 @@
 //! Optimisers and Pareto tools. They see only a [`Problem`]: bounds, the number
 //! of objectives and constraints, and a batch evaluate; nothing of cars.
 
+#![deny(missing_docs)]
+
 pub mod ga;
 pub mod hypervolume;
 pub mod nsga2;
@@ -10,6 +12,7 @@ pub mod params;
 pub mod pareto;
 pub mod reference;
 pub mod select;
+pub mod stats;
 pub mod weighted_sum;
 
 use std::sync::atomic::{AtomicBool, Ordering};

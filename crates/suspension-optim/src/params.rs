@@ -176,8 +176,8 @@ impl<'de, X: OwnKeys> Deserialize<'de> for GaSettings<X> {
 
 #[cfg(test)]
 mod tests {
-    use crate::optim::nsga3::Nsga3Params;
-    use crate::optim::weighted_sum::WeightedSumParams;
+    use crate::nsga3::Nsga3Params;
+    use crate::weighted_sum::WeightedSumParams;
 
     #[test]
     fn one_block_reads_flat_keys_with_each_algorithms_defaults_and_names_unknown_ones() {

@@ -1,16 +1,17 @@
 //! The model against an independent exact simulation of the paper's equations
 //! (continuous-time state space, first-order hold, trapezoidal integrals):
-//! `tests/data/iso_c_left_bump.*`, copied from the project's shared reference.
+//! the repository's `tests/data/iso_c_left_bump.*`, copied from the project's
+//! shared reference (the tool's command-line tests and benches read them too).
 
 use std::path::Path;
 
 use serde_json::Value;
-use suspension_lab::model::{Simulator, Suspension, Vehicle};
-use suspension_lab::road::{file, WheelInputs};
+use suspension_model::road::{file, WheelInputs};
+use suspension_model::{Simulator, Suspension, Vehicle};
 
 #[test]
 fn metrics_agree_with_the_independent_simulation() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
     let profile = file::read(&dir.join("iso_c_left_bump.csv")).unwrap();
     let vehicle = Vehicle::default();
     let inputs = WheelInputs::new(

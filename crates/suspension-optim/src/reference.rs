@@ -304,7 +304,7 @@ pub fn join(grid: &[Individual], others: &[(usize, &[Individual])]) -> Vec<(Sour
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::optim::Evaluation;
+    use crate::Evaluation;
 
     /// Two variables on [0, 1]², f = (x, 1 − √x + y) (ZDT1 with one tail
     /// variable): the true front is y = 0, f2 = 1 − √f1.

@@ -2,9 +2,7 @@
 //! real figures, `check` catching a moved figure, damaged results files, the
 //! one-objective and no-feasible-seed cases, and the comparisons.
 
-mod common;
-
-use common::{bin, quick, run};
+use crate::common::{bin, quick, run};
 use suspension_lab::results::Table;
 
 #[test]
