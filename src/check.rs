@@ -10,7 +10,7 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::algorithms::AlgorithmKind;
-use crate::analysis::{Study, Who};
+use crate::analysis::{Study, Subject};
 use crate::error::{Error, Result};
 use crate::model::Metric;
 use crate::results::selected::improvement_column;
@@ -149,8 +149,6 @@ impl Figure {
 /// stay well below it (tested).
 pub const SMALLEST_DECIDED_HYPERVOLUME_GAP: f64 = 0.0007;
 
-impl Figure {}
-
 /// The result of a check: the printed table and the figures that drifted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CheckOutcome {
@@ -204,7 +202,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
                         o.road.clone()
                     },
                     who: o.who.key(),
-                    algorithm: matches!(o.who, Who::Algorithm(_)),
+                    algorithm: matches!(o.who, Subject::Algorithm(_)),
                     metric: h.metric,
                 },
                 h.out,

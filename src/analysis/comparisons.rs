@@ -13,7 +13,7 @@ use crate::results::selected::improvement_column;
 use crate::results::{GeneralisationRow, GenerationRow, SelectedRow};
 use crate::stats::{a12, holm, mann_whitney};
 
-use super::stats::{distinct, median};
+use super::summary::{distinct, median};
 use super::tables::final_generations;
 
 /// Compares every pair of algorithms of every variant and road set: on the

@@ -275,7 +275,7 @@ mod tests {
             vec!["stiffness_4 at the upper bound".to_string()]
         );
         let limits = Limits::default();
-        let mut m = Metrics::from_values([0.0; 8]);
+        let mut m = Metrics::from_values([0.0; Metric::COUNT]);
         m.max_suspension_travel = 0.149;
         m.max_roll = 0.09;
         assert_eq!(binding(&m, &limits), vec!["travel"]);

@@ -86,7 +86,7 @@ impl Convergence {
 
 /// A set of points of a Pareto projection: whose, and their objective values.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Who {
+pub enum ParetoSet {
     /// The road set's reference front (grid, refinement and every run joined).
     Reference,
     /// An algorithm's feasible front points over every seed, the
@@ -113,7 +113,7 @@ pub struct Pareto {
     /// Each set with its points: each objective's improvement over the
     /// baseline in % where there is a baseline (`improvement`), else the
     /// objective values.
-    pub sets: Vec<(Who, Vec<Vec<f64>>)>,
+    pub sets: Vec<(ParetoSet, Vec<Vec<f64>>)>,
     /// True when the points are improvements over the baseline (positive is
     /// better), false when they are objective values.
     pub improvement: bool,
@@ -145,7 +145,7 @@ impl Pareto {
             .map(|r| r.scores.objectives(objectives))
             .collect();
         if !reference.is_empty() {
-            sets.push((Who::Reference, reference));
+            sets.push((ParetoSet::Reference, reference));
         }
         // Each algorithm's non-dominated points over all its seeds' fronts:
         // the trade-off it found, without the seeds' dominated spread.
@@ -157,7 +157,7 @@ impl Pareto {
                 .collect();
             let kept = non_dominated_unique(&points);
             sets.push((
-                Who::Front(g.algorithm),
+                ParetoSet::Front(g.algorithm),
                 kept.into_iter().map(|i| points[i].clone()).collect(),
             ));
         }
@@ -176,13 +176,13 @@ impl Pareto {
         for id in designs {
             if let Some(d) = res.design(variant, road, &id) {
                 let point = objectives.iter().map(|m| m.of(&d.metrics)).collect();
-                sets.push((Who::Design(id), vec![point]));
+                sets.push((ParetoSet::Design(id), vec![point]));
             }
         }
         for g in &groups {
             if let Some((r, _)) = median_seed(res, variant, road, g.algorithm, objectives) {
                 sets.push((
-                    Who::Selected(g.algorithm),
+                    ParetoSet::Selected(g.algorithm),
                     vec![r.scores.objectives(objectives)],
                 ));
             }

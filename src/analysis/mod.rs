@@ -13,7 +13,7 @@ pub mod model;
 pub mod out_of_sample;
 pub mod reference;
 pub mod robust;
-pub mod stats;
+pub mod summary;
 pub mod tables;
 pub mod tuned;
 pub mod verdict;
@@ -25,8 +25,8 @@ use std::path::Path;
 use crate::results::Results;
 use crate::spec::{Experiment, PaperTable};
 
-pub use out_of_sample::{Holdout, OutOfSample, Who};
-pub use stats::{bootstrap_interval, Stat};
+pub use out_of_sample::{Holdout, OutOfSample, Subject};
+pub use summary::{bootstrap_interval, Stat};
 pub use tables::{AblationRow, DesignImprovement, Published, RoadTable, SelectedStats};
 pub use tuned::{TunedMetric, TunedPair};
 

@@ -8,7 +8,7 @@ use crate::model::stationary::Gains;
 use crate::results::{DesignId, Results, SpeedClassRow};
 use crate::spec::Experiment;
 
-use super::stats::distinct;
+use super::summary::distinct;
 
 /// One design's frequency-response summary, from `frequency_response.parquet`.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,24 +7,29 @@ use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
 use crate::results::GeneralisationRow;
 
-use super::stats::{bootstrap_interval, distinct, Stat};
+use super::summary::{bootstrap_interval, distinct, Stat};
 use super::tables::{Published, RoadTable};
 
 /// Whose out-of-sample figures a row holds.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub enum Who {
-    /// A named design, and whether it is the published one.
-    Design(String, bool),
+pub enum Subject {
+    /// A named design.
+    Design {
+        /// Its name in the spec.
+        name: String,
+        /// Whether it is the published design.
+        published: bool,
+    },
     /// An algorithm's selected designs, over its seeds.
     Algorithm(AlgorithmKind),
 }
 
-impl Who {
+impl Subject {
     /// Its name in check keys: the design's name or the algorithm's.
     pub fn key(&self) -> String {
         match self {
-            Who::Design(d, _) => d.clone(),
-            Who::Algorithm(a) => a.name().to_string(),
+            Subject::Design { name: d, .. } => d.clone(),
+            Subject::Algorithm(a) => a.name().to_string(),
         }
     }
 }
@@ -55,7 +60,7 @@ pub struct OutOfSample {
     /// stationary road set validated on sampled ones).
     pub tuned_on: String,
     /// Whose.
-    pub who: Who,
+    pub who: Subject,
     /// Fresh realisations.
     pub realisations: usize,
     /// Per objective.
@@ -117,25 +122,34 @@ pub fn out_of_sample(
             );
             let published_name = published.map(|p| p.name.clone());
             names.sort_by_key(|n| Some(n) != published_name.as_ref());
-            let mut whos: Vec<Who> = if here {
+            let mut whos: Vec<Subject> = if here {
                 names
                     .into_iter()
                     .map(|n| {
                         let is = Some(&n) == published_name.as_ref();
-                        Who::Design(n, is)
+                        Subject::Design {
+                            name: n,
+                            published: is,
+                        }
                     })
                     .collect()
             } else {
                 Vec::new()
             };
-            whos.extend(t.selected.iter().map(|s| Who::Algorithm(s.group.algorithm)));
+            whos.extend(
+                t.selected
+                    .iter()
+                    .map(|s| Subject::Algorithm(s.group.algorithm)),
+            );
             for who in whos {
                 let mine: Vec<&GeneralisationRow> = rows
                     .iter()
                     .copied()
                     .filter(|g| match (&who, g.selected()) {
-                        (Who::Design(d, _), None) => g.design.named() == Some(d.as_str()),
-                        (Who::Algorithm(a), Some((b, _))) => *a == b,
+                        (Subject::Design { name: d, .. }, None) => {
+                            g.design.named() == Some(d.as_str())
+                        }
+                        (Subject::Algorithm(a), Some((b, _))) => *a == b,
                         _ => false,
                     })
                     .collect();
@@ -152,13 +166,13 @@ pub fn out_of_sample(
                 // (expected) improvement on the road set it was optimised on.
                 let tuned = |m: Metric| match &who {
                     _ if here && !many.contains(&t.variant) => per_r(m, 0),
-                    Who::Algorithm(a) => t
+                    Subject::Algorithm(a) => t
                         .selected
                         .iter()
                         .find(|s| s.group.algorithm == *a)
                         .map(|s| s.metric(m).1.mean)
                         .unwrap_or(f64::NAN),
-                    Who::Design(d, _) => t.named_improvement(d, m),
+                    Subject::Design { name: d, .. } => t.named_improvement(d, m),
                 };
                 let per_realisation: Vec<Vec<f64>> = objectives
                     .iter()
@@ -278,9 +292,9 @@ mod tests {
                     tuned_on: "r".into(),
                     design: DesignId::Named("p".into()),
                     realisation: r,
-                    metrics: Metrics::from_values([1.0; 8]),
+                    metrics: Metrics::from_values([1.0; Metric::COUNT]),
                     feasible: true,
-                    improvement: [gain; 8],
+                    improvement: [gain; Metric::COUNT],
                 }
             })
             .collect();

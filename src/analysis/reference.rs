@@ -11,7 +11,7 @@ use crate::results::reference::{ReferenceSearch, ReferenceSource};
 use crate::results::Results;
 
 use super::figures::Curve;
-use super::stats::distinct;
+use super::summary::distinct;
 
 /// The shares of the reference hypervolume the budget table asks about.
 pub const TARGETS: [f64; 2] = [0.99, 0.999];

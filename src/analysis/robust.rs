@@ -13,7 +13,7 @@ use crate::spec::Experiment;
 use crate::stats::{a12, holm, mann_whitney};
 
 use super::out_of_sample::{realisation_means, seed_means};
-use super::stats::{bootstrap_interval, distinct, Stat};
+use super::summary::{bootstrap_interval, distinct, Stat};
 
 /// One objective of one tuning: promise and delivery.
 #[derive(Debug, Clone, Copy, PartialEq)]

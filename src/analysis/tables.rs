@@ -9,7 +9,7 @@ use crate::optim::select::improvement;
 use crate::results::{DesignId, DesignRow, GenerationRow, Results, RunGroup};
 use crate::spec::Experiment;
 
-use super::stats::{distinct, Stat};
+use super::summary::{distinct, Stat};
 
 /// The selected designs of one run group over its seeds.
 #[derive(Debug, Clone)]

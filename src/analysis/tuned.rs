@@ -5,8 +5,8 @@
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
 
-use super::out_of_sample::{OutOfSample, Who};
-use super::stats::{bootstrap_interval, Stat};
+use super::out_of_sample::{OutOfSample, Subject};
+use super::summary::{bootstrap_interval, Stat};
 
 /// The same algorithm's selected designs tuned on two road sets and validated
 /// on the same fresh realisations of one: tuned to a sample (`here`: a
@@ -83,7 +83,9 @@ impl TunedMetric {
 pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPair> {
     let mut out = Vec::new();
     for e in study.iter().filter(|o| stationary.contains(&o.tuned_on)) {
-        let Who::Algorithm(a) = e.who else { continue };
+        let Subject::Algorithm(a) = e.who else {
+            continue;
+        };
         for h in study
             .iter()
             .filter(|o| !stationary.contains(&o.tuned_on) && o.road == e.road && o.who == e.who)
@@ -126,7 +128,8 @@ pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPai
                         p_value: test.p,
                         p_holm: f64::NAN,
                         a12: crate::stats::a12(&ea, &ha),
-                        median_difference: super::stats::median(&ea) - super::stats::median(&ha),
+                        median_difference: super::summary::median(&ea)
+                            - super::summary::median(&ha),
                     })
                 })
                 .collect();
@@ -165,7 +168,7 @@ mod tests {
             variant: tuned_on.into(),
             road: "sampled".into(),
             tuned_on: tuned_on.into(),
-            who: Who::Algorithm(AlgorithmKind::Nsga2),
+            who: Subject::Algorithm(AlgorithmKind::Nsga2),
             realisations: 30,
             metrics: vec![Holdout {
                 metric: Metric::J1,

@@ -11,7 +11,7 @@ use crate::results::{ComparisonRow, DesignId, Results};
 use crate::spec::Experiment;
 
 use super::engineering::{median_seed, DesignModes, Margins};
-use super::stats::{bootstrap_interval, Stat};
+use super::summary::{bootstrap_interval, Stat};
 
 /// One index of the recommended design.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -82,7 +82,7 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         )?);
     }
     // Out of sample: one figure per road set validated on.
-    for road in crate::analysis::stats::distinct(study.out_of_sample.iter().map(|o| &o.road)) {
+    for road in crate::analysis::summary::distinct(study.out_of_sample.iter().map(|o| &o.road)) {
         if let Some(f) = figures::out_of_sample(study, road, dir)? {
             figs.others.push(f);
         }

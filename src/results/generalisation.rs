@@ -45,7 +45,7 @@ pub struct GeneralisationRow {
     pub feasible: bool,
     /// `100·(baseline − design)/baseline` of every metric against the baseline
     /// on the same realisation, in [`Metric::ALL`]'s order.
-    pub improvement: [f64; 8],
+    pub improvement: [f64; Metric::COUNT],
 }
 
 impl GeneralisationRow {

@@ -75,6 +75,15 @@ pub fn read<R: Record>(dir: &Path) -> Result<Vec<R>> {
     R::read(&Columns::read(&dir.join(R::FILE))?)
 }
 
+/// The rows of `R`'s file in `dir` where `listed`, none otherwise.
+fn read_if<R: Record>(dir: &Path, listed: bool) -> Result<Vec<R>> {
+    if listed {
+        read(dir)
+    } else {
+        Ok(Vec::new())
+    }
+}
+
 /// Everything a run wrote for one experiment, typed: what the report and
 /// `check` read.
 #[derive(Debug, Clone)]
@@ -147,51 +156,21 @@ impl Results {
                 ),
             ));
         }
-        let listed = |f: &str| manifest.files.iter().any(|x| x == f);
+        // Files a spec may not write (a benchmark's, or one only some variants
+        // ask for) are read where the manifest lists them, empty otherwise.
+        let optional = |f: &str| manifest.files.iter().any(|x| x == f);
         Ok(Results {
             fronts: read(&dir)?,
             generations: read(&dir)?,
             selected: read(&dir)?,
-            designs: if listed(DesignRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            timeseries: if listed(TraceRecord::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            generalisation: if listed(GeneralisationRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            responses: if listed(ResponseRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            speed_class: if listed(SpeedClassRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            comparisons: if listed(ComparisonRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            reference: if listed(ReferenceRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
-            scenarios: if listed(ScenarioRow::FILE) {
-                read(&dir)?
-            } else {
-                Vec::new()
-            },
+            designs: read_if(&dir, optional(DesignRow::FILE))?,
+            timeseries: read_if(&dir, optional(TraceRecord::FILE))?,
+            generalisation: read_if(&dir, optional(GeneralisationRow::FILE))?,
+            responses: read_if(&dir, optional(ResponseRow::FILE))?,
+            speed_class: read_if(&dir, optional(SpeedClassRow::FILE))?,
+            comparisons: read_if(&dir, optional(ComparisonRow::FILE))?,
+            reference: read_if(&dir, optional(ReferenceRow::FILE))?,
+            scenarios: read_if(&dir, optional(ScenarioRow::FILE))?,
             timings: manifest::read_timings(&dir.join(manifest::TIMINGS))?,
             manifest,
             dir,

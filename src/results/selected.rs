@@ -36,7 +36,7 @@ pub struct SelectedRow {
     pub feasible: bool,
     /// Car runs: `100·(baseline − design)/baseline` of every metric, in
     /// [`Metric::ALL`]'s order (positive is better).
-    pub improvement: Option<[f64; 8]>,
+    pub improvement: Option<[f64; Metric::COUNT]>,
 }
 
 impl SelectedRow {

@@ -94,7 +94,7 @@ impl<'a> MetricColumns<'a> {
 
     /// The metrics of row `i`.
     pub fn get(&self, i: usize) -> Metrics {
-        let mut v = [0.0; 8];
+        let mut v = [0.0; Metric::COUNT];
         for (k, c) in self.0.iter().enumerate() {
             v[k] = c[i];
         }

@@ -9,7 +9,8 @@ use crate::error::{Error, Result};
 use crate::model::{Limits, Metrics};
 use crate::spec::Experiment;
 
-/// One line of `evaluate --json`, in CONTRACT.md's field order, plus extras.
+/// One line of `evaluate --json`: the keys outside checks read first, in a
+/// fixed order (`road`, `design`, J1–J3, the peaks, `feasible`), then extras.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EvalLine {
     /// Road set name.

@@ -27,7 +27,7 @@ pub use sharded::{merge, run_shard, Shard, ShardOutcome};
 
 use execute::execute;
 use plan::Plan;
-use write::{write_results, Made};
+use write::{write_results, Stamp};
 
 /// How `run` behaves.
 #[derive(Debug, Clone)]
@@ -82,7 +82,7 @@ pub type Finish<'a> = &'a (dyn Fn(&std::path::Path) -> Result<()> + Sync);
 /// is as the manifest recorded it.
 pub fn run(exp: &Experiment, opts: &RunOptions, finish: Finish) -> Result<Outcome> {
     let target = opts.results_root.join(&exp.spec.name);
-    let made = Made::now(exp, opts.history)?;
+    let made = Stamp::now(exp, opts.history)?;
     let mut repaired = Vec::new();
     if !opts.force {
         if let Ok(m) = Manifest::read(&target.join(MANIFEST)) {

@@ -26,21 +26,21 @@ pub(super) struct Job {
 /// A variant's problems, one per road set (or one benchmark problem).
 pub(super) enum Problems {
     Car(Vec<FullCar>),
-    Bench(Benchmark),
+    Benchmark(Benchmark),
 }
 
 impl Problems {
     pub fn get(&self, road: usize) -> &dyn Problem {
         match self {
             Problems::Car(v) => &v[road],
-            Problems::Bench(b) => b,
+            Problems::Benchmark(b) => b,
         }
     }
 
     pub fn road_names(&self) -> Vec<String> {
         match self {
             Problems::Car(v) => v.iter().map(|p| p.road.name().to_string()).collect(),
-            Problems::Bench(_) => vec![crate::results::key::NONE.into()],
+            Problems::Benchmark(_) => vec![crate::results::key::NONE.into()],
         }
     }
 }
@@ -301,7 +301,7 @@ impl Plan {
                         })
                         .collect::<Result<Vec<_>>>()?,
                 )),
-                Setup::Benchmark(b) => Ok(Problems::Bench(b.clone())),
+                Setup::Benchmark(b) => Ok(Problems::Benchmark(b.clone())),
             })
             .collect::<Result<Vec<_>>>()?;
         let mut jobs = Vec::new();

@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use super::execute::execute;
 use super::plan::Plan;
-use super::write::{write_results, Made};
+use super::write::{write_results, Stamp};
 use super::{Outcome, RunOptions};
 use crate::error::{Error, Result};
 use crate::optim::{Individual, Problem, RunResult};
@@ -54,7 +54,7 @@ pub struct ShardOutcome {
 /// same spec and binary) are not run again.
 pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<ShardOutcome> {
     let clock = Instant::now();
-    let made = Made::now(exp, opts.history)?;
+    let made = Stamp::now(exp, opts.history)?;
     let plan = Plan::of(exp)?;
     let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
     let made_by = shards::Provenance {
@@ -84,7 +84,7 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
 /// Combines the shards' finished runs into `results/<name>/`, the same data a
 /// plain `run` writes; every run must be there, made from this spec and binary.
 pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Result<Outcome> {
-    let made = Made::now(exp, opts.history)?;
+    let made = Stamp::now(exp, opts.history)?;
     let plan = Plan::of(exp)?;
     let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
     let mut outputs = Vec::with_capacity(plan.jobs.len());

@@ -13,7 +13,7 @@ use crate::results::{self, shards, Manifest, RunTiming, Staging};
 use crate::spec::Experiment;
 
 /// What every results folder records about how it was made.
-pub(super) struct Made {
+pub(super) struct Stamp {
     /// The spec's hash.
     pub hash: String,
     /// The binary's hash.
@@ -22,10 +22,10 @@ pub(super) struct Made {
     clock: Instant,
 }
 
-impl Made {
+impl Stamp {
     /// Now, for this experiment and binary.
-    pub fn now(exp: &Experiment, history: bool) -> Result<Made> {
-        Ok(Made {
+    pub fn now(exp: &Experiment, history: bool) -> Result<Stamp> {
+        Ok(Stamp {
             hash: exp.hash(history)?,
             binary: provenance::binary_sha256(),
             started: humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string(),
@@ -42,7 +42,7 @@ pub(super) fn write_results(
     plan: &Plan,
     outputs: &[(RunResult, f64)],
     opts: &RunOptions,
-    made: Made,
+    made: Stamp,
     finish: super::Finish,
 ) -> Result<f64> {
     let target = opts.results_root.join(&exp.spec.name);

@@ -431,7 +431,7 @@ pub(super) fn variants(
         if !super::validate::valid_name(&name) {
             return Err(sources.error(
                 &field,
-                "expected a name of at most 100 letters, digits, `_` and `-`".into(),
+                format!("expected a name of {}", super::validate::name_rule()),
             ));
         }
         let mut merged = base.clone();

@@ -221,7 +221,8 @@ pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String
             return fail(
                 &format!("loads[{i}].name"),
                 format!(
-                    "expected a name of at most 100 letters, digits, `_` and `-`, got `{}`",
+                    "expected a name of {}, got `{}`",
+                    super::validate::name_rule(),
                     crate::error::token(&l.name)
                 ),
             );

@@ -16,6 +16,15 @@ use crate::results::DesignId;
 
 use super::resolved::Variant;
 
+/// What a valid name is, for every error that refuses one: the one place the
+/// rule is written out beside [`super::limits::MAX_NAME`].
+pub(super) fn name_rule() -> String {
+    format!(
+        "at most {} letters, digits, `_` and `-`",
+        super::limits::MAX_NAME
+    )
+}
+
 pub(super) fn valid_name(s: &str) -> bool {
     !s.is_empty()
         && s.len() <= super::limits::MAX_NAME
@@ -79,7 +88,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
         return err(
             "name",
             format!(
-                "expected a name of at most 100 letters, digits, `_` and `-` (it names folders), got `{}`",
+                "expected a name of {} (it names folders), got `{}`",
+                name_rule(),
                 crate::error::token(&spec.name)
             ),
         );
@@ -264,7 +274,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                     return err(
                         &format!("roads[{i}].name"),
                         format!(
-                            "expected a name of at most 100 letters, digits, `_` and `-`, got `{}`",
+                            "expected a name of {}, got `{}`",
+                            name_rule(),
                             crate::error::token(&r.name)
                         ),
                     );
@@ -315,7 +326,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                         return err(
                             &format!("designs.{n}"),
                             format!(
-                                "expected a design name of at most 100 letters, digits, `_` and `-`, other than `baseline`, got `{}`",
+                                "expected a design name of {}, other than `baseline`, got `{}`",
+                                name_rule(),
                                 crate::error::token(n)
                             ),
                         );

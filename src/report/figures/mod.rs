@@ -14,9 +14,9 @@ use crate::results::DesignId;
 use crate::style::{palette, Marker, Rgb};
 
 use super::plot::{self, Category, Line, Panel, Points};
-use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, Who as ParetoSet};
+use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, ParetoSet};
 use crate::analysis::reference::ReferenceStudy;
-use crate::analysis::{Study, Who};
+use crate::analysis::{Study, Subject};
 
 pub use model::{frequency_response, output_psds, speed_class};
 pub use time::time_histories;
@@ -470,11 +470,11 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
     // designs gain 2 %) in a row of their own, on their own scale.
     let named: Vec<_> = rows
         .iter()
-        .filter(|o| matches!(o.who, Who::Design(..)))
+        .filter(|o| matches!(o.who, Subject::Design { .. }))
         .collect();
     let selected: Vec<_> = rows
         .iter()
-        .filter(|o| matches!(o.who, Who::Algorithm(_)))
+        .filter(|o| matches!(o.who, Subject::Algorithm(_)))
         .collect();
     let panels_of =
         |these: &[&&crate::analysis::OutOfSample], what: &str| -> Vec<(String, Vec<Category>)> {
@@ -490,7 +490,7 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                             .map(|o| {
                                 // Short labels, a word a line: four fit under a third of the width.
                                 let (label, color) = match &o.who {
-                                    Who::Design(d, published) => (
+                                    Subject::Design { name: d, published } => (
                                         if *published {
                                             "published".to_string()
                                         } else {
@@ -500,7 +500,7 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                                     ),
                                     // Tuned elsewhere: named by the road set; lighter
                                     // when that is a stationary road set's expectation.
-                                    Who::Algorithm(a) if o.elsewhere() => (
+                                    Subject::Algorithm(a) if o.elsewhere() => (
                                         format!("{} · tuned to · {}", a.label(), o.tuned_on),
                                         if study.tuned.iter().any(|t| t.elsewhere == o.tuned_on) {
                                             a.identity().color.lighter()
@@ -508,7 +508,7 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
                                             a.identity().color
                                         },
                                     ),
-                                    Who::Algorithm(a) => (
+                                    Subject::Algorithm(a) => (
                                         a.label()
                                             .replace(' ', " · ")
                                             .replace("weighted-sum", "weighted · sum"),

@@ -21,7 +21,7 @@ use std::fmt::Write as _;
 use super::figures::Figure;
 use super::format::{mean_sd4, pct, sig};
 use crate::analysis::out_of_sample::held_for;
-use crate::analysis::{OutOfSample, Stat, Study, Who};
+use crate::analysis::{OutOfSample, Stat, Study, Subject};
 use crate::results::Results;
 use crate::spec::Experiment;
 
@@ -115,7 +115,10 @@ fn road_summary(study: &Study, out: &mut String) {
                 let Some(name) = d.design.named() else {
                     continue;
                 };
-                let label = words::who_label(&Who::Design(name.to_string(), is_published));
+                let label = words::who_label(&Subject::Design {
+                    name: name.to_string(),
+                    published: is_published,
+                });
                 let cells: Vec<String> = objectives
                     .iter()
                     .map(|m| pct(t.named_improvement(name, *m)))

@@ -3,7 +3,7 @@
 
 use super::super::format::grouped;
 use crate::algorithms::AlgorithmKind;
-use crate::analysis::Who;
+use crate::analysis::Subject;
 use crate::model::Suspension;
 use crate::problems::Grouping;
 use crate::results::ComparisonRow;
@@ -110,20 +110,32 @@ pub fn verdict(c: &ComparisonRow) -> String {
 }
 
 /// Whose out-of-sample figures, as the subject of a sentence.
-pub(super) fn who_subject(who: &Who) -> String {
+pub(super) fn who_subject(who: &Subject) -> String {
     match who {
-        Who::Design(d, true) => format!("the published design {d}"),
-        Who::Design(d, false) => format!("the design {d}"),
-        Who::Algorithm(a) => format!("{}'s selected design", a.label()),
+        Subject::Design {
+            name: d,
+            published: true,
+        } => format!("the published design {d}"),
+        Subject::Design {
+            name: d,
+            published: false,
+        } => format!("the design {d}"),
+        Subject::Algorithm(a) => format!("{}'s selected design", a.label()),
     }
 }
 
 /// Whose out-of-sample figures, as tables name them.
-pub(super) fn who_label(who: &Who) -> String {
+pub(super) fn who_label(who: &Subject) -> String {
     match who {
-        Who::Design(d, true) => format!("{d} (published)"),
-        Who::Design(d, false) => d.clone(),
-        Who::Algorithm(a) => format!("{} selected", a.label()),
+        Subject::Design {
+            name: d,
+            published: true,
+        } => format!("{d} (published)"),
+        Subject::Design {
+            name: d,
+            published: false,
+        } => d.clone(),
+        Subject::Algorithm(a) => format!("{} selected", a.label()),
     }
 }
 

@@ -64,9 +64,9 @@ fn register_fonts() {
 }
 
 fn err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> Error + '_ {
-    move |e| Error::Results {
+    move |e| Error::Drawing {
         path: path.to_path_buf(),
-        message: format!("drawing failed: {e}"),
+        message: e.to_string(),
     }
 }
 

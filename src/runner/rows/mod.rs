@@ -40,7 +40,7 @@ impl Rows<'_> {
                     xs.iter().map(|x| p.grouping.suspension(x)).collect();
                 Some(p.all_metrics(&designs))
             }
-            Problems::Bench(_) => None,
+            Problems::Benchmark(_) => None,
         }
     }
 
@@ -61,7 +61,7 @@ impl Rows<'_> {
                 .iter()
                 .map(|m| m.name().to_string())
                 .collect(),
-            Problems::Bench(b) => (1..=b.n_obj).map(|k| format!("f{k}")).collect(),
+            Problems::Benchmark(b) => (1..=b.n_obj).map(|k| format!("f{k}")).collect(),
         }
     }
 
@@ -110,7 +110,7 @@ impl Rows<'_> {
     fn baseline_objectives(&self, j: &Job) -> Vec<f64> {
         match &self.plan.problems[j.variant] {
             Problems::Car(v) => v[j.road].baseline.clone(),
-            Problems::Bench(b) => vec![1.0; b.n_obj],
+            Problems::Benchmark(b) => vec![1.0; b.n_obj],
         }
     }
 
@@ -140,7 +140,7 @@ impl Rows<'_> {
                 .replace('"', "");
             let n_var = match &self.plan.problems[j.variant] {
                 Problems::Car(_) => spec.grouping.variables().len(),
-                Problems::Bench(b) => b.n_var,
+                Problems::Benchmark(b) => b.n_var,
             };
             let (x, objectives, feasible) = match choice {
                 Some(c) => (
@@ -170,7 +170,7 @@ impl Rows<'_> {
                         Metric::ALL.map(|metric| improvement(metric.of(&base), metric.of(&m)));
                     (Scores::Car(m), Some(imp))
                 }
-                Problems::Bench(_) => (Scores::Benchmark(objectives), None),
+                Problems::Benchmark(_) => (Scores::Benchmark(objectives), None),
             };
             rows.push(SelectedRow {
                 key: j.key.clone(),
@@ -192,7 +192,7 @@ impl Rows<'_> {
             let v = &self.exp.variants[x.variant];
             let (grouping, road) = match &self.plan.problems[x.variant] {
                 Problems::Car(p) => (Some(v.spec.grouping), p[x.road].road.name().to_string()),
-                Problems::Bench(_) => (None, crate::results::key::NONE.to_string()),
+                Problems::Benchmark(_) => (None, crate::results::key::NONE.to_string()),
             };
             let metrics = match &self.plan.problems[x.variant] {
                 Problems::Car(p) => {
@@ -204,7 +204,7 @@ impl Rows<'_> {
                         .collect();
                     Some(p.all_metrics(&designs))
                 }
-                Problems::Bench(_) => None,
+                Problems::Benchmark(_) => None,
             };
             for (k, (source, ind)) in x.points.iter().enumerate() {
                 rows.push(ReferenceRow {
