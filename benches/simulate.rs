@@ -128,7 +128,8 @@ fn population_of_150_on_paper_road(bencher: Bencher) {
     let inputs = suspension_lab::runner::RoadCache::default()
         .inputs(&exp, v)
         .unwrap();
-    let sim = Simulator::new(v.spec.vehicle, v.spec.simulation.dt, &inputs[0].u, false);
+    let car = v.car().unwrap();
+    let sim = Simulator::new(car.vehicle, car.simulation.dt, &inputs[0].u, false);
     let d = spread(150);
     bencher
         .counter(divan::counter::ItemsCount::new(150usize))
@@ -202,8 +203,8 @@ fn evaluate_2000_designs_every_output(bencher: Bencher) {
         .bench(|| {
             pool.install(|| {
                 road.metrics(
-                    &v.spec.vehicle,
-                    v.spec.simulation.dt,
+                    &v.car().unwrap().vehicle,
+                    v.car().unwrap().simulation.dt,
                     divan::black_box(&d),
                     true,
                 )
@@ -239,7 +240,7 @@ fn duty_cycle_batch_of_8_in_24_scenarios(bencher: Bencher) {
         .iter()
         .map(|c| {
             let u = &c.excitation.sampled().expect("a sampled road").u;
-            Simulator::new(c.vehicle, v.spec.simulation.dt, u, false)
+            Simulator::new(c.vehicle, v.car().unwrap().simulation.dt, u, false)
         })
         .collect();
     let d = spread(LANES);

@@ -27,10 +27,11 @@ pub struct Expectation {
     pub tolerance: f64,
 }
 
-/// A figure `check` guards, typed: what it measures decides its key and its
+/// A figure `check` guards (not a drawn figure: those are
+/// `report::figures::Figure`), typed: what it measures decides its key and its
 /// default tolerance.
 #[derive(Debug, Clone, PartialEq, Eq, PartialOrd, Ord)]
-pub enum Figure {
+pub enum Guarded {
     /// A named design's improvement over the baseline on a road set: the model
     /// alone, deterministic to rounding.
     Design {
@@ -78,16 +79,16 @@ pub enum Figure {
     },
 }
 
-impl Figure {
+impl Guarded {
     /// The key it has in the expectations file.
     pub fn key(&self) -> String {
         match self {
-            Figure::Design {
+            Guarded::Design {
                 road,
                 design,
                 metric,
             } => format!("{road}.{design}.{}", improvement_column(*metric)),
-            Figure::Selected {
+            Guarded::Selected {
                 variant,
                 road,
                 algorithm,
@@ -96,7 +97,7 @@ impl Figure {
                 "{variant}.{road}.{algorithm}.{}",
                 improvement_column(*metric)
             ),
-            Figure::OutOfSample {
+            Guarded::OutOfSample {
                 variant,
                 road,
                 who,
@@ -106,7 +107,7 @@ impl Figure {
                 "{variant}.{road}.{who}.{}_out_of_sample",
                 improvement_column(*metric)
             ),
-            Figure::Hypervolume {
+            Guarded::Hypervolume {
                 variant,
                 road,
                 algorithm,
@@ -125,16 +126,16 @@ impl Figure {
     /// in addition never change sign ([`check`]).
     pub fn tolerance(&self) -> f64 {
         match self {
-            Figure::Design { .. } => 0.05,
-            Figure::Selected { .. } => 0.5,
-            Figure::OutOfSample { algorithm, .. } => {
+            Guarded::Design { .. } => 0.05,
+            Guarded::Selected { .. } => 0.5,
+            Guarded::OutOfSample { algorithm, .. } => {
                 if *algorithm {
                     0.1
                 } else {
                     0.05
                 }
             }
-            Figure::Hypervolume { .. } => 1e-4,
+            Guarded::Hypervolume { .. } => 1e-4,
         }
     }
 
@@ -162,11 +163,11 @@ pub struct CheckOutcome {
 /// improvement on each road set, and per variant, road set and algorithm the
 /// mean over seeds of the selected design's improvement and of the final
 /// hypervolume.
-pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
+pub fn figures(study: &Study) -> Vec<(Guarded, f64)> {
     let mut out = Vec::new();
     for d in &study.design_improvements {
         out.push((
-            Figure::Design {
+            Guarded::Design {
                 road: d.road.clone(),
                 design: d.design.clone(),
                 metric: d.metric,
@@ -180,7 +181,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
         }
         for &metric in &study.objectives {
             out.push((
-                Figure::Selected {
+                Guarded::Selected {
                     variant: s.group.variant.clone(),
                     road: s.group.road.clone(),
                     algorithm: s.group.algorithm,
@@ -193,7 +194,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
     for o in &study.out_of_sample {
         for h in &o.metrics {
             out.push((
-                Figure::OutOfSample {
+                Guarded::OutOfSample {
                     variant: o.variant.clone(),
                     // Designs tuned elsewhere: both road sets in the key.
                     road: if o.elsewhere() {
@@ -211,7 +212,7 @@ pub fn figures(study: &Study) -> Vec<(Figure, f64)> {
     }
     for r in &study.ablation {
         out.push((
-            Figure::Hypervolume {
+            Guarded::Hypervolume {
                 variant: r.group.variant.clone(),
                 road: r.group.road.clone(),
                 algorithm: r.group.algorithm,
@@ -252,7 +253,7 @@ pub fn write_expectations(exp: &Experiment, results_root: &Path) -> Result<usize
          # Improvements in percent ((baseline − design)/baseline, positive is better), with the\n\
          # largest allowed absolute difference. Regenerate with `check --update` after a\n\
          # deliberate change to the model or the optimisers, and say why in the commit.\n",
-        exp.spec.name,
+        exp.name,
         exp.path.display()
     );
     for (f, v) in &figs {
@@ -264,7 +265,7 @@ pub fn write_expectations(exp: &Experiment, results_root: &Path) -> Result<usize
             f.tolerance()
         );
     }
-    std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    std::fs::write(path, text).map_err(|e| Error::io(path, e))?;
     Ok(figs.len())
 }
 
@@ -285,7 +286,7 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
     let path = exp.expectations_path();
     if !path.exists() {
         return Err(Error::input(
-            &path,
+            path,
             None,
             format!(
                 "no expectations yet: run `suspension-lab check {} --update` to write them from these results, and commit the file",
@@ -293,8 +294,8 @@ pub fn check(exp: &Experiment, results_root: &Path) -> Result<CheckOutcome> {
             ),
         ));
     }
-    let expected = read_expectations(&path)?;
-    Ok(compare(&figs, &expected, &path))
+    let expected = read_expectations(path)?;
+    Ok(compare(&figs, &expected, path))
 }
 
 /// Compares figures with expectations: a figure is within tolerance when it
@@ -313,8 +314,9 @@ pub fn compare(
     let mut drifted = Vec::new();
     for (k, e) in expected {
         let got = figs.get(k).copied();
-        let same_sign =
-            |g: f64| !Figure::is_improvement(k) || e.value == 0.0 || g.signum() == e.value.signum();
+        let same_sign = |g: f64| {
+            !Guarded::is_improvement(k) || e.value == 0.0 || g.signum() == e.value.signum()
+        };
         let ok = got.is_some_and(|g| {
             ((g - e.value).abs() <= e.tolerance && same_sign(g)) || (g.is_nan() && e.value.is_nan())
         });
@@ -364,14 +366,14 @@ mod tests {
     fn a_figures_tolerance_follows_what_it_measures_not_its_name() {
         // A design named `v1.1` on a road `r`: the old rule (count the dots)
         // would have given it an optimiser's tolerance.
-        let d = Figure::Design {
+        let d = Guarded::Design {
             road: "r".into(),
             design: DesignId::Named("v1.1".into()),
             metric: Metric::J1,
         };
         assert_eq!(d.key(), "r.v1.1.J1_improvement");
         assert_eq!(d.tolerance(), 0.05);
-        let s = Figure::Selected {
+        let s = Guarded::Selected {
             variant: "v".into(),
             road: "r".into(),
             algorithm: AlgorithmKind::Nsga2,
@@ -379,7 +381,7 @@ mod tests {
         };
         assert_eq!(s.key(), "v.r.nsga2.J2_improvement");
         assert_eq!(s.tolerance(), 0.5);
-        let h = Figure::Hypervolume {
+        let h = Guarded::Hypervolume {
             variant: "v".into(),
             road: "r".into(),
             algorithm: AlgorithmKind::WeightedSumGa,
@@ -394,7 +396,7 @@ mod tests {
 
     #[test]
     fn moving_a_hypervolume_by_the_smallest_decided_gap_fails_check() {
-        let h = Figure::Hypervolume {
+        let h = Guarded::Hypervolume {
             variant: "front_rear".into(),
             road: "paper_road".into(),
             algorithm: AlgorithmKind::Nsga3,
@@ -418,7 +420,7 @@ mod tests {
 
     #[test]
     fn an_improvement_that_changes_sign_has_drifted_however_small() {
-        let o = Figure::OutOfSample {
+        let o = Guarded::OutOfSample {
             variant: "front_rear".into(),
             road: "paper_road".into(),
             who: "nsga2".into(),

@@ -182,14 +182,14 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 let out = runner::run_shard(&exp, &opts, shard)?;
                 eprintln!(
                     "{}: shard {}/{}: {} runs, {} finished before, {} run now in {:.1} s → results/{}/shards/",
-                    exp.spec.name,
+                    exp.name,
                     shard.index,
                     shard.count,
                     out.runs,
                     out.already,
                     out.runs - out.already,
                     out.seconds,
-                    exp.spec.name
+                    exp.name
                 );
                 return Ok(ExitCode::SUCCESS);
             }
@@ -205,8 +205,8 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                     if !repaired.is_empty() {
                         eprintln!(
                             "{}: results/{}/ had {} damaged or missing ({}): computed again",
-                            exp.spec.name,
-                            exp.spec.name,
+                            exp.name,
+                            exp.name,
                             if repaired.len() == 1 {
                                 "a file"
                             } else {
@@ -217,18 +217,16 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                     }
                     eprintln!(
                         "{}: {runs} runs in {seconds:.1} s → results/{}/",
-                        exp.spec.name, exp.spec.name
+                        exp.name, exp.name
                     );
                     eprintln!(
                         "report → {}",
-                        reports.join(&exp.spec.name).join("report.md").display()
+                        reports.join(&exp.name).join("report.md").display()
                     );
                 }
                 Outcome::UpToDate => {
-                    eprintln!("{}: results/{}/ is up to date (same spec, same binary); --force to recompute", exp.spec.name, exp.spec.name);
-                    let md = PathBuf::from("reports")
-                        .join(&exp.spec.name)
-                        .join("report.md");
+                    eprintln!("{}: results/{}/ is up to date (same spec, same binary); --force to recompute", exp.name, exp.name);
+                    let md = PathBuf::from("reports").join(&exp.name).join("report.md");
                     if !md.exists() {
                         let out =
                             report::write(&exp, &opts.results_root, &PathBuf::from("reports"))?;
@@ -256,12 +254,12 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             if let Outcome::Ran { runs, seconds, .. } = runner::merge(&exp, &opts, &finish)? {
                 eprintln!(
                     "{}: {runs} runs merged in {seconds:.1} s → results/{}/",
-                    exp.spec.name, exp.spec.name
+                    exp.name, exp.name
                 );
             }
             eprintln!(
                 "report → {}",
-                reports.join(&exp.spec.name).join("report.md").display()
+                reports.join(&exp.name).join("report.md").display()
             );
             Ok(ExitCode::SUCCESS)
         }

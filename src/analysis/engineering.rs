@@ -168,8 +168,8 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
     let Some(car) = exp.main().car() else {
         return Vec::new();
     };
-    let vehicle = exp.main().spec.vehicle;
-    let objectives: &[Metric] = &exp.main().spec.objectives;
+    let vehicle = car.vehicle;
+    let objectives: &[Metric] = &exp.main().objectives;
     let main = &exp.main().name;
     let shown = exp.shown_road.clone().unwrap_or_default();
     let mut designs: Vec<(DesignId, Suspension, Option<Metrics>)> = car
@@ -184,7 +184,7 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
             (id, s, m)
         })
         .collect();
-    for a in exp.main().spec.algorithms.iter().map(|a| a.kind()) {
+    for a in exp.main().algorithms.iter().map(|a| a.kind()) {
         if let Some((s, _)) = median_seed(res, main, &shown, a, objectives) {
             let metrics = match &s.scores {
                 Scores::Car(m) => Some(*m),
@@ -199,14 +199,14 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
             }
         }
     }
-    let spec = &exp.main().spec;
+    let constraints = &exp.main().constraints;
     designs
         .into_iter()
         .map(|(design, suspension, metrics)| DesignModes {
             modes: modes(&vehicle, &suspension),
             static_deflection: static_deflection(&vehicle, &suspension),
             margins: metrics.map(|m| {
-                let l = &spec.constraints;
+                let l = constraints;
                 Margins {
                     road: shown.clone(),
                     wk_accel: m.wk_accel,
@@ -216,7 +216,7 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
                         100.0 * m.max_pitch / l.max_pitch,
                     ],
                     binding: binding(&m, l),
-                    at_bounds: at_bounds(&suspension, spec.grouping, &spec.bounds),
+                    at_bounds: at_bounds(&suspension, car.grouping, &car.bounds),
                 }
             }),
             design,

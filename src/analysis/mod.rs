@@ -37,7 +37,7 @@ use tuned::tuned_pairs;
 /// writes it; results made from another spec (or the same with other `--set`
 /// overrides) are an error naming both hashes.
 pub fn load(exp: &Experiment, results_root: &Path) -> crate::Result<Results> {
-    load_dir(exp, &results_root.join(&exp.spec.name))
+    load_dir(exp, &results_root.join(&exp.name))
 }
 
 /// The same from a results folder itself (a staged one before it is swapped in).
@@ -113,8 +113,7 @@ pub struct Study {
 impl Study {
     /// Computes the study from an experiment's results.
     pub fn of(exp: &Experiment, res: &Results) -> Study {
-        let main = &exp.main().spec;
-        let objectives = main.objectives.clone();
+        let objectives = exp.main().objectives.clone();
         let mut table_metrics = objectives.clone();
         for m in [
             Metric::MaxSuspensionTravel,
@@ -202,7 +201,7 @@ impl Study {
             stationary,
             objectives,
             table_metrics,
-            paper: main.paper.clone(),
+            paper: exp.paper.clone(),
             published,
             baseline,
             roads,

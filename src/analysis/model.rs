@@ -126,10 +126,9 @@ impl ModelStudy {
                 }
             })
             .collect();
-        let speed = exp.main().spec.vehicle.speed;
-        let (responses, psds) = if res.responses.is_empty() {
-            (None, Vec::new())
-        } else {
+        let car = exp.main().car();
+        let (responses, psds) = if let (false, Some(car)) = (res.responses.is_empty(), car) {
+            let speed = car.vehicle.speed;
             let roads = exp
                 .base
                 .car()
@@ -153,6 +152,8 @@ impl ModelStudy {
                 designs: curves(res, &|_, g| g),
             };
             (Some(responses), psds)
+        } else {
+            (None, Vec::new())
         };
         ModelStudy {
             gains,
@@ -206,7 +207,7 @@ fn gain_summary(
 /// design (median seed), if the results have one.
 fn speed_map(exp: &Experiment, res: &Results) -> Option<SpeedMap> {
     let main = exp.main();
-    let algorithm = main.spec.algorithms.first()?.kind();
+    let algorithm = main.algorithms.first()?.kind();
     let design = DesignId::representative(&main.name, algorithm);
     let rows: Vec<SpeedClassRow> = res
         .speed_class

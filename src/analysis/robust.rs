@@ -129,13 +129,13 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
         let Some(grouping) = variants
             .iter()
             .find(|v| scenario(v))
-            .map(|v| v.spec.grouping)
+            .and_then(|v| v.grouping())
         else {
             continue;
         };
         let variants: Vec<&crate::spec::Variant> = variants
             .into_iter()
-            .filter(|v| v.spec.grouping == grouping)
+            .filter(|v| v.grouping() == Some(grouping))
             .collect();
         if variants.len() < 2 {
             continue;

@@ -86,8 +86,8 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
     let main = exp.main();
     main.car()?;
     let road = exp.shown_road.clone()?;
-    let objectives = &main.spec.objectives;
-    let algorithm = main.spec.algorithms.first()?.kind();
+    let objectives = &main.objectives;
+    let algorithm = main.algorithms.first()?.kind();
     let (row, seeds) = median_seed(res, &main.name, &road, algorithm, objectives)?;
     let grouping = row.key.group.grouping?;
     let seed = row.key.seed;

@@ -22,7 +22,7 @@ use markdown::Figures;
 /// Writes `reports/<name>/` (report.md and the figures) from `results/<name>/`;
 /// returns the path of report.md. The folder is swapped in whole.
 pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Result<PathBuf> {
-    write_from(exp, &results_root.join(&exp.spec.name), reports_root)
+    write_from(exp, &results_root.join(&exp.name), reports_root)
 }
 
 /// The same from a results folder itself: how `run` renders the report from
@@ -31,7 +31,7 @@ pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Resu
 pub fn write_from(exp: &Experiment, results: &Path, reports_root: &Path) -> Result<PathBuf> {
     let res = crate::analysis::load_dir(exp, results)?;
     let study = Study::of(exp, &res);
-    let target = reports_root.join(&exp.spec.name);
+    let target = reports_root.join(&exp.name);
     let staging = Staging::new(&target)?;
     let md = if exp.is_car() {
         car_report(exp, &res, &study, &staging.dir)?
@@ -52,7 +52,6 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             "designs.parquet is missing: rerun with --force",
         ));
     }
-    let main = &exp.main().spec;
     let mut figs = Figures::default();
     let shown = exp
         .shown_road
@@ -67,7 +66,7 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             &t.road,
             &t.variant,
             &algorithms,
-            main.report.detail,
+            exp.main().car().and_then(|c| c.detail),
             dir,
         )?;
     }

@@ -73,7 +73,7 @@ pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
         };
         let p = car_problem(v, road);
         for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
-            let mut l = line(p.road.name(), &id.to_string(), &m, &v.spec.constraints);
+            let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
             l.peak_sigmas = sigmas;
             out.push(l);
         }

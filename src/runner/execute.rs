@@ -57,7 +57,7 @@ pub(super) fn execute(
         ProgressStyle::with_template("{prefix:>8} [{elapsed_precise}] {wide_bar} {pos}/{len} evaluations ({per_sec}, {eta} left) {msg}")
             .expect("valid template"),
     );
-    overall.set_prefix(exp.spec.name.clone());
+    overall.set_prefix(exp.name.clone());
     let done = std::sync::atomic::AtomicUsize::new(0);
     overall.set_message(format!("runs 0/{}", which.len()));
     let run_style =
@@ -70,7 +70,7 @@ pub(super) fn execute(
             let job = &plan.jobs[k];
             let v = &exp.variants[job.variant];
             let problem = plan.problems[job.variant].get(job.road);
-            let alg = &v.spec.algorithms[job.algorithm];
+            let alg = &v.algorithms[job.algorithm];
             let bar = mp.add(ProgressBar::new(plan.budget(exp, job)));
             bar.set_style(run_style.clone());
             let g = &job.key.group;
@@ -91,7 +91,7 @@ pub(super) fn execute(
                 on_generation: &on_generation,
                 stop: &STOP,
                 keep_all: opts.history,
-                keep_fronts: v.spec.reference.is_some(),
+                keep_fronts: v.reference.is_some(),
             };
             let t = Instant::now();
             let r = alg.run(problem, job.key.seed, &control);

@@ -81,7 +81,7 @@ pub type Finish<'a> = &'a (dyn Fn(&std::path::Path) -> Result<()> + Sync);
 /// there came from the same resolved spec and the same binary and every file
 /// is as the manifest recorded it.
 pub fn run(exp: &Experiment, opts: &RunOptions, finish: Finish) -> Result<Outcome> {
-    let target = opts.results_root.join(&exp.spec.name);
+    let target = opts.results_root.join(&exp.name);
     let made = Stamp::now(exp, opts.history)?;
     let mut repaired = Vec::new();
     if !opts.force {

@@ -12,7 +12,7 @@ use crate::optim::Problem;
 use crate::problems::{Benchmark, Case, Excitation, FullCar};
 use crate::results::{RunGroup, RunKey};
 use crate::road::WheelInputs;
-use crate::spec::{Condition, Experiment, RoadKind, RoadSet, Scenarios, Setup, Variant};
+use crate::spec::{CarSetup, Condition, Experiment, RoadKind, RoadSet, Scenarios, Setup, Variant};
 
 /// One optimisation run of the plan: where its pieces are, and its identity.
 #[derive(Debug, Clone)]
@@ -57,9 +57,12 @@ impl RoadCache {
     /// The wheel inputs of each of the variant's road sets; a stationary road
     /// set is an error naming it (it has no profile).
     pub fn inputs(&self, exp: &Experiment, v: &Variant) -> Result<Vec<Arc<WheelInputs>>> {
-        self.roads(v)
+        let Some(car) = v.car() else {
+            return Ok(Vec::new());
+        };
+        car.roads
             .iter()
-            .map(|r| self.realisation(exp, v, r, 0))
+            .map(|r| self.realisation(exp, car, r, 0))
             .collect()
     }
 
@@ -77,9 +80,12 @@ impl RoadCache {
         v: &Variant,
         realisation: u64,
     ) -> Result<Vec<Excitation>> {
-        self.roads(v)
+        let Some(car) = v.car() else {
+            return Ok(Vec::new());
+        };
+        car.roads
             .iter()
-            .map(|r| self.excitation(exp, v, r, realisation, &v.spec.vehicle))
+            .map(|r| self.excitation(exp, car, r, realisation, &car.vehicle))
             .collect()
     }
 
@@ -88,7 +94,7 @@ impl RoadCache {
     pub fn excitation(
         &self,
         exp: &Experiment,
-        v: &Variant,
+        car: &CarSetup,
         road: &RoadSet,
         r: u64,
         vehicle: &Vehicle,
@@ -99,7 +105,7 @@ impl RoadCache {
                 peak_factor,
                 ..
             } => {
-                let key = self.key(v, road, 0, vehicle);
+                let key = self.key(car, road, 0, vehicle);
                 let mut map = self.map.lock().expect("unpoisoned");
                 Ok(map
                     .entry(key)
@@ -114,48 +120,47 @@ impl RoadCache {
                     .clone())
             }
             RoadKind::Sampled { .. } => Ok(Excitation::Sampled(
-                self.inputs_for(exp, v, road, r, vehicle)?,
+                self.inputs_for(exp, car, road, r, vehicle)?,
             )),
         }
     }
 
     /// The wheel inputs of realisation `r` of a sampled road set (0: the road
-    /// as written) under the variant's vehicle and time grid; a stationary
-    /// road set is an error naming it.
+    /// as written) under the car's vehicle and time grid; a stationary road
+    /// set is an error naming it.
     pub fn realisation(
         &self,
         exp: &Experiment,
-        v: &Variant,
+        car: &CarSetup,
         road: &RoadSet,
         r: u64,
     ) -> Result<Arc<WheelInputs>> {
-        self.inputs_for(exp, v, road, r, &v.spec.vehicle)
+        self.inputs_for(exp, car, road, r, &car.vehicle)
     }
 
-    /// The same for another vehicle (a load, a speed) on the variant's time grid.
+    /// The same for another vehicle (a load, a speed) on the car's time grid.
     pub fn inputs_for(
         &self,
         exp: &Experiment,
-        v: &Variant,
+        car: &CarSetup,
         road: &RoadSet,
         r: u64,
         vehicle: &Vehicle,
     ) -> Result<Arc<WheelInputs>> {
-        let key = self.key(v, road, r, vehicle);
+        let key = self.key(car, road, r, vehicle);
         if let Some(Excitation::Sampled(w)) = self.map.lock().expect("unpoisoned").get(&key) {
             return Ok(w.clone());
         }
         // Built outside the lock: two threads may build the same inputs, both identical.
-        let spec = road.spec.realisation(r);
+        let spec = road.description.realisation(r);
         let profile = spec.profile(&exp.base_dir(), &exp.path, road.index)?;
-        let s = &v.spec;
         let w = Arc::new(WheelInputs::new(
             road.name(),
             &profile,
             vehicle.speed,
             vehicle.wheelbase(),
-            s.simulation.dt,
-            s.simulation.steps(),
+            car.simulation.dt,
+            car.simulation.steps(),
             road.source().unwrap_or(&exp.path),
         )?);
         self.map
@@ -176,7 +181,8 @@ impl RoadCache {
         road: &RoadSet,
         realisations: &[(u64, u64)],
     ) -> Result<(Vec<Case>, Vec<Condition>)> {
-        let sc = &v.car().expect("a car variant").scenarios;
+        let car = v.car().expect("a car variant");
+        let sc = &car.scenarios;
         let labels: Vec<u64> = realisations.iter().map(|r| r.0).collect();
         let conditions = sc.conditions(&labels);
         let cases = conditions
@@ -188,8 +194,8 @@ impl RoadCache {
                     .expect("one of them")
                     .1;
                 let excitation =
-                    self.excitation(exp, v, road, r, &c.vehicle).map_err(|e| {
-                        match sc.speeds[c.speed].index {
+                    self.excitation(exp, car, road, r, &c.vehicle)
+                        .map_err(|e| match sc.speeds[c.speed].index {
                             Some(i) => Error::input(
                                 &exp.path,
                                 Some(&v.field(
@@ -207,8 +213,7 @@ impl RoadCache {
                                 ),
                             ),
                             None => e,
-                        }
-                    })?;
+                        })?;
                 Ok(Case {
                     excitation,
                     vehicle: c.vehicle,
@@ -224,7 +229,7 @@ impl RoadCache {
     /// sampled road set, only 0 for any other.
     pub fn training(v: &Variant, road: &RoadSet) -> Vec<(u64, u64)> {
         let k = v.car().expect("a car variant").scenarios.realisations;
-        if road.stationary().is_some() || !road.spec.is_random() {
+        if road.stationary().is_some() || !road.description.is_random() {
             return vec![(0, 0)];
         }
         (0..k)
@@ -232,15 +237,8 @@ impl RoadCache {
             .collect()
     }
 
-    fn roads<'a>(&self, v: &'a Variant) -> &'a [RoadSet] {
-        match &v.problem {
-            Setup::Car(c) => &c.roads,
-            Setup::Benchmark(_) => &[],
-        }
-    }
-
-    fn key(&self, v: &Variant, road: &RoadSet, r: u64, vehicle: &Vehicle) -> String {
-        serde_json::to_string(&(road.spec.realisation(r), vehicle, v.spec.simulation))
+    fn key(&self, car: &CarSetup, road: &RoadSet, r: u64, vehicle: &Vehicle) -> String {
+        serde_json::to_string(&(road.description.realisation(r), vehicle, car.simulation))
             .expect("serialisable")
     }
 }
@@ -260,16 +258,15 @@ pub fn car_problem(v: &Variant, road: Excitation) -> FullCar {
 /// The full-car problem of a variant on one road set over its cases, with
 /// the variant's statistic and feasibility rule.
 pub fn problem_over(v: &Variant, cases: Vec<Case>) -> FullCar {
-    let s = &v.spec;
     let car = v.car().expect("a car variant");
     FullCar::new(
         cases,
         car.scenarios.aggregate,
-        s.simulation.dt,
-        s.grouping,
-        (s.bounds.stiffness, s.bounds.damping),
-        s.objectives.clone(),
-        s.constraints,
+        car.simulation.dt,
+        car.grouping,
+        (car.bounds.stiffness, car.bounds.damping),
+        v.objectives.clone(),
+        v.constraints,
         &car.baseline,
         car.reference_point.clone(),
     )
@@ -307,9 +304,9 @@ impl Plan {
         let mut jobs = Vec::new();
         for (vi, v) in exp.variants.iter().enumerate() {
             let names = problems[vi].road_names();
-            for (ai, alg) in v.spec.algorithms.iter().enumerate() {
+            for (ai, alg) in v.algorithms.iter().enumerate() {
                 for (ri, road) in names.iter().enumerate() {
-                    for &seed in &v.spec.seeds {
+                    for &seed in &v.seeds {
                         jobs.push(Job {
                             variant: vi,
                             algorithm: ai,
@@ -317,7 +314,7 @@ impl Plan {
                             key: RunKey {
                                 group: RunGroup {
                                     variant: v.name.clone(),
-                                    grouping: v.car().map(|_| v.spec.grouping),
+                                    grouping: v.grouping(),
                                     algorithm: alg.kind(),
                                     road: road.clone(),
                                 },
@@ -337,6 +334,6 @@ impl Plan {
 
     pub fn budget(&self, exp: &Experiment, j: &Job) -> u64 {
         let p = self.problems[j.variant].get(j.road);
-        exp.variants[j.variant].spec.algorithms[j.algorithm].budget(p.n_obj())
+        exp.variants[j.variant].algorithms[j.algorithm].budget(p.n_obj())
     }
 }

@@ -37,7 +37,7 @@ pub(super) fn references(
 ) -> Vec<Reference> {
     let mut out = Vec::new();
     for (vi, v) in exp.variants.iter().enumerate() {
-        let Some(spec) = v.spec.reference else {
+        let Some(spec) = v.reference else {
             continue;
         };
         let names = plan.problems[vi].road_names();
@@ -57,7 +57,7 @@ pub(super) fn references(
                 )
                 .expect("valid template"),
             );
-            bar.set_prefix(exp.spec.name.clone());
+            bar.set_prefix(exp.name.clone());
             bar.set_message(format!("{} {road}, grid {}", v.name, spec.grid));
             let grid = grid_front(problem, spec.grid, &|n| bar.set_position(n));
             bar.finish_and_clear();
@@ -76,9 +76,7 @@ pub(super) fn references(
                 .map(|(s, i)| {
                     let source = match s {
                         Source::Grid => ReferenceSource::Grid,
-                        Source::Joined(a) => {
-                            ReferenceSource::Algorithm(v.spec.algorithms[a].kind())
-                        }
+                        Source::Joined(a) => ReferenceSource::Algorithm(v.algorithms[a].kind()),
                     };
                     (source, i)
                 })

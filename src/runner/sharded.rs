@@ -56,7 +56,7 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
     let clock = Instant::now();
     let made = Stamp::now(exp, opts.history)?;
     let plan = Plan::of(exp)?;
-    let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
+    let dir = shards::dir(&opts.results_root.join(&exp.name));
     let made_by = shards::Provenance {
         spec_hash: made.hash.clone(),
         binary_sha256: made.binary.clone(),
@@ -86,7 +86,7 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
 pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Result<Outcome> {
     let made = Stamp::now(exp, opts.history)?;
     let plan = Plan::of(exp)?;
-    let dir = shards::dir(&opts.results_root.join(&exp.spec.name));
+    let dir = shards::dir(&opts.results_root.join(&exp.name));
     let mut outputs = Vec::with_capacity(plan.jobs.len());
     for job in &plan.jobs {
         let path = dir.join(shards::file_name(&job.key));

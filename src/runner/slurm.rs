@@ -79,9 +79,9 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
     let cwd = std::env::current_dir().map_err(|e| Error::io(".", e))?;
     let binary = std::env::current_exe().map_err(|e| Error::io("suspension-lab", e))?;
     let spec = absolute(&exp.path)?;
-    let dir = cwd.join("slurm").join(&exp.spec.name);
+    let dir = cwd.join("slurm").join(&exp.name);
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
-    let s = opts.settings.over(exp.spec.slurm.as_ref());
+    let s = opts.settings.over(exp.slurm.as_ref());
     let cpus = s.cpus_per_task.unwrap_or(1);
     let mut extra = String::new();
     for k in &opts.sets {
@@ -144,7 +144,7 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
         ));
         h
     };
-    let name = &exp.spec.name;
+    let name = &exp.name;
     let array = format!(
         "{}# Task I runs shard I of {n}; a task started again skips the runs it finished.\n\
          exec {bin} run {spec} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --quiet{extra}\n",

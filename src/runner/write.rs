@@ -45,7 +45,7 @@ pub(super) fn write_results(
     made: Stamp,
     finish: super::Finish,
 ) -> Result<f64> {
-    let target = opts.results_root.join(&exp.spec.name);
+    let target = opts.results_root.join(&exp.name);
     let staging = Staging::new(&target)?;
     let refs = super::reference::references(exp, plan, outputs, super::execute::hidden(opts.quiet));
     let distances = super::reference::distances(plan, outputs, &refs);
@@ -61,9 +61,9 @@ pub(super) fn write_results(
     let objectives: Vec<(String, Vec<crate::model::Metric>)> = exp
         .variants
         .iter()
-        .map(|v| (v.name.clone(), v.spec.objectives.clone()))
+        .map(|v| (v.name.clone(), v.objectives.clone()))
         .collect();
-    let generalisation = if exp.variants.iter().any(|v| v.spec.validation.is_some()) {
+    let generalisation = if exp.variants.iter().any(|v| v.validation.is_some()) {
         rows.generalisation()?
     } else {
         Vec::new()
@@ -140,7 +140,7 @@ pub(super) fn write_results(
     let seconds = made.clock.elapsed().as_secs_f64();
     let total: u64 = plan.jobs.iter().map(|j| plan.budget(exp, j)).sum();
     let manifest = Manifest {
-        name: exp.spec.name.clone(),
+        name: exp.name.clone(),
         spec_file: exp.path.display().to_string(),
         spec_hash: made.hash,
         resolved: serde_json::to_value(&exp.variants).expect("serialisable, checked by the hash"),

@@ -27,14 +27,24 @@ pub use schema::{
     Validation,
 };
 
-/// A loaded experiment: where it came from, the spec as written and its
+/// A loaded experiment: where it came from, what it is called and its
 /// resolved variants, the first of which is the main one.
 #[derive(Debug, Clone)]
 pub struct Experiment {
     /// The spec file.
     pub path: PathBuf,
-    /// The spec as loaded (after `--set`).
-    pub spec: Spec,
+    /// Its name: results go to `results/<name>/`, the report to `reports/<name>/`.
+    pub name: String,
+    /// What the experiment is for (may be empty).
+    pub description: String,
+    /// The published study's table, when the spec compares with one.
+    pub paper: Option<PaperTable>,
+    /// How `slurm` writes its job scripts, when the spec says.
+    pub slurm: Option<SlurmSpec>,
+    /// The committed expectations `check` reads.
+    expectations: PathBuf,
+    /// True when the spec declares `variants:`.
+    declared: bool,
     /// The spec as written resolved as one variant (`base`): every road set
     /// it declares, whatever its variants select; what `evaluate` simulates.
     pub base: Variant,
@@ -83,10 +93,20 @@ impl Experiment {
                 .clone()
                 .unwrap_or_else(|| c.roads[0].name().to_string())
         });
+        let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        let expectations = match &spec.expectations {
+            Some(p) => base_dir.join(p),
+            None => base_dir.join(format!("{}.expected.yaml", spec.name)),
+        };
         Ok(Experiment {
             path: path.to_path_buf(),
-            base: Variant::resolve("base".into(), spec.clone(), path)?,
-            spec,
+            name: spec.name.clone(),
+            description: spec.description.clone(),
+            paper: spec.paper.clone(),
+            slurm: spec.slurm.clone(),
+            expectations,
+            declared,
+            base: Variant::resolve("base".into(), spec, path)?,
             variants,
             shown_road,
         })
@@ -104,14 +124,20 @@ impl Experiment {
         &self.variants[0]
     }
 
-    /// True when the spec declares `variants:` (errors then name the variant).
-    pub fn declares_variants(&self) -> bool {
-        !self.spec.variants.is_empty()
-    }
-
     /// True when every variant is a car problem (the report is a car report).
     pub fn is_car(&self) -> bool {
         self.variants.iter().all(|v| v.car().is_some())
+    }
+
+    /// True when the spec declares `variants:` (errors then name the variant).
+    pub fn declares_variants(&self) -> bool {
+        self.declared
+    }
+
+    /// The expectations file `check` reads: `expectations:`, or
+    /// `<name>.expected.yaml` beside the spec.
+    pub fn expectations_path(&self) -> &Path {
+        &self.expectations
     }
 
     /// The folder relative paths in the spec are taken from.
@@ -120,16 +146,6 @@ impl Experiment {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default()
-    }
-
-    /// The expectations file `check` reads.
-    pub fn expectations_path(&self) -> PathBuf {
-        match &self.spec.expectations {
-            Some(p) => self.base_dir().join(p),
-            None => self
-                .base_dir()
-                .join(format!("{}.expected.yaml", self.spec.name)),
-        }
     }
 
     /// SHA-256 of the resolved variants, the road files they read and whether
@@ -147,8 +163,8 @@ impl Experiment {
         h.update(json.as_bytes());
         h.update([history as u8]);
         for v in &self.variants {
-            for r in &v.spec.roads {
-                if let Some(f) = &r.file {
+            for r in v.car().map_or(&[][..], |c| &c.roads[..]) {
+                if let Some(f) = &r.description.file {
                     let p = self.base_dir().join(f);
                     h.update(std::fs::read(&p).map_err(|e| Error::io(&p, e))?);
                 }

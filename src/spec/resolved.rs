@@ -6,29 +6,65 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use serde::Serialize;
+use serde::{Serialize, Serializer};
+use serde_json::value::RawValue;
 
 use super::scenarios::Scenarios;
-use super::schema::Spec;
+use super::schema::{Bounds, ReferenceSpec, Simulation, Spec, Validation};
 use super::validate::design_from_map;
+use crate::algorithms::AlgorithmSpec;
 use crate::error::{Error, Result};
 use crate::model::stationary::StationaryRoad;
-use crate::model::{Suspension, Vehicle};
-use crate::problems::Benchmark;
+use crate::model::{Limits, Metric, Suspension, Vehicle};
+use crate::optim::select::SelectionRule;
+use crate::problems::{Benchmark, Grouping};
 use crate::results::DesignId;
 use crate::road::RoadSpec;
 
-/// One variant of an experiment, fully resolved.
-#[derive(Debug, Clone, Serialize)]
+/// One variant of an experiment, fully resolved: everything the runner, the
+/// analysis and the report read, typed. The spec it came from is kept only
+/// as the record the manifest writes and the hash covers, never read again.
+#[derive(Debug, Clone)]
 pub struct Variant {
     /// The variant's name (`main` when the spec declares none).
     pub name: String,
-    /// The spec with the variant's overrides applied (and no variants of its own).
-    pub spec: Spec,
-    /// What the variant optimises, typed (not part of the recorded spec: it is
-    /// derived from `spec`).
-    #[serde(skip_serializing)]
+    /// The optimisers it runs, in the spec's order.
+    pub algorithms: Vec<AlgorithmSpec>,
+    /// Its seeds: each algorithm runs once per seed on each road set.
+    pub seeds: Vec<u64>,
+    /// The metrics it minimises, in order.
+    pub objectives: Vec<Metric>,
+    /// The limits a feasible design respects.
+    pub constraints: Limits,
+    /// How one design is chosen from each front.
+    pub selection: SelectionRule,
+    /// Its out-of-sample validation, when asked for.
+    pub validation: Option<Validation>,
+    /// Its reference front's search, when asked for.
+    pub reference: Option<ReferenceSpec>,
+    /// What the variant optimises, typed.
     pub problem: Setup,
+    /// The spec with the variant's overrides applied, as recorded (JSON).
+    recorded: Box<RawValue>,
+}
+
+/// What the manifest records of a variant and the spec hash covers: its name
+/// and its spec as written after layering, exactly as before the spec was
+/// resolved into typed fields (so hashes of earlier results still match).
+#[derive(Serialize)]
+struct Recorded<'a> {
+    name: &'a str,
+    spec: &'a RawValue,
+}
+
+impl Serialize for Variant {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        Recorded {
+            name: &self.name,
+            spec: &self.recorded,
+        }
+        .serialize(s)
+    }
 }
 
 /// A variant's problem: the car with its typed designs and road sets, or a benchmark.
@@ -49,11 +85,19 @@ pub struct NamedDesign {
     pub suspension: Suspension,
 }
 
-/// Everything typed about a car variant that the spec's keys alone do not say.
+/// Everything typed about a car variant.
 #[derive(Debug, Clone)]
 pub struct CarSetup {
     /// The vehicle's parameters.
     pub vehicle: Vehicle,
+    /// Duration and time step of every simulation.
+    pub simulation: Simulation,
+    /// How springs and dampers are grouped into design variables.
+    pub grouping: Grouping,
+    /// The design variables' bounds.
+    pub bounds: Bounds,
+    /// The time window of the report's enlarged details (`report.detail`).
+    pub detail: Option<[f64; 2]>,
     /// The design improvements are measured against.
     pub baseline: Suspension,
     /// The named designs of `designs:`, in the spec's order.
@@ -91,8 +135,8 @@ impl CarSetup {
 /// One road set of a variant, as written and as what it is.
 #[derive(Debug, Clone)]
 pub struct RoadSet {
-    /// Its entry of the spec's `roads:` (the variant's list).
-    pub spec: RoadSpec,
+    /// How it is described: its entry of the spec's `roads:` (the variant's list), typed.
+    pub description: RoadSpec,
     /// Its position in that list (error messages name `roads[index]`).
     pub index: usize,
     /// Sampled or stationary.
@@ -121,7 +165,7 @@ pub enum RoadKind {
 impl RoadSet {
     /// Its name in results and reports.
     pub fn name(&self) -> &str {
-        &self.spec.name
+        &self.description.name
     }
 
     /// The stationary road and its peak factor; `None` for a sampled road set.
@@ -163,10 +207,20 @@ impl Variant {
             Some(b) => Setup::Benchmark(b),
             None => Setup::Car(Box::new(car_setup(&spec, path)?)),
         };
+        let recorded = serde_json::to_string(&spec)
+            .and_then(RawValue::from_string)
+            .map_err(|e| Error::input(path, None, format!("the spec cannot be recorded: {e}")))?;
         Ok(Variant {
             name,
-            spec,
+            algorithms: spec.algorithms,
+            seeds: spec.seeds,
+            objectives: spec.objectives,
+            constraints: spec.constraints,
+            selection: spec.selection,
+            validation: spec.validation,
+            reference: spec.reference,
             problem,
+            recorded,
         })
     }
 
@@ -176,6 +230,12 @@ impl Variant {
             Setup::Car(c) => Some(c),
             Setup::Benchmark(_) => None,
         }
+    }
+
+    /// The car's grouping of springs and dampers into design variables, or
+    /// `None` for a benchmark.
+    pub fn grouping(&self) -> Option<Grouping> {
+        self.car().map(|c| c.grouping)
     }
 
     /// The benchmark problem, or `None` for the car.
@@ -254,7 +314,7 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
                 },
             };
             Ok(RoadSet {
-                spec: r.clone(),
+                description: r.clone(),
                 index: i,
                 kind,
             })
@@ -262,6 +322,10 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
         .collect::<Result<_>>()?;
     Ok(CarSetup {
         vehicle: spec.vehicle,
+        simulation: spec.simulation,
+        grouping: spec.grouping,
+        bounds: spec.bounds,
+        detail: spec.report.detail,
         baseline: baseline_design(spec, path)?,
         designs,
         published,

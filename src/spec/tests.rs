@@ -11,7 +11,7 @@ const MIN: &str = "name: t\nroads:\n  - name: r\n    segments:\n      - flat: {l
 #[test]
 fn defaults_are_the_papers_study() {
     let e = load(MIN).unwrap();
-    let s = &e.spec;
+    let (v, s) = (e.main(), e.main().car().unwrap());
     assert_eq!(s.vehicle, Vehicle::default());
     assert_eq!(
         s.simulation,
@@ -22,8 +22,8 @@ fn defaults_are_the_papers_study() {
     );
     assert_eq!(s.grouping, Grouping::FrontRear);
     assert_eq!(s.bounds, Bounds::default());
-    assert_eq!(s.objectives, vec![Metric::J1, Metric::J2, Metric::J3]);
-    assert_eq!(s.constraints, Limits::default());
+    assert_eq!(v.objectives, vec![Metric::J1, Metric::J2, Metric::J3]);
+    assert_eq!(v.constraints, Limits::default());
     assert_eq!(e.variants.len(), 1);
     assert_eq!(e.expectations_path(), Path::new("t.expected.yaml"));
 }
@@ -89,10 +89,10 @@ fn overrides_and_variants() {
     .unwrap();
     assert_eq!(e.variants.len(), 2);
     assert_eq!(e.variants[1].name, "uni");
-    assert_eq!(e.variants[1].spec.grouping, Grouping::Uniform);
-    assert_eq!(e.variants[1].spec.seeds, vec![4, 5]);
-    assert_eq!(e.variants[0].spec.vehicle.speed, 20.0);
-    match &e.variants[1].spec.algorithms[0] {
+    assert_eq!(e.variants[1].grouping(), Some(Grouping::Uniform));
+    assert_eq!(e.variants[1].seeds, vec![4, 5]);
+    assert_eq!(e.variants[0].car().unwrap().vehicle.speed, 20.0);
+    match &e.variants[1].algorithms[0] {
         AlgorithmSpec::Nsga2(p) => assert_eq!(p.population, 20),
         _ => panic!(),
     }
@@ -112,8 +112,9 @@ fn overrides_and_variants() {
         .to_string();
     assert!(bad.contains("unknown field `sped`"), "{bad}");
     let e = load(&format!("{MIN}  - name: q\n    segments: [{{flat: {{length: 400}}}}]\nvariants:\n  only_q: {{roads: [q]}}\n")).unwrap();
-    assert_eq!(e.variants[0].spec.roads.len(), 1);
-    assert_eq!(e.variants[0].spec.roads[0].name, "q");
+    let roads = &e.variants[0].car().unwrap().roads;
+    assert_eq!(roads.len(), 1);
+    assert_eq!(roads[0].name(), "q");
     let bad = load(&format!("{MIN}variants:\n  v: {{roads: [nope]}}\n"))
         .unwrap_err()
         .to_string();
@@ -159,16 +160,17 @@ fn a_spec_extends_another_and_overrides_what_it_writes() {
     let child = "extends: base.yaml\nname: small\nalgorithms:\n  - nsga2: {population: 10, generations: 2}\n  - weighted_sum_ga: {population: 10, generations: 2}\nseeds: [7]\nvehicle: {sprung_mass: 1400}\n";
     let (_d, e) = load_files(&[("base.yaml", BASE), ("small.yaml", child)], "small.yaml");
     let e = e.unwrap();
-    assert_eq!(e.spec.name, "small");
+    assert_eq!(e.name, "small");
     // Its own expectations, not the base's.
     assert!(e.expectations_path().ends_with("small.expected.yaml"));
     assert_eq!(e.variants.len(), 2);
-    let (main, other) = (&e.variants[0].spec, &e.variants[1].spec);
+    let (main, other) = (&e.variants[0], &e.variants[1]);
+    let (main_car, other_car) = (main.car().unwrap(), other.car().unwrap());
     // Mappings merge key by key: the base's speed stays, the mass is new.
-    assert_eq!(main.vehicle.speed, 20.0);
-    assert_eq!(main.vehicle.sprung_mass, 1400.0);
+    assert_eq!(main_car.vehicle.speed, 20.0);
+    assert_eq!(main_car.vehicle.sprung_mass, 1400.0);
     assert_eq!(main.seeds, vec![7]);
-    assert_eq!(main.roads.len(), 1);
+    assert_eq!(main_car.roads.len(), 1);
     assert_eq!(main.algorithms.len(), 2);
     // A variant that names an algorithm gets the extending spec's budget.
     assert_eq!(other.algorithms.len(), 1);
@@ -176,13 +178,13 @@ fn a_spec_extends_another_and_overrides_what_it_writes() {
         AlgorithmSpec::Nsga2(p) => assert_eq!((p.population, p.generations), (10, 2)),
         a => panic!("{a:?}"),
     }
-    assert_eq!(other.roads[0].name, "q");
+    assert_eq!(other_car.roads[0].name(), "q");
     // Variants it lists replace the base's as a whole.
     let child = "extends: base.yaml\nname: one\nvariants:\n  other: {roads: [q], algorithms: [weighted_sum_ga]}\n";
     let (_d, e) = load_files(&[("base.yaml", BASE), ("one.yaml", child)], "one.yaml");
     let e = e.unwrap();
     assert_eq!(e.variants.len(), 1);
-    assert_eq!(e.variants[0].spec.algorithms[0].name(), "weighted_sum_ga");
+    assert_eq!(e.variants[0].algorithms[0].name(), "weighted_sum_ga");
 }
 
 #[test]
@@ -244,7 +246,11 @@ fn road_files_of_a_base_in_another_folder_stay_relative_to_it() {
         "exp/child.yaml",
     );
     let e = e.unwrap();
-    let file = e.variants[0].spec.roads[0].file.clone().unwrap();
+    let file = e.variants[0].car().unwrap().roads[0]
+        .description
+        .file
+        .clone()
+        .unwrap();
     assert_eq!(
         std::fs::canonicalize(e.base_dir().join(file)).unwrap(),
         std::fs::canonicalize(d.path().join("lib/road.csv")).unwrap()
@@ -273,7 +279,7 @@ fn a_variant_names_only_algorithms_and_designs_the_spec_has() {
 #[test]
 fn objective_scale_is_for_benchmarks_one_positive_factor_per_objective() {
     let e = load("name: t\nproblem: dtlz2\nobjective_scale: [1, 10, 100]\n").unwrap();
-    let b = e.spec.benchmark().unwrap();
+    let b = e.main().benchmark().unwrap().clone();
     assert_eq!(b.scale, vec![1.0, 10.0, 100.0]);
     // Each objective carries its factor, the reference point too.
     let x = vec![0.5; 12];

@@ -379,7 +379,7 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
 /// variant runs an algorithm.
 pub(super) fn runnable(path: &Path, declared: bool, variants: &[Variant]) -> Result<()> {
     for v in variants {
-        if v.spec.algorithms.is_empty() {
+        if v.algorithms.is_empty() {
             return Err(Error::input(
                 path,
                 Some(&v.field(declared, "algorithms")),
@@ -395,7 +395,7 @@ pub(super) fn runnable(path: &Path, declared: bool, variants: &[Variant]) -> Res
 pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -> Result<()> {
     let declared = !spec.variants.is_empty();
     for v in variants {
-        let Some(val) = &v.spec.validation else {
+        let Some(val) = &v.validation else {
             continue;
         };
         let field = v.field(declared, "validation.on");

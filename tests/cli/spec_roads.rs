@@ -15,16 +15,16 @@ fn no_two_road_sets_of_the_paper_spec_share_a_realisation() {
         &[],
     )
     .unwrap();
-    let r_max = exp.spec.validation.as_ref().map_or(30, |v| v.realisations);
+    let r_max = exp.base.validation.as_ref().map_or(30, |v| v.realisations);
     let mut seen: Vec<(String, u64, Vec<f64>)> = Vec::new();
     let mut random_sets = 0;
     for set in exp.base.car().unwrap().roads.iter() {
-        if !set.spec.is_random() {
+        if !set.description.is_random() {
             continue;
         }
         random_sets += 1;
         for r in 0..=r_max {
-            for seg in &set.spec.realisation(r).segments {
+            for seg in &set.description.realisation(r).segments {
                 if let Segment::Iso8608(iso) = seg {
                     let phases = iso.components().2[0][..16].to_vec();
                     for (name, r2, other) in &seen {

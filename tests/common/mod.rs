@@ -108,7 +108,7 @@ pub fn quick_runs() -> usize {
         .iter()
         .map(|v| {
             let roads = v.car().map(|c| c.roads.len()).unwrap_or(1);
-            v.spec.algorithms.len() * roads * v.spec.seeds.len()
+            v.algorithms.len() * roads * v.seeds.len()
         })
         .sum()
 }

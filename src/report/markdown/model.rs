@@ -7,7 +7,6 @@ use super::super::figures::Figure;
 use super::super::format::{pct, sig3};
 use super::Figures;
 use crate::analysis::Study;
-use crate::spec::Experiment;
 
 /// The ride and wheel-hop modes of each model design: natural frequency and
 /// damping ratio from the eigenvalues, and the springs' static deflection.
@@ -90,12 +89,7 @@ fn modes_table(study: &Study, out: &mut String) {
 
 /// The frequency responses, output PSDs and the speed × class map: what the
 /// linear model says without a road sample.
-pub(super) fn frequency_section(
-    exp: &Experiment,
-    study: &Study,
-    figures: &Figures,
-    out: &mut String,
-) {
+pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut String) {
     if study.model.gains.is_empty() {
         return;
     }
@@ -103,7 +97,7 @@ pub(super) fn frequency_section(
     let _ = writeln!(
         out,
         "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.\n",
-        exp.main().spec.vehicle.speed
+        study.model.responses.as_ref().map_or(f64::NAN, |r| r.speed)
     );
     modes_table(study, out);
     let _ = writeln!(out, "| design | body mode: accel gain peak | accel gain, 2–8 Hz, vs baseline | wheel hop: tire gain peak | tire gain, 8–15 Hz, vs baseline |");

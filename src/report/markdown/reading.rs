@@ -249,7 +249,7 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
     }
     let paper = study.paper.is_some();
     let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest{}. Where that worst improvement is negative, no design on the front improves every index at once.", if paper { ": the paper's \"balanced improvement across all objectives\"" } else { "" });
-    let l = &exp.main().spec.constraints;
+    let l = &exp.main().constraints;
     if !paper {
         // Another car: the model's conventions, without the paper's wording.
         let _ = writeln!(out, "\n### Conventions\n");

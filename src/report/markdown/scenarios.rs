@@ -17,7 +17,7 @@ use crate::spec::{Experiment, Variant};
 /// How a load's vehicle differs from the variant's: `sprung_mass 1850` …
 fn load_words(v: &Variant, load: &crate::spec::scenarios::Load) -> String {
     let (Ok(serde_json::Value::Object(base)), Ok(serde_json::Value::Object(this))) = (
-        serde_json::to_value(v.spec.vehicle),
+        serde_json::to_value(v.car().map(|c| c.vehicle)),
         serde_json::to_value(load.vehicle),
     ) else {
         return String::new();
@@ -50,7 +50,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
     let _ = writeln!(out, "## Scenarios\n");
     let rule = |v: &Variant| {
         let agg = v.car().expect("a car variant").scenarios.aggregate;
-        let objectives: Vec<&str> = v.spec.objectives.iter().map(|m| m.name()).collect();
+        let objectives: Vec<&str> = v.objectives.iter().map(|m| m.name()).collect();
         format!(
             "{} in every table are the **{}** over the scenarios, weights multiplied, and the gains are (statistic(baseline) − statistic(design))/statistic(baseline). {}",
             objectives.join(", "),
@@ -109,7 +109,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             .iter()
             .map(|s| match s.speed {
                 Some(x) => format!("{x} m/s ({:.0} %)", 100.0 * s.weight),
-                None => format!("{} m/s", v.spec.vehicle.speed),
+                None => format!("{} m/s", car.vehicle.speed),
             })
             .collect();
         let _ = writeln!(
@@ -140,7 +140,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
         }
         out.push('\n');
         for road in &car.roads {
-            by_condition(v, road.name(), &res.scenarios, &v.spec.objectives, out);
+            by_condition(v, road.name(), &res.scenarios, &v.objectives, out);
         }
     }
 }

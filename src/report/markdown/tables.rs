@@ -140,7 +140,7 @@ pub(super) fn table_one(
         }
         let _ = writeln!(out, "{line} |");
     }
-    let c = &main.spec.constraints;
+    let c = &main.constraints;
     let limit = |m: Metric| match m {
         Metric::MaxSuspensionTravel => c.max_suspension_travel,
         Metric::MaxRoll => c.max_roll,
@@ -258,7 +258,7 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
     let _ = writeln!(
         out,
         "## {}\n",
-        if exp.spec.paper.is_some() {
+        if exp.paper.is_some() {
             "Selected designs against the paper's"
         } else {
             "Selected designs"
@@ -267,7 +267,7 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
     let _ = write!(
         out,
         "Selection rule: `{}`. Mean ± sd over the seeds whose front has a feasible design",
-        serde_json::to_string(&main.spec.selection)
+        serde_json::to_string(&main.selection)
             .unwrap_or_default()
             .replace('"', "")
     );
@@ -289,15 +289,15 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
             .iter()
             .filter(|s| s.group.variant == v.name)
             .collect();
-        if groups.is_empty() {
+        let Some(grouping) = v.grouping().filter(|_| !groups.is_empty()) else {
             continue;
-        }
-        let vars = v.spec.grouping.variables();
+        };
+        let vars = grouping.variables();
         let _ = writeln!(
             out,
             "Variant `{}` (grouping `{}`):\n",
             v.name,
-            v.spec.grouping.name()
+            grouping.name()
         );
         // Road sets in order, then algorithms in order, as the runs were written.
         let mut rows: Vec<(String, String, Vec<String>)> = Vec::new();
@@ -317,8 +317,8 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
         if let Some(x) = study
             .published
             .as_ref()
-            .filter(|p| native_grouping(&p.suspension) == v.spec.grouping)
-            .and_then(|p| v.spec.grouping.variables_of(&p.suspension))
+            .filter(|p| native_grouping(&p.suspension) == grouping)
+            .and_then(|p| grouping.variables_of(&p.suspension))
         {
             rows.push((
                 "*paper*".into(),
@@ -475,9 +475,8 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
         format!(
             "baseline-normalised objectives, reference point {} per objective",
             exp.main()
-                .spec
-                .hypervolume_reference
-                .as_ref()
+                .car()
+                .and_then(|c| c.reference_point.as_ref())
                 .map(|r| format!("{r:?}"))
                 .unwrap_or_else(|| "1.5".into())
         )

@@ -56,7 +56,6 @@ impl Rows<'_> {
     fn objective_names(&self, j: &Job) -> Vec<String> {
         match &self.plan.problems[j.variant] {
             Problems::Car(_) => self.exp.variants[j.variant]
-                .spec
                 .objectives
                 .iter()
                 .map(|m| m.name().to_string())
@@ -118,14 +117,14 @@ impl Rows<'_> {
     fn choices(&self) -> Vec<Option<usize>> {
         self.runs()
             .map(|(j, r)| {
-                let spec = &self.exp.variants[j.variant].spec;
+                let v = &self.exp.variants[j.variant];
                 let objs: Vec<Vec<f64>> = r
                     .selectable
                     .iter()
                     .map(|i| i.eval.objectives.clone())
                     .collect();
                 let feas: Vec<bool> = r.selectable.iter().map(|i| i.eval.feasible()).collect();
-                select(&spec.selection, &objs, &feas, &self.baseline_objectives(j))
+                select(&v.selection, &objs, &feas, &self.baseline_objectives(j))
             })
             .collect()
     }
@@ -134,12 +133,12 @@ impl Rows<'_> {
     pub fn selected(&self) -> Result<Vec<SelectedRow>> {
         let mut rows = Vec::new();
         for ((j, r), choice) in self.runs().zip(self.choices()) {
-            let spec = &self.exp.variants[j.variant].spec;
-            let selection = serde_json::to_string(&spec.selection)
+            let v = &self.exp.variants[j.variant];
+            let selection = serde_json::to_string(&v.selection)
                 .unwrap_or_default()
                 .replace('"', "");
             let n_var = match &self.plan.problems[j.variant] {
-                Problems::Car(_) => spec.grouping.variables().len(),
+                Problems::Car(_) => v.grouping().map_or(0, |g| g.variables().len()),
                 Problems::Benchmark(b) => b.n_var,
             };
             let (x, objectives, feasible) = match choice {
@@ -191,7 +190,7 @@ impl Rows<'_> {
         for x in refs {
             let v = &self.exp.variants[x.variant];
             let (grouping, road) = match &self.plan.problems[x.variant] {
-                Problems::Car(p) => (Some(v.spec.grouping), p[x.road].road.name().to_string()),
+                Problems::Car(p) => (v.grouping(), p[x.road].road.name().to_string()),
                 Problems::Benchmark(_) => (None, crate::results::key::NONE.to_string()),
             };
             let metrics = match &self.plan.problems[x.variant] {

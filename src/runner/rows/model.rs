@@ -28,7 +28,7 @@ impl Rows<'_> {
         };
         let p = &ps[ri];
         let mut out = Vec::new();
-        for (ai, alg) in v.spec.algorithms.iter().enumerate() {
+        for (ai, alg) in v.algorithms.iter().enumerate() {
             let mut picks: Vec<(f64, Vec<f64>)> = Vec::new();
             for (k, j) in self.plan.jobs.iter().enumerate() {
                 if j.variant == vi && j.algorithm == ai && j.road == ri {
@@ -84,7 +84,10 @@ impl Rows<'_> {
     /// `frequency_response.parquet`: every model design's gains on 241
     /// log-spaced frequencies from 0.5 to 30 Hz, for the main variant's vehicle.
     pub fn responses(&self) -> Result<Vec<ResponseRow>> {
-        let vehicle = self.exp.main().spec.vehicle;
+        let Some(car) = self.exp.main().car() else {
+            return Ok(Vec::new());
+        };
+        let vehicle = car.vehicle;
         let n = 240;
         let freqs: Vec<f64> = (0..=n)
             .map(|k| 0.5 * 60f64.powf(k as f64 / n as f64))
@@ -108,7 +111,10 @@ impl Rows<'_> {
     /// stationary road set (the defaults without one), limits the main
     /// variant's.
     pub fn speed_class(&self) -> Result<Vec<SpeedClassRow>> {
-        let main = &self.exp.main().spec;
+        let Some(main) = self.exp.main().car() else {
+            return Ok(Vec::new());
+        };
+        let limits = self.exp.main().constraints;
         let roads = self.exp.base.car().map(|c| c.roads.as_slice());
         let st = roads
             .unwrap_or_default()
@@ -150,8 +156,8 @@ impl Rows<'_> {
                             improvement: std::array::from_fn(|k| {
                                 improvement(j(&base)[k], j(&e)[k])
                             }),
-                            feasible: main.constraints.feasible(&e),
-                            baseline_feasible: main.constraints.feasible(&base),
+                            feasible: limits.feasible(&e),
+                            baseline_feasible: limits.feasible(&base),
                         });
                     }
                 }

@@ -142,7 +142,7 @@ impl Rows<'_> {
         let mut out = Vec::new();
         for (vi, v) in self.exp.variants.iter().enumerate() {
             let (Some(val), Problems::Car(ps), Some(car)) =
-                (&v.spec.validation, &self.plan.problems[vi], v.car())
+                (&v.validation, &self.plan.problems[vi], v.car())
             else {
                 continue;
             };
@@ -191,9 +191,9 @@ impl Rows<'_> {
                     }
                 }
             }
-            let limits = v.spec.constraints;
+            let limits = v.constraints;
             for (road, designs) in targets {
-                let last = if road.spec.is_random() {
+                let last = if road.description.is_random() {
                     val.realisations
                 } else {
                     0
