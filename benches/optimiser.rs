@@ -59,42 +59,24 @@ const GENERATIONS: usize = 20;
 #[divan::bench]
 fn nsga2_20_generations_population_150(bencher: Bencher) {
     let stop = AtomicBool::new(false);
-    let control = Control {
-        on_generation: &|_| {},
-        stop: &stop,
-        keep_all: false,
-        keep_fronts: false,
-    };
     let params = GaParams::new(150, GENERATIONS);
-    bencher.bench(|| nsga2::run(&Cheap, &params, 1, &control).unwrap());
+    bencher.bench(|| nsga2::run(&Cheap, &params, 1, &mut Control::new(&stop)).unwrap());
 }
 
 /// The same for the weighted-sum GA (15 weight vectors of 10).
 #[divan::bench]
 fn weighted_sum_20_generations_population_150(bencher: Bencher) {
     let stop = AtomicBool::new(false);
-    let control = Control {
-        on_generation: &|_| {},
-        stop: &stop,
-        keep_all: false,
-        keep_fronts: false,
-    };
     let params = WeightedSumParams::new(150, GENERATIONS);
-    bencher.bench(|| weighted_sum::run(&Cheap, &params, 1, &control).unwrap());
+    bencher.bench(|| weighted_sum::run(&Cheap, &params, 1, &mut Control::new(&stop)).unwrap());
 }
 
 /// The same for NSGA-III (136 reference directions).
 #[divan::bench]
 fn nsga3_20_generations_population_150(bencher: Bencher) {
     let stop = AtomicBool::new(false);
-    let control = Control {
-        on_generation: &|_| {},
-        stop: &stop,
-        keep_all: false,
-        keep_fronts: false,
-    };
     let params = Nsga3Params::new(150, GENERATIONS);
-    bencher.bench(|| nsga3::run(&Cheap, &params, 1, &control).unwrap());
+    bencher.bench(|| nsga3::run(&Cheap, &params, 1, &mut Control::new(&stop)).unwrap());
 }
 
 /// Exact 3-D hypervolume of 150 mutually non-dominated points (a sphere octant).

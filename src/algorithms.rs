@@ -153,7 +153,7 @@ impl AlgorithmSpec {
         &self,
         problem: &dyn Problem,
         seed: u64,
-        control: &Control,
+        control: &mut Control,
     ) -> Result<RunResult, Stopped> {
         match self {
             AlgorithmSpec::Nsga2(p) => optim::nsga2::run(problem, p, seed, control),

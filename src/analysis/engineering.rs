@@ -8,6 +8,7 @@
 use crate::algorithms::AlgorithmKind;
 use crate::model::modes::{modes, static_deflection, Mode};
 use crate::model::{Limits, Metric, Metrics, Suspension};
+use crate::optim::select::median_pick;
 use crate::problems::Grouping;
 use crate::results::{DesignId, Results, Scores, SelectedRow};
 use crate::spec::schema::Bounds;
@@ -109,9 +110,9 @@ pub fn at_bounds(s: &Suspension, grouping: Grouping, bounds: &Bounds) -> Vec<Str
 }
 
 /// An algorithm's representative run on one road set of a variant: of its
-/// seeds' feasible selected designs, the median by the balanced score (the
-/// worst of the objectives' improvements; the lower middle for an even
-/// count), with the number of seeds it is the median of. The report's time
+/// seeds' feasible selected designs, the median by the balanced score
+/// ([`median_pick`], the rule the runner's model files use too), with the
+/// number of seeds it is the median of. The report's time
 /// histories, frequency responses, modes and verdict all show this design.
 pub fn median_seed<'a>(
     res: &'a Results,
@@ -120,7 +121,7 @@ pub fn median_seed<'a>(
     algorithm: AlgorithmKind,
     objectives: &[Metric],
 ) -> Option<(&'a SelectedRow, usize)> {
-    let mut picks: Vec<(f64, &SelectedRow)> = res
+    let picks: Vec<(f64, &SelectedRow)> = res
         .selected
         .iter()
         .filter(|s| {
@@ -139,9 +140,7 @@ pub fn median_seed<'a>(
             (score, s)
         })
         .collect();
-    picks.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let n = picks.len();
-    picks.get(n.saturating_sub(1) / 2).map(|p| (p.1, n))
+    median_pick(picks)
 }
 
 /// One design's modes and static deflections.

@@ -6,7 +6,6 @@
 //! model alone says ([`model`]) and the data of every figure ([`figures`]).
 //! The report renders these values and nothing else.
 
-pub mod comparisons;
 pub mod engineering;
 pub mod figures;
 pub mod model;

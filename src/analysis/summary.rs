@@ -46,20 +46,7 @@ impl Stat {
     }
 }
 
-/// The median of finite values (NaN for none).
-pub fn median(v: &[f64]) -> f64 {
-    let mut f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-    if f.is_empty() {
-        return f64::NAN;
-    }
-    f.sort_by(f64::total_cmp);
-    let n = f.len();
-    if n % 2 == 1 {
-        f[n / 2]
-    } else {
-        0.5 * (f[n / 2 - 1] + f[n / 2])
-    }
-}
+pub use crate::stats::median;
 
 /// Percentile bootstrap 95 % interval of the mean (2 000 resamples, a fixed seed:
 /// the same values give the same interval).

@@ -2,11 +2,9 @@
 //! named designs' improvements and the ablation's final hypervolumes: the
 //! numbers the report's tables and `check` state, computed once.
 
-use std::collections::BTreeMap;
-
 use crate::model::{Metric, Suspension};
 use crate::optim::select::improvement;
-use crate::results::{DesignId, DesignRow, GenerationRow, Results, RunGroup};
+use crate::results::{DesignId, DesignRow, Results, RunGroup};
 use crate::spec::Experiment;
 
 use super::summary::{distinct, Stat};
@@ -270,20 +268,7 @@ pub fn design_improvements(
     design_improvements
 }
 
-/// The row of each seed's last generation of a group, by seed: where a run's
-/// final hypervolume and evaluation count are read.
-pub fn final_generations<'a>(
-    rows: impl Iterator<Item = &'a GenerationRow>,
-) -> BTreeMap<u64, &'a GenerationRow> {
-    let mut finals: BTreeMap<u64, &GenerationRow> = BTreeMap::new();
-    for r in rows {
-        let e = finals.entry(r.key.seed).or_insert(r);
-        if r.generation >= e.generation {
-            *e = r;
-        }
-    }
-    finals
-}
+pub use crate::results::generations::final_generations;
 
 /// The ablation: the final hypervolume of every run of every group.
 pub fn ablation(res: &Results) -> Vec<AblationRow> {

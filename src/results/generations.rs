@@ -1,5 +1,7 @@
 //! `generations.parquet`: one row per generation of each run.
 
+use std::collections::BTreeMap;
+
 use crate::error::Result;
 
 use super::key::{col, KeyColumns, RunKey};
@@ -90,4 +92,19 @@ impl Record for GenerationRow {
             })
             .collect()
     }
+}
+
+/// The row of each seed's last generation of a group, by seed: where a run's
+/// final hypervolume and evaluation count are read.
+pub fn final_generations<'a>(
+    rows: impl Iterator<Item = &'a GenerationRow>,
+) -> BTreeMap<u64, &'a GenerationRow> {
+    let mut finals: BTreeMap<u64, &GenerationRow> = BTreeMap::new();
+    for r in rows {
+        let e = finals.entry(r.key.seed).or_insert(r);
+        if r.generation >= e.generation {
+            *e = r;
+        }
+    }
+    finals
 }

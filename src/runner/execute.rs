@@ -11,7 +11,8 @@ use rayon::prelude::*;
 use super::plan::{Job, Plan};
 use super::RunOptions;
 use crate::error::{Error, Result};
-use crate::optim::{self, Control, GenerationStats, RunResult};
+use crate::optim::observe::{Archive, Fronts, Generation};
+use crate::optim::{self, Control, RunResult};
 use crate::spec::Experiment;
 
 /// The flag Ctrl-C sets; every run checks it once per generation.
@@ -81,20 +82,31 @@ pub(super) fn execute(
                 g.road,
                 job.key.seed
             ));
-            let last = std::sync::atomic::AtomicU64::new(0);
-            let on_generation = |g: &GenerationStats| {
-                let before = last.swap(g.evaluations, Ordering::Relaxed);
-                overall.inc(g.evaluations - before);
-                bar.set_position(g.evaluations);
+            // The observers: progress always, every evaluated design with
+            // `--history`, each generation's front where a reference front
+            // will measure distances to it.
+            let mut last = 0;
+            let mut progress = |g: &Generation<'_>| {
+                overall.inc(g.stats.evaluations - last);
+                last = g.stats.evaluations;
+                bar.set_position(g.stats.evaluations);
             };
-            let control = Control {
-                on_generation: &on_generation,
-                stop: &STOP,
-                keep_all: opts.history,
-                keep_fronts: v.reference.is_some(),
-            };
+            let (mut archive, mut fronts) = (Archive::default(), Fronts::default());
+            let mut control = Control::new(&STOP).with(&mut progress);
+            if opts.history {
+                control = control.with(&mut archive);
+            }
+            if v.reference.is_some() {
+                control = control.with(&mut fronts);
+            }
             let t = Instant::now();
-            let r = alg.run(problem, job.key.seed, &control);
+            let r = alg.run(problem, job.key.seed, &mut control);
+            drop(control);
+            let r = r.map(|mut r| {
+                archive.record(&mut r);
+                fronts.record(&mut r);
+                r
+            });
             bar.finish_and_clear();
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
             overall.set_message(format!("runs {n}/{}", which.len()));

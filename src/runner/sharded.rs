@@ -243,14 +243,8 @@ mod tests {
     fn a_run_that_is_not_what_its_problem_gives_is_refused_with_the_reason() {
         let p = Benchmark::standard(BenchmarkKind::Zdt1);
         let stop = std::sync::atomic::AtomicBool::new(false);
-        let control = Control {
-            on_generation: &|_| {},
-            stop: &stop,
-            keep_all: false,
-            keep_fronts: false,
-        };
         let params = GaParams::new(20, 5);
-        let good = nsga2::run(&p, &params, 3, &control).unwrap();
+        let good = nsga2::run(&p, &params, 3, &mut Control::new(&stop)).unwrap();
         let budget = 20 * 6;
         assert_eq!(check_run(&p, budget, &good), Ok(()));
         let bad = |f: &dyn Fn(&mut RunResult)| {

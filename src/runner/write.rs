@@ -1,7 +1,8 @@
-//! Writing a results folder: every results file from the finished runs, the
-//! comparisons the analysis computes from them, the timings and the manifest,
-//! staged beside the folder and swapped in whole.
+//! After the runs: the post stages ([`post`]) compute every results file's
+//! rows from the finished runs, then the folder is written with its timings
+//! and manifest, staged beside the old one and swapped in whole.
 
+use std::path::Path;
 use std::time::Instant;
 
 use super::plan::Plan;
@@ -9,7 +10,11 @@ use super::{provenance, rows, RunOptions};
 use crate::error::{Error, Result};
 use crate::optim::RunResult;
 use crate::results::manifest::{self, MANIFEST, TIMINGS};
-use crate::results::{self, shards, Manifest, RunTiming, Staging};
+use crate::results::{
+    self, shards, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow, Manifest,
+    PopulationRow, ReferenceRow, ResponseRow, RunTiming, ScenarioRow, SelectedRow, SpeedClassRow,
+    Staging, TraceRecord,
+};
 use crate::spec::Experiment;
 
 /// What every results folder records about how it was made.
@@ -34,19 +39,35 @@ impl Stamp {
     }
 }
 
-/// Writes `results/<name>/` from every run of the plan: the Parquet files, the
-/// timings and the manifest, staged beside the folder and swapped in whole
-/// (a shards folder already there is kept).
-pub(super) fn write_results(
+/// Every row the post stages computed from the finished runs, one field per
+/// results file (empty, or `None`, where the spec writes no such file).
+struct Tables {
+    fronts: Vec<FrontRow>,
+    generations: Vec<GenerationRow>,
+    selected: Vec<SelectedRow>,
+    comparisons: Vec<ComparisonRow>,
+    /// Car studies: the time histories and the evaluated designs.
+    car: Option<(Vec<TraceRecord>, Vec<DesignRow>)>,
+    /// A car main variant: the frequency responses and the speed × class map.
+    model: Option<(Vec<ResponseRow>, Vec<SpeedClassRow>)>,
+    generalisation: Vec<GeneralisationRow>,
+    scenarios: Vec<ScenarioRow>,
+    reference: Vec<ReferenceRow>,
+    population: Option<Vec<PopulationRow>>,
+}
+
+/// The post stages, in order, over the finished runs: the reference fronts
+/// and every run's distance to them, the selection of each run's design, the
+/// validation on fresh realisations, the algorithm comparisons, the designs
+/// simulated again with every output (time histories, scenarios), and what
+/// the linear model says of them without a road sample (frequency
+/// responses, speed × class). Nothing is written here.
+fn post(
     exp: &Experiment,
     plan: &Plan,
     outputs: &[(RunResult, f64)],
     opts: &RunOptions,
-    made: Stamp,
-    finish: super::Finish,
-) -> Result<f64> {
-    let target = opts.results_root.join(&exp.name);
-    let staging = Staging::new(&target)?;
+) -> Result<Tables> {
     let refs = super::reference::references(exp, plan, outputs, super::execute::hidden(opts.quiet));
     let distances = super::reference::distances(plan, outputs, &refs);
     let rows = rows::Rows {
@@ -55,7 +76,6 @@ pub(super) fn write_results(
         outputs,
         distances: &distances,
     };
-    let dir = &staging.dir;
     let generations = rows.generations();
     let selected = rows.selected()?;
     let objectives: Vec<(String, Vec<crate::model::Metric>)> = exp
@@ -68,43 +88,84 @@ pub(super) fn write_results(
     } else {
         Vec::new()
     };
-    let comparisons = crate::analysis::comparisons::compare(
-        &generations,
-        &selected,
-        &generalisation,
-        &objectives,
-    );
-    let mut files = vec![
-        results::write(dir, &rows.fronts())?,
-        results::write(dir, &generations)?,
-        results::write(dir, &selected)?,
-    ];
-    if !comparisons.is_empty() {
-        files.push(results::write(dir, &comparisons)?);
-    }
-    if exp.variants.iter().any(|v| v.car().is_some()) {
-        files.push(results::write(dir, &rows.timeseries())?);
-        files.push(results::write(dir, &rows.designs())?);
-        if exp.main().car().is_some() {
-            files.push(results::write(dir, &rows.responses()?)?);
-            files.push(results::write(dir, &rows.speed_class()?)?);
+    let comparisons =
+        rows::comparisons::compare(&generations, &selected, &generalisation, &objectives);
+    let car = exp
+        .variants
+        .iter()
+        .any(|v| v.car().is_some())
+        .then(|| (rows.timeseries(), rows.designs()));
+    let model = match (&car, exp.main().car()) {
+        (Some(_), Some(_)) => Some((rows.responses()?, rows.speed_class()?)),
+        _ => None,
+    };
+    Ok(Tables {
+        fronts: rows.fronts(),
+        generations,
+        selected,
+        comparisons,
+        car,
+        model,
+        generalisation,
+        scenarios: rows.scenarios(),
+        // No row where no grid point nor run was feasible: the file is left out.
+        reference: rows.reference(&refs),
+        population: opts.history.then(|| rows.population()),
+    })
+}
+
+impl Tables {
+    /// Writes every file the tables hold into `dir`, in the manifest's order;
+    /// returns their names.
+    fn write(&self, dir: &Path) -> Result<Vec<String>> {
+        let mut files = vec![
+            results::write(dir, &self.fronts)?,
+            results::write(dir, &self.generations)?,
+            results::write(dir, &self.selected)?,
+        ];
+        if !self.comparisons.is_empty() {
+            files.push(results::write(dir, &self.comparisons)?);
         }
+        if let Some((timeseries, designs)) = &self.car {
+            files.push(results::write(dir, timeseries)?);
+            files.push(results::write(dir, designs)?);
+        }
+        if let Some((responses, speed_class)) = &self.model {
+            files.push(results::write(dir, responses)?);
+            files.push(results::write(dir, speed_class)?);
+        }
+        if !self.generalisation.is_empty() {
+            files.push(results::write(dir, &self.generalisation)?);
+        }
+        if !self.scenarios.is_empty() {
+            files.push(results::write(dir, &self.scenarios)?);
+        }
+        if !self.reference.is_empty() {
+            files.push(results::write(dir, &self.reference)?);
+        }
+        if let Some(population) = &self.population {
+            files.push(results::write(dir, population)?);
+        }
+        Ok(files)
     }
-    if !generalisation.is_empty() {
-        files.push(results::write(dir, &generalisation)?);
-    }
-    let scenarios = rows.scenarios();
-    if !scenarios.is_empty() {
-        files.push(results::write(dir, &scenarios)?);
-    }
-    // No row where no grid point nor run was feasible: the file is left out.
-    let reference = rows.reference(&refs);
-    if !reference.is_empty() {
-        files.push(results::write(dir, &reference)?);
-    }
-    if opts.history {
-        files.push(results::write(dir, &rows.population())?);
-    }
+}
+
+/// Writes `results/<name>/` from every run of the plan: the post stages'
+/// tables, the timings and the manifest, staged beside the folder and
+/// swapped in whole (a shards folder already there is kept).
+pub(super) fn write_results(
+    exp: &Experiment,
+    plan: &Plan,
+    outputs: &[(RunResult, f64)],
+    opts: &RunOptions,
+    made: Stamp,
+    finish: super::Finish,
+) -> Result<f64> {
+    let tables = post(exp, plan, outputs, opts)?;
+    let target = opts.results_root.join(&exp.name);
+    let staging = Staging::new(&target)?;
+    let dir = &staging.dir;
+    let mut files = tables.write(dir)?;
     let runs: Vec<RunTiming> = plan
         .jobs
         .iter()

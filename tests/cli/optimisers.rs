@@ -12,17 +12,12 @@ use suspension_lab::optim::{Control, Evaluation, Problem, RunResult};
 use suspension_lab::problems::benchmark::{Benchmark, BenchmarkKind};
 
 fn control(stop: &AtomicBool) -> Control<'_> {
-    Control {
-        on_generation: &|_| {},
-        stop,
-        keep_all: false,
-        keep_fronts: false,
-    }
+    Control::new(stop)
 }
 
 fn nsga2_run(p: &dyn Problem, pop: usize, gens: usize, seed: u64) -> RunResult {
     let stop = AtomicBool::new(false);
-    nsga2::run(p, &GaParams::new(pop, gens), seed, &control(&stop)).unwrap()
+    nsga2::run(p, &GaParams::new(pop, gens), seed, &mut control(&stop)).unwrap()
 }
 
 fn front_objectives(r: &RunResult) -> Vec<Vec<f64>> {
@@ -73,7 +68,7 @@ fn weighted_sum_finds_convex_minima_and_misses_non_convex_fronts() {
     let stop = AtomicBool::new(false);
     let mut params = WeightedSumParams::new(90, 300);
     params.own.weights = Some(vec![vec![0.8, 0.2], vec![0.5, 0.5], vec![0.2, 0.8]]);
-    let r = weighted_sum::run(&p, &params, 4, &control(&stop)).unwrap();
+    let r = weighted_sum::run(&p, &params, 4, &mut control(&stop)).unwrap();
     // The population is the weight vectors' sub-populations in order, each best first.
     let bests = r.population.chunks(30).map(|c| &c[0]);
     for (ind, w) in bests.zip(params.own.weights.as_ref().unwrap()) {
@@ -92,7 +87,13 @@ fn weighted_sum_finds_convex_minima_and_misses_non_convex_fronts() {
     }
     // ZDT2 is concave: a weighted sum only ever finds its two ends, whatever the weights.
     let p = Benchmark::standard(BenchmarkKind::Zdt2);
-    let r = weighted_sum::run(&p, &WeightedSumParams::new(100, 250), 5, &control(&stop)).unwrap();
+    let r = weighted_sum::run(
+        &p,
+        &WeightedSumParams::new(100, 250),
+        5,
+        &mut control(&stop),
+    )
+    .unwrap();
     for f in r.selectable.iter().map(|i| &i.eval.objectives) {
         assert!(
             f[0] < 0.05 || f[0] > 0.95,
@@ -225,7 +226,7 @@ fn constraints_are_respected_and_impossible_problems_do_not_fail() {
         &Impossible,
         &WeightedSumParams::new(20, 30),
         1,
-        &control(&stop),
+        &mut control(&stop),
     )
     .unwrap();
     assert!(ws.front.iter().all(|i| !i.eval.feasible()));
@@ -244,7 +245,7 @@ fn fronts_are_mutually_non_dominated() {
 fn a_stop_request_ends_the_run() {
     let stop = AtomicBool::new(true);
     let p = Benchmark::standard(BenchmarkKind::Zdt1);
-    assert!(nsga2::run(&p, &GaParams::new(20, 10), 1, &control(&stop)).is_err());
+    assert!(nsga2::run(&p, &GaParams::new(20, 10), 1, &mut control(&stop)).is_err());
 }
 
 #[test]
@@ -258,8 +259,8 @@ fn same_seed_same_bits_on_one_and_two_threads() {
         pool.install(|| {
             let a = nsga2_run(&p, 40, 30, 7);
             let stop = AtomicBool::new(false);
-            let b =
-                weighted_sum::run(&p, &WeightedSumParams::new(40, 30), 7, &control(&stop)).unwrap();
+            let b = weighted_sum::run(&p, &WeightedSumParams::new(40, 30), 7, &mut control(&stop))
+                .unwrap();
             (a.population, a.history, b.population, b.history)
         })
     };
@@ -314,7 +315,7 @@ fn nsga3_matches_pymoo_on_dtlz2_plain_and_scaled() {
         let volume: f64 = scale.iter().product();
         let (mut h3, mut h2) = (Vec::new(), Vec::new());
         for seed in 1..=5 {
-            let r = nsga3::run(&p, &params, seed, &control(&stop)).unwrap();
+            let r = nsga3::run(&p, &params, seed, &mut control(&stop)).unwrap();
             h3.push(hypervolume(&front_objectives(&r), &reference) / volume);
             h2.push(
                 hypervolume(&front_objectives(&nsga2_run(&p, 92, 250, seed)), &reference) / volume,

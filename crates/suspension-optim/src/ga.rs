@@ -7,6 +7,7 @@
 use rand::SeedableRng;
 use rand_pcg::Pcg64;
 
+use super::observe::{Flow, Generation};
 use super::operators::{polynomial_mutation, random_point, sbx, tournament, Variation};
 use super::{
     population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
@@ -143,50 +144,50 @@ pub(crate) trait Survival {
 }
 
 /// The (μ + λ) loop: a random initial population, then each generation
-/// offspring by tournament, SBX and mutation, evaluation and survival, with the
-/// per-generation statistics and the caller's callback and stop flag. A pure
-/// function of its arguments.
+/// offspring by tournament, SBX and mutation, evaluation and survival; after
+/// each generation its statistics, and the generation handed to the
+/// caller's observers, any of which may end the run before its budget. A
+/// pure function of its arguments and its observers' answers.
 pub(crate) fn evolve(
     problem: &dyn Problem,
     population: usize,
     generations: usize,
     variation: &Variation,
     seed: u64,
-    control: &Control,
+    control: &mut Control,
     survival: &mut dyn Survival,
 ) -> Result<RunResult, Stopped> {
     let mut rng = Pcg64::seed_from_u64(seed);
     let (lo, hi) = (problem.lower(), problem.upper());
     let p = population;
     let initial: Vec<Vec<f64>> = (0..p).map(|_| random_point(&mut rng, &lo, &hi)).collect();
-    let mut all = Vec::new();
     let first = evaluate(problem, initial);
-    if control.keep_all {
-        all.extend(first.iter().cloned().map(|i| (0, i)));
-    }
-    let mut pop = survival.survive(&mut rng, first, p);
+    let mut pop = survival.survive(&mut rng, first.clone(), p);
     let mut evaluations = p as u64;
-    let mut history = vec![population_stats(
+    let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
+    let mut flow = control.observe(&Generation {
         problem,
-        &pop,
-        0,
-        evaluations,
-        control.keep_fronts,
-    )];
-    (control.on_generation)(&history[0]);
+        stats: &history[0],
+        evaluated: &first,
+        population: &pop,
+    });
     for generation in 1..=generations {
+        if flow == Flow::Finish {
+            break;
+        }
         control.stopped()?;
         let children = survival.breed(&mut rng, &pop, p, (&lo, &hi), variation);
         let children = evaluate(problem, children);
         evaluations += children.len() as u64;
-        if control.keep_all {
-            all.extend(children.iter().cloned().map(|i| (generation, i)));
-        }
-        pop.extend(children);
+        pop.extend(children.iter().cloned());
         pop = survival.survive(&mut rng, pop, p);
-        let stats = population_stats(problem, &pop, generation, evaluations, control.keep_fronts);
-        (control.on_generation)(&stats);
-        history.push(stats);
+        history.push(population_stats(problem, &pop, generation, evaluations));
+        flow = control.observe(&Generation {
+            problem,
+            stats: &history[generation],
+            evaluated: &children,
+            population: &pop,
+        });
     }
     let front = report_front(&pop);
     Ok(RunResult {
@@ -194,7 +195,7 @@ pub(crate) fn evolve(
         front,
         population: pop,
         history,
-        all,
+        all: Vec::new(),
     })
 }
 

@@ -7,6 +7,7 @@ pub mod ga;
 pub mod hypervolume;
 pub mod nsga2;
 pub mod nsga3;
+pub mod observe;
 pub mod operators;
 pub mod params;
 pub mod pareto;
@@ -91,8 +92,8 @@ pub struct GenerationStats {
     /// Fraction of the population that is feasible.
     pub feasible_fraction: f64,
     /// The population's feasible non-dominated objectives in normalised
-    /// space, when [`Control::keep_fronts`] asks (for distances to a
-    /// reference front); empty otherwise.
+    /// space, where a [`observe::Fronts`] observer kept them (for distances to
+    /// a reference front); empty otherwise.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub front: Vec<Vec<f64>>,
 }
@@ -111,29 +112,50 @@ pub struct RunResult {
     pub population: Vec<Individual>,
     /// One entry per generation.
     pub history: Vec<GenerationStats>,
-    /// Every population evaluated, when asked for.
+    /// Every design evaluated, where an [`observe::Archive`] kept them.
     pub all: Vec<(usize, Individual)>,
 }
 
-/// How a caller watches and stops a run: a per-generation callback and a flag
-/// that, once set, ends the run at the next generation with [`Stopped`].
+/// How a caller watches and stops a run: the observers it attaches (each
+/// sees every generation, any may finish the run early), and a flag that,
+/// once set, abandons the run at the next generation with [`Stopped`].
 pub struct Control<'a> {
-    /// Called after every generation.
-    pub on_generation: &'a (dyn Fn(&GenerationStats) + Sync),
-    /// Set to ask the run to stop.
+    /// Set to ask the run to stop (Ctrl-C): the run is abandoned.
     pub stop: &'a AtomicBool,
-    /// Keep every evaluated population in [`RunResult::all`].
-    pub keep_all: bool,
-    /// Keep each generation's feasible non-dominated objectives in
-    /// [`GenerationStats::front`].
-    pub keep_fronts: bool,
+    /// The observers, in the order they see each generation.
+    pub observers: Vec<&'a mut dyn observe::Observer>,
 }
 
 /// The run was stopped through [`Control::stop`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Stopped;
 
-impl Control<'_> {
+impl<'a> Control<'a> {
+    /// A control with no observers.
+    pub fn new(stop: &'a AtomicBool) -> Self {
+        Control {
+            stop,
+            observers: Vec::new(),
+        }
+    }
+
+    /// The same with one more observer.
+    pub fn with(mut self, observer: &'a mut dyn observe::Observer) -> Self {
+        self.observers.push(observer);
+        self
+    }
+
+    /// Hands a generation to every observer; `Finish` if any asks for it.
+    fn observe(&mut self, generation: &observe::Generation<'_>) -> observe::Flow {
+        let mut flow = observe::Flow::Continue;
+        for o in self.observers.iter_mut() {
+            if o.observe(generation) == observe::Flow::Finish {
+                flow = observe::Flow::Finish;
+            }
+        }
+        flow
+    }
+
     fn stopped(&self) -> Result<(), Stopped> {
         if self.stop.load(Ordering::Relaxed) {
             Err(Stopped)
@@ -144,14 +166,13 @@ impl Control<'_> {
 }
 
 /// Statistics of a population: hypervolume of its feasible non-dominated set,
-/// best feasible objectives and feasible fraction, and that set itself when
-/// `keep_front`.
+/// best feasible objectives and feasible fraction (the set itself is an
+/// observer's, [`observe::Fronts`]).
 pub fn population_stats(
     problem: &dyn Problem,
     pop: &[Individual],
     generation: usize,
     evaluations: u64,
-    keep_front: bool,
 ) -> GenerationStats {
     let m = problem.n_obj();
     let feasible: Vec<&Individual> = pop.iter().filter(|i| i.eval.feasible()).collect();
@@ -168,21 +189,13 @@ pub fn population_stats(
         .map(|i| problem.normalise(&i.eval.objectives))
         .collect();
     let hv = hypervolume::hypervolume(&pts, &problem.reference_point());
-    let front = if keep_front {
-        pareto::non_dominated_unique(&pts)
-            .into_iter()
-            .map(|k| pts[k].clone())
-            .collect()
-    } else {
-        Vec::new()
-    };
     GenerationStats {
         generation,
         evaluations,
         hypervolume: hv,
         best,
         feasible_fraction: feasible.len() as f64 / pop.len().max(1) as f64,
-        front,
+        front: Vec::new(),
     }
 }
 

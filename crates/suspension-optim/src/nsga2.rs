@@ -92,7 +92,7 @@ pub fn run(
     problem: &dyn Problem,
     params: &GaParams,
     seed: u64,
-    control: &Control,
+    control: &mut Control,
 ) -> Result<RunResult, Stopped> {
     evolve(
         problem,

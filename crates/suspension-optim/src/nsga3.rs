@@ -431,7 +431,7 @@ pub fn run(
     problem: &dyn Problem,
     params: &Nsga3Params,
     seed: u64,
-    control: &Control,
+    control: &mut Control,
 ) -> Result<RunResult, Stopped> {
     let mut niching = Niching {
         dirs: params.directions(problem.n_obj()),

@@ -91,9 +91,43 @@ pub fn select(
     Some(cand[best])
 }
 
+/// The representative of several runs' picks: the median by `score` (the
+/// balanced score, the worst of a design's improvements), the lower middle
+/// for an even count, ties kept in the given order; with how many picks it is
+/// the median of. The one rule the runner's model files and the report's
+/// verdict, time histories and modes use to show one design per algorithm.
+pub fn median_pick<T>(mut picks: Vec<(f64, T)>) -> Option<(T, usize)> {
+    picks.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let n = picks.len();
+    if n == 0 {
+        return None;
+    }
+    Some((picks.swap_remove((n - 1) / 2).1, n))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_median_pick_is_the_lower_middle_by_score_with_ties_in_order() {
+        assert_eq!(median_pick::<u8>(Vec::new()), None);
+        assert_eq!(
+            median_pick(vec![(3.0, 'a'), (1.0, 'b'), (2.0, 'c')]),
+            Some(('c', 3))
+        );
+        // Even count: the lower of the two middles.
+        assert_eq!(
+            median_pick(vec![(4.0, 'a'), (1.0, 'b'), (3.0, 'c'), (2.0, 'd')]),
+            Some(('d', 4))
+        );
+        // Equal scores keep their order (a stable sort): the first of the tie.
+        assert_eq!(
+            median_pick(vec![(1.0, 'a'), (1.0, 'b'), (1.0, 'c')]),
+            Some(('b', 3))
+        );
+        assert_eq!(median_pick(vec![(1.0, 'a'), (1.0, 'b')]), Some(('a', 2)));
+    }
 
     #[test]
     fn balanced_maximises_the_smallest_improvement() {

@@ -211,6 +211,20 @@ pub fn holm(p: &[f64]) -> Vec<f64> {
     }
     out
 }
+/// The median of finite values (NaN for none).
+pub fn median(v: &[f64]) -> f64 {
+    let mut f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
+    if f.is_empty() {
+        return f64::NAN;
+    }
+    f.sort_by(f64::total_cmp);
+    let n = f.len();
+    if n % 2 == 1 {
+        f[n / 2]
+    } else {
+        0.5 * (f[n / 2 - 1] + f[n / 2])
+    }
+}
 
 /// Distinct values in order of first appearance.
 pub fn distinct<T: PartialEq + Clone>(items: impl Iterator<Item = T>) -> Vec<T> {

@@ -210,7 +210,7 @@ pub fn run(
     problem: &dyn Problem,
     params: &WeightedSumParams,
     seed: u64,
-    control: &Control,
+    control: &mut Control,
 ) -> Result<RunResult, Stopped> {
     let weights = params.weight_vectors(problem.n_obj());
     let sub = params.population / weights.len();

@@ -5,6 +5,7 @@
 //! those that simulate the named and selected designs again (designs, time
 //! histories, out-of-sample validation) in [`simulated`].
 
+pub(super) mod comparisons;
 mod model;
 mod simulated;
 

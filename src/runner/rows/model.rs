@@ -7,7 +7,7 @@ use super::Rows;
 use crate::error::Result;
 use crate::model::stationary::{expected_with, gains, Quadrature, StationaryRoad};
 use crate::model::{Metrics, Suspension, Vehicle};
-use crate::optim::select::improvement;
+use crate::optim::select::{improvement, median_pick};
 use crate::results::{DesignId, ResponseRow, SpeedClassRow};
 use crate::road::iso8608;
 
@@ -43,11 +43,10 @@ impl Rows<'_> {
                     }
                 }
             }
-            picks.sort_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((_, x)) = picks.get(picks.len().saturating_sub(1) / 2) {
+            if let Some((x, _)) = median_pick(picks) {
                 out.push((
                     DesignId::representative(&v.name, alg.kind()),
-                    p.grouping.suspension(x),
+                    p.grouping.suspension(&x),
                 ));
             }
         }

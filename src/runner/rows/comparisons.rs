@@ -13,8 +13,8 @@ use crate::results::selected::improvement_column;
 use crate::results::{GeneralisationRow, GenerationRow, SelectedRow};
 use crate::stats::{a12, holm, mann_whitney};
 
-use super::summary::{distinct, median};
-use super::tables::final_generations;
+use crate::results::generations::final_generations;
+use crate::stats::{distinct, median};
 
 /// Compares every pair of algorithms of every variant and road set: on the
 /// final hypervolume of each run, on each objective's improvement of the
