@@ -7,6 +7,7 @@
 use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
 
+use super::columns::{Column, Kind};
 use super::key::{col, parse_algorithm};
 use super::table::{Builder, Columns};
 use super::Record;
@@ -88,6 +89,17 @@ pub struct ComparisonRow {
 
 impl Record for ComparisonRow {
     const FILE: &'static str = "comparisons.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT, col::ROAD, cols::METRIC], Kind::Str, "", ""),
+        Column::named(&[cols::ALGORITHM_A, cols::ALGORITHM_B], Kind::Str, "", "the pair, in the spec's order"),
+        Column::named(&[cols::N_A, cols::N_B], Kind::I64, "", "values compared"),
+        Column::named(&[cols::MEDIAN_A, cols::MEDIAN_B], Kind::F64, "", ""),
+        Column::named(&[cols::U], Kind::F64, "", "Mann–Whitney U of a: pairs with a > b, plus half the ties"),
+        Column::named(&[cols::P_VALUE], Kind::F64, "", "two-sided; exact when there are no ties and both samples have fewer than 50 values, otherwise the normal approximation with tie and continuity correction"),
+        Column::named(&[cols::EXACT], Kind::Bool, "", "which of the two"),
+        Column::named(&[cols::P_HOLM], Kind::F64, "", "Holm's adjustment over the pairs of the same variant × road set × metric"),
+        Column::named(&[cols::A12], Kind::F64, "", "Vargha–Delaney: P(a > b) + ½·P(a = b)"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);

@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::model::{Metrics, Suspension};
 
+use super::columns::{is_metric, Column, Kind};
 use super::key::col;
 use super::table::{Builder, Columns};
 use super::values::{write_metrics, MetricColumns};
@@ -38,6 +39,29 @@ pub struct DesignRow {
 
 impl Record for DesignRow {
     const FILE: &'static str = "designs.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT, col::ROAD, col::DESIGN], Kind::Str, "", ""),
+        Column::named(
+            &["stiffness_1", "stiffness_2", "stiffness_3", "stiffness_4"],
+            Kind::F64,
+            "N/m",
+            "per wheel (1 FL, 2 FR, 3 RR, 4 RL)",
+        ),
+        Column::named(
+            &["damping_1", "damping_2", "damping_3", "damping_4"],
+            Kind::F64,
+            "Ns/m",
+            "per wheel",
+        ),
+        Column::family(
+            "metrics",
+            is_metric,
+            Kind::F64,
+            "",
+            "as in `fronts.parquet`",
+        ),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", ""),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);

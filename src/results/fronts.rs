@@ -2,6 +2,7 @@
 
 use crate::error::Result;
 
+use super::columns::{is_metric, is_objective, is_variable, Column, Kind};
 use super::key::{col, KeyColumns, RunKey};
 use super::table::{Builder, Columns};
 use super::values::{write_variables, DesignColumns, Scores};
@@ -32,6 +33,15 @@ pub struct FrontRow {
 
 impl Record for FrontRow {
     const FILE: &'static str = "fronts.parquet";
+    const KEYED: bool = true;
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[cols::POINT], Kind::I64, "", "index within its run's front"),
+        Column::family("design variables (`front_stiffness`, …; `x1`, … for benchmarks)", is_variable, Kind::F64, "N/m, Ns/m", "the design; variables of another grouping than the row's are NaN"),
+        Column::family("`J1`, `J2`, `J3`, `rms_suspension_travel`, `wk_accel`, `max_suspension_travel`, `max_roll`, `max_pitch`", is_metric, Kind::F64, "", "every metric of the design on its road (car problems)"),
+        Column::family("`f1`, `f2`, …", is_objective, Kind::F64, "", "objectives (benchmark problems), each multiplied by its `objective_scale` factor where the spec gives one"),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", "finite, and every peak at or below its limit ([the one rule](spec.md#feasibility))"),
+        Column::named(&[col::VIOLATION], Kind::F64, "", "total constraint violation (0 exactly when feasible)"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         self.key.write(b);

@@ -7,6 +7,7 @@ use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
 use crate::model::{Metric, Metrics};
 
+use super::columns::{is_improvement, is_metric, Column, Kind};
 use super::key::{col, parse_algorithm};
 use super::selected::improvement_column;
 use super::table::{Builder, Columns};
@@ -66,6 +67,17 @@ impl GeneralisationRow {
 
 impl Record for GeneralisationRow {
     const FILE: &'static str = "generalisation.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT, col::ROAD], Kind::Str, "", "`road`: the road set validated on"),
+        Column::named(&[cols::TUNED_ON], Kind::Str, "", "the road set the selected design was optimised on (`road` itself, or for instance a stationary road set); `road` for the baseline and named designs"),
+        Column::named(&[col::DESIGN], Kind::Str, "", "`baseline`, a `designs:` name, or `<variant>/<algorithm>/seed<seed>`"),
+        Column::named(&[col::ALGORITHM], Kind::Str, "", "a selected design's run; `\"\"` for the others"),
+        Column::named(&[col::SEED], Kind::I64, "", "a selected design's run; −1 for the others"),
+        Column::named(&[cols::REALISATION], Kind::I64, "", "r"),
+        Column::family("metrics", is_metric, Kind::F64, "", "as in `fronts.parquet`"),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", ""),
+        Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "against the baseline on the same realisation"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);

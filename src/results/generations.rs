@@ -4,6 +4,7 @@ use std::collections::BTreeMap;
 
 use crate::error::Result;
 
+use super::columns::{is_score, Column, Kind};
 use super::key::{col, KeyColumns, RunKey};
 use super::table::{Builder, Columns};
 use super::Record;
@@ -23,6 +24,11 @@ pub mod cols {
     pub const IGD_PLUS: &str = "igd_plus";
     /// Prefix of the best-value columns (`best_J1`, `best_f1`, …).
     pub const BEST_PREFIX: &str = "best_";
+}
+
+/// A best-value column (`best_J1`, `best_f1`, …).
+fn is_best(name: &str) -> bool {
+    name.strip_prefix(cols::BEST_PREFIX).is_some_and(is_score)
 }
 
 /// What a run recorded after one generation.
@@ -51,6 +57,16 @@ pub struct GenerationRow {
 
 impl Record for GenerationRow {
     const FILE: &'static str = "generations.parquet";
+    const KEYED: bool = true;
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::GENERATION], Kind::I64, "", "0 is the initial population"),
+        Column::named(&[cols::EVALUATIONS], Kind::I64, "", "evaluations so far"),
+        Column::named(&[cols::HYPERVOLUME], Kind::F64, "", "of the feasible non-dominated set, baseline-normalised objectives, reference `hypervolume_reference` (1.5 each by default)"),
+        Column::named(&[cols::FEASIBLE_FRACTION], Kind::F64, "", "of the whole population the algorithm carries"),
+        Column::named(&[cols::HV_FRACTION], Kind::F64, "", "`hypervolume` over the hypervolume of the run's reference front (same reference point); NaN where the variant has no `reference:`"),
+        Column::named(&[cols::IGD_PLUS], Kind::F64, "", "IGD+ (Ishibuchi et al. 2015) of the population's feasible non-dominated set to the reference front, baseline-normalised objectives (raw for benchmarks): the mean over reference points z of the distance to the nearest front point a counting only max(a − z, 0); NaN without a reference, infinite where no member is feasible"),
+        Column::family("`best_J1`, … (`best_f1`, …)", is_best, Kind::F64, "", "the smallest value of each objective among the feasible members of the whole population (for the weighted sum, all its sub-populations); NaN when none is feasible, and in the rows of a variant without that objective"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         self.key.write(b);

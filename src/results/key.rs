@@ -5,6 +5,7 @@ use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
 use crate::problems::Grouping;
 
+use super::columns::{Column, Kind};
 use super::table::{Builder, Columns};
 
 /// Column names shared by several results files.
@@ -28,6 +29,35 @@ pub mod col {
     /// Generation number.
     pub const GENERATION: &str = "generation";
 }
+
+/// The run key's columns, first in every per-run file.
+pub const RUN_KEY: [Column; 5] = [
+    Column::named(
+        &[col::VARIANT],
+        Kind::Str,
+        "",
+        "the variant's name (`main` when the spec has none)",
+    ),
+    Column::named(
+        &[col::GROUPING],
+        Kind::Str,
+        "",
+        "`uniform`, `front_rear`, `left_right`, `per_wheel`; `none` for benchmarks",
+    ),
+    Column::named(
+        &[col::ALGORITHM],
+        Kind::Str,
+        "",
+        "`nsga2`, `weighted_sum_ga` or `nsga3`",
+    ),
+    Column::named(
+        &[col::ROAD],
+        Kind::Str,
+        "",
+        "the road set's name; `none` for benchmarks",
+    ),
+    Column::named(&[col::SEED], Kind::I64, "", "the run's seed"),
+];
 
 /// The `road` and `grouping` value of a benchmark run, which has neither.
 pub const NONE: &str = "none";

@@ -8,6 +8,7 @@
 //! ([`staging`]), so a failed or interrupted run never leaves half-written
 //! files in place of good ones.
 
+pub mod columns;
 pub mod comparisons;
 pub mod design_id;
 pub mod designs;
@@ -54,10 +55,42 @@ use crate::error::{Error, Result};
 pub trait Record: Sized {
     /// The file's name within `results/<name>/`.
     const FILE: &'static str;
+    /// True when every row starts with the run key's columns ([`key::RUN_KEY`]).
+    const KEYED: bool = false;
+    /// The file's own columns (after the run key's where [`Record::KEYED`]),
+    /// declared once: `docs/results.md` is printed from them and every file a
+    /// run writes is held against them (tested).
+    const COLUMNS: &'static [columns::Column];
     /// Appends this record's row (or rows) to the table being built.
     fn write(&self, b: &mut table::Builder);
     /// Reads every record of a file; a missing or mistyped column is an error.
     fn read(c: &Columns) -> Result<Vec<Self>>;
+}
+
+/// Every column of `R`'s file: the run key's where it has one, then its own.
+pub fn columns_of<R: Record>() -> Vec<columns::Column> {
+    let key: &[columns::Column] = if R::KEYED { &key::RUN_KEY } else { &[] };
+    key.iter().chain(R::COLUMNS).copied().collect()
+}
+
+/// Every results file's name with its declared columns, in the order
+/// `docs/results.md` documents them: the one list the documentation and its
+/// test are printed from.
+pub fn declared() -> Vec<(&'static str, Vec<columns::Column>)> {
+    vec![
+        (FrontRow::FILE, columns_of::<FrontRow>()),
+        (GenerationRow::FILE, columns_of::<GenerationRow>()),
+        (ReferenceRow::FILE, columns_of::<ReferenceRow>()),
+        (SelectedRow::FILE, columns_of::<SelectedRow>()),
+        (GeneralisationRow::FILE, columns_of::<GeneralisationRow>()),
+        (ScenarioRow::FILE, columns_of::<ScenarioRow>()),
+        (ResponseRow::FILE, columns_of::<ResponseRow>()),
+        (SpeedClassRow::FILE, columns_of::<SpeedClassRow>()),
+        (ComparisonRow::FILE, columns_of::<ComparisonRow>()),
+        (DesignRow::FILE, columns_of::<DesignRow>()),
+        (TraceRecord::FILE, columns_of::<TraceRecord>()),
+        (PopulationRow::FILE, columns_of::<PopulationRow>()),
+    ]
 }
 
 /// Writes records as `dir/<FILE>`; returns the file name.

@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::model::Metric;
 
+use super::columns::{is_score, is_variable, Column, Kind};
 use super::key::{col, KeyColumns, RunKey};
 use super::table::{Builder, Columns};
 use super::values::{write_variables, DesignColumns};
@@ -27,6 +28,36 @@ pub struct PopulationRow {
 
 impl Record for PopulationRow {
     const FILE: &'static str = "population.parquet";
+    const KEYED: bool = true;
+    const COLUMNS: &'static [Column] = &[
+        Column::named(
+            &[col::GENERATION],
+            Kind::I64,
+            "",
+            "the generation that evaluated the design",
+        ),
+        Column::family(
+            "design variables",
+            is_variable,
+            Kind::F64,
+            "N/m, Ns/m",
+            "the design",
+        ),
+        Column::family(
+            "objectives (`J1`, …; `f1`, …)",
+            is_score,
+            Kind::F64,
+            "",
+            "what the optimiser saw",
+        ),
+        Column::named(
+            &[col::VIOLATION],
+            Kind::F64,
+            "",
+            "total constraint violation",
+        ),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", ""),
+    ];
 
     fn write(&self, b: &mut Builder) {
         self.key.write(b);

@@ -7,6 +7,7 @@ use crate::error::Result;
 use crate::optim::reference::Stop;
 use crate::problems::Grouping;
 
+use super::columns::{is_score, is_variable, Column, Kind};
 use super::key::{col, parse_algorithm, parse_grouping, NONE};
 use super::table::{Builder, Columns};
 use super::values::{DesignColumns, Scores};
@@ -105,6 +106,17 @@ pub struct ReferenceRow {
 
 impl Record for ReferenceRow {
     const FILE: &'static str = "reference.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT, col::GROUPING, col::ROAD], Kind::Str, "", "whose front (`none` for a benchmark's grouping and road)"),
+        Column::named(&[cols::SOURCE], Kind::Str, "", "`grid` (the grid and its refinement) or the algorithm whose run found the point"),
+        Column::family("design variables by name (`x1`, … for benchmarks)", is_variable, Kind::F64, "N/m, Ns/m", ""),
+        Column::family("every metric (`J1`, …, `wk_accel`; `f1`, … for benchmarks)", is_score, Kind::F64, "", "the point simulated again with every output"),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", "true on every row: the front is of feasible designs"),
+        Column::named(&[cols::GRID, cols::EVALUATIONS, cols::GRID_EVALUATIONS, cols::ROUNDS], Kind::I64, "", "the search: grid values per variable, designs evaluated in all and on the grid, refinement rounds (the same on every row of a front)"),
+        Column::named(&[cols::GRID_HYPERVOLUME, cols::REFINED_HYPERVOLUME, cols::HYPERVOLUME], Kind::F64, "", "of the grid's front, the refined front, and the whole reference front (`hv_fraction`'s denominator), normalised objectives"),
+        Column::named(&[cols::LAST_GROWTH], Kind::F64, "", "the relative hypervolume growth of the refinement's last round"),
+        Column::named(&[cols::STOPPED], Kind::Str, "", "why the refinement stopped: `converged` (the first round at a halved step grew it by less than 10⁻⁴), `front_cap` (more than 10 000 points), `evaluation_cap` (as many designs as the grid, at least 20 000) or `round_cap`"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::VARIANT, &self.variant);

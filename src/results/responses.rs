@@ -7,6 +7,7 @@
 use crate::error::Result;
 use crate::model::stationary::Gains;
 
+use super::columns::{Column, Kind};
 use super::key::col;
 use super::table::{Builder, Columns};
 use super::DesignId;
@@ -48,6 +49,23 @@ pub struct ResponseRow {
 
 impl Record for ResponseRow {
     const FILE: &'static str = "frequency_response.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(
+            &[col::DESIGN],
+            Kind::Str,
+            "",
+            "`baseline`, a `designs:` name, or `<variant>/<algorithm>`",
+        ),
+        Column::named(&[cols::FREQUENCY], Kind::F64, "Hz", ""),
+        Column::named(&[cols::ACCEL], Kind::F64, "(m/s²)/m", "body acceleration"),
+        Column::named(
+            &[cols::TIRE, cols::TRAVEL],
+            Kind::F64,
+            "m/m",
+            "tire deflection and suspension travel summed over the wheels as J2 sums them",
+        ),
+        Column::named(&[cols::PITCH, cols::ROLL], Kind::F64, "rad/m", ""),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::DESIGN, &self.design.to_string());
@@ -115,6 +133,40 @@ const J: [&str; 3] = ["J1", "J2", "J3"];
 
 impl Record for SpeedClassRow {
     const FILE: &'static str = "speed_class.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(
+            &[col::DESIGN],
+            Kind::Str,
+            "",
+            "as in `frequency_response.parquet`",
+        ),
+        Column::named(&[cols::SPEED], Kind::F64, "m/s", ""),
+        Column::named(&[cols::CLASS], Kind::Str, "", "one letter"),
+        Column::named(
+            &["baseline_J1", "baseline_J2", "baseline_J3"],
+            Kind::F64,
+            "",
+            "the baseline's expected values",
+        ),
+        Column::named(
+            &["J1", "J2", "J3"],
+            Kind::F64,
+            "",
+            "the design's expected values",
+        ),
+        Column::named(
+            &["J1_improvement", "J2_improvement", "J3_improvement"],
+            Kind::F64,
+            "%",
+            "the improvement",
+        ),
+        Column::named(
+            &[col::FEASIBLE, cols::BASELINE_FEASIBLE],
+            Kind::Bool,
+            "",
+            "the peak estimates within the limits",
+        ),
+    ];
 
     fn write(&self, b: &mut Builder) {
         b.s(col::DESIGN, &self.design.to_string());

@@ -6,6 +6,7 @@
 use crate::error::Result;
 use crate::model::Metrics;
 
+use super::columns::{is_metric, Column, Kind};
 use super::key::{col, parse_algorithm};
 use super::table::{Builder, Columns};
 use super::values::{write_metrics, MetricColumns};
@@ -50,6 +51,19 @@ pub struct ScenarioRow {
 
 impl Record for ScenarioRow {
     const FILE: &'static str = "scenarios.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT], Kind::Str, "", ""),
+        Column::named(&[col::ALGORITHM], Kind::Str, "", "a selected design's run; `\"\"` for the others"),
+        Column::named(&[col::SEED], Kind::OptI64, "", "a selected design's run; null for the others"),
+        Column::named(&[col::ROAD], Kind::Str, "", ""),
+        Column::named(&[col::DESIGN], Kind::Str, "", "`baseline`, a `designs:` name, or `<variant>/<algorithm>/seed<seed>`"),
+        Column::named(&[cols::REALISATION], Kind::OptI64, "", "k = 0 … K − 1 (0: the road as written); null on a stationary road set"),
+        Column::named(&[cols::LOAD], Kind::Str, "", "the load's name; `vehicle` for the vehicle as written"),
+        Column::named(&[cols::SPEED], Kind::F64, "m/s", ""),
+        Column::named(&[cols::WEIGHT], Kind::F64, "", "1/K × the load's × the speed's normalised weight: a design's rows on a road set sum to 1"),
+        Column::family("metrics", is_metric, Kind::F64, "", "as in `fronts.parquet`, in this scenario (expected values on a stationary road set)"),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", "within every limit in this scenario"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         let sel = self.design.seeded();

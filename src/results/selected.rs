@@ -3,6 +3,7 @@
 use crate::error::Result;
 use crate::model::Metric;
 
+use super::columns::{is_improvement, is_score, is_variable, Column, Kind};
 use super::key::{col, KeyColumns, RunKey};
 use super::table::{Builder, Columns};
 use super::values::{write_variables, DesignColumns, Scores};
@@ -52,6 +53,14 @@ impl SelectedRow {
 
 impl Record for SelectedRow {
     const FILE: &'static str = "selected.parquet";
+    const KEYED: bool = true;
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[cols::SELECTION], Kind::Str, "", "the rule"),
+        Column::family("design variables", is_variable, Kind::F64, "N/m, Ns/m", "as in `fronts.parquet` (NaN when no design is feasible)"),
+        Column::family("metrics (`J1`, …; `f1`, … for benchmarks)", is_score, Kind::F64, "", "as in `fronts.parquet` (NaN when no design is feasible)"),
+        Column::named(&[col::FEASIBLE], Kind::Bool, "", "false when the front has no feasible design (the report counts such seeds in \"k of n seeds\" and leaves them out of the means)"),
+        Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "`100·(baseline − design)/baseline`: positive is better"),
+    ];
 
     fn write(&self, b: &mut Builder) {
         self.key.write(b);

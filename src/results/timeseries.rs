@@ -4,6 +4,7 @@
 use crate::error::Result;
 use crate::model::Trace;
 
+use super::columns::{Column, Kind};
 use super::key::col;
 use super::table::{Builder, Columns};
 use super::DesignId;
@@ -53,6 +54,47 @@ pub struct TraceRecord {
 
 impl Record for TraceRecord {
     const FILE: &'static str = "timeseries.parquet";
+    const COLUMNS: &'static [Column] = &[
+        Column::named(&[col::VARIANT, col::ROAD], Kind::Str, "", ""),
+        Column::named(
+            &[col::DESIGN],
+            Kind::Str,
+            "",
+            "`baseline`, a named design, or `<variant>/<algorithm>`",
+        ),
+        Column::named(&[cols::T], Kind::F64, "s", ""),
+        Column::named(
+            &["road_1", "road_2", "road_3", "road_4"],
+            Kind::F64,
+            "m",
+            "road height under each wheel",
+        ),
+        Column::named(&[cols::HEAVE], Kind::F64, "m", "x_c"),
+        Column::named(&[cols::ROLL, cols::PITCH], Kind::F64, "rad", "θx, θy"),
+        Column::named(&[cols::ACCEL], Kind::F64, "m/s²", "ẍ_c"),
+        Column::named(
+            &[
+                "tire_deflection_1",
+                "tire_deflection_2",
+                "tire_deflection_3",
+                "tire_deflection_4",
+            ],
+            Kind::F64,
+            "m",
+            "x_wi − x_ri",
+        ),
+        Column::named(
+            &[
+                "suspension_deflection_1",
+                "suspension_deflection_2",
+                "suspension_deflection_3",
+                "suspension_deflection_4",
+            ],
+            Kind::F64,
+            "m",
+            "δ_i",
+        ),
+    ];
 
     fn write(&self, b: &mut Builder) {
         let t = &self.trace;

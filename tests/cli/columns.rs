@@ -1,0 +1,112 @@
+//! Every results file a run writes, held against its columns' declaration
+//! (`results::declared`), and `docs/results.md`'s column tables printed from
+//! the same declarations: the writer, the declaration and the documentation
+//! cannot drift apart.
+
+use std::path::Path;
+
+use suspension_lab::results::columns::{markdown, mismatches, Kind};
+use suspension_lab::results::key::RUN_KEY;
+use suspension_lab::results::{declared, Table};
+
+use crate::common::{root, run, study, write};
+
+/// The mismatches of every declared file in `dir` (each must be there).
+fn held(dir: &Path, files: &[&str]) -> Vec<String> {
+    let mut out = Vec::new();
+    for (file, columns) in declared() {
+        if !files.contains(&file) {
+            continue;
+        }
+        let t = Table::read_parquet(&dir.join(file)).unwrap();
+        let found: Vec<(String, Kind)> = t
+            .columns
+            .iter()
+            .map(|(n, v)| (n.clone(), Kind::of(v)))
+            .collect();
+        out.extend(
+            mismatches(&columns, &found)
+                .into_iter()
+                .map(|m| format!("{file}: {m}")),
+        );
+    }
+    out
+}
+
+#[test]
+fn every_file_a_run_writes_has_exactly_its_declared_columns() {
+    let d = study();
+    let o = run(d.path(), &["run", "quick.yaml", "--quiet", "--history"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let dir = d.path().join("results/quick");
+    let all: Vec<&str> = declared().iter().map(|(f, _)| *f).collect();
+    for f in &all {
+        assert!(dir.join(f).exists(), "quick.yaml --history writes no {f}");
+    }
+    let wrong = held(&dir, &all);
+    assert!(wrong.is_empty(), "{wrong:#?}");
+    // A benchmark's files: objectives f1, f2, … and x1, x2, … instead of the car's.
+    write(
+        d.path(),
+        "bench.yaml",
+        "name: bench\nproblem: zdt1\nalgorithms:\n  - nsga2: {population: 12, generations: 3}\n  - nsga3: {population: 12, generations: 3}\nseeds: [1, 2]\n",
+    );
+    let o = run(d.path(), &["run", "bench.yaml", "--quiet", "--history"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let files = [
+        "fronts.parquet",
+        "generations.parquet",
+        "selected.parquet",
+        "comparisons.parquet",
+        "population.parquet",
+    ];
+    let wrong = held(&d.path().join("results/bench"), &files);
+    assert!(wrong.is_empty(), "{wrong:#?}");
+}
+
+/// With `SUSPENSION_LAB_BLESS_DOCS=1` the test writes the declared tables
+/// into `docs/results.md` instead of failing (review the diff, then commit).
+#[test]
+fn the_documentation_prints_every_declared_table() {
+    let path = root().join("docs/results.md");
+    let mut docs = std::fs::read_to_string(&path).unwrap();
+    let bless = std::env::var_os("SUSPENSION_LAB_BLESS_DOCS").is_some();
+    let mut wrong = Vec::new();
+    let key = (
+        "Columns shared by the per-run tables".to_string(),
+        RUN_KEY.to_vec(),
+    );
+    let files = declared()
+        .into_iter()
+        .map(|(f, c)| (format!("## `{f}`"), c));
+    for (heading, columns) in std::iter::once(key).chain(files) {
+        let file = &heading;
+        // The shared key's table, then each file's section.
+        let at = docs
+            .find(&heading)
+            .unwrap_or_else(|| panic!("docs/results.md has no section {heading}"));
+        let start = at
+            + docs[at..]
+                .find("| column |")
+                .unwrap_or_else(|| panic!("docs/results.md's {heading} has no column table"));
+        let len: usize = docs[start..]
+            .lines()
+            .take_while(|l| l.starts_with('|'))
+            .map(|l| l.len() + 1)
+            .sum();
+        let expected = markdown(&columns);
+        if docs[start..start + len] != expected {
+            wrong.push(format!("{file}: it should read\n{expected}"));
+            docs.replace_range(start..start + len, &expected);
+        }
+    }
+    if bless {
+        std::fs::write(&path, docs).unwrap();
+    } else {
+        assert!(
+            wrong.is_empty(),
+            "docs/results.md's tables are not the declarations (SUSPENSION_LAB_BLESS_DOCS=1 rewrites them):\n{}",
+            wrong.join("\n")
+        );
+    }
+}
