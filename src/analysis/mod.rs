@@ -6,6 +6,7 @@
 //! model alone says ([`model`]) and the data of every figure ([`figures`]).
 //! The report renders these values and nothing else.
 
+pub mod compared;
 pub mod engineering;
 pub mod figures;
 pub mod model;
@@ -24,6 +25,7 @@ use std::path::Path;
 use crate::results::Results;
 use crate::spec::{Experiment, PaperTable};
 
+pub use compared::Compared;
 pub use out_of_sample::{Holdout, OutOfSample, Subject};
 pub use summary::{bootstrap_interval, Stat};
 pub use tables::{AblationRow, DesignImprovement, Published, RoadTable, SelectedStats};
@@ -107,6 +109,10 @@ pub struct Study {
     pub robustness: Vec<robust::Robustness>,
     /// The variants tuned to more than one scenario.
     pub scenario_variants: Vec<String>,
+    /// Every algorithm comparison with what it decides, in the file's order.
+    pub compared: Vec<Compared>,
+    /// The fewest seeds a comparison had and the smallest p-value they allow.
+    pub fewest_seeds: Option<(usize, f64)>,
 }
 
 impl Study {
@@ -186,7 +192,10 @@ impl Study {
                 .collect()
         };
         let modes = engineering::design_modes(exp, res);
+        let compared = Compared::all(res);
         Study {
+            fewest_seeds: compared::fewest_seeds(&compared),
+            compared,
             verdict: verdict::verdict(exp, res, &modes),
             modes,
             references: reference::ReferenceStudy::all(res),

@@ -48,6 +48,28 @@ pub struct BudgetRow {
     pub final_igd_plus: (f64, f64, f64),
 }
 
+pub use crate::optim::reference::Stop;
+
+/// The reference search's fixed settings, as the report states them: the
+/// relative growth below which the refinement has converged, its cap of
+/// front points and its smallest budget.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchSettings {
+    /// A round growing the hypervolume by less (relative) ends the refinement.
+    pub growth: f64,
+    /// The refinement stops above this many front points.
+    pub max_front: usize,
+    /// The refinement's budget is at least this many designs.
+    pub min_budget: u64,
+}
+
+/// The settings every reference search runs with.
+pub const SETTINGS: SearchSettings = SearchSettings {
+    growth: crate::optim::reference::GROWTH,
+    max_front: crate::optim::reference::MAX_FRONT,
+    min_budget: crate::optim::reference::MIN_REFINE_BUDGET,
+};
+
 /// The reference front of one road set of a variant and every algorithm's
 /// distance to it.
 #[derive(Debug, Clone, PartialEq)]

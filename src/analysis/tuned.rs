@@ -24,6 +24,8 @@ pub struct TunedPair {
     pub algorithm: AlgorithmKind,
     /// Seeds with a selected design: tuned here, tuned elsewhere.
     pub seeds: (usize, usize),
+    /// The smallest two-sided p-value the rank test can give with those seeds.
+    pub smallest_p: f64,
     /// Per objective: the mean out-of-sample improvement tuned here and tuned
     /// elsewhere, the paired difference (elsewhere − here) over realisations
     /// with its 95 % bootstrap interval, and the rank test over seeds.
@@ -146,6 +148,7 @@ pub fn tuned_pairs(study: &[OutOfSample], stationary: &[String]) -> Vec<TunedPai
             };
             out.push(TunedPair {
                 seeds: (finite(h), finite(e)),
+                smallest_p: crate::stats::smallest_p(finite(h), finite(e)),
                 road: e.road.clone(),
                 sample: h.tuned_on.clone(),
                 elsewhere: e.tuned_on.clone(),

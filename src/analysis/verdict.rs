@@ -6,8 +6,9 @@
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
+use crate::optim::select::improvement;
 use crate::results::comparisons::HYPERVOLUME;
-use crate::results::{ComparisonRow, DesignId, Results};
+use crate::results::{DesignId, Results};
 use crate::spec::Experiment;
 
 use super::engineering::{median_seed, DesignModes, Margins};
@@ -74,9 +75,12 @@ pub struct Verdict {
     pub margins: Option<Margins>,
     /// The baseline's, for the comfort band beside it.
     pub baseline_margins: Option<Margins>,
+    /// The improvement of its ISO 2631-1 weighted acceleration over the
+    /// baseline's, %, where both have margins.
+    pub wk_change: Option<f64>,
     /// The rank tests of the final hypervolumes on this road set, between the
     /// main variant's algorithms.
-    pub comparisons: Vec<ComparisonRow>,
+    pub comparisons: Vec<super::Compared>,
 }
 
 /// The verdict of a car experiment: the main variant's first algorithm's
@@ -139,19 +143,25 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
             .find(|x| &x.design == d)
             .and_then(|x| x.margins.clone())
     };
+    let margins = margins_of(&DesignId::representative(&main.name, algorithm));
+    let baseline_margins = margins_of(&DesignId::Baseline);
     Some(Verdict {
         variables: grouping
             .variables()
             .into_iter()
             .zip(row.variables.iter().copied())
             .collect(),
-        margins: margins_of(&DesignId::representative(&main.name, algorithm)),
-        baseline_margins: margins_of(&DesignId::Baseline),
+        wk_change: margins
+            .as_ref()
+            .zip(baseline_margins.as_ref())
+            .map(|(m, b)| improvement(b.wk_accel, m.wk_accel)),
+        margins,
+        baseline_margins,
         comparisons: res
             .comparisons
             .iter()
             .filter(|c| c.variant == main.name && c.road == road && c.metric == HYPERVOLUME)
-            .cloned()
+            .map(super::Compared::of)
             .collect(),
         selection: row.selection.clone(),
         variant: main.name.clone(),

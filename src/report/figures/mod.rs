@@ -369,7 +369,7 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
 pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let mut panels: Vec<(String, Vec<Category>)> = Vec::new();
     let compared = study.compared_ablation();
-    let roads = crate::stats::distinct(compared.iter().map(|r| r.group.road.clone()));
+    let roads = crate::analysis::summary::distinct(compared.iter().map(|r| r.group.road.clone()));
     for road in roads {
         let rows: Vec<_> = compared
             .iter()

@@ -206,7 +206,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     frequency_section(study, figures, &mut out);
     ablation_table(exp, study, &mut out);
     reference::reference_section(study, &figures.reference, &mut out);
-    comparison_table(res, &mut out);
+    comparison_table(study, &mut out);
 
     let _ = writeln!(out, "## Figures\n");
     if let Some((sentence, figs)) = &figures.time {
@@ -219,11 +219,11 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
         let _ = writeln!(out, "{}\n", f.embed_for(study.paper.is_some()));
     }
 
-    reading::reading(exp, res, study, &mut out);
+    reading::reading(exp, study, &mut out);
     if !out.ends_with("\n\n") {
         out.push('\n');
     }
-    tables::comparison_appendix(res, &mut out);
+    tables::comparison_appendix(study, &mut out);
     out
 }
 
@@ -262,11 +262,11 @@ pub fn benchmark(exp: &Experiment, res: &Results, study: &Study, figures: &Figur
     let _ = writeln!(out, "\nHypervolumes use the reference point 1.1 in every objective{scaled}; the true front's value is analytic for DTLZ2 and integrated along the front for ZDT, scaled by the factors' product.\n");
     ablation_table(exp, study, &mut out);
     reference::reference_section(study, &figures.reference, &mut out);
-    comparison_table(res, &mut out);
+    comparison_table(study, &mut out);
     let _ = writeln!(out, "## Figures\n");
     for f in figures.others.iter().chain(&figures.ablation) {
         let _ = writeln!(out, "{}\n", f.embed());
     }
-    tables::comparison_appendix(res, &mut out);
+    tables::comparison_appendix(study, &mut out);
     out
 }

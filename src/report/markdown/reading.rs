@@ -5,14 +5,13 @@
 use std::fmt::Write as _;
 
 use super::super::format::{pct, sig};
-use super::words::{dampers, median_gap, p_value, who_subject, winner, with_article};
+use super::words::{dampers, median_gap, p_value, who_subject, with_article};
 use crate::analysis::{Stat, Study};
 use crate::model::{Metric, Suspension};
 use crate::results::comparisons::HYPERVOLUME;
-use crate::results::Results;
 use crate::spec::Experiment;
 
-pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut String) {
+pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
     let _ = writeln!(out, "## Reading\n");
     let objectives = &study.objectives;
     let mut reproduces = Vec::new();
@@ -72,8 +71,8 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
     // The fronts compared, one line per road set: the mean final
     // hypervolumes once, then each pair the rank test decides or cannot.
     for t in &study.roads {
-        let pairs: Vec<_> = res
-            .comparisons
+        let pairs: Vec<_> = study
+            .compared
             .iter()
             .filter(|c| c.variant == t.variant && c.road == t.road && c.metric == HYPERVOLUME)
             .collect();
@@ -94,7 +93,7 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
             .collect();
         let parts: Vec<String> = pairs
             .iter()
-            .map(|c| match winner(c) {
+            .map(|c| match c.winner {
                 Some((w, l)) => format!(
                     "{} covers more of the trade-off than {} (medians {} apart, Holm-adjusted p = {}, A12 = {:.2})",
                     w.label(),
@@ -113,7 +112,7 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
                     c.algorithm_a.label(),
                     with_article(c.algorithm_b.label()),
                     p_value(c.p_holm),
-                    p_value(crate::stats::smallest_p(c.n_a, c.n_b))
+                    p_value(c.smallest_p)
                 ),
             })
             .collect();
@@ -192,7 +191,7 @@ pub(super) fn reading(exp: &Experiment, res: &Results, study: &Study, out: &mut 
     }
     // The tuned pairs, one line per validated road set: each algorithm's
     // indices decided on their own (Holm within its indices).
-    let groups = crate::stats::distinct(
+    let groups = crate::analysis::summary::distinct(
         study
             .tuned
             .iter()

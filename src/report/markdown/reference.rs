@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 use super::super::figures::Figure;
 use super::super::format::{grouped, sig};
 use crate::analysis::reference::Reach;
+use crate::analysis::reference::{Stop, SETTINGS};
 use crate::analysis::Study;
-use crate::optim::reference::{Stop, GROWTH, MAX_FRONT, MIN_REFINE_BUDGET};
 
 /// Evaluations as the table shows them.
 fn evals(v: u64) -> String {
@@ -53,8 +53,8 @@ fn stop_words(s: Stop, growth: f64) -> String {
     let g = format!("{growth:.1e}");
     match s {
         Stop::Converged => format!("the refinement converged (the first round at a halved step grew the hypervolume by {g})"),
-        Stop::FrontCap => format!("the refinement stopped at its cap of {} front points, its last round still growing the hypervolume by {g}: the reference's hypervolume is a lower bound on the true front's, short of it by about that much or more", grouped(MAX_FRONT as f64)),
-        Stop::EvaluationCap => format!("the refinement stopped at its budget (as many designs as the grid, at least {}), its last round still growing the hypervolume by {g}: a lower bound on the true front's", grouped(MIN_REFINE_BUDGET as f64)),
+        Stop::FrontCap => format!("the refinement stopped at its cap of {} front points, its last round still growing the hypervolume by {g}: the reference's hypervolume is a lower bound on the true front's, short of it by about that much or more", grouped(SETTINGS.max_front as f64)),
+        Stop::EvaluationCap => format!("the refinement stopped at its budget (as many designs as the grid, at least {}), its last round still growing the hypervolume by {g}: a lower bound on the true front's", grouped(SETTINGS.min_budget as f64)),
         Stop::RoundCap => format!("the refinement stopped at its cap of rounds, its last round growing the hypervolume by {g}"),
     }
 }
@@ -74,7 +74,7 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
         return;
     }
     let _ = writeln!(out, "## Distance to the reference front\n");
-    let _ = writeln!(out, "Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {GROWTH:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.\n");
+    let _ = writeln!(out, "Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.\n", SETTINGS.growth);
     for (r, fig) in study.references.iter().zip(figures) {
         let s = &r.search;
         let heading = if r.road == crate::results::key::NONE {

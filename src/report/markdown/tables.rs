@@ -4,11 +4,10 @@
 use std::fmt::Write as _;
 
 use super::super::format::{grouped, mean_sd, mean_sd4, pct, pct_sd, points, sig, sig3};
-use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label, winner};
+use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label};
 use crate::algorithms::AlgorithmKind;
 use crate::analysis::{RoadTable, Stat, Study};
 use crate::model::Metric;
-use crate::results::Results;
 use crate::spec::Experiment;
 
 /// One road set's designs: their objectives with the improvements, then their
@@ -301,7 +300,8 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, out: &mut String
         );
         // Road sets in order, then algorithms in order, as the runs were written.
         let mut rows: Vec<(String, String, Vec<String>)> = Vec::new();
-        for road in crate::stats::distinct(groups.iter().map(|s| s.group.road.as_str())) {
+        for road in crate::analysis::summary::distinct(groups.iter().map(|s| s.group.road.as_str()))
+        {
             for s in groups.iter().filter(|s| s.group.road == road) {
                 rows.push((
                     format!("{} on {road}", s.group.algorithm.label()),
@@ -419,7 +419,7 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
         out,
         "The same algorithm, budget and seeds, once optimised on a sampled road set and once on the expected values of a stationary road set (no sample to tune to), both validated on the same fresh realisations of a sampled road set (`validation.on`). Difference: the expectation-tuned designs' out-of-sample improvement minus the sample-tuned ones', paired by realisation, with a 95 % bootstrap interval over realisations; rank test: two-sided Mann–Whitney U of the two sets of per-seed means, with A12 = P(expectation-tuned seed > sample-tuned seed) beside the difference of the two medians over seeds (percentage points). Called better only where the interval excludes 0 (the road's noise) and Holm's adjusted p < 0.05 (the optimiser's: with {} seeds the smallest p possible is {}); otherwise \"cannot tell\". Each index is decided on its own.\n",
         study.tuned[0].seeds.0.min(study.tuned[0].seeds.1),
-        p_value(crate::stats::smallest_p(study.tuned[0].seeds.0, study.tuned[0].seeds.1))
+        p_value(study.tuned[0].smallest_p)
     );
     for t in &study.tuned {
         let _ = writeln!(
@@ -534,33 +534,29 @@ fn wall_times(study: &Study, out: &mut String) {
 
 /// The algorithm comparison in brief: per metric, the pairs the rank test
 /// decides and how many it cannot; the full table is [`comparison_appendix`].
-pub(super) fn comparison_table(res: &Results, out: &mut String) {
-    if res.comparisons.is_empty() {
+pub(super) fn comparison_table(study: &Study, out: &mut String) {
+    let Some((n, smallest)) = study.fewest_seeds else {
         return;
-    }
+    };
     let _ = writeln!(out, "## Algorithm comparison\n");
-    let n = res
-        .comparisons
-        .iter()
-        .map(|c| c.n_a.min(c.n_b))
-        .min()
-        .unwrap_or(0);
     let _ = writeln!(
         out,
         "Per metric, the pairs of algorithms a two-sided Mann–Whitney test over their seeds decides after Holm's adjustment (p < 0.05), with the road sets where it does; every pair with its effect size A12 and the medians' difference is in the appendix. With {n} seeds per algorithm the smallest p-value the exact test can give is {}.\n",
-        p_value(crate::stats::smallest_p(n, n))
+        p_value(smallest)
     );
     let _ = writeln!(out, "| metric | decided | cannot tell |\n|---|---|---:|");
-    for metric in crate::stats::distinct(res.comparisons.iter().map(|c| c.metric.as_str())) {
-        let rows: Vec<_> = res
-            .comparisons
+    for metric in
+        crate::analysis::summary::distinct(study.compared.iter().map(|c| c.metric.as_str()))
+    {
+        let rows: Vec<_> = study
+            .compared
             .iter()
             .filter(|c| c.metric == metric)
             .collect();
         // Each decided pair once, with the road sets where it was decided.
         let mut decided: Vec<((AlgorithmKind, AlgorithmKind), Vec<String>)> = Vec::new();
         for c in &rows {
-            if let Some(w) = winner(c) {
+            if let Some(w) = c.winner {
                 let place = c.road.clone();
                 match decided.iter_mut().find(|d| d.0 == w) {
                     Some(d) => d.1.push(place),
@@ -574,7 +570,7 @@ pub(super) fn comparison_table(res: &Results, out: &mut String) {
                 format!("{} over {} ({})", w.label(), l.label(), roads.join(", "))
             })
             .collect();
-        let n_decided: usize = rows.iter().filter(|c| winner(c).is_some()).count();
+        let n_decided: usize = rows.iter().filter(|c| c.winner.is_some()).count();
         let _ = writeln!(
             out,
             "| {metric} | {} | {} of {} |",
@@ -591,8 +587,8 @@ pub(super) fn comparison_table(res: &Results, out: &mut String) {
 }
 
 /// Every pair's rank test, the appendix the comparison summary points to.
-pub(super) fn comparison_appendix(res: &Results, out: &mut String) {
-    if res.comparisons.is_empty() {
+pub(super) fn comparison_appendix(study: &Study, out: &mut String) {
+    if study.compared.is_empty() {
         return;
     }
     let _ = writeln!(out, "## Appendix: every algorithm comparison\n");
@@ -602,7 +598,7 @@ pub(super) fn comparison_appendix(res: &Results, out: &mut String) {
     );
     let _ = writeln!(out, "| variant/road | metric | A vs B (seeds) | medians A; B | A − B | p; Holm | A12 | reading |");
     let _ = writeln!(out, "|---|---|---|---:|---:|---:|---:|---|");
-    for c in &res.comparisons {
+    for c in &study.compared {
         let _ = writeln!(
             out,
             "| {}/{} | {} | {} vs {} ({}/{}) | {}; {} | {} | {}; {} | {:.2} ({}) | {} |",
@@ -619,7 +615,7 @@ pub(super) fn comparison_appendix(res: &Results, out: &mut String) {
             p_value(c.p_value),
             p_value(c.p_holm),
             c.a12,
-            crate::stats::a12_label(c.a12),
+            c.effect,
             verdict(c)
         );
     }

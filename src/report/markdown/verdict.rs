@@ -10,7 +10,6 @@ use super::words::{p_value, with_article};
 use crate::analysis::engineering::comfort_band;
 use crate::analysis::verdict::Verdict;
 use crate::analysis::Study;
-use crate::optim::select::improvement;
 
 /// A design variable in words with its unit ("front springs 27 800 N/m").
 fn variable(name: &str, v: f64) -> String {
@@ -185,8 +184,7 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
             .indices
             .iter()
             .any(|i| i.metric == crate::model::Metric::J1 && i.in_sample > 0.0);
-        if let Some(b) = &v.baseline_margins {
-            let change = improvement(b.wk_accel, m.wk_accel);
+        if let (Some(b), Some(change)) = (&v.baseline_margins, v.wk_change) {
             said.push(format!(
                 "ISO 2631-1 weighted RMS acceleration {} m/s², {} (baseline {} m/s², {}): {}.",
                 sig3(m.wk_accel),
@@ -213,24 +211,19 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
         let parts: Vec<String> = v
             .comparisons
             .iter()
-            .map(|c| {
-                let (la, lb) = (c.algorithm_a.label(), c.algorithm_b.label());
-                if c.p_holm < 0.05 {
-                    let (w, l) = if c.a12 > 0.5 { (la, lb) } else { (lb, la) };
-                    format!(
-                        "{}'s fronts cover more of the trade-off than {}'s (Holm p = {})",
-                        with_article(w),
-                        with_article(l),
-                        p_value(c.p_holm)
-                    )
-                } else {
-                    format!(
-                        "{} and {} cannot be told apart by their fronts (Holm p = {})",
-                        with_article(la),
-                        with_article(lb),
-                        p_value(c.p_holm)
-                    )
-                }
+            .map(|c| match c.winner {
+                Some((w, l)) => format!(
+                    "{}'s fronts cover more of the trade-off than {}'s (Holm p = {})",
+                    with_article(w.label()),
+                    with_article(l.label()),
+                    p_value(c.p_holm)
+                ),
+                None => format!(
+                    "{} and {} cannot be told apart by their fronts (Holm p = {})",
+                    with_article(c.algorithm_a.label()),
+                    with_article(c.algorithm_b.label()),
+                    p_value(c.p_holm)
+                ),
             })
             .collect();
         let _ = writeln!(
@@ -276,6 +269,7 @@ mod tests {
             }),
             margins: None,
             baseline_margins: None,
+            wk_change: None,
             comparisons: Vec::new(),
         }
     }

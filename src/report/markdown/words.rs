@@ -2,11 +2,10 @@
 //! p-values and what a comparison allows one to say.
 
 use super::super::format::grouped;
-use crate::algorithms::AlgorithmKind;
+use crate::analysis::Compared;
 use crate::analysis::Subject;
 use crate::model::Suspension;
 use crate::problems::Grouping;
-use crate::results::ComparisonRow;
 
 /// The simplest grouping a design fits (every design fits `per_wheel`).
 pub(super) fn native_grouping(s: &Suspension) -> Grouping {
@@ -33,7 +32,7 @@ pub fn describe(s: &Suspension) -> String {
 
 /// The distinct damper values of a design ("3 650 / 4 050").
 pub(super) fn dampers(s: &Suspension) -> String {
-    crate::stats::distinct(s.damping.into_iter())
+    crate::analysis::summary::distinct(s.damping.into_iter())
         .iter()
         .map(|x| grouped(*x))
         .collect::<Vec<_>>()
@@ -64,7 +63,7 @@ pub fn p_value(p: f64) -> String {
 /// The size of a comparison's difference, A's median minus B's, in the
 /// metric's own units: percentage points for improvements, else the value with
 /// its share of B's median ("+0.0023 (+1.3 %)").
-pub fn median_gap(c: &ComparisonRow) -> String {
+pub fn median_gap(c: &Compared) -> String {
     let d = c.median_a - c.median_b;
     if !d.is_finite() {
         return "–".into();
@@ -82,25 +81,10 @@ pub fn median_gap(c: &ComparisonRow) -> String {
     }
 }
 
-/// The better and the worse algorithm of a comparison the rank test decides
-/// at the 0.05 level after Holm's adjustment; `None` where it cannot tell.
-pub(super) fn winner(c: &ComparisonRow) -> Option<(AlgorithmKind, AlgorithmKind)> {
-    if c.p_holm >= 0.05 {
-        return None;
-    }
-    // A12 > ½: A tends to the larger values, the better unless smaller is.
-    let larger_wins = !crate::results::comparisons::smaller_is_better(&c.metric);
-    Some(if (c.a12 > 0.5) == larger_wins {
-        (c.algorithm_a, c.algorithm_b)
-    } else {
-        (c.algorithm_b, c.algorithm_a)
-    })
-}
-
 /// What a comparison allows one to say: which algorithm is better at the 0.05
 /// level after Holm's adjustment, or that n seeds cannot tell.
-pub fn verdict(c: &ComparisonRow) -> String {
-    if let Some((w, _)) = winner(c) {
+pub fn verdict(c: &Compared) -> String {
+    if let Some((w, _)) = c.winner {
         format!("{} better", w.label())
     } else if c.n_a == c.n_b {
         format!("cannot tell with {} seeds", c.n_a)
@@ -144,8 +128,8 @@ mod tests {
     use super::*;
     use crate::algorithms::AlgorithmKind;
 
-    fn row(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
-        ComparisonRow {
+    fn row(metric: &str, a12: f64, p_holm: f64) -> Compared {
+        Compared::of(&crate::results::ComparisonRow {
             variant: "v".into(),
             road: "r".into(),
             metric: metric.into(),
@@ -160,7 +144,7 @@ mod tests {
             exact: true,
             p_holm,
             a12,
-        }
+        })
     }
 
     #[test]
