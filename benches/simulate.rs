@@ -231,9 +231,9 @@ fn duty_cycle_batch_of_8_in_24_scenarios(bencher: Bencher) {
     let (cases, _) = cache
         .cases(
             &exp,
-            v,
+            v.as_car().unwrap(),
             road,
-            &suspension_lab::runner::RoadCache::training(v, road),
+            &suspension_lab::runner::RoadCache::training(v.car().unwrap(), road),
         )
         .unwrap();
     let sims: Vec<Simulator> = cases

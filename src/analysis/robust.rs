@@ -143,7 +143,8 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
         let mut tunings = Vec::new();
         let mut realisations = 0;
         for v in &variants {
-            let sc = &v.car().expect("a car variant").scenarios;
+            let Some(car) = v.car() else { continue };
+            let sc = &car.scenarios;
             let rows: Vec<&GeneralisationRow> = res
                 .generalisation
                 .iter()

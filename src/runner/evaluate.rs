@@ -54,14 +54,14 @@ pub struct EvalLine {
 pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
     // The base spec: every road set it declares, whatever its variants select.
     let v = &exp.base;
-    let Some(car) = v.car() else {
+    let Some(cv) = v.as_car() else {
         return Err(Error::input(
             &exp.path,
             Some("problem"),
             "`evaluate` simulates the car: expected `problem: full_car`",
         ));
     };
-    let designs = car.evaluated();
+    let designs = cv.car.evaluated();
     // Sampled road sets are simulated; stationary ones have expected values.
     let cache = RoadCache::default();
     let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
@@ -71,7 +71,7 @@ pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
             crate::problems::full_car::Excitation::Stationary(p) => Some(p.peak_factor),
             crate::problems::full_car::Excitation::Sampled(_) => None,
         };
-        let p = car_problem(v, road);
+        let p = car_problem(cv, road);
         for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
             l.peak_sigmas = sigmas;

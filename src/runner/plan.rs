@@ -12,7 +12,9 @@ use crate::optim::Problem;
 use crate::problems::{Benchmark, Case, Excitation, FullCar};
 use crate::results::{RunGroup, RunKey};
 use crate::road::WheelInputs;
-use crate::spec::{CarSetup, Condition, Experiment, RoadKind, RoadSet, Scenarios, Setup, Variant};
+use crate::spec::{
+    CarSetup, CarVariant, Condition, Experiment, RoadKind, RoadSet, Scenarios, Setup, Variant,
+};
 
 /// One optimisation run of the plan: where its pieces are, and its identity.
 #[derive(Debug, Clone)]
@@ -177,11 +179,11 @@ impl RoadCache {
     pub fn cases(
         &self,
         exp: &Experiment,
-        v: &Variant,
+        cv: CarVariant,
         road: &RoadSet,
         realisations: &[(u64, u64)],
     ) -> Result<(Vec<Case>, Vec<Condition>)> {
-        let car = v.car().expect("a car variant");
+        let (v, car) = (cv.variant, cv.car);
         let sc = &car.scenarios;
         let labels: Vec<u64> = realisations.iter().map(|r| r.0).collect();
         let conditions = sc.conditions(&labels);
@@ -227,8 +229,8 @@ impl RoadCache {
     /// The scenario realisations a run on `road` is evaluated on, each with
     /// its road realisation: 0 … K − 1 of the scenarios' stream for a random
     /// sampled road set, only 0 for any other.
-    pub fn training(v: &Variant, road: &RoadSet) -> Vec<(u64, u64)> {
-        let k = v.car().expect("a car variant").scenarios.realisations;
+    pub fn training(car: &CarSetup, road: &RoadSet) -> Vec<(u64, u64)> {
+        let k = car.scenarios.realisations;
         if road.stationary().is_some() || !road.description.is_random() {
             return vec![(0, 0)];
         }
@@ -245,20 +247,19 @@ impl RoadCache {
 
 /// The full-car problem of a variant on one road set as written (the
 /// vehicle as written, one case).
-pub fn car_problem(v: &Variant, road: Excitation) -> FullCar {
-    let car = v.car().expect("a car variant");
+pub fn car_problem(cv: CarVariant, road: Excitation) -> FullCar {
     let case = Case {
         excitation: road,
-        vehicle: car.vehicle,
+        vehicle: cv.car.vehicle,
         weight: 1.0,
     };
-    problem_over(v, vec![case])
+    problem_over(cv, vec![case])
 }
 
 /// The full-car problem of a variant on one road set over its cases, with
 /// the variant's statistic and feasibility rule.
-pub fn problem_over(v: &Variant, cases: Vec<Case>) -> FullCar {
-    let car = v.car().expect("a car variant");
+pub fn problem_over(cv: CarVariant, cases: Vec<Case>) -> FullCar {
+    let (v, car) = (cv.variant, cv.car);
     FullCar::new(
         cases,
         car.scenarios.aggregate,
@@ -293,8 +294,10 @@ impl Plan {
                     car.roads
                         .iter()
                         .map(|r| {
-                            let (cases, _) = roads.cases(exp, v, r, &RoadCache::training(v, r))?;
-                            Ok(problem_over(v, cases))
+                            let cv = CarVariant { variant: v, car };
+                            let (cases, _) =
+                                roads.cases(exp, cv, r, &RoadCache::training(car, r))?;
+                            Ok(problem_over(cv, cases))
                         })
                         .collect::<Result<Vec<_>>>()?,
                 )),

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, Result};
 
 pub use layering::apply_override;
-pub use resolved::{CarSetup, NamedDesign, RoadKind, RoadSet, Setup, Variant};
+pub use resolved::{CarSetup, CarVariant, NamedDesign, RoadKind, RoadSet, Setup, Variant};
 pub use scenarios::{Condition, Scenarios, ScenariosSpec};
 pub use schema::{
     AlgorithmSpec, Bounds, PaperTable, ProblemKind, ReportOptions, Simulation, SlurmSpec, Spec,

@@ -76,6 +76,16 @@ pub enum Setup {
     Benchmark(Benchmark),
 }
 
+/// A car variant: the variant and its car, for everything only a car has
+/// (road sets, scenarios, the full-car problem).
+#[derive(Debug, Clone, Copy)]
+pub struct CarVariant<'a> {
+    /// The variant (its objectives, constraints, name).
+    pub variant: &'a Variant,
+    /// Its car.
+    pub car: &'a CarSetup,
+}
+
 /// A named design resolved to a suspension.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedDesign {
@@ -230,6 +240,12 @@ impl Variant {
             Setup::Car(c) => Some(c),
             Setup::Benchmark(_) => None,
         }
+    }
+
+    /// The variant with its car, or `None` for a benchmark: what takes a
+    /// [`CarVariant`] needs no check that it has a car.
+    pub fn as_car(&self) -> Option<CarVariant<'_>> {
+        self.car().map(|car| CarVariant { variant: self, car })
     }
 
     /// The car's grouping of springs and dampers into design variables, or

@@ -66,7 +66,7 @@ fn the_car_grid_is_the_brute_force_front_and_refining_it_beats_a_finer_grid() {
         .find(|v| v.name == "expectation")
         .unwrap();
     let road = RoadCache::default().excitations(&exp, v).unwrap().remove(0);
-    let p = car_problem(v, road);
+    let p = car_problem(v.as_car().unwrap(), road);
     let grid = grid_only(&p, 5, &|_| {});
     let brute = brute_force(&p, 5);
     assert!(brute.len() > 20, "a front to compare: {}", brute.len());

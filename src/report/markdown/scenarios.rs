@@ -12,12 +12,12 @@ use crate::analysis::Study;
 use crate::model::Metric;
 use crate::problems::Feasibility;
 use crate::results::{Results, ScenarioRow};
-use crate::spec::{Experiment, Variant};
+use crate::spec::{CarVariant, Experiment, Variant};
 
 /// How a load's vehicle differs from the variant's: `sprung_mass 1850` …
-fn load_words(v: &Variant, load: &crate::spec::scenarios::Load) -> String {
+fn load_words(car: &crate::spec::CarSetup, load: &crate::spec::scenarios::Load) -> String {
     let (Ok(serde_json::Value::Object(base)), Ok(serde_json::Value::Object(this))) = (
-        serde_json::to_value(v.car().map(|c| c.vehicle)),
+        serde_json::to_value(car.vehicle),
         serde_json::to_value(load.vehicle),
     ) else {
         return String::new();
@@ -39,18 +39,19 @@ fn load_words(v: &Variant, load: &crate::spec::scenarios::Load) -> String {
 
 /// `## Scenarios`, when some variant has more than one scenario.
 pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
-    let many: Vec<&Variant> = exp
+    let many: Vec<CarVariant> = exp
         .variants
         .iter()
-        .filter(|v| v.car().is_some_and(|c| c.scenarios.is_many()))
+        .filter_map(Variant::as_car)
+        .filter(|cv| cv.car.scenarios.is_many())
         .collect();
     if many.is_empty() {
         return;
     }
     let _ = writeln!(out, "## Scenarios\n");
-    let rule = |v: &Variant| {
-        let agg = v.car().expect("a car variant").scenarios.aggregate;
-        let objectives: Vec<&str> = v.objectives.iter().map(|m| m.name()).collect();
+    let rule = |cv: &CarVariant| {
+        let agg = cv.car.scenarios.aggregate;
+        let objectives: Vec<&str> = cv.variant.objectives.iter().map(|m| m.name()).collect();
         format!(
             "{} in every table are the **{}** over the scenarios, weights multiplied, and the gains are (statistic(baseline) − statistic(design))/statistic(baseline). {}",
             objectives.join(", "),
@@ -61,27 +62,21 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             }
         )
     };
-    let conditions = |v: &Variant| {
-        let sc = &v.car().expect("a car variant").scenarios;
-        sc.loads.len() * sc.speeds.len()
-    };
+    let conditions = |cv: &CarVariant| cv.car.scenarios.loads.len() * cv.car.scenarios.speeds.len();
     // Variants that vary only the realisations: one paragraph for all of them.
-    let only_roads: Vec<&Variant> = many
+    let only_roads: Vec<CarVariant> = many
         .iter()
         .copied()
-        .filter(|v| conditions(v) == 1)
+        .filter(|cv| conditions(cv) == 1)
         .collect();
     if let Some(first) = only_roads.first() {
-        let names: Vec<String> = only_roads.iter().map(|v| format!("`{}`", v.name)).collect();
+        let names: Vec<String> = only_roads
+            .iter()
+            .map(|cv| format!("`{}`", cv.variant.name))
+            .collect();
         let ks: Vec<String> = only_roads
             .iter()
-            .map(|v| {
-                v.car()
-                    .expect("a car variant")
-                    .scenarios
-                    .realisations
-                    .to_string()
-            })
+            .map(|cv| cv.car.scenarios.realisations.to_string())
             .collect();
         let same_rule = only_roads.iter().all(|v| rule(v) == rule(first));
         let _ = writeln!(
@@ -95,14 +90,14 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             } else {
                 only_roads
                     .iter()
-                    .map(|v| format!("`{}`: {}", v.name, rule(v)))
+                    .map(|cv| format!("`{}`: {}", cv.variant.name, rule(cv)))
                     .collect::<Vec<_>>()
                     .join(" ")
             }
         );
     }
-    for v in many.into_iter().filter(|v| conditions(v) > 1) {
-        let car = v.car().expect("a car variant");
+    for cv in many.into_iter().filter(|cv| conditions(cv) > 1) {
+        let (v, car) = (cv.variant, cv.car);
         let sc = &car.scenarios;
         let speeds: Vec<String> = sc
             .speeds
@@ -123,7 +118,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             sc.speeds.len(),
             if sc.speeds.len() == 1 { "" } else { "s" },
             speeds.join(", "),
-            rule(v)
+            rule(&cv)
         );
         let _ = writeln!(
             out,
@@ -135,7 +130,7 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
                 "| {} | {:.0} % | {} |",
                 l.name,
                 100.0 * l.weight,
-                load_words(v, l)
+                load_words(car, l)
             );
         }
         out.push('\n');

@@ -154,11 +154,11 @@ impl Rows<'_> {
                     false,
                 ),
             };
-            let (scores, improvement_values) = match &self.plan.problems[j.variant] {
-                Problems::Car(v) => {
+            let car = self.exp.variants[j.variant].car();
+            let (scores, improvement_values) = match (&self.plan.problems[j.variant], car) {
+                (Problems::Car(v), Some(car)) => {
                     let p = &v[j.road];
-                    let baseline = self.exp.variants[j.variant].car().expect("a car").baseline;
-                    let base = p.all_metrics(&[baseline])[0];
+                    let base = p.all_metrics(&[car.baseline])[0];
                     let m = if feasible {
                         self.car_metrics(j, std::slice::from_ref(&x))
                             .map(|m| m[0])
@@ -170,7 +170,7 @@ impl Rows<'_> {
                         Metric::ALL.map(|metric| improvement(metric.of(&base), metric.of(&m)));
                     (Scores::Car(m), Some(imp))
                 }
-                Problems::Benchmark(_) => (Scores::Benchmark(objectives), None),
+                _ => (Scores::Benchmark(objectives), None),
             };
             rows.push(SelectedRow {
                 key: j.key.clone(),

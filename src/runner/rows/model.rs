@@ -58,7 +58,9 @@ impl Rows<'_> {
     /// the main variant on the report's road set and of every variant
     /// optimised on a stationary road set.
     fn model_designs(&self) -> Vec<(DesignId, Suspension)> {
-        let main = self.exp.main().car().expect("a car study");
+        let Some(main) = self.exp.main().car() else {
+            return Vec::new();
+        };
         let mut designs = main.evaluated();
         let choices = self.choices();
         for (vi, v) in self.exp.variants.iter().enumerate() {

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::model::{Metric, Simulator, Suspension};
 use crate::optim::select::improvement;
 use crate::results::{DesignId, DesignRow, GeneralisationRow, ScenarioRow, TraceRecord};
-use crate::spec::RoadSet;
+use crate::spec::{CarVariant, RoadSet};
 
 use super::super::plan::{problem_over, Problems, RoadCache};
 
@@ -107,7 +107,7 @@ impl Rows<'_> {
                     }
                 }
                 let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
-                let labels: Vec<u64> = RoadCache::training(v, road).iter().map(|r| r.0).collect();
+                let labels: Vec<u64> = RoadCache::training(car, road).iter().map(|r| r.0).collect();
                 let conditions = car.scenarios.conditions(&labels);
                 let per_case = p.case_metrics(&suspensions);
                 for (i, (id, _)) in designs.iter().enumerate() {
@@ -146,7 +146,10 @@ impl Rows<'_> {
             else {
                 continue;
             };
-            let base = self.exp.base.car().expect("a car spec");
+            let Some(base) = self.exp.base.car() else {
+                continue;
+            };
+            let cv = CarVariant { variant: v, car };
             // Road sets validated on, each with its designs: (identity, tuned
             // on, suspension); the baseline and the named designs first.
             let mut targets: Vec<(&RoadSet, Vec<Validated>)> = Vec::new();
@@ -206,8 +209,8 @@ impl Rows<'_> {
                         // realisations, and realisation 0 is the road the runs
                         // saw. With `scenarios:`, each realisation is taken
                         // under every load and speed, by the same statistic.
-                        let (cases, _) = self.plan.roads.cases(self.exp, v, road, &[(r, r)])?;
-                        let p = problem_over(v, cases);
+                        let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
+                        let p = problem_over(cv, cases);
                         let metrics = p.all_metrics(&suspensions);
                         let base = metrics[0];
                         Ok(designs
