@@ -7,7 +7,11 @@ use std::path::Path;
 
 use suspension_lab::results::columns::{markdown, mismatches, Kind};
 use suspension_lab::results::key::RUN_KEY;
-use suspension_lab::results::{declared, Table};
+use suspension_lab::results::{
+    self, declared, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow,
+    PopulationRow, Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow, SpeedClassRow,
+    Table, TraceRecord,
+};
 
 use crate::common::{root, run, study, write};
 
@@ -33,8 +37,46 @@ fn held(dir: &Path, files: &[&str]) -> Vec<String> {
     out
 }
 
+/// `R`'s file in `from`, read into rows and written again into `to`: the
+/// same bytes, or what differs.
+fn rewritten<R: Record>(from: &Path, to: &Path) -> Option<String> {
+    let rows: Vec<R> = match results::read(from) {
+        Ok(rows) => rows,
+        Err(e) => return Some(format!("{}: {e}", R::FILE)),
+    };
+    if let Err(e) = results::write(to, &rows) {
+        return Some(format!("{}: {e}", R::FILE));
+    }
+    let (a, b) = (
+        std::fs::read(from.join(R::FILE)).unwrap(),
+        std::fs::read(to.join(R::FILE)).unwrap(),
+    );
+    (a != b).then(|| format!("{}: read and written again, its bytes differ", R::FILE))
+}
+
+/// Every row codec, read and written again, against the files a run wrote.
+fn codecs(from: &Path, to: &Path) -> Vec<String> {
+    [
+        rewritten::<FrontRow>(from, to),
+        rewritten::<GenerationRow>(from, to),
+        rewritten::<ReferenceRow>(from, to),
+        rewritten::<SelectedRow>(from, to),
+        rewritten::<GeneralisationRow>(from, to),
+        rewritten::<ScenarioRow>(from, to),
+        rewritten::<ResponseRow>(from, to),
+        rewritten::<SpeedClassRow>(from, to),
+        rewritten::<ComparisonRow>(from, to),
+        rewritten::<DesignRow>(from, to),
+        rewritten::<TraceRecord>(from, to),
+        rewritten::<PopulationRow>(from, to),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
 #[test]
-fn every_file_a_run_writes_has_exactly_its_declared_columns() {
+fn every_file_a_run_writes_has_exactly_its_declared_columns_and_reads_back_losslessly() {
     let d = study();
     let o = run(d.path(), &["run", "quick.yaml", "--quiet", "--history"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
@@ -45,6 +87,12 @@ fn every_file_a_run_writes_has_exactly_its_declared_columns() {
     }
     let wrong = held(&dir, &all);
     assert!(wrong.is_empty(), "{wrong:#?}");
+    // Every codec is lossless: each file read into its rows and written again
+    // is the same bytes.
+    let again = d.path().join("again");
+    std::fs::create_dir_all(&again).unwrap();
+    let lossy = codecs(&dir, &again);
+    assert!(lossy.is_empty(), "{lossy:#?}");
     // A benchmark's files: objectives f1, f2, … and x1, x2, … instead of the car's.
     write(
         d.path(),
