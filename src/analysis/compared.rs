@@ -70,27 +70,34 @@ pub fn fewest_seeds(compared: &[Compared]) -> Option<(usize, f64)> {
     Some((n, smallest_p(n, n)))
 }
 
+/// A comparison of NSGA-II (a) against NSGA-III (b) over five seeds each on
+/// `metric`, for tests of what it decides and how it is worded.
+#[cfg(test)]
+pub(crate) fn sample(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
+    ComparisonRow {
+        variant: "v".into(),
+        road: "r".into(),
+        metric: metric.into(),
+        algorithm_a: AlgorithmKind::Nsga2,
+        algorithm_b: AlgorithmKind::Nsga3,
+        n_a: 5,
+        n_b: 5,
+        median_a: 0.0,
+        median_b: 0.0,
+        u: 0.0,
+        p_value: p_holm,
+        exact: true,
+        p_holm,
+        a12,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     fn row(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
-        ComparisonRow {
-            variant: "v".into(),
-            road: "r".into(),
-            metric: metric.into(),
-            algorithm_a: AlgorithmKind::Nsga2,
-            algorithm_b: AlgorithmKind::Nsga3,
-            n_a: 5,
-            n_b: 5,
-            median_a: 0.0,
-            median_b: 0.0,
-            u: 0.0,
-            p_value: p_holm,
-            exact: true,
-            p_holm,
-            a12,
-        }
+        sample(metric, a12, p_holm)
     }
 
     #[test]

@@ -126,25 +126,9 @@ pub(super) fn who_label(who: &Subject) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::algorithms::AlgorithmKind;
 
     fn row(metric: &str, a12: f64, p_holm: f64) -> Compared {
-        Compared::of(&crate::results::ComparisonRow {
-            variant: "v".into(),
-            road: "r".into(),
-            metric: metric.into(),
-            algorithm_a: AlgorithmKind::Nsga2,
-            algorithm_b: AlgorithmKind::Nsga3,
-            n_a: 5,
-            n_b: 5,
-            median_a: 0.0,
-            median_b: 0.0,
-            u: 0.0,
-            p_value: p_holm,
-            exact: true,
-            p_holm,
-            a12,
-        })
+        Compared::of(&crate::analysis::compared::sample(metric, a12, p_holm))
     }
 
     #[test]
