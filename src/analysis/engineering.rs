@@ -21,6 +21,8 @@ pub struct Margins {
     pub road: String,
     /// ISO 2631-1 frequency-weighted RMS vertical acceleration (Wk), m/s².
     pub wk_accel: f64,
+    /// Its comfort reaction by ISO 2631-1 Annex C ([`comfort_band`]).
+    pub comfort: String,
     /// Peak suspension travel, roll and pitch as % of their limits.
     pub shares: [f64; 3],
     /// The limits a peak reaches within 1 %: they bind.
@@ -209,6 +211,7 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
                 Margins {
                     road: shown.clone(),
                     wk_accel: m.wk_accel,
+                    comfort: comfort_band(m.wk_accel),
                     shares: [
                         100.0 * m.max_suspension_travel / l.max_suspension_travel,
                         100.0 * m.max_roll / l.max_roll,

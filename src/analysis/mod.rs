@@ -80,11 +80,18 @@ pub struct Study {
     pub selected: Vec<SelectedStats>,
     /// The ablation, one row per run group.
     pub ablation: Vec<AblationRow>,
+    /// The ablation rows whose hypervolumes compare: a variant tuned to
+    /// scenarios measures another objective (its statistic, against the
+    /// baseline's), so it stands in the promise against delivery instead.
+    pub compared_ablation: Vec<AblationRow>,
     /// Every named design's improvement on every road set (car problems).
     pub design_improvements: Vec<DesignImprovement>,
     /// Out of sample, per Table-1 road set: the published design and each
     /// algorithm's selected designs (empty without `validation:`).
     pub out_of_sample: Vec<OutOfSample>,
+    /// Per Table-1 road set, in `roads`' order: the out-of-sample entries its
+    /// summary line states ([`out_of_sample::held_for`]).
+    pub held: Vec<Vec<OutOfSample>>,
     /// Designs tuned to a road set against designs tuned to another (the
     /// expectation) on the same fresh realisations.
     pub tuned: Vec<TunedPair>,
@@ -109,6 +116,8 @@ pub struct Study {
     pub robustness: Vec<robust::Robustness>,
     /// The variants tuned to more than one scenario.
     pub scenario_variants: Vec<String>,
+    /// The gains by load and speed of each variant tuned to several.
+    pub conditions: Vec<robust::ConditionTable>,
     /// Every algorithm comparison with what it decides, in the file's order.
     pub compared: Vec<Compared>,
     /// The fewest seeds a comparison had and the smallest p-value they allow.
@@ -193,8 +202,23 @@ impl Study {
         };
         let modes = engineering::design_modes(exp, res);
         let compared = Compared::all(res);
+        let held = roads
+            .iter()
+            .map(|t| {
+                out_of_sample::held_for(&out_of_sample, t)
+                    .into_iter()
+                    .cloned()
+                    .collect()
+            })
+            .collect();
+        let compared_ablation = ablation
+            .iter()
+            .filter(|r| !scenario_variants.contains(&r.group.variant))
+            .cloned()
+            .collect();
         Study {
             fewest_seeds: compared::fewest_seeds(&compared),
+            conditions: robust::condition_tables(exp, res),
             compared,
             verdict: verdict::verdict(exp, res, &modes),
             modes,
@@ -205,6 +229,7 @@ impl Study {
             convergence,
             benchmarks,
             out_of_sample,
+            held,
             tuned,
             stationary,
             objectives,
@@ -214,20 +239,11 @@ impl Study {
             baseline,
             roads,
             selected,
+            compared_ablation,
             ablation,
             design_improvements,
             model: model::ModelStudy::of(exp, res),
         }
-    }
-
-    /// The ablation rows whose hypervolumes compare: a variant tuned to
-    /// scenarios measures another objective (its statistic, against the
-    /// baseline's), so it stands in the promise against delivery instead.
-    pub fn compared_ablation(&self) -> Vec<&AblationRow> {
-        self.ablation
-            .iter()
-            .filter(|r| !self.scenario_variants.contains(&r.group.variant))
-            .collect()
     }
 
     /// The ablation row of a group, if it ran.

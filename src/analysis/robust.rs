@@ -88,9 +88,34 @@ pub struct Robustness {
     pub reference: Option<String>,
     /// The tests, per objective then variant.
     pub tests: Vec<RobustTest>,
+    /// The smallest K from which on every single-condition tuning keeps every
+    /// promise (the delivery's interval reaches it); `None` if none does.
+    pub gap_closes_at: Option<u64>,
 }
 
 impl Robustness {
+    /// The record of one road set and algorithm, with where its gap closes.
+    pub fn new(
+        road: String,
+        algorithm: AlgorithmKind,
+        realisations: usize,
+        tunings: Vec<Tuning>,
+        reference: Option<String>,
+        tests: Vec<RobustTest>,
+    ) -> Robustness {
+        let mut r = Robustness {
+            road,
+            algorithm,
+            realisations,
+            tunings,
+            reference,
+            tests,
+            gap_closes_at: None,
+        };
+        r.gap_closes_at = r.closing();
+        r
+    }
+
     /// The tunings to one condition (the vehicle as written), by K.
     pub fn by_realisations(&self) -> Vec<&Tuning> {
         let mut t: Vec<&Tuning> = self.tunings.iter().filter(|t| t.conditions == 1).collect();
@@ -98,9 +123,7 @@ impl Robustness {
         t
     }
 
-    /// The smallest K from which on every single-condition tuning keeps every
-    /// promise (the delivery's interval reaches it); `None` if none does.
-    pub fn gap_closes_at(&self) -> Option<u64> {
+    fn closing(&self) -> Option<u64> {
         let t = self.by_realisations();
         (0..t.len())
             .find(|&i| t[i..].iter().all(|x| x.gaps.iter().all(Gap::kept)))
@@ -232,14 +255,14 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
                 }
             }
         }
-        out.push(Robustness {
+        out.push(Robustness::new(
             road,
             algorithm,
             realisations,
             tunings,
             reference,
             tests,
-        });
+        ));
     }
     out
 }
@@ -260,6 +283,50 @@ pub struct ConditionGains {
     pub feasible: usize,
     /// … of how many.
     pub pairs: usize,
+}
+
+/// One road set's gains by load and speed for a variant tuned to more than
+/// one load or speed: the report's table of its scenarios.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionTable {
+    /// The variant.
+    pub variant: String,
+    /// The road set.
+    pub road: String,
+    /// The runs whose selected designs it averages.
+    pub runs: usize,
+    /// Per load and speed, in the scenarios' order.
+    pub cells: Vec<ConditionGains>,
+}
+
+/// The condition tables of every car variant with more than one load or
+/// speed, on each of its road sets, in the spec's order (none where a road
+/// set has no scenario rows).
+pub fn condition_tables(exp: &Experiment, res: &Results) -> Vec<ConditionTable> {
+    let mut out = Vec::new();
+    for cv in exp.variants.iter().filter_map(crate::spec::Variant::as_car) {
+        let sc = &cv.car.scenarios;
+        if !sc.is_many() || sc.loads.len() * sc.speeds.len() <= 1 {
+            continue;
+        }
+        for road in &cv.car.roads {
+            let (runs, cells) = by_condition(
+                &cv.variant.name,
+                road.name(),
+                &res.scenarios,
+                &cv.variant.objectives,
+            );
+            if !cells.is_empty() {
+                out.push(ConditionTable {
+                    variant: cv.variant.name.clone(),
+                    road: road.name().to_string(),
+                    runs,
+                    cells,
+                });
+            }
+        }
+    }
+    out
 }
 
 /// Per load and speed, in the scenarios' order, how the selected designs of
@@ -353,14 +420,8 @@ mod tests {
 
     #[test]
     fn the_gap_closes_where_every_later_promise_is_kept() {
-        let r = |tunings| Robustness {
-            road: "r".into(),
-            algorithm: AlgorithmKind::Nsga2,
-            realisations: 30,
-            tunings,
-            reference: None,
-            tests: vec![],
-        };
+        let r =
+            |tunings| Robustness::new("r".into(), AlgorithmKind::Nsga2, 30, tunings, None, vec![]);
         // K = 1 promises 2.2 and delivers 0.3 [0.0, 0.6]; K = 2 and 4 keep
         // theirs (2 by delivering more) but K = 8 does not, so the gap closes at 16.
         let x = r(vec![
@@ -377,11 +438,11 @@ mod tests {
                 .collect::<Vec<_>>(),
             vec![1, 2, 4, 8, 16]
         );
-        assert_eq!(x.gap_closes_at(), Some(16));
+        assert_eq!(x.gap_closes_at, Some(16));
         let y = r(vec![
             tuning(1, vec![gap(2.2, 0.0, 0.6)]),
             tuning(2, vec![gap(3.0, 0.0, 0.6)]),
         ]);
-        assert_eq!(y.gap_closes_at(), None);
+        assert_eq!(y.gap_closes_at, None);
     }
 }

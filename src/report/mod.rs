@@ -94,7 +94,7 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
         figs.model.push(f);
     }
     // One run group compares nothing: no ablation figure.
-    if study.compared_ablation().len() >= 2 {
+    if study.compared_ablation.len() >= 2 {
         figs.ablation = Some(figures::ablation(study, dir)?);
     }
     figs.reference = reference_figures(study, dir)?;

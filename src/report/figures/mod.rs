@@ -368,14 +368,10 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
 /// variant's first algorithm in another; at most three panels a row.
 pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let mut panels: Vec<(String, Vec<Category>)> = Vec::new();
-    let compared = study.compared_ablation();
+    let compared = &study.compared_ablation;
     let roads = crate::analysis::summary::distinct(compared.iter().map(|r| r.group.road.clone()));
     for road in roads {
-        let rows: Vec<_> = compared
-            .iter()
-            .copied()
-            .filter(|r| r.group.road == road)
-            .collect();
+        let rows: Vec<_> = compared.iter().filter(|r| r.group.road == road).collect();
         let place = if road == crate::results::key::NONE {
             "benchmarks".to_string()
         } else {

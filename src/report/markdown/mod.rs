@@ -20,8 +20,7 @@ use std::fmt::Write as _;
 
 use super::figures::Figure;
 use super::format::{mean_sd4, pct, sig};
-use crate::analysis::out_of_sample::held_for;
-use crate::analysis::{OutOfSample, Stat, Study, Subject};
+use crate::analysis::{Stat, Study, Subject};
 use crate::results::Results;
 use crate::spec::Experiment;
 
@@ -103,8 +102,12 @@ fn road_summary(study: &Study, out: &mut String) {
         rule.push_str("|---:");
     }
     let _ = writeln!(out, "{head} |\n{rule}|");
-    for t in study.roads.iter().filter(|t| t.baseline.is_some()) {
-        let held: Vec<&OutOfSample> = held_for(&study.out_of_sample, t);
+    for (t, held) in study
+        .roads
+        .iter()
+        .zip(&study.held)
+        .filter(|(t, _)| t.baseline.is_some())
+    {
         if held.is_empty() {
             let named = t
                 .published
@@ -194,7 +197,7 @@ pub fn car(exp: &Experiment, res: &Results, study: &Study, figures: &Figures) ->
     verdict::verdict_section(study, &mut out);
     road_summary(study, &mut out);
     provenance(exp, res, &mut out);
-    scenarios::scenarios_section(exp, res, &mut out);
+    scenarios::scenarios_section(exp, study, &mut out);
     scenarios::promise_section(study, &figures.promise, &mut out);
 
     for t in &study.roads {

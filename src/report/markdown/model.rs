@@ -76,7 +76,7 @@ fn modes_table(study: &Study, out: &mut String) {
             "| {} | {} | {} | {:.0} % | {:.0} % | {:.0} % | {} | {} |",
             d.design,
             sig3(m.wk_accel),
-            crate::analysis::engineering::comfort_band(m.wk_accel),
+            m.comfort,
             m.shares[0],
             m.shares[1],
             m.shares[2],

@@ -7,11 +7,10 @@ use std::fmt::Write as _;
 
 use super::super::figures::Figure;
 use super::super::format::pct;
-use crate::analysis::robust::{Robustness, Tuning};
+use crate::analysis::robust::{ConditionTable, Robustness, Tuning};
 use crate::analysis::Study;
 use crate::model::Metric;
 use crate::problems::Feasibility;
-use crate::results::{Results, ScenarioRow};
 use crate::spec::{CarVariant, Experiment, Variant};
 
 /// How a load's vehicle differs from the variant's: `sprung_mass 1850` …
@@ -38,7 +37,7 @@ fn load_words(car: &crate::spec::CarSetup, load: &crate::spec::scenarios::Load) 
 }
 
 /// `## Scenarios`, when some variant has more than one scenario.
-pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
+pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
     let many: Vec<CarVariant> = exp
         .variants
         .iter()
@@ -134,8 +133,8 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
             );
         }
         out.push('\n');
-        for road in &car.roads {
-            by_condition(v, road.name(), &res.scenarios, &v.objectives, out);
+        for t in study.conditions.iter().filter(|t| t.variant == v.name) {
+            by_condition(t, &v.objectives, out);
         }
     }
 }
@@ -143,17 +142,8 @@ pub fn scenarios_section(exp: &Experiment, res: &Results, out: &mut String) {
 /// One road set's table: per load and speed, the selected designs' mean gain
 /// over seeds and realisations, and the share of (seed, realisation) pairs
 /// within every limit.
-fn by_condition(
-    v: &Variant,
-    road: &str,
-    rows: &[ScenarioRow],
-    objectives: &[Metric],
-    out: &mut String,
-) {
-    let (runs, cells) = crate::analysis::robust::by_condition(&v.name, road, rows, objectives);
-    if cells.is_empty() {
-        return;
-    }
+fn by_condition(t: &ConditionTable, objectives: &[Metric], out: &mut String) {
+    let (road, runs, cells) = (&t.road, t.runs, &t.cells);
     let _ = writeln!(
         out,
         "Road set `{road}`, the selected designs ({runs} run{}) by load and speed, gains over the baseline in the same scenarios, mean over runs and realisations:\n",
@@ -166,7 +156,7 @@ fn by_condition(
         rule.push_str("|---:");
     }
     let _ = writeln!(out, "{head} | within limits |\n{rule}|---:|");
-    for c in &cells {
+    for c in cells {
         let g: Vec<String> = c.gains.iter().map(|x| pct(*x)).collect();
         let _ = writeln!(
             out,
@@ -323,7 +313,7 @@ fn promise_table(r: &Robustness, out: &mut String) {
             gap(lo),
             hi.realisations,
             gap(hi),
-            match r.gap_closes_at() {
+            match r.gap_closes_at {
                 Some(k) if k == lo.realisations => "Every delivery's interval reaches its promise at every K: the single-sample designs already keep their word here.".to_string(),
                 Some(k) => format!("From K = {k} on, every delivery's interval reaches its promise: that is where the gap closes."),
                 None => "No K closes the gap for every index: at the largest K some promise is still above its delivery's interval.".to_string(),

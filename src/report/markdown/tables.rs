@@ -464,7 +464,7 @@ pub(super) fn tuned_table(study: &Study, out: &mut String) {
 
 /// The ablation table and the wall times (car and benchmark reports).
 pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
-    if study.compared_ablation().len() < 2 {
+    if study.compared_ablation.len() < 2 {
         // One run group compares nothing: only its run time.
         let _ = writeln!(out, "## Run time\n");
         wall_times(study, out);
@@ -489,7 +489,7 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
     );
     let _ = writeln!(out, "| variant (grouping) | algorithm | road | seeds | hypervolume mean ± sd | best | evaluations per run | front size (mean) |");
     let _ = writeln!(out, "|---|---|---|---:|---:|---:|---:|---:|");
-    for r in study.compared_ablation() {
+    for r in &study.compared_ablation {
         let g = &r.group;
         let s = Stat::of(&r.finals);
         let best = r.finals.iter().copied().fold(f64::NEG_INFINITY, f64::max);

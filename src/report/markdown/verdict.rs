@@ -7,7 +7,6 @@ use std::fmt::Write as _;
 
 use super::super::format::{grouped, pct, sig3};
 use super::words::{p_value, with_article};
-use crate::analysis::engineering::comfort_band;
 use crate::analysis::verdict::Verdict;
 use crate::analysis::Study;
 
@@ -188,9 +187,9 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
             said.push(format!(
                 "ISO 2631-1 weighted RMS acceleration {} m/s², {} (baseline {} m/s², {}): {}.",
                 sig3(m.wk_accel),
-                comfort_band(m.wk_accel),
+                m.comfort,
                 sig3(b.wk_accel),
-                comfort_band(b.wk_accel),
+                b.comfort,
                 if change > 0.0 {
                     format!("{} better", pct(change).trim_start_matches('+'))
                 } else if j1_better {
