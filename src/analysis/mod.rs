@@ -9,6 +9,7 @@
 pub mod compared;
 pub mod engineering;
 pub mod figures;
+pub mod header;
 pub mod model;
 pub mod out_of_sample;
 pub mod reference;
@@ -116,6 +117,8 @@ pub struct Study {
     pub robustness: Vec<robust::Robustness>,
     /// The variants tuned to more than one scenario.
     pub scenario_variants: Vec<String>,
+    /// The report's title and the run's provenance.
+    pub header: header::Header,
     /// The gains by load and speed of each variant tuned to several.
     pub conditions: Vec<robust::ConditionTable>,
     /// Every algorithm comparison with what it decides, in the file's order.
@@ -219,6 +222,7 @@ impl Study {
         Study {
             fewest_seeds: compared::fewest_seeds(&compared),
             conditions: robust::condition_tables(exp, res),
+            header: header::Header::of(exp, res),
             compared,
             verdict: verdict::verdict(exp, res, &modes),
             modes,

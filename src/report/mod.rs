@@ -36,7 +36,7 @@ pub fn write_from(exp: &Experiment, results: &Path, reports_root: &Path) -> Resu
     let md = if exp.is_car() {
         car_report(exp, &res, &study, &staging.dir)?
     } else {
-        benchmark_report(exp, &res, &study, &staging.dir)?
+        benchmark_report(exp, &study, &staging.dir)?
     };
     let path = staging.dir.join("report.md");
     std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
@@ -101,10 +101,10 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
     for r in &study.robustness {
         figs.promise.push(figures::promise_delivery(r, dir)?);
     }
-    Ok(markdown::car(exp, res, study, &figs))
+    Ok(markdown::car(exp, study, &figs))
 }
 
-fn benchmark_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Result<String> {
+fn benchmark_report(exp: &Experiment, study: &Study, dir: &Path) -> Result<String> {
     let mut figs = Figures::default();
     for (b, c) in study.benchmarks.iter().zip(&study.convergence) {
         figs.others.push(figures::benchmark_front(b, dir)?);
@@ -119,7 +119,7 @@ fn benchmark_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) 
         figs.ablation = Some(figures::ablation(study, dir)?);
     }
     figs.reference = reference_figures(study, dir)?;
-    Ok(markdown::benchmark(exp, res, study, &figs))
+    Ok(markdown::benchmark(exp, study, &figs))
 }
 
 /// Draws the distance figure of every reference front.
