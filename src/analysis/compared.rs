@@ -96,21 +96,17 @@ pub(crate) fn sample(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
 mod tests {
     use super::*;
 
-    fn row(metric: &str, a12: f64, p_holm: f64) -> ComparisonRow {
-        sample(metric, a12, p_holm)
-    }
-
     #[test]
     fn the_winner_follows_each_metrics_direction_and_the_level() {
         use AlgorithmKind::{Nsga2, Nsga3};
-        let w = |m, a12, p| Compared::of(&row(m, a12, p)).winner;
+        let w = |m, a12, p| Compared::of(&sample(m, a12, p)).winner;
         assert_eq!(w("hypervolume", 1.0, 0.01), Some((Nsga2, Nsga3)));
         assert_eq!(w("hv_fraction", 0.0, 0.01), Some((Nsga3, Nsga2)));
         assert_eq!(w("igd_plus", 1.0, 0.01), Some((Nsga3, Nsga2)));
         assert_eq!(w("igd_plus", 0.0, 0.01), Some((Nsga2, Nsga3)));
         assert_eq!(w("hypervolume", 1.0, LEVEL), None);
         // Five seeds a side: the exact test's smallest two-sided p is 2/252.
-        let c = Compared::of(&row("hypervolume", 1.0, 0.01));
+        let c = Compared::of(&sample("hypervolume", 1.0, 0.01));
         assert!((c.smallest_p - 2.0 / 252.0).abs() < 1e-12);
         assert_eq!(c.effect, "large");
         assert_eq!(fewest_seeds(&[c]).map(|x| x.0), Some(5));

@@ -37,26 +37,29 @@ fn held(dir: &Path, files: &[&str]) -> Vec<String> {
     out
 }
 
-/// `R`'s file in `from`, read into rows and written again into `to`: the
-/// same bytes, or what differs.
-fn rewritten<R: Record>(from: &Path, to: &Path) -> Option<String> {
+/// `R`'s file in `from`, read into rows and written again into `to`: its
+/// name, and what differs where the bytes are not the same.
+fn rewritten<R: Record>(from: &Path, to: &Path) -> (&'static str, Option<String>) {
     let rows: Vec<R> = match results::read(from) {
         Ok(rows) => rows,
-        Err(e) => return Some(format!("{}: {e}", R::FILE)),
+        Err(e) => return (R::FILE, Some(format!("{}: {e}", R::FILE))),
     };
     if let Err(e) = results::write(to, &rows) {
-        return Some(format!("{}: {e}", R::FILE));
+        return (R::FILE, Some(format!("{}: {e}", R::FILE)));
     }
     let (a, b) = (
         std::fs::read(from.join(R::FILE)).unwrap(),
         std::fs::read(to.join(R::FILE)).unwrap(),
     );
-    (a != b).then(|| format!("{}: read and written again, its bytes differ", R::FILE))
+    let differs =
+        (a != b).then(|| format!("{}: read and written again, its bytes differ", R::FILE));
+    (R::FILE, differs)
 }
 
-/// Every row codec, read and written again, against the files a run wrote.
-fn codecs(from: &Path, to: &Path) -> Vec<String> {
-    [
+/// Every row codec, read and written again, against the files a run wrote:
+/// the files checked and what differs.
+fn codecs(from: &Path, to: &Path) -> (Vec<&'static str>, Vec<String>) {
+    let (files, differs): (Vec<_>, Vec<_>) = [
         rewritten::<FrontRow>(from, to),
         rewritten::<GenerationRow>(from, to),
         rewritten::<ReferenceRow>(from, to),
@@ -71,8 +74,8 @@ fn codecs(from: &Path, to: &Path) -> Vec<String> {
         rewritten::<PopulationRow>(from, to),
     ]
     .into_iter()
-    .flatten()
-    .collect()
+    .unzip();
+    (files, differs.into_iter().flatten().collect())
 }
 
 #[test]
@@ -91,8 +94,13 @@ fn every_file_a_run_writes_has_exactly_its_declared_columns_and_reads_back_lossl
     // is the same bytes.
     let again = d.path().join("again");
     std::fs::create_dir_all(&again).unwrap();
-    let lossy = codecs(&dir, &again);
+    let (checked, lossy) = codecs(&dir, &again);
     assert!(lossy.is_empty(), "{lossy:#?}");
+    // Every declared file's codec is among them: a new file is not forgotten.
+    assert_eq!(
+        checked, all,
+        "the codecs checked are not the declared files"
+    );
     // A benchmark's files: objectives f1, f2, … and x1, x2, … instead of the car's.
     write(
         d.path(),
