@@ -7,14 +7,18 @@
 extends: paper.yaml
 name: robust
 description: >
-  The paper's NSGA-II (population 150, 200 generations, 5 seeds) on the
-  paper's road, tuned to one realisation as the paper is and to the mean over
+  The paper's NSGA-II (population 150, at most 200 generations, stopping once
+  the front's hypervolume grows by less than 0.1 % over 20 generations, 5
+  seeds) on the paper's road, tuned to one realisation as the paper is and to the mean over
   K = 2, 4, 8 and 16 realisations of it, and to a duty cycle of two loads ×
   three speeds × four realisations; every design validated on the same 30
   fresh realisations. The question: where does the promise (the gain in
   sample) meet the delivery (the gain on roads the optimiser never saw)?
+# The paper's budget as a ceiling: each run stops once its front's
+# hypervolume grew by less than 0.1 % over 20 generations (the setting the
+# algorithms study measures as keeping every seed's front within 1 %).
 algorithms:
-  - nsga2: {population: 150, generations: 200}
+  - nsga2: {population: 150, generations: 200, termination: {hv_tol: 1e-3, window: 20}}
 seeds: [1, 2, 3, 4, 5]
 validation: {realisations: 30}
 variants:

@@ -11,6 +11,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::optim::nsga2::GaParams;
 use crate::optim::nsga3::Nsga3Params;
+use crate::optim::random_search::RandomSearchParams;
+use crate::optim::terminate::Termination;
 use crate::optim::weighted_sum::WeightedSumParams;
 use crate::optim::{self, Control, Problem, RunResult, Stopped};
 use crate::style::{palette, Marker, Rgb};
@@ -25,6 +27,8 @@ pub enum AlgorithmKind {
     WeightedSumGa,
     /// NSGA-III (Deb & Jain 2014).
     Nsga3,
+    /// Uniform random designs over the bounds: the control.
+    RandomSearch,
 }
 
 /// What identifies an algorithm everywhere it appears.
@@ -42,10 +46,11 @@ pub struct Identity {
 
 impl AlgorithmKind {
     /// Every algorithm, in the order figures and tables list them.
-    pub const ALL: [AlgorithmKind; 3] = [
+    pub const ALL: [AlgorithmKind; 4] = [
         AlgorithmKind::Nsga2,
         AlgorithmKind::WeightedSumGa,
         AlgorithmKind::Nsga3,
+        AlgorithmKind::RandomSearch,
     ];
 
     /// Its identity.
@@ -69,6 +74,21 @@ impl AlgorithmKind {
                 color: palette::PURPLE,
                 marker: Marker::Diamond,
             },
+            AlgorithmKind::RandomSearch => Identity {
+                name: "random_search",
+                label: "random search",
+                color: palette::OLIVE,
+                marker: Marker::SmallCross,
+            },
+        }
+    }
+
+    /// Whether its block takes `termination:` (a generational GA; the random
+    /// search has no generations to watch).
+    pub fn takes_termination(self) -> bool {
+        match self {
+            AlgorithmKind::Nsga2 | AlgorithmKind::WeightedSumGa | AlgorithmKind::Nsga3 => true,
+            AlgorithmKind::RandomSearch => false,
         }
     }
 
@@ -110,6 +130,8 @@ pub enum AlgorithmSpec {
     WeightedSumGa(WeightedSumParams),
     /// NSGA-III with Das–Dennis reference directions.
     Nsga3(Nsga3Params),
+    /// Uniform random designs: the control.
+    RandomSearch(RandomSearchParams),
 }
 
 impl AlgorithmSpec {
@@ -119,6 +141,7 @@ impl AlgorithmSpec {
             AlgorithmSpec::Nsga2(_) => AlgorithmKind::Nsga2,
             AlgorithmSpec::WeightedSumGa(_) => AlgorithmKind::WeightedSumGa,
             AlgorithmSpec::Nsga3(_) => AlgorithmKind::Nsga3,
+            AlgorithmSpec::RandomSearch(_) => AlgorithmKind::RandomSearch,
         }
     }
 
@@ -136,6 +159,28 @@ impl AlgorithmSpec {
                 let k = p.weight_vectors(n_obj).len().max(1);
                 ((p.population / k) * k * (p.generations + 1)) as u64
             }
+            AlgorithmSpec::RandomSearch(p) => p.evaluations as u64,
+        }
+    }
+
+    /// Its population and generations (for the random search: its batch and
+    /// the batches after the first), what the history has a row of each.
+    pub fn shape(&self) -> (usize, usize) {
+        match self {
+            AlgorithmSpec::Nsga2(p) => (p.population, p.generations),
+            AlgorithmSpec::Nsga3(p) => (p.population, p.generations),
+            AlgorithmSpec::WeightedSumGa(p) => (p.population, p.generations),
+            AlgorithmSpec::RandomSearch(p) => (p.batch(), p.generations()),
+        }
+    }
+
+    /// When the run may stop before its budget, if the spec says.
+    pub fn termination(&self) -> Option<Termination> {
+        match self {
+            AlgorithmSpec::Nsga2(p) => p.termination,
+            AlgorithmSpec::Nsga3(p) => p.termination,
+            AlgorithmSpec::WeightedSumGa(p) => p.termination,
+            AlgorithmSpec::RandomSearch(_) => None,
         }
     }
 
@@ -145,6 +190,7 @@ impl AlgorithmSpec {
             AlgorithmSpec::Nsga2(p) => p.validate(),
             AlgorithmSpec::WeightedSumGa(p) => p.validate(n_obj),
             AlgorithmSpec::Nsga3(p) => p.validate(n_obj),
+            AlgorithmSpec::RandomSearch(p) => p.validate(),
         }
     }
 
@@ -159,6 +205,7 @@ impl AlgorithmSpec {
             AlgorithmSpec::Nsga2(p) => optim::nsga2::run(problem, p, seed, control),
             AlgorithmSpec::WeightedSumGa(p) => optim::weighted_sum::run(problem, p, seed, control),
             AlgorithmSpec::Nsga3(p) => optim::nsga3::run(problem, p, seed, control),
+            AlgorithmSpec::RandomSearch(p) => optim::random_search::run(problem, p, seed, control),
         }
     }
 }

@@ -25,6 +25,8 @@ pub enum Marker {
     Diamond,
     /// Large cross.
     Cross,
+    /// Small thin cross (the random-search control's many points).
+    SmallCross,
     /// Large filled square with an outline.
     Square,
     /// Large filled circle with an outline.
@@ -44,6 +46,9 @@ pub mod palette {
     pub const PURPLE: Rgb = Rgb(204, 121, 167);
     /// Bluish green (the weighted-sum GA: far from the published design's orange).
     pub const GREEN: Rgb = Rgb(0, 158, 115);
+    /// Dark yellow (the random-search control), Okabe–Ito's yellow darkened
+    /// to read on white.
+    pub const OLIVE: Rgb = Rgb(160, 140, 0);
     /// A reference front, drawn under everything else.
     pub const REFERENCE: Rgb = Rgb(200, 200, 200);
     /// Road profiles.

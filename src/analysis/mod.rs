@@ -150,7 +150,7 @@ impl Study {
         let selected = tables::selected_stats(res);
         let roads = tables::road_tables(exp, res, &selected, published.as_ref());
         let design_improvements = tables::design_improvements(exp, res, &objectives);
-        let ablation = tables::ablation(res);
+        let ablation = tables::ablation(exp, res);
 
         // Variants whose designs were tuned to many scenarios: their promise is
         // the selected designs' statistic, not realisation 0 of the validation.
@@ -226,7 +226,7 @@ impl Study {
             compared,
             verdict: verdict::verdict(exp, res, &modes),
             modes,
-            references: reference::ReferenceStudy::all(res),
+            references: reference::ReferenceStudy::all(res, &ablation),
             robustness: robust::robustness(exp, res, &objectives),
             scenario_variants,
             pareto,

@@ -7,11 +7,13 @@
 use std::collections::BTreeMap;
 
 use crate::algorithms::AlgorithmKind;
+use crate::optim::terminate::{stop_generation, Termination};
 use crate::results::reference::{ReferenceSearch, ReferenceSource};
 use crate::results::Results;
 
 use super::figures::Curve;
 use super::summary::distinct;
+use super::tables::AblationRow;
 
 /// The shares of the reference hypervolume the budget table asks about.
 pub const TARGETS: [f64; 2] = [0.99, 0.999];
@@ -46,6 +48,78 @@ pub struct BudgetRow {
     pub final_fraction: (f64, f64, f64),
     /// Final IGD+ (baseline-normalised units): median, lowest, highest.
     pub final_igd_plus: (f64, f64, f64),
+    /// The runs were stopped by a `termination:` rule of their own, so the
+    /// full-budget front is not known and no setting is measured.
+    pub terminated: bool,
+    /// The cheapest `termination:` setting that keeps every seed's front
+    /// within 1 % of its full-budget hypervolume, measured on these runs;
+    /// `None` for the random search, runs already terminated, or where no
+    /// candidate keeps it.
+    pub setting: Option<Setting>,
+}
+
+/// A `termination:` setting measured on a study's full-budget runs: where
+/// each seed would have stopped (a run that stops is its full run's first
+/// generations bit for bit, so its front there is the full run's front at
+/// that generation) and what it would have kept.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Setting {
+    /// The setting.
+    pub termination: Termination,
+    /// Mean over seeds of the share of the budget it would have used.
+    pub mean_share: f64,
+    /// The largest share over seeds.
+    pub max_share: f64,
+    /// The smallest, over seeds, of the hypervolume where it stops over
+    /// the full run's final hypervolume.
+    pub kept: f64,
+}
+
+/// The relative tolerances the measurement tries.
+pub const CANDIDATE_TOLS: [f64; 7] = [1e-2, 3e-3, 1e-3, 3e-4, 1e-4, 3e-5, 1e-5];
+/// The windows (generations) the measurement tries.
+pub const CANDIDATE_WINDOWS: [usize; 5] = [5, 10, 20, 30, 50];
+/// The share of its full-budget hypervolume every seed must keep.
+pub const KEEP: f64 = 0.99;
+
+/// The cheapest candidate setting (smallest mean share of the budget) under
+/// which every run keeps at least [`KEEP`] of its final hypervolume and some
+/// run stops before its budget; `runs`
+/// holds each seed's `(evaluations, hypervolume)` per generation, in order.
+pub fn cheapest_setting(runs: &[Vec<(u64, f64)>], budget: u64) -> Option<Setting> {
+    let shortest = runs.iter().map(Vec::len).min()?;
+    if budget == 0 || shortest < 2 {
+        return None;
+    }
+    let mut best: Option<Setting> = None;
+    for &window in CANDIDATE_WINDOWS.iter().filter(|&&w| w < shortest) {
+        for &hv_tol in &CANDIDATE_TOLS {
+            let rule = Termination { hv_tol, window };
+            let (mut shares, mut kept) = (Vec::new(), f64::INFINITY);
+            for run in runs {
+                let hv: Vec<f64> = run.iter().map(|r| r.1).collect();
+                let at = stop_generation(rule, &hv).expect("a non-empty run");
+                let last = hv[hv.len() - 1];
+                let k = if last > 0.0 { hv[at] / last } else { 1.0 };
+                kept = kept.min(k);
+                shares.push(run[at].0 as f64 / budget as f64);
+            }
+            // A setting must keep the front and stop some run early.
+            if kept < KEEP || shares.iter().all(|&x| x >= 1.0) {
+                continue;
+            }
+            let mean_share = shares.iter().sum::<f64>() / shares.len() as f64;
+            if best.is_none_or(|b| mean_share < b.mean_share) {
+                best = Some(Setting {
+                    termination: rule,
+                    mean_share,
+                    max_share: shares.iter().copied().fold(0.0, f64::max),
+                    kept,
+                });
+            }
+        }
+    }
+    best
 }
 
 pub use crate::optim::reference::Stop;
@@ -102,8 +176,9 @@ fn spread(mut v: Vec<f64>) -> (f64, f64, f64) {
 }
 
 impl ReferenceStudy {
-    /// Every reference front of the results, in the order written.
-    pub fn all(res: &Results) -> Vec<ReferenceStudy> {
+    /// Every reference front of the results, in the order written; the
+    /// ablation's rows give each group's budget and termination rule.
+    pub fn all(res: &Results, ablation: &[AblationRow]) -> Vec<ReferenceStudy> {
         let cells: Vec<(String, String)> = distinct(
             res.reference
                 .iter()
@@ -111,11 +186,16 @@ impl ReferenceStudy {
         );
         cells
             .into_iter()
-            .map(|(variant, road)| Self::of(res, variant, road))
+            .map(|(variant, road)| Self::of(res, ablation, variant, road))
             .collect()
     }
 
-    fn of(res: &Results, variant: String, road: String) -> ReferenceStudy {
+    fn of(
+        res: &Results,
+        ablation: &[AblationRow],
+        variant: String,
+        road: String,
+    ) -> ReferenceStudy {
         let rows: Vec<_> = res
             .reference
             .iter()
@@ -136,6 +216,7 @@ impl ReferenceStudy {
         for g in &groups {
             let mut by_eval: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
             let mut by_seed: BTreeMap<u64, Vec<(u64, f64, f64)>> = BTreeMap::new();
+            let mut hv_by_seed: BTreeMap<u64, Vec<(usize, u64, f64)>> = BTreeMap::new();
             for r in res.generations_of(g) {
                 by_eval
                     .entry(r.evaluations)
@@ -146,14 +227,36 @@ impl ReferenceStudy {
                     r.hv_fraction,
                     r.igd_plus,
                 ));
+                hv_by_seed.entry(r.key.seed).or_default().push((
+                    r.generation,
+                    r.evaluations,
+                    r.hypervolume,
+                ));
             }
             curves.push(Curve::over_seeds(g.algorithm, by_eval));
             let seeds = by_seed.len();
-            let budget = by_seed
+            let row = ablation.iter().find(|a| &a.group == g);
+            let used = by_seed
                 .values()
                 .filter_map(|h| h.iter().map(|x| x.0).max())
                 .max()
                 .unwrap_or(0);
+            // The spec's budget where the spec still names the algorithm,
+            // else the most any run used.
+            let budget = row.map_or(0, |r| r.budget).max(used);
+            let terminated = row.is_some_and(|r| r.termination.is_some());
+            let setting = if g.algorithm.takes_termination() && !terminated {
+                let runs: Vec<Vec<(u64, f64)>> = hv_by_seed
+                    .into_values()
+                    .map(|mut h| {
+                        h.sort_by_key(|x| x.0);
+                        h.into_iter().map(|x| (x.1, x.2)).collect()
+                    })
+                    .collect();
+                cheapest_setting(&runs, budget)
+            } else {
+                None
+            };
             let reach = TARGETS
                 .iter()
                 .map(|&target| {
@@ -186,6 +289,8 @@ impl ReferenceStudy {
                 reach,
                 final_fraction: spread(last(0)),
                 final_igd_plus: spread(last(1)),
+                terminated,
+                setting,
             });
         }
         ReferenceStudy {
@@ -228,5 +333,54 @@ impl ReachBuilder {
                 _ => None,
             },
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A run of 100 generations of 10 evaluations whose hypervolume rises
+    /// linearly to 1 at generation 10, then jumps by `jump` at generation
+    /// `at` (if any).
+    fn run(jump: Option<(usize, f64)>) -> Vec<(u64, f64)> {
+        (0..100)
+            .map(|g| {
+                let mut hv = 0.5 + 0.05 * g.min(10) as f64;
+                if let Some((at, by)) = jump {
+                    if g >= at {
+                        hv += by;
+                    }
+                }
+                (10 * (g as u64 + 1), hv)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_cheapest_setting_keeps_every_seeds_front_and_is_derived_by_hand() {
+        // A front that stops growing at generation 10: any tolerance and
+        // window w stops at 10 + w, so the shortest window is cheapest: 16
+        // generations of 160 evaluations of 1 000, nothing lost.
+        let s = cheapest_setting(&[run(None)], 1000).unwrap();
+        assert_eq!(s.termination.window, 5);
+        assert!((s.mean_share - 0.16).abs() < 1e-12, "{s:?}");
+        assert_eq!((s.max_share, s.kept), (0.16, 1.0));
+        // A second seed whose front jumps by 5 % at generation 60: a window
+        // that stops it before 60 (10 + w < 60) loses the jump, so only a
+        // window of 50 keeps it; that window stops the first seed at 60
+        // (610 evaluations) and never stops the second (1 000).
+        let s = cheapest_setting(&[run(None), run(Some((60, 0.05)))], 1000).unwrap();
+        assert_eq!(s.termination.window, 50, "{s:?}");
+        assert!((s.mean_share - 0.805).abs() < 1e-12, "{s:?}");
+        assert_eq!((s.max_share, s.kept), (1.0, 1.0));
+        // A jump no window of the candidates can wait for: no setting.
+        assert_eq!(
+            cheapest_setting(&[run(None), run(Some((90, 0.05)))], 1000),
+            None
+        );
+        // No runs, or no budget: nothing to measure.
+        assert_eq!(cheapest_setting(&[], 1000), None);
+        assert_eq!(cheapest_setting(&[run(None)], 0), None);
     }
 }

@@ -86,8 +86,18 @@ pub struct AblationRow {
     pub group: RunGroup,
     /// The final hypervolume of each seed, in seed order.
     pub finals: Vec<f64>,
-    /// Evaluations of one run.
+    /// Evaluations of one run (the first seed's; see [`AblationRow::used`]
+    /// where runs stop at their own generation).
     pub evaluations: u64,
+    /// The evaluations the spec gave each run (0 where the spec no longer
+    /// names the group's algorithm).
+    pub budget: u64,
+    /// The rule that may have stopped runs before their budget.
+    pub termination: Option<crate::optim::terminate::Termination>,
+    /// Each seed's last generation, in seed order.
+    pub stopped_at: Vec<usize>,
+    /// Each seed's evaluations, in seed order.
+    pub used: Vec<u64>,
     /// Mean number of points in a run's front.
     pub front_size: f64,
     /// Wall time per run in s (differs between runs of the same spec).
@@ -121,6 +131,17 @@ impl AblationRow {
     /// Mean and standard deviation of the final hypervolumes.
     pub fn stat(&self) -> Stat {
         Stat::of(&self.finals)
+    }
+
+    /// Each seed's evaluations as a share of the budget (empty without a budget).
+    pub fn shares(&self) -> Vec<f64> {
+        if self.budget == 0 {
+            return Vec::new();
+        }
+        self.used
+            .iter()
+            .map(|&u| u as f64 / self.budget as f64)
+            .collect()
     }
 }
 
@@ -270,14 +291,22 @@ pub fn design_improvements(
 
 pub use crate::results::generations::final_generations;
 
-/// The ablation: the final hypervolume of every run of every group.
-pub fn ablation(res: &Results) -> Vec<AblationRow> {
+/// The ablation: the final hypervolume of every run of every group, with
+/// where each run stopped against the budget its spec gave it.
+pub fn ablation(exp: &Experiment, res: &Results) -> Vec<AblationRow> {
     res.groups()
         .into_iter()
         .map(|g| {
             let finals = final_generations(res.generations_of(&g));
             let hv: Vec<f64> = finals.values().map(|r| r.hypervolume).collect();
             let evaluations = finals.values().next().map(|r| r.evaluations).unwrap_or(0);
+            let spec = exp
+                .variants
+                .iter()
+                .find(|v| v.name == g.variant)
+                .and_then(|v| v.algorithm(g.algorithm).map(|a| (v, a)));
+            let budget = spec.map_or(0, |(v, a)| a.budget(v.n_obj()));
+            let termination = spec.and_then(|(_, a)| a.termination());
             let front_size = res.fronts_of(&g).count() as f64 / hv.len().max(1) as f64;
             let wall: Vec<f64> = res
                 .timings
@@ -288,8 +317,12 @@ pub fn ablation(res: &Results) -> Vec<AblationRow> {
                 .map(|t| t.wall_time_s)
                 .collect();
             AblationRow {
+                stopped_at: finals.values().map(|r| r.generation).collect(),
+                used: finals.values().map(|r| r.evaluations).collect(),
                 finals: hv,
                 evaluations,
+                budget,
+                termination,
                 front_size,
                 wall_time: Stat::of(&wall),
                 group: g,

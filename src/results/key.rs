@@ -48,7 +48,7 @@ pub const RUN_KEY: [Column; 5] = [
         &[col::ALGORITHM],
         Kind::Str,
         "",
-        "`nsga2`, `weighted_sum_ga` or `nsga3`",
+        "`nsga2`, `weighted_sum_ga`, `nsga3` or `random_search`",
     ),
     Column::named(
         &[col::ROAD],

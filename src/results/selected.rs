@@ -13,6 +13,8 @@ use super::Record;
 pub mod cols {
     /// The selection rule.
     pub const SELECTION: &str = "selection";
+    /// The generation the run stopped at.
+    pub const STOPPED_AT: &str = "stopped_at";
     /// Suffix of the improvement columns (`J1_improvement`, …).
     pub const IMPROVEMENT_SUFFIX: &str = "_improvement";
 }
@@ -29,6 +31,9 @@ pub struct SelectedRow {
     pub key: RunKey,
     /// The rule, as the spec writes it (`balanced`, …).
     pub selection: String,
+    /// The run's last generation: its budget's, or where its `termination:`
+    /// stopped it (for the random search, its last batch, counted from 0).
+    pub stopped_at: usize,
     /// The design variables (NaN when no design is feasible).
     pub variables: Vec<f64>,
     /// Its metrics or objectives (NaN when no design is feasible).
@@ -56,6 +61,7 @@ impl Record for SelectedRow {
     const KEYED: bool = true;
     const COLUMNS: &'static [Column] = &[
         Column::named(&[cols::SELECTION], Kind::Str, "", "the rule"),
+        Column::named(&[cols::STOPPED_AT], Kind::I64, "", "the run's last generation (0 is the initial population): its budget's, or where its `termination:` stopped it; for `random_search`, its last batch"),
         Column::family("design variables", is_variable, Kind::F64, "N/m, Ns/m", "as in `fronts.parquet` (NaN when no design is feasible)"),
         Column::family("metrics (`J1`, …; `f1`, … for benchmarks)", is_score, Kind::F64, "", "as in `fronts.parquet` (NaN when no design is feasible)"),
         Column::named(&[col::FEASIBLE], Kind::Bool, "", "false when the front has no feasible design (the report counts such seeds in \"k of n seeds\" and leaves them out of the means)"),
@@ -65,6 +71,7 @@ impl Record for SelectedRow {
     fn write(&self, b: &mut Builder) {
         self.key.write(b);
         b.s(cols::SELECTION, &self.selection);
+        b.i(cols::STOPPED_AT, self.stopped_at as i64);
         write_variables(b, &self.key.group, &self.variables);
         self.scores.write(b);
         b.b(col::FEASIBLE, self.feasible);
@@ -80,6 +87,7 @@ impl Record for SelectedRow {
         let keys = KeyColumns::new(c)?;
         let mut designs = DesignColumns::new(c)?;
         let selection = c.str(cols::SELECTION)?;
+        let stopped_at = c.count(cols::STOPPED_AT)?;
         let feasible = c.bool(col::FEASIBLE)?;
         let mut improvements: Option<Vec<&[f64]>> = None;
         (0..c.height())
@@ -103,6 +111,7 @@ impl Record for SelectedRow {
                     variables: designs.variables(&key.group, i)?,
                     scores: designs.scores(&key.group, i)?,
                     selection: selection[i].clone(),
+                    stopped_at: stopped_at[i] as usize,
                     feasible: feasible[i],
                     improvement,
                     key,

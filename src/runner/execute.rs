@@ -62,7 +62,7 @@ pub(super) fn execute(
     let done = std::sync::atomic::AtomicUsize::new(0);
     overall.set_message(format!("runs 0/{}", which.len()));
     let run_style =
-        ProgressStyle::with_template("  {prefix:<40} {bar:30} {pos:>6}/{len} {per_sec}")
+        ProgressStyle::with_template("  {prefix:<40} {bar:30} {pos:>6}/{len} {per_sec} {msg}")
             .expect("valid template");
     type Output = std::result::Result<Result<(RunResult, f64)>, optim::Stopped>;
     let outputs: Vec<Output> = which
@@ -85,11 +85,30 @@ pub(super) fn execute(
             // The observers: progress always, every evaluated design with
             // `--history`, each generation's front where a reference front
             // will measure distances to it.
+            // With a termination rule the bar says how fast the front still
+            // grows against the rule's tolerance: when the run ends depends
+            // on that, not on a fixed budget's ETA.
+            let rule = alg.termination();
+            if let Some(t) = rule {
+                bar.set_message(format!(
+                    "hypervolume growth over {} generations: waiting for the window (stops below {})",
+                    t.window,
+                    percent(t.hv_tol)
+                ));
+            }
             let mut last = 0;
             let mut progress = |g: &Generation<'_>| {
                 overall.inc(g.stats.evaluations - last);
                 last = g.stats.evaluations;
                 bar.set_position(g.stats.evaluations);
+                if let (Some(t), Some(growth)) = (rule, g.growth) {
+                    bar.set_message(format!(
+                        "hypervolume growth over {} generations: {} (stops below {})",
+                        t.window,
+                        percent(growth),
+                        percent(t.hv_tol)
+                    ));
+                }
             };
             let (mut archive, mut fronts) = (Archive::default(), Fronts::default());
             let mut control = Control::new(&STOP).with(&mut progress);
@@ -108,6 +127,12 @@ pub(super) fn execute(
                 r
             });
             bar.finish_and_clear();
+            // A run that stopped early gives back the budget it did not use,
+            // so the overall bar's ETA is of the work left.
+            if let Ok(r) = &r {
+                let used = r.history.last().map_or(0, |h| h.evaluations);
+                overall.dec_length(plan.budget(exp, job).saturating_sub(used));
+            }
             let n = done.fetch_add(1, Ordering::Relaxed) + 1;
             overall.set_message(format!("runs {n}/{}", which.len()));
             r.map(|r| {
@@ -121,4 +146,13 @@ pub(super) fn execute(
         return Err(Error::Interrupted);
     }
     outputs.into_iter().map(|o| o.expect("checked")).collect()
+}
+
+/// A relative growth as a percentage for a progress bar (`0.31 %`, `inf`).
+fn percent(x: f64) -> String {
+    if x.is_infinite() {
+        "from no front to one".into()
+    } else {
+        format!("{:.3} %", 100.0 * x)
+    }
 }

@@ -236,19 +236,26 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     let mut history_bytes = 0.0;
     for (a, alg) in spec.algorithms.iter().enumerate() {
         let key = format!("algorithms[{a}].{}", alg.name());
-        let (population, generations) = match alg {
-            AlgorithmSpec::Nsga2(p) => (p.population, p.generations),
-            AlgorithmSpec::Nsga3(p) => (p.population, p.generations),
-            AlgorithmSpec::WeightedSumGa(p) => (p.population, p.generations),
-        };
+        let (population, generations) = alg.shape();
+        let random = matches!(alg, AlgorithmSpec::RandomSearch(_));
         if population > MAX_POPULATION {
             return Err((
-                format!("{key}.population"),
+                format!("{key}.{}", if random { "batch" } else { "population" }),
                 format!("expected at most {MAX_POPULATION}, got {population}"),
             ));
         }
         let evaluations = population as f64 * (generations as f64 + 1.0);
-        if evaluations > MAX_EVALUATIONS {
+        if let AlgorithmSpec::RandomSearch(p) = alg {
+            if p.evaluations as f64 > MAX_EVALUATIONS {
+                return Err((
+                    format!("{key}.evaluations"),
+                    format!(
+                        "{} evaluations a run, more than {MAX_EVALUATIONS:e}",
+                        p.evaluations
+                    ),
+                ));
+            }
+        } else if evaluations > MAX_EVALUATIONS {
             return Err((
                 format!("{key}.generations"),
                 format!(
@@ -283,7 +290,7 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
                     }
                 }
             }
-            AlgorithmSpec::Nsga2(_) => {}
+            AlgorithmSpec::Nsga2(_) | AlgorithmSpec::RandomSearch(_) => {}
         }
         // One statistics row a generation and run, and with `--history` no more.
         history_bytes += runs * (generations as f64 + 1.0) * 256.0;

@@ -234,6 +234,19 @@ impl Variant {
         })
     }
 
+    /// The number of objectives its runs minimise.
+    pub fn n_obj(&self) -> usize {
+        match &self.problem {
+            Setup::Car(_) => self.objectives.len(),
+            Setup::Benchmark(b) => b.n_obj,
+        }
+    }
+
+    /// Its block of one algorithm, if it runs that algorithm.
+    pub fn algorithm(&self, kind: crate::algorithms::AlgorithmKind) -> Option<&AlgorithmSpec> {
+        self.algorithms.iter().find(|a| a.kind() == kind)
+    }
+
     /// The car problem, or `None` for a benchmark.
     pub fn car(&self) -> Option<&CarSetup> {
         match &self.problem {

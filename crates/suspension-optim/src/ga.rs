@@ -9,6 +9,7 @@ use rand_pcg::Pcg64;
 
 use super::observe::{Flow, Generation};
 use super::operators::{polynomial_mutation, random_point, sbx, tournament, Variation};
+use super::terminate::{Termination, Watch};
 use super::{
     population_stats, report_front, Control, Evaluation, Individual, Problem, RunResult, Stopped,
 };
@@ -143,20 +144,44 @@ pub(crate) trait Survival {
     }
 }
 
+/// How long a GA runs: its population, its generations and when it may stop
+/// before them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Budget {
+    /// Population size.
+    pub population: usize,
+    /// Generations after the initial population, at most.
+    pub generations: usize,
+    /// The rule that may end the run earlier.
+    pub termination: Option<Termination>,
+}
+
+impl<X> From<&crate::params::GaSettings<X>> for Budget {
+    fn from(p: &crate::params::GaSettings<X>) -> Self {
+        Budget {
+            population: p.population,
+            generations: p.generations,
+            termination: p.termination,
+        }
+    }
+}
+
 /// The (μ + λ) loop: a random initial population, then each generation
 /// offspring by tournament, SBX and mutation, evaluation and survival; after
 /// each generation its statistics, and the generation handed to the
-/// caller's observers, any of which may end the run before its budget. A
-/// pure function of its arguments and its observers' answers.
+/// caller's observers, any of which may end the run before its budget, as
+/// the budget's termination rule may. A pure function of its arguments and
+/// its observers' answers.
 pub(crate) fn evolve(
     problem: &dyn Problem,
-    population: usize,
-    generations: usize,
+    budget: Budget,
     variation: &Variation,
     seed: u64,
     control: &mut Control,
     survival: &mut dyn Survival,
 ) -> Result<RunResult, Stopped> {
+    let (population, generations) = (budget.population, budget.generations);
+    let mut watch = budget.termination.map(Watch::new);
     let mut rng = Pcg64::seed_from_u64(seed);
     let (lo, hi) = (problem.lower(), problem.upper());
     let p = population;
@@ -165,12 +190,17 @@ pub(crate) fn evolve(
     let mut pop = survival.survive(&mut rng, first.clone(), p);
     let mut evaluations = p as u64;
     let mut history = vec![population_stats(problem, &pop, 0, evaluations)];
-    let mut flow = control.observe(&Generation {
-        problem,
-        stats: &history[0],
-        evaluated: &first,
-        population: &pop,
-    });
+    let mut flow = step(
+        control,
+        &mut watch,
+        Generation {
+            problem,
+            stats: &history[0],
+            evaluated: &first,
+            population: &pop,
+            growth: None,
+        },
+    );
     for generation in 1..=generations {
         if flow == Flow::Finish {
             break;
@@ -182,12 +212,17 @@ pub(crate) fn evolve(
         pop.extend(children.iter().cloned());
         pop = survival.survive(&mut rng, pop, p);
         history.push(population_stats(problem, &pop, generation, evaluations));
-        flow = control.observe(&Generation {
-            problem,
-            stats: &history[generation],
-            evaluated: &children,
-            population: &pop,
-        });
+        flow = step(
+            control,
+            &mut watch,
+            Generation {
+                problem,
+                stats: &history[generation],
+                evaluated: &children,
+                population: &pop,
+                growth: None,
+            },
+        );
     }
     let front = report_front(&pop);
     Ok(RunResult {
@@ -197,6 +232,19 @@ pub(crate) fn evolve(
         history,
         all: Vec::new(),
     })
+}
+
+/// Hands one generation to the observers, with its hypervolume's growth
+/// where the run has a termination rule; `Finish` when an observer or the
+/// rule ends the run.
+fn step(control: &mut Control, watch: &mut Option<Watch>, mut g: Generation<'_>) -> Flow {
+    let growth = watch.as_mut().and_then(|w| w.push(g.stats.hypervolume));
+    g.growth = growth;
+    let flow = control.observe(&g);
+    match watch {
+        Some(w) if w.converged(growth) => Flow::Finish,
+        _ => flow,
+    }
 }
 
 #[cfg(test)]

@@ -11,9 +11,11 @@ pub mod observe;
 pub mod operators;
 pub mod params;
 pub mod pareto;
+pub mod random_search;
 pub mod reference;
 pub mod select;
 pub mod stats;
+pub mod terminate;
 pub mod weighted_sum;
 
 use std::sync::atomic::{AtomicBool, Ordering};

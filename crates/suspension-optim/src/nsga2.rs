@@ -4,7 +4,7 @@
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{evolve, Survival};
+use super::ga::{evolve, Budget, Survival};
 use super::params::{GaSettings, OwnKeys};
 use super::pareto::{crowding_distance, sort_fronts};
 use super::{Control, Evaluation, Individual, Problem, RunResult, Stopped};
@@ -96,8 +96,7 @@ pub fn run(
 ) -> Result<RunResult, Stopped> {
     evolve(
         problem,
-        params.population,
-        params.generations,
+        Budget::from(params),
         &params.variation(),
         seed,
         control,

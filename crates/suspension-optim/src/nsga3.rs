@@ -12,7 +12,7 @@ use rand::RngExt;
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{evolve, Survival};
+use super::ga::{evolve, Budget, Survival};
 use super::operators::Variation;
 use super::params::{GaSettings, OwnKeys};
 use super::pareto::sort_fronts;
@@ -440,8 +440,7 @@ pub fn run(
     };
     evolve(
         problem,
-        params.population,
-        params.generations,
+        Budget::from(params),
         &params.variation(),
         seed,
         control,

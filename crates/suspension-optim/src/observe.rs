@@ -16,6 +16,10 @@ pub struct Generation<'a> {
     pub evaluated: &'a [Individual],
     /// The population that survived it.
     pub population: &'a [Individual],
+    /// Where the run has a [`Termination`](crate::terminate::Termination):
+    /// the hypervolume's relative growth over its window, once the window
+    /// is full and a front exists (what a progress bar shows instead of an ETA).
+    pub growth: Option<f64>,
 }
 
 /// What an observer tells the loop after a generation.
@@ -200,5 +204,51 @@ mod tests {
         // What it ran is the full run's first generations exactly.
         let full = nsga2::run(&Schaffer, &params, 9, &mut Control::new(&stop)).unwrap();
         assert_eq!(r.history[..], full.history[..5]);
+    }
+
+    #[test]
+    fn a_termination_stops_where_the_full_runs_hypervolumes_say_and_nowhere_else() {
+        use crate::terminate::{stop_generation, Termination};
+        let stop = AtomicBool::new(false);
+        let full_params = GaParams::new(12, 60);
+        let full = nsga2::run(&Schaffer, &full_params, 3, &mut Control::new(&stop)).unwrap();
+        let hv: Vec<f64> = full.history.iter().map(|h| h.hypervolume).collect();
+        let mut early = 0;
+        for (hv_tol, window) in [(1e-3, 5), (1e-2, 3), (0.0, 10), (1e-9, 60)] {
+            let rule = Termination { hv_tol, window };
+            let mut params = full_params.clone();
+            params.termination = Some(rule);
+            let mut growths = Vec::new();
+            let mut log = |g: &Generation<'_>| growths.push(g.growth);
+            let r = nsga2::run(
+                &Schaffer,
+                &params,
+                3,
+                &mut Control::new(&stop).with(&mut log),
+            )
+            .unwrap();
+            // The rule written out over the full run's history says where.
+            let at = stop_generation(rule, &hv).unwrap();
+            assert_eq!(r.history.len(), at + 1, "{rule:?}");
+            early += usize::from(at < 60);
+            // What ran is the full run's first generations, bit for bit.
+            assert_eq!(r.history[..], full.history[..=at]);
+            // Observers saw the growth over the window once it was full.
+            assert!(growths[..window].iter().all(|g| g.is_none()));
+            for (g, growth) in growths.iter().enumerate().skip(window) {
+                let want = (hv[g] - hv[g - window]) / hv[g - window];
+                assert_eq!(*growth, Some(want));
+            }
+        }
+        // The rule did stop runs early, not only at the budget.
+        assert!(early >= 2, "{early}");
+        // A tolerance no growth falls below ends at the budget.
+        let mut params = full_params.clone();
+        params.termination = Some(Termination {
+            hv_tol: -1.0,
+            window: 5,
+        });
+        let r = nsga2::run(&Schaffer, &params, 3, &mut Control::new(&stop)).unwrap();
+        assert_eq!(r.history, full.history);
     }
 }

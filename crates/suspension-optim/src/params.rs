@@ -10,9 +10,10 @@ use serde::{Deserialize, Deserializer, Serialize};
 use serde_json::{Map, Value};
 
 use super::operators::Variation;
+use super::terminate::Termination;
 
 /// The budget keys every GA takes.
-const BUDGET_KEYS: [&str; 2] = ["population", "generations"];
+const BUDGET_KEYS: [&str; 3] = ["population", "generations", "termination"];
 
 /// The operator keys every GA takes.
 const OPERATOR_KEYS: [&str; 4] = [
@@ -40,6 +41,9 @@ pub struct GaSettings<X> {
     pub population: usize,
     /// Number of generations after the initial population.
     pub generations: usize,
+    /// When the run may stop before its budget; none: at the budget.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub termination: Option<Termination>,
     /// The algorithm's own keys.
     #[serde(flatten)]
     pub own: X,
@@ -54,6 +58,7 @@ impl<X: OwnKeys> GaSettings<X> {
         GaSettings {
             population,
             generations,
+            termination: None,
             own: X::default(),
             variation: X::default_variation(),
         }
@@ -73,6 +78,9 @@ impl<X> GaSettings<X> {
                 "population: expected at least 4, got {}",
                 self.population
             ));
+        }
+        if let Some(t) = &self.termination {
+            t.validate(self.generations)?;
         }
         let v = &self.variation;
         for (name, x) in [
@@ -115,6 +123,7 @@ struct Operators {
 struct Budget {
     population: usize,
     generations: usize,
+    termination: Option<Termination>,
 }
 
 /// One part of the keys, read as `T`; an error names the key it is about.
@@ -163,6 +172,7 @@ impl<'de, X: OwnKeys> Deserialize<'de> for GaSettings<X> {
         Ok(GaSettings {
             population: b.population,
             generations: b.generations,
+            termination: b.termination,
             own,
             variation: Variation {
                 crossover_eta: o.crossover_eta.unwrap_or(dv.crossover_eta),

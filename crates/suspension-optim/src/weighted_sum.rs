@@ -8,7 +8,7 @@
 use rand_pcg::Pcg64;
 use serde::{Deserialize, Serialize};
 
-use super::ga::{evolve, offspring, Survival};
+use super::ga::{evolve, offspring, Budget, Survival};
 use super::operators::Variation;
 use super::params::{GaSettings, OwnKeys};
 use super::{report_front, Control, Individual, Problem, RunResult, Stopped};
@@ -222,8 +222,10 @@ pub fn run(
     };
     evolve(
         problem,
-        size,
-        params.generations,
+        Budget {
+            population: size,
+            ..Budget::from(params)
+        },
         &params.variation(),
         seed,
         control,

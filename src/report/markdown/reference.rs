@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use super::super::figures::Figure;
 use super::super::format::{grouped, sig};
-use crate::analysis::reference::Reach;
+use crate::analysis::reference::{BudgetRow, Reach, CANDIDATE_TOLS, CANDIDATE_WINDOWS, KEEP};
 use crate::analysis::reference::{Stop, SETTINGS};
 use crate::analysis::Study;
 
@@ -64,6 +64,44 @@ fn percent_share(v: f64) -> String {
         format!("{:.3} %", v * 100.0)
     } else {
         format!("{:.2} %", v * 100.0)
+    }
+}
+
+/// A label at the start of a sentence (`Random search`, `NSGA-II`).
+fn capitalised(label: &str) -> String {
+    let mut c = label.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
+}
+
+/// What `termination:` setting would have done the algorithm's work here,
+/// measured on its own full-budget runs (empty for the random search).
+fn setting_words(b: &BudgetRow) -> String {
+    if !b.algorithm.takes_termination() {
+        return String::new();
+    }
+    if b.terminated {
+        return " Its runs stopped by their own `termination:` rule, so the full-budget front is not known here and no setting is measured.".into();
+    }
+    match b.setting {
+        Some(s) => format!(
+            " Measured on these runs, `termination: {{hv_tol: {:e}, window: {}}}` is the cheapest setting tried ({} tolerances × {} windows) that keeps every seed's front within {:.0} % of its full-budget hypervolume: {:.0} % of the budget on average (at most {:.0} %), every seed keeping at least {:.2} %.",
+            s.termination.hv_tol,
+            s.termination.window,
+            CANDIDATE_TOLS.len(),
+            CANDIDATE_WINDOWS.len(),
+            (1.0 - KEEP) * 100.0,
+            s.mean_share * 100.0,
+            s.max_share * 100.0,
+            s.kept * 100.0
+        ),
+        None => format!(
+            " No setting tried ({} tolerances × {} windows) stops a run early and keeps every seed's front within {:.0} % of its full-budget hypervolume: keep its budget.",
+            CANDIDATE_TOLS.len(),
+            CANDIDATE_WINDOWS.len(),
+            (1.0 - KEEP) * 100.0
+        ),
     }
 }
 
@@ -154,9 +192,10 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
             };
             let _ = writeln!(
                 out,
-                "- {} {bought}; its final fronts hold {} of it (median).",
-                b.algorithm.label(),
-                percent_share(f)
+                "- {} {bought}; its final fronts hold {} of it (median).{}",
+                capitalised(b.algorithm.label()),
+                percent_share(f),
+                setting_words(b)
             );
         }
         let _ = writeln!(out, "\n{}\n", fig.embed());

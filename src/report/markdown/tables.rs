@@ -503,7 +503,7 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
             r.finals.len(),
             mean_sd4(s.mean, s.sd),
             sig(best),
-            r.evaluations,
+            evaluations_cell(r),
             r.front_size
         );
     }
@@ -511,16 +511,40 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
     wall_times(study, out);
 }
 
-/// Each run group's mean wall time per run.
-fn wall_times(study: &Study, out: &mut String) {
-    let _ = writeln!(out, "Wall time per run (runs share the machine's cores, so these are wall, not CPU, seconds):\n");
-    let _ = writeln!(
-        out,
-        "| variant | algorithm | road | mean wall time per run |\n|---|---|---|---:|"
+/// A group's evaluations per run: the one number where every run made the
+/// same, else the mean and the range (runs a `termination:` rule stopped).
+fn evaluations_cell(r: &crate::analysis::tables::AblationRow) -> String {
+    let (lo, hi) = (
+        r.used.iter().copied().min().unwrap_or(r.evaluations),
+        r.used.iter().copied().max().unwrap_or(r.evaluations),
     );
+    if lo == hi {
+        return r.evaluations.to_string();
+    }
+    let mean = r.used.iter().sum::<u64>() as f64 / r.used.len() as f64;
+    format!("{mean:.0} ({lo}–{hi})")
+}
+
+/// Each run group's mean wall time per run and, where a `termination:`
+/// rule may have stopped runs early, where they stopped and what share of
+/// the budget they used.
+fn wall_times(study: &Study, out: &mut String) {
+    let stopping = study.ablation.iter().any(|r| r.termination.is_some());
+    let _ = writeln!(out, "Wall time per run (runs share the machine's cores, so these are wall, not CPU, seconds){}:\n", if stopping { ", and where each run stopped: the generation its `termination:` rule ended it at (the budget's last without one) and the share of its budget it used" } else { "" });
+    if stopping {
+        let _ = writeln!(
+            out,
+            "| variant | algorithm | road | mean wall time per run | termination | stopped at generation: median (range) | budget used: mean (largest) |\n|---|---|---|---:|---|---:|---:|"
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "| variant | algorithm | road | mean wall time per run |\n|---|---|---|---:|"
+        );
+    }
     for r in &study.ablation {
         let g = &r.group;
-        let _ = writeln!(
+        let _ = write!(
             out,
             "| {} | {} | {} | {:.2} s, this run |",
             g.variant,
@@ -528,6 +552,28 @@ fn wall_times(study: &Study, out: &mut String) {
             g.road,
             r.wall_time.mean
         );
+        if stopping {
+            let rule = match r.termination {
+                Some(t) => format!("hv_tol {:e}, window {}", t.hv_tol, t.window),
+                None => "none (the budget)".into(),
+            };
+            let mut at = r.stopped_at.clone();
+            at.sort_unstable();
+            let stopped = match (at.first(), at.last()) {
+                (Some(lo), Some(hi)) => format!("{} ({lo}–{hi})", at[at.len() / 2]),
+                _ => "–".into(),
+            };
+            let shares = r.shares();
+            let used = if shares.is_empty() {
+                "–".into()
+            } else {
+                let mean = shares.iter().sum::<f64>() / shares.len() as f64;
+                let most = shares.iter().copied().fold(0.0, f64::max);
+                format!("{:.0} % ({:.0} %)", 100.0 * mean, 100.0 * most)
+            };
+            let _ = write!(out, " {rule} | {stopped} | {used} |");
+        }
+        out.push('\n');
     }
     out.push('\n');
 }

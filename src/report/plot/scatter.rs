@@ -53,6 +53,7 @@ fn layers(marker: Marker, c: RGBColor) -> Vec<Prim> {
             c.mix(0.7).stroke_width(width(1)),
         )],
         Marker::Cross => vec![Prim::Cross(px(8), c.stroke_width(width(3)))],
+        Marker::SmallCross => vec![Prim::Cross(px(3), c.mix(0.8).stroke_width(width(1)))],
         Marker::Square => vec![
             Prim::Square(px(7), BLACK.filled()),
             Prim::Square(px(5), c.filled()),

@@ -175,6 +175,7 @@ impl Rows<'_> {
             rows.push(SelectedRow {
                 key: j.key.clone(),
                 selection,
+                stopped_at: r.history.last().map_or(0, |h| h.generation),
                 variables: x,
                 scores,
                 feasible,
