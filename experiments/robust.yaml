@@ -15,8 +15,11 @@ description: >
   fresh realisations. The question: where does the promise (the gain in
   sample) meet the delivery (the gain on roads the optimiser never saw)?
 # The paper's budget as a ceiling: each run stops once its front's
-# hypervolume grew by less than 0.1 % over 20 generations (the setting the
-# algorithms study measures as keeping every seed's front within 1 %).
+# hypervolume grew by less than 0.1 % over 20 generations. On paper.yaml's
+# full-budget NSGA-II runs this rule would have stopped at 24-26 % of the
+# budget on paper_road, iso_c and long_wave, every seed keeping at least
+# 99.8 % of its final hypervolume (the cheapest setting that keeps 99 % is
+# more aggressive: hv_tol 1e-2, window 10, about 10-13 %).
 algorithms:
   - nsga2: {population: 150, generations: 200, termination: {hv_tol: 1e-3, window: 20}}
 seeds: [1, 2, 3, 4, 5]
