@@ -148,8 +148,11 @@ impl Pareto {
             sets.push((ParetoSet::Reference, reference));
         }
         // Each algorithm's non-dominated points over all its seeds' fronts:
-        // the trade-off it found, without the seeds' dominated spread.
-        for g in &groups {
+        // the trade-off it found, without the seeds' dominated spread. A
+        // control is drawn first, beneath the algorithms measured against it.
+        let mut layered = groups.clone();
+        layered.sort_by_key(|g| !g.algorithm.identity().beneath);
+        for g in &layered {
             let points: Vec<Vec<f64>> = res
                 .fronts_of(g)
                 .filter(|r| r.feasible)
