@@ -226,7 +226,11 @@ pub fn figures(study: &Study) -> Vec<(Guarded, f64)> {
 
 /// Reads an expectations file: one `key: {value: v, tolerance: t}` per line.
 pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::road::file::read_text(
+        path,
+        crate::spec::limits::MAX_SPEC_BYTES,
+        "an expectations file (`key: {value, tolerance}` per line)",
+    )?;
     serde_yaml::from_str(&text).map_err(|e| {
         let at = e
             .location()

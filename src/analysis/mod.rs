@@ -54,8 +54,8 @@ pub fn load_dir(exp: &Experiment, dir: &Path) -> crate::Result<Results> {
             None,
             format!(
                 "made from another spec (hash {}), not this one (hash {}): rerun `{hint}` with the same --set overrides first",
-                &got[..12.min(got.len())],
-                &want[..12]
+                crate::error::short_hash(got),
+                crate::error::short_hash(&want)
             ),
         ));
     }

@@ -60,11 +60,49 @@ pub struct Manifest {
     pub sha256: BTreeMap<String, String>,
 }
 
-/// SHA-256 of a file's bytes, in hex.
+/// The largest file of a results folder read: what the tool writes is far
+/// smaller, so a larger one is damaged, and is not read whole to find out.
+pub const MAX_FILE_BYTES: u64 = 4 << 30;
+
+/// The largest JSON file of a results folder read (the manifest, the
+/// timings, a shard's run).
+pub const MAX_JSON_BYTES: u64 = 1 << 30;
+
+/// SHA-256 of a regular file's bytes, in hex, read in blocks (a FIFO, a
+/// device or a file above [`MAX_FILE_BYTES`] is an error, never read to its end).
 pub fn sha256_of(path: &Path) -> Result<String> {
     use sha2::{Digest, Sha256};
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    Ok(format!("{:x}", Sha256::digest(&bytes)))
+    use std::io::Read;
+    let f = crate::road::file::open_regular(path, "a results file this tool wrote")?;
+    let mut h = Sha256::new();
+    let mut block = vec![0u8; 1 << 20];
+    let mut reader = f.take(MAX_FILE_BYTES + 1);
+    let mut total = 0u64;
+    loop {
+        let n = reader.read(&mut block).map_err(|e| Error::io(path, e))?;
+        if n == 0 {
+            break;
+        }
+        total += n as u64;
+        h.update(&block[..n]);
+    }
+    if total > MAX_FILE_BYTES {
+        return Err(Error::input(
+            path,
+            None,
+            format!(
+                "larger than {} GiB: not a results file this tool wrote",
+                MAX_FILE_BYTES >> 30
+            ),
+        ));
+    }
+    Ok(format!("{:x}", h.finalize()))
+}
+
+/// A JSON file of a results folder as text: a regular file of at most
+/// [`MAX_JSON_BYTES`], `expected` naming what it should be.
+pub fn read_json_text(path: &Path, expected: &str) -> Result<String> {
+    crate::road::file::read_text(path, MAX_JSON_BYTES, expected)
 }
 
 impl Manifest {
@@ -92,7 +130,7 @@ impl Manifest {
 
     /// Reads a manifest.
     pub fn read(path: &Path) -> Result<Manifest> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = read_json_text(path, "a manifest this tool wrote")?;
         serde_json::from_str(&text)
             .map_err(|e| Error::input(path, None, format!("not a manifest this tool wrote: {e}")))
     }
@@ -115,11 +153,10 @@ pub struct RunTiming {
 
 /// Reads `timings.json`; a folder without one has no timings.
 pub fn read_timings(path: &Path) -> Result<Vec<RunTiming>> {
-    match std::fs::read_to_string(path) {
-        Ok(t) => serde_json::from_str(&t).map_err(|e| {
-            Error::input(path, None, format!("not the timings this tool writes: {e}"))
-        }),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
-        Err(e) => Err(Error::io(path, e)),
+    if path.symlink_metadata().is_err() {
+        return Ok(Vec::new());
     }
+    let t = read_json_text(path, "the timings this tool writes")?;
+    serde_json::from_str(&t)
+        .map_err(|e| Error::input(path, None, format!("not the timings this tool writes: {e}")))
 }

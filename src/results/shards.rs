@@ -218,11 +218,10 @@ pub struct Finished {
 /// Reads a run's file; `Ok(None)` when there is none.
 pub fn read(dir: &Path, key: &RunKey) -> Result<Option<Finished>> {
     let path = dir.join(file_name(key));
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
-        Err(e) => return Err(Error::io(&path, e)),
-    };
+    if path.symlink_metadata().is_err() {
+        return Ok(None);
+    }
+    let text = super::manifest::read_json_text(&path, "a shard result this tool writes")?;
     let s: StoredRun = serde_json::from_str(&text).map_err(|e| {
         Error::input(
             &path,

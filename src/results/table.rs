@@ -149,7 +149,17 @@ impl Table {
             path: path.to_path_buf(),
             message: e.to_string(),
         };
-        let file = File::open(path).map_err(|e| Error::io(path, e))?;
+        let file = crate::road::file::open_regular(path, "a Parquet file this tool wrote")?;
+        let size = file.metadata().map_err(|e| Error::io(path, e))?.len();
+        if size > super::manifest::MAX_FILE_BYTES {
+            return Err(Error::Results {
+                path: path.to_path_buf(),
+                message: format!(
+                    "larger than {} GiB: not a results file this tool wrote",
+                    super::manifest::MAX_FILE_BYTES >> 30
+                ),
+            });
+        }
         let df = ParquetReader::new(file).finish().map_err(err)?;
         let mut t = Table::default();
         for c in df.columns() {

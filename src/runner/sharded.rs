@@ -108,8 +108,8 @@ pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Resu
                 format!(
                     "{} was made from another spec (hash {}, this spec's {}); run its shard again",
                     shards::describe(&job.key),
-                    &f.made_by.spec_hash[..12.min(f.made_by.spec_hash.len())],
-                    &made.hash[..12]
+                    crate::error::short_hash(&f.made_by.spec_hash),
+                    crate::error::short_hash(&made.hash)
                 ),
             ));
         }

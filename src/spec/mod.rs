@@ -166,7 +166,11 @@ impl Experiment {
             for r in v.car().map_or(&[][..], |c| &c.roads[..]) {
                 if let Some(f) = &r.description.file {
                     let p = self.base_dir().join(f);
-                    h.update(std::fs::read(&p).map_err(|e| Error::io(&p, e))?);
+                    h.update(crate::road::file::read_bytes(
+                        &p,
+                        crate::road::file::MAX_BYTES,
+                        "CSV `x,left,right`",
+                    )?);
                 }
             }
         }

@@ -201,13 +201,23 @@ pub fn load_vehicle(base: &Vehicle, over: &Mapping) -> Result<Vehicle, String> {
         .map_err(|e| format!("expected vehicle parameters as numbers: {e}"))?;
     vehicle
         .validate()
-        .map_err(|(f, x)| format!("expected a finite positive `{f}`, got {x}"))?;
+        .map_err(|(f, why)| format!("`{f}`: {why}"))?;
     Ok(vehicle)
 }
 
+/// The largest weight a load or a speed may have: weights are relative, and
+/// their sum must stay finite.
+pub const MAX_WEIGHT: f64 = 1e300;
+
+/// The smallest: below it a weight is lost in the normalised sum.
+pub const MIN_WEIGHT: f64 = 1e-300;
+
 /// Checks the block against the variant's vehicle: the field at fault and why.
 pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String)> {
-    let positive = |v: f64| v.is_finite() && v > 0.0;
+    // Weights are relative; bounded so that their sum cannot overflow (a
+    // thousand weights of 1e300 still sum to a finite number) and so that
+    // none is so small that dividing by the sum loses it entirely.
+    let weight = |v: f64| v.is_finite() && v >= MIN_WEIGHT && v <= MAX_WEIGHT;
     let fail = |f: &str, m: String| Err((format!("scenarios.{f}"), m));
     if s.realisations == 0 {
         return fail(
@@ -233,27 +243,37 @@ pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String
                 format!("`{}` names two loads", l.name),
             );
         }
-        if !positive(l.weight) {
+        if !weight(l.weight) {
             return fail(
                 &format!("loads[{i}].weight"),
-                format!("expected a finite positive weight, got {}", l.weight),
+                format!(
+                    "expected a finite positive weight from {MIN_WEIGHT:e} to {MAX_WEIGHT:e}, got {}",
+                    l.weight
+                ),
             );
         }
         if let Err(m) = load_vehicle(vehicle, &l.vehicle) {
             return fail(&format!("loads[{i}].vehicle"), m);
         }
     }
+    let (_, lo, hi, _) = Vehicle::RANGES[Vehicle::RANGES.len() - 1];
     for (i, v) in s.speeds.iter().enumerate() {
-        if !positive(v.speed) {
+        if !(v.speed.is_finite() && (lo..=hi).contains(&v.speed)) {
             return fail(
                 &format!("speeds[{i}].speed"),
-                format!("expected a finite positive speed in m/s, got {}", v.speed),
+                format!(
+                    "expected a finite positive speed from {lo:e} to {hi:e} m/s, got {}",
+                    v.speed
+                ),
             );
         }
-        if !positive(v.weight) {
+        if !weight(v.weight) {
             return fail(
                 &format!("speeds[{i}].weight"),
-                format!("expected a finite positive weight, got {}", v.weight),
+                format!(
+                    "expected a finite positive weight from {MIN_WEIGHT:e} to {MAX_WEIGHT:e}, got {}",
+                    v.weight
+                ),
             );
         }
     }

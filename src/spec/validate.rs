@@ -95,11 +95,8 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
         );
     }
     let positive = |v: f64| v.is_finite() && v > 0.0;
-    if let Err((field, v)) = spec.vehicle.validate() {
-        return err(
-            &format!("vehicle.{field}"),
-            format!("expected a finite positive number, got {v}"),
-        );
+    if let Err((field, why)) = spec.vehicle.validate() {
+        return err(&format!("vehicle.{field}"), why);
     }
     for (f, v) in [
         ("simulation.duration", spec.simulation.duration),

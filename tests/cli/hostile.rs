@@ -179,7 +179,10 @@ fn files_that_are_not_specs_or_roads_say_so_and_never_print_their_content() {
             format!("extends: {}\nname: x\n", binary.display()),
             "not a text file",
         ),
-        ("extends: /dev/zero\nname: x\n".to_string(), "larger than"),
+        (
+            "extends: /dev/zero\nname: x\n".to_string(),
+            "a device, not a regular file",
+        ),
         (
             format!(
                 "name: x\nroads:\n  - name: r\n    file: {}\n",
@@ -205,7 +208,132 @@ fn files_that_are_not_specs_or_roads_say_so_and_never_print_their_content() {
         // At most the offending token's first 40 characters.
         assert!(!out.stderr.contains(&secret[..41]), "{}", out.stderr);
     }
-    refused(dir.path(), "evaluate", &["/dev/zero"], "larger than");
+    refused(
+        dir.path(),
+        "evaluate",
+        &["/dev/zero"],
+        "a device, not a regular file",
+    );
+}
+
+/// Makes a FIFO at `path` with `mkfifo`.
+fn fifo(path: &std::path::Path) {
+    let ok = std::process::Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .unwrap()
+        .success();
+    assert!(ok, "mkfifo {}", path.display());
+}
+
+#[test]
+fn fifos_and_devices_are_refused_at_once_wherever_a_file_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    let pipe = d.join("pipe");
+    fifo(&pipe);
+    let p = pipe.to_str().unwrap();
+    // A spec, an `extends:` target and a road file that are FIFOs or devices.
+    refused(d, "evaluate", &[p], "a FIFO, not a regular file");
+    let ext = write(d, "ext.yaml", &format!("extends: {p}\nname: x\n"));
+    refused(
+        d,
+        "evaluate",
+        &[ext.to_str().unwrap()],
+        "a FIFO, not a regular file",
+    );
+    for file in [p, "/dev/urandom", "/dev/zero"] {
+        let road = write(
+            d,
+            "road.yaml",
+            &format!("name: x\nroads:\n  - name: r\n    file: {file}\n"),
+        );
+        refused(
+            d,
+            "evaluate",
+            &[road.to_str().unwrap()],
+            "not a regular file",
+        );
+    }
+    // Results files, the manifest and a shard that are FIFOs or links to a device.
+    assert_eq!(run(d, &["run", s, "--quiet"]).code, 0);
+    let res = d.join("results/quick");
+    let fronts = res.join("fronts.parquet");
+    std::fs::remove_file(&fronts).unwrap();
+    std::os::unix::fs::symlink("/dev/zero", &fronts).unwrap();
+    for cmd in ["report", "check"] {
+        refused(d, cmd, &[s], "fronts.parquet");
+    }
+    std::fs::remove_file(&fronts).unwrap();
+    fifo(&fronts);
+    refused(d, "report", &[s], "fronts.parquet");
+    let manifest = res.join("manifest.json");
+    std::fs::remove_file(&manifest).unwrap();
+    fifo(&manifest);
+    refused(d, "report", &[s], "a FIFO, not a regular file");
+    // A run over such a folder recomputes it.
+    let out = run(d, &["run", s, "--quiet", "--force"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(res.join("manifest.json").is_file());
+    // A shard's file that is a FIFO is named by `merge`.
+    assert_eq!(run(d, &["run", s, "--shard", "0/1"]).code, 0);
+    let shards = d.join("results/quick/shards");
+    let one = std::fs::read_dir(&shards)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "json"))
+        .unwrap();
+    std::fs::remove_file(&one).unwrap();
+    fifo(&one);
+    refused(d, "merge", &[s], "a FIFO, not a regular file");
+}
+
+#[test]
+fn speeds_and_weights_that_would_overflow_or_vanish_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    for (set, needle) in [
+        ("vehicle.speed=5e-324", "vehicle.speed"),
+        ("vehicle.speed=1e-4", "from 1e-3 to 1e3 m/s"),
+        ("vehicle.sprung_mass=1e30", "vehicle.sprung_mass"),
+        (
+            "scenarios={speeds: [{speed: 1e-300}]}",
+            "scenarios.speeds[0].speed",
+        ),
+        (
+            "scenarios={loads: [{name: a, weight: 1e308}, {name: b, weight: 1e308}]}",
+            "scenarios.loads[0].weight",
+        ),
+        (
+            "scenarios={speeds: [{speed: 10, weight: 1e-320}]}",
+            "scenarios.speeds[0].weight",
+        ),
+        (
+            "scenarios={loads: [{name: a, vehicle: {speed: 5e-324}}]}",
+            "scenarios.loads[0].vehicle",
+        ),
+    ] {
+        refused(d, "evaluate", &[s, "--set", set], needle);
+    }
+}
+
+#[test]
+fn a_forged_hash_of_multibyte_characters_is_named_not_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &["run", s, "--quiet"]).code, 0);
+    let manifest = d.join("results/quick/manifest.json");
+    let text = std::fs::read_to_string(&manifest).unwrap();
+    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
+    m["spec_hash"] = serde_json::Value::String("é".repeat(40));
+    std::fs::write(&manifest, m.to_string()).unwrap();
+    refused(d, "report", &[s], "made from another spec");
 }
 
 #[test]

@@ -82,6 +82,12 @@ pub fn token(s: &str) -> String {
     }
 }
 
+/// The first 12 characters of a hash as an error shows it, escaped: a forged
+/// hash of multibyte or control characters is cut by characters, not bytes.
+pub fn short_hash(hash: &str) -> String {
+    token(&hash.chars().take(12).collect::<String>())
+}
+
 /// Every backtick- or double-quote-delimited token of a parser's message,
 /// through [`token`].
 pub fn sanitise(message: &str) -> String {

@@ -69,23 +69,45 @@ impl Vehicle {
         self.a + self.b
     }
 
-    /// Checks that every parameter is finite and positive, naming the first that is not.
-    pub fn validate(&self) -> Result<(), (&'static str, f64)> {
-        let fields = [
-            ("sprung_mass", self.sprung_mass),
-            ("unsprung_mass", self.unsprung_mass),
-            ("roll_inertia", self.roll_inertia),
-            ("pitch_inertia", self.pitch_inertia),
-            ("a", self.a),
-            ("b", self.b),
-            ("c", self.c),
-            ("d", self.d),
-            ("tire_stiffness", self.tire_stiffness),
-            ("speed", self.speed),
+    /// The range each parameter must lie in, with its unit: wide enough for
+    /// any road vehicle from a go-kart to a truck, narrow enough that no value
+    /// makes a time grid, a frequency grid or a matrix degenerate (a speed
+    /// below 1 mm/s is no speed: a stationary road's frequency grid would
+    /// need more points than memory holds).
+    pub const RANGES: [(&'static str, f64, f64, &'static str); 10] = [
+        ("sprung_mass", 1.0, 1e6, "kg"),
+        ("unsprung_mass", 0.1, 1e5, "kg"),
+        ("roll_inertia", 1e-2, 1e7, "kg·m²"),
+        ("pitch_inertia", 1e-2, 1e7, "kg·m²"),
+        ("a", 1e-2, 100.0, "m"),
+        ("b", 1e-2, 100.0, "m"),
+        ("c", 1e-2, 100.0, "m"),
+        ("d", 1e-2, 100.0, "m"),
+        ("tire_stiffness", 100.0, 1e9, "N/m"),
+        ("speed", 1e-3, 1e3, "m/s"),
+    ];
+
+    /// Checks that every parameter is finite, positive and within
+    /// [`Vehicle::RANGES`], naming the first that is not and what was expected.
+    pub fn validate(&self) -> Result<(), (&'static str, String)> {
+        let values = [
+            self.sprung_mass,
+            self.unsprung_mass,
+            self.roll_inertia,
+            self.pitch_inertia,
+            self.a,
+            self.b,
+            self.c,
+            self.d,
+            self.tire_stiffness,
+            self.speed,
         ];
-        for (name, value) in fields {
-            if !(value.is_finite() && value > 0.0) {
-                return Err((name, value));
+        for ((name, lo, hi, unit), value) in Self::RANGES.into_iter().zip(values) {
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                return Err((
+                    name,
+                    format!("expected a finite positive number from {lo:e} to {hi:e} {unit}, got {value}"),
+                ));
             }
         }
         Ok(())

@@ -16,11 +16,70 @@ pub fn read(path: &Path) -> Result<Profile> {
     parse(&text, path)
 }
 
-/// A file's text, read at most `max` bytes: a larger (or endless) file, or
-/// one that is not text, is an error saying so and what was `expected`.
-pub fn read_text(path: &Path, max: u64, expected: &str) -> Result<String> {
+/// `O_NONBLOCK`: opening a FIFO with no writer returns at once instead of
+/// waiting for one, so the check below can refuse it.
+#[cfg(target_os = "linux")]
+const O_NONBLOCK: i32 = 0o4000;
+#[cfg(target_os = "macos")]
+const O_NONBLOCK: i32 = 0x4;
+#[cfg(not(any(target_os = "linux", target_os = "macos")))]
+const O_NONBLOCK: i32 = 0;
+
+/// What a path is when it is not a regular file, for the error.
+fn kind_of(t: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if t.is_fifo() {
+            return "a FIFO";
+        }
+        if t.is_char_device() || t.is_block_device() {
+            return "a device";
+        }
+        if t.is_socket() {
+            return "a socket";
+        }
+    }
+    if t.is_dir() {
+        "a folder"
+    } else {
+        "not a regular file"
+    }
+}
+
+/// Opens a file for reading only if it is a regular file (after links): a
+/// FIFO, a device (`/dev/zero`), a socket or a folder is refused naming the
+/// path and what was `expected`, before a byte is read, and opening never
+/// waits for a FIFO's writer.
+pub fn open_regular(path: &Path, expected: &str) -> Result<std::fs::File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(O_NONBLOCK);
+    }
+    let f = options.open(path).map_err(|e| Error::io(path, e))?;
+    let meta = f.metadata().map_err(|e| Error::io(path, e))?;
+    if !meta.is_file() {
+        return Err(Error::input(
+            path,
+            None,
+            format!(
+                "{}, not a regular file: expected {expected}",
+                kind_of(meta.file_type())
+            ),
+        ));
+    }
+    Ok(f)
+}
+
+/// A regular file's bytes, at most `max` of them: a larger file, or a path
+/// that is not a regular file ([`open_regular`]), is an error saying so and
+/// what was `expected`, and nothing beyond `max + 1` bytes is read.
+pub fn read_bytes(path: &Path, max: u64, expected: &str) -> Result<Vec<u8>> {
     use std::io::Read;
-    let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let f = open_regular(path, expected)?;
     let mut bytes = Vec::new();
     f.take(max + 1)
         .read_to_end(&mut bytes)
@@ -32,6 +91,14 @@ pub fn read_text(path: &Path, max: u64, expected: &str) -> Result<String> {
             format!("larger than {} MiB: expected {expected}", max >> 20),
         ));
     }
+    Ok(bytes)
+}
+
+/// A file's text, read at most `max` bytes: a larger (or endless) file, a
+/// path that is not a regular file, or one that is not text, is an error
+/// saying so and what was `expected`.
+pub fn read_text(path: &Path, max: u64, expected: &str) -> Result<String> {
+    let bytes = read_bytes(path, max, expected)?;
     String::from_utf8(bytes)
         .ok()
         .filter(|t| !t.contains('\0'))
