@@ -217,7 +217,7 @@ pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String
     // Weights are relative; bounded so that their sum cannot overflow (a
     // thousand weights of 1e300 still sum to a finite number) and so that
     // none is so small that dividing by the sum loses it entirely.
-    let weight = |v: f64| v.is_finite() && v >= MIN_WEIGHT && v <= MAX_WEIGHT;
+    let weight = |v: f64| v.is_finite() && (MIN_WEIGHT..=MAX_WEIGHT).contains(&v);
     let fail = |f: &str, m: String| Err((format!("scenarios.{f}"), m));
     if s.realisations == 0 {
         return fail(
