@@ -8,20 +8,20 @@ extends: paper.yaml
 name: robust
 description: >
   The paper's NSGA-II (population 150, at most 200 generations, stopping once
-  the front's hypervolume grows by less than 0.1 % over 20 generations, 5
+  the front's hypervolume grows by less than 0.1 % over 50 generations, 5
   seeds) on the paper's road, tuned to one realisation as the paper is and to the mean over
   K = 2, 4, 8 and 16 realisations of it, and to a duty cycle of two loads ×
   three speeds × four realisations; every design validated on the same 30
   fresh realisations. The question: where does the promise (the gain in
   sample) meet the delivery (the gain on roads the optimiser never saw)?
 # The paper's budget as a ceiling: each run stops once its front's
-# hypervolume grew by less than 0.1 % over 20 generations. On paper.yaml's
-# full-budget NSGA-II runs this rule would have stopped at 24-26 % of the
-# budget on paper_road, iso_c and long_wave, every seed keeping at least
-# 99.8 % of its final hypervolume (the cheapest setting that keeps 99 % is
-# more aggressive: hv_tol 1e-2, window 10, about 10-13 %).
+# hypervolume grew by less than 0.1 % over 50 generations (42 % of the budget
+# on average here, every seed keeping at least 99.8 % of its full-budget
+# hypervolume). A window of 20 costs a third less again (24-28 %) with the
+# same hypervolume kept, but moves the balanced pick further: measured in the
+# README's "Budgets that stop" section.
 algorithms:
-  - nsga2: {population: 150, generations: 200, termination: {hv_tol: 1e-3, window: 20}}
+  - nsga2: {population: 150, generations: 200, termination: {hv_tol: 1e-3, window: 50}}
 seeds: [1, 2, 3, 4, 5]
 validation: {realisations: 30}
 variants:

@@ -16,6 +16,7 @@ algorithms:
   - nsga2: {population: 150, generations: 200}
 seeds: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
 validation: null
+report: {road: iso_c}
 variants:
   full:
     roads: [iso_c, long_wave]

@@ -85,7 +85,7 @@ impl AlgorithmKind {
                 label: "random search",
                 color: palette::OLIVE,
                 marker: Marker::SmallCross,
-                beneath: true,
+                beneath: AlgorithmKind::RandomSearch.is_control(),
             },
         }
     }
@@ -96,6 +96,15 @@ impl AlgorithmKind {
         match self {
             AlgorithmKind::Nsga2 | AlgorithmKind::WeightedSumGa | AlgorithmKind::Nsga3 => true,
             AlgorithmKind::RandomSearch => false,
+        }
+    }
+
+    /// Whether it is a control the others are measured against (the random
+    /// search), not an optimiser under study.
+    pub fn is_control(self) -> bool {
+        match self {
+            AlgorithmKind::Nsga2 | AlgorithmKind::WeightedSumGa | AlgorithmKind::Nsga3 => false,
+            AlgorithmKind::RandomSearch => true,
         }
     }
 

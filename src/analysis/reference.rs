@@ -56,6 +56,10 @@ pub struct BudgetRow {
     /// `None` for the random search, runs already terminated, or where no
     /// candidate keeps it.
     pub setting: Option<Setting>,
+    /// Where the study has a control (the random search): the control, and
+    /// when this algorithm's runs reached the control's median final share
+    /// of the reference hypervolume; `None` for the control itself.
+    pub control: Option<(AlgorithmKind, Reach)>,
 }
 
 /// A `termination:` setting measured on a study's full-budget runs: where
@@ -213,6 +217,7 @@ impl ReferenceStudy {
             .collect();
         let mut curves = Vec::new();
         let mut budgets = Vec::new();
+        let mut seeds_of = Vec::new();
         for g in &groups {
             let mut by_eval: BTreeMap<u64, Vec<f64>> = BTreeMap::new();
             let mut by_seed: BTreeMap<u64, Vec<(u64, f64, f64)>> = BTreeMap::new();
@@ -257,24 +262,7 @@ impl ReferenceStudy {
             } else {
                 None
             };
-            let reach = TARGETS
-                .iter()
-                .map(|&target| {
-                    let mut first: Vec<Option<u64>> = by_seed
-                        .values()
-                        .map(|h| h.iter().find(|x| x.1 >= target).map(|x| x.0))
-                        .collect();
-                    // Unreached sorts last: it is beyond every budget.
-                    first.sort_by_key(|e| e.unwrap_or(u64::MAX));
-                    let reached: Vec<u64> = first.iter().flatten().copied().collect();
-                    ReachBuilder {
-                        target,
-                        first,
-                        reached,
-                    }
-                    .build()
-                })
-                .collect();
+            let reach = TARGETS.iter().map(|&t| reach_of(&by_seed, t)).collect();
             let last = |k: usize| -> Vec<f64> {
                 by_seed
                     .values()
@@ -291,7 +279,21 @@ impl ReferenceStudy {
                 final_igd_plus: spread(last(1)),
                 terminated,
                 setting,
+                control: None,
             });
+            seeds_of.push(by_seed);
+        }
+        // Against a control (the random search): when each algorithm's runs
+        // reached the front the control's median run ended with.
+        if let Some(c) = budgets.iter().position(|b| b.algorithm.is_control()) {
+            let (kind, target) = (budgets[c].algorithm, budgets[c].final_fraction.0);
+            if target.is_finite() {
+                for (b, by_seed) in budgets.iter_mut().zip(&seeds_of) {
+                    if !b.algorithm.is_control() {
+                        b.control = Some((kind, reach_of(by_seed, target)));
+                    }
+                }
+            }
         }
         ReferenceStudy {
             n_var: rows[0].variables.len(),
@@ -313,6 +315,24 @@ impl ReferenceStudy {
             .map(|s| s.1)
             .sum()
     }
+}
+
+/// When each seed's run (its `(evaluations, hv_fraction, igd_plus)` per
+/// generation) first reached `target` of the reference hypervolume.
+fn reach_of(by_seed: &BTreeMap<u64, Vec<(u64, f64, f64)>>, target: f64) -> Reach {
+    let mut first: Vec<Option<u64>> = by_seed
+        .values()
+        .map(|h| h.iter().find(|x| x.1 >= target).map(|x| x.0))
+        .collect();
+    // Unreached sorts last: it is beyond every budget.
+    first.sort_by_key(|e| e.unwrap_or(u64::MAX));
+    let reached: Vec<u64> = first.iter().flatten().copied().collect();
+    ReachBuilder {
+        target,
+        first,
+        reached,
+    }
+    .build()
 }
 
 struct ReachBuilder {

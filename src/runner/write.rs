@@ -199,7 +199,12 @@ pub(super) fn write_results(
         sha256.insert(f.clone(), manifest::sha256_of(&dir.join(f))?);
     }
     let seconds = made.clock.elapsed().as_secs_f64();
-    let total: u64 = plan.jobs.iter().map(|j| plan.budget(exp, j)).sum();
+    // What the runs spent: a run a `termination:` rule stopped made fewer
+    // evaluations than its budget.
+    let total: u64 = outputs
+        .iter()
+        .map(|(r, _)| r.history.last().map_or(0, |h| h.evaluations))
+        .sum();
     let manifest = Manifest {
         name: exp.name.clone(),
         spec_file: exp.path.display().to_string(),

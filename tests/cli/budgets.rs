@@ -149,6 +149,11 @@ fn a_stopped_run_is_the_full_runs_beginning_and_stops_where_its_rule_says() {
     );
     assert!(report.contains("hv_tol 2e-3, window 4"), "{report}");
     assert!(report.contains("| random search |"), "{report}");
+    // NSGA-II measured against the control's median final front.
+    assert!(
+        report.contains("the random search's median final front"),
+        "{report}"
+    );
     assert!(
         report.contains("Measured on these runs, `termination:")
             || report.contains("No setting tried"),

@@ -75,6 +75,37 @@ fn capitalised(label: &str) -> String {
         .unwrap_or_default()
 }
 
+/// When the algorithm matched what the control ended with, against the
+/// control's budget (empty without a control).
+fn control_words(b: &BudgetRow, all: &[BudgetRow]) -> String {
+    let Some((kind, reach)) = &b.control else {
+        return String::new();
+    };
+    let budget = all
+        .iter()
+        .find(|c| c.algorithm == *kind)
+        .map_or(b.budget, |c| c.budget);
+    let label = kind.label();
+    match reach.median {
+        Some(m) => format!(
+            " It matched the {label}'s median final front ({} of the reference hypervolume after {} evaluations) after {} (median over seeds, {}; {:.0} % of the {label}'s budget).",
+            percent_share(reach.target),
+            evals(budget),
+            evals(m),
+            match reach.range {
+                Some((lo, hi)) if reach.reached == b.seeds => format!("{}–{}", evals(lo), evals(hi)),
+                Some((lo, hi)) => format!("{}–{}, {} of {} seeds", evals(lo), evals(hi), reach.reached, b.seeds),
+                None => "none".into(),
+            },
+            m as f64 / budget.max(1) as f64 * 100.0
+        ),
+        None => format!(
+            " Most of its runs did not reach the {label}'s median final front ({} of the reference hypervolume).",
+            percent_share(reach.target)
+        ),
+    }
+}
+
 /// What `termination:` setting would have done the algorithm's work here,
 /// measured on its own full-budget runs (empty for the random search).
 fn setting_words(b: &BudgetRow) -> String {
@@ -192,9 +223,10 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
             };
             let _ = writeln!(
                 out,
-                "- {} {bought}; its final fronts hold {} of it (median).{}",
+                "- {} {bought}; its final fronts hold {} of it (median).{}{}",
                 capitalised(b.algorithm.label()),
                 percent_share(f),
+                control_words(b, &r.budgets),
                 setting_words(b)
             );
         }
