@@ -63,6 +63,36 @@ fn safe(exp: &Experiment, what: &str, v: &str) -> Result<String> {
     Ok(quote(v))
 }
 
+/// A value for an `#SBATCH` line: sbatch reads those lines with its own
+/// parser, not a shell, so a value there may hold no quote, backslash or
+/// white space (which that parser would strip, split on or read otherwise)
+/// and no control character; written as it is.
+fn sbatch_value(exp: &Experiment, what: &str, v: &str) -> Result<String> {
+    safe(exp, what, v)?;
+    if let Some(c) = v
+        .chars()
+        .find(|c| c.is_whitespace() || matches!(c, '\'' | '"' | '\\'))
+    {
+        return Err(Error::input(
+            &exp.path,
+            Some(what),
+            format!(
+                "`{}` holds {}; sbatch reads #SBATCH lines without a shell, so a value there takes no quotes, backslashes or spaces",
+                crate::error::token(v),
+                if c.is_whitespace() { "white space".to_string() } else { format!("{c:?}") }
+            ),
+        ));
+    }
+    if v.is_empty() {
+        return Err(Error::input(
+            &exp.path,
+            Some(what),
+            "expected a value, got an empty one",
+        ));
+    }
+    Ok(v.to_string())
+}
+
 fn absolute(p: &Path) -> Result<PathBuf> {
     std::fs::canonicalize(p).map_err(|e| Error::io(p, e))
 }
@@ -83,6 +113,13 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
     std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let s = opts.settings.over(exp.slurm.as_ref());
     let cpus = s.cpus_per_task.unwrap_or(1);
+    if cpus == 0 {
+        return Err(Error::input(
+            &exp.path,
+            Some("cpus_per_task"),
+            "expected at least 1 CPU a task, got 0",
+        ));
+    }
     let mut extra = String::new();
     for k in &opts.sets {
         extra.push_str(&format!(" --set {}", safe(exp, "--set", k)?));
@@ -98,13 +135,20 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
         path_of("the binary's path", &binary)?,
     );
     let logs = dir.display().to_string();
-    safe(exp, "the working folder", &logs)?;
+    sbatch_value(
+        exp,
+        "the working folder (the logs' #SBATCH --output)",
+        &logs,
+    )?;
     let mut sbatch = Vec::new();
     if let Some(p) = &s.partition {
-        sbatch.push(format!("--partition={}", safe(exp, "--partition", p)?));
+        sbatch.push(format!(
+            "--partition={}",
+            sbatch_value(exp, "--partition", p)?
+        ));
     }
     if let Some(t) = &s.time {
-        sbatch.push(format!("--time={}", safe(exp, "--time", t)?));
+        sbatch.push(format!("--time={}", sbatch_value(exp, "--time", t)?));
     }
     for o in &s.options {
         // `--key=value`: the value quoted, the key as it is when it is a plain flag.
@@ -115,9 +159,9 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
                         .chars()
                         .all(|c| c.is_ascii_alphanumeric() || c == '-') =>
             {
-                format!("{k}={}", safe(exp, "--sbatch-option", v)?)
+                format!("{k}={}", sbatch_value(exp, "--sbatch-option", v)?)
             }
-            _ => safe(exp, "--sbatch-option", o)?,
+            _ => sbatch_value(exp, "--sbatch-option", o)?,
         };
         sbatch.push(quoted);
     }
@@ -132,10 +176,7 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
             h.push_str(&format!("#SBATCH --array=0-{}\n", n - 1));
         }
         h.push_str(&format!("#SBATCH --cpus-per-task={cpus}\n"));
-        h.push_str(&format!(
-            "#SBATCH --output={}\n",
-            quote(&format!("{logs}/{log}"))
-        ));
+        h.push_str(&format!("#SBATCH --output={logs}/{log}\n"));
         for o in &sbatch {
             h.push_str(&format!("#SBATCH {o}\n"));
         }

@@ -87,9 +87,14 @@ fn tracked<'de, T: DeserializeOwned>(
 }
 
 /// A spec file's text: at most [`MAX_SPEC_BYTES`], and text (a binary or
-/// endless file says so instead of being read whole).
+/// endless file says so instead of being read whole); a UTF-8 byte-order
+/// mark, which some Windows editors write, is dropped.
 pub(super) fn read_text(path: &Path) -> Result<String> {
-    crate::road::file::read_text(path, MAX_SPEC_BYTES, "a YAML spec")
+    let text = crate::road::file::read_text(path, MAX_SPEC_BYTES, "a YAML spec")?;
+    Ok(match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
+    })
 }
 
 /// Sets `key.path=value` in a YAML tree; numeric segments index sequences.

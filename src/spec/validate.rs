@@ -224,7 +224,21 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             return err(
                 "objective_scale",
                 format!(
-                    "expected {n_obj} finite positive factors, one per objective, got {scale:?}"
+                    "expected {n_obj} finite positive factors, one per objective, got {}",
+                    crate::error::token(&format!("{scale:?}"))
+                ),
+            );
+        }
+        // The reference point is 1.1 × each factor and the hypervolume their
+        // product: both must stay finite and non-zero for the report's axes
+        // and every hypervolume to mean something.
+        let log_volume: f64 = scale.iter().map(|f| (1.1 * f).log10()).sum();
+        if scale.iter().any(|f| !(1e-6..=1e6).contains(f)) || log_volume.abs() > 300.0 {
+            return err(
+                "objective_scale",
+                format!(
+                    "expected factors from 1e-6 to 1e6 whose reference box (1.1 × each) has a finite volume, got {}",
+                    crate::error::token(&format!("{scale:?}"))
                 ),
             );
         }
@@ -396,7 +410,16 @@ pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -
             continue;
         };
         let field = v.field(declared, "validation.on");
-        for name in &val.on {
+        for (i, name) in val.on.iter().enumerate() {
+            if val.on[..i].contains(name) {
+                return Err(sources.error(
+                    &field,
+                    format!(
+                        "`{}` is named twice: each road set is validated on once",
+                        crate::error::token(name)
+                    ),
+                ));
+            }
             match spec.roads.iter().find(|r| &r.name == name) {
                 None => {
                     let names: Vec<&str> = spec.roads.iter().map(|r| r.name.as_str()).collect();

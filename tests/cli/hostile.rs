@@ -410,3 +410,39 @@ fn damaged_or_foreign_results_are_never_reported_as_good() {
     assert_eq!(out.code, 0, "{}", out.stderr);
     assert!(!dead.exists());
 }
+
+#[test]
+fn a_byte_order_mark_is_read_and_values_that_cannot_mean_anything_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    // A UTF-8 BOM, as some Windows editors write, is not "another document".
+    let text = std::fs::read_to_string(&spec).unwrap();
+    let bom = write(d, "bom.yaml", &format!("\u{feff}{text}"));
+    let out = run(d, &["evaluate", bom.to_str().unwrap()]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    // A road set validated on twice would count every row twice.
+    refused(
+        d,
+        "evaluate",
+        &[
+            s,
+            "--set",
+            "variants.front_rear.validation.on=[paper_road, paper_road]",
+        ],
+        "named twice",
+    );
+    // A benchmark's scale that makes its reference point or box infinite.
+    let zdt = write(
+        d,
+        "zdt.yaml",
+        "name: z\nproblem: zdt1\nobjective_scale: [1.7e308, 1]\nalgorithms:\n  - nsga2: {population: 8, generations: 1}\nseeds: [1]\n",
+    );
+    refused(
+        d,
+        "run",
+        &[zdt.to_str().unwrap(), "--quiet"],
+        "objective_scale",
+    );
+}

@@ -330,7 +330,31 @@ fn job_scripts_cannot_be_hijacked_by_what_they_quote() {
         err.contains("path") && err.contains("control character"),
         "{err}"
     );
-    // Quotes, $(…) and backticks are quoted: the script runs its shard and nothing else.
+    // sbatch reads #SBATCH lines with its own parser, not a shell: a value
+    // there with a quote, a backslash or white space is refused, naming it.
+    for (flag, value) in [
+        ("--partition", "a'b $(touch pwned1)"),
+        ("--time", "1:00 --x"),
+        ("--sbatch-option", "--comment=\"x\""),
+        ("--sbatch-option", "--comment=a\\b"),
+    ] {
+        let (code, err) = run(dir, &["slurm", "quick.yaml", "--shards", "2", flag, value]);
+        assert_eq!((code, err.lines().count()), (2, 1), "{err}");
+        assert!(err.contains(flag) && err.contains("#SBATCH"), "{err}");
+    }
+    let with_zero = format!(
+        "{}slurm: {{cpus_per_task: 0}}\n",
+        std::fs::read_to_string(dir.join("quick.yaml")).unwrap()
+    );
+    std::fs::write(dir.join("zero.yaml"), with_zero).unwrap();
+    let (code, err) = run(dir, &["slurm", "zero.yaml", "--shards", "2"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("cpus_per_task") && err.contains("at least 1"),
+        "{err}"
+    );
+    // `$(…)`, backticks and `$` are plain characters to sbatch; in the
+    // commands the script runs they are quoted: it runs its shard and nothing else.
     let (code, err) = run(
         dir,
         &[
@@ -339,11 +363,11 @@ fn job_scripts_cannot_be_hijacked_by_what_they_quote() {
             "--shards",
             "2",
             "--partition",
-            "a'b $(touch pwned1)",
+            "a$(touch${IFS}pwned1)",
             "--time",
-            "`touch pwned2`",
+            "`touch${IFS}pwned2`",
             "--sbatch-option",
-            "--comment=$(touch pwned3) 'x'",
+            "--comment=$(touch${IFS}pwned3)",
             "--set",
             "description=it's `touch pwned4` $(touch pwned5)",
         ],
