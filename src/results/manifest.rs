@@ -58,6 +58,11 @@ pub struct Manifest {
     /// `run`, `report` and `check` verify before they trust a folder.
     #[serde(default)]
     pub sha256: BTreeMap<String, String>,
+    /// SHA-256 of the manifest itself written with this field empty: a
+    /// manifest edited afterwards (a file dropped from the list, a hash
+    /// changed) is damaged, not a smaller study ([`Manifest::seal`]).
+    #[serde(default)]
+    pub sealed: String,
 }
 
 /// The largest file of a results folder read: what the tool writes is far
@@ -128,11 +133,36 @@ impl Manifest {
             .collect()
     }
 
-    /// Reads a manifest.
+    /// The seal of this manifest's content: SHA-256 of its JSON with
+    /// [`Manifest::sealed`] empty.
+    fn seal_of(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let mut open = self.clone();
+        open.sealed = String::new();
+        let json = serde_json::to_string(&open).expect("serialisable");
+        format!("{:x}", Sha256::digest(json.as_bytes()))
+    }
+
+    /// Seals the manifest as written: what [`Manifest::read`] checks.
+    pub fn seal(&mut self) {
+        self.sealed = self.seal_of();
+    }
+
+    /// Reads a manifest; one whose seal does not match its content (edited
+    /// after it was written, or from a version before seals) is damaged.
     pub fn read(path: &Path) -> Result<Manifest> {
         let text = read_json_text(path, "a manifest this tool wrote")?;
-        serde_json::from_str(&text)
-            .map_err(|e| Error::input(path, None, format!("not a manifest this tool wrote: {e}")))
+        let m: Manifest = serde_json::from_str(&text).map_err(|e| {
+            Error::input(path, None, format!("not a manifest this tool wrote: {e}"))
+        })?;
+        if m.sealed != m.seal_of() {
+            return Err(Error::input(
+                path,
+                None,
+                "damaged: its content is not what was written (a file list or a hash edited, or an older version's); rerun with --force",
+            ));
+        }
+        Ok(m)
     }
 }
 

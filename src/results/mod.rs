@@ -171,6 +171,22 @@ impl Results {
             ));
         }
         let manifest = Manifest::read(&manifest_path)?;
+        // Every folder holds these: a manifest that does not list one cannot
+        // vouch for the file that is there.
+        for f in [
+            FrontRow::FILE,
+            GenerationRow::FILE,
+            SelectedRow::FILE,
+            manifest::TIMINGS,
+        ] {
+            if !manifest.files.iter().any(|x| x == f) {
+                return Err(Error::input(
+                    &manifest_path,
+                    None,
+                    format!("damaged: it does not list `{f}`, which every run writes; rerun `{run_hint} --force`"),
+                ));
+            }
+        }
         for f in &manifest.files {
             if !dir.join(f).exists() {
                 return Err(Error::input(

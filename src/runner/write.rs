@@ -226,7 +226,10 @@ pub(super) fn write_results(
         evaluations: total,
         files,
         sha256,
+        sealed: String::new(),
     };
+    let mut manifest = manifest;
+    manifest.seal();
     let mpath = staging.dir.join(MANIFEST);
     std::fs::write(
         &mpath,

@@ -322,7 +322,7 @@ fn speeds_and_weights_that_would_overflow_or_vanish_are_refused() {
 }
 
 #[test]
-fn a_forged_hash_of_multibyte_characters_is_named_not_a_panic() {
+fn an_edited_manifest_is_damaged_and_a_forged_one_is_named_not_a_panic() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let spec = quick(d);
@@ -330,10 +330,29 @@ fn a_forged_hash_of_multibyte_characters_is_named_not_a_panic() {
     assert_eq!(run(d, &["run", s, "--quiet"]).code, 0);
     let manifest = d.join("results/quick/manifest.json");
     let text = std::fs::read_to_string(&manifest).unwrap();
-    let mut m: serde_json::Value = serde_json::from_str(&text).unwrap();
-    m["spec_hash"] = serde_json::Value::String("é".repeat(40));
-    std::fs::write(&manifest, m.to_string()).unwrap();
+    // Edited by hand: the seal no longer matches, so the manifest is damaged.
+    let mut m: suspension_lab::results::Manifest = serde_json::from_str(&text).unwrap();
+    m.spec_hash = "é".repeat(40);
+    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
+    refused(d, "report", &[s], "manifest.json: damaged");
+    // Forged consistently (sealed again): another spec's, named, no panic.
+    m.seal();
+    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
     refused(d, "report", &[s], "made from another spec");
+    // A file dropped from the list, sealed again: every run writes it.
+    m.spec_hash = serde_json::from_str::<suspension_lab::results::Manifest>(&text)
+        .unwrap()
+        .spec_hash;
+    m.files.retain(|f| f != "selected.parquet");
+    m.seal();
+    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
+    refused(d, "report", &[s], "does not list `selected.parquet`");
+    // Dropped without sealing again: damaged; a run recomputes the folder.
+    std::fs::write(&manifest, text.replace("\"generalisation.parquet\",", "")).unwrap();
+    refused(d, "check", &[s], "manifest.json: damaged");
+    let out = run(d, &["run", s, "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(!out.stderr.contains("up to date"), "{}", out.stderr);
 }
 
 #[test]

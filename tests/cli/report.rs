@@ -124,11 +124,14 @@ fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
     // would: past the integrity check, the schema check must name the column.
     let record = |file: &std::path::Path| {
         let m = d.join("results/quick/manifest.json");
-        let mut manifest: serde_json::Value =
+        let mut manifest: suspension_lab::results::Manifest =
             serde_json::from_str(&std::fs::read_to_string(&m).unwrap()).unwrap();
         let name = file.file_name().unwrap().to_str().unwrap();
-        manifest["sha256"][name] =
-            serde_json::Value::String(suspension_lab::results::manifest::sha256_of(file).unwrap());
+        manifest.sha256.insert(
+            name.to_string(),
+            suspension_lab::results::manifest::sha256_of(file).unwrap(),
+        );
+        manifest.seal();
         std::fs::write(&m, serde_json::to_string(&manifest).unwrap()).unwrap();
     };
     record(&file);
