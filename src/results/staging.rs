@@ -52,15 +52,48 @@ impl Staging {
                 .unwrap_or("results"),
             std::process::id()
         ));
-        if self.target.exists() {
+        if self.target.symlink_metadata().is_ok() {
             std::fs::rename(&self.target, &old).map_err(|e| Error::io(&self.target, e))?;
         }
-        std::fs::rename(&self.dir, &self.target).map_err(|e| Error::io(&self.target, e))?;
-        self.committed = true;
-        if old.exists() {
-            std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))?;
+        if let Err(e) = std::fs::rename(&self.dir, &self.target) {
+            // Put the old folder back: the results stay as they were.
+            let _ = std::fs::rename(&old, &self.target);
+            return Err(Error::io(&self.target, e));
         }
+        self.committed = true;
+        remove_any(&old).map_err(|e| {
+            Error::input(
+                &old,
+                None,
+                format!(
+                    "the new results are in place, but the old ones could not be removed ({e}); remove this by hand"
+                ),
+            )
+        })?;
         Ok(())
+    }
+
+    /// Removes what processes no longer running left beside `target` (their
+    /// staging and old folders): what every run and report does first,
+    /// whether or not it then has work to do.
+    pub fn sweep(target: &Path) {
+        let parent = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        if let Some(name) = target.file_name().and_then(|n| n.to_str()) {
+            remove_dead(parent, name);
+        }
+    }
+}
+
+/// Removes a folder or a file; nothing there is no error.
+fn remove_any(path: &Path) -> std::io::Result<()> {
+    match path.symlink_metadata() {
+        Ok(m) if m.is_dir() => std::fs::remove_dir_all(path),
+        Ok(_) => std::fs::remove_file(path),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
     }
 }
 
@@ -84,7 +117,7 @@ fn remove_dead(parent: &Path, name: &str) {
             .and_then(|p| p.parse::<u32>().ok());
         if let Some(pid) = pid {
             if pid != std::process::id() && !Path::new(&format!("/proc/{pid}")).exists() {
-                let _ = std::fs::remove_dir_all(e.path());
+                let _ = remove_any(&e.path());
             }
         }
     }

@@ -16,7 +16,7 @@ mod write;
 
 use std::path::PathBuf;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::results::manifest::MANIFEST;
 use crate::results::Manifest;
 use crate::spec::Experiment;
@@ -82,6 +82,14 @@ pub type Finish<'a> = &'a (dyn Fn(&std::path::Path) -> Result<()> + Sync);
 /// is as the manifest recorded it.
 pub fn run(exp: &Experiment, opts: &RunOptions, finish: Finish) -> Result<Outcome> {
     let target = opts.results_root.join(&exp.name);
+    crate::results::Staging::sweep(&target);
+    if target.symlink_metadata().is_ok_and(|m| !m.is_dir()) {
+        return Err(Error::input(
+            &target,
+            None,
+            "not a results folder (a file is in its place): move it away, then run again",
+        ));
+    }
     let made = Stamp::now(exp, opts.history)?;
     let mut repaired = Vec::new();
     if !opts.force {

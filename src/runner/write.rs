@@ -188,6 +188,11 @@ pub(super) fn write_results(
         std::fs::create_dir_all(&new_shards).map_err(|e| Error::io(&new_shards, e))?;
         for e in std::fs::read_dir(&old_shards).map_err(|e| Error::io(&old_shards, e))? {
             let e = e.map_err(|e| Error::io(&old_shards, e))?;
+            // Only the runs' files: a folder or anything else someone put
+            // there is not a finished run and is not carried over.
+            if !e.file_type().is_ok_and(|t| t.is_file()) {
+                continue;
+            }
             let to = new_shards.join(e.file_name());
             std::fs::hard_link(e.path(), &to)
                 .or_else(|_| std::fs::copy(e.path(), &to).map(|_| ()))

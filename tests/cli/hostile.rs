@@ -465,3 +465,40 @@ fn a_byte_order_mark_is_read_and_values_that_cannot_mean_anything_are_refused() 
         "objective_scale",
     );
 }
+
+#[test]
+fn what_dead_runs_left_is_swept_and_a_file_in_the_results_place_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    // A file where the results folder goes: refused before any work, nothing left.
+    std::fs::create_dir_all(d.join("results")).unwrap();
+    std::fs::write(d.join("results/quick"), "not a folder").unwrap();
+    let t = Instant::now();
+    refused(d, "run", &[s, "--quiet"], "not a results folder");
+    assert!(t.elapsed() < Duration::from_secs(10));
+    let left: Vec<_> = std::fs::read_dir(d.join("results"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    assert_eq!(left, vec!["quick".to_string()], "{left:?}");
+    std::fs::remove_file(d.join("results/quick")).unwrap();
+    // A folder inside shards/ is not a finished run: the run still completes.
+    std::fs::create_dir_all(d.join("results/quick/shards/not-a-run")).unwrap();
+    let out = run(d, &["run", s, "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    // Staging and old folders (and files) of dead processes go at the next
+    // run, even one that finds the results up to date.
+    let dead = [
+        d.join("results/.quick.staging-4194305"),
+        d.join("results/.quick.old-4194306"),
+    ];
+    std::fs::create_dir_all(&dead[0]).unwrap();
+    std::fs::write(&dead[1], "a file an interrupted commit left").unwrap();
+    let out = run(d, &["run", s, "--quiet"]);
+    assert!(out.stderr.contains("up to date"), "{}", out.stderr);
+    for p in &dead {
+        assert!(p.symlink_metadata().is_err(), "{} left", p.display());
+    }
+}
