@@ -231,6 +231,7 @@ pub fn read_expectations(path: &Path) -> Result<BTreeMap<String, Expectation>> {
         crate::spec::limits::MAX_SPEC_BYTES,
         "an expectations file (`key: {value, tolerance}` per line)",
     )?;
+    crate::spec::limits::yaml_budget(&text).map_err(|m| Error::input(path, None, m))?;
     serde_yaml::from_str(&text).map_err(|e| {
         let at = e
             .location()

@@ -105,8 +105,14 @@ pub fn apply_override(root: &mut Value, assignment: &str) -> std::result::Result
     if path.is_empty() {
         return Err("expected key.path=value".into());
     }
-    let value: Value = serde_yaml::from_str(raw)
-        .map_err(|e| format!("the value `{raw}` is not valid YAML: {e}"))?;
+    super::limits::yaml_budget(raw)?;
+    let value: Value = serde_yaml::from_str(raw).map_err(|e| {
+        format!(
+            "the value `{}` is not valid YAML: {}",
+            crate::error::token(raw),
+            crate::error::sanitise(&e.to_string())
+        )
+    })?;
     let mut cur = root;
     let segments: Vec<&str> = path.split('.').collect();
     for (i, seg) in segments.iter().enumerate() {
@@ -257,6 +263,7 @@ impl Sources {
 /// Reads a spec's text as YAML, checks it on its own (so errors carry its line
 /// and column), and merges it over the spec it `extends`, recursively.
 pub(super) fn resolve(path: &Path, text: &str, sources: &mut Sources) -> Result<Value> {
+    super::limits::yaml_budget(text).map_err(|m| Error::input(path, None, m))?;
     // Parse once straight from the text so that errors carry line and column.
     let own: Spec =
         tracked(serde_yaml::Deserializer::from_str(text)).map_err(|t| t.in_text(path, text))?;

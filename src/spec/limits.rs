@@ -394,3 +394,140 @@ mod tests {
         assert_eq!(lattice_size(3, usize::MAX), None);
     }
 }
+
+/// Nodes a YAML text may expand to, aliases counted each time they are used.
+pub const MAX_YAML_NODES: u64 = 1_000_000;
+
+/// Bytes of scalars a YAML text may expand to, aliases counted each time.
+pub const MAX_YAML_BYTES: u64 = 64 << 20;
+
+/// Counts a YAML document's nodes and scalar bytes as a deserializer expands
+/// them (an alias as many times as it is used) without building any of
+/// them, and stops at the first budget it exceeds.
+struct Budget {
+    nodes: std::cell::Cell<u64>,
+    bytes: std::cell::Cell<u64>,
+}
+
+impl Budget {
+    fn node<E: serde::de::Error>(&self, bytes: usize) -> Result<(), E> {
+        self.nodes.set(self.nodes.get() + 1);
+        self.bytes.set(self.bytes.get() + bytes as u64);
+        if self.nodes.get() > MAX_YAML_NODES {
+            return Err(E::custom("node budget"));
+        }
+        if self.bytes.get() > MAX_YAML_BYTES {
+            return Err(E::custom("byte budget"));
+        }
+        Ok(())
+    }
+}
+
+struct Count<'a>(&'a Budget);
+
+impl<'de> serde::de::DeserializeSeed<'de> for Count<'_> {
+    type Value = ();
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Count<'_> {
+    type Value = ();
+    fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        f.write_str("any YAML node")
+    }
+    fn visit_bool<E: serde::de::Error>(self, _: bool) -> Result<(), E> {
+        self.0.node(1)
+    }
+    fn visit_i64<E: serde::de::Error>(self, _: i64) -> Result<(), E> {
+        self.0.node(8)
+    }
+    fn visit_u64<E: serde::de::Error>(self, _: u64) -> Result<(), E> {
+        self.0.node(8)
+    }
+    fn visit_f64<E: serde::de::Error>(self, _: f64) -> Result<(), E> {
+        self.0.node(8)
+    }
+    fn visit_str<E: serde::de::Error>(self, s: &str) -> Result<(), E> {
+        self.0.node(s.len())
+    }
+    fn visit_bytes<E: serde::de::Error>(self, b: &[u8]) -> Result<(), E> {
+        self.0.node(b.len())
+    }
+    fn visit_unit<E: serde::de::Error>(self) -> Result<(), E> {
+        self.0.node(0)
+    }
+    fn visit_none<E: serde::de::Error>(self) -> Result<(), E> {
+        self.0.node(0)
+    }
+    fn visit_some<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+    fn visit_newtype_struct<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        self.0.node(0)?;
+        while seq.next_element_seed(Count(self.0))?.is_some() {}
+        Ok(())
+    }
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        self.0.node(0)?;
+        while map.next_key_seed(Count(self.0))?.is_some() {
+            map.next_value_seed(Count(self.0))?;
+        }
+        Ok(())
+    }
+    fn visit_enum<A: serde::de::EnumAccess<'de>>(self, data: A) -> Result<(), A::Error> {
+        use serde::de::VariantAccess;
+        let ((), v) = data.variant_seed(Count(self.0))?;
+        v.newtype_variant_seed(Count(self.0))
+    }
+}
+
+/// Refuses a YAML text whose aliases expand beyond [`MAX_YAML_NODES`] nodes
+/// or [`MAX_YAML_BYTES`] bytes of scalars (an alias bomb), naming the
+/// anchors it defines; syntax errors are left to the parser that follows.
+pub fn yaml_budget(text: &str) -> Result<(), String> {
+    let budget = Budget {
+        nodes: std::cell::Cell::new(0),
+        bytes: std::cell::Cell::new(0),
+    };
+    let de = serde_yaml::Deserializer::from_str(text);
+    match serde::de::DeserializeSeed::deserialize(Count(&budget), de) {
+        Err(e) if e.to_string().contains(" budget") => {
+            let mut anchors: Vec<String> = text
+                .split('&')
+                .skip(1)
+                .filter_map(|s| {
+                    let name: String = s
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '-')
+                        .take(40)
+                        .collect();
+                    (!name.is_empty()).then_some(name)
+                })
+                .collect();
+            anchors.dedup();
+            anchors.truncate(3);
+            let named = if anchors.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " (anchors {})",
+                    anchors
+                        .iter()
+                        .map(|a| format!("`{}`", crate::error::token(a)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            };
+            Err(format!(
+                "its aliases{named} expand to more than {MAX_YAML_NODES} nodes or {} MiB: an alias bomb, not a spec",
+                MAX_YAML_BYTES >> 20
+            ))
+        }
+        _ => Ok(()),
+    }
+}

@@ -311,3 +311,129 @@ fn damaged_results_and_shards_end_in_one_line_or_success() {
         std::fs::write(sh, before).unwrap();
     }
 }
+
+/// The second attack's classes, seeded: alias bombs of random width (a list,
+/// a long string, in a `--set` value), weights whose sum overflows, speeds
+/// too small to be speeds, FIFOs and devices where a file is named, a
+/// manifest with a file dropped from its list, and option values that look
+/// like options. Each must end as the contract says, under the same address
+/// space and time limits.
+#[test]
+fn second_round_classes_end_in_one_line_or_success() {
+    let seed = setting("FUZZ_SEED", 1);
+    let cases = (setting("FUZZ_CASES", 40) as usize / 4).max(7);
+    let mut rng = Rng(seed ^ 0xb0b);
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    quick(d);
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    assert_eq!(
+        check(d, &s(&["run", "quick.yaml", "--quiet"]), "first run"),
+        0
+    );
+    let results = d.join("results/quick");
+    let manifest = std::fs::read_to_string(results.join("manifest.json")).unwrap();
+    let fifo = d.join("pipe");
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
+    let mut refused = 0;
+    for k in 0..cases {
+        let class = k % 7;
+        let width = 1000 + rng.below(9000);
+        let case = format!("seed {seed} second-round case {k} (class {class}, width {width})");
+        let code = match class {
+            0 => {
+                let list = vec!["1"; width].join(", ");
+                let uses = vec!["*a"; width].join(", ");
+                std::fs::write(
+                    d.join("bomb.yaml"),
+                    format!(
+                        "extends: quick.yaml\nname: b\ndesigns: {{x: &a [{list}], y: [{uses}]}}\n"
+                    ),
+                )
+                .unwrap();
+                check(d, &s(&["evaluate", "bomb.yaml"]), &case)
+            }
+            1 => {
+                let long = "x".repeat(width * 100);
+                let uses = vec!["*s"; width].join(", ");
+                std::fs::write(
+                    d.join("bomb.yaml"),
+                    format!("extends: quick.yaml\nname: b\ndescription: &s {long}\ndesigns: {{y: [{uses}]}}\n"),
+                )
+                .unwrap();
+                check(d, &s(&["evaluate", "bomb.yaml"]), &case)
+            }
+            2 => {
+                let list = vec!["1"; width].join(",");
+                let uses = vec!["*a"; width].join(",");
+                let set = format!("description={{x: &a [{list}], y: [{uses}]}}");
+                check(d, &s(&["evaluate", "quick.yaml", "--set", &set]), &case)
+            }
+            3 => {
+                let w = format!("1e{}", 301 + rng.below(8));
+                let set = format!(
+                    "scenarios={{loads: [{{name: a, weight: {w}}}, {{name: b, weight: {w}}}], speeds: [{{speed: 10, weight: {w}}}]}}"
+                );
+                check(d, &s(&["evaluate", "quick.yaml", "--set", &set]), &case)
+            }
+            4 => {
+                let v = format!("{}e-{}", 1 + rng.below(9), 4 + rng.below(320));
+                let key = ["vehicle.speed", "scenarios.speeds.0.speed"][rng.below(2)];
+                let set = if key.starts_with("scenarios") {
+                    format!("scenarios={{speeds: [{{speed: {v}}}]}}")
+                } else {
+                    format!("{key}={v}")
+                };
+                check(d, &s(&["evaluate", "quick.yaml", "--set", &set]), &case)
+            }
+            5 => {
+                let target = [
+                    "results/quick/fronts.parquet",
+                    "results/quick/manifest.json",
+                ][rng.below(2)];
+                let p = d.join(target);
+                let kept = std::fs::read(&p).unwrap();
+                std::fs::remove_file(&p).unwrap();
+                if rng.below(2) == 0 {
+                    std::os::unix::fs::symlink(&fifo, &p).unwrap();
+                } else {
+                    std::os::unix::fs::symlink("/dev/zero", &p).unwrap();
+                }
+                let code = check(d, &s(&["report", "quick.yaml"]), &case);
+                std::fs::remove_file(&p).unwrap();
+                std::fs::write(&p, kept).unwrap();
+                code
+            }
+            _ => {
+                let files = [
+                    "fronts.parquet",
+                    "selected.parquet",
+                    "generalisation.parquet",
+                    "timings.json",
+                ];
+                let f = files[rng.below(files.len())];
+                let mut m: serde_json::Value = serde_json::from_str(&manifest).unwrap();
+                m["files"]
+                    .as_array_mut()
+                    .unwrap()
+                    .retain(|x| x.as_str() != Some(f));
+                std::fs::write(results.join("manifest.json"), m.to_string()).unwrap();
+                let cmd = ["report", "check"][rng.below(2)];
+                let code = check(d, &s(&[cmd, "quick.yaml"]), &case);
+                std::fs::write(results.join("manifest.json"), &manifest).unwrap();
+                // Option values that look like options, or are not numbers.
+                let bad = ["-1", "--force", "0/0", "1/-1", "$(id)"][rng.below(5)];
+                let c2 = check(d, &s(&["run", "quick.yaml", "--shard", bad]), &case);
+                assert_eq!(c2, 2, "{case}: --shard {bad}");
+                code
+            }
+        };
+        refused += usize::from(code == 2);
+    }
+    // Every class here is hostile: each case is refused, none runs as if good.
+    assert_eq!(refused, cases, "seed {seed}: {refused} of {cases} refused");
+}

@@ -502,3 +502,33 @@ fn what_dead_runs_left_is_swept_and_a_file_in_the_results_place_is_named() {
         assert!(p.symlink_metadata().is_err(), "{} left", p.display());
     }
 }
+
+#[test]
+fn alias_bombs_are_refused_naming_their_anchor_before_they_expand() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    let list = vec!["1"; 5000].join(", ");
+    let uses = vec!["*wide"; 5000].join(", ");
+    let wide = write(
+        d,
+        "wide.yaml",
+        &format!("extends: quick.yaml\nname: b\ndesigns: {{x: &wide [{list}], y: [{uses}]}}\n"),
+    );
+    refused(d, "evaluate", &[wide.to_str().unwrap()], "anchors `wide`");
+    let long = "x".repeat(1 << 20);
+    let uses = vec!["*s"; 3000].join(", ");
+    let strings = write(
+        d,
+        "strings.yaml",
+        &format!(
+            "extends: quick.yaml\nname: b\ndescription: &s {long}\ndesigns: {{y: [{uses}]}}\n"
+        ),
+    );
+    refused(d, "evaluate", &[strings.to_str().unwrap()], "alias bomb");
+    let list = vec!["1"; 3000].join(",");
+    let uses = vec!["*a"; 3000].join(",");
+    let set = format!("description={{x: &a [{list}], y: [{uses}]}}");
+    refused(d, "evaluate", &[s, "--set", &set], "alias bomb");
+}
