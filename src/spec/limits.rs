@@ -375,26 +375,6 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lattice_sizes_are_binomials_and_refuse_what_cannot_be_listed() {
-        use crate::optim::weighted_sum::simplex_lattice;
-        for (m, h) in [(2, 9), (3, 4), (3, 12), (5, 3), (1, 7)] {
-            assert_eq!(
-                lattice_size(m, h),
-                Some(simplex_lattice(m, h).len() as u128),
-                "{m} {h}"
-            );
-        }
-        assert_eq!(lattice_size(3, 1_000_000_000), None);
-        assert_eq!(lattice_size(40, 40), None);
-        assert_eq!(lattice_size(3, usize::MAX), None);
-    }
-}
-
 /// Nodes a YAML text may expand to, aliases counted each time they are used.
 pub const MAX_YAML_NODES: u64 = 1_000_000;
 
@@ -529,5 +509,25 @@ pub fn yaml_budget(text: &str) -> Result<(), String> {
             ))
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_sizes_are_binomials_and_refuse_what_cannot_be_listed() {
+        use crate::optim::weighted_sum::simplex_lattice;
+        for (m, h) in [(2, 9), (3, 4), (3, 12), (5, 3), (1, 7)] {
+            assert_eq!(
+                lattice_size(m, h),
+                Some(simplex_lattice(m, h).len() as u128),
+                "{m} {h}"
+            );
+        }
+        assert_eq!(lattice_size(3, 1_000_000_000), None);
+        assert_eq!(lattice_size(40, 40), None);
+        assert_eq!(lattice_size(3, usize::MAX), None);
     }
 }
