@@ -62,18 +62,68 @@ pub fn lattice_size(m: usize, h: usize) -> Option<u128> {
     Some(c)
 }
 
-/// This machine's available memory in bytes (`MemAvailable`), or 8 GiB where
-/// it cannot be read.
+/// The memory this process may still use, in bytes: the smallest of the
+/// machine's `MemAvailable`, what is left of the address-space limit
+/// (`RLIMIT_AS`, `ulimit -v`, beyond the process's current size) and what is
+/// left of its cgroup's `memory.max` (what a Slurm job or a container is
+/// given); 8 GiB where none can be read.
 pub fn available_memory() -> f64 {
-    std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .find(|l| l.starts_with("MemAvailable:"))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|k| k.parse::<f64>().ok())
-        })
-        .map(|kib| kib * 1024.0)
+    let kib_field = |text: &str, key: &str| -> Option<f64> {
+        text.lines()
+            .find(|l| l.starts_with(key))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|k| k.parse::<f64>().ok())
+            .map(|kib| kib * 1024.0)
+    };
+    let read = |p: &str| std::fs::read_to_string(p).ok();
+    let mut limits = Vec::new();
+    if let Some(m) = read("/proc/meminfo").and_then(|t| kib_field(&t, "MemAvailable:")) {
+        limits.push(m);
+    }
+    // `Max address space  <soft> <hard> bytes`, soft `unlimited` or a number.
+    if let Some(soft) = read("/proc/self/limits").and_then(|t| {
+        t.lines()
+            .find(|l| l.starts_with("Max address space"))
+            .and_then(|l| l.split_whitespace().nth(3))
+            .and_then(|v| v.parse::<f64>().ok())
+    }) {
+        let used = read("/proc/self/status")
+            .and_then(|t| kib_field(&t, "VmSize:"))
+            .unwrap_or(0.0);
+        limits.push((soft - used).max(0.0));
+    }
+    // The process's cgroup (from /proc/self/cgroup: `0::/path` for v2,
+    // `N:memory:/path` for v1), looked up under its own path and, where a
+    // container shows its group as the mount's root, at the root.
+    let cgroup = read("/proc/self/cgroup").unwrap_or_default();
+    let number = |p: &str| read(p).and_then(|v| v.trim().parse::<f64>().ok());
+    let mut left_in = |dirs: &[String], max: &str, current: &str| {
+        if let Some((limit, dir)) = dirs
+            .iter()
+            .find_map(|d| number(&format!("{d}/{max}")).map(|v| (v, d)))
+        {
+            let used = number(&format!("{dir}/{current}")).unwrap_or(0.0);
+            limits.push((limit - used).max(0.0));
+        }
+    };
+    for line in cgroup.lines() {
+        if let Some(g) = line.strip_prefix("0::") {
+            let dirs = [
+                format!("/sys/fs/cgroup{}", g.trim()),
+                "/sys/fs/cgroup".into(),
+            ];
+            left_in(&dirs, "memory.max", "memory.current");
+        } else if let Some((_, g)) = line.split_once(":memory:") {
+            let dirs = [
+                format!("/sys/fs/cgroup/memory{}", g.trim()),
+                "/sys/fs/cgroup/memory".into(),
+            ];
+            left_in(&dirs, "memory.limit_in_bytes", "memory.usage_in_bytes");
+        }
+    }
+    limits
+        .into_iter()
+        .reduce(f64::min)
         .unwrap_or(8.0 * (1u64 << 30) as f64)
 }
 
@@ -263,6 +313,24 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
                 ),
             ));
         }
+        // The exact hypervolume (slicing) of a front of up to `front` points
+        // in m objectives costs about front^(m−1) operations, every
+        // generation: bounded here rather than run for hours (the random
+        // search's front is its archive, up to every design it drew).
+        let front = if random {
+            evaluations
+        } else {
+            population as f64
+        };
+        let work = front.powi(n_obj.saturating_sub(1) as i32);
+        if n_obj > 2 && work > MAX_HYPERVOLUME_WORK {
+            return Err((
+                format!("{key}.{}", if random { "evaluations" } else { "population" }),
+                format!(
+                    "an exact hypervolume of up to {front:.0} points in {n_obj} objectives is about {work:.0e} operations a generation, more than {MAX_HYPERVOLUME_WORK:e}: use fewer objectives or a smaller population"
+                ),
+            ));
+        }
         let lattice = |h: Option<usize>, what: &str| -> Result<(), Refusal> {
             match h {
                 Some(h) if lattice_size(n_obj, h).is_none() => Err((
@@ -365,7 +433,7 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
         return Err((
             key.into(),
             format!(
-                "this study needs about {} of memory ({} of it for `{key}`); this machine has {} available",
+                "this study needs about {} of memory ({} of it for `{key}`); this process may use {} (the least of the machine's available memory, its address-space limit and its cgroup's)",
                 gib(need),
                 gib(part),
                 gib(have)
@@ -374,6 +442,11 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     }
     Ok(())
 }
+
+/// The largest exact-hypervolume work a generation may ask for: front
+/// points to the power of the objectives less one (5 objectives at a
+/// population of 300, 3 at 1e5 points).
+pub const MAX_HYPERVOLUME_WORK: f64 = 1e10;
 
 /// Nodes a YAML text may expand to, aliases counted each time they are used.
 pub const MAX_YAML_NODES: u64 = 1_000_000;

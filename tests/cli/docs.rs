@@ -63,3 +63,27 @@ fn every_listing_in_the_documentation_is_the_file_it_names() {
     // The README lists the other car's spec and docs/spec.md quick.yaml.
     assert!(checked >= 2, "only {checked} listings found");
 }
+
+#[test]
+fn no_committed_report_prints_a_nan() {
+    // A NaN that reaches a report is a bug upstream (an overflow, an empty
+    // sample): every committed study's report and the quick one CI writes.
+    let reports = crate::common::root().join("reports");
+    let mut seen = 0;
+    for e in std::fs::read_dir(&reports).unwrap() {
+        let md = e.unwrap().path().join("report.md");
+        let Ok(text) = std::fs::read_to_string(&md) else {
+            continue;
+        };
+        seen += 1;
+        for (i, line) in text.lines().enumerate() {
+            assert!(
+                !line.contains("NaN") && !line.contains("inf %"),
+                "{}:{}: {line}",
+                md.display(),
+                i + 1
+            );
+        }
+    }
+    assert!(seen >= 4, "{seen} reports read");
+}

@@ -464,6 +464,21 @@ fn a_byte_order_mark_is_read_and_values_that_cannot_mean_anything_are_refused() 
         &[zdt.to_str().unwrap(), "--quiet"],
         "objective_scale",
     );
+    // Many objectives inside the documented limits, where the exact
+    // hypervolume every generation would take hours: refused, naming why.
+    let many = write(
+        d,
+        "many.yaml",
+        "name: m\nproblem: dtlz2\nn_obj: 20\nalgorithms:\n  - nsga2: {population: 100, generations: 5}\nseeds: [1]\n",
+    );
+    let t = Instant::now();
+    refused(
+        d,
+        "run",
+        &[many.to_str().unwrap(), "--quiet"],
+        "exact hypervolume",
+    );
+    assert!(t.elapsed() < Duration::from_secs(5));
 }
 
 #[test]
@@ -531,4 +546,32 @@ fn alias_bombs_are_refused_naming_their_anchor_before_they_expand() {
     let uses = vec!["*a"; 3000].join(",");
     let set = format!("description={{x: &a [{list}], y: [{uses}]}}");
     refused(d, "evaluate", &[s, "--set", &set], "alias bomb");
+}
+
+#[test]
+fn memory_is_held_against_the_address_space_limit_not_only_the_machines() {
+    // 10 000 realisations of every scenario's wheel inputs: about 10 GB,
+    // within this machine's memory perhaps, never within a 6 GiB `ulimit -v`
+    // (what a Slurm job's limit looks like to the process): refused, not aborted.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    quick(d);
+    let bin = assert_cmd::cargo::cargo_bin("suspension-lab");
+    let o = std::process::Command::new("bash")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -v 6291456; exec timeout -s KILL 60 '{}' evaluate quick.yaml --set 'scenarios={{realisations: 10000}}'",
+            bin.display()
+        ))
+        .current_dir(d)
+        .env("CI", "1")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("scenarios.realisations") && err.contains("address-space limit"),
+        "{err}"
+    );
+    assert_eq!(err.lines().count(), 1, "{err}");
 }
