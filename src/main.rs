@@ -58,19 +58,19 @@ enum Command {
         /// The experiment spec (YAML).
         spec: PathBuf,
         /// Number of shards, one array task each.
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         shards: usize,
         /// Submit both scripts with sbatch, the merge after the array (afterok).
         #[arg(long)]
         submit: bool,
         /// sbatch --partition (over the spec's slurm.partition).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         partition: Option<String>,
         /// sbatch --time, e.g. 01:00:00 (over slurm.time).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         time: Option<String>,
         /// CPUs, and threads, of each array task (over slurm.cpus_per_task; default 1).
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         cpus_per_task: Option<usize>,
         /// A further #SBATCH line, e.g. --sbatch-option=--account=x (repeatable).
         #[arg(
@@ -95,7 +95,12 @@ enum Command {
         json: bool,
         /// Realisation r of every sampled road set (0, the default: the road as
         /// written; r > 0: the one the out-of-sample validation calls r).
-        #[arg(long, value_name = "R", default_value_t = 0)]
+        #[arg(
+            long,
+            value_name = "R",
+            default_value_t = 0,
+            allow_negative_numbers = true
+        )]
         realisation: u64,
         /// Override a spec key.
         #[arg(long = "set", value_name = "KEY=VALUE")]

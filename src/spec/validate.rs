@@ -372,10 +372,18 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             if kind != ProblemKind::Dtlz2 && spec.n_obj.is_some_and(|m| m != 2) {
                 return err("n_obj", "ZDT problems have exactly 2 objectives".into());
             }
-            if n_obj < 2 || n_var < n_obj {
+            if n_obj < 2 {
+                return err(
+                    "n_obj",
+                    format!("expected at least 2 objectives, got {n_obj}"),
+                );
+            }
+            if n_var < n_obj {
                 return err(
                     "n_var",
-                    format!("expected at least {n_obj} variables and 2 objectives"),
+                    format!(
+                        "expected at least as many variables as objectives ({n_obj}), got {n_var}"
+                    ),
                 );
             }
             if kind != ProblemKind::Dtlz2 && n_var < 2 {

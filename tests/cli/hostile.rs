@@ -575,3 +575,38 @@ fn memory_is_held_against_the_address_space_limit_not_only_the_machines() {
     );
     assert_eq!(err.lines().count(), 1, "{err}");
 }
+
+#[test]
+fn errors_name_the_key_or_option_they_are_about() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    let n0 = write(d, "n0.yaml", "name: m\nproblem: dtlz2\nn_obj: 0\n");
+    refused(
+        d,
+        "run",
+        &[n0.to_str().unwrap()],
+        "n_obj (line 3 column 1): expected at least 2 objectives, got 0",
+    );
+    // A negative number where a count goes is a bad value of that option,
+    // not an unknown argument.
+    for (args, option) in [
+        (vec!["slurm", s, "--shards", "-1"], "--shards"),
+        (
+            vec!["slurm", s, "--shards", "2", "--cpus-per-task", "-4"],
+            "--cpus-per-task",
+        ),
+        (vec!["evaluate", s, "--realisation", "-3"], "--realisation"),
+    ] {
+        let out = run(d, &args);
+        assert_eq!(out.code, 2, "{args:?}: {}", out.stderr);
+        let first = out.stderr.lines().next().unwrap_or_default();
+        assert!(
+            first.starts_with("error: invalid value '-") && first.contains(option),
+            "{args:?}: {}",
+            out.stderr
+        );
+        assert!(out.stderr.lines().count() <= 3, "{}", out.stderr);
+    }
+}
