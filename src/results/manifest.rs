@@ -60,7 +60,7 @@ pub struct Manifest {
     pub sha256: BTreeMap<String, String>,
     /// SHA-256 of the manifest itself written with this field empty: a
     /// manifest edited afterwards (a file dropped from the list, a hash
-    /// changed) is damaged, not a smaller study ([`Manifest::seal`]).
+    /// changed) is damaged, not a smaller study ([`Manifest::sealed_json`]).
     #[serde(default)]
     pub sealed: String,
 }
@@ -133,19 +133,18 @@ impl Manifest {
             .collect()
     }
 
-    /// The seal of this manifest's content: SHA-256 of its JSON with
-    /// [`Manifest::sealed`] empty.
-    fn seal_of(&self) -> String {
+    /// The manifest as written: pretty JSON whose last field, `sealed`, is
+    /// the SHA-256 of the same text with that field empty. The seal is of
+    /// the text, not of values parsed back (a float parsed from JSON may
+    /// differ from the one written in its last bit).
+    pub fn sealed_json(&self) -> String {
         use sha2::{Digest, Sha256};
         let mut open = self.clone();
         open.sealed = String::new();
-        let json = serde_json::to_string(&open).expect("serialisable");
-        format!("{:x}", Sha256::digest(json.as_bytes()))
-    }
-
-    /// Seals the manifest as written: what [`Manifest::read`] checks.
-    pub fn seal(&mut self) {
-        self.sealed = self.seal_of();
+        let text = serde_json::to_string_pretty(&open).expect("serialisable");
+        let sum = format!("{:x}", Sha256::digest(text.as_bytes()));
+        let at = text.rfind(SEAL).expect("the last field") + SEAL.len();
+        format!("{}{sum}{}", &text[..at], &text[at..])
     }
 
     /// Reads a manifest; one whose seal does not match its content (edited
@@ -155,7 +154,7 @@ impl Manifest {
         let m: Manifest = serde_json::from_str(&text).map_err(|e| {
             Error::input(path, None, format!("not a manifest this tool wrote: {e}"))
         })?;
-        if m.sealed != m.seal_of() {
+        if !sealed(&text) {
             return Err(Error::input(
                 path,
                 None,
@@ -164,6 +163,24 @@ impl Manifest {
         }
         Ok(m)
     }
+}
+
+/// Where the seal's value starts in a manifest's text.
+const SEAL: &str = "\"sealed\": \"";
+
+/// Whether a manifest's text carries the seal of itself with the seal
+/// emptied ([`Manifest::sealed_json`]).
+fn sealed(text: &str) -> bool {
+    use sha2::{Digest, Sha256};
+    let Some(start) = text.rfind(SEAL).map(|i| i + SEAL.len()) else {
+        return false;
+    };
+    let Some(len) = text[start..].find('"') else {
+        return false;
+    };
+    let sum = &text[start..start + len];
+    let open = format!("{}{}", &text[..start], &text[start + len..]);
+    !sum.is_empty() && format!("{:x}", Sha256::digest(open.as_bytes())) == sum
 }
 
 /// Wall time of one run.

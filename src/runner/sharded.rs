@@ -208,25 +208,45 @@ fn check_run(problem: &dyn Problem, budget: u64, r: &RunResult) -> std::result::
             return Err(format!("generation {k} is not as a run records it"));
         }
     }
-    // Re-evaluate the front's first, middle and last designs: same bits.
-    let n = r.front.len();
-    let mut sample: Vec<usize> = [0, n / 2, n.saturating_sub(1)]
-        .into_iter()
-        .filter(|&k| k < n)
-        .collect();
-    sample.dedup();
-    let xs: Vec<Vec<f64>> = sample.iter().map(|&k| r.front[k].x.clone()).collect();
-    for (&k, e) in sample.iter().zip(problem.evaluate(&xs)) {
-        let written = &r.front[k].eval.objectives;
-        if written
-            .iter()
-            .zip(&e.objectives)
-            .any(|(a, b)| a.to_bits() != b.to_bits())
-        {
+    for (k, g) in r.history.iter().enumerate() {
+        if !(g.hypervolume.is_finite() && g.hypervolume >= 0.0) {
             return Err(format!(
-                "front point {k}'s objectives are not what its design evaluates to"
+                "generation {k}'s hypervolume is not a finite number ≥ 0"
             ));
         }
+    }
+    // Every front point and every selectable design evaluated again: the
+    // same bits, objectives and violations alike.
+    for (what, set) in [
+        ("front point", &r.front),
+        ("selectable design", &r.selectable),
+    ] {
+        let xs: Vec<Vec<f64>> = set.iter().map(|i| i.x.clone()).collect();
+        for (k, (i, e)) in set.iter().zip(problem.evaluate(&xs)).enumerate() {
+            let same = |a: &[f64], b: &[f64]| {
+                a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+            };
+            if !same(&i.eval.objectives, &e.objectives) || !same(&i.eval.violations, &e.violations)
+            {
+                return Err(format!(
+                    "{what} {k}'s objectives are not what its design evaluates to"
+                ));
+            }
+        }
+    }
+    // The history ends at the final front's hypervolume.
+    let points: Vec<Vec<f64>> = r
+        .front
+        .iter()
+        .filter(|i| i.eval.feasible())
+        .map(|i| problem.normalise(&i.eval.objectives))
+        .collect();
+    let hv = crate::optim::hypervolume::hypervolume(&points, &problem.reference_point());
+    let last = r.history[r.history.len() - 1].hypervolume;
+    if (hv - last).abs() > 1e-12 * hv.abs().max(1.0) {
+        return Err(format!(
+            "its last generation's hypervolume ({last}) is not its front's ({hv})"
+        ));
     }
     Ok(())
 }
@@ -262,5 +282,16 @@ mod tests {
             .contains("not what its design evaluates to"));
         assert!(bad(&|r| r.history[2].evaluations = 1_000_000).contains("generation 2"));
         assert!(bad(&|r| r.history.clear()).contains("no generation"));
+        // Any point of the front, not only a sample; a selectable design too.
+        let mid = good.front.len() / 3;
+        assert!(bad(&|r| r.front[mid].eval.objectives[1] += 1e-12).contains("front point"));
+        assert!(
+            bad(&|r| r.selectable[0].eval.objectives[0] -= 1e-9).contains("selectable design 0")
+        );
+        // A history that does not end at its front's hypervolume, or holds
+        // no number.
+        let end = good.history.len() - 1;
+        assert!(bad(&|r| r.history[end].hypervolume += 0.01).contains("front's"));
+        assert!(bad(&|r| r.history[1].hypervolume = f64::NAN).contains("generation 1"));
     }
 }

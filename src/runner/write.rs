@@ -233,14 +233,8 @@ pub(super) fn write_results(
         sha256,
         sealed: String::new(),
     };
-    let mut manifest = manifest;
-    manifest.seal();
     let mpath = staging.dir.join(MANIFEST);
-    std::fs::write(
-        &mpath,
-        serde_json::to_string_pretty(&manifest).expect("serialisable"),
-    )
-    .map_err(|e| Error::io(&mpath, e))?;
+    std::fs::write(&mpath, manifest.sealed_json()).map_err(|e| Error::io(&mpath, e))?;
     finish(&staging.dir)?;
     staging.commit()?;
     Ok(seconds)

@@ -336,16 +336,14 @@ fn an_edited_manifest_is_damaged_and_a_forged_one_is_named_not_a_panic() {
     std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
     refused(d, "report", &[s], "manifest.json: damaged");
     // Forged consistently (sealed again): another spec's, named, no panic.
-    m.seal();
-    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
+    std::fs::write(&manifest, m.sealed_json()).unwrap();
     refused(d, "report", &[s], "made from another spec");
     // A file dropped from the list, sealed again: every run writes it.
     m.spec_hash = serde_json::from_str::<suspension_lab::results::Manifest>(&text)
         .unwrap()
         .spec_hash;
     m.files.retain(|f| f != "selected.parquet");
-    m.seal();
-    std::fs::write(&manifest, serde_json::to_string(&m).unwrap()).unwrap();
+    std::fs::write(&manifest, m.sealed_json()).unwrap();
     refused(d, "report", &[s], "does not list `selected.parquet`");
     // Dropped without sealing again: damaged; a run recomputes the folder.
     std::fs::write(&manifest, text.replace("\"generalisation.parquet\",", "")).unwrap();

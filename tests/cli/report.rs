@@ -131,8 +131,7 @@ fn a_results_file_without_a_column_is_an_error_naming_file_and_column() {
             name.to_string(),
             suspension_lab::results::manifest::sha256_of(file).unwrap(),
         );
-        manifest.seal();
-        std::fs::write(&m, serde_json::to_string(&manifest).unwrap()).unwrap();
+        std::fs::write(&m, manifest.sealed_json()).unwrap();
     };
     record(&file);
     for cmd in ["report", "check"] {
