@@ -11,7 +11,12 @@ use suspension_model::{Simulator, Suspension, Vehicle};
 
 #[test]
 fn metrics_agree_with_the_independent_simulation() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data");
+    // The crate's folder as cargo gives it when the test runs (a binary
+    // reused from a build cache may have been compiled in another clone).
+    let crate_dir = std::env::var_os("CARGO_MANIFEST_DIR")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf());
+    let dir = crate_dir.join("../../tests/data");
     let profile = file::read(&dir.join("iso_c_left_bump.csv")).unwrap();
     let vehicle = Vehicle::default();
     let inputs = WheelInputs::new(
