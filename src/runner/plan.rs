@@ -198,6 +198,23 @@ impl RoadCache {
                 let excitation =
                     self.excitation(exp, car, road, r, &c.vehicle)
                         .map_err(|e| match sc.speeds[c.speed].index {
+                            // A load's own speed, not the vehicle's: name the load's key.
+                            None if c.vehicle.speed != car.vehicle.speed => Error::input(
+                                &exp.path,
+                                Some(&v.field(
+                                    exp.declares_variants(),
+                                    &format!("scenarios.loads[{}].vehicle.speed", c.load),
+                                )),
+                                format!(
+                                    "road set `{}` at {} m/s: {}",
+                                    road.name(),
+                                    c.vehicle.speed,
+                                    match &e {
+                                        Error::Input { message, .. } => message.clone(),
+                                        other => other.to_string(),
+                                    }
+                                ),
+                            ),
                             Some(i) => Error::input(
                                 &exp.path,
                                 Some(&v.field(

@@ -587,6 +587,18 @@ fn errors_name_the_key_or_option_they_are_about() {
         &[n0.to_str().unwrap()],
         "n_obj (line 3 column 1): expected at least 2 objectives, got 0",
     );
+    // A road too short for a load's own speed names that load's key.
+    refused(
+        d,
+        "run",
+        &[
+            s,
+            "--quiet",
+            "--set",
+            "variants.front_rear.scenarios={loads: [{name: a, vehicle: {speed: 900}}]}",
+        ],
+        "scenarios.loads[0].vehicle.speed: road set `paper_road` at 900 m/s",
+    );
     // A negative number where a count goes is a bad value of that option,
     // not an unknown argument.
     for (args, option) in [
