@@ -42,9 +42,6 @@ pub struct Identity {
     pub color: Rgb,
     /// The marker of its front points.
     pub marker: Marker,
-    /// Drawn beneath the others in scatter plots (a control, whose many
-    /// points would hide the fronts measured against it).
-    pub beneath: bool,
 }
 
 impl AlgorithmKind {
@@ -64,28 +61,24 @@ impl AlgorithmKind {
                 label: "NSGA-II",
                 color: palette::BLUE,
                 marker: Marker::Dot,
-                beneath: false,
             },
             AlgorithmKind::WeightedSumGa => Identity {
                 name: "weighted_sum_ga",
                 label: "weighted-sum GA",
                 color: palette::GREEN,
                 marker: Marker::Triangle,
-                beneath: false,
             },
             AlgorithmKind::Nsga3 => Identity {
                 name: "nsga3",
                 label: "NSGA-III",
                 color: palette::PURPLE,
                 marker: Marker::Diamond,
-                beneath: false,
             },
             AlgorithmKind::RandomSearch => Identity {
                 name: "random_search",
                 label: "random search",
                 color: palette::OLIVE,
                 marker: Marker::SmallCross,
-                beneath: AlgorithmKind::RandomSearch.is_control(),
             },
         }
     }

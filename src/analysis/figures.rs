@@ -149,9 +149,10 @@ impl Pareto {
         }
         // Each algorithm's non-dominated points over all its seeds' fronts:
         // the trade-off it found, without the seeds' dominated spread. A
-        // control is drawn first, beneath the algorithms measured against it.
+        // control is drawn first, beneath the algorithms measured against it
+        // (its many points would hide them).
         let mut layered = groups.clone();
-        layered.sort_by_key(|g| !g.algorithm.identity().beneath);
+        layered.sort_by_key(|g| !g.algorithm.is_control());
         for g in &layered {
             let points: Vec<Vec<f64>> = res
                 .fronts_of(g)

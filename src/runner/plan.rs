@@ -195,44 +195,33 @@ impl RoadCache {
                     .find(|x| x.0 == c.realisation)
                     .expect("one of them")
                     .1;
-                let excitation =
-                    self.excitation(exp, car, road, r, &c.vehicle)
-                        .map_err(|e| match sc.speeds[c.speed].index {
-                            // A load's own speed, not the vehicle's: name the load's key.
-                            None if c.vehicle.speed != car.vehicle.speed => Error::input(
-                                &exp.path,
-                                Some(&v.field(
-                                    exp.declares_variants(),
-                                    &format!("scenarios.loads[{}].vehicle.speed", c.load),
-                                )),
-                                format!(
-                                    "road set `{}` at {} m/s: {}",
-                                    road.name(),
-                                    c.vehicle.speed,
-                                    match &e {
-                                        Error::Input { message, .. } => message.clone(),
-                                        other => other.to_string(),
-                                    }
-                                ),
+                // A road too short names the key whose speed drove too far:
+                // a scenario speed, or a load's own speed.
+                let key = match sc.speeds[c.speed].index {
+                    Some(i) => Some(format!("scenarios.speeds[{i}]")),
+                    None if c.vehicle.speed != car.vehicle.speed => {
+                        Some(format!("scenarios.loads[{}].vehicle.speed", c.load))
+                    }
+                    None => None,
+                };
+                let excitation = self
+                    .excitation(exp, car, road, r, &c.vehicle)
+                    .map_err(|e| match &key {
+                        Some(key) => Error::input(
+                            &exp.path,
+                            Some(&v.field(exp.declares_variants(), key)),
+                            format!(
+                                "road set `{}` at {} m/s: {}",
+                                road.name(),
+                                c.vehicle.speed,
+                                match &e {
+                                    Error::Input { message, .. } => message.clone(),
+                                    other => other.to_string(),
+                                }
                             ),
-                            Some(i) => Error::input(
-                                &exp.path,
-                                Some(&v.field(
-                                    exp.declares_variants(),
-                                    &format!("scenarios.speeds[{i}]"),
-                                )),
-                                format!(
-                                    "road set `{}` at {} m/s: {}",
-                                    road.name(),
-                                    c.vehicle.speed,
-                                    match &e {
-                                        Error::Input { message, .. } => message.clone(),
-                                        other => other.to_string(),
-                                    }
-                                ),
-                            ),
-                            None => e,
-                        })?;
+                        ),
+                        None => e,
+                    })?;
                 Ok(Case {
                     excitation,
                     vehicle: c.vehicle,
