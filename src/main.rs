@@ -38,6 +38,9 @@ enum Command {
         /// Run only shard I of N (0 ≤ I < N), each finished run to results/<name>/shards/.
         #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
         shard: Option<String>,
+        /// Start even when the work is estimated above H hours on this machine (default 1).
+        #[arg(long, value_name = "H", value_parser = max_hours, allow_negative_numbers = true)]
+        max_hours: Option<f64>,
     },
     /// Combine the shards' runs into results/<name>/ (as a plain run would) and write the report.
     Merge {
@@ -52,6 +55,9 @@ enum Command {
         /// No progress output.
         #[arg(long, short)]
         quiet: bool,
+        /// Start even when the work is estimated above H hours on this machine (default 1).
+        #[arg(long, value_name = "H", value_parser = max_hours, allow_negative_numbers = true)]
+        max_hours: Option<f64>,
     },
     /// Write (and with --submit, submit) a Slurm job array of N shards and its merge job.
     Slurm {
@@ -85,6 +91,9 @@ enum Command {
         /// Keep every evaluated design.
         #[arg(long)]
         history: bool,
+        /// --max-hours of every task and the merge (default: the job's --time, else 1).
+        #[arg(long, value_name = "H", value_parser = max_hours, allow_negative_numbers = true)]
+        max_hours: Option<f64>,
     },
     /// Simulate the baseline and the spec's `designs:` on every road set (no optimisation).
     Evaluate {
@@ -105,6 +114,9 @@ enum Command {
         /// Override a spec key.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Start even when the work is estimated above H hours on this machine (default 1).
+        #[arg(long, value_name = "H", value_parser = max_hours, allow_negative_numbers = true)]
+        max_hours: Option<f64>,
     },
     /// Regenerate reports/<name>/ (Markdown and PNG) from results/<name>/.
     Report {
@@ -125,6 +137,17 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+}
+
+/// `--max-hours`: a positive number of hours.
+fn max_hours(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(h) if h.is_finite() && h > 0.0 => Ok(h),
+        _ => Err(format!(
+            "expected a positive number of hours, got `{}`",
+            suspension_lab::error::token(s)
+        )),
+    }
 }
 
 const COMMANDS: [&str; 11] = [
@@ -169,6 +192,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             quiet,
             history,
             shard,
+            max_hours,
         } => {
             // The shard is checked before the spec is read: a typo costs nothing.
             let shard = shard
@@ -181,12 +205,13 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 force,
                 quiet,
                 history,
+                max_hours: max_hours.unwrap_or(runner::work::DEFAULT_MAX_HOURS),
                 ..RunOptions::default()
             };
             if let Some(shard) = shard {
                 let out = runner::run_shard(&exp, &opts, shard)?;
                 eprintln!(
-                    "{}: shard {}/{}: {} runs, {} finished before, {} run now in {:.1} s → results/{}/shards/",
+                    "{}: shard {}/{}: {} runs, {} finished before, {} run now in {:.1} s (estimated {}) → results/{}/shards/",
                     exp.name,
                     shard.index,
                     shard.count,
@@ -194,6 +219,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                     out.already,
                     out.runs - out.already,
                     out.seconds,
+                    runner::work::duration(out.estimated),
                     exp.name
                 );
                 return Ok(ExitCode::SUCCESS);
@@ -205,6 +231,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 Outcome::Ran {
                     runs,
                     seconds,
+                    estimated,
                     repaired,
                 } => {
                     if !repaired.is_empty() {
@@ -221,8 +248,10 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                         );
                     }
                     eprintln!(
-                        "{}: {runs} runs in {seconds:.1} s → results/{}/",
-                        exp.name, exp.name
+                        "{}: {runs} runs in {seconds:.1} s (estimated {}) → results/{}/",
+                        exp.name,
+                        runner::work::duration(estimated),
+                        exp.name
                     );
                     eprintln!(
                         "report → {}",
@@ -246,20 +275,30 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             set,
             history,
             quiet,
+            max_hours,
         } => {
             let exp = Experiment::load(&spec, &set)?;
             let opts = RunOptions {
                 quiet,
                 history,
+                max_hours: max_hours.unwrap_or(runner::work::DEFAULT_MAX_HOURS),
                 ..RunOptions::default()
             };
             let reports = PathBuf::from("reports");
             let finish =
                 |dir: &std::path::Path| report::write_from(&exp, dir, &reports).map(|_| ());
-            if let Outcome::Ran { runs, seconds, .. } = runner::merge(&exp, &opts, &finish)? {
+            if let Outcome::Ran {
+                runs,
+                seconds,
+                estimated,
+                ..
+            } = runner::merge(&exp, &opts, &finish)?
+            {
                 eprintln!(
-                    "{}: {runs} runs merged in {seconds:.1} s → results/{}/",
-                    exp.name, exp.name
+                    "{}: {runs} runs merged in {seconds:.1} s (estimated {}) → results/{}/",
+                    exp.name,
+                    runner::work::duration(estimated),
+                    exp.name
                 );
             }
             eprintln!(
@@ -278,9 +317,11 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             sbatch_option,
             set,
             history,
+            max_hours,
         } => {
             let exp = Experiment::load(&spec, &set)?;
             let opts = runner::slurm::SlurmOptions {
+                max_hours,
                 shards,
                 settings: suspension_lab::spec::SlurmSpec {
                     partition,
@@ -305,9 +346,14 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             json,
             realisation,
             set,
+            max_hours,
         } => {
             let exp = Experiment::load(&spec, &set)?;
-            let lines = runner::evaluate::evaluate(&exp, realisation)?;
+            let lines = runner::evaluate::evaluate(
+                &exp,
+                realisation,
+                max_hours.unwrap_or(runner::work::DEFAULT_MAX_HOURS),
+            )?;
             if json {
                 for l in &lines {
                     println!("{}", serde_json::to_string(l).expect("serialisable"));

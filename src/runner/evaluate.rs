@@ -51,7 +51,9 @@ pub struct EvalLine {
 /// Simulates `baseline` and every named design of the experiment's base spec on
 /// each of the road sets it declares, at realisation `realisation` of the
 /// sampled ones (0: the roads as written).
-pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
+/// Refused, naming `designs`, when the simulations are estimated above
+/// `max_hours` on this machine.
+pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Vec<EvalLine>> {
     // The base spec: every road set it declares, whatever its variants select.
     let v = &exp.base;
     let Some(cv) = v.as_car() else {
@@ -65,13 +67,20 @@ pub fn evaluate(exp: &Experiment, realisation: u64) -> Result<Vec<EvalLine>> {
     // Sampled road sets are simulated; stationary ones have expected values.
     let cache = RoadCache::default();
     let suspensions: Vec<_> = designs.iter().map(|d| d.1).collect();
+    let problems: Vec<_> = cache
+        .excitations_at(exp, v, realisation)?
+        .into_iter()
+        .map(|road| car_problem(cv, road))
+        .collect();
+    let cases: Vec<_> = problems.iter().map(|p| p.cases[0].clone()).collect();
+    super::work::estimate_evaluate(cv.car.baseline, designs.len(), &cases, cv.car.simulation.dt)
+        .within(exp, max_hours)?;
     let mut out = Vec::new();
-    for road in cache.excitations_at(exp, v, realisation)? {
-        let sigmas = match &road {
+    for p in problems {
+        let sigmas = match &p.road {
             crate::problems::full_car::Excitation::Stationary(p) => Some(p.peak_factor),
             crate::problems::full_car::Excitation::Sampled(_) => None,
         };
-        let p = car_problem(cv, road);
         for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
             l.peak_sigmas = sigmas;

@@ -12,6 +12,7 @@ mod reference;
 mod rows;
 mod sharded;
 pub mod slurm;
+pub mod work;
 mod write;
 
 use std::path::PathBuf;
@@ -40,6 +41,9 @@ pub struct RunOptions {
     pub history: bool,
     /// Folder holding `results/<name>/`.
     pub results_root: PathBuf,
+    /// The most estimated work, in hours of wall time, a command starts
+    /// ([`work::DEFAULT_MAX_HOURS`] unless `--max-hours` says).
+    pub max_hours: f64,
 }
 
 impl Default for RunOptions {
@@ -49,6 +53,7 @@ impl Default for RunOptions {
             quiet: false,
             history: false,
             results_root: PathBuf::from("results"),
+            max_hours: work::DEFAULT_MAX_HOURS,
         }
     }
 }
@@ -62,6 +67,8 @@ pub enum Outcome {
         runs: usize,
         /// Wall time in s.
         seconds: f64,
+        /// The wall time estimated before it started, in s.
+        estimated: f64,
         /// Files of the earlier results from the same spec and binary that
         /// were damaged or missing, the reason they were computed again.
         repaired: Vec<String>,
@@ -102,13 +109,17 @@ pub fn run(exp: &Experiment, opts: &RunOptions, finish: Finish) -> Result<Outcom
             }
         }
     }
-    let plan = Plan::of(exp)?;
-    let all: Vec<usize> = (0..plan.jobs.len()).collect();
+    let (jobs, roads) = (Plan::jobs(exp)?, plan::RoadCache::default());
+    let all: Vec<usize> = (0..jobs.len()).collect();
+    let estimated =
+        work::estimate(exp, &jobs, &all, &roads, work::Stage::Run)?.checked(exp, opts)?;
+    let plan = Plan::of(exp, jobs, roads)?;
     let outputs = execute(exp, &plan, &all, opts, &|_, _, _| Ok(()))?;
     let seconds = write_results(exp, &plan, &outputs, opts, made, finish)?;
     Ok(Outcome::Ran {
         runs: plan.jobs.len(),
         seconds,
+        estimated,
         repaired,
     })
 }

@@ -289,30 +289,16 @@ pub(super) struct Plan {
 }
 
 impl Plan {
-    pub fn of(exp: &Experiment) -> Result<Plan> {
+    /// Every run of the experiment, in the order results are written, before
+    /// any problem is built (what the work estimate counts).
+    pub fn jobs(exp: &Experiment) -> Result<Vec<Job>> {
         exp.runnable()?;
-        let roads = RoadCache::default();
-        let problems = exp
-            .variants
-            .iter()
-            .map(|v| match &v.problem {
-                Setup::Car(car) => Ok(Problems::Car(
-                    car.roads
-                        .iter()
-                        .map(|r| {
-                            let cv = CarVariant { variant: v, car };
-                            let (cases, _) =
-                                roads.cases(exp, cv, r, &RoadCache::training(car, r))?;
-                            Ok(problem_over(cv, cases))
-                        })
-                        .collect::<Result<Vec<_>>>()?,
-                )),
-                Setup::Benchmark(b) => Ok(Problems::Benchmark(b.clone())),
-            })
-            .collect::<Result<Vec<_>>>()?;
         let mut jobs = Vec::new();
         for (vi, v) in exp.variants.iter().enumerate() {
-            let names = problems[vi].road_names();
+            let names: Vec<String> = match v.car() {
+                Some(car) => car.roads.iter().map(|r| r.name().to_string()).collect(),
+                None => vec![crate::results::key::NONE.into()],
+            };
             for (ai, alg) in v.algorithms.iter().enumerate() {
                 for (ri, road) in names.iter().enumerate() {
                     for &seed in &v.seeds {
@@ -334,6 +320,30 @@ impl Plan {
                 }
             }
         }
+        Ok(jobs)
+    }
+
+    /// The plan's problems over `jobs`, their road inputs built in (or taken
+    /// from) `roads`.
+    pub fn of(exp: &Experiment, jobs: Vec<Job>, roads: RoadCache) -> Result<Plan> {
+        let problems = exp
+            .variants
+            .iter()
+            .map(|v| match &v.problem {
+                Setup::Car(car) => Ok(Problems::Car(
+                    car.roads
+                        .iter()
+                        .map(|r| {
+                            let cv = CarVariant { variant: v, car };
+                            let (cases, _) =
+                                roads.cases(exp, cv, r, &RoadCache::training(car, r))?;
+                            Ok(problem_over(cv, cases))
+                        })
+                        .collect::<Result<Vec<_>>>()?,
+                )),
+                Setup::Benchmark(b) => Ok(Problems::Benchmark(b.clone())),
+            })
+            .collect::<Result<Vec<_>>>()?;
         Ok(Plan {
             problems,
             jobs,
@@ -342,7 +352,12 @@ impl Plan {
     }
 
     pub fn budget(&self, exp: &Experiment, j: &Job) -> u64 {
-        let p = self.problems[j.variant].get(j.road);
-        exp.variants[j.variant].algorithms[j.algorithm].budget(p.n_obj())
+        budget(exp, j)
     }
+}
+
+/// Evaluations run `j` will make at most.
+pub(super) fn budget(exp: &Experiment, j: &Job) -> u64 {
+    let v = &exp.variants[j.variant];
+    v.algorithms[j.algorithm].budget(v.n_obj())
 }

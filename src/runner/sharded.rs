@@ -47,6 +47,8 @@ pub struct ShardOutcome {
     pub already: usize,
     /// Wall time in s.
     pub seconds: f64,
+    /// The wall time estimated before it started, in s.
+    pub estimated: f64,
 }
 
 /// Runs the spec's runs that belong to `shard`, writing each to
@@ -55,22 +57,25 @@ pub struct ShardOutcome {
 pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<ShardOutcome> {
     let clock = Instant::now();
     let made = Stamp::now(exp, opts.history)?;
-    let plan = Plan::of(exp)?;
+    let (jobs, roads) = (Plan::jobs(exp)?, super::plan::RoadCache::default());
     let dir = shards::dir(&opts.results_root.join(&exp.name));
     let made_by = shards::Provenance {
         spec_hash: made.hash.clone(),
         binary_sha256: made.binary.clone(),
     };
-    let mine: Vec<usize> = (0..plan.jobs.len())
-        .filter(|&k| shards::shard_of(&plan.jobs[k].key, shard.count) == shard.index)
+    let mine: Vec<usize> = (0..jobs.len())
+        .filter(|&k| shards::shard_of(&jobs[k].key, shard.count) == shard.index)
         .collect();
     let mut todo = Vec::new();
     for &k in &mine {
-        match shards::read(&dir, &plan.jobs[k].key) {
+        match shards::read(&dir, &jobs[k].key) {
             Ok(Some(f)) if f.made_by == made_by => {}
             _ => todo.push(k),
         }
     }
+    let estimated = super::work::estimate(exp, &jobs, &todo, &roads, super::work::Stage::Shard)?
+        .checked(exp, opts)?;
+    let plan = Plan::of(exp, jobs, roads)?;
     execute(exp, &plan, &todo, opts, &|job, r, seconds| {
         shards::write(&dir, &job.key, &made_by, r, seconds)
     })?;
@@ -78,6 +83,7 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
         runs: mine.len(),
         already: mine.len() - todo.len(),
         seconds: clock.elapsed().as_secs_f64(),
+        estimated,
     })
 }
 
@@ -85,7 +91,11 @@ pub fn run_shard(exp: &Experiment, opts: &RunOptions, shard: Shard) -> Result<Sh
 /// plain `run` writes; every run must be there, made from this spec and binary.
 pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Result<Outcome> {
     let made = Stamp::now(exp, opts.history)?;
-    let plan = Plan::of(exp)?;
+    let (jobs, roads) = (Plan::jobs(exp)?, super::plan::RoadCache::default());
+    let all: Vec<usize> = (0..jobs.len()).collect();
+    let estimated = super::work::estimate(exp, &jobs, &all, &roads, super::work::Stage::Merge)?
+        .checked(exp, opts)?;
+    let plan = Plan::of(exp, jobs, roads)?;
     let dir = shards::dir(&opts.results_root.join(&exp.name));
     let mut outputs = Vec::with_capacity(plan.jobs.len());
     for job in &plan.jobs {
@@ -137,6 +147,7 @@ pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Resu
     Ok(Outcome::Ran {
         runs: plan.jobs.len(),
         seconds,
+        estimated,
         repaired: Vec::new(),
     })
 }

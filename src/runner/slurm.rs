@@ -22,6 +22,33 @@ pub struct SlurmOptions {
     pub sets: Vec<String>,
     /// Keep every evaluated design (`--history`).
     pub history: bool,
+    /// `--max-hours` of every task and the merge; without it, the job's
+    /// `--time` where one is given (the limit Slurm itself holds it to).
+    pub max_hours: Option<f64>,
+}
+
+/// Hours of a Slurm time limit (`minutes`, `minutes:seconds`,
+/// `hours:minutes:seconds`, `days-hours`, `days-hours:minutes`,
+/// `days-hours:minutes:seconds`), `None` for another form (`infinite`).
+pub fn slurm_hours(t: &str) -> Option<f64> {
+    let (days, rest) = match t.split_once('-') {
+        Some((d, r)) => (Some(d.parse::<f64>().ok()?), r),
+        None => (None, t),
+    };
+    let parts: Vec<f64> = rest
+        .split(':')
+        .map(|p| p.parse::<f64>().ok().filter(|v| v.is_finite() && *v >= 0.0))
+        .collect::<Option<_>>()?;
+    let seconds = match (days, parts.as_slice()) {
+        (None, [m]) => m * 60.0,
+        (None, [m, s]) => m * 60.0 + s,
+        (None, [h, m, s]) => h * 3600.0 + m * 60.0 + s,
+        (Some(d), [h]) => d * 86400.0 + h * 3600.0,
+        (Some(d), [h, m]) => d * 86400.0 + h * 3600.0 + m * 60.0,
+        (Some(d), [h, m, s]) => d * 86400.0 + h * 3600.0 + m * 60.0 + s,
+        _ => return None,
+    };
+    (seconds > 0.0).then_some(seconds / 3600.0)
 }
 
 /// The two scripts written.
@@ -126,6 +153,12 @@ pub fn write_scripts(exp: &Experiment, opts: &SlurmOptions) -> Result<Scripts> {
     }
     if opts.history {
         extra.push_str(" --history");
+    }
+    if let Some(h) = opts
+        .max_hours
+        .or_else(|| s.time.as_deref().and_then(slurm_hours))
+    {
+        extra.push_str(&format!(" --max-hours {h}"));
     }
     // Every value and path the scripts hold, checked and quoted once.
     let path_of = |what: &str, p: &Path| safe(exp, what, &p.display().to_string());
@@ -258,4 +291,22 @@ pub fn submit(scripts: &Scripts) -> Result<(String, String)> {
     let array = sbatch(&[], &scripts.array)?;
     let merge = sbatch(&[&format!("--dependency=afterok:{array}")], &scripts.merge)?;
     Ok((array, merge))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slurm_time_limits_read_as_hours_in_every_form_sbatch_takes() {
+        assert_eq!(slurm_hours("90"), Some(1.5));
+        assert_eq!(slurm_hours("30:00"), Some(0.5));
+        assert_eq!(slurm_hours("02:30:00"), Some(2.5));
+        assert_eq!(slurm_hours("1-12"), Some(36.0));
+        assert_eq!(slurm_hours("1-00:30"), Some(24.5));
+        assert_eq!(slurm_hours("0-00:00:36"), Some(0.01));
+        assert_eq!(slurm_hours("infinite"), None);
+        assert_eq!(slurm_hours("0"), None);
+        assert_eq!(slurm_hours("1:2:3:4"), None);
+    }
 }

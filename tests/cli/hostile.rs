@@ -620,3 +620,56 @@ fn errors_name_the_key_or_option_they_are_about() {
         assert!(out.stderr.lines().count() <= 3, "{}", out.stderr);
     }
 }
+
+#[test]
+fn work_estimated_above_the_limit_is_refused_naming_the_key_that_drives_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    // 100 000 fresh realisations of every road set: inside the size limits,
+    // hours of road generation and simulation on any machine.
+    refused(
+        d,
+        "run",
+        &[s, "--quiet", "--set", "validation.realisations=100000"],
+        "validation.realisations: this is about",
+    );
+    // The same study is allowed more time than it needs, and refused with
+    // less: the limit is the estimate on this machine, not a size.
+    refused(
+        d,
+        "run",
+        &[s, "--quiet", "--max-hours", "0.000001"],
+        "pass --max-hours 1 to run it anyway",
+    );
+    assert!(
+        !d.join("results/quick").exists(),
+        "a refused run wrote results"
+    );
+    refused(
+        d,
+        "evaluate",
+        &[s, "--max-hours", "0.0000001"],
+        "designs: this is about",
+    );
+    refused(
+        d,
+        "merge",
+        &[s, "--quiet", "--max-hours", "0.000001"],
+        "this is about",
+    );
+    for bad in ["0", "-1", "nan", "inf", "x"] {
+        let out = run(d, &["run", s, "--max-hours", bad]);
+        assert_eq!(out.code, 2, "{bad}: {}", out.stderr);
+        assert!(
+            out.stderr.contains("--max-hours") && out.stderr.contains("positive number of hours"),
+            "{bad}: {}",
+            out.stderr
+        );
+    }
+    // Within the limit the run says what was estimated beside what it took.
+    let out = run(d, &["run", s, "--quiet", "--max-hours", "2"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stderr.contains("(estimated "), "{}", out.stderr);
+}

@@ -71,6 +71,24 @@ impl Error {
     }
 }
 
+/// An empty buffer with room for `n` elements, reserved fallibly: where the
+/// study's memory estimate was wrong, the allocation ends in an error naming
+/// `file` and `what` needs the room, never in an abort.
+pub fn reserve<T>(n: usize, file: &std::path::Path, what: &str) -> Result<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(n).map_err(|_| {
+        Error::input(
+            file,
+            Some(what),
+            format!(
+                "{n} values of {} bytes do not fit in the memory this process may use",
+                std::mem::size_of::<T>()
+            ),
+        )
+    })?;
+    Ok(v)
+}
+
 /// A token of user input as an error message shows it: escaped, and cut to
 /// at most 40 characters, so an error about a file never prints its content.
 pub fn token(s: &str) -> String {

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Result};
+use crate::error::{reserve, Error, Result};
 
 /// Which of the two wheel tracks an event or profile applies to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -271,25 +271,23 @@ impl Profile {
 
     /// Heights `(left, right)` at each of `positions` (non-decreasing), 0 before the
     /// road starts, found with one forward sweep.
-    fn sample_sorted(&self, positions: impl Iterator<Item = f64>) -> Vec<(f64, f64)> {
+    fn sample_sorted(&self, positions: impl Iterator<Item = f64>, out: &mut Vec<(f64, f64)>) {
         let mut i = 0;
         let n = self.x.len();
-        positions
-            .map(|p| {
-                if p < self.x[0] || n < 2 {
-                    return (0.0, 0.0);
-                }
-                while i + 2 < n && self.x[i + 1] < p {
-                    i += 1;
-                }
-                let (x0, x1) = (self.x[i], self.x[i + 1]);
-                let r = ((p - x0) / (x1 - x0)).clamp(0.0, 1.0);
-                (
-                    self.left[i] + r * (self.left[i + 1] - self.left[i]),
-                    self.right[i] + r * (self.right[i + 1] - self.right[i]),
-                )
-            })
-            .collect()
+        out.extend(positions.map(|p| {
+            if p < self.x[0] || n < 2 {
+                return (0.0, 0.0);
+            }
+            while i + 2 < n && self.x[i + 1] < p {
+                i += 1;
+            }
+            let (x0, x1) = (self.x[i], self.x[i + 1]);
+            let r = ((p - x0) / (x1 - x0)).clamp(0.0, 1.0);
+            (
+                self.left[i] + r * (self.left[i + 1] - self.left[i]),
+                self.right[i] + r * (self.right[i + 1] - self.right[i]),
+            )
+        }))
     }
 }
 
@@ -428,9 +426,12 @@ impl RoadSpec {
             start = f64::max(start, ev.position + ev.length);
         }
         let n = (start / self.step).ceil() as usize + 1;
-        let x: Vec<f64> = (0..n).map(|i| i as f64 * self.step).collect();
-        let mut left = vec![0.0; n];
-        let mut right = vec![0.0; n];
+        let what = format!("roads[{index}]");
+        let mut x: Vec<f64> = reserve(n, spec_file, &what)?;
+        x.extend((0..n).map(|i| i as f64 * self.step));
+        let (mut left, mut right) = (reserve(n, spec_file, &what)?, reserve(n, spec_file, &what)?);
+        left.resize(n, 0.0);
+        right.resize(n, 0.0);
         for (s0, seg) in &iso {
             seg.add_to(*s0, &x, &mut left, &mut right);
         }
@@ -497,13 +498,22 @@ impl WheelInputs {
                 ),
             ));
         }
-        let front = profile.sample_sorted((0..=steps).map(|k| speed * k as f64 * dt));
-        let rear = profile.sample_sorted((0..=steps).map(|k| speed * k as f64 * dt - wheelbase));
-        let u = front
-            .iter()
-            .zip(&rear)
-            .map(|(&(fl, fr), &(rl, rr))| [fl, fr, rr, rl])
-            .collect();
+        // The study's memory estimate counts these; reserved fallibly all the same.
+        let n = steps.saturating_add(1);
+        let what = format!("road `{name}`");
+        let (mut front, mut rear) = (reserve(n, source, &what)?, reserve(n, source, &what)?);
+        let mut u = reserve(n, source, &what)?;
+        profile.sample_sorted((0..=steps).map(|k| speed * k as f64 * dt), &mut front);
+        profile.sample_sorted(
+            (0..=steps).map(|k| speed * k as f64 * dt - wheelbase),
+            &mut rear,
+        );
+        u.extend(
+            front
+                .iter()
+                .zip(&rear)
+                .map(|(&(fl, fr), &(rl, rr))| [fl, fr, rr, rl]),
+        );
         Ok(WheelInputs {
             name: name.to_owned(),
             u,

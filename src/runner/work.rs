@@ -1,0 +1,520 @@
+//! Work bounded by time: before anything runs, what a command will cost on
+//! this machine, from the resolved plan and a measured simulation; a study
+//! estimated above the limit (`--max-hours`, one hour by default) is refused
+//! naming the key that drives it.
+//!
+//! The estimate counts simulations (one design on one case, timed here on
+//! each road set's first case), the exact hypervolumes of the generations
+//! (front points to the power of the objectives less one, at a measured
+//! speed) and the reference grid with its refinement, divided by the threads.
+//! It is an estimate, not a promise: its parts are what the command does,
+//! each at this machine's speed, and the closing line of a run prints it
+//! beside the time taken.
+
+use std::time::Instant;
+
+use super::plan::{Job, RoadCache};
+use crate::algorithms::AlgorithmKind;
+use crate::error::{Error, Result};
+use crate::model::{Suspension, Vehicle, LANES};
+use crate::optim::hypervolume::hypervolume;
+use crate::optim::reference::{grid_size, MIN_REFINE_BUDGET};
+use crate::optim::Problem;
+use crate::problems::{Case, Excitation};
+use crate::spec::{CarSetup, CarVariant, Experiment, Variant};
+
+/// One hour: the estimated work a command does without `--max-hours`.
+pub const DEFAULT_MAX_HOURS: f64 = 1.0;
+
+/// One part of a command's work: the key that drives it, what it is, and its
+/// CPU seconds on this machine.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// The spec key that sets its size (`algorithms[0].nsga2.generations`, `reference.grid`).
+    pub key: String,
+    /// What it is, for the message: `30150 evaluations × 5 seeds × 1 case`.
+    pub what: String,
+    /// Its CPU seconds at this machine's measured speed.
+    pub cpu_seconds: f64,
+}
+
+/// What a command is estimated to cost: its parts and the threads that share them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Every part, in the plan's order.
+    pub parts: Vec<Part>,
+    /// Threads the work is shared by.
+    pub threads: usize,
+}
+
+impl Estimate {
+    /// The estimated wall time in s: every part's CPU time shared by the threads.
+    pub fn seconds(&self) -> f64 {
+        self.parts.iter().map(|p| p.cpu_seconds).sum::<f64>() / self.threads.max(1) as f64
+    }
+
+    /// The largest part, if there is any work.
+    fn largest(&self) -> Option<&Part> {
+        self.parts
+            .iter()
+            .filter(|p| p.cpu_seconds.is_finite())
+            .max_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds))
+    }
+
+    /// Refuses a command estimated above `max_hours` of wall time, naming the
+    /// spec file and the key of its largest part.
+    pub fn within(&self, exp: &Experiment, max_hours: f64) -> Result<()> {
+        let seconds = self.seconds();
+        if seconds <= max_hours * 3600.0 {
+            return Ok(());
+        }
+        let part = self.largest();
+        let (key, share) = match part {
+            Some(p) => (
+                Some(p.key.as_str()),
+                format!(
+                    ", {} of it for {}",
+                    duration(p.cpu_seconds / self.threads.max(1) as f64),
+                    p.what
+                ),
+            ),
+            None => (None, String::new()),
+        };
+        Err(Error::input(
+            &exp.path,
+            key,
+            format!(
+                "this is about {} of work on this machine ({} threads){share}; the limit is {}: make it smaller, or pass --max-hours {} to run it anyway",
+                duration(seconds),
+                self.threads,
+                duration(max_hours * 3600.0),
+                (seconds / 3600.0).ceil().max(1.0)
+            ),
+        ))
+    }
+
+    /// Refuses the estimate above `opts.max_hours` and, where progress is
+    /// shown, prints it; the estimated wall time in s.
+    pub(super) fn checked(&self, exp: &Experiment, opts: &super::RunOptions) -> Result<f64> {
+        self.within(exp, opts.max_hours)?;
+        if !super::execute::hidden(opts.quiet) {
+            eprintln!("{}: {}", exp.name, self.line());
+        }
+        Ok(self.seconds())
+    }
+
+    /// One line for the terminal: `about 2.1 min of work on 2 threads`.
+    pub fn line(&self) -> String {
+        format!(
+            "about {} of work on {} threads",
+            duration(self.seconds()),
+            self.threads
+        )
+    }
+}
+
+/// A duration as a person reads it: `40 ms`, `12 s`, `3.5 min`, `2.1 h`.
+pub fn duration(seconds: f64) -> String {
+    if !seconds.is_finite() {
+        "more than anyone waits".into()
+    } else if seconds < 1.0 {
+        format!("{:.0} ms", 1000.0 * seconds)
+    } else if seconds < 90.0 {
+        format!("{seconds:.0} s")
+    } else if seconds < 5400.0 {
+        format!("{:.1} min", seconds / 60.0)
+    } else if seconds < 3.6e6 {
+        format!("{:.1} h", seconds / 3600.0)
+    } else {
+        format!("{:.0e} h", seconds / 3600.0)
+    }
+}
+
+/// CPU seconds of one simulation (one design in one case), timed on one
+/// thread: [`LANES`] copies of `design` at once, as the kernel simulates them,
+/// the faster of two tries.
+fn simulation_seconds(
+    excitation: &Excitation,
+    vehicle: &Vehicle,
+    dt: f64,
+    design: Suspension,
+) -> f64 {
+    let designs = vec![design; LANES];
+    (0..2)
+        .map(|_| {
+            let t = Instant::now();
+            std::hint::black_box(excitation.metrics(vehicle, dt, &designs, false));
+            t.elapsed().as_secs_f64() / LANES as f64
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// CPU seconds of one benchmark evaluation, from 64 at the box's centre.
+fn benchmark_seconds(p: &dyn Problem) -> f64 {
+    let centre: Vec<f64> = p
+        .lower()
+        .iter()
+        .zip(p.upper())
+        .map(|(l, h)| 0.5 * (l + h))
+        .collect();
+    let xs = vec![centre; 64];
+    let t = Instant::now();
+    std::hint::black_box(p.evaluate(&xs));
+    t.elapsed().as_secs_f64() / 64.0
+}
+
+/// CPU seconds of one unit of exact-hypervolume work (a front of `n` points
+/// in `m` objectives costs about `n^(m−1)` of them): timed on 150 points of a
+/// three-objective simplex front.
+fn hypervolume_unit_seconds() -> f64 {
+    let n = 150usize;
+    let points: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            let a = (i as f64 + 0.5) / n as f64;
+            let b = ((i * 37) % n) as f64 / n as f64 * (1.0 - a);
+            vec![a, b, 1.0 - a - b]
+        })
+        .collect();
+    let t = Instant::now();
+    std::hint::black_box(hypervolume(&points, &[1.1, 1.1, 1.1]));
+    t.elapsed().as_secs_f64() / (n * n) as f64
+}
+
+/// The exact-hypervolume work of one front of `n` points in `m` objectives,
+/// in the units [`hypervolume_unit_seconds`] times.
+fn hypervolume_work(n: f64, m: usize) -> f64 {
+    if m <= 2 {
+        n * n.max(2.0).log2() / 150.0
+    } else {
+        n.powi(m as i32 - 1)
+    }
+}
+
+/// Points of the reference search: the grid, then its refinement, bounded
+/// by as many designs as the grid (at least 20 000) and counted at 50 000
+/// at most, as measured (48 495 after the paper's 20⁴, 28 040 after 56⁴,
+/// 21 000 to 32 000 after 6⁴).
+fn reference_points(grid: usize, n_var: usize) -> f64 {
+    let points = grid_size(grid, n_var).map_or(f64::INFINITY, |n| n as f64);
+    points + points.max(MIN_REFINE_BUDGET as f64).min(REFINE_COUNTED)
+}
+
+/// The refinement's designs the estimate counts at most.
+const REFINE_COUNTED: f64 = 50_000.0;
+
+/// What one road set of a car variant costs: building what drives the car in
+/// one case (a realisation's profile and wheel inputs, or a stationary road's
+/// quadrature) and simulating one design in it, each in CPU seconds.
+#[derive(Debug, Clone, Copy)]
+struct RoadCost {
+    build: f64,
+    simulation: f64,
+    /// Scenario realisations its runs are evaluated on (1 unless random).
+    training: f64,
+    /// A realisation of it is a new road (a random sampled road set).
+    random: bool,
+}
+
+/// A design in the bounds with every variable at its own fraction of its
+/// range, so that a per-wheel grouping is timed on an asymmetric car (the
+/// kernel's slower path) as its runs mostly are.
+fn probe(car: &CarSetup) -> Suspension {
+    let g = car.grouping;
+    let n = g.variables().len();
+    let (s, c) = (car.bounds.stiffness, car.bounds.damping);
+    let x: Vec<f64> = (0..n)
+        .map(|i| {
+            let f = [0.31, 0.67, 0.43, 0.59][i % 4];
+            let [lo, hi] = if i < g.springs() { s } else { c };
+            lo + f * (hi - lo)
+        })
+        .collect();
+    g.suspension(&x)
+}
+
+/// The cost of each of a car variant's road sets, measured: the inputs of
+/// realisation 0 are built in `roads` (where the plan finds them again).
+fn road_costs(exp: &Experiment, cv: CarVariant, roads: &RoadCache) -> Result<Vec<RoadCost>> {
+    let car = cv.car;
+    car.roads
+        .iter()
+        .map(|r| {
+            let t = Instant::now();
+            let excitation = roads.excitation(exp, car, r, 0, &car.vehicle)?;
+            let build = t.elapsed().as_secs_f64();
+            let simulation =
+                simulation_seconds(&excitation, &car.vehicle, car.simulation.dt, probe(car));
+            Ok(RoadCost {
+                build,
+                simulation,
+                training: RoadCache::training(car, r).len() as f64,
+                random: r.stationary().is_none() && r.description.is_random(),
+            })
+        })
+        .collect()
+}
+
+/// The key of a variant's algorithm `a` in messages.
+fn algorithm_key(exp: &Experiment, v: &Variant, a: usize, what: &str) -> String {
+    v.field(
+        exp.declares_variants(),
+        &format!("algorithms[{a}].{}.{what}", v.algorithms[a].name()),
+    )
+}
+
+/// Which command the estimate is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Stage {
+    /// `run`: the runs, then what the results need after them.
+    Run,
+    /// `run --shard`: only the runs.
+    Shard,
+    /// `merge`: the shards' runs checked again, then what the results need.
+    Merge,
+}
+
+/// What a command will cost over the plan's jobs `which`: building the
+/// cases, the runs' evaluations and hypervolumes (not for a merge), the
+/// shards' fronts evaluated again (a merge), then the reference grids and
+/// the validation (not for a shard). Realisation 0 of every road set is
+/// built here, in `roads`, and timed.
+pub(super) fn estimate(
+    exp: &Experiment,
+    jobs: &[Job],
+    which: &[usize],
+    roads: &RoadCache,
+    stage: Stage,
+) -> Result<Estimate> {
+    let unit = hypervolume_unit_seconds();
+    let mut parts = Vec::new();
+    for (vi, v) in exp.variants.iter().enumerate() {
+        // Per road set: the seconds of one evaluation (every case) and the cases.
+        let (per_road, costs, cases): (Vec<f64>, Vec<RoadCost>, f64) = match v.as_car() {
+            Some(cv) => {
+                let costs = road_costs(exp, cv, roads)?;
+                let sc = &cv.car.scenarios;
+                let cases = (sc.loads.len() * sc.speeds.len()) as f64;
+                let per_road = costs
+                    .iter()
+                    .map(|c| c.simulation * c.training * cases)
+                    .collect();
+                // Building every training case of every road set, before any run.
+                let build: f64 = costs
+                    .iter()
+                    .map(|c| c.build * if c.random { c.training * cases } else { 1.0 })
+                    .sum();
+                if build > 1.0 {
+                    let key = v.field(exp.declares_variants(), "scenarios.realisations");
+                    parts.push(Part {
+                        what: format!(
+                            "`{key}` (building {:.0} cases of {} road sets)",
+                            costs.iter().map(|c| c.training).sum::<f64>() * cases,
+                            costs.len()
+                        ),
+                        key,
+                        cpu_seconds: build,
+                    });
+                }
+                (per_road, costs, cases)
+            }
+            None => {
+                let b = v.benchmark().expect("a benchmark where not a car");
+                (vec![benchmark_seconds(b)], Vec::new(), 1.0)
+            }
+        };
+        for (a, alg) in v.algorithms.iter().enumerate() {
+            let mine: Vec<&Job> = which
+                .iter()
+                .map(|&k| &jobs[k])
+                .filter(|j| j.variant == vi && j.algorithm == a)
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            let (population, generations) = alg.shape();
+            let random = alg.kind() == AlgorithmKind::RandomSearch;
+            let size = if random { "evaluations" } else { "generations" };
+            if stage == Stage::Merge {
+                // Every front point and selectable design of each run, at most
+                // twice its population, evaluated again.
+                let designs = 2.0 * population as f64;
+                let key = algorithm_key(exp, v, a, "population");
+                parts.push(Part {
+                    what: format!(
+                        "checking `{key}`'s fronts again ({} runs, up to {designs:.0} designs each)",
+                        mine.len()
+                    ),
+                    cpu_seconds: mine.iter().map(|j| designs * per_road[j.road]).sum(),
+                    key,
+                });
+                continue;
+            }
+            let (mut cpu, mut evaluations, mut hv) = (0.0, 0.0, 0.0);
+            for j in &mine {
+                let n = super::plan::budget(exp, j) as f64;
+                evaluations += n;
+                cpu += n * per_road[j.road];
+                // Each generation's population (a random search: its archive,
+                // up to everything drawn) has its hypervolume taken exactly.
+                let front = if random { n } else { population as f64 };
+                hv += (generations as f64 + 1.0) * hypervolume_work(front, v.n_obj()) * unit;
+            }
+            let key = algorithm_key(exp, v, a, size);
+            parts.push(Part {
+                what: format!(
+                    "`{key}` ({evaluations:.0} evaluations over {} runs{})",
+                    mine.len(),
+                    if cases > 1.0 {
+                        format!(", {cases:.0} cases each")
+                    } else {
+                        String::new()
+                    }
+                ),
+                key,
+                cpu_seconds: cpu,
+            });
+            if hv > 0.01 * cpu {
+                let key =
+                    algorithm_key(exp, v, a, if random { "evaluations" } else { "population" });
+                parts.push(Part {
+                    what: format!(
+                        "`{key}`'s exact hypervolumes ({} objectives, fronts of up to {:.0} points)",
+                        v.n_obj(),
+                        if random { evaluations / mine.len() as f64 } else { population as f64 }
+                    ),
+                    key,
+                    cpu_seconds: hv,
+                });
+            }
+        }
+        if stage == Stage::Shard {
+            continue;
+        }
+        if let Some(r) = v.reference {
+            let n_var = match v.benchmark() {
+                Some(b) => b.n_var,
+                None => v.car().map_or(0, |c| c.grouping.variables().len()),
+            };
+            let points = reference_points(r.grid, n_var);
+            let key = v.field(exp.declares_variants(), "reference.grid");
+            parts.push(Part {
+                what: format!(
+                    "`{key}` ({}^{n_var} grid points and their refinement, {} road sets)",
+                    r.grid,
+                    per_road.len()
+                ),
+                key,
+                cpu_seconds: per_road.iter().map(|s| points * s).sum(),
+            });
+        }
+        if let (Some(val), Some(car)) = (&v.validation, v.car()) {
+            let runs = jobs.iter().filter(|j| j.variant == vi).count() as f64;
+            let designs = car.evaluated().len() as f64 + runs;
+            let on: Vec<RoadCost> = if val.on.is_empty() {
+                costs.clone()
+            } else {
+                // The road sets validated on are the base spec's; timed here too.
+                let base = exp
+                    .base
+                    .car()
+                    .expect("validated on the base spec's road sets");
+                let cv = CarVariant { variant: v, car };
+                val.on
+                    .iter()
+                    .filter_map(|n| base.road(n))
+                    .map(|r| {
+                        let t = Instant::now();
+                        let e = roads.excitation(exp, car, r, 0, &car.vehicle)?;
+                        let build = t.elapsed().as_secs_f64();
+                        Ok(RoadCost {
+                            build,
+                            simulation: simulation_seconds(
+                                &e,
+                                &car.vehicle,
+                                car.simulation.dt,
+                                probe(cv.car),
+                            ),
+                            training: 1.0,
+                            random: r.stationary().is_none() && r.description.is_random(),
+                        })
+                    })
+                    .collect::<Result<_>>()?
+            };
+            let k = val.realisations as f64;
+            let cpu: f64 = on
+                .iter()
+                .map(|c| {
+                    let sims = k * designs * cases * c.simulation;
+                    let builds = if c.random { k * cases * c.build } else { 0.0 };
+                    sims + builds
+                })
+                .sum::<f64>()
+                * per_road.len() as f64;
+            let key = v.field(exp.declares_variants(), "validation.realisations");
+            parts.push(Part {
+                what: format!(
+                    "`{key}` ({} realisations × {designs:.0} designs × {} road sets{}, each realisation a new road)",
+                    val.realisations,
+                    on.len(),
+                    if cases > 1.0 {
+                        format!(" × {cases:.0} cases")
+                    } else {
+                        String::new()
+                    }
+                ),
+                key,
+                cpu_seconds: cpu,
+            });
+        }
+    }
+    Ok(Estimate {
+        parts,
+        threads: rayon::current_num_threads(),
+    })
+}
+
+/// What `evaluate` will cost: every named design and the baseline on every
+/// road set of the base spec, one simulation each.
+pub fn estimate_evaluate(design: Suspension, designs: usize, cases: &[Case], dt: f64) -> Estimate {
+    let cpu: f64 = cases
+        .iter()
+        .map(|c| simulation_seconds(&c.excitation, &c.vehicle, dt, design) * designs as f64)
+        .sum();
+    Estimate {
+        parts: vec![Part {
+            key: "designs".into(),
+            what: format!("`designs` ({designs} designs × {} road sets)", cases.len()),
+            cpu_seconds: cpu,
+        }],
+        threads: rayon::current_num_threads(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_read_as_a_person_says_them() {
+        assert_eq!(duration(0.04), "40 ms");
+        assert_eq!(duration(12.2), "12 s");
+        assert_eq!(duration(210.0), "3.5 min");
+        assert_eq!(duration(7560.0), "2.1 h");
+        assert_eq!(duration(f64::INFINITY), "more than anyone waits");
+    }
+
+    #[test]
+    fn hypervolume_work_grows_with_the_objectives_as_the_slicing_method_does() {
+        assert_eq!(hypervolume_work(100.0, 3), 1e4);
+        assert_eq!(hypervolume_work(100.0, 5), 1e8);
+        assert!(hypervolume_work(100.0, 2) < 10.0);
+    }
+
+    #[test]
+    fn the_reference_search_counts_its_grid_and_its_refinements_bound() {
+        assert_eq!(reference_points(20, 4), 210_000.0);
+        assert_eq!(reference_points(2, 2), 20_004.0);
+        assert_eq!(reference_points(56, 4), 9_834_496.0 + 50_000.0);
+        assert!(reference_points(usize::MAX, 40).is_infinite());
+    }
+}
