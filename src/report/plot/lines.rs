@@ -226,7 +226,7 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
         Axes::Linear(r) => {
             r.unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))))
         }
-        Axes::LogLog(r) | Axes::LogX(r) => r,
+        Axes::LogLog(r) | Axes::LogX(r) => log_range(r.0, r.1, MAX_X_DECADES),
     };
     let log = matches!(p.axes, Axes::LogLog(_));
     let shown = |q: &(f64, f64)| q.0 >= x0 && q.0 <= x1 && (!log || q.1 > 0.0);
@@ -246,10 +246,8 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
                 y1 = y1.max(q.1);
             }
         }
-        if !(y0.is_finite() && y1 > 0.0) {
-            (y0, y1) = (1e-3, 1.0);
-        }
         // A little room above and below, in decades.
+        let (y0, y1) = log_range(y0, y1, MAX_Y_DECADES);
         let (y0, y1) = (y0 / 1.5, y1 * 1.5);
         let mut chart = builder()
             .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
@@ -321,6 +319,34 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
         .map_err(err(path))?;
         draw_bands(&mut chart, p, path)?;
         draw_lines(&mut chart, p, look, &shown, path)
+    }
+}
+
+/// Most decades a log x axis spans (evaluations: 1 to 10¹²).
+const MAX_X_DECADES: i32 = 12;
+/// Most decades a log y axis spans (distances, errors: 10⁻²⁰ to 1 at most).
+const MAX_Y_DECADES: i32 = 20;
+
+/// A range a log axis can draw from `[lo, hi]`: positive and finite, at most
+/// `decades` decades below `hi` (values from damaged or foreign results,
+/// 10⁻³⁰⁰ to 10³⁰⁰, would otherwise ask the plotting library for a tick at
+/// every one of 600 decades' mantissas), a decade either side of one value,
+/// and 10⁻³ to 1 where nothing positive is left.
+fn log_range(lo: f64, hi: f64, decades: i32) -> (f64, f64) {
+    let hi = hi.min(f64::MAX / 100.0);
+    if !(hi.is_finite() && hi > 0.0) {
+        return (1e-3, 1.0);
+    }
+    let floor = hi / 10f64.powi(decades);
+    let lo = if lo.is_finite() && lo > floor {
+        lo
+    } else {
+        floor
+    };
+    if lo >= hi {
+        (hi / 10.0, hi * 10.0)
+    } else {
+        (lo, hi)
     }
 }
 
@@ -411,7 +437,22 @@ where
 
 #[cfg(test)]
 mod tests {
-    use super::log_tick;
+    use super::{log_range, log_tick};
+
+    #[test]
+    fn log_ranges_are_positive_finite_and_at_most_their_decades() {
+        assert_eq!(log_range(1.0, 1e4, 12), (1.0, 1e4));
+        assert_eq!(log_range(1e-300, 1.0, 20), (1e-20, 1.0));
+        assert_eq!(log_range(0.0, 100.0, 2), (1.0, 100.0));
+        assert!(log_range(f64::NAN, f64::INFINITY, 3).0 > 0.0);
+        assert_eq!(log_range(5.0, 5.0, 12), (0.5, 50.0));
+        assert_eq!(log_range(-1.0, -0.5, 12), (1e-3, 1.0));
+        let (lo, hi) = log_range(1e-300, 1e300, 20);
+        assert!(
+            hi.is_finite() && (hi / lo).log10() <= 20.0 + 1e-9,
+            "{lo} {hi}"
+        );
+    }
 
     #[test]
     fn log_ticks_label_powers_of_ten_and_the_kept_mantissas_only() {
