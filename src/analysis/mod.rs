@@ -59,7 +59,73 @@ pub fn load_dir(exp: &Experiment, dir: &Path) -> crate::Result<Results> {
             ),
         ));
     }
+    let (always, may) = files_of(exp);
+    let listed = &res.manifest.files;
+    let manifest = dir.join(crate::results::manifest::MANIFEST);
+    if let Some(f) = always.iter().find(|f| !listed.iter().any(|x| x == *f)) {
+        return Err(crate::Error::input(
+            &manifest,
+            None,
+            format!(
+                "damaged: it does not list `{f}`, which this spec writes; rerun `{hint} --force`"
+            ),
+        ));
+    }
+    let history = <crate::results::PopulationRow as crate::results::Record>::FILE;
+    if let Some(f) = listed
+        .iter()
+        .find(|f| !always.contains(&f.as_str()) && !may.contains(&f.as_str()) && *f != history)
+    {
+        return Err(crate::Error::input(
+            &manifest,
+            None,
+            format!(
+                "damaged: it lists `{}`, which this spec does not write; rerun `{hint} --force`",
+                crate::error::token(f)
+            ),
+        ));
+    }
     Ok(res)
+}
+
+/// The files a results folder of this spec holds: those every run of it
+/// writes, and those it writes where its data give rows (a comparison where
+/// two algorithms ran, a reference front where a design was feasible).
+pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
+    use crate::results::{
+        manifest::TIMINGS, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow,
+        Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow, SpeedClassRow, TraceRecord,
+    };
+    let mut always = vec![
+        FrontRow::FILE,
+        GenerationRow::FILE,
+        SelectedRow::FILE,
+        TIMINGS,
+    ];
+    let mut may = Vec::new();
+    if exp.variants.iter().any(|v| v.car().is_some()) {
+        always.extend([TraceRecord::FILE, DesignRow::FILE]);
+        if exp.main().car().is_some() {
+            always.extend([ResponseRow::FILE, SpeedClassRow::FILE]);
+        }
+    }
+    if exp.variants.iter().any(|v| v.algorithms.len() > 1) {
+        may.push(ComparisonRow::FILE);
+    }
+    if exp.variants.iter().any(|v| v.validation.is_some()) {
+        may.push(GeneralisationRow::FILE);
+    }
+    if exp
+        .variants
+        .iter()
+        .any(|v| v.car().is_some_and(|c| c.scenarios.is_many()))
+    {
+        may.push(ScenarioRow::FILE);
+    }
+    if exp.variants.iter().any(|v| v.reference.is_some()) {
+        may.push(ReferenceRow::FILE);
+    }
+    (always, may)
 }
 
 /// Everything the report and `check` say about one experiment.

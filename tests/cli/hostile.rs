@@ -342,9 +342,38 @@ fn an_edited_manifest_is_damaged_and_a_forged_one_is_named_not_a_panic() {
     m.spec_hash = serde_json::from_str::<suspension_lab::results::Manifest>(&text)
         .unwrap()
         .spec_hash;
+    let files = m.files.clone();
     m.files.retain(|f| f != "selected.parquet");
     std::fs::write(&manifest, m.sealed_json()).unwrap();
     refused(d, "report", &[s], "does not list `selected.parquet`");
+    // The list must be what this spec writes: a car study's time histories
+    // dropped, or a file it never writes added (sealed again, with its
+    // checksum), is damaged, not a smaller or a larger study.
+    m.files = files.clone();
+    m.files.retain(|f| f != "timeseries.parquet");
+    std::fs::write(&manifest, m.sealed_json()).unwrap();
+    refused(
+        d,
+        "report",
+        &[s],
+        "does not list `timeseries.parquet`, which this spec writes",
+    );
+    m.files = files;
+    m.files.push("other.parquet".into());
+    std::fs::copy(
+        d.join("results/quick/fronts.parquet"),
+        d.join("results/quick/other.parquet"),
+    )
+    .unwrap();
+    m.sha256
+        .insert("other.parquet".into(), m.sha256["fronts.parquet"].clone());
+    std::fs::write(&manifest, m.sealed_json()).unwrap();
+    refused(
+        d,
+        "check",
+        &[s],
+        "lists `other.parquet`, which this spec does not write",
+    );
     // Dropped without sealing again: damaged; a run recomputes the folder.
     std::fs::write(&manifest, text.replace("\"generalisation.parquet\",", "")).unwrap();
     refused(d, "check", &[s], "manifest.json: damaged");
