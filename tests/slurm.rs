@@ -133,3 +133,88 @@ fn a_job_array_of_three_shards_and_its_merge_equal_a_plain_run() {
         assert!(d.path().join(format!("slurm/quick/shard-{i}.log")).exists());
     }
 }
+
+#[test]
+#[ignore = "needs a Slurm cluster: bash scripts/slurm-cluster.sh start, then cargo test --test slurm -- --ignored"]
+fn sbatch_reads_the_scripts_options_exactly_as_they_were_given() {
+    assert!(
+        cluster_is_up(),
+        "no Slurm cluster is up: start one with bash scripts/slurm-cluster.sh start"
+    );
+    let d = study();
+    let o = Command::cargo_bin("suspension-lab")
+        .unwrap()
+        .current_dir(d.path())
+        .env("CI", "1")
+        .args([
+            "slurm",
+            "quick.yaml",
+            "--shards",
+            "2",
+            "--partition",
+            "debug",
+            "--time",
+            "00:10:00",
+            "--sbatch-option=--comment=suspension-lab_check",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = d.path().join("slurm/quick");
+    let array = std::fs::read_to_string(dir.join("array.sh")).unwrap();
+    // The task's work limit is the job's time limit: refused at its start,
+    // not killed at its end.
+    assert!(
+        array.contains(&format!("--max-hours {}", 10.0 / 60.0)),
+        "{array}"
+    );
+    // What sbatch's own parser makes of the #SBATCH lines: submitted held,
+    // read back from the controller, cancelled.
+    let sub = Command::new("sbatch")
+        .args(["--hold", "--parsable"])
+        .arg(dir.join("array.sh"))
+        .current_dir(d.path())
+        .output()
+        .unwrap();
+    assert!(
+        sub.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sub.stderr)
+    );
+    let id = String::from_utf8_lossy(&sub.stdout)
+        .trim()
+        .split(';')
+        .next()
+        .unwrap()
+        .to_string();
+    let shown = Command::new("scontrol")
+        .args(["show", "job", &id, "-o"])
+        .output()
+        .unwrap();
+    let _ = Command::new("scancel").arg(&id).status();
+    let text = String::from_utf8_lossy(&shown.stdout).to_string();
+    let field = |k: &str| {
+        text.split_whitespace()
+            .find_map(|w| w.strip_prefix(&format!("{k}=")).map(str::to_owned))
+            .unwrap_or_default()
+    };
+    assert_eq!(field("Partition"), "debug", "{text}");
+    assert_eq!(field("TimeLimit"), "00:10:00", "{text}");
+    assert_eq!(field("Comment"), "suspension-lab_check", "{text}");
+    assert!(
+        field("StdOut").starts_with(&dir.canonicalize().unwrap().display().to_string()),
+        "{text}"
+    );
+    // The merge script parses as well (tested, not submitted).
+    let merge = Command::new("sbatch")
+        .arg("--test-only")
+        .arg(dir.join("merge.sh"))
+        .current_dir(d.path())
+        .output()
+        .unwrap();
+    assert!(
+        merge.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merge.stderr)
+    );
+}
