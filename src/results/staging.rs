@@ -52,13 +52,34 @@ impl Staging {
                 .unwrap_or("results"),
             std::process::id()
         ));
-        if self.target.symlink_metadata().is_ok() {
-            std::fs::rename(&self.target, &old).map_err(|e| Error::io(&self.target, e))?;
+        // Every failure says what state the results are left in.
+        let had_old = self.target.symlink_metadata().is_ok();
+        if had_old {
+            std::fs::rename(&self.target, &old).map_err(|e| {
+                Error::input(
+                    &self.target,
+                    None,
+                    format!("could not move the old results aside ({e}): they are as they were, and the new ones were not written"),
+                )
+            })?;
         }
         if let Err(e) = std::fs::rename(&self.dir, &self.target) {
             // Put the old folder back: the results stay as they were.
-            let _ = std::fs::rename(&old, &self.target);
-            return Err(Error::io(&self.target, e));
+            let state = if !had_old {
+                "there were no results before, and there are none now".to_string()
+            } else if std::fs::rename(&old, &self.target).is_ok() {
+                "the old results are back in place, as they were".to_string()
+            } else {
+                format!(
+                    "the old results could not be put back either: they are in {}",
+                    old.display()
+                )
+            };
+            return Err(Error::input(
+                &self.target,
+                None,
+                format!("could not put the new results in place ({e}); {state}"),
+            ));
         }
         self.committed = true;
         remove_any(&old).map_err(|e| {
@@ -161,6 +182,34 @@ mod tests {
             1,
             "no staging or old folder left"
         );
+    }
+
+    #[test]
+    fn a_failed_commit_says_what_state_the_results_are_in() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("res");
+        std::fs::create_dir_all(&target).unwrap();
+        std::fs::write(target.join("keep.txt"), "old").unwrap();
+        // The staged folder vanished before it could be swapped in.
+        let s = Staging::new(&target).unwrap();
+        std::fs::remove_dir_all(&s.dir).unwrap();
+        let e = s.commit().unwrap_err().to_string();
+        assert!(
+            e.contains("could not put the new results in place")
+                && e.contains("the old results are back in place"),
+            "{e}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(target.join("keep.txt")).unwrap(),
+            "old"
+        );
+        // With nothing there before, it says so.
+        let fresh = dir.path().join("fresh");
+        let s = Staging::new(&fresh).unwrap();
+        std::fs::remove_dir_all(&s.dir).unwrap();
+        let e = s.commit().unwrap_err().to_string();
+        assert!(e.contains("there were no results before"), "{e}");
+        assert!(!fresh.exists());
     }
 
     #[test]
