@@ -315,13 +315,15 @@ fn damaged_results_and_shards_end_in_one_line_or_success() {
 /// The second attack's classes, seeded: alias bombs of random width (a list,
 /// a long string, in a `--set` value), weights whose sum overflows, speeds
 /// too small to be speeds, FIFOs and devices where a file is named, a
-/// manifest with a file dropped from its list, and option values that look
-/// like options. Each must end as the contract says, under the same address
+/// manifest with a file dropped from its list, option values that look
+/// like options, work inside every size limit that would run for hours (or
+/// above a tiny `--max-hours`), and `#SBATCH` values sbatch would split or
+/// unquote. Each must end as the contract says, under the same address
 /// space and time limits.
 #[test]
 fn second_round_classes_end_in_one_line_or_success() {
     let seed = setting("FUZZ_SEED", 1);
-    let cases = (setting("FUZZ_CASES", 40) as usize / 4).max(7);
+    let cases = (setting("FUZZ_CASES", 40) as usize / 4).max(9);
     let mut rng = Rng(seed ^ 0xb0b);
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
@@ -339,9 +341,9 @@ fn second_round_classes_end_in_one_line_or_success() {
         .status()
         .unwrap()
         .success());
-    let mut refused = 0;
+    let (mut refused, mut accepted) = (0, Vec::new());
     for k in 0..cases {
-        let class = k % 7;
+        let class = k % 9;
         let width = 1000 + rng.below(9000);
         let case = format!("seed {seed} second-round case {k} (class {class}, width {width})");
         let code = match class {
@@ -408,6 +410,56 @@ fn second_round_classes_end_in_one_line_or_success() {
                 std::fs::write(&p, kept).unwrap();
                 code
             }
+            7 => {
+                // Work inside every size limit, hours on any machine: refused
+                // by the estimate before it starts, as is any work above a
+                // tiny --max-hours.
+                if rng.below(2) == 0 {
+                    let n = 40_000 + rng.below(60_000);
+                    let set = format!("validation.realisations={n}");
+                    check(
+                        d,
+                        &s(&["run", "quick.yaml", "--quiet", "--set", &set]),
+                        &case,
+                    )
+                } else {
+                    let h = format!("{}e-{}", 1 + rng.below(9), 10 + rng.below(30));
+                    // (`run --force`: results that are up to date need no work.)
+                    let cmd = [&["run", "--force"][..], &["merge"], &["evaluate"]][rng.below(3)];
+                    let mut args = vec![cmd[0], "quick.yaml", "--max-hours", &h];
+                    args.extend_from_slice(&cmd[1..]);
+                    check(d, &s(&args), &case)
+                }
+            }
+            8 => {
+                // A value sbatch's own #SBATCH parser would split or unquote.
+                let evil = [
+                    "x' --output=/tmp/EVIL.log",
+                    "x\\' --output=/tmp/EVIL",
+                    "a b",
+                    "\"x\"",
+                    "q\\",
+                ][rng.below(5)];
+                let flag = ["--partition", "--time", "--sbatch-option"][rng.below(3)];
+                let arg = if flag == "--sbatch-option" {
+                    format!("--sbatch-option=--comment={evil}")
+                } else {
+                    format!("{flag}={evil}")
+                };
+                let code = check(
+                    d,
+                    &s(&["slurm", "quick.yaml", "--shards", "2", &arg]),
+                    &case,
+                );
+                assert!(
+                    !d.join("slurm/quick/array.sh").exists()
+                        || !std::fs::read_to_string(d.join("slurm/quick/array.sh"))
+                            .unwrap()
+                            .contains("EVIL"),
+                    "{case}: an injected option reached the script"
+                );
+                code
+            }
             _ => {
                 let files = [
                     "fronts.parquet",
@@ -433,7 +485,13 @@ fn second_round_classes_end_in_one_line_or_success() {
             }
         };
         refused += usize::from(code == 2);
+        if code != 2 {
+            accepted.push(case);
+        }
     }
     // Every class here is hostile: each case is refused, none runs as if good.
-    assert_eq!(refused, cases, "seed {seed}: {refused} of {cases} refused");
+    assert_eq!(
+        refused, cases,
+        "seed {seed}: {refused} of {cases} refused; accepted: {accepted:?}"
+    );
 }
