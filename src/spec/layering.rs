@@ -231,7 +231,9 @@ impl Sources {
             .rev()
             .find(|o| {
                 let key = segments(o.split_once('=').map(|k| k.0).unwrap_or(o));
-                key.iter().zip(at).all(|(a, b)| a == b)
+                // An unknown key's name reaches here as errors quote it
+                // (escaped, cut): compared as quoted too.
+                key.iter().zip(at).all(|(a, b)| a == b || token(a) == *b)
             })
             .map(String::as_str)
     }

@@ -116,6 +116,11 @@ fn every_error_names_its_key_or_its_override() {
             "vehicle.sped=3",
             "--set vehicle.sped=3: vehicle: unknown field `sped`",
         ),
+        // A key with a control character is named as the override, escaped.
+        (
+            "vehi\u{1b}cle.speed=3",
+            "--set vehi\\u{1b}cle.speed=3: unknown field `vehi\\u{1b}cle`",
+        ),
         (
             "algorithms.0.nsga2.population=abc",
             "population: invalid type",
