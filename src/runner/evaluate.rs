@@ -6,7 +6,8 @@ use serde::Serialize;
 
 use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
-use crate::model::{Limits, Metrics};
+use crate::model::statics::{DesignPosition, TyresAndTravel};
+use crate::model::{Limits, Metrics, Simulator};
 use crate::spec::Experiment;
 
 /// One line of `evaluate --json`: the keys outside checks read first, in a
@@ -41,12 +42,59 @@ pub struct EvalLine {
     /// Why the design is infeasible, when it is.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub infeasible_because: Option<String>,
+    /// Each tyre's force at the design position (gravity, g = 9.81 m/s²),
+    /// N, wheels FL, FR, RR, RL.
+    pub static_tyre_load: [f64; 4],
+    /// Each suspension's compression at the design position, m.
+    pub static_compression: [f64; 4],
+    /// The tyres and the travel over the response (sampled road sets; a
+    /// stationary one's are not given yet), flattened into the line.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub tyres: Option<TyreKeys>,
     /// On a stationary road set, how many standard deviations its peaks are
     /// (estimates, not maxima); the table says so, the JSON line does not
     /// change.
     #[serde(skip)]
     pub peak_sigmas: Option<f64>,
 }
+
+/// The tyre and travel keys of an `evaluate --json` line (CONTRACT.md,
+/// "Gravity, static loads, tyres, travel"), with their per-wheel values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TyreKeys {
+    /// The largest over the wheels of RMS(dynamic tyre force) / static load.
+    pub dlc: f64,
+    /// Share of the samples at which at least one tyre would pull on the road.
+    pub lift_off: f64,
+    /// Largest compression over time and wheels from the design position, m.
+    pub max_bump_travel: f64,
+    /// Largest extension over time and wheels from the design position, m.
+    pub max_rebound_travel: f64,
+    /// Each wheel's dynamic load coefficient (FL, FR, RR, RL).
+    pub dlc_per_wheel: [f64; 4],
+    /// Each wheel's share of the samples above its static deflection.
+    pub lift_off_per_wheel: [f64; 4],
+    /// The longest time a wheel is off: the wheel, when and for how long.
+    #[serde(skip)]
+    pub longest_lift_off: Option<(usize, f64, f64)>,
+}
+
+impl From<TyresAndTravel> for TyreKeys {
+    fn from(t: TyresAndTravel) -> TyreKeys {
+        TyreKeys {
+            dlc: t.dlc,
+            lift_off: t.lift_off,
+            max_bump_travel: t.max_bump_travel,
+            max_rebound_travel: t.max_rebound_travel,
+            dlc_per_wheel: t.dlc_per_wheel,
+            lift_off_per_wheel: t.lift_off_per_wheel,
+            longest_lift_off: t.longest_lift_off,
+        }
+    }
+}
+
+/// The wheels' names, FL, FR, RR, RL.
+pub const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-right", "rear-left"];
 
 /// Simulates `baseline` and every named design of the experiment's base spec on
 /// each of the road sets it declares, at realisation `realisation` of the
@@ -81,9 +129,20 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
             crate::problems::full_car::Excitation::Stationary(p) => Some(p.peak_factor),
             crate::problems::full_car::Excitation::Sampled(_) => None,
         };
-        for ((id, _), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
+        for ((id, d), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
             l.peak_sigmas = sigmas;
+            let at = DesignPosition::of(&p.vehicle, d);
+            l.static_tyre_load = at.tyre_load;
+            l.static_compression = at.compression;
+            if let Some(w) = p.road.sampled() {
+                // The response about the design position, traced: the tyres
+                // and the travel need every sample, not only the sums.
+                let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
+                l.tyres = Some(
+                    TyresAndTravel::of(&trace, &at, p.vehicle.tire_stiffness, [0.0; 4]).into(),
+                );
+            }
             out.push(l);
         }
     }
@@ -105,6 +164,9 @@ fn line(road: &str, design: &str, m: &Metrics, limits: &Limits) -> EvalLine {
         rms_suspension_travel: m.rms_suspension_travel,
         wk_accel: m.wk_accel,
         infeasible_because: limits.reason(m),
+        static_tyre_load: [f64::NAN; 4],
+        static_compression: [f64::NAN; 4],
+        tyres: None,
         peak_sigmas: None,
     }
 }
@@ -166,6 +228,28 @@ pub fn table(lines: &[EvalLine]) -> String {
         s.push_str(&format!(
             "~ {road}: stationary, expected values; its peaks are {k}-σ estimates, not maxima\n"
         ));
+    }
+    // Where a tyre would pull on the road the linear model does not hold:
+    // say where, once per design and road set.
+    for l in lines {
+        if let Some(t) = l.tyres.as_ref().filter(|t| t.lift_off > 0.0) {
+            s.push_str(&format!(
+                "! {} {}: {}; a wheel is off the road for {:.1} % of the run (DLC {:.2}), where the linear tyre pulls on the road and the model does not hold\n",
+                l.road,
+                l.design,
+                match t.longest_lift_off {
+                    Some((w, at, lasts)) => format!(
+                        "{} off the road for {:.0} ms at {:.1} s (the longest)",
+                        WHEELS[w],
+                        1e3 * lasts,
+                        at
+                    ),
+                    None => "a wheel leaves the road".into(),
+                },
+                100.0 * t.lift_off,
+                t.dlc
+            ));
+        }
     }
     s
 }

@@ -55,6 +55,41 @@ fn evaluate_json_agrees_with_the_independent_simulation() {
             );
         }
     }
+    // The tyre and travel keys against a second independent simulation (RK4
+    // sub-steps, static loads by force balance: tests/data/tyres_reference.py).
+    let tyres: Vec<serde_json::Value> = serde_json::from_str(
+        &std::fs::read_to_string(root().join("tests/data/iso_c_left_bump.tyres.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(tyres.len(), 4);
+    for e in &tyres {
+        let got = lines
+            .iter()
+            .find(|l| l["design"] == e["design"])
+            .expect("every design printed");
+        let close = |k: &str, g: f64, w: f64| {
+            assert!(
+                (g - w).abs() <= 0.005 * w.abs(),
+                "{} {k}: {g} vs {w}",
+                e["design"]
+            )
+        };
+        for k in ["dlc", "lift_off", "max_bump_travel", "max_rebound_travel"] {
+            close(k, got[k].as_f64().unwrap(), e[k].as_f64().unwrap());
+        }
+        for k in [
+            "static_tyre_load",
+            "static_compression",
+            "dlc_per_wheel",
+            "lift_off_per_wheel",
+        ] {
+            for w in 0..4 {
+                close(k, got[k][w].as_f64().unwrap(), e[k][w].as_f64().unwrap());
+            }
+        }
+        // The road's bump lifts a wheel of every one of these designs.
+        assert!(got["lift_off"].as_f64().unwrap() > 0.0);
+    }
     // The same through the readable table, and with a bare spec path the tool runs.
     let out = run(dir.path(), &["evaluate", spec.to_str().unwrap()]);
     assert!(

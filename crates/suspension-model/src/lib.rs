@@ -12,6 +12,7 @@ pub mod metrics;
 pub mod modes;
 pub mod road;
 pub mod simulate;
+pub mod statics;
 pub mod stationary;
 pub mod vehicle;
 

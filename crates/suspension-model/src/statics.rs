@@ -1,0 +1,275 @@
+//! The design position and what the tyres and the travel do about it: the
+//! static equilibrium of the model under gravity (its own stiffness matrix),
+//! each tyre's static load and each suspension's static compression, and
+//! from a simulated response (which is about that position) the dynamic load
+//! coefficient, the share of the run a tyre would pull on the road, and the
+//! bump and rebound travel. Definitions are CONTRACT.md's "Gravity, static
+//! loads, tyres, travel".
+
+use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
+
+use crate::simulate::Trace;
+use crate::vehicle::{Suspension, Vehicle, DOF, HEAVE, WHEEL};
+
+/// Gravity, m/s².
+pub const G: f64 = 9.81;
+
+/// The design position of a vehicle with a suspension: the static
+/// equilibrium under gravity, per wheel (FL, FR, RR, RL).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DesignPosition {
+    /// Each tyre's force on the road there, N (positive: pressing).
+    pub tyre_load: [f64; 4],
+    /// Each tyre's deflection there (its load over its stiffness), m.
+    pub tyre_deflection: [f64; 4],
+    /// Each suspension's compression there (the wheel towards the body), m.
+    pub compression: [f64; 4],
+}
+
+impl DesignPosition {
+    /// The static equilibrium `K q = f` with gravity on the body's heave and
+    /// on each wheel, `K` the model's stiffness matrix (springs and tyres).
+    pub fn of(vehicle: &Vehicle, design: &Suspension) -> DesignPosition {
+        let (_, k) = vehicle.damping_stiffness(design);
+        let mut f = SVector::<f64, DOF>::zeros();
+        f[HEAVE] = -vehicle.sprung_mass * G;
+        for w in 0..4 {
+            f[WHEEL + w] = -vehicle.unsprung_mass * G;
+        }
+        let q = k
+            .lu()
+            .solve(&f)
+            .unwrap_or_else(|| SVector::<f64, DOF>::from_element(f64::NAN));
+        let tyre_load = std::array::from_fn(|w| -vehicle.tire_stiffness * q[WHEEL + w]);
+        DesignPosition {
+            tyre_load,
+            tyre_deflection: std::array::from_fn(|w| -q[WHEEL + w]),
+            compression: std::array::from_fn(|w| vehicle.deflection_row(w).dot(&q)),
+        }
+    }
+}
+
+/// What the tyres and the travel do over a response about the design
+/// position.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TyresAndTravel {
+    /// The largest over the wheels of RMS(dynamic tyre force) / static tyre load.
+    pub dlc: f64,
+    /// The share (0–1) of the time samples at which at least one tyre's
+    /// deflection `x_w − x_r` exceeds its static deflection.
+    pub lift_off: f64,
+    /// The largest compression over time and wheels, from the design
+    /// position (a load's extra static compression counted), m.
+    pub max_bump_travel: f64,
+    /// The largest extension over time and wheels, from the design position
+    /// (a load's extra static compression taken off), m.
+    pub max_rebound_travel: f64,
+    /// Each wheel's RMS dynamic tyre force over its static load.
+    pub dlc_per_wheel: [f64; 4],
+    /// Each wheel's share of the samples above its static deflection.
+    pub lift_off_per_wheel: [f64; 4],
+    /// The longest time some wheel is off the road: the wheel that left
+    /// first (FL, FR, RR, RL), when it started and how long it lasted, s.
+    pub longest_lift_off: Option<(usize, f64, f64)>,
+}
+
+impl TyresAndTravel {
+    /// From a simulated response (`trace`, about the design position
+    /// `at`), the tyre stiffness and each wheel's extra static compression
+    /// under a load (zeros for the vehicle as written). RMS values use the
+    /// trapezoidal rule over the run, as J1–J3 do.
+    // Wheel loops index the trace's, the position's and the counts' arrays at once.
+    #[allow(clippy::needless_range_loop)]
+    pub fn of(trace: &Trace, at: &DesignPosition, tire_stiffness: f64, sag: [f64; 4]) -> Self {
+        let n = trace.time.len();
+        let trapezoid_rms = |v: &[f64]| -> f64 {
+            if v.len() < 2 {
+                return v.first().map_or(f64::NAN, |x| x.abs());
+            }
+            let mut s: f64 = v.iter().map(|x| x * x).sum();
+            s -= 0.5 * (v[0] * v[0] + v[v.len() - 1] * v[v.len() - 1]);
+            (s / (v.len() - 1) as f64).sqrt()
+        };
+        let dlc_per_wheel: [f64; 4] = std::array::from_fn(|w| {
+            tire_stiffness * trapezoid_rms(&trace.tire_deflection[w]) / at.tyre_load[w]
+        });
+        let mut lifted = [0usize; 4];
+        let mut any = 0usize;
+        // Episodes: runs of samples at which some wheel is lifted; the
+        // longest is kept (the wheel that left first in it, start, length).
+        let mut longest: Option<(usize, f64, f64)> = None;
+        let mut open: Option<(usize, usize)> = None;
+        let close = |w: usize, k0: usize, k: usize, longest: &mut Option<(usize, f64, f64)>| {
+            let lasts = trace.time[k] - trace.time[k0];
+            if longest.is_none_or(|l| lasts > l.2) {
+                *longest = Some((w, trace.time[k0], lasts));
+            }
+        };
+        for k in 0..n {
+            let mut this = None;
+            for w in 0..4 {
+                if trace.tire_deflection[w][k] > at.tyre_deflection[w] {
+                    lifted[w] += 1;
+                    this.get_or_insert(w);
+                }
+            }
+            if this.is_some() {
+                any += 1;
+            }
+            match (this, open) {
+                (Some(w), None) => open = Some((w, k)),
+                (None, Some((w, k0))) => {
+                    close(w, k0, k, &mut longest);
+                    open = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some((w, k0)) = open {
+            close(w, k0, n - 1, &mut longest);
+        }
+        let (mut bump, mut rebound) = (0.0f64, 0.0f64);
+        for w in 0..4 {
+            for &d in &trace.suspension_deflection[w] {
+                bump = bump.max(d + sag[w]);
+                rebound = rebound.max(-d - sag[w]);
+            }
+        }
+        let share = |c: usize| {
+            if n == 0 {
+                f64::NAN
+            } else {
+                c as f64 / n as f64
+            }
+        };
+        TyresAndTravel {
+            dlc: dlc_per_wheel.iter().copied().fold(0.0, f64::max),
+            lift_off: share(any),
+            max_bump_travel: bump,
+            max_rebound_travel: rebound,
+            dlc_per_wheel,
+            lift_off_per_wheel: lifted.map(share),
+            longest_lift_off: longest,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn static_loads_balance_the_weight_and_split_by_the_lever_arms() {
+        let v = Vehicle::default();
+        for design in [
+            Suspension::baseline(),
+            Suspension::paper_optimized(),
+            Suspension::front_rear(20_000.0, 50_000.0, 1000.0, 1000.0),
+        ] {
+            let p = DesignPosition::of(&v, &design);
+            let total: f64 = p.tyre_load.iter().sum();
+            let weight = (v.sprung_mass + 4.0 * v.unsprung_mass) * G;
+            assert!((total - weight).abs() < 1e-9 * weight, "{total} {weight}");
+            // A symmetric car on a symmetric suspension: the body's weight
+            // splits between the axles by its lever arms (b front, a rear),
+            // whatever the springs.
+            let front = v.sprung_mass * G * v.b / (v.a + v.b) / 2.0 + v.unsprung_mass * G;
+            let rear = v.sprung_mass * G * v.a / (v.a + v.b) / 2.0 + v.unsprung_mass * G;
+            for (w, want) in [(0, front), (1, front), (2, rear), (3, rear)] {
+                assert!((p.tyre_load[w] - want).abs() < 1e-9 * want, "{w}: {p:?}");
+                assert!(
+                    (p.tyre_deflection[w] - want / v.tire_stiffness).abs() < 1e-12,
+                    "{w}"
+                );
+                // Each spring carries its corner's share of the body.
+                let spring = want - v.unsprung_mass * G;
+                let k = design.stiffness[w];
+                assert!(
+                    (p.compression[w] - spring / k).abs() < 1e-9 * spring / k,
+                    "{w}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_paper_cars_tyres_deflect_as_its_weight_says() {
+        // 23.3 mm front and 17.5 mm rear: the figures the physics issue quotes.
+        let p = DesignPosition::of(&Vehicle::default(), &Suspension::baseline());
+        assert!((p.tyre_deflection[0] * 1e3 - 23.3).abs() < 0.05, "{p:?}");
+        assert!((p.tyre_deflection[2] * 1e3 - 17.5).abs() < 0.05, "{p:?}");
+    }
+
+    /// A trace whose wheels follow `tire(t)` and whose suspensions `travel(t)`.
+    fn trace(n: usize, dt: f64, tire: impl Fn(f64) -> f64, travel: impl Fn(f64) -> f64) -> Trace {
+        let time: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+        let col = |f: &dyn Fn(f64) -> f64| time.iter().map(|&t| f(t)).collect::<Vec<_>>();
+        Trace {
+            road: std::array::from_fn(|_| vec![0.0; n]),
+            heave: vec![0.0; n],
+            roll: vec![0.0; n],
+            pitch: vec![0.0; n],
+            accel: vec![0.0; n],
+            tire_deflection: std::array::from_fn(|_| col(&tire)),
+            suspension_deflection: std::array::from_fn(|_| col(&travel)),
+            time,
+        }
+    }
+
+    #[test]
+    fn dlc_and_lift_off_on_a_sine_are_its_rms_and_its_arcsine_share() {
+        // Tyre deflection A·sin(2π t) over whole periods: RMS A/√2, so the
+        // DLC is kt·A/√2 over the static load; the share of the time above
+        // a static deflection s < A is 1/2 − asin(s/A)/π.
+        let v = Vehicle::default();
+        let at = DesignPosition::of(&v, &Suspension::baseline());
+        let s = at.tyre_deflection[0];
+        let amplitude = 1.5 * s;
+        let tr = trace(
+            200_001,
+            1e-4,
+            |t| amplitude * (std::f64::consts::TAU * t).sin(),
+            |t| 0.03 * (std::f64::consts::TAU * t).cos(),
+        );
+        let got = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.0; 4]);
+        let dlc_front = v.tire_stiffness * amplitude / 2f64.sqrt() / at.tyre_load[0];
+        assert!((got.dlc_per_wheel[0] - dlc_front).abs() < 1e-6 * dlc_front);
+        // The rear carries less, so its DLC is the largest.
+        let dlc_rear = v.tire_stiffness * amplitude / 2f64.sqrt() / at.tyre_load[2];
+        assert!((got.dlc - dlc_rear).abs() < 1e-6 * dlc_rear, "{got:?}");
+        // The rear's static deflection is smaller: it lifts for longer, and
+        // decides "at least one tyre".
+        let share = |s: f64| 0.5 - (s / amplitude).asin() / std::f64::consts::PI;
+        assert!(
+            (got.lift_off_per_wheel[0] - share(s)).abs() < 1e-4,
+            "{got:?}"
+        );
+        let rear = share(at.tyre_deflection[2]);
+        assert!((got.lift_off - rear).abs() < 1e-4, "{got:?}");
+        // Every episode lasts the rear's share of a period; the first kept
+        // starts where the rear's sine first passes its static deflection.
+        let (w, start, lasts) = got.longest_lift_off.unwrap();
+        assert_eq!(w, 2);
+        let t0 = (at.tyre_deflection[2] / amplitude).asin() / std::f64::consts::TAU;
+        assert!((start - t0).abs() < 2e-4, "{start} {t0}");
+        assert!((lasts - rear).abs() < 2e-4, "{lasts} {rear}");
+        assert!((got.max_bump_travel - 0.03).abs() < 1e-12);
+        assert!((got.max_rebound_travel - 0.03).abs() < 1e-12);
+        // A load's extra sag moves travel from rebound to bump.
+        let sagged = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.01; 4]);
+        assert!((sagged.max_bump_travel - 0.04).abs() < 1e-12);
+        assert!((sagged.max_rebound_travel - 0.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_tyre_that_never_passes_its_static_deflection_never_lifts() {
+        let v = Vehicle::default();
+        let at = DesignPosition::of(&v, &Suspension::baseline());
+        let s = at.tyre_deflection[2];
+        let tr = trace(1001, 1e-3, |t| 0.9 * s * t.sin(), |_| 0.0);
+        let got = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.0; 4]);
+        assert_eq!(got.lift_off, 0.0);
+        assert_eq!(got.longest_lift_off, None);
+    }
+}
