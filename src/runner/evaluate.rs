@@ -8,6 +8,7 @@ use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
 use crate::model::statics::{DesignPosition, TyresAndTravel};
 use crate::model::{Limits, Metrics, Simulator};
+use crate::problems::full_car::Excitation;
 use crate::spec::Experiment;
 
 /// One line of `evaluate --json`: the keys outside checks read first, in a
@@ -47,8 +48,8 @@ pub struct EvalLine {
     pub static_tyre_load: [f64; 4],
     /// Each suspension's compression at the design position, m.
     pub static_compression: [f64; 4],
-    /// The tyres and the travel over the response (sampled road sets; a
-    /// stationary one's are not given yet), flattened into the line.
+    /// The tyres and the travel over the response (a stationary road set's
+    /// from its Gaussian response), flattened into the line.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub tyres: Option<TyreKeys>,
     /// On a stationary road set, how many standard deviations its peaks are
@@ -126,8 +127,8 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
     let mut out = Vec::new();
     for p in problems {
         let sigmas = match &p.road {
-            crate::problems::full_car::Excitation::Stationary(p) => Some(p.peak_factor),
-            crate::problems::full_car::Excitation::Sampled(_) => None,
+            Excitation::Stationary(p) => Some(p.peak_factor),
+            Excitation::Sampled(_) => None,
         };
         for ((id, d), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
@@ -135,14 +136,26 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
             let at = DesignPosition::of(&p.vehicle, d);
             l.static_tyre_load = at.tyre_load;
             l.static_compression = at.compression;
-            if let Some(w) = p.road.sampled() {
-                // The response about the design position, traced: the tyres
-                // and the travel need every sample, not only the sums.
-                let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
-                l.tyres = Some(
-                    TyresAndTravel::of(&trace, &at, p.vehicle.tire_stiffness, [0.0; 4]).into(),
-                );
-            }
+            let kt = p.vehicle.tire_stiffness;
+            l.tyres = Some(
+                match &p.road {
+                    // The response about the design position, traced: the
+                    // tyres and the travel need every sample, not only the sums.
+                    Excitation::Sampled(w) => {
+                        let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
+                        TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
+                    }
+                    // A Gaussian response's standard deviations.
+                    Excitation::Stationary(prep) => TyresAndTravel::expected(
+                        &prep.expected(&p.vehicle, d),
+                        &at,
+                        kt,
+                        prep.peak_factor,
+                        [0.0; 4],
+                    ),
+                }
+                .into(),
+            );
             out.push(l);
         }
     }

@@ -155,6 +155,64 @@ impl TyresAndTravel {
     }
 }
 
+impl TyresAndTravel {
+    /// The same on a stationary road from a Gaussian response: each wheel's
+    /// DLC from its tyre deflection's standard deviation, its lift-off the
+    /// probability that the deflection exceeds the static one (`lift_off`
+    /// that of at least one, the wheels taken as independent), and the travel `peak_factor` standard
+    /// deviations either way (a load's sag counted as in [`TyresAndTravel::of`]).
+    pub fn expected(
+        e: &crate::stationary::Expected,
+        at: &DesignPosition,
+        tire_stiffness: f64,
+        peak_factor: f64,
+        sag: [f64; 4],
+    ) -> Self {
+        let dlc_per_wheel: [f64; 4] =
+            std::array::from_fn(|w| tire_stiffness * e.sigma_tire[w] / at.tyre_load[w]);
+        let lift_off_per_wheel: [f64; 4] = std::array::from_fn(|w| {
+            0.5 * erfc(at.tyre_deflection[w] / (e.sigma_tire[w] * std::f64::consts::SQRT_2))
+        });
+        let peak = |sign: f64| {
+            (0..4)
+                .map(|w| peak_factor * e.sigma_travel[w] + sign * sag[w])
+                .fold(0.0, f64::max)
+        };
+        TyresAndTravel {
+            dlc: dlc_per_wheel.iter().copied().fold(0.0, f64::max),
+            // The wheels taken as independent: their lift-offs rarely
+            // coincide (a rear wheel meets its track a wheelbase later).
+            lift_off: 1.0 - lift_off_per_wheel.iter().map(|p| 1.0 - p).product::<f64>(),
+            max_bump_travel: peak(1.0),
+            max_rebound_travel: peak(-1.0),
+            dlc_per_wheel,
+            lift_off_per_wheel,
+            longest_lift_off: None,
+        }
+    }
+}
+
+/// The complementary error function, to 1.2·10⁻⁷ relative (Numerical
+/// Recipes' Chebyshev fit), for Gaussian tail probabilities.
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -260,6 +318,19 @@ mod tests {
         let sagged = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.01; 4]);
         assert!((sagged.max_bump_travel - 0.04).abs() < 1e-12);
         assert!((sagged.max_rebound_travel - 0.02).abs() < 1e-12);
+    }
+
+    #[test]
+    fn erfc_matches_known_values() {
+        for (x, want) in [
+            (0.0, 1.0),
+            (0.5, 0.479_500_122_186_953_5),
+            (1.0, 0.157_299_207_050_285_13),
+            (2.0, 0.004_677_734_981_047_266),
+            (-1.0, 1.842_700_792_949_715),
+        ] {
+            assert!((erfc(x) - want).abs() < 1.2e-7 * want, "{x}: {}", erfc(x));
+        }
     }
 
     #[test]

@@ -92,6 +92,8 @@ pub struct Expected {
     pub wk_accel: f64,
     /// Standard deviation of each wheel's suspension deflection, m.
     pub sigma_travel: [f64; 4],
+    /// Standard deviation of each wheel's tyre deflection `x_w − x_r`, m.
+    pub sigma_tire: [f64; 4],
     /// Standard deviation of roll θx, rad.
     pub sigma_roll: f64,
     /// Standard deviation of pitch θy, rad.
@@ -143,7 +145,12 @@ impl Prepared {
 
     /// A design's metrics on this road.
     pub fn metrics(&self, vehicle: &Vehicle, design: &Suspension) -> super::Metrics {
-        expected_with(&self.quadrature, vehicle, design).metrics(self.peak_factor)
+        self.expected(vehicle, design).metrics(self.peak_factor)
+    }
+
+    /// A design's expected values and standard deviations on this road.
+    pub fn expected(&self, vehicle: &Vehicle, design: &Suspension) -> Expected {
+        expected_with(&self.quadrature, vehicle, design)
     }
 }
 
@@ -659,6 +666,10 @@ fn expected_split(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension) -> 
             travel_rear.sqrt(),
             travel_rear.sqrt(),
         ],
+        sigma_tire: {
+            let (front, rear) = ((s[3] + a[1]).sqrt(), (s[4] + a[2]).sqrt());
+            [front, front, rear, rear]
+        },
         sigma_roll: a[0].sqrt(),
         sigma_pitch: s[2].sqrt(),
     }
@@ -717,6 +728,7 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
         rms_suspension_travel: acc[6..10].iter().sum::<f64>().sqrt(),
         wk_accel: acc[1].sqrt(),
         sigma_travel: std::array::from_fn(|w| acc[6 + w].sqrt()),
+        sigma_tire: std::array::from_fn(|w| acc[2 + w].sqrt()),
         sigma_roll: acc[10].sqrt(),
         sigma_pitch: acc[11].sqrt(),
     }

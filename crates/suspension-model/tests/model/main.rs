@@ -650,3 +650,92 @@ fn stationary_against_simulation(
         }
     }
 }
+
+#[test]
+fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
+    // ISO class D (the paper road's random part): the expected DLC per wheel
+    // and the Gaussian probability that a tyre's deflection exceeds its
+    // static one, against 8 realisations of 120 s each, traced. The DLC's
+    // mean square must lie within three standard errors of the
+    // realisations' mean plus 1 % (as J1–J3 above); the lift-off shares,
+    // rarer events in runs of 20–50 ms, within three standard errors plus
+    // 10 % of the expectation (the response is a sum of sinusoids, Gaussian
+    // only in the limit).
+    use suspension_model::statics::{DesignPosition, TyresAndTravel};
+    use suspension_model::stationary::{expected, StationaryRoad};
+    let v = Vehicle::default();
+    let duration = 120.0;
+    let designs = [Suspension::baseline(), Suspension::paper_optimized()];
+    let seeds = 8u64;
+    let mut dlc2 = vec![[(); 4].map(|_| Vec::new()); designs.len()];
+    let mut lift = vec![[(); 4].map(|_| Vec::new()); designs.len()];
+    for seed in 1..=seeds {
+        let spec = road(
+            vec![Segment::Iso8608(IsoSegment {
+                class: 'D',
+                length: v.speed * duration + 20.0,
+                seed,
+                tracks: Tracks::Independent,
+                taper: 5.0,
+                terms: 1000,
+                band: [0.011, 2.83],
+                realisation: 0,
+            })],
+            vec![],
+        );
+        let u = inputs_for(&spec, &v, 0.001, duration);
+        let sim = Simulator::new(v, 0.001, &u, false);
+        for (k, d) in designs.iter().enumerate() {
+            let at = DesignPosition::of(&v, d);
+            let (_, trace) = sim.trace(d);
+            let t = TyresAndTravel::of(&trace, &at, v.tire_stiffness, [0.0; 4]);
+            for w in 0..4 {
+                dlc2[k][w].push(t.dlc_per_wheel[w].powi(2));
+                lift[k][w].push(t.lift_off_per_wheel[w]);
+            }
+        }
+    }
+    let class_d = StationaryRoad {
+        gd0: 1024e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+        coherence: None,
+    };
+    let mean_se = |xs: &[f64]| {
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let sd = (xs.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+        (mean, sd / n.sqrt())
+    };
+    for (k, d) in designs.iter().enumerate() {
+        let at = DesignPosition::of(&v, d);
+        let e = TyresAndTravel::expected(
+            &expected(&v, d, &class_d),
+            &at,
+            v.tire_stiffness,
+            3.0,
+            [0.0; 4],
+        );
+        for w in 0..4 {
+            let (mean, se) = mean_se(&dlc2[k][w]);
+            let x = e.dlc_per_wheel[w];
+            eprintln!(
+                "wheel {w} DLC: expected {x:.4}, realisations {:.4}",
+                mean.sqrt()
+            );
+            assert!(
+                (x * x - mean).abs() < 3.0 * se + 0.01 * mean,
+                "{d:?} wheel {w}: DLC expected {x}, realisations {} ± {}",
+                mean.sqrt(),
+                se / mean
+            );
+            let (mean, se) = mean_se(&lift[k][w]);
+            let p = e.lift_off_per_wheel[w];
+            eprintln!("wheel {w} lift-off: expected {p:.5}, realisations {mean:.5} ± {se:.5}");
+            assert!(
+                (p - mean).abs() < 3.0 * se + 0.1 * p,
+                "{d:?} wheel {w}: lift-off expected {p}, realisations {mean} ± {se}"
+            );
+        }
+    }
+}
