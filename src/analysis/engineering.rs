@@ -7,6 +7,7 @@
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::modes::{modes, static_deflection, Mode};
+use crate::model::statics::{DesignPosition, TyresAndTravel};
 use crate::model::{Limits, Metric, Metrics, Suspension};
 use crate::optim::select::median_pick;
 use crate::problems::Grouping;
@@ -159,6 +160,11 @@ pub struct DesignModes {
     pub static_deflection: (f64, f64),
     /// On the report's road set, where the results have the design there.
     pub margins: Option<Margins>,
+    /// Its design position under gravity (static tyre loads, compressions).
+    pub position: DesignPosition,
+    /// What its tyres and travel do on the report's road set, from its time
+    /// history there (none where the results hold none: a stationary road set).
+    pub tyres: Option<TyresAndTravel>,
 }
 
 /// The modes of the baseline, every named design and, per algorithm of the
@@ -204,6 +210,19 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
     designs
         .into_iter()
         .map(|(design, suspension, metrics)| DesignModes {
+            position: DesignPosition::of(&vehicle, &suspension),
+            tyres: res
+                .timeseries
+                .iter()
+                .find(|t| &t.variant == main && t.road == shown && t.design == design)
+                .map(|t| {
+                    TyresAndTravel::of(
+                        &t.trace,
+                        &DesignPosition::of(&vehicle, &suspension),
+                        vehicle.tire_stiffness,
+                        [0.0; 4],
+                    )
+                }),
             modes: modes(&vehicle, &suspension),
             static_deflection: static_deflection(&vehicle, &suspension),
             margins: metrics.map(|m| {

@@ -75,6 +75,9 @@ pub struct Verdict {
     pub margins: Option<Margins>,
     /// The baseline's, for the comfort band beside it.
     pub baseline_margins: Option<Margins>,
+    /// What the built design's tyres do on the road set, from its time
+    /// history there (lift-off, DLC), where the results hold one.
+    pub tyres: Option<crate::model::statics::TyresAndTravel>,
     /// The improvement of its ISO 2631-1 weighted acceleration over the
     /// baseline's, %, where both have margins.
     pub wk_change: Option<f64>,
@@ -155,6 +158,10 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
             .as_ref()
             .zip(baseline_margins.as_ref())
             .map(|(m, b)| improvement(b.wk_accel, m.wk_accel)),
+        tyres: modes
+            .iter()
+            .find(|x| x.design == DesignId::representative(&main.name, algorithm))
+            .and_then(|x| x.tyres),
         margins,
         baseline_margins,
         comparisons: res

@@ -94,8 +94,7 @@ impl From<TyresAndTravel> for TyreKeys {
     }
 }
 
-/// The wheels' names, FL, FR, RR, RL.
-pub const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-right", "rear-left"];
+use crate::model::statics::WHEELS;
 
 /// Simulates `baseline` and every named design of the experiment's base spec on
 /// each of the road sets it declares, at realisation `realisation` of the

@@ -313,3 +313,44 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
         vec!["nsga2", "nsga3", "weighted_sum_ga"]
     );
 }
+
+#[test]
+fn the_reports_tyre_table_is_what_evaluate_measures_on_the_same_design() {
+    // The report reads the tyres off the time histories in the results, and
+    // evaluate simulates them afresh: the same design on the same road gives
+    // the same lift-off, DLC and travel, to the table's digits.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let spec = quick(d);
+    let s = spec.to_str().unwrap();
+    assert_eq!(run(d, &["run", s, "--quiet"]).code, 0);
+    let md = std::fs::read_to_string(d.join("reports/quick/report.md")).unwrap();
+    let out = run(d, &["evaluate", s, "--json"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let line: serde_json::Value = out
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .find(|l| l["road"] == "paper_road" && l["design"] == "paper_optimized")
+        .expect("the published design on paper_road");
+    let f = |k: &str| line[k].as_f64().unwrap();
+    let row = format!(
+        "| paper_optimized | {:.0} / {:.0} | {:.2} | {:.2} % |",
+        line["static_tyre_load"][0].as_f64().unwrap(),
+        line["static_tyre_load"][2].as_f64().unwrap(),
+        f("dlc"),
+        100.0 * f("lift_off")
+    );
+    assert!(md.contains(&row), "`{row}` not in the report's tyre table");
+    let travel = format!(
+        "| {:.0} | {:.0} |",
+        1e3 * f("max_bump_travel"),
+        1e3 * f("max_rebound_travel")
+    );
+    let table_row = md.lines().find(|l| l.starts_with(&row)).unwrap();
+    assert!(table_row.ends_with(&travel), "{table_row} vs {travel}");
+    // Every design there lifts a wheel at the bump, and the report says the
+    // model does not hold there.
+    assert!(f("lift_off") > 0.0);
+    assert!(md.contains("the model does not hold"), "{md}");
+}

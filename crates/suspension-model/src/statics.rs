@@ -12,6 +12,9 @@ use serde::{Deserialize, Serialize};
 use crate::simulate::Trace;
 use crate::vehicle::{Suspension, Vehicle, DOF, HEAVE, WHEEL};
 
+/// The wheels' names in the model's order (FL, FR, RR, RL).
+pub const WHEELS: [&str; 4] = ["front-left", "front-right", "rear-right", "rear-left"];
+
 /// Gravity, m/s².
 pub const G: f64 = 9.81;
 

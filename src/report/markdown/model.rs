@@ -8,6 +8,71 @@ use super::super::format::{pct, sig3};
 use super::Figures;
 use crate::analysis::Study;
 
+/// What each model design's tyres and travel do on the report's road set,
+/// about its design position under gravity, and where a wheel leaves the
+/// road (the linear tyre pulls on it there, and the model does not hold).
+fn tyres_table(study: &Study, out: &mut String) {
+    let rows: Vec<_> = study
+        .modes
+        .iter()
+        .filter_map(|d| d.tyres.as_ref().map(|t| (d, t)))
+        .collect();
+    let Some(road) = study
+        .modes
+        .iter()
+        .find_map(|d| d.margins.as_ref().map(|m| m.road.clone()))
+    else {
+        return;
+    };
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "### The tyres on the road\n");
+    let _ = writeln!(
+        out,
+        "The tyres on `{road}`, about each design's static position under gravity (g = 9.81 m/s², solved from the model's stiffness matrix; the response is simulated about it, so J1–J3 do not depend on it): each tyre's static load, the dynamic load coefficient (the largest over the wheels of the RMS dynamic tyre force over the static load), the share of the run at which a tyre's deflection exceeds its static deflection, so that a real wheel would leave the road (the longest such time with its wheel), and the largest compression and extension of a suspension from the static position.\n"
+    );
+    let _ = writeln!(out, "| design | static tyre load front / rear [N] | DLC | wheel off the road [% of the run] | longest | bump travel [mm] | rebound travel [mm] |");
+    let _ = writeln!(out, "|---|---:|---:|---:|---|---:|---:|");
+    let wheels = crate::model::statics::WHEELS;
+    for (d, t) in &rows {
+        let longest = match t.longest_lift_off {
+            Some((w, at, lasts)) => {
+                format!("{} for {:.0} ms at {:.1} s", wheels[w], 1e3 * lasts, at)
+            }
+            None => "–".into(),
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {:.0} / {:.0} | {:.2} | {:.2} % | {longest} | {:.0} | {:.0} |",
+            d.design,
+            d.position.tyre_load[0],
+            d.position.tyre_load[2],
+            t.dlc,
+            100.0 * t.lift_off,
+            1e3 * t.max_bump_travel,
+            1e3 * t.max_rebound_travel,
+        );
+    }
+    let lifting = rows.iter().filter(|(_, t)| t.lift_off > 0.0).count();
+    if lifting > 0 {
+        let _ = writeln!(
+            out,
+            "\n{} a wheel off `{road}`. The model's tyre is a linear spring that pulls the wheel down when it would leave the road, which no tyre does: over those parts of the run (above) the model does not hold, and the figures there, J1's peaks among them, are the linear model's, not a car's.",
+            if lifting == rows.len() {
+                format!("Every one of the {} designs lifts", rows.len())
+            } else {
+                format!(
+                    "{lifting} of the {} designs {}",
+                    rows.len(),
+                    if lifting == 1 { "lifts" } else { "lift" }
+                )
+            }
+        );
+    }
+    out.push('\n');
+}
+
 /// The ride and wheel-hop modes of each model design: natural frequency and
 /// damping ratio from the eigenvalues, and the springs' static deflection.
 fn modes_table(study: &Study, out: &mut String) {
@@ -123,6 +188,7 @@ pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut Stri
     {
         let _ = writeln!(out, "{}\n", f.embed());
     }
+    tyres_table(study, out);
     // The speed × class map.
     let Some(map) = &study.model.speed_map else {
         return;

@@ -179,6 +179,22 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
             "Margins on `{}`: peak travel {:.0} %, roll {:.0} %, pitch {:.0} % of their limits; {binding}; {bound}.",
             m.road, m.shares[0], m.shares[1], m.shares[2]
         ));
+        if let Some(t) = v.tyres.as_ref().filter(|t| t.lift_off > 0.0) {
+            let longest = t.longest_lift_off.map_or(String::new(), |(w, at, lasts)| {
+                format!(
+                    ", longest the {} for {:.0} ms at {:.1} s",
+                    crate::model::statics::WHEELS[w],
+                    1e3 * lasts,
+                    at
+                )
+            });
+            said.push(format!(
+                "A wheel leaves `{}` for {:.1} % of the run{longest} (dynamic load coefficient {:.2}): there the model's linear tyre pulls on the road and the model does not hold.",
+                m.road,
+                100.0 * t.lift_off,
+                t.dlc
+            ));
+        }
         let j1_better = v
             .indices
             .iter()
@@ -268,6 +284,7 @@ mod tests {
             }),
             margins: None,
             baseline_margins: None,
+            tyres: None,
             wk_change: None,
             comparisons: Vec::new(),
         }
