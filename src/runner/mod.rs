@@ -82,6 +82,14 @@ pub enum Outcome {
 /// failed report leaves the old results and report in place).
 pub type Finish<'a> = &'a (dyn Fn(&std::path::Path) -> Result<()> + Sync);
 
+/// What `run` would cost on this machine, estimated as `run` does before it
+/// starts (the runs, the reference grids, the validation): nothing is run.
+pub fn estimate(exp: &Experiment) -> Result<work::Estimate> {
+    let (jobs, roads) = (Plan::jobs(exp)?, plan::RoadCache::default());
+    let all: Vec<usize> = (0..jobs.len()).collect();
+    work::estimate(exp, &jobs, &all, &roads, work::Stage::Run)
+}
+
 /// Runs every variant × algorithm × road set × seed of the experiment and writes
 /// `results/<name>/`, calling `finish` on the staged folder before it is
 /// swapped in; returns [`Outcome::UpToDate`] without work when the results

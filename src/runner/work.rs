@@ -354,9 +354,15 @@ pub(super) fn estimate(
                 let n = super::plan::budget(exp, j) as f64;
                 evaluations += n;
                 cpu += n * per_road[j.road];
-                // Each generation's population (a random search: its archive,
-                // up to everything drawn) has its hypervolume taken exactly.
-                let front = if random { n } else { population as f64 };
+                // Each generation's population has its hypervolume taken
+                // exactly; a random search's, its archive's front, counted
+                // as the expected size of the non-dominated set of n
+                // points, (ln n)^(m−1), and at least a batch.
+                let front = if random {
+                    n.min(n.ln().powi(v.n_obj() as i32 - 1).max(population as f64))
+                } else {
+                    population as f64
+                };
                 hv += (generations as f64 + 1.0) * hypervolume_work(front, v.n_obj()) * unit;
             }
             let key = algorithm_key(exp, v, a, size);
@@ -380,7 +386,12 @@ pub(super) fn estimate(
                     what: format!(
                         "`{key}`'s exact hypervolumes ({} objectives, fronts of up to {:.0} points)",
                         v.n_obj(),
-                        if random { evaluations / mine.len() as f64 } else { population as f64 }
+                        if random {
+                            let n = evaluations / mine.len() as f64;
+                            n.min(n.ln().powi(v.n_obj() as i32 - 1).max(population as f64))
+                        } else {
+                            population as f64
+                        }
                     ),
                     key,
                     cpu_seconds: hv,

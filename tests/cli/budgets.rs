@@ -237,3 +237,30 @@ fn bad_termination_and_random_search_blocks_are_named() {
         assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
     }
 }
+
+#[test]
+fn every_committed_study_is_estimated_within_the_default_work_limit() {
+    // The studies the README and CI run must start without --max-hours on a
+    // machine like this one; the estimate of the longest (robust.yaml, about
+    // 4 min here) leaves a wide margin even on a loaded or slower machine.
+    let root = crate::common::root();
+    for spec in [
+        "experiments/paper.yaml",
+        "experiments/quick.yaml",
+        "experiments/algorithms.yaml",
+        "experiments/robust.yaml",
+        "experiments/termination.yaml",
+        "experiments/validate.yaml",
+        "experiments/examples/small_car.yaml",
+    ] {
+        let exp = suspension_lab::spec::Experiment::load(&root.join(spec), &[]).unwrap();
+        let e = suspension_lab::runner::estimate(&exp).unwrap();
+        let hours = e.seconds() / 3600.0;
+        assert!(
+            hours < suspension_lab::runner::work::DEFAULT_MAX_HOURS / 3.0,
+            "{spec}: {} estimated",
+            e.line()
+        );
+        assert!(e.seconds() > 0.0, "{spec}: no work estimated");
+    }
+}
