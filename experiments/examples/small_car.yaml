@@ -37,3 +37,5 @@ algorithms:
 seeds: [1, 2, 3]
 selection: balanced
 validation: {realisations: 10}
+# Ride guides the report checks each design against (per axle; not limits).
+targets: {ride_frequency: [1.0, 1.6], damping_ratio: [0.2, 0.45], frequency_ratio: [1.0, 1.25]}

@@ -7,6 +7,7 @@
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::modes::{modes, static_deflection, Mode};
+use crate::model::modes::{per_axle, PerAxle};
 use crate::model::statics::{DesignPosition, TyresAndTravel};
 use crate::model::{Limits, Metric, Metrics, Suspension};
 use crate::optim::select::median_pick;
@@ -146,6 +147,45 @@ pub fn median_seed<'a>(
     median_pick(picks)
 }
 
+/// The targets a design's per-axle quantities miss, each stated with its
+/// value and its range.
+// Axle loops index the names and two quantities at once.
+#[allow(clippy::needless_range_loop)]
+pub fn missed_targets(p: &PerAxle, t: &crate::spec::Targets) -> Vec<String> {
+    let mut out = Vec::new();
+    let outside = |v: f64, r: [f64; 2]| !(v >= r[0] && v <= r[1]);
+    let axle = ["front", "rear"];
+    if let Some(r) = t.ride_frequency {
+        for a in 0..2 {
+            if outside(p.ride_frequency[a], r) {
+                out.push(format!(
+                    "{} ride frequency {:.3} Hz, target {}–{}",
+                    axle[a], p.ride_frequency[a], r[0], r[1]
+                ));
+            }
+        }
+    }
+    if let Some(r) = t.damping_ratio {
+        for a in 0..2 {
+            if outside(p.damping_ratio[a], r) {
+                out.push(format!(
+                    "{} damping ratio {:.3}, target {}–{}",
+                    axle[a], p.damping_ratio[a], r[0], r[1]
+                ));
+            }
+        }
+    }
+    if let Some(r) = t.frequency_ratio {
+        if outside(p.frequency_ratio, r) {
+            out.push(format!(
+                "rear/front frequency ratio {:.3}, target {}–{}",
+                p.frequency_ratio, r[0], r[1]
+            ));
+        }
+    }
+    out
+}
+
 /// One design's modes and static deflections.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignModes {
@@ -162,6 +202,12 @@ pub struct DesignModes {
     pub margins: Option<Margins>,
     /// Its design position under gravity (static tyre loads, compressions).
     pub position: DesignPosition,
+    /// Its per-axle quantities (ride frequencies, damping ratios, roll shares).
+    pub axles: PerAxle,
+    /// The spec's `targets:` it misses, each as the report states it
+    /// (`front ride frequency 1.04 Hz, target 1.1–1.5`); empty when it meets
+    /// them all or there are none.
+    pub missed: Vec<String>,
     /// What its tyres and travel do on the report's road set, from its time
     /// history there (none where the results hold none: a stationary road set).
     pub tyres: Option<TyresAndTravel>,
@@ -210,6 +256,8 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
     designs
         .into_iter()
         .map(|(design, suspension, metrics)| DesignModes {
+            axles: per_axle(&vehicle, &suspension),
+            missed: missed_targets(&per_axle(&vehicle, &suspension), &car.targets),
             position: DesignPosition::of(&vehicle, &suspension),
             tyres: res
                 .timeseries
@@ -249,6 +297,33 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn targets_missed_are_named_with_their_value_and_range() {
+        let v = crate::model::Vehicle::default();
+        let p = per_axle(
+            &v,
+            &Suspension::front_rear(20_254.0, 31_133.0, 2_000.0, 2_400.0),
+        );
+        let none = crate::spec::Targets::default();
+        assert!(missed_targets(&p, &none).is_empty());
+        let t = crate::spec::Targets {
+            ride_frequency: Some([1.1, 1.5]),
+            damping_ratio: Some([0.2, 0.4]),
+            frequency_ratio: Some([1.0, 1.2]),
+        };
+        let missed = missed_targets(&p, &t);
+        // 1.04 Hz front is below 1.1; the rear rides 1.47 Hz, within; the
+        // ratio 1.41 is above 1.2; the dampers are within 0.2–0.4 both.
+        assert_eq!(
+            missed,
+            vec![
+                "front ride frequency 1.036 Hz, target 1.1–1.5".to_string(),
+                "rear/front frequency ratio 1.419, target 1–1.2".to_string(),
+            ],
+            "{p:?}"
+        );
+    }
 
     #[test]
     fn comfort_bands_follow_iso_2631_annex_c_overlaps_included() {

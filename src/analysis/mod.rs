@@ -169,6 +169,8 @@ pub struct Study {
     /// The ride and wheel-hop modes and static deflections of the baseline,
     /// the named designs and each algorithm's median-seed selected design.
     pub modes: Vec<engineering::DesignModes>,
+    /// The spec gives engineering `targets:` (the per-axle table checks them).
+    pub targets: bool,
     /// The design the report opens with and how it holds (car experiments).
     pub verdict: Option<verdict::Verdict>,
     /// The Pareto projections of every Table-1 road set.
@@ -292,6 +294,10 @@ impl Study {
             compared,
             verdict: verdict::verdict(exp, res, &modes),
             modes,
+            targets: exp
+                .main()
+                .car()
+                .is_some_and(|c| c.targets != crate::spec::Targets::default()),
             references: reference::ReferenceStudy::all(res, &ablation),
             robustness: robust::robustness(exp, res, &objectives),
             scenario_variants,

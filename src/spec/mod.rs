@@ -24,7 +24,7 @@ pub use resolved::{CarSetup, CarVariant, NamedDesign, RoadKind, RoadSet, Setup, 
 pub use scenarios::{Condition, Scenarios, ScenariosSpec};
 pub use schema::{
     AlgorithmSpec, Bounds, PaperTable, ProblemKind, ReportOptions, Simulation, SlurmSpec, Spec,
-    Validation,
+    Targets, Validation,
 };
 
 /// A loaded experiment: where it came from, what it is called and its

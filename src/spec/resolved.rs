@@ -108,6 +108,8 @@ pub struct CarSetup {
     pub bounds: Bounds,
     /// The time window of the report's enlarged details (`report.detail`).
     pub detail: Option<[f64; 2]>,
+    /// The engineering targets the report checks (`targets:`), none by default.
+    pub targets: super::schema::Targets,
     /// The design improvements are measured against.
     pub baseline: Suspension,
     /// The named designs of `designs:`, in the spec's order.
@@ -355,6 +357,7 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
         grouping: spec.grouping,
         bounds: spec.bounds,
         detail: spec.report.detail,
+        targets: spec.targets.unwrap_or_default(),
         baseline: baseline_design(spec, path)?,
         designs,
         published,

@@ -180,6 +180,19 @@ pub struct ReportOptions {
     pub road: Option<String>,
 }
 
+/// Engineering targets the report checks every design against, each a
+/// range `[low, high]`: textbook guides, not laws, so only reported.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Targets {
+    /// Each axle's ride frequency, Hz.
+    pub ride_frequency: Option<[f64; 2]>,
+    /// Each axle's damping ratio.
+    pub damping_ratio: Option<[f64; 2]>,
+    /// The rear's ride frequency over the front's.
+    pub frequency_ratio: Option<[f64; 2]>,
+}
+
 /// A spec as written, after defaults: everything about one experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -266,6 +279,10 @@ pub struct Spec {
     /// The reference front each road set's runs are measured against.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<ReferenceSpec>,
+    /// Engineering targets the report checks (ride frequency, damping ratio,
+    /// frequency ratio per axle).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub targets: Option<Targets>,
     /// How `slurm` writes its job scripts (not part of what results depend on).
     #[serde(default, skip_serializing)]
     pub slurm: Option<SlurmSpec>,

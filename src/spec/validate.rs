@@ -161,6 +161,24 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             );
         }
     }
+    if let Some(t) = &spec.targets {
+        for (f, r) in [
+            ("ride_frequency", t.ride_frequency),
+            ("damping_ratio", t.damping_ratio),
+            ("frequency_ratio", t.frequency_ratio),
+        ] {
+            if let Some([lo, hi]) = r {
+                if !(positive(lo) && positive(hi) && lo <= hi && hi <= 1e3) {
+                    return err(
+                        &format!("targets.{f}"),
+                        format!(
+                            "expected [low, high] with 0 < low ≤ high ≤ 1000, got [{lo}, {hi}]"
+                        ),
+                    );
+                }
+            }
+        }
+    }
     if let Some(n) = spec.n_var.filter(|n| *n > 10_000) {
         return err(
             "n_var",

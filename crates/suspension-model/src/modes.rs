@@ -133,9 +133,100 @@ pub fn static_deflection(vehicle: &Vehicle, design: &Suspension) -> (f64, f64) {
     (front / kf, rear / kr)
 }
 
+/// What a chassis engineer reads per axle, front then rear, from
+/// quarter-car models: each corner's share of the body on its spring and
+/// the tyre in series. Textbook ranges for these are guides, not laws.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerAxle {
+    /// The spring rate at the wheel, N/m (the design variable: the model has
+    /// no motion ratio, so spring rate and wheel rate are one).
+    pub wheel_rate: [f64; 2],
+    /// The ride rate: the wheel rate and the tyre in series, N/m.
+    pub ride_rate: [f64; 2],
+    /// The ride frequency `√(ride rate / corner mass) / 2π`, Hz, the corner
+    /// mass the body's weight shared by the lever arms.
+    pub ride_frequency: [f64; 2],
+    /// The rear's ride frequency over the front's (flat-ride practice keeps
+    /// the rear 10–20 % higher).
+    pub frequency_ratio: f64,
+    /// The damping ratio `c / (2√(k·m))` of the corner on its spring.
+    pub damping_ratio: [f64; 2],
+    /// The spring's static deflection under the corner's share of the body, m.
+    pub static_deflection: [f64; 2],
+    /// The axle's share of the roll stiffness (its springs at their lateral
+    /// arms, `Σ k·y²`), 0–1.
+    pub roll_share: [f64; 2],
+}
+
+/// The per-axle quantities of a design on a vehicle (each axle's two
+/// wheels averaged where a per-wheel design differs between them).
+pub fn per_axle(vehicle: &Vehicle, design: &Suspension) -> PerAxle {
+    let l = vehicle.a + vehicle.b;
+    let corner = [
+        vehicle.sprung_mass * vehicle.b / l / 2.0,
+        vehicle.sprung_mass * vehicle.a / l / 2.0,
+    ];
+    let k = [
+        0.5 * (design.stiffness[0] + design.stiffness[1]),
+        0.5 * (design.stiffness[2] + design.stiffness[3]),
+    ];
+    let c = [
+        0.5 * (design.damping[0] + design.damping[1]),
+        0.5 * (design.damping[2] + design.damping[3]),
+    ];
+    let kt = vehicle.tire_stiffness;
+    let ride_rate = [0, 1].map(|a| k[a] * kt / (k[a] + kt));
+    let ride_frequency =
+        [0, 1].map(|a| (ride_rate[a] / corner[a]).sqrt() / (2.0 * std::f64::consts::PI));
+    // Roll: each spring at its lateral arm (c to the left, d to the right).
+    let roll = [
+        design.stiffness[0] * vehicle.c.powi(2) + design.stiffness[1] * vehicle.d.powi(2),
+        design.stiffness[3] * vehicle.c.powi(2) + design.stiffness[2] * vehicle.d.powi(2),
+    ];
+    let total = roll[0] + roll[1];
+    PerAxle {
+        wheel_rate: k,
+        ride_rate,
+        frequency_ratio: ride_frequency[1] / ride_frequency[0],
+        ride_frequency,
+        damping_ratio: [0, 1].map(|a| c[a] / (2.0 * (k[a] * corner[a]).sqrt())),
+        static_deflection: [0, 1].map(|a| corner[a] * 9.81 / k[a]),
+        roll_share: [roll[0] / total, roll[1] / total],
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn per_axle_quantities_are_the_quarter_car_hand_solutions() {
+        // NSGA-II's selected front springs on the paper's car, as the physics
+        // issue quotes them: 434.2 kg on 20 254 N/m with a 200 kN/m tyre in
+        // series ride at 1.04 Hz and sag 210 mm.
+        let v = Vehicle::default();
+        let d = Suspension::front_rear(20_254.0, 41_000.0, 2_000.0, 3_000.0);
+        let p = per_axle(&v, &d);
+        let corner_front = 1500.0 * 2.2 / 3.8 / 2.0;
+        let ride = 20_254.0 * 200_000.0 / 220_254.0;
+        assert!((p.ride_rate[0] - ride).abs() < 1e-9 * ride);
+        let f = (ride / corner_front).sqrt() / std::f64::consts::TAU;
+        assert!((p.ride_frequency[0] - f).abs() < 1e-12);
+        assert!((f - 1.04).abs() < 0.005, "{f}");
+        assert!((p.static_deflection[0] - 0.210).abs() < 0.0005);
+        let zeta = 2_000.0 / (2.0 * (20_254.0 * corner_front).sqrt());
+        assert!((p.damping_ratio[0] - zeta).abs() < 1e-12);
+        // c = d: the roll shares are the axles' spring rates' shares.
+        assert!((p.roll_share[0] - 20_254.0 / 61_254.0).abs() < 1e-12);
+        assert!((p.roll_share[0] + p.roll_share[1] - 1.0).abs() < 1e-15);
+        assert!((p.frequency_ratio - p.ride_frequency[1] / p.ride_frequency[0]).abs() < 1e-15);
+        // The baseline: equal springs, so equal roll shares, and the rear
+        // corner lighter (a < b), so it rides higher.
+        let b = per_axle(&v, &Suspension::baseline());
+        assert!((b.roll_share[0] - 0.5).abs() < 1e-15);
+        assert!(b.frequency_ratio > 1.0);
+        assert!((b.frequency_ratio - (2.2f64 / 1.6).sqrt()).abs() < 1e-12);
+    }
 
     #[test]
     fn a_car_on_rigid_tires_has_the_textbook_body_modes() {

@@ -8,6 +8,50 @@ use super::super::format::{pct, sig3};
 use super::Figures;
 use crate::analysis::Study;
 
+/// Each model design per axle, from quarter-car models (each corner's share
+/// of the body on its spring, the tyre in series), with the spec's
+/// `targets:` where it gives them.
+fn axles_table(study: &Study, out: &mut String) {
+    let targets = study.modes.iter().any(|d| !d.missed.is_empty()) || study.targets;
+    let _ = writeln!(
+        out,
+        "Per axle, front / rear, from quarter-car models (each corner's share of the body on its spring, the tyre in series): the ride frequency, the rear's over the front's (flat-ride practice keeps the rear 10–20 % higher), the damping ratio c / 2√(k·m) of the corner on its spring, and the front axle's share of the roll stiffness (its springs at their lateral arms). The model has no motion ratio: a spring rate here is the wheel rate. Textbook ranges for these are guides, not laws{}.\n",
+        if targets { "; the last column checks the spec's `targets:`" } else { "" }
+    );
+    let _ = writeln!(
+        out,
+        "| design | ride frequency [Hz] | rear / front | damping ratio | front roll stiffness share |{}",
+        if targets { " targets |" } else { "" }
+    );
+    let _ = writeln!(
+        out,
+        "|---|---:|---:|---:|---:|{}",
+        if targets { "---|" } else { "" }
+    );
+    for d in &study.modes {
+        let a = &d.axles;
+        let check = if !targets {
+            String::new()
+        } else if d.missed.is_empty() {
+            " all met |".into()
+        } else {
+            format!(" missed: {} |", d.missed.join("; "))
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {:.2} / {:.2} | {:.2} | {:.2} / {:.2} | {:.0} % |{check}",
+            d.design,
+            a.ride_frequency[0],
+            a.ride_frequency[1],
+            a.frequency_ratio,
+            a.damping_ratio[0],
+            a.damping_ratio[1],
+            100.0 * a.roll_share[0],
+        );
+    }
+    out.push('\n');
+}
+
 /// What each model design's tyres and travel do on the report's road set,
 /// about its design position under gravity, and where a wheel leaves the
 /// road (the linear tyre pulls on it there, and the model does not hold).
@@ -89,7 +133,7 @@ fn modes_table(study: &Study, out: &mut String) {
     ];
     let _ = writeln!(
         out,
-        "Natural frequency and damping ratio ζ of each mode, from the eigenvalues of the model's state matrix (a mode is named by what holds most of its kinetic energy), and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).\n"
+        "Natural frequency and damping ratio ζ of each mode: the undamped modes of M q̈ + K q = 0 (a mode is named by what holds most of its kinetic energy) with the dampers projected on each (φᵀCφ / 2ωφᵀMφ), the undamped approximation, which understates how differently a design damped near critically moves; and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).\n"
     );
     let mut head = "| design".to_string();
     for k in kinds {
@@ -113,6 +157,7 @@ fn modes_table(study: &Study, out: &mut String) {
         let _ = writeln!(out, "{row} | {:.0} / {:.0} |", 1e3 * f, 1e3 * r);
     }
     out.push('\n');
+    axles_table(study, out);
     let margins: Vec<_> = study
         .modes
         .iter()
