@@ -154,7 +154,7 @@ pub struct PerAxle {
     /// The spring's static deflection under the corner's share of the body, m.
     pub static_deflection: [f64; 2],
     /// The axle's share of the roll stiffness (its springs at their lateral
-    /// arms, `Σ k·y²`), 0–1.
+    /// arms, `Σ k·y²`, and its anti-roll bar, `k_bar·(c + d)²`), 0–1.
     pub roll_share: [f64; 2],
 }
 
@@ -178,10 +178,16 @@ pub fn per_axle(vehicle: &Vehicle, design: &Suspension) -> PerAxle {
     let ride_rate = [0, 1].map(|a| k[a] * kt / (k[a] + kt));
     let ride_frequency =
         [0, 1].map(|a| (ride_rate[a] / corner[a]).sqrt() / (2.0 * std::f64::consts::PI));
-    // Roll: each spring at its lateral arm (c to the left, d to the right).
+    // Roll: each spring at its lateral arm (c to the left, d to the right),
+    // and the axle's bar across the track (δ_left − δ_right = (c + d)·θx).
+    let track2 = (vehicle.c + vehicle.d).powi(2);
     let roll = [
-        design.stiffness[0] * vehicle.c.powi(2) + design.stiffness[1] * vehicle.d.powi(2),
-        design.stiffness[3] * vehicle.c.powi(2) + design.stiffness[2] * vehicle.d.powi(2),
+        design.stiffness[0] * vehicle.c.powi(2)
+            + design.stiffness[1] * vehicle.d.powi(2)
+            + vehicle.anti_roll_bar.front * track2,
+        design.stiffness[3] * vehicle.c.powi(2)
+            + design.stiffness[2] * vehicle.d.powi(2)
+            + vehicle.anti_roll_bar.rear * track2,
     ];
     let total = roll[0] + roll[1];
     PerAxle {
@@ -224,6 +230,17 @@ mod tests {
         // corner lighter (a < b), so it rides higher.
         let b = per_axle(&v, &Suspension::baseline());
         assert!((b.roll_share[0] - 0.5).abs() < 1e-15);
+        // A front bar of k adds k·(c + d)² = 4k to the front's 2·35 000.
+        let barred = Vehicle {
+            anti_roll_bar: crate::vehicle::AntiRollBar {
+                front: 25_000.0,
+                rear: 0.0,
+            },
+            ..v
+        };
+        let s = per_axle(&barred, &Suspension::baseline()).roll_share[0];
+        let want = (70_000.0 + 100_000.0) / (70_000.0 + 100_000.0 + 70_000.0);
+        assert!((s - want).abs() < 1e-12, "{s} {want}");
         assert!(b.frequency_ratio > 1.0);
         assert!((b.frequency_ratio - (2.2f64 / 1.6).sqrt()).abs() < 1e-12);
     }

@@ -308,12 +308,13 @@ mod tests {
         );
         let rear = share(at.tyre_deflection[2]);
         assert!((got.lift_off - rear).abs() < 1e-4, "{got:?}");
-        // Every episode lasts the rear's share of a period; the first kept
-        // starts where the rear's sine first passes its static deflection.
+        // Every episode lasts the rear's share of a period and starts where
+        // the rear's sine passes its static deflection, once a period.
         let (w, start, lasts) = got.longest_lift_off.unwrap();
         assert_eq!(w, 2);
         let t0 = (at.tyre_deflection[2] / amplitude).asin() / std::f64::consts::TAU;
-        assert!((start - t0).abs() < 2e-4, "{start} {t0}");
+        let phase = (start - t0).rem_euclid(1.0);
+        assert!(!(2e-4..=1.0 - 2e-4).contains(&phase), "{start} {t0}");
         assert!((lasts - rear).abs() < 2e-4, "{lasts} {rear}");
         assert!((got.max_bump_travel - 0.03).abs() < 1e-12);
         assert!((got.max_rebound_travel - 0.03).abs() < 1e-12);

@@ -44,6 +44,29 @@ pub struct Vehicle {
     pub tire_stiffness: f64,
     /// Forward speed `v` in m/s.
     pub speed: f64,
+    /// Anti-roll bars, one per axle: a spring between the axle's left and
+    /// right suspension compressions (none by default).
+    #[serde(skip_serializing_if = "AntiRollBar::is_none")]
+    pub anti_roll_bar: AntiRollBar,
+}
+
+/// An anti-roll bar's stiffness per axle, N/m: it adds the energy
+/// `½·k·(δ_left − δ_right)²` at its axle (δ the suspension compression), so
+/// it resists roll and leaves heave and pitch alone.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AntiRollBar {
+    /// The front axle's bar, N/m.
+    pub front: f64,
+    /// The rear axle's bar, N/m.
+    pub rear: f64,
+}
+
+impl AntiRollBar {
+    /// True when there is no bar at either axle.
+    pub fn is_none(&self) -> bool {
+        self.front == 0.0 && self.rear == 0.0
+    }
 }
 
 impl Default for Vehicle {
@@ -59,6 +82,7 @@ impl Default for Vehicle {
             d: 1.0,
             tire_stiffness: 200_000.0,
             speed: 15.0,
+            anti_roll_bar: AntiRollBar::default(),
         }
     }
 }
@@ -102,6 +126,17 @@ impl Vehicle {
             self.tire_stiffness,
             self.speed,
         ];
+        for (name, value) in [
+            ("anti_roll_bar.front", self.anti_roll_bar.front),
+            ("anti_roll_bar.rear", self.anti_roll_bar.rear),
+        ] {
+            if !(value.is_finite() && (0.0..=1e9).contains(&value)) {
+                return Err((
+                    name,
+                    format!("expected a bar stiffness from 0 to 1e9 N/m, got {value}"),
+                ));
+            }
+        }
         for ((name, lo, hi, unit), value) in Self::RANGES.into_iter().zip(values) {
             if !(value.is_finite() && (lo..=hi).contains(&value)) {
                 return Err((
@@ -164,6 +199,16 @@ impl Vehicle {
             c += ggt * design.damping[w];
             k += ggt * design.stiffness[w];
             k[(WHEEL + w, WHEEL + w)] += self.tire_stiffness;
+        }
+        // Each axle's bar: ½·k·(δ_left − δ_right)², left wheels 1 (FL) and 4 (RL).
+        for (bar, left, right) in [
+            (self.anti_roll_bar.front, 0, 1),
+            (self.anti_roll_bar.rear, 3, 2),
+        ] {
+            if bar != 0.0 {
+                let g = self.deflection_row(left) - self.deflection_row(right);
+                k += g * g.transpose() * bar;
+            }
         }
         (c, k)
     }
@@ -248,5 +293,60 @@ impl Suspension {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bar_adds_roll_stiffness_only() {
+        // With the wheels held, the body's roll stiffness is Σ k·y² of the
+        // springs plus each bar's k·(c + d)²; heave, pitch and their coupling
+        // are the springs' alone, and so is every static load.
+        let plain = Vehicle {
+            c: 0.8,
+            d: 0.7,
+            ..Vehicle::default()
+        };
+        let barred = Vehicle {
+            anti_roll_bar: AntiRollBar {
+                front: 25_000.0,
+                rear: 12_000.0,
+            },
+            ..plain
+        };
+        let design = Suspension::front_rear(30_000.0, 36_000.0, 2_000.0, 2_000.0);
+        let (_, k0) = plain.damping_stiffness(&design);
+        let (_, k1) = barred.damping_stiffness(&design);
+        let track2 = (0.8f64 + 0.7).powi(2);
+        let want =
+            30_000.0 * (0.64 + 0.49) + 36_000.0 * (0.64 + 0.49) + (25_000.0 + 12_000.0) * track2;
+        assert!(
+            (k1[(ROLL, ROLL)] - want).abs() < 1e-9 * want,
+            "{}",
+            k1[(ROLL, ROLL)]
+        );
+        for (i, j) in [(HEAVE, HEAVE), (PITCH, PITCH), (HEAVE, PITCH)] {
+            assert_eq!(k0[(i, j)], k1[(i, j)], "({i}, {j})");
+        }
+        // Every entry the bar touches is on a roll or wheel row: a bar is a
+        // spring between the left and right wheels' compressions.
+        let d = k1 - k0;
+        for i in [HEAVE, PITCH] {
+            for j in 0..DOF {
+                assert!(d[(i, j)].abs() < 1e-9, "({i}, {j}): {}", d[(i, j)]);
+            }
+        }
+        assert!(barred.validate().is_ok());
+        let bad = Vehicle {
+            anti_roll_bar: AntiRollBar {
+                front: -1.0,
+                rear: 0.0,
+            },
+            ..plain
+        };
+        assert_eq!(bad.validate().unwrap_err().0, "anti_roll_bar.front");
     }
 }

@@ -739,3 +739,66 @@ fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
         }
     }
 }
+
+#[test]
+fn anti_roll_bars_leave_in_phase_motion_alone_and_stiffen_roll() {
+    // On identical tracks the car does not roll, so a bar (a spring between
+    // the left and right compressions) carries nothing: every metric is the
+    // bar-less car's. On independent tracks it acts, and it stiffens the
+    // roll mode (its frequency rises).
+    use suspension_model::vehicle::AntiRollBar;
+    let plain = Vehicle::default();
+    let barred = Vehicle {
+        anti_roll_bar: AntiRollBar {
+            front: 30_000.0,
+            rear: 15_000.0,
+        },
+        ..plain
+    };
+    let designs = [Suspension::baseline(), Suspension::paper_optimized()];
+    for (tracks, same) in [(Tracks::Identical, true), (Tracks::Independent, false)] {
+        let spec = road(
+            vec![Segment::Iso8608(IsoSegment {
+                class: 'C',
+                length: 260.0,
+                seed: 3,
+                tracks,
+                taper: 5.0,
+                terms: 500,
+                band: [0.011, 2.83],
+                realisation: 0,
+            })],
+            vec![],
+        );
+        let u = inputs_for(&spec, &plain, 0.001, 15.0);
+        let a = Simulator::new(plain, 0.001, &u, false).evaluate(&designs);
+        let b = Simulator::new(barred, 0.001, &u, false).evaluate(&designs);
+        for (x, y) in a.iter().zip(&b) {
+            if same {
+                for (p, q) in [
+                    (x.j1, y.j1),
+                    (x.j2, y.j2),
+                    (x.max_suspension_travel, y.max_suspension_travel),
+                ] {
+                    assert!((p - q).abs() <= 1e-9 * p.abs(), "{p} {q}");
+                }
+                assert!(y.max_roll < 1e-12 && x.max_roll < 1e-12);
+            } else {
+                // The road rolls the body through the springs and the bars:
+                // a stiffer roll path isolates road roll less (a bar's gain is
+                // in cornering, a static moment), so roll changes, not
+                // necessarily for the better.
+                assert!((y.j3 / x.j3 - 1.0).abs() > 0.01, "{} {}", y.j3, x.j3);
+            }
+        }
+    }
+    use suspension_model::modes::{mode_of, modes, ModeKind};
+    let d = Suspension::baseline();
+    let f0 = mode_of(&modes(&plain, &d), ModeKind::Roll)
+        .unwrap()
+        .frequency;
+    let f1 = mode_of(&modes(&barred, &d), ModeKind::Roll)
+        .unwrap()
+        .frequency;
+    assert!(f1 > f0 * 1.2, "{f0} {f1}");
+}
