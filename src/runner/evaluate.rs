@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::{car_problem, RoadCache};
 use crate::error::{Error, Result};
+use crate::model::seats::SeatComfort;
 use crate::model::statics::{DesignPosition, TyresAndTravel};
 use crate::model::{Limits, Metrics, Simulator};
 use crate::problems::full_car::Excitation;
@@ -52,11 +53,46 @@ pub struct EvalLine {
     /// from its Gaussian response), flattened into the line.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
     pub tyres: Option<TyreKeys>,
+    /// ISO 2631-1 comfort at the vehicle's seats (sampled road sets of a
+    /// spec with `vehicle.seats`), flattened into the line.
+    #[serde(flatten, skip_serializing_if = "Option::is_none")]
+    pub seat: Option<SeatKeys>,
     /// On a stationary road set, how many standard deviations its peaks are
     /// (estimates, not maxima); the table says so, the JSON line does not
     /// change.
     #[serde(skip)]
     pub peak_sigmas: Option<f64>,
+}
+
+/// The seat keys of an `evaluate --json` line (CONTRACT.md, "Anti-roll
+/// bars and seats"): each the largest over the seats, and every seat's own.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SeatKeys {
+    /// RMS vertical acceleration, m/s².
+    pub seat_accel: f64,
+    /// ISO 2631-1 Wk-weighted RMS, m/s².
+    pub seat_wk: f64,
+    /// Vibration dose value of the weighted acceleration, m/s^1.75.
+    pub seat_vdv: f64,
+    /// Peak over RMS of the weighted acceleration.
+    pub seat_crest_factor: f64,
+    /// Each seat by its name.
+    pub seats: std::collections::BTreeMap<String, SeatComfort>,
+}
+
+impl SeatKeys {
+    /// The keys from every seat's comfort, in the spec's order.
+    pub fn of(seats: Vec<(String, SeatComfort)>) -> SeatKeys {
+        let largest =
+            |f: fn(&SeatComfort) -> f64| seats.iter().map(|s| f(&s.1)).fold(0.0, f64::max);
+        SeatKeys {
+            seat_accel: largest(|s| s.accel),
+            seat_wk: largest(|s| s.wk),
+            seat_vdv: largest(|s| s.vdv),
+            seat_crest_factor: largest(|s| s.crest_factor),
+            seats: seats.into_iter().collect(),
+        }
+    }
 }
 
 /// The tyre and travel keys of an `evaluate --json` line (CONTRACT.md,
@@ -142,6 +178,17 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
                     // tyres and the travel need every sample, not only the sums.
                     Excitation::Sampled(w) => {
                         let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
+                        if !p.vehicle.seats.is_empty() {
+                            l.seat = Some(SeatKeys::of(
+                                p.vehicle
+                                    .seats
+                                    .iter()
+                                    .map(|s| {
+                                        (s.name().to_string(), SeatComfort::at(&trace, s, p.dt))
+                                    })
+                                    .collect(),
+                            ));
+                        }
                         TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
                     }
                     // A Gaussian response's standard deviations.
@@ -179,6 +226,7 @@ fn line(road: &str, design: &str, m: &Metrics, limits: &Limits) -> EvalLine {
         static_tyre_load: [f64::NAN; 4],
         static_compression: [f64::NAN; 4],
         tyres: None,
+        seat: None,
         peak_sigmas: None,
     }
 }

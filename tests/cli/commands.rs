@@ -89,6 +89,40 @@ fn evaluate_json_agrees_with_the_independent_simulation() {
         }
         // The road's bump lifts a wheel of every one of these designs.
         assert!(got["lift_off"].as_f64().unwrap() > 0.0);
+        // No `vehicle.seats`, no seat keys.
+        assert!(got.get("seat_accel").is_none() && got.get("seats").is_none());
+    }
+    // Seats, points on the body: each one's RMS acceleration against the
+    // same independent simulation; the seat keys are the largest seat's.
+    let out = run(
+        dir.path(),
+        &[
+            "evaluate",
+            spec.to_str().unwrap(),
+            "--json",
+            "--set",
+            "vehicle.seats=[{name: driver, x: 0.4, y: 0.35}, {name: rear_right, x: -0.6, y: -0.35}]",
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    for (l, e) in out.stdout.lines().zip(&tyres) {
+        let got: serde_json::Value = serde_json::from_str(l).unwrap();
+        assert_eq!(got["design"], e["design"]);
+        let mut largest: f64 = 0.0;
+        for seat in ["driver", "rear_right"] {
+            let (g, w) = (
+                got["seats"][seat]["accel"].as_f64().unwrap(),
+                e["seats"][seat]["accel"].as_f64().unwrap(),
+            );
+            assert!((g / w - 1.0).abs() < 0.005, "{seat}: {g} vs {w}");
+            largest = largest.max(g);
+            let crest = got["seats"][seat]["crest_factor"].as_f64().unwrap();
+            assert!(crest >= 1.0, "{crest}");
+        }
+        assert_eq!(got["seat_accel"].as_f64().unwrap(), largest);
+        // The seats do not change the car: J1 is the same to the bit.
+        let plain = lines.iter().find(|p| p["design"] == got["design"]).unwrap();
+        assert_eq!(got["J1"], plain["J1"]);
     }
     // The same through the readable table, and with a bare spec path the tool runs.
     let out = run(dir.path(), &["evaluate", spec.to_str().unwrap()]);

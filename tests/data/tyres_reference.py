@@ -1,10 +1,12 @@
-"""Reference values of the tyre and travel keys of `evaluate --json` on
+"""Reference values of the tyre, travel and seat keys of `evaluate --json` on
 iso_c_left_bump.csv, from an independent simulation of the paper's 7-DOF
 equations: classical Runge-Kutta (RK4) with 20 sub-steps per 1 ms sample on
 the first-order-hold wheel inputs (exact for this input within RK4's error,
 about 1e-12 m here), static loads by force balance, not by solving the
 model's stiffness matrix. Definitions are CONTRACT.md's "Gravity, static
-loads, tyres, travel".
+loads, tyres, travel"; a seat at (x, y) on the body moves x_c − y·θx − x·θy
+(its RMS acceleration from the accelerations M⁻¹(f − C q̇ − K q) at each
+sample; the Wk-weighted keys are not checked here).
 
     pip install numpy
     python3 tests/data/tyres_reference.py > tests/data/iso_c_left_bump.tyres.json
@@ -27,6 +29,7 @@ DESIGNS = {
     "soft": (22000.0, 25000.0, 1200.0, 1300.0),
     "stiff": (58000.0, 52000.0, 4800.0, 4500.0),
 }
+SEATS = {"driver": (0.4, 0.35), "rear_right": (-0.6, -0.35)}
 # Wheels FL, FR, RR, RL: (lateral arm, longitudinal arm); left is +y.
 ARMS = [(C, A), (-D, A), (-D, -B), (C, -B)]
 
@@ -115,7 +118,17 @@ def keys(design, t, u):
     lifted = tire > static_def
     delta = np.stack([q[:, 3 + w] - q[:, 0] + s * q[:, 1] + l * q[:, 2]
                       for w, (s, l) in enumerate(ARMS)], axis=1)
+    mm, cc, kk = matrices(*design)
+    v = y[:, 7:]
+    f = np.zeros_like(q)
+    f[:, 3:] = KT * u
+    acc = (f - v @ cc.T - q @ kk.T) @ np.linalg.inv(mm).T
+    seats = {}
+    for name, (sx, sy) in SEATS.items():
+        a = acc[:, 0] - sy * acc[:, 1] - sx * acc[:, 2]
+        seats[name] = {"accel": trapezoid_rms(a)}
     return {
+        "seats": seats,
         "static_tyre_load": load,
         "static_compression": compression,
         "dlc": max(dlc),

@@ -135,6 +135,28 @@ impl WkCascade {
     }
 }
 
+/// A sampled acceleration weighted by ISO 2631-1's Wk, through the
+/// cascade's exact first-order hold from rest (what the time loop's filter
+/// does to the body's acceleration, for any other signal: a seat's).
+pub fn wk_weighted(signal: &[f64], dt: f64) -> Vec<f64> {
+    let f = WkCascade::new(dt);
+    let mut w = [0.0; WK_ORDER];
+    let mut out = Vec::with_capacity(signal.len());
+    for k in 0..signal.len() {
+        out.push((0..WK_ORDER).map(|i| f.c[i] * w[i]).sum::<f64>() + f.d * signal[k]);
+        if k + 1 < signal.len() {
+            let mut next = [0.0; WK_ORDER];
+            for (i, n) in next.iter_mut().enumerate() {
+                *n = (0..WK_ORDER).map(|j| f.phi[i][j] * w[j]).sum::<f64>()
+                    + f.g0[i] * signal[k]
+                    + f.g1[i] * signal[k + 1];
+            }
+            w = next;
+        }
+    }
+    out
+}
+
 /// The same discrete filter in the coordinates the time loop uses: the modes
 /// of the cascade (its four complex pole pairs), where `Φ` is four 2×2 blocks,
 /// each block's basis scaled so that the output reads its first state alone

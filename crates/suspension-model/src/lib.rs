@@ -11,6 +11,7 @@ pub mod error;
 pub mod metrics;
 pub mod modes;
 pub mod road;
+pub mod seats;
 pub mod simulate;
 pub mod statics;
 pub mod stationary;

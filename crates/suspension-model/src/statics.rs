@@ -274,6 +274,8 @@ mod tests {
             accel: vec![0.0; n],
             tire_deflection: std::array::from_fn(|_| col(&tire)),
             suspension_deflection: std::array::from_fn(|_| col(&travel)),
+            roll_accel: vec![0.0; n],
+            pitch_accel: vec![0.0; n],
             time,
         }
     }

@@ -48,6 +48,10 @@ pub struct Vehicle {
     /// right suspension compressions (none by default).
     #[serde(skip_serializing_if = "AntiRollBar::is_none")]
     pub anti_roll_bar: AntiRollBar,
+    /// Where occupants sit: points on the body whose comfort is reported
+    /// (none by default).
+    #[serde(skip_serializing_if = "crate::seats::Seats::is_empty")]
+    pub seats: crate::seats::Seats,
 }
 
 /// An anti-roll bar's stiffness per axle, N/m: it adds the energy
@@ -83,6 +87,7 @@ impl Default for Vehicle {
             tire_stiffness: 200_000.0,
             speed: 15.0,
             anti_roll_bar: AntiRollBar::default(),
+            seats: crate::seats::Seats::default(),
         }
     }
 }

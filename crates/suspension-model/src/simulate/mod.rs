@@ -141,6 +141,25 @@ pub struct Trace {
     pub tire_deflection: [Vec<f64>; 4],
     /// Suspension deflection of each wheel (the paper's spring argument) in m.
     pub suspension_deflection: [Vec<f64>; 4],
+    /// Roll acceleration `θ̈x` in rad/s² (from the state: what a point off
+    /// the centre of gravity feels besides the heave).
+    pub roll_accel: Vec<f64>,
+    /// Pitch acceleration `θ̈y` in rad/s².
+    pub pitch_accel: Vec<f64>,
+}
+
+impl Trace {
+    /// The vertical acceleration of the point `(x, y)` on the body (m from
+    /// the centre of gravity, x forward, y to the left), which moves
+    /// `x_c − y·θx − x·θy`.
+    pub fn point_accel(&self, x: f64, y: f64) -> Vec<f64> {
+        self.accel
+            .iter()
+            .zip(&self.roll_accel)
+            .zip(&self.pitch_accel)
+            .map(|((a, r), p)| a - y * r - x * p)
+            .collect()
+    }
 }
 
 /// Lever arms of the four wheels, shared by every lane.
@@ -444,7 +463,21 @@ impl<'a> Simulator<'a> {
         // the two passes do; the metrics returned are `evaluate`'s, to the bit.
         let metrics = self.evaluate(std::slice::from_ref(design)).remove(0);
         let mut t = Trace::default();
+        // The body's angular accelerations from the state, M q̈ = −K q − C q̇
+        // on the roll and pitch rows (the road enters the wheel rows only).
+        let (c, kk) = self.vehicle.damping_stiffness(design);
+        let angular = |x: &[f64; STATES], row: usize, inertia: f64| -> f64 {
+            let mut f = 0.0;
+            for j in 0..DOF {
+                f -= kk[(row, j)] * x[j] + c[(row, j)] * x[DOF + j];
+            }
+            f / inertia
+        };
         for (k, (s, u)) in steps.iter().zip(self.inputs).enumerate() {
+            t.roll_accel
+                .push(angular(&s.x, ROLL, self.vehicle.roll_inertia));
+            t.pitch_accel
+                .push(angular(&s.x, PITCH, self.vehicle.pitch_inertia));
             t.time.push(k as f64 * self.dt);
             t.heave.push(s.x[0]);
             t.roll.push(s.x[ROLL]);

@@ -802,3 +802,69 @@ fn anti_roll_bars_leave_in_phase_motion_alone_and_stiffen_roll() {
         .frequency;
     assert!(f1 > f0 * 1.2, "{f0} {f1}");
 }
+
+#[test]
+fn a_seat_at_the_centre_of_gravity_feels_j1_and_wk_and_off_it_pitch_and_roll() {
+    // A point on the body at (x, y) moves x_c − y·θx − x·θy. At (0, 0) its
+    // RMS acceleration is J1 and its Wk-weighted RMS the time loop's
+    // wk_accel; the angular accelerations the trace derives from the state
+    // are the second differences of its angles.
+    use suspension_model::seats::SeatComfort;
+    let v = Vehicle::default();
+    let spec = road(
+        vec![Segment::Iso8608(IsoSegment {
+            class: 'C',
+            length: 260.0,
+            seed: 5,
+            tracks: Tracks::Independent,
+            taper: 5.0,
+            terms: 500,
+            band: [0.011, 2.83],
+            realisation: 0,
+        })],
+        vec![],
+    );
+    let u = inputs_for(&spec, &v, 0.001, 15.0);
+    for d in [
+        Suspension::baseline(),
+        Suspension {
+            stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
+            damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+        },
+    ] {
+        let m = Simulator::new(v, 0.001, &u, true).evaluate(&[d])[0];
+        let (_, trace) = Simulator::new(v, 0.001, &u, false).trace(&d);
+        let centre = SeatComfort::of_signal(&trace.point_accel(0.0, 0.0), 0.001);
+        assert!(
+            (centre.accel - m.j1).abs() < 1e-12 * m.j1,
+            "{} {}",
+            centre.accel,
+            m.j1
+        );
+        assert!(
+            (centre.wk - m.wk_accel).abs() < 1e-9 * m.wk_accel,
+            "{} {}",
+            centre.wk,
+            m.wk_accel
+        );
+        // θ̈ against the angles' central second differences (O(dt²) apart).
+        let dt2 = 1e-6;
+        let mut worst: f64 = 0.0;
+        for k in 1..trace.roll.len() - 1 {
+            for (angle, accel) in [
+                (&trace.roll, &trace.roll_accel),
+                (&trace.pitch, &trace.pitch_accel),
+            ] {
+                let fd = (angle[k + 1] - 2.0 * angle[k] + angle[k - 1]) / dt2;
+                worst = worst.max((fd - accel[k]).abs());
+            }
+        }
+        let scale = trace.roll_accel.iter().fold(0.0f64, |m, a| m.max(a.abs()));
+        assert!(worst < 0.02 * scale, "{worst} of {scale}");
+        // Off the centre the seat feels the angles: at the front left it
+        // differs from the centre, and a seat's crest factor is at least 1.
+        let front_left = SeatComfort::of_signal(&trace.point_accel(1.2, 0.5), 0.001);
+        assert!((front_left.accel / centre.accel - 1.0).abs() > 0.01);
+        assert!(front_left.crest_factor >= 1.0 && front_left.vdv > 0.0);
+    }
+}
