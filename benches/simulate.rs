@@ -77,6 +77,26 @@ fn symmetric_batch(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
+/// The same batch with anti-roll bars front and rear: a bar is a term of the
+/// stiffness matrix, so it is inside the discretised system and the time
+/// loop does the same work (it stays on the split path).
+#[divan::bench]
+fn symmetric_batch_with_bars(bencher: Bencher) {
+    let u = inputs();
+    let v = Vehicle {
+        anti_roll_bar: suspension_lab::model::vehicle::AntiRollBar {
+            front: 25_000.0,
+            rear: 12_000.0,
+        },
+        ..Vehicle::default()
+    };
+    let sim = Simulator::new(v, 0.001, &u, false);
+    let d = symmetric(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}
+
 /// A full batch of asymmetric (per-wheel) designs: the general 14-state path.
 #[divan::bench]
 fn asymmetric_batch(bencher: Bencher) {
