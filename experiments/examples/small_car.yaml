@@ -18,6 +18,10 @@ vehicle:
   d: 0.75
   tire_stiffness: 180000
   speed: 20
+  anti_roll_bar: {front: 15000, rear: 6000}   # N/m, across each axle
+  seats:                                      # where the report judges comfort
+    - {name: driver, x: 0.2, y: 0.35}
+    - {name: rear_right, x: -0.7, y: -0.35}
 simulation: {duration: 10.0, dt: 0.001}
 roads:
   - name: class_c

@@ -8,6 +8,7 @@
 use crate::algorithms::AlgorithmKind;
 use crate::model::modes::{modes, static_deflection, Mode};
 use crate::model::modes::{per_axle, PerAxle};
+use crate::model::seats::SeatComfort;
 use crate::model::statics::{DesignPosition, TyresAndTravel};
 use crate::model::{Limits, Metric, Metrics, Suspension};
 use crate::optim::select::median_pick;
@@ -211,6 +212,9 @@ pub struct DesignModes {
     /// What its tyres and travel do on the report's road set, from its time
     /// history there (none where the results hold none: a stationary road set).
     pub tyres: Option<TyresAndTravel>,
+    /// ISO 2631-1 comfort at each of the vehicle's seats on the report's
+    /// road set, from the same time history (empty without `vehicle.seats`).
+    pub seats: Vec<(String, SeatComfort)>,
 }
 
 /// The modes of the baseline, every named design and, per algorithm of the
@@ -256,6 +260,23 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
     designs
         .into_iter()
         .map(|(design, suspension, metrics)| DesignModes {
+            seats: res
+                .timeseries
+                .iter()
+                .find(|t| &t.variant == main && t.road == shown && t.design == design)
+                .map(|t| {
+                    vehicle
+                        .seats
+                        .iter()
+                        .map(|s| {
+                            (
+                                s.name().to_string(),
+                                SeatComfort::at(&t.trace, s, car.simulation.dt),
+                            )
+                        })
+                        .collect()
+                })
+                .unwrap_or_default(),
             axles: per_axle(&vehicle, &suspension),
             missed: missed_targets(&per_axle(&vehicle, &suspension), &car.targets),
             position: DesignPosition::of(&vehicle, &suspension),

@@ -22,6 +22,10 @@ pub mod cols {
     pub const PITCH: &str = "pitch";
     /// Body acceleration `ẍ_c` in m/s².
     pub const ACCEL: &str = "accel";
+    /// Roll acceleration `θ̈x` in rad/s².
+    pub const ROLL_ACCEL: &str = "roll_accel";
+    /// Pitch acceleration `θ̈y` in rad/s².
+    pub const PITCH_ACCEL: &str = "pitch_accel";
 
     /// Road height under wheel `w` (0-based).
     pub fn road(w: usize) -> String {
@@ -73,6 +77,12 @@ impl Record for TraceRecord {
         Column::named(&[cols::ROLL, cols::PITCH], Kind::F64, "rad", "θx, θy"),
         Column::named(&[cols::ACCEL], Kind::F64, "m/s²", "ẍ_c"),
         Column::named(
+            &[cols::ROLL_ACCEL, cols::PITCH_ACCEL],
+            Kind::F64,
+            "rad/s²",
+            "θ̈x, θ̈y (a seat at (x, y) feels ẍ_c − y·θ̈x − x·θ̈y)",
+        ),
+        Column::named(
             &[
                 "tire_deflection_1",
                 "tire_deflection_2",
@@ -110,6 +120,8 @@ impl Record for TraceRecord {
             b.f(cols::ROLL, t.roll[k]);
             b.f(cols::PITCH, t.pitch[k]);
             b.f(cols::ACCEL, t.accel[k]);
+            b.f(cols::ROLL_ACCEL, t.roll_accel[k]);
+            b.f(cols::PITCH_ACCEL, t.pitch_accel[k]);
             for w in 0..4 {
                 b.f(&cols::tire_deflection(w), t.tire_deflection[w][k]);
             }
@@ -137,6 +149,7 @@ impl Record for TraceRecord {
             c.f64(cols::PITCH)?,
             c.f64(cols::ACCEL)?,
         );
+        let (roll_accel, pitch_accel) = (c.f64(cols::ROLL_ACCEL)?, c.f64(cols::PITCH_ACCEL)?);
         let (rd, tire, susp) = (
             per_wheel(cols::road)?,
             per_wheel(cols::tire_deflection)?,
@@ -161,6 +174,8 @@ impl Record for TraceRecord {
             tr.roll.push(roll[i]);
             tr.pitch.push(pitch[i]);
             tr.accel.push(accel[i]);
+            tr.roll_accel.push(roll_accel[i]);
+            tr.pitch_accel.push(pitch_accel[i]);
             for w in 0..4 {
                 tr.road[w].push(rd[w][i]);
                 tr.tire_deflection[w].push(tire[w][i]);

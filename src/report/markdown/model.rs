@@ -52,6 +52,51 @@ fn axles_table(study: &Study, out: &mut String) {
     out.push('\n');
 }
 
+/// ISO 2631-1 comfort at each seat of each model design on the report's road
+/// set, with the method the standard asks for by the crest factor.
+fn seats_table(study: &Study, out: &mut String) {
+    let rows: Vec<_> = study
+        .modes
+        .iter()
+        .flat_map(|d| d.seats.iter().map(move |s| (d, s)))
+        .collect();
+    let Some(road) = study
+        .modes
+        .iter()
+        .find_map(|d| d.margins.as_ref().map(|m| m.road.clone()))
+    else {
+        return;
+    };
+    if rows.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "### At the seats\n");
+    let _ = writeln!(
+        out,
+        "ISO 2631-1 at each seat of `vehicle.seats` on `{road}`, a point on the body that moves x_c − y·θx − x·θy: the RMS vertical acceleration, its Wk-weighted RMS with the standard's comfort reaction (Annex C), the vibration dose value of the weighted acceleration and its crest factor. The standard's basic RMS method holds at a crest factor of 9 or below; above it the VDV is the measure to use (the last column says which).\n"
+    );
+    let _ = writeln!(out, "| design | seat | RMS [m/s²] | Wk-weighted RMS [m/s²] | ISO 2631-1 comfort | VDV [m/s^1.75] | crest factor | method |");
+    let _ = writeln!(out, "|---|---|---:|---:|---|---:|---:|---|");
+    for (d, (name, c)) in rows {
+        let _ = writeln!(
+            out,
+            "| {} | {name} | {} | {} | {} | {} | {:.1} | {} |",
+            d.design,
+            sig3(c.accel),
+            sig3(c.wk),
+            crate::analysis::engineering::comfort_band(c.wk),
+            sig3(c.vdv),
+            c.crest_factor,
+            if c.crest_factor <= 9.0 {
+                "basic RMS"
+            } else {
+                "VDV (crest factor above 9)"
+            }
+        );
+    }
+    out.push('\n');
+}
+
 /// What each model design's tyres and travel do on the report's road set,
 /// about its design position under gravity, and where a wheel leaves the
 /// road (the linear tyre pulls on it there, and the model does not hold).
@@ -234,6 +279,7 @@ pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut Stri
         let _ = writeln!(out, "{}\n", f.embed());
     }
     tyres_table(study, out);
+    seats_table(study, out);
     // The speed × class map.
     let Some(map) = &study.model.speed_map else {
         return;
