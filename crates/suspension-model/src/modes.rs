@@ -124,6 +124,7 @@ pub fn mode_of(modes: &[Mode], kind: ModeKind) -> Option<&Mode> {
 /// other axle's distance from the centre of gravity, split over its two
 /// springs (the unsprung masses rest on the tires, not the springs).
 pub fn static_deflection(vehicle: &Vehicle, design: &Suspension) -> (f64, f64) {
+    let design = &vehicle.at_wheel(design);
     let weight = vehicle.sprung_mass * 9.81;
     let l = vehicle.a + vehicle.b;
     let front = weight * vehicle.b / l / 2.0;
@@ -138,8 +139,8 @@ pub fn static_deflection(vehicle: &Vehicle, design: &Suspension) -> (f64, f64) {
 /// the tyre in series. Textbook ranges for these are guides, not laws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PerAxle {
-    /// The spring rate at the wheel, N/m (the design variable: the model has
-    /// no motion ratio, so spring rate and wheel rate are one).
+    /// The spring rate at the wheel, N/m: the design's spring rate times the
+    /// axle's motion ratio squared (`vehicle.motion_ratio`, 1 by default).
     pub wheel_rate: [f64; 2],
     /// The ride rate: the wheel rate and the tyre in series, N/m.
     pub ride_rate: [f64; 2],
@@ -151,7 +152,7 @@ pub struct PerAxle {
     pub frequency_ratio: f64,
     /// The damping ratio `c / (2√(k·m))` of the corner on its spring.
     pub damping_ratio: [f64; 2],
-    /// The spring's static deflection under the corner's share of the body, m.
+    /// The static deflection at the wheel under the corner's share of the body, m.
     pub static_deflection: [f64; 2],
     /// The axle's share of the roll stiffness (its springs at their lateral
     /// arms, `Σ k·y²`, and its anti-roll bar, `k_bar·(c + d)²`), 0–1.
@@ -161,6 +162,7 @@ pub struct PerAxle {
 /// The per-axle quantities of a design on a vehicle (each axle's two
 /// wheels averaged where a per-wheel design differs between them).
 pub fn per_axle(vehicle: &Vehicle, design: &Suspension) -> PerAxle {
+    let design = &vehicle.at_wheel(design);
     let l = vehicle.a + vehicle.b;
     let corner = [
         vehicle.sprung_mass * vehicle.b / l / 2.0,

@@ -48,10 +48,42 @@ pub struct Vehicle {
     /// right suspension compressions (none by default).
     #[serde(skip_serializing_if = "AntiRollBar::is_none")]
     pub anti_roll_bar: AntiRollBar,
+    /// Each axle's motion ratio, wheel travel to spring travel (1 by
+    /// default): the design's springs and dampers act at the wheel with
+    /// their rates times its square.
+    #[serde(skip_serializing_if = "MotionRatio::is_one")]
+    pub motion_ratio: MotionRatio,
     /// Where occupants sit: points on the body whose comfort is reported
     /// (none by default).
     #[serde(skip_serializing_if = "crate::seats::Seats::is_empty")]
     pub seats: crate::seats::Seats,
+}
+
+/// The motion ratio of each axle: a design's spring and damper rates act at
+/// the wheel as their rate times the ratio squared.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MotionRatio {
+    /// The front axle's ratio.
+    pub front: f64,
+    /// The rear axle's ratio.
+    pub rear: f64,
+}
+
+impl Default for MotionRatio {
+    fn default() -> Self {
+        MotionRatio {
+            front: 1.0,
+            rear: 1.0,
+        }
+    }
+}
+
+impl MotionRatio {
+    /// True for the default, springs at the wheels.
+    pub fn is_one(&self) -> bool {
+        self.front == 1.0 && self.rear == 1.0
+    }
 }
 
 /// An anti-roll bar's stiffness per axle, N/m: it adds the energy
@@ -87,6 +119,7 @@ impl Default for Vehicle {
             tire_stiffness: 200_000.0,
             speed: 15.0,
             anti_roll_bar: AntiRollBar::default(),
+            motion_ratio: MotionRatio::default(),
             seats: crate::seats::Seats::default(),
         }
     }
@@ -131,6 +164,17 @@ impl Vehicle {
             self.tire_stiffness,
             self.speed,
         ];
+        for (name, value) in [
+            ("motion_ratio.front", self.motion_ratio.front),
+            ("motion_ratio.rear", self.motion_ratio.rear),
+        ] {
+            if !(value.is_finite() && (0.1..=10.0).contains(&value)) {
+                return Err((
+                    name,
+                    format!("expected a motion ratio from 0.1 to 10, got {value}"),
+                ));
+            }
+        }
         for (name, value) in [
             ("anti_roll_bar.front", self.anti_roll_bar.front),
             ("anti_roll_bar.rear", self.anti_roll_bar.rear),
@@ -188,14 +232,34 @@ impl Vehicle {
         m
     }
 
+    /// A design's springs and dampers as they act at the wheels: each rate
+    /// times its axle's motion ratio squared (the design itself where the
+    /// ratios are 1).
+    pub fn at_wheel(&self, design: &Suspension) -> Suspension {
+        if self.motion_ratio.is_one() {
+            return *design;
+        }
+        let (f, r) = (
+            self.motion_ratio.front.powi(2),
+            self.motion_ratio.rear.powi(2),
+        );
+        let m = [f, f, r, r];
+        Suspension {
+            stiffness: std::array::from_fn(|w| design.stiffness[w] * m[w]),
+            damping: std::array::from_fn(|w| design.damping[w] * m[w]),
+        }
+    }
+
     /// Damping `C` and stiffness `K` matrices of `M q̈ + C q̇ + K q = K_T E u`.
     ///
-    /// Each suspension contributes `B_i G_iᵀ G_i` and `K_i G_iᵀ G_i`, which is the
-    /// paper's equations collected term by term; the tires add `K_T` on each wheel.
+    /// Each suspension contributes `B_i G_iᵀ G_i` and `K_i G_iᵀ G_i` (its rates
+    /// at the wheel, [`Vehicle::at_wheel`]), which is the paper's equations
+    /// collected term by term; the tires add `K_T` on each wheel.
     pub fn damping_stiffness(
         &self,
         design: &Suspension,
     ) -> (SMatrix<f64, DOF, DOF>, SMatrix<f64, DOF, DOF>) {
+        let design = &self.at_wheel(design);
         let mut c = SMatrix::<f64, DOF, DOF>::zeros();
         let mut k = SMatrix::<f64, DOF, DOF>::zeros();
         for w in 0..4 {

@@ -15,7 +15,7 @@ fn axles_table(study: &Study, out: &mut String) {
     let targets = study.modes.iter().any(|d| !d.missed.is_empty()) || study.targets;
     let _ = writeln!(
         out,
-        "Per axle, front / rear, from quarter-car models (each corner's share of the body on its spring, the tyre in series): the ride frequency, the rear's over the front's (flat-ride practice keeps the rear 10–20 % higher), the damping ratio c / 2√(k·m) of the corner on its spring, and the front axle's share of the roll stiffness (its springs at their lateral arms). The model has no motion ratio: a spring rate here is the wheel rate. Textbook ranges for these are guides, not laws{}.\n",
+        "Per axle, front / rear, from quarter-car models (each corner's share of the body on its spring, the tyre in series): the ride frequency, the rear's over the front's (flat-ride practice keeps the rear 10–20 % higher), the damping ratio c / 2√(k·m) of the corner on its spring, and the front axle's share of the roll stiffness (its springs at their lateral arms). Rates are at the wheel: the design's spring and damper rates times the axle's motion ratio squared (`vehicle.motion_ratio`, 1 by default). Textbook ranges for these are guides, not laws{}.\n",
         if targets { "; the last column checks the spec's `targets:`" } else { "" }
     );
     let _ = writeln!(

@@ -358,7 +358,14 @@ impl<'a> Simulator<'a> {
         split: bool,
         trace: Option<&mut Vec<StepOut>>,
     ) -> Vec<Metrics> {
-        let springs = Springs::<W>::new(designs);
+        // The rates the kernel's forces use are those at the wheel, as the
+        // matrices' (`Vehicle::damping_stiffness`).
+        let springs = if self.vehicle.motion_ratio.is_one() {
+            Springs::<W>::new(designs)
+        } else {
+            let at: Vec<Suspension> = designs.iter().map(|d| self.vehicle.at_wheel(d)).collect();
+            Springs::<W>::new(&at)
+        };
         let geo = self.geometry();
         let wk = self.wk.as_ref();
         let (sums, last) = if split && trace.is_none() {

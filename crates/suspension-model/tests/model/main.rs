@@ -868,3 +868,82 @@ fn a_seat_at_the_centre_of_gravity_feels_j1_and_wk_and_off_it_pitch_and_roll() {
         assert!(front_left.crest_factor >= 1.0 && front_left.vdv > 0.0);
     }
 }
+
+#[test]
+fn a_motion_ratio_is_its_springs_and_dampers_at_the_wheel() {
+    // Springs and dampers of rates k and c behind a motion ratio r act at
+    // the wheel as r²·k and r²·c: a car with ratios (0.8, 0.9) and a design
+    // moves as the car without ratios on that design's wheel rates, in the
+    // time loop, the stationary path, the modes and the static position.
+    use suspension_model::modes::{modes, per_axle};
+    use suspension_model::statics::DesignPosition;
+    use suspension_model::stationary::{expected, StationaryRoad};
+    use suspension_model::vehicle::MotionRatio;
+    let plain = Vehicle::default();
+    let ratio = Vehicle {
+        motion_ratio: MotionRatio {
+            front: 0.8,
+            rear: 0.9,
+        },
+        ..plain
+    };
+    let d = Suspension::front_rear(40_000.0, 45_000.0, 2_500.0, 2_600.0);
+    let at = ratio.at_wheel(&d);
+    assert_eq!(at.stiffness[0], 40_000.0 * 0.8f64.powi(2));
+    assert_eq!(at.damping[3], 2_600.0 * 0.9f64.powi(2));
+    let spec = road(
+        vec![Segment::Iso8608(IsoSegment {
+            class: 'C',
+            length: 260.0,
+            seed: 9,
+            tracks: Tracks::Independent,
+            taper: 5.0,
+            terms: 500,
+            band: [0.011, 2.83],
+            realisation: 0,
+        })],
+        vec![],
+    );
+    let u = inputs_for(&spec, &plain, 0.001, 15.0);
+    let a = Simulator::new(ratio, 0.001, &u, true).evaluate(&[d])[0];
+    let b = Simulator::new(plain, 0.001, &u, true).evaluate(&[at])[0];
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1e-12);
+    for (x, y) in a.values().iter().zip(b.values()) {
+        assert!(close(*x, y), "{x} {y}");
+    }
+    let class_c = StationaryRoad {
+        gd0: 256e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+        coherence: None,
+    };
+    let (ea, eb) = (
+        expected(&ratio, &d, &class_c),
+        expected(&plain, &at, &class_c),
+    );
+    assert!(close(ea.j1, eb.j1) && close(ea.j2, eb.j2) && close(ea.j3, eb.j3));
+    for (x, y) in modes(&ratio, &d).iter().zip(modes(&plain, &at)) {
+        assert!(close(x.frequency, y.frequency) && close(x.damping_ratio, y.damping_ratio));
+    }
+    let (pa, pb) = (
+        DesignPosition::of(&ratio, &d),
+        DesignPosition::of(&plain, &at),
+    );
+    for w in 0..4 {
+        assert!(close(pa.compression[w], pb.compression[w]));
+    }
+    let (qa, qb) = (per_axle(&ratio, &d), per_axle(&plain, &at));
+    assert!(
+        close(qa.ride_frequency[0], qb.ride_frequency[0]) && qa.wheel_rate[1] == qb.wheel_rate[1]
+    );
+    // The default changes nothing, to the bit.
+    assert_eq!(plain.at_wheel(&d), d);
+    let bad = Vehicle {
+        motion_ratio: MotionRatio {
+            front: 0.0,
+            rear: 1.0,
+        },
+        ..plain
+    };
+    assert_eq!(bad.validate().unwrap_err().0, "motion_ratio.front");
+}
