@@ -259,58 +259,54 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
     let constraints = &exp.main().constraints;
     designs
         .into_iter()
-        .map(|(design, suspension, metrics)| DesignModes {
-            seats: res
+        .map(|(design, suspension, metrics)| {
+            // Its time history on the report's road set, where the results
+            // hold one: what the tyres and the seats are read from.
+            let trace = res
                 .timeseries
                 .iter()
                 .find(|t| &t.variant == main && t.road == shown && t.design == design)
-                .map(|t| {
+                .map(|t| &t.trace);
+            let position = DesignPosition::of(&vehicle, &suspension);
+            let axles = per_axle(&vehicle, &suspension);
+            DesignModes {
+                seats: trace.map_or_else(Vec::new, |t| {
                     vehicle
                         .seats
                         .iter()
                         .map(|s| {
                             (
                                 s.name().to_string(),
-                                SeatComfort::at(&t.trace, s, car.simulation.dt),
+                                SeatComfort::at(t, s, car.simulation.dt),
                             )
                         })
                         .collect()
-                })
-                .unwrap_or_default(),
-            axles: per_axle(&vehicle, &suspension),
-            missed: missed_targets(&per_axle(&vehicle, &suspension), &car.targets),
-            position: DesignPosition::of(&vehicle, &suspension),
-            tyres: res
-                .timeseries
-                .iter()
-                .find(|t| &t.variant == main && t.road == shown && t.design == design)
-                .map(|t| {
-                    TyresAndTravel::of(
-                        &t.trace,
-                        &DesignPosition::of(&vehicle, &suspension),
-                        vehicle.tire_stiffness,
-                        [0.0; 4],
-                    )
                 }),
-            modes: modes(&vehicle, &suspension),
-            static_deflection: static_deflection(&vehicle, &suspension),
-            margins: metrics.map(|m| {
-                let l = constraints;
-                Margins {
-                    road: shown.clone(),
-                    wk_accel: m.wk_accel,
-                    comfort: comfort_band(m.wk_accel),
-                    shares: [
-                        100.0 * m.max_suspension_travel / l.max_suspension_travel,
-                        100.0 * m.max_roll / l.max_roll,
-                        100.0 * m.max_pitch / l.max_pitch,
-                    ],
-                    binding: binding(&m, l),
-                    at_bounds: at_bounds(&suspension, car.grouping, &car.bounds),
-                }
-            }),
-            design,
-            suspension,
+                missed: missed_targets(&axles, &car.targets),
+                axles,
+                tyres: trace
+                    .map(|t| TyresAndTravel::of(t, &position, vehicle.tire_stiffness, [0.0; 4])),
+                position,
+                modes: modes(&vehicle, &suspension),
+                static_deflection: static_deflection(&vehicle, &suspension),
+                margins: metrics.map(|m| {
+                    let l = constraints;
+                    Margins {
+                        road: shown.clone(),
+                        wk_accel: m.wk_accel,
+                        comfort: comfort_band(m.wk_accel),
+                        shares: [
+                            100.0 * m.max_suspension_travel / l.max_suspension_travel,
+                            100.0 * m.max_roll / l.max_roll,
+                            100.0 * m.max_pitch / l.max_pitch,
+                        ],
+                        binding: binding(&m, l),
+                        at_bounds: at_bounds(&suspension, car.grouping, &car.bounds),
+                    }
+                }),
+                design,
+                suspension,
+            }
         })
         .collect()
 }

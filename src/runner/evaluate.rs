@@ -52,7 +52,7 @@ pub struct EvalLine {
     /// The tyres and the travel over the response (a stationary road set's
     /// from its Gaussian response), flattened into the line.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
-    pub tyres: Option<TyreKeys>,
+    pub tyres: Option<TyresAndTravel>,
     /// ISO 2631-1 comfort at the vehicle's seats (sampled road sets of a
     /// spec with `vehicle.seats`), flattened into the line.
     #[serde(flatten, skip_serializing_if = "Option::is_none")]
@@ -91,41 +91,6 @@ impl SeatKeys {
             seat_vdv: largest(|s| s.vdv),
             seat_crest_factor: largest(|s| s.crest_factor),
             seats: seats.into_iter().collect(),
-        }
-    }
-}
-
-/// The tyre and travel keys of an `evaluate --json` line (CONTRACT.md,
-/// "Gravity, static loads, tyres, travel"), with their per-wheel values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TyreKeys {
-    /// The largest over the wheels of RMS(dynamic tyre force) / static load.
-    pub dlc: f64,
-    /// Share of the samples at which at least one tyre would pull on the road.
-    pub lift_off: f64,
-    /// Largest compression over time and wheels from the design position, m.
-    pub max_bump_travel: f64,
-    /// Largest extension over time and wheels from the design position, m.
-    pub max_rebound_travel: f64,
-    /// Each wheel's dynamic load coefficient (FL, FR, RR, RL).
-    pub dlc_per_wheel: [f64; 4],
-    /// Each wheel's share of the samples above its static deflection.
-    pub lift_off_per_wheel: [f64; 4],
-    /// The longest time a wheel is off: the wheel, when and for how long.
-    #[serde(skip)]
-    pub longest_lift_off: Option<(usize, f64, f64)>,
-}
-
-impl From<TyresAndTravel> for TyreKeys {
-    fn from(t: TyresAndTravel) -> TyreKeys {
-        TyreKeys {
-            dlc: t.dlc,
-            lift_off: t.lift_off,
-            max_bump_travel: t.max_bump_travel,
-            max_rebound_travel: t.max_rebound_travel,
-            dlc_per_wheel: t.dlc_per_wheel,
-            lift_off_per_wheel: t.lift_off_per_wheel,
-            longest_lift_off: t.longest_lift_off,
         }
     }
 }
@@ -172,36 +137,31 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
             l.static_tyre_load = at.tyre_load;
             l.static_compression = at.compression;
             let kt = p.vehicle.tire_stiffness;
-            l.tyres = Some(
-                match &p.road {
-                    // The response about the design position, traced: the
-                    // tyres and the travel need every sample, not only the sums.
-                    Excitation::Sampled(w) => {
-                        let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
-                        if !p.vehicle.seats.is_empty() {
-                            l.seat = Some(SeatKeys::of(
-                                p.vehicle
-                                    .seats
-                                    .iter()
-                                    .map(|s| {
-                                        (s.name().to_string(), SeatComfort::at(&trace, s, p.dt))
-                                    })
-                                    .collect(),
-                            ));
-                        }
-                        TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
+            l.tyres = Some(match &p.road {
+                // The response about the design position, traced: the
+                // tyres and the travel need every sample, not only the sums.
+                Excitation::Sampled(w) => {
+                    let (_, trace) = Simulator::new(p.vehicle, p.dt, &w.u, false).trace(d);
+                    if !p.vehicle.seats.is_empty() {
+                        l.seat = Some(SeatKeys::of(
+                            p.vehicle
+                                .seats
+                                .iter()
+                                .map(|s| (s.name().to_string(), SeatComfort::at(&trace, s, p.dt)))
+                                .collect(),
+                        ));
                     }
-                    // A Gaussian response's standard deviations.
-                    Excitation::Stationary(prep) => TyresAndTravel::expected(
-                        &prep.expected(&p.vehicle, d),
-                        &at,
-                        kt,
-                        prep.peak_factor,
-                        [0.0; 4],
-                    ),
+                    TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
                 }
-                .into(),
-            );
+                // A Gaussian response's standard deviations.
+                Excitation::Stationary(prep) => TyresAndTravel::expected(
+                    &prep.expected(&p.vehicle, d),
+                    &at,
+                    kt,
+                    prep.peak_factor,
+                    [0.0; 4],
+                ),
+            });
             out.push(l);
         }
     }

@@ -21,7 +21,7 @@ use crate::optim::hypervolume::hypervolume;
 use crate::optim::reference::{grid_size, MIN_REFINE_BUDGET};
 use crate::optim::Problem;
 use crate::problems::{Case, Excitation};
-use crate::spec::{CarSetup, CarVariant, Experiment, Variant};
+use crate::spec::{CarSetup, Experiment, RoadSet, Variant};
 
 /// One hour: the estimated work a command does without `--max-hours`.
 pub const DEFAULT_MAX_HOURS: f64 = 1.0;
@@ -232,26 +232,31 @@ fn probe(car: &CarSetup) -> Suspension {
     g.suspension(&x)
 }
 
-/// The cost of each of a car variant's road sets, measured: the inputs of
-/// realisation 0 are built in `roads` (where the plan finds them again).
-fn road_costs(exp: &Experiment, cv: CarVariant, roads: &RoadCache) -> Result<Vec<RoadCost>> {
-    let car = cv.car;
-    car.roads
-        .iter()
-        .map(|r| {
-            let t = Instant::now();
-            let excitation = roads.excitation(exp, car, r, 0, &car.vehicle)?;
-            let build = t.elapsed().as_secs_f64();
-            let simulation =
-                simulation_seconds(&excitation, &car.vehicle, car.simulation.dt, probe(car));
-            Ok(RoadCost {
-                build,
-                simulation,
-                training: RoadCache::training(car, r).len() as f64,
-                random: r.stationary().is_none() && r.description.is_random(),
-            })
-        })
-        .collect()
+/// The cost of one road set of a car, measured: the inputs of its
+/// realisation 0 are built in `roads` (where the plan finds them again) and
+/// one simulation is timed on them.
+fn road_cost(exp: &Experiment, car: &CarSetup, r: &RoadSet, roads: &RoadCache) -> Result<RoadCost> {
+    let t = Instant::now();
+    let excitation = roads.excitation(exp, car, r, 0, &car.vehicle)?;
+    let build = t.elapsed().as_secs_f64();
+    Ok(RoadCost {
+        build,
+        simulation: simulation_seconds(&excitation, &car.vehicle, car.simulation.dt, probe(car)),
+        training: RoadCache::training(car, r).len() as f64,
+        random: r.stationary().is_none() && r.description.is_random(),
+    })
+}
+
+/// The front a run's generations take the exact hypervolume of: a GA's
+/// population, or a random search's archive front, counted as the expected
+/// size of the non-dominated set of its `n` draws, (ln n)^(m−1), and at least
+/// a batch.
+fn hypervolume_front(random: bool, n: f64, population: usize, n_obj: usize) -> f64 {
+    if random {
+        n.min(n.ln().powi(n_obj as i32 - 1).max(population as f64))
+    } else {
+        population as f64
+    }
 }
 
 /// The key of a variant's algorithm `a` in messages.
@@ -291,7 +296,12 @@ pub(super) fn estimate(
         // Per road set: the seconds of one evaluation (every case) and the cases.
         let (per_road, costs, cases): (Vec<f64>, Vec<RoadCost>, f64) = match v.as_car() {
             Some(cv) => {
-                let costs = road_costs(exp, cv, roads)?;
+                let costs = cv
+                    .car
+                    .roads
+                    .iter()
+                    .map(|r| road_cost(exp, cv.car, r, roads))
+                    .collect::<Result<Vec<_>>>()?;
                 let sc = &cv.car.scenarios;
                 let cases = (sc.loads.len() * sc.speeds.len()) as f64;
                 let per_road = costs
@@ -354,15 +364,7 @@ pub(super) fn estimate(
                 let n = super::plan::budget(exp, j) as f64;
                 evaluations += n;
                 cpu += n * per_road[j.road];
-                // Each generation's population has its hypervolume taken
-                // exactly; a random search's, its archive's front, counted
-                // as the expected size of the non-dominated set of n
-                // points, (ln n)^(m−1), and at least a batch.
-                let front = if random {
-                    n.min(n.ln().powi(v.n_obj() as i32 - 1).max(population as f64))
-                } else {
-                    population as f64
-                };
+                let front = hypervolume_front(random, n, population, v.n_obj());
                 hv += (generations as f64 + 1.0) * hypervolume_work(front, v.n_obj()) * unit;
             }
             let key = algorithm_key(exp, v, a, size);
@@ -386,12 +388,12 @@ pub(super) fn estimate(
                     what: format!(
                         "`{key}`'s exact hypervolumes ({} objectives, fronts of up to {:.0} points)",
                         v.n_obj(),
-                        if random {
-                            let n = evaluations / mine.len() as f64;
-                            n.min(n.ln().powi(v.n_obj() as i32 - 1).max(population as f64))
-                        } else {
-                            population as f64
-                        }
+                        hypervolume_front(
+                            random,
+                            evaluations / mine.len() as f64,
+                            population,
+                            v.n_obj()
+                        )
                     ),
                     key,
                     cpu_seconds: hv,
@@ -421,46 +423,34 @@ pub(super) fn estimate(
         if let (Some(val), Some(car)) = (&v.validation, v.car()) {
             let runs = jobs.iter().filter(|j| j.variant == vi).count() as f64;
             let designs = car.evaluated().len() as f64 + runs;
+            // Each road set tuned on is validated on itself, or on every
+            // road set `on` names (the base spec's, timed here too); a road
+            // set that is not random has one realisation only.
             let on: Vec<RoadCost> = if val.on.is_empty() {
                 costs.clone()
             } else {
-                // The road sets validated on are the base spec's; timed here too.
                 let base = exp
                     .base
                     .car()
                     .expect("validated on the base spec's road sets");
-                let cv = CarVariant { variant: v, car };
-                val.on
+                let named: Vec<RoadCost> = val
+                    .on
                     .iter()
                     .filter_map(|n| base.road(n))
-                    .map(|r| {
-                        let t = Instant::now();
-                        let e = roads.excitation(exp, car, r, 0, &car.vehicle)?;
-                        let build = t.elapsed().as_secs_f64();
-                        Ok(RoadCost {
-                            build,
-                            simulation: simulation_seconds(
-                                &e,
-                                &car.vehicle,
-                                car.simulation.dt,
-                                probe(cv.car),
-                            ),
-                            training: 1.0,
-                            random: r.stationary().is_none() && r.description.is_random(),
-                        })
-                    })
-                    .collect::<Result<_>>()?
+                    .map(|r| road_cost(exp, car, r, roads))
+                    .collect::<Result<_>>()?;
+                (0..per_road.len()).flat_map(|_| named.clone()).collect()
             };
             let k = val.realisations as f64;
             let cpu: f64 = on
                 .iter()
                 .map(|c| {
-                    let sims = k * designs * cases * c.simulation;
-                    let builds = if c.random { k * cases * c.build } else { 0.0 };
-                    sims + builds
+                    // A fresh road per realisation and case, each simulated
+                    // with every design.
+                    let (k, build) = if c.random { (k, c.build) } else { (1.0, 0.0) };
+                    k * cases * (designs * c.simulation + build)
                 })
-                .sum::<f64>()
-                * per_road.len() as f64;
+                .sum();
             let key = v.field(exp.declares_variants(), "validation.realisations");
             parts.push(Part {
                 what: format!(

@@ -415,7 +415,7 @@ fn second_round_classes_end_in_one_line_or_success() {
                 // by the estimate before it starts, as is any work above a
                 // tiny --max-hours.
                 if rng.below(2) == 0 {
-                    let n = 40_000 + rng.below(60_000);
+                    let n = 70_000 + rng.below(30_001);
                     let set = format!("validation.realisations={n}");
                     check(
                         d,

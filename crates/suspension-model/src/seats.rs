@@ -167,8 +167,9 @@ pub struct SeatComfort {
     pub crest_factor: f64,
 }
 
-/// `(∫ v² dt / T)^½` by the trapezoidal rule, as J1–J3.
-fn rms(v: &[f64]) -> f64 {
+/// `(∫ v² dt / T)^½` of equally spaced samples by the trapezoidal rule, as
+/// J1–J3 are taken (NaN for fewer than two samples).
+pub fn trapezoid_rms(v: &[f64]) -> f64 {
     if v.len() < 2 {
         return f64::NAN;
     }
@@ -191,9 +192,9 @@ impl SeatComfort {
     /// Comfort of a vertical acceleration sampled every `dt` s.
     pub fn of_signal(a: &[f64], dt: f64) -> SeatComfort {
         let w = wk_weighted(a, dt);
-        let wk = rms(&w);
+        let wk = trapezoid_rms(&w);
         SeatComfort {
-            accel: rms(a),
+            accel: trapezoid_rms(a),
             wk,
             vdv: vdv(&w, dt),
             crest_factor: w.iter().fold(0.0f64, |m, x| m.max(x.abs())) / wk,
@@ -217,7 +218,7 @@ mod tests {
         let a: Vec<f64> = (0..=100_000)
             .map(|k| 2.0 * (std::f64::consts::TAU * k as f64 * dt).sin())
             .collect();
-        assert!((rms(&a) - 2.0 / 2f64.sqrt()).abs() < 1e-9);
+        assert!((trapezoid_rms(&a) - 2.0 / 2f64.sqrt()).abs() < 1e-9);
         let want = (16.0 * 3.0 * 10.0 / 8.0f64).powf(0.25);
         assert!((vdv(&a, dt) - want).abs() < 1e-6 * want);
     }

@@ -55,7 +55,7 @@ impl DesignPosition {
 
 /// What the tyres and the travel do over a response about the design
 /// position.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TyresAndTravel {
     /// The largest over the wheels of RMS(dynamic tyre force) / static tyre load.
     pub dlc: f64,
@@ -73,7 +73,9 @@ pub struct TyresAndTravel {
     /// Each wheel's share of the samples above its static deflection.
     pub lift_off_per_wheel: [f64; 4],
     /// The longest time some wheel is off the road: the wheel that left
-    /// first (FL, FR, RR, RL), when it started and how long it lasted, s.
+    /// first (FL, FR, RR, RL), when it started and how long it lasted, s
+    /// (for messages; not an `evaluate --json` key).
+    #[serde(skip)]
     pub longest_lift_off: Option<(usize, f64, f64)>,
 }
 
@@ -86,16 +88,9 @@ impl TyresAndTravel {
     #[allow(clippy::needless_range_loop)]
     pub fn of(trace: &Trace, at: &DesignPosition, tire_stiffness: f64, sag: [f64; 4]) -> Self {
         let n = trace.time.len();
-        let trapezoid_rms = |v: &[f64]| -> f64 {
-            if v.len() < 2 {
-                return v.first().map_or(f64::NAN, |x| x.abs());
-            }
-            let mut s: f64 = v.iter().map(|x| x * x).sum();
-            s -= 0.5 * (v[0] * v[0] + v[v.len() - 1] * v[v.len() - 1]);
-            (s / (v.len() - 1) as f64).sqrt()
-        };
         let dlc_per_wheel: [f64; 4] = std::array::from_fn(|w| {
-            tire_stiffness * trapezoid_rms(&trace.tire_deflection[w]) / at.tyre_load[w]
+            tire_stiffness * crate::seats::trapezoid_rms(&trace.tire_deflection[w])
+                / at.tyre_load[w]
         });
         let mut lifted = [0usize; 4];
         let mut any = 0usize;

@@ -52,6 +52,15 @@ fn axles_table(study: &Study, out: &mut String) {
     out.push('\n');
 }
 
+/// The road set the model section's per-design tables are on (the
+/// report's time-history road set), where the results have the designs there.
+fn shown_road(study: &Study) -> Option<String> {
+    study
+        .modes
+        .iter()
+        .find_map(|d| d.margins.as_ref().map(|m| m.road.clone()))
+}
+
 /// ISO 2631-1 comfort at each seat of each model design on the report's road
 /// set, with the method the standard asks for by the crest factor.
 fn seats_table(study: &Study, out: &mut String) {
@@ -60,16 +69,9 @@ fn seats_table(study: &Study, out: &mut String) {
         .iter()
         .flat_map(|d| d.seats.iter().map(move |s| (d, s)))
         .collect();
-    let Some(road) = study
-        .modes
-        .iter()
-        .find_map(|d| d.margins.as_ref().map(|m| m.road.clone()))
-    else {
+    let Some(road) = shown_road(study).filter(|_| !rows.is_empty()) else {
         return;
     };
-    if rows.is_empty() {
-        return;
-    }
     let _ = writeln!(out, "### At the seats\n");
     let _ = writeln!(
         out,
@@ -106,16 +108,9 @@ fn tyres_table(study: &Study, out: &mut String) {
         .iter()
         .filter_map(|d| d.tyres.as_ref().map(|t| (d, t)))
         .collect();
-    let Some(road) = study
-        .modes
-        .iter()
-        .find_map(|d| d.margins.as_ref().map(|m| m.road.clone()))
-    else {
+    let Some(road) = shown_road(study).filter(|_| !rows.is_empty()) else {
         return;
     };
-    if rows.is_empty() {
-        return;
-    }
     let _ = writeln!(out, "### The tyres on the road\n");
     let _ = writeln!(
         out,
