@@ -97,6 +97,32 @@ fn symmetric_batch_with_bars(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
+/// The same batch with the extended metrics measured (the tyres, the travel
+/// from the design position, and two seats): their pass over the dense
+/// system runs beside the split kernel.
+#[divan::bench]
+fn extended_batch(bencher: Bencher) {
+    use suspension_lab::model::seats::{SeatSpec, Seats};
+    let u = inputs();
+    let seat = |name: &str, x: f64, y: f64| SeatSpec {
+        name: name.into(),
+        x,
+        y,
+        mass: None,
+        stiffness: None,
+        damping: None,
+    };
+    let v = Vehicle {
+        seats: Seats::from_specs(&[seat("driver", 0.4, 0.35), seat("rear", -0.7, -0.35)]).unwrap(),
+        ..Vehicle::default()
+    };
+    let sim = Simulator::new(v, 0.001, &u, false).with_extended(v);
+    let d = symmetric(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}
+
 /// A full batch of asymmetric (per-wheel) designs: the general 14-state path.
 #[divan::bench]
 fn asymmetric_batch(bencher: Bencher) {
@@ -227,6 +253,7 @@ fn evaluate_2000_designs_every_output(bencher: Bencher) {
                     v.car().unwrap().simulation.dt,
                     divan::black_box(&d),
                     true,
+                    None,
                 )
             })
         });

@@ -146,7 +146,9 @@ impl Excitation {
         }
     }
 
-    /// Every metric of each design (the Wk filter run when `wk`), in
+    /// Every metric of each design (the Wk filter run when `wk`, the
+    /// extended metrics measured when `extended` gives the vehicle as
+    /// written, whose design position a load's sag counts from), in
     /// parallel; result `i` is design `i`'s.
     pub fn metrics(
         &self,
@@ -154,18 +156,26 @@ impl Excitation {
         dt: f64,
         designs: &[Suspension],
         wk: bool,
+        extended: Option<&Vehicle>,
     ) -> Vec<Metrics> {
         match self {
             Excitation::Sampled(w) => {
-                let sim = Simulator::new(*vehicle, dt, &w.u, wk);
+                let mut sim = Simulator::new(*vehicle, dt, &w.u, wk);
+                if let Some(written) = extended {
+                    sim = sim.with_extended(*written);
+                }
                 designs
                     .par_chunks(LANES)
                     .flat_map_iter(|c| sim.evaluate(c))
                     .collect()
             }
-            Excitation::Stationary(p) => {
-                designs.par_iter().map(|d| p.metrics(vehicle, d)).collect()
-            }
+            Excitation::Stationary(p) => designs
+                .par_iter()
+                .map(|d| match extended {
+                    Some(written) => p.metrics_extended(vehicle, written, d),
+                    None => p.metrics(vehicle, d),
+                })
+                .collect(),
         }
     }
 }
@@ -210,6 +220,9 @@ pub struct FullCar {
     pub baseline: Vec<f64>,
     /// Hypervolume reference point in baseline-normalised units.
     pub reference: Vec<f64>,
+    /// The vehicle as written, when the objectives or the limits need the
+    /// extended metrics (a load's sag counts from its design position).
+    pub extended: Option<Vehicle>,
 }
 
 impl FullCar {
@@ -226,6 +239,7 @@ impl FullCar {
         limits: Limits,
         baseline: &Suspension,
         reference: Option<Vec<f64>>,
+        written: Vehicle,
     ) -> Self {
         let springs = grouping.springs();
         let mut lower = vec![bounds.0[0]; springs];
@@ -233,6 +247,7 @@ impl FullCar {
         let mut upper = vec![bounds.0[1]; springs];
         upper.extend(vec![bounds.1[1]; springs]);
         let n_obj = objectives.len();
+        let extended = crate::model::needs_extended(&objectives, &limits).then_some(written);
         let mut p = FullCar {
             vehicle: cases[0].vehicle,
             dt,
@@ -246,6 +261,7 @@ impl FullCar {
             limits,
             baseline: Vec::new(),
             reference: reference.unwrap_or_else(|| vec![1.5; n_obj]),
+            extended,
         };
         let base = p.simulate(std::slice::from_ref(baseline)).remove(0);
         p.baseline = p.objectives.iter().map(|o| o.of(&base)).collect();
@@ -273,7 +289,10 @@ impl FullCar {
     pub fn case_metrics(&self, designs: &[Suspension]) -> Vec<Vec<Metrics>> {
         self.cases
             .par_iter()
-            .map(|c| c.excitation.metrics(&c.vehicle, self.dt, designs, true))
+            .map(|c| {
+                c.excitation
+                    .metrics(&c.vehicle, self.dt, designs, true, self.extended.as_ref())
+            })
             .collect()
     }
 
@@ -284,12 +303,17 @@ impl FullCar {
 
     fn over_cases(&self, designs: &[Suspension], wk: bool) -> Vec<Metrics> {
         if let [c] = self.cases.as_slice() {
-            return c.excitation.metrics(&c.vehicle, self.dt, designs, wk);
+            return c
+                .excitation
+                .metrics(&c.vehicle, self.dt, designs, wk, self.extended.as_ref());
         }
         let per: Vec<Vec<Metrics>> = self
             .cases
             .par_iter()
-            .map(|c| c.excitation.metrics(&c.vehicle, self.dt, designs, wk))
+            .map(|c| {
+                c.excitation
+                    .metrics(&c.vehicle, self.dt, designs, wk, self.extended.as_ref())
+            })
             .collect();
         let weights = self.weights();
         (0..designs.len())
@@ -329,7 +353,7 @@ impl Problem for FullCar {
                     .iter()
                     .map(|o| if m.finite { o.of(m) } else { f64::INFINITY })
                     .collect(),
-                violations: self.limits.violations(m).to_vec(),
+                violations: self.limits.violations(m),
             })
             .collect()
     }

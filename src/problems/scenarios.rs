@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{Limits, Metrics};
+use crate::model::{Extended, Limits, Metric, Metrics};
 
 /// How one index over the scenarios becomes one objective (`scenarios.statistic`).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -116,18 +116,12 @@ impl Aggregate {
             self.statistic.of(&v, weights)
         };
         let most = |f: fn(&Metrics) -> f64| cases.iter().map(f).fold(f64::NEG_INFINITY, f64::max);
-        let (travel, roll, pitch) = match self.feasibility {
-            Feasibility::All => (
-                most(|m| m.max_suspension_travel),
-                most(|m| m.max_roll),
-                most(|m| m.max_pitch),
-            ),
+        // The scenario whose peaks stand for the design under
+        // `{probability: p}`; `None` under `all`, where each peak is its largest.
+        let at = match self.feasibility {
+            Feasibility::All => None,
             Feasibility::Probability(p) => {
-                let ratio = |m: &Metrics| {
-                    (m.max_suspension_travel / limits.max_suspension_travel)
-                        .max(m.max_roll / limits.max_roll)
-                        .max(m.max_pitch / limits.max_pitch)
-                };
+                let ratio = |m: &Metrics| limits.ratio(m);
                 let mut order: Vec<usize> = (0..cases.len()).collect();
                 order.sort_by(|&a, &b| {
                     ratio(&cases[a])
@@ -144,8 +138,31 @@ impl Aggregate {
                         break;
                     }
                 }
-                let m = &cases[at];
-                (m.max_suspension_travel, m.max_roll, m.max_pitch)
+                Some(at)
+            }
+        };
+        let peak = |f: fn(&Metrics) -> f64| match at {
+            None => most(f),
+            Some(k) => f(&cases[k]),
+        };
+        let (travel, roll, pitch) = (
+            peak(|m| m.max_suspension_travel),
+            peak(|m| m.max_roll),
+            peak(|m| m.max_pitch),
+        );
+        // An extended metric under a limit is a peak like the others, so that
+        // the result's feasibility is the rule's; the travel from the design
+        // position is a peak anyway; the rest are the statistic.
+        let limited: Vec<Metric> = limits.extended().iter().map(|l| l.0).collect();
+        let extended = |metric: Metric, f: fn(&Metrics) -> f64| {
+            if cases.iter().all(|m| f(m).is_nan()) {
+                f64::NAN
+            } else if limited.contains(&metric)
+                || matches!(metric, Metric::MaxBumpTravel | Metric::MaxReboundTravel)
+            {
+                peak(f)
+            } else {
+                stat(f)
             }
         };
         Metrics {
@@ -157,6 +174,20 @@ impl Aggregate {
             max_suspension_travel: travel,
             max_roll: roll,
             max_pitch: pitch,
+            extended: Extended {
+                dlc: extended(Metric::Dlc, |m| m.extended.dlc),
+                lift_off: extended(Metric::LiftOff, |m| m.extended.lift_off),
+                max_bump_travel: extended(Metric::MaxBumpTravel, |m| m.extended.max_bump_travel),
+                max_rebound_travel: extended(Metric::MaxReboundTravel, |m| {
+                    m.extended.max_rebound_travel
+                }),
+                seat_accel: extended(Metric::SeatAccel, |m| m.extended.seat_accel),
+                seat_wk: extended(Metric::SeatWk, |m| m.extended.seat_wk),
+                seat_vdv: extended(Metric::SeatVdv, |m| m.extended.seat_vdv),
+                seat_crest_factor: extended(Metric::SeatCrestFactor, |m| {
+                    m.extended.seat_crest_factor
+                }),
+            },
             finite: true,
         }
     }
@@ -224,6 +255,7 @@ mod tests {
             max_suspension_travel: travel,
             max_roll: roll,
             max_pitch: 0.001,
+            extended: Extended::NONE,
             finite: true,
         }
     }

@@ -37,7 +37,7 @@ impl Record for FrontRow {
     const COLUMNS: &'static [Column] = &[
         Column::named(&[cols::POINT], Kind::I64, "", "index within its run's front"),
         Column::family("design variables (`front_stiffness`, …; `x1`, … for benchmarks)", is_variable, Kind::F64, "N/m, Ns/m", "the design; variables of another grouping than the row's are NaN"),
-        Column::family("every metric by name (`J1`, `J2`, `J3`, …: [the list](spec.md#metrics))", is_metric, Kind::F64, "", "every metric of the design on its road (car problems)"),
+        Column::family("every metric by name (`J1`, `J2`, `J3`, …: [the list](spec.md#metrics))", is_metric, Kind::F64, "", "every metric of the design on its road (car problems); an [extended metric](spec.md#extended-metrics-objectives-and-limits) (`dlc`, `lift_off`, `seat_wk`, …) only where the spec measured it"),
         Column::family("`f1`, `f2`, …", is_objective, Kind::F64, "", "objectives (benchmark problems), each multiplied by its `objective_scale` factor where the spec gives one"),
         Column::named(&[col::FEASIBLE], Kind::Bool, "", "finite, and every peak at or below its limit ([the one rule](spec.md#feasibility))"),
         Column::named(&[col::VIOLATION], Kind::F64, "", "total constraint violation (0 exactly when feasible)"),

@@ -11,7 +11,9 @@ use super::columns::{is_improvement, is_metric, Column, Kind};
 use super::key::{col, parse_algorithm};
 use super::selected::improvement_column;
 use super::table::{Builder, Columns};
-use super::values::{write_metrics, MetricColumns};
+use super::values::{
+    per_metric_columns, per_metric_row, write_metrics, write_per_metric, MetricColumns,
+};
 use super::DesignId;
 use super::Record;
 
@@ -92,9 +94,7 @@ impl Record for GeneralisationRow {
         b.i(cols::REALISATION, self.realisation as i64);
         write_metrics(b, &self.metrics);
         b.b(col::FEASIBLE, self.feasible);
-        for (m, v) in Metric::ALL.iter().zip(&self.improvement) {
-            b.f(&improvement_column(*m), *v);
-        }
+        write_per_metric(b, &self.improvement, improvement_column);
         b.end();
     }
 
@@ -110,10 +110,7 @@ impl Record for GeneralisationRow {
         let realisation = c.count(cols::REALISATION)?;
         let metrics = MetricColumns::new(c)?;
         let feasible = c.bool(col::FEASIBLE)?;
-        let imp: Vec<&[f64]> = Metric::ALL
-            .iter()
-            .map(|m| c.f64(&improvement_column(*m)))
-            .collect::<Result<_>>()?;
+        let imp = per_metric_columns(c, improvement_column)?;
         (0..c.height())
             .map(|i| {
                 Ok(GeneralisationRow {
@@ -138,7 +135,7 @@ impl Record for GeneralisationRow {
                     realisation: realisation[i],
                     metrics: metrics.get(i),
                     feasible: feasible[i],
-                    improvement: std::array::from_fn(|k| imp[k][i]),
+                    improvement: per_metric_row(&imp, i),
                 })
             })
             .collect()

@@ -6,7 +6,9 @@ use crate::model::Metric;
 use super::columns::{is_improvement, is_score, is_variable, Column, Kind};
 use super::key::{col, KeyColumns, RunKey};
 use super::table::{Builder, Columns};
-use super::values::{write_variables, DesignColumns, Scores};
+use super::values::{
+    per_metric_columns, per_metric_row, write_per_metric, write_variables, DesignColumns, Scores,
+};
 use super::Record;
 
 /// Column names of this file besides the key, variables and scores.
@@ -76,9 +78,7 @@ impl Record for SelectedRow {
         self.scores.write(b);
         b.b(col::FEASIBLE, self.feasible);
         if let Some(imp) = &self.improvement {
-            for (m, v) in Metric::ALL.iter().zip(imp) {
-                b.f(&improvement_column(*m), *v);
-            }
+            write_per_metric(b, imp, improvement_column);
         }
         b.end();
     }
@@ -89,21 +89,16 @@ impl Record for SelectedRow {
         let selection = c.str(cols::SELECTION)?;
         let stopped_at = c.count(cols::STOPPED_AT)?;
         let feasible = c.bool(col::FEASIBLE)?;
-        let mut improvements: Option<Vec<&[f64]>> = None;
+        let mut improvements: Option<Vec<Option<&[f64]>>> = None;
         (0..c.height())
             .map(|i| {
                 let key = keys.get(i)?;
                 let improvement = if key.group.is_car() {
                     if improvements.is_none() {
-                        improvements = Some(
-                            Metric::ALL
-                                .iter()
-                                .map(|m| c.f64(&improvement_column(*m)))
-                                .collect::<Result<_>>()?,
-                        );
+                        improvements = Some(per_metric_columns(c, improvement_column)?);
                     }
                     let cols = improvements.as_ref().expect("just set");
-                    Some(std::array::from_fn(|k| cols[k][i]))
+                    Some(per_metric_row(cols, i))
                 } else {
                     None
                 };

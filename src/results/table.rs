@@ -357,6 +357,15 @@ impl Columns {
         })
     }
 
+    /// A float column that older files and runs without it leave out: a
+    /// missing one is `None`, a mistyped one an error naming it.
+    pub fn f64_opt(&self, name: &str) -> Result<Option<&[f64]>> {
+        match self.table.get(name) {
+            None => Ok(None),
+            Some(_) => self.f64(name).map(Some),
+        }
+    }
+
     /// A required integer column.
     pub fn i64(&self, name: &str) -> Result<&[i64]> {
         self.typed(name, "int64", |v| match v {

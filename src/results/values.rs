@@ -49,11 +49,48 @@ impl Scores {
     }
 }
 
-/// Writes every car metric, in [`Metric::ALL`]'s order.
+/// Writes every car metric, in [`Metric::ALL`]'s order: the eight every
+/// simulation measures always, an extended one where it was measured (its
+/// column is there only when a row has it, NaN in the others).
 pub fn write_metrics(b: &mut Builder, m: &Metrics) {
-    for metric in Metric::ALL {
-        b.f(metric.name(), metric.of(m));
+    write_per_metric(b, &m.values(), |m| m.name().to_string());
+}
+
+/// Writes one value per metric under the column `name(metric)`, as
+/// [`write_metrics`] does (an extended metric's only where it is not NaN).
+pub fn write_per_metric(
+    b: &mut Builder,
+    values: &[f64; Metric::COUNT],
+    name: impl Fn(Metric) -> String,
+) {
+    for (metric, v) in Metric::ALL.into_iter().zip(values) {
+        if !(metric.is_extended() && v.is_nan()) {
+            b.f(&name(metric), *v);
+        }
     }
+}
+
+/// One column per metric named `name(metric)`: the eight every simulation
+/// measures are required, an extended one is `None` where the file has none.
+pub fn per_metric_columns(
+    cols: &Columns,
+    name: impl Fn(Metric) -> String,
+) -> Result<Vec<Option<&[f64]>>> {
+    Metric::ALL
+        .iter()
+        .map(|m| {
+            if m.is_extended() {
+                cols.f64_opt(&name(*m))
+            } else {
+                cols.f64(&name(*m)).map(Some)
+            }
+        })
+        .collect()
+}
+
+/// Row `i` of [`per_metric_columns`]' columns (NaN where a column is absent).
+pub fn per_metric_row(columns: &[Option<&[f64]>], i: usize) -> [f64; Metric::COUNT] {
+    std::array::from_fn(|k| columns[k].map_or(f64::NAN, |c| c[i]))
 }
 
 /// Columns named `<prefix>1`, `<prefix>2`, … as long as they continue.
@@ -79,26 +116,20 @@ fn numbered_row(columns: &[&[f64]], i: usize) -> Vec<f64> {
 }
 
 /// The metric columns of a file, fetched once.
-pub struct MetricColumns<'a>(Vec<&'a [f64]>);
+pub struct MetricColumns<'a>(Vec<Option<&'a [f64]>>);
 
 impl<'a> MetricColumns<'a> {
-    /// Fetches every car metric column; a missing one is an error naming it.
+    /// Fetches every car metric column; a missing one of the eight every
+    /// simulation measures is an error naming it (an extended one reads NaN).
     pub fn new(cols: &'a Columns) -> Result<Self> {
-        Ok(MetricColumns(
-            Metric::ALL
-                .iter()
-                .map(|m| cols.f64(m.name()))
-                .collect::<Result<_>>()?,
-        ))
+        Ok(MetricColumns(per_metric_columns(cols, |m| {
+            m.name().to_string()
+        })?))
     }
 
     /// The metrics of row `i`.
     pub fn get(&self, i: usize) -> Metrics {
-        let mut v = [0.0; Metric::COUNT];
-        for (k, c) in self.0.iter().enumerate() {
-            v[k] = c[i];
-        }
-        Metrics::from_values(v)
+        Metrics::from_values(per_metric_row(&self.0, i))
     }
 }
 

@@ -84,7 +84,7 @@ impl SeatKeys {
     /// The keys from every seat's comfort, in the spec's order.
     pub fn of(seats: Vec<(String, SeatComfort)>) -> SeatKeys {
         let largest =
-            |f: fn(&SeatComfort) -> f64| seats.iter().map(|s| f(&s.1)).fold(0.0, f64::max);
+            |f: fn(&SeatComfort) -> f64| seats.iter().map(|s| f(&s.1)).fold(f64::NAN, f64::max);
         SeatKeys {
             seat_accel: largest(|s| s.accel),
             seat_wk: largest(|s| s.wk),
@@ -153,14 +153,30 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
                     }
                     TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
                 }
-                // A Gaussian response's standard deviations.
-                Excitation::Stationary(prep) => TyresAndTravel::expected(
-                    &prep.expected(&p.vehicle, d),
-                    &at,
-                    kt,
-                    prep.peak_factor,
-                    [0.0; 4],
-                ),
+                // A Gaussian response's standard deviations; the seats' RMS
+                // values from their spectra (no VDV or crest factor: null).
+                Excitation::Stationary(prep) => {
+                    let e = prep.expected(&p.vehicle, d);
+                    if !p.vehicle.seats.is_empty() {
+                        l.seat = Some(SeatKeys::of(
+                            p.vehicle
+                                .seats
+                                .iter()
+                                .zip(e.seats)
+                                .map(|(s, [accel, wk])| {
+                                    let c = SeatComfort {
+                                        accel,
+                                        wk,
+                                        vdv: f64::NAN,
+                                        crest_factor: f64::NAN,
+                                    };
+                                    (s.name().to_string(), c)
+                                })
+                                .collect(),
+                        ));
+                    }
+                    TyresAndTravel::expected(&e, &at, kt, prep.peak_factor, [0.0; 4])
+                }
             });
             out.push(l);
         }

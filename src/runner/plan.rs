@@ -276,6 +276,7 @@ pub fn problem_over(cv: CarVariant, cases: Vec<Case>) -> FullCar {
         v.constraints,
         &car.baseline,
         car.reference_point.clone(),
+        car.vehicle,
     )
 }
 

@@ -138,12 +138,14 @@ fn simulation_seconds(
     vehicle: &Vehicle,
     dt: f64,
     design: Suspension,
+    extended: bool,
 ) -> f64 {
     let designs = vec![design; LANES];
+    let written = extended.then_some(vehicle);
     (0..2)
         .map(|_| {
             let t = Instant::now();
-            std::hint::black_box(excitation.metrics(vehicle, dt, &designs, false));
+            std::hint::black_box(excitation.metrics(vehicle, dt, &designs, false, written));
             t.elapsed().as_secs_f64() / LANES as f64
         })
         .fold(f64::INFINITY, f64::min)
@@ -234,14 +236,28 @@ fn probe(car: &CarSetup) -> Suspension {
 
 /// The cost of one road set of a car, measured: the inputs of its
 /// realisation 0 are built in `roads` (where the plan finds them again) and
-/// one simulation is timed on them.
-fn road_cost(exp: &Experiment, car: &CarSetup, r: &RoadSet, roads: &RoadCache) -> Result<RoadCost> {
+/// one simulation is timed on them (with the extended metrics' pass where
+/// the variant `v` asks for them).
+fn road_cost(
+    exp: &Experiment,
+    v: &Variant,
+    car: &CarSetup,
+    r: &RoadSet,
+    roads: &RoadCache,
+) -> Result<RoadCost> {
     let t = Instant::now();
     let excitation = roads.excitation(exp, car, r, 0, &car.vehicle)?;
     let build = t.elapsed().as_secs_f64();
+    let extended = crate::model::needs_extended(&v.objectives, &v.constraints);
     Ok(RoadCost {
         build,
-        simulation: simulation_seconds(&excitation, &car.vehicle, car.simulation.dt, probe(car)),
+        simulation: simulation_seconds(
+            &excitation,
+            &car.vehicle,
+            car.simulation.dt,
+            probe(car),
+            extended,
+        ),
         training: RoadCache::training(car, r).len() as f64,
         random: r.stationary().is_none() && r.description.is_random(),
     })
@@ -300,7 +316,7 @@ pub(super) fn estimate(
                     .car
                     .roads
                     .iter()
-                    .map(|r| road_cost(exp, cv.car, r, roads))
+                    .map(|r| road_cost(exp, v, cv.car, r, roads))
                     .collect::<Result<Vec<_>>>()?;
                 let sc = &cv.car.scenarios;
                 let cases = (sc.loads.len() * sc.speeds.len()) as f64;
@@ -437,7 +453,7 @@ pub(super) fn estimate(
                     .on
                     .iter()
                     .filter_map(|n| base.road(n))
-                    .map(|r| road_cost(exp, car, r, roads))
+                    .map(|r| road_cost(exp, v, car, r, roads))
                     .collect::<Result<_>>()?;
                 (0..per_road.len()).flat_map(|_| named.clone()).collect()
             };
@@ -479,7 +495,7 @@ pub(super) fn estimate(
 pub fn estimate_evaluate(design: Suspension, designs: usize, cases: &[Case], dt: f64) -> Estimate {
     let cpu: f64 = cases
         .iter()
-        .map(|c| simulation_seconds(&c.excitation, &c.vehicle, dt, design) * designs as f64)
+        .map(|c| simulation_seconds(&c.excitation, &c.vehicle, dt, design, true) * designs as f64)
         .sum();
     Estimate {
         parts: vec![Part {

@@ -49,6 +49,21 @@ fn impossible_values_are_named() {
         ("simulation: {duration: .inf}", "simulation.duration"),
         ("bounds: {damping: [5000, 1000]}", "bounds.damping"),
         ("constraints: {max_roll: 0}", "constraints.max_roll"),
+        (
+            "constraints: {lift_off: 1.5}",
+            "constraints.lift_off (line 6 column 15): expected a share of the time from 0 to 1, got 1.5",
+        ),
+        ("constraints: {max_bump_travel: -0.1}", "constraints.max_bump_travel"),
+        ("constraints: {seat_vdv: .nan}", "constraints.seat_vdv"),
+        (
+            "objectives: [J1, seat_wk]",
+            "objectives (line 6 column 1): `seat_wk` is measured at the seats: expected `vehicle.seats`",
+        ),
+        (
+            "constraints: {seat_accel: 1}",
+            "constraints.seat_accel (line 6 column 15): `seat_accel` is measured at the seats",
+        ),
+        ("objectives: [J1, bumps]", "unknown variant `bumps`"),
         ("designs: {x: {front_stiffness: 1}}", "designs.x"),
         (
             "designs: {x: {stiffness: -1, damping: 1000}}",
@@ -64,6 +79,17 @@ fn impossible_values_are_named() {
         let e = load(&format!("{MIN}{extra}\n")).unwrap_err().to_string();
         assert!(e.contains("exp.yaml") && e.contains(needle), "{extra}: {e}");
     }
+    // The seats' VDV and crest factor need a simulated road: a stationary
+    // road set has their RMS values only.
+    let seated = "name: t\nvehicle: {seats: [{name: driver, x: 0.3, y: 0.3}]}\nroads:\n  - name: smooth\n    stationary: {class: B}\n";
+    assert!(load(&format!("{seated}objectives: [seat_wk, J2]\n")).is_ok());
+    let e = load(&format!("{seated}objectives: [seat_vdv, J2]\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("objectives") && e.contains("`roads[0]` is stationary"),
+        "{e}"
+    );
     // A semantic error still points at the line.
     let e = load(&format!("{MIN}vehicle:\n  sprung_mass: 0\n"))
         .unwrap_err()

@@ -9,7 +9,7 @@ use serde_yaml::Value;
 use super::layering::Sources;
 use super::schema::{ProblemKind, Spec};
 use crate::error::{Error, Result};
-use crate::model::Suspension;
+use crate::model::{Metric, Suspension};
 use crate::optim::select::SelectionRule;
 use crate::problems::{Benchmark, Grouping};
 use crate::results::DesignId;
@@ -161,6 +161,19 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             );
         }
     }
+    for (metric, limit) in l.extended() {
+        let share = metric == Metric::LiftOff;
+        if !(limit.is_finite() && limit >= 0.0 && (!share || limit <= 1.0)) {
+            return err(
+                &format!("constraints.{}", metric.name()),
+                if share {
+                    format!("expected a share of the time from 0 to 1, got {limit}")
+                } else {
+                    format!("expected a finite limit of 0 or more, got {limit}")
+                },
+            );
+        }
+    }
     if let Some(t) = &spec.targets {
         for (f, r) in [
             ("ride_frequency", t.ride_frequency),
@@ -289,6 +302,42 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
             for o in &spec.objectives {
                 if !seen.insert(o.name()) {
                     return err("objectives", format!("`{}` appears twice", o.name()));
+                }
+            }
+            // The seats' metrics need seats; the VDV and the crest factor
+            // a simulated road (a Gaussian response has its RMS values only).
+            let seat_metrics = spec
+                .objectives
+                .iter()
+                .map(|o| ("objectives".to_string(), *o))
+                .chain(
+                    spec.constraints
+                        .extended()
+                        .into_iter()
+                        .map(|(m, _)| (format!("constraints.{}", m.name()), m)),
+                )
+                .filter(|(_, m)| m.is_seat());
+            for (key, m) in seat_metrics {
+                if spec.vehicle.seats.is_empty() {
+                    return err(
+                        &key,
+                        format!(
+                            "`{}` is measured at the seats: expected `vehicle.seats`",
+                            m.name()
+                        ),
+                    );
+                }
+                let time_domain = matches!(m, Metric::SeatVdv | Metric::SeatCrestFactor);
+                if let Some((i, _)) = spec
+                    .roads
+                    .iter()
+                    .enumerate()
+                    .find(|(_, r)| time_domain && r.stationary.is_some())
+                {
+                    return err(
+                        &key,
+                        format!("`{}` is measured in the time domain, and `roads[{i}]` is stationary (expected RMS values only: `seat_accel`, `seat_wk`): drop the one or the other", m.name()),
+                    );
                 }
             }
             if spec.roads.is_empty() {

@@ -11,6 +11,7 @@ mod budgets;
 mod columns;
 mod commands;
 mod docs;
+mod extended;
 mod fuzz;
 mod hostile;
 mod optimisers;

@@ -17,6 +17,6 @@ pub mod statics;
 pub mod stationary;
 pub mod vehicle;
 
-pub use metrics::{Limits, Metric, Metrics};
+pub use metrics::{needs_extended, Extended, Limits, Metric, Metrics};
 pub use simulate::{isa, Isa, Simulator, Trace, LANES};
 pub use vehicle::{Suspension, Vehicle};

@@ -253,7 +253,17 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
         // Another car: the model's conventions, without the paper's wording.
         let _ = writeln!(out, "\n### Conventions\n");
         let _ = writeln!(out, "- **J1** is the RMS of the body's vertical acceleration ẍ_c, J2 the root of the summed squared tire deflections of the four wheels, J3 the RMS of pitch and roll together.");
-        let _ = writeln!(out, "- **Limits**: `max_roll` bounds max |θx| ({} rad), `max_pitch` max |θy| ({} rad), `max_suspension_travel` the largest spring deflection ({} m); a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.", l.max_roll, l.max_pitch, l.max_suspension_travel);
+        let extended: Vec<String> = l
+            .extended()
+            .iter()
+            .map(|(m, v)| format!("`{}` ≤ {v} ({})", m.name(), m.meaning()))
+            .collect();
+        let extended = if extended.is_empty() {
+            String::new()
+        } else {
+            format!(" Also limited: {}.", extended.join(", "))
+        };
+        let _ = writeln!(out, "- **Limits**: `max_roll` bounds max |θx| ({} rad), `max_pitch` max |θy| ({} rad), `max_suspension_travel` the largest spring deflection ({} m); a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.{extended}", l.max_roll, l.max_pitch, l.max_suspension_travel);
         let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out of the dynamics (it only sets the static deflection).");
         return;
     }

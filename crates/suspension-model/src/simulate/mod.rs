@@ -76,6 +76,7 @@ macro_rules! isa_variants {
     };
 }
 
+mod extended;
 mod kernel;
 mod passes;
 mod steppers;
@@ -292,6 +293,10 @@ pub struct Simulator<'a> {
     /// The inputs as the split path reads them, one [`split_input`] row per sample.
     split: Vec<[f64; INPUTS]>,
     wk: Option<WkFilter>,
+    /// With the extended metrics: the vehicle as written, against whose
+    /// design position a load's extra sag is measured, and the Wk filter
+    /// for the seats.
+    extended: Option<(Vehicle, WkFilter)>,
 }
 
 impl<'a> Simulator<'a> {
@@ -306,7 +311,30 @@ impl<'a> Simulator<'a> {
             inputs,
             split: inputs.iter().map(split_input).collect(),
             wk: with_wk.then(|| WkFilter::new(dt)),
+            extended: None,
         }
+    }
+
+    /// The same simulator measuring the [`crate::Extended`] metrics too (the
+    /// tyres, the travel from the design position, the seats where the
+    /// vehicle has any), in a pass of their own; `reference` is the vehicle
+    /// as written, whose design position a load's extra sag counts from
+    /// (the simulated vehicle itself when there is no load).
+    pub fn with_extended(mut self, reference: Vehicle) -> Self {
+        self.extended = Some((reference, WkFilter::new(self.dt)));
+        self
+    }
+
+    /// The extended metrics of up to `W` designs.
+    fn extended_lanes<const W: usize>(&self, designs: &[Suspension]) -> Vec<crate::Extended> {
+        let (reference, wk) = self
+            .extended
+            .as_ref()
+            .expect("asked with the extended metrics");
+        let dense = Dense::<W>::new(&self.vehicle, designs, self.dt);
+        let setup = extended::Setup::<W>::new(&self.vehicle, reference, designs);
+        let e = extended::run::<W>(&dense, &setup, &self.geometry(), self.inputs, wk, self.dt);
+        e[..designs.len()].to_vec()
     }
 
     /// The simulated duration `T` in s.
@@ -422,6 +450,7 @@ impl<'a> Simulator<'a> {
                     max_suspension_travel: sums.max_travel[l],
                     max_roll: sums.max_roll[l],
                     max_pitch: sums.max_pitch[l],
+                    extended: crate::Extended::NONE,
                     finite,
                 }
                 .or_nan_if_diverged()
@@ -447,9 +476,27 @@ impl<'a> Simulator<'a> {
                 }
             }
         }
-        out.into_iter()
+        let mut out: Vec<Metrics> = out
+            .into_iter()
             .map(|m| m.expect("every design simulated"))
-            .collect()
+            .collect();
+        if self.extended.is_some() {
+            for (chunk, ms) in designs.chunks(LANES).zip(out.chunks_mut(LANES)) {
+                let e = match isa() {
+                    Isa::Avx512 => self.extended_lanes::<8>(chunk),
+                    _ => chunk
+                        .chunks(4)
+                        .flat_map(|c| self.extended_lanes::<4>(c))
+                        .collect(),
+                };
+                for (m, e) in ms.iter_mut().zip(e) {
+                    if m.finite {
+                        m.extended = e;
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// Metrics of each design through the dense 14-state path only: the reference
@@ -538,21 +585,7 @@ mod tests {
 
     /// The bits of every metric.
     fn bits(m: &[Metrics]) -> Vec<[u64; crate::Metric::COUNT]> {
-        m.iter()
-            .map(|m| {
-                [
-                    m.j1,
-                    m.j2,
-                    m.j3,
-                    m.rms_suspension_travel,
-                    m.wk_accel,
-                    m.max_suspension_travel,
-                    m.max_roll,
-                    m.max_pitch,
-                ]
-                .map(f64::to_bits)
-            })
-            .collect()
+        m.iter().map(|m| m.values().map(f64::to_bits)).collect()
     }
 
     /// A sub-batch's width (eight lanes for AVX-512, four for AVX2) changes no

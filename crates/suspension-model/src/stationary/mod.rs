@@ -98,6 +98,32 @@ pub struct Expected {
     pub sigma_roll: f64,
     /// Standard deviation of pitch θy, rad.
     pub sigma_pitch: f64,
+    /// Each seat's (in `vehicle.seats`' order) RMS vertical acceleration and
+    /// its Wk-weighted RMS, m/s², from the seat point's spectrum; NaN past
+    /// the vehicle's seats.
+    pub seats: [[f64; 2]; crate::seats::MAX_SEATS],
+}
+
+impl Expected {
+    /// The largest RMS and Wk-weighted RMS acceleration over the seats (NaN
+    /// without seats).
+    pub fn worst_seat(&self) -> [f64; 2] {
+        let mut w = [f64::NAN; 2];
+        for s in self.seats.iter().take_while(|s| !s[0].is_nan()) {
+            for k in 0..2 {
+                w[k] = if w[k].is_nan() { s[k] } else { w[k].max(s[k]) };
+            }
+        }
+        w
+    }
+}
+
+/// The displacement row of a seat point `(x, y)` on the body: `x_c − y·θx − x·θy`.
+fn seat_row(x: f64, y: f64) -> [f64; DOF] {
+    let mut r = unit(HEAVE);
+    r[ROLL] = -y;
+    r[PITCH] = -x;
+    r
 }
 
 impl Expected {
@@ -115,6 +141,7 @@ impl Expected {
                 * self.sigma_travel.iter().copied().fold(0.0, f64::max),
             max_roll: peak_factor * self.sigma_roll,
             max_pitch: peak_factor * self.sigma_pitch,
+            extended: crate::Extended::NONE,
             finite: [self.j1, self.j2, self.j3].iter().all(|x| x.is_finite()),
         }
         .or_nan_if_diverged()
@@ -146,6 +173,45 @@ impl Prepared {
     /// A design's metrics on this road.
     pub fn metrics(&self, vehicle: &Vehicle, design: &Suspension) -> super::Metrics {
         self.expected(vehicle, design).metrics(self.peak_factor)
+    }
+
+    /// A design's metrics on this road with the tyres' and the travel's
+    /// extended metrics (a Gaussian response's: the expected DLC, the
+    /// probability that some tyre is above its static deflection, the peaks
+    /// as `peak_factor` standard deviations from the design position, a
+    /// load's extra sag, against `reference`, toward bump; the seats' RMS
+    /// and Wk-weighted RMS from their spectra). A Gaussian response has no
+    /// VDV or crest factor of its own: those two are NaN.
+    pub fn metrics_extended(
+        &self,
+        vehicle: &Vehicle,
+        reference: &Vehicle,
+        design: &Suspension,
+    ) -> super::Metrics {
+        let e = self.expected(vehicle, design);
+        let mut m = e.metrics(self.peak_factor);
+        if m.finite {
+            let at = crate::statics::DesignPosition::of(vehicle, design);
+            let written = crate::statics::DesignPosition::of(reference, design);
+            let sag = std::array::from_fn(|w| at.compression[w] - written.compression[w]);
+            let t = crate::statics::TyresAndTravel::expected(
+                &e,
+                &at,
+                vehicle.tire_stiffness,
+                self.peak_factor,
+                sag,
+            );
+            m.extended = crate::Extended {
+                dlc: t.dlc,
+                lift_off: t.lift_off,
+                max_bump_travel: t.max_bump_travel,
+                max_rebound_travel: t.max_rebound_travel,
+                seat_accel: e.worst_seat()[0],
+                seat_wk: e.worst_seat()[1],
+                ..crate::Extended::NONE
+            };
+        }
+        m
     }
 
     /// A design's expected values and standard deviations on this road.
@@ -614,6 +680,21 @@ fn expected_split(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension) -> 
         anti.row(&travel_row(vehicle, 3), None),
     ];
     let heave = sym.row(&unit(HEAVE), None);
+    // A seat at (x, y): its heave-and-pitch part `x_c − x·θy` moves with the
+    // half sum, its roll part `−y·θx` with the half difference.
+    let seat_rows: Vec<_> = vehicle
+        .seats
+        .iter()
+        .map(|st| {
+            let mut sym_part = seat_row(st.x, 0.0);
+            sym_part[ROLL] = 0.0;
+            let mut anti_part = [0.0; DOF];
+            anti_part[ROLL] = -st.y;
+            (sym.row(&sym_part, None), anti.row(&anti_part, None))
+        })
+        .collect();
+    // Per seat: [accel, wk] of each half.
+    let mut seat_sums = vec![[[0.0; 2]; 2]; seat_rows.len()];
     // [accel, wk, pitch, tire 1, tire 4, travel 1, travel 4]; [roll, tire 1, tire 4, travel 1, travel 4].
     let mut s = [0.0; 7];
     let mut a = [0.0; 5];
@@ -635,10 +716,26 @@ fn expected_split(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension) -> 
                 sym.output(row, &p, 1),
             );
         }
+        for ((row, _), sums) in seat_rows.iter().zip(seat_sums.iter_mut()) {
+            let (a0, a1) = (
+                sym.output(row, &p, 0) * (w * w),
+                sym.output(row, &p, 1) * (w * w),
+            );
+            add(&mut sums[0][0], n, ks, a0, a1);
+            add_wk(&mut sums[0][1], n, ks, a0, a1);
+        }
         if ka == 0.0 {
             continue;
         }
         let q = anti.respond(w);
+        for ((_, row), sums) in seat_rows.iter().zip(seat_sums.iter_mut()) {
+            let (a0, a1) = (
+                anti.output(row, &q, 0) * (w * w),
+                anti.output(row, &q, 1) * (w * w),
+            );
+            add(&mut sums[1][0], n, ka, a0, a1);
+            add_wk(&mut sums[1][1], n, ka, a0, a1);
+        }
         for (k, row) in anti_rows.iter().enumerate() {
             add(
                 &mut a[k],
@@ -672,7 +769,20 @@ fn expected_split(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension) -> 
         },
         sigma_roll: a[0].sqrt(),
         sigma_pitch: s[2].sqrt(),
+        seats: seats_of(seat_sums.iter().map(|h| {
+            // The halves carry half a track's PSD each, as above.
+            [0.5 * (h[0][0] + h[1][0]), 0.5 * (h[0][1] + h[1][1])]
+        })),
     }
+}
+
+/// The seats' `[accel, wk]` RMS from their mean squares.
+fn seats_of(mean_squares: impl Iterator<Item = [f64; 2]>) -> [[f64; 2]; crate::seats::MAX_SEATS] {
+    let mut out = [[f64::NAN; 2]; crate::seats::MAX_SEATS];
+    for (o, m) in out.iter_mut().zip(mean_squares) {
+        *o = m.map(f64::sqrt);
+    }
+    out
 }
 
 /// The 7-DOF system for any car: a unit height under each wheel as the four
@@ -694,6 +804,12 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
         8 => car.row(&unit(ROLL), None),
         _ => car.row(&unit(PITCH), None),
     });
+    let seat_rows: Vec<_> = vehicle
+        .seats
+        .iter()
+        .map(|st| car.row(&seat_row(st.x, st.y), None))
+        .collect();
+    let mut seat_sums = vec![[0.0; 2]; seat_rows.len()];
     // [accel, wk, tire 1–4, travel 1–4, roll, pitch]
     let mut acc = [0.0; 12];
     for n in &quad.nodes {
@@ -720,6 +836,17 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
                 add_cross(&mut acc[2 + k], n, false, left, right);
             }
         }
+        for (row, sums) in seat_rows.iter().zip(seat_sums.iter_mut()) {
+            let [left, right] = tracks(&|r| car.output(row, &p, r) * (w * w));
+            for (a0, a1) in [left, right] {
+                add(&mut sums[0], n, 1.0, a0, a1);
+                add_wk(&mut sums[1], n, 1.0, a0, a1);
+            }
+            if n.gamma != 0.0 {
+                add_cross(&mut sums[0], n, false, left, right);
+                add_cross(&mut sums[1], n, true, left, right);
+            }
+        }
     }
     Expected {
         j1: acc[0].sqrt(),
@@ -731,6 +858,7 @@ pub fn expected_dense(quad: &Quadrature, vehicle: &Vehicle, design: &Suspension)
         sigma_tire: std::array::from_fn(|w| acc[2 + w].sqrt()),
         sigma_roll: acc[10].sqrt(),
         sigma_pitch: acc[11].sqrt(),
+        seats: seats_of(seat_sums.into_iter()),
     }
 }
 

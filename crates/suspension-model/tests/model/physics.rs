@@ -36,14 +36,28 @@ fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
     // rarer events in runs of 20–50 ms, within three standard errors plus
     // 10 % of the expectation (the response is a sum of sinusoids, Gaussian
     // only in the limit).
+    // The seats' RMS and Wk-weighted RMS, from each seat point's spectrum,
+    // the same way against the realisations' mean squares (within three
+    // standard errors plus 1 %).
+    use suspension_model::seats::{SeatComfort, SeatSpec, Seats};
     use suspension_model::statics::{DesignPosition, TyresAndTravel};
     use suspension_model::stationary::{expected, StationaryRoad};
-    let v = Vehicle::default();
+    let mut v = Vehicle::default();
+    let seat = |name: &str, x: f64, y: f64| SeatSpec {
+        name: name.into(),
+        x,
+        y,
+        mass: None,
+        stiffness: None,
+        damping: None,
+    };
+    v.seats = Seats::from_specs(&[seat("driver", 0.4, 0.35), seat("rear", -0.9, -0.35)]).unwrap();
     let duration = 120.0;
     let designs = [Suspension::baseline(), Suspension::paper_optimized()];
     let seeds = 8u64;
     let mut dlc2 = vec![[(); 4].map(|_| Vec::new()); designs.len()];
     let mut lift = vec![[(); 4].map(|_| Vec::new()); designs.len()];
+    let mut seat2 = vec![[(); 4].map(|_| Vec::new()); designs.len()];
     for seed in 1..=seeds {
         let spec = iso_road(
             'D',
@@ -62,6 +76,11 @@ fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
                 dlc2[k][w].push(t.dlc_per_wheel[w].powi(2));
                 lift[k][w].push(t.lift_off_per_wheel[w]);
             }
+            for (i, st) in v.seats.iter().enumerate() {
+                let c = SeatComfort::at(&trace, st, 0.001);
+                seat2[k][2 * i].push(c.accel.powi(2));
+                seat2[k][2 * i + 1].push(c.wk.powi(2));
+            }
         }
     }
     let class_d = StationaryRoad {
@@ -78,13 +97,24 @@ fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
     };
     for (k, d) in designs.iter().enumerate() {
         let at = DesignPosition::of(&v, d);
-        let e = TyresAndTravel::expected(
-            &expected(&v, d, &class_d),
-            &at,
-            v.tire_stiffness,
-            3.0,
-            [0.0; 4],
-        );
+        let ex = expected(&v, d, &class_d);
+        for (i, what) in ["accel", "wk", "accel", "wk"].iter().enumerate() {
+            let (mean, se) = mean_se(&seat2[k][i]);
+            let x = ex.seats[i / 2][i % 2];
+            eprintln!(
+                "seat {} {what}: expected {x:.4}, realisations {:.4}",
+                i / 2,
+                mean.sqrt()
+            );
+            assert!(
+                (x * x - mean).abs() < 3.0 * se + 0.01 * mean,
+                "{d:?} seat {} {what}: expected {x}, realisations {} ± {}",
+                i / 2,
+                mean.sqrt(),
+                se / mean
+            );
+        }
+        let e = TyresAndTravel::expected(&ex, &at, v.tire_stiffness, 3.0, [0.0; 4]);
         for w in 0..4 {
             let (mean, se) = mean_se(&dlc2[k][w]);
             let x = e.dlc_per_wheel[w];
@@ -279,4 +309,160 @@ fn a_motion_ratio_is_its_springs_and_dampers_at_the_wheel() {
         ..plain
     };
     assert_eq!(bad.validate().unwrap_err().0, "motion_ratio.front");
+}
+
+#[test]
+fn the_extended_pass_measures_what_the_trace_measures() {
+    // The run's extended metrics (a pass of their own over the dense system,
+    // eight designs a batch) against the same definitions over a traced
+    // response: the tyres, the travel from the design position with a
+    // load's sag, and the seats. Both sum the same samples; only rounding
+    // and the two realisations of the Wk filter (within 10⁻¹¹) differ. The
+    // paper's metrics keep their bits.
+    use suspension_model::road::Track;
+    use suspension_model::seats::{SeatComfort, SeatSpec, Seats};
+    use suspension_model::statics::{DesignPosition, TyresAndTravel};
+    let mut v = Vehicle {
+        seats: Seats::from_specs(&[
+            SeatSpec {
+                name: "driver".into(),
+                x: 0.4,
+                y: 0.35,
+                mass: None,
+                stiffness: None,
+                damping: None,
+            },
+            SeatSpec {
+                name: "rear".into(),
+                x: -0.7,
+                y: -0.35,
+                mass: None,
+                stiffness: None,
+                damping: None,
+            },
+        ])
+        .unwrap(),
+        ..Vehicle::default()
+    };
+    v.anti_roll_bar.front = 12_000.0;
+    let mut loaded = v;
+    loaded.sprung_mass += 250.0;
+    let spec = crate::paper_road(Tracks::Independent, Track::Left);
+    let u = inputs_for(&spec, &v, 0.001, 15.0);
+    let designs: Vec<Suspension> = (0..9)
+        .map(|i| {
+            let f = i as f64 / 8.0;
+            let mut s = Suspension::front_rear(
+                18_000.0 + 30_000.0 * f,
+                40_000.0,
+                900.0 + 3_000.0 * f,
+                2_500.0,
+            );
+            if i % 2 == 1 {
+                s.damping[1] *= 1.2;
+            }
+            s
+        })
+        .collect();
+    for (vehicle, reference) in [(v, v), (loaded, v)] {
+        let plain = Simulator::new(vehicle, 0.001, &u, false).evaluate(&designs);
+        let sim = Simulator::new(vehicle, 0.001, &u, false).with_extended(reference);
+        let ext = sim.evaluate(&designs);
+        for (k, d) in designs.iter().enumerate() {
+            let (p, e) = (plain[k], ext[k]);
+            assert_eq!(p.j1.to_bits(), e.j1.to_bits());
+            assert_eq!(
+                p.max_suspension_travel.to_bits(),
+                e.max_suspension_travel.to_bits()
+            );
+            assert!(p.extended.dlc.is_nan() && !e.extended.dlc.is_nan());
+            let (_, trace) = sim.trace(d);
+            let at = DesignPosition::of(&vehicle, d);
+            let written = DesignPosition::of(&reference, d);
+            let sag = std::array::from_fn(|w| at.compression[w] - written.compression[w]);
+            let t = TyresAndTravel::of(&trace, &at, vehicle.tire_stiffness, sag);
+            let x = e.extended;
+            let close = |a: f64, b: f64, tol: f64, what: &str| {
+                assert!(
+                    (a - b).abs() <= tol * b.abs(),
+                    "design {k} {what}: {a} against {b}"
+                );
+            };
+            close(x.dlc, t.dlc, 1e-12, "dlc");
+            assert_eq!(x.lift_off, t.lift_off, "design {k}");
+            close(x.max_bump_travel, t.max_bump_travel, 1e-12, "bump");
+            close(x.max_rebound_travel, t.max_rebound_travel, 1e-12, "rebound");
+            let seats: Vec<SeatComfort> = vehicle
+                .seats
+                .iter()
+                .map(|s| SeatComfort::at(&trace, s, 0.001))
+                .collect();
+            let worst = |f: fn(&SeatComfort) -> f64| seats.iter().map(f).fold(0.0, f64::max);
+            close(x.seat_accel, worst(|s| s.accel), 1e-9, "seat_accel");
+            close(x.seat_wk, worst(|s| s.wk), 1e-9, "seat_wk");
+            close(x.seat_vdv, worst(|s| s.vdv), 1e-9, "seat_vdv");
+            close(
+                x.seat_crest_factor,
+                worst(|s| s.crest_factor),
+                1e-9,
+                "crest",
+            );
+            // The loaded car sags toward bump: its bump travel counts it.
+            if vehicle != reference {
+                assert!(sag.iter().all(|s| *s > 0.0), "{sag:?}");
+            }
+        }
+        // Lift-off happens on this road (the bump) for some design.
+        assert!(ext.iter().any(|m| m.extended.lift_off > 0.0));
+    }
+}
+
+#[test]
+fn a_stationary_seat_at_the_centre_is_j1_and_both_paths_agree_off_it() {
+    // A seat at (0, 0) is the body's heave: its expected RMS is J1 and its
+    // weighted RMS wk_accel. Off the centre the split path (half sum and
+    // half difference) and the dense 7-DOF path give the same values for a
+    // symmetric design, which takes the split path.
+    use suspension_model::seats::{SeatSpec, Seats};
+    use suspension_model::stationary::{
+        expected_dense, expected_with, splits, Quadrature, StationaryRoad,
+    };
+    let seat = |name: &str, x: f64, y: f64| SeatSpec {
+        name: name.into(),
+        x,
+        y,
+        mass: None,
+        stiffness: None,
+        damping: None,
+    };
+    let v = Vehicle {
+        seats: Seats::from_specs(&[seat("centre", 0.0, 0.0), seat("driver", 0.5, 0.4)]).unwrap(),
+        ..Vehicle::default()
+    };
+    let road = StationaryRoad {
+        gd0: 256e-6,
+        band: [0.011, 2.83],
+        waviness: 2.0,
+        coherence: None,
+    };
+    let q = Quadrature::new(&v, &road);
+    let d = Suspension::paper_optimized();
+    assert!(splits(&v, &d));
+    let (split, dense) = (expected_with(&q, &v, &d), expected_dense(&q, &v, &d));
+    for e in [split, dense] {
+        assert!(
+            (e.seats[0][0] / e.j1 - 1.0).abs() < 1e-12,
+            "{:?} {}",
+            e.seats[0],
+            e.j1
+        );
+        assert!((e.seats[0][1] / e.wk_accel - 1.0).abs() < 1e-12);
+        assert!(e.seats[2][0].is_nan(), "no third seat");
+    }
+    for k in 0..2 {
+        let (a, b) = (split.seats[1][k], dense.seats[1][k]);
+        assert!((a / b - 1.0).abs() < 1e-9, "{k}: {a} {b}");
+    }
+    // Off the centre the seat feels pitch and roll too.
+    assert!((split.seats[1][0] / split.j1 - 1.0).abs() > 0.01);
 }

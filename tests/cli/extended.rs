@@ -1,0 +1,162 @@
+//! The extended metrics (the tyres, the travel from the design position, the
+//! seats) as objectives and limits from the command line: a run's rows carry
+//! what `evaluate --json` reports for the same design, every feasible design
+//! respects the new limits, and a spec without them writes no new column.
+
+use crate::common::{run, write};
+use suspension_lab::results::{Table, Values};
+
+/// A seat, a road with a bump that is driven, a tiny NSGA-II, two named
+/// designs, and `extra`.
+fn spec(extra: &str) -> String {
+    format!(
+        "name: t
+vehicle: {{speed: 15, seats: [{{name: driver, x: 0.4, y: 0.35}}, {{name: rear, x: -0.7, y: -0.35}}]}}
+simulation: {{duration: 10.0, dt: 0.001}}
+roads:
+  - name: r
+    segments:
+      - iso8608: {{class: C, length: 120, seed: 1}}
+      - bump: {{height: 0.05, length: 1.0}}
+      - flat: {{length: 40}}
+algorithms:
+  - nsga2: {{population: 8, generations: 2}}
+seeds: [1]
+designs:
+  soft: {{front_stiffness: 22000, rear_stiffness: 24000, front_damping: 1200, rear_damping: 1300}}
+  firm: {{front_stiffness: 50000, rear_stiffness: 52000, front_damping: 4000, rear_damping: 4200}}
+{extra}"
+    )
+}
+
+fn floats<'a>(t: &'a Table, name: &str) -> &'a [f64] {
+    match t.get(name) {
+        Some(Values::F64(v)) => v,
+        other => panic!("column {name}: {other:?}"),
+    }
+}
+
+/// The number after `"k":` in a JSON line.
+fn number(line: &str, k: &str) -> f64 {
+    let v: serde_json::Value = serde_json::from_str(line).unwrap();
+    v[k].as_f64().unwrap_or_else(|| panic!("{k} in {line}"))
+}
+
+#[test]
+fn extended_metrics_are_objectives_and_limits_and_what_evaluate_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "t.yaml",
+        &spec("objectives: [seat_wk, dlc, J3]\nconstraints: {lift_off: 0, max_bump_travel: 0.1}\n"),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let fronts = Table::read_parquet(&d.join("results/t/fronts.parquet")).unwrap();
+    let (lift, bump) = (
+        floats(&fronts, "lift_off"),
+        floats(&fronts, "max_bump_travel"),
+    );
+    let ok = match fronts.get("feasible") {
+        Some(Values::Bool(v)) => v.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(!lift.is_empty());
+    // A front point is feasible exactly when it is within the new limits
+    // (the old ones hold on this road for every design here).
+    for k in 0..lift.len() {
+        let within = lift[k] == 0.0 && bump[k] <= 0.1;
+        assert_eq!(ok[k], within, "row {k}: {} {}", lift[k], bump[k]);
+    }
+    for m in [
+        "seat_wk",
+        "dlc",
+        "seat_vdv",
+        "seat_crest_factor",
+        "max_rebound_travel",
+    ] {
+        assert!(
+            floats(&fronts, m)
+                .iter()
+                .all(|v| v.is_finite() && *v >= 0.0),
+            "{m}"
+        );
+    }
+    // The named designs' rows against `evaluate --json`, which traces each
+    // design and reads the same definitions off its time histories.
+    let designs = Table::read_parquet(&d.join("results/t/designs.parquet")).unwrap();
+    let names = match designs.get("design") {
+        Some(Values::Str(v)) => v.clone(),
+        other => panic!("{other:?}"),
+    };
+    let feasible = match designs.get("feasible") {
+        Some(Values::Bool(v)) => v.clone(),
+        other => panic!("{other:?}"),
+    };
+    let o = run(d, &["evaluate", "t.yaml", "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let mut lifted = 0;
+    for line in o.stdout.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        let name = v["design"].as_str().unwrap();
+        let i = names.iter().position(|n| n == name).expect(name);
+        for (k, tol) in [
+            ("dlc", 1e-12),
+            ("max_bump_travel", 1e-12),
+            ("max_rebound_travel", 1e-12),
+            ("seat_accel", 1e-9),
+            ("seat_wk", 1e-9),
+            ("seat_vdv", 1e-9),
+            ("seat_crest_factor", 1e-9),
+        ] {
+            let (a, b) = (floats(&designs, k)[i], number(line, k));
+            assert!(
+                (a - b).abs() <= tol * b.abs(),
+                "{name} {k}: {a} against {b}"
+            );
+        }
+        let share = number(line, "lift_off");
+        assert_eq!(floats(&designs, "lift_off")[i], share, "{name}");
+        // Feasibility is one rule: a wheel off the road breaks `lift_off: 0`.
+        assert_eq!(v["feasible"].as_bool().unwrap(), feasible[i], "{name}");
+        if share > 0.0 {
+            lifted += 1;
+            assert!(!feasible[i]);
+            assert!(
+                v["infeasible_because"]
+                    .as_str()
+                    .unwrap()
+                    .contains("lift_off"),
+                "{line}"
+            );
+        }
+    }
+    assert!(lifted > 0, "some design lifts a wheel at the bump");
+}
+
+#[test]
+fn a_spec_without_extended_metrics_writes_no_column_of_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "t.yaml", &spec(""));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    for f in ["fronts", "selected", "designs", "population"] {
+        let path = d.join(format!("results/t/{f}.parquet"));
+        if !path.exists() {
+            continue;
+        }
+        let t = Table::read_parquet(&path).unwrap();
+        for m in [
+            "dlc",
+            "lift_off",
+            "max_bump_travel",
+            "seat_wk",
+            "seat_wk_improvement",
+        ] {
+            assert!(t.get(m).is_none(), "{f}.parquet has {m}");
+        }
+        assert!(t.get("J1").is_some(), "{f}");
+    }
+}
