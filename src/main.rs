@@ -183,6 +183,19 @@ fn main() -> ExitCode {
     }
 }
 
+/// Prints the spec's warnings on stderr, one a line: `warning: FILE: KEY (kind): why`.
+fn print_warnings(exp: &Experiment) {
+    for w in exp.warnings() {
+        eprintln!(
+            "warning: {}: {} ({}): {}",
+            exp.path.display(),
+            w.key,
+            w.kind,
+            w.message
+        );
+    }
+}
+
 fn dispatch(command: Command) -> Result<ExitCode, Error> {
     match command {
         Command::Run {
@@ -200,6 +213,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                 .transpose()
                 .map_err(|m| Error::input(&spec, None, m))?;
             let exp = Experiment::load(&spec, &set)?;
+            print_warnings(&exp);
             runner::install_interrupt_handler();
             let opts = RunOptions {
                 force,
@@ -349,6 +363,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
             max_hours,
         } => {
             let exp = Experiment::load(&spec, &set)?;
+            print_warnings(&exp);
             let lines = runner::evaluate::evaluate(
                 &exp,
                 realisation,

@@ -14,6 +14,9 @@ pub mod schema;
 #[cfg(test)]
 mod tests;
 mod validate;
+mod warnings;
+
+pub use warnings::Warning;
 
 use std::path::{Path, PathBuf};
 

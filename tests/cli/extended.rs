@@ -160,3 +160,47 @@ fn a_spec_without_extended_metrics_writes_no_column_of_them() {
         assert!(t.get("J1").is_some(), "{f}");
     }
 }
+
+#[test]
+fn a_segment_or_event_past_the_distance_driven_is_warned_of_by_its_key() {
+    // 15 m/s × 10 s = 150 m: the pothole segment at 161 m and the event at
+    // 150 m are never driven, the bump at 120 m is; a flat stretch past the
+    // end is padding and not warned of.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let text = spec("objectives: [J1, J2]\n").replace(
+        "      - flat: {length: 40}\n",
+        "      - flat: {length: 40}\n      - bump: {kind: pothole, height: 0.03, length: 0.5}\n      - flat: {length: 10}\n    events:\n      - {kind: bump, height: 0.02, length: 0.5, position: 150}\n      - {kind: bump, height: 0.02, length: 0.5, position: 60}\n",
+    );
+    write(d, "t.yaml", &text);
+    for args in [&["evaluate", "t.yaml"][..], &["run", "t.yaml", "--quiet"]] {
+        let o = run(d, args);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        let warnings: Vec<&str> = o
+            .stderr
+            .lines()
+            .filter(|l| l.starts_with("warning: "))
+            .collect();
+        assert_eq!(warnings.len(), 2, "{args:?}: {}", o.stderr);
+        assert!(
+            warnings[0].contains("t.yaml: roads[0].segments[3] (event_beyond_distance)")
+                && warnings[0].contains("pothole")
+                && warnings[0].contains("161 m"),
+            "{}",
+            warnings[0]
+        );
+        assert!(
+            warnings[1].contains("roads[0].events[0] (event_beyond_distance)"),
+            "{}",
+            warnings[1]
+        );
+    }
+    // The spec as written, its bump driven, warns of nothing.
+    write(
+        d,
+        "u.yaml",
+        &spec("objectives: [J1, J2]\n").replace("name: t", "name: u"),
+    );
+    let o = run(d, &["evaluate", "u.yaml"]);
+    assert!(!o.stderr.contains("warning:"), "{}", o.stderr);
+}

@@ -127,7 +127,8 @@ pub enum Segment {
 }
 
 impl Segment {
-    fn length(&self) -> f64 {
+    /// Its length along the road in m.
+    pub fn length(&self) -> f64 {
         match self {
             Segment::Iso8608(s) => s.length,
             Segment::Flat { length } | Segment::Bump { length, .. } => *length,
