@@ -21,6 +21,8 @@ pub mod cols {
     pub const LOAD: &str = "load";
     /// The speed in m/s.
     pub const SPEED: &str = "speed";
+    /// How long the scenario's run lasts.
+    pub const DURATION: &str = "duration";
     /// The scenario's weight (a road set's scenarios sum to 1).
     pub const WEIGHT: &str = "weight";
 }
@@ -41,6 +43,9 @@ pub struct ScenarioRow {
     pub load: String,
     /// The speed in m/s.
     pub speed: f64,
+    /// How long the scenario's run lasts, s: the road as written's distance
+    /// over its speed.
+    pub duration: f64,
     /// The scenario's weight.
     pub weight: f64,
     /// Every metric in this scenario.
@@ -60,6 +65,7 @@ impl Record for ScenarioRow {
         Column::named(&[cols::REALISATION], Kind::OptI64, "", "k = 0 … K − 1 (0: the road as written); null on a stationary road set"),
         Column::named(&[cols::LOAD], Kind::Str, "", "the load's name; `vehicle` for the vehicle as written"),
         Column::named(&[cols::SPEED], Kind::F64, "m/s", ""),
+        Column::named(&[cols::DURATION], Kind::F64, "s", "every speed drives the distance `vehicle.speed × simulation.duration` of the spec as written, so the run lasts that distance over `speed` (rounded to whole steps)"),
         Column::named(&[cols::WEIGHT], Kind::F64, "", "1/K × the load's × the speed's normalised weight: a design's rows on a road set sum to 1"),
         Column::family("metrics", is_metric, Kind::F64, "", "as in `fronts.parquet`, in this scenario (expected values on a stationary road set)"),
         Column::named(&[col::FEASIBLE], Kind::Bool, "", "within every limit in this scenario"),
@@ -75,6 +81,7 @@ impl Record for ScenarioRow {
         b.oi(cols::REALISATION, self.realisation.map(|r| r as i64));
         b.s(cols::LOAD, &self.load);
         b.f(cols::SPEED, self.speed);
+        b.f(cols::DURATION, self.duration);
         b.f(cols::WEIGHT, self.weight);
         write_metrics(b, &self.metrics);
         b.b(col::FEASIBLE, self.feasible);
@@ -90,6 +97,7 @@ impl Record for ScenarioRow {
         let realisation = c.opt_i64(cols::REALISATION)?;
         let load = c.str(cols::LOAD)?;
         let speed = c.f64(cols::SPEED)?;
+        let duration = c.f64(cols::DURATION)?;
         let weight = c.f64(cols::WEIGHT)?;
         let metrics = MetricColumns::new(c)?;
         let feasible = c.bool(col::FEASIBLE)?;
@@ -125,6 +133,7 @@ impl Record for ScenarioRow {
                     realisation,
                     load: load[i].clone(),
                     speed: speed[i],
+                    duration: duration[i],
                     weight: weight[i],
                     metrics: metrics.get(i),
                     feasible: feasible[i],

@@ -140,7 +140,9 @@ impl RoadCache {
         self.inputs_for(exp, car, road, r, &car.vehicle)
     }
 
-    /// The same for another vehicle (a load, a speed) on the car's time grid.
+    /// The same for another vehicle (a load, a speed) on the car's time grid,
+    /// over the same distance (at another speed the run lasts
+    /// `distance / speed`).
     pub fn inputs_for(
         &self,
         exp: &Experiment,
@@ -162,7 +164,8 @@ impl RoadCache {
             vehicle.speed,
             vehicle.wheelbase(),
             car.simulation.dt,
-            car.simulation.steps(),
+            // Every speed drives the road as written: the same distance.
+            car.simulation.steps_at(car.vehicle.speed, vehicle.speed),
             road.source().unwrap_or(&exp.path),
         )?);
         self.map

@@ -319,7 +319,15 @@ pub(super) fn estimate(
                     .map(|r| road_cost(exp, v, cv.car, r, roads))
                     .collect::<Result<Vec<_>>>()?;
                 let sc = &cv.car.scenarios;
-                let cases = (sc.loads.len() * sc.speeds.len()) as f64;
+                // Each load and speed a case, as long as its run lasts (every
+                // speed drives the same distance).
+                let sim = &cv.car.simulation;
+                let written = cv.car.vehicle.speed;
+                let cases: f64 = sc
+                    .conditions(&[0])
+                    .iter()
+                    .map(|c| sim.steps_at(written, c.vehicle.speed) as f64 / sim.steps() as f64)
+                    .sum();
                 let per_road = costs
                     .iter()
                     .map(|c| c.simulation * c.training * cases)

@@ -212,8 +212,35 @@ pub const MAX_WEIGHT: f64 = 1e300;
 /// The smallest: below it a weight is lost in the normalised sum.
 pub const MIN_WEIGHT: f64 = 1e-300;
 
-/// Checks the block against the variant's vehicle: the field at fault and why.
-pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String)> {
+/// Most time steps one scenario's run may take (as `simulation` is limited).
+const MAX_STEPS: f64 = 1e8;
+
+/// The steps a run at `speed` takes over the spec's distance, refused above
+/// [`MAX_STEPS`]: a slow speed drives the same road for longer.
+fn steps_within(
+    vehicle: &Vehicle,
+    simulation: &super::schema::Simulation,
+    speed: f64,
+) -> Result<(), String> {
+    let steps = simulation.steps_at(vehicle.speed, speed) as f64;
+    if steps > MAX_STEPS {
+        return Err(format!(
+            "at {speed} m/s the spec's {} m (vehicle.speed × simulation.duration) take {:.3e} steps of {} s, more than this tool simulates (10⁸)",
+            vehicle.speed * simulation.duration,
+            steps,
+            simulation.dt
+        ));
+    }
+    Ok(())
+}
+
+/// Checks the block against the variant's vehicle and time grid: the field
+/// at fault and why.
+pub fn check(
+    s: &ScenariosSpec,
+    vehicle: &Vehicle,
+    simulation: &super::schema::Simulation,
+) -> Result<(), (String, String)> {
     // Weights are relative; bounded so that their sum cannot overflow (a
     // thousand weights of 1e300 still sum to a finite number) and so that
     // none is so small that dividing by the sum loses it entirely.
@@ -252,8 +279,13 @@ pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String
                 ),
             );
         }
-        if let Err(m) = load_vehicle(vehicle, &l.vehicle) {
-            return fail(&format!("loads[{i}].vehicle"), m);
+        match load_vehicle(vehicle, &l.vehicle) {
+            Err(m) => return fail(&format!("loads[{i}].vehicle"), m),
+            Ok(lv) => {
+                if let Err(m) = steps_within(vehicle, simulation, lv.speed) {
+                    return fail(&format!("loads[{i}].vehicle.speed"), m);
+                }
+            }
         }
     }
     let (_, lo, hi, _) = Vehicle::RANGES[Vehicle::RANGES.len() - 1];
@@ -266,6 +298,9 @@ pub fn check(s: &ScenariosSpec, vehicle: &Vehicle) -> Result<(), (String, String
                     v.speed
                 ),
             );
+        }
+        if let Err(m) = steps_within(vehicle, simulation, v.speed) {
+            return fail(&format!("speeds[{i}].speed"), m);
         }
         if !weight(v.weight) {
             return fail(

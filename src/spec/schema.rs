@@ -69,6 +69,27 @@ impl Simulation {
     pub fn steps(&self) -> usize {
         (self.duration / self.dt).round() as usize
     }
+
+    /// Number of steps at `speed` for a car written at `written` m/s: every
+    /// speed drives the same distance, `written × duration`, and lasts that
+    /// distance over its speed, rounded to whole steps (CONTRACT.md, "The
+    /// verdict, machine-readable"); at the written speed, [`Simulation::steps`].
+    pub fn steps_at(&self, written: f64, speed: f64) -> usize {
+        if speed == written {
+            self.steps()
+        } else {
+            (written * self.duration / speed / self.dt).round() as usize
+        }
+    }
+
+    /// How long a run at `speed` lasts, s: [`Simulation::steps_at`] × dt.
+    pub fn duration_at(&self, written: f64, speed: f64) -> f64 {
+        if speed == written {
+            self.duration
+        } else {
+            self.steps_at(written, speed) as f64 * self.dt
+        }
+    }
 }
 
 /// Bounds of the design variables by kind.

@@ -289,7 +289,7 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                 "only the full-car problem has roads, loads and speeds to vary".into(),
             );
         }
-        if let Err((field, m)) = super::scenarios::check(sc, &spec.vehicle) {
+        if let Err((field, m)) = super::scenarios::check(sc, &spec.vehicle, &spec.simulation) {
             return err(&field, m);
         }
     }

@@ -589,6 +589,9 @@ fn an_interrupted_run_leaves_the_previous_results_intact() {
             "--force",
             "--set",
             "algorithms.0.nsga2.generations=100000",
+            // Hours of work on purpose: it is stopped long before.
+            "--max-hours",
+            "1000",
         ])
         .spawn()
         .unwrap();

@@ -310,6 +310,11 @@ fn speeds_and_weights_that_would_overflow_or_vanish_are_refused() {
             "scenarios.speeds[0].speed",
         ),
         (
+            // The same 225 m at 1 mm/s: 2.25·10⁸ steps.
+            "scenarios={speeds: [{speed: 0.001}]}",
+            "scenarios.speeds[0].speed: at 0.001 m/s the spec's 225 m",
+        ),
+        (
             "scenarios={loads: [{name: a, weight: 1e308}, {name: b, weight: 1e308}]}",
             "scenarios.loads[0].weight",
         ),
@@ -629,9 +634,9 @@ fn errors_name_the_key_or_option_they_are_about() {
             s,
             "--quiet",
             "--set",
-            "variants.front_rear.scenarios={loads: [{name: a, vehicle: {speed: 900}}]}",
+            "variants.front_rear.scenarios={loads: [{name: a, vehicle: {speed: 0.001}}]}",
         ],
-        "scenarios.loads[0].vehicle.speed: road set `paper_road` at 900 m/s",
+        "scenarios.loads[0].vehicle.speed",
     );
     // A negative number where a count goes is a bad value of that option,
     // not an unknown argument.

@@ -2,8 +2,9 @@
 //! simulates for that load, speed and realisation, to the last bit; a design's
 //! objectives, peaks and improvements are the statistic over those rows; one
 //! scenario changes no bit; the validation takes the same statistic over the
-//! loads and speeds of each fresh realisation; a road too short for a speed is
-//! an error naming the key.
+//! loads and speeds of each fresh realisation; every speed drives the same
+//! distance (and lasts distance / speed); a road too short for that distance
+//! is an error naming the road.
 
 use crate::common::{run, write};
 use suspension_lab::results::Table;
@@ -108,6 +109,9 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
         "vehicle.b=2.1",
         "--set",
         "vehicle.speed=10",
+        // At 10 m/s the scenario drives the spec's 15 m/s × 15 s = 225 m.
+        "--set",
+        "simulation.duration=22.5",
     ];
     let mut args = vec!["evaluate", "t.yaml", "--json"];
     args.extend(sets);
@@ -189,11 +193,13 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
         .expect("soft on realisation 2");
     let mut sum = 0.0;
     for (load, lw, over) in [("driver", 0.75, &[][..]), ("loaded", 0.25, &sets[..8])] {
-        for (v, sw) in [(10, 0.25), (15, 0.75)] {
+        // Each speed for as long as it takes to drive 225 m.
+        for (v, sw, t) in [(10, 0.25, "22.5"), (15, 0.75, "15")] {
             let speed = format!("vehicle.speed={v}");
+            let duration = format!("simulation.duration={t}");
             let mut args = vec!["evaluate", "t.yaml", "--json", "--realisation", "2"];
             args.extend(over);
-            args.extend(["--set", &speed]);
+            args.extend(["--set", &speed, "--set", &duration]);
             let ev = run(d, &args);
             assert_eq!(ev.code, 0, "{load}: {}", ev.stderr);
             let line = ev
@@ -228,21 +234,81 @@ fn one_scenario_changes_no_bit() {
 }
 
 #[test]
-fn a_road_too_short_for_a_speed_names_the_key() {
+fn every_scenario_speed_drives_the_same_distance() {
+    // 260 m of road and 15 m/s × 15 s = 225 m as written: at 20 m/s the run
+    // lasts 11.25 s and at 12 m/s 18.75 s, the same 225 m, so the faster
+    // speed no longer runs off the road and the slower one still meets all
+    // of it. Each scenario's duration is in scenarios.parquet, and the
+    // 20 m/s rows are what `evaluate` simulates at that speed for that long.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // 260 m of road: 15 s at 15 m/s is 225 m, at 20 m/s 300 m.
     write(
         d,
         "t.yaml",
-        &spec("scenarios: {speeds: [{speed: 15}, {speed: 20}]}\n"),
+        &spec("scenarios: {speeds: [{speed: 12}, {speed: 15}, {speed: 20}]}\n"),
+    );
+    let out = run(d, &["t.yaml", "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let t = Table::read_parquet(&d.join("results/t/scenarios.parquet")).unwrap();
+    let (speed, duration) = (t.f64("speed").unwrap(), t.f64("duration").unwrap());
+    for i in 0..t.height() {
+        assert!(
+            close(speed[i] * duration[i], 225.0),
+            "row {i}: {} m/s for {} s",
+            speed[i],
+            duration[i]
+        );
+    }
+    let ev = run(
+        d,
+        &[
+            "evaluate",
+            "t.yaml",
+            "--json",
+            "--set",
+            "vehicle.speed=20",
+            "--set",
+            "simulation.duration=11.25",
+        ],
+    );
+    assert_eq!(ev.code, 0, "{}", ev.stderr);
+    let (road, design, j1) = (
+        t.str("road").unwrap(),
+        t.str("design").unwrap(),
+        t.f64("J1").unwrap(),
+    );
+    let mut compared = 0;
+    for line in ev.stdout.lines().filter(|l| l.contains("\"road\":\"r\"")) {
+        let e: serde_json::Value = serde_json::from_str(line).unwrap();
+        let i = (0..t.height())
+            .find(|&i| road[i] == "r" && e["design"] == design[i].as_str() && speed[i] == 20.0)
+            .unwrap_or_else(|| panic!("no scenario row for {line}"));
+        assert_eq!(
+            field(line, "J1"),
+            serde_json::to_string(&j1[i]).unwrap(),
+            "{line}"
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, 2, "the baseline and `soft`");
+}
+
+#[test]
+fn a_road_too_short_for_the_distance_names_the_road() {
+    // 260 m of road cannot hold 15 m/s × 20 s = 300 m, at any scenario speed.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "t.yaml",
+        &spec("simulation: {duration: 20.0, dt: 0.001}\nscenarios: {speeds: [{speed: 10}, {speed: 15}]}\n"),
     );
     let out = run(d, &["t.yaml", "--quiet"]);
     assert_ne!(out.code, 0);
     assert!(
         out.stderr.contains("t.yaml")
-            && out.stderr.contains("scenarios.speeds[1]")
-            && out.stderr.contains("20 m/s"),
+            && out.stderr.contains("road `r`")
+            && out.stderr.contains("300.000 m"),
         "{}",
         out.stderr
     );

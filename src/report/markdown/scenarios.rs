@@ -102,13 +102,18 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
             .speeds
             .iter()
             .map(|s| match s.speed {
-                Some(x) => format!("{x} m/s ({:.0} %)", 100.0 * s.weight),
+                Some(x) => format!(
+                    "{x} m/s ({:.0} %) for {:.1} s",
+                    100.0 * s.weight,
+                    car.simulation.duration_at(car.vehicle.speed, x)
+                ),
                 None => format!("{} m/s", car.vehicle.speed),
             })
             .collect();
+        let distance = car.vehicle.speed * car.simulation.duration;
         let _ = writeln!(
             out,
-            "`{}` tunes one design to a duty cycle: {} realisation{} (the road as written and realisations of a stream the validation never draws from) × {} load{} × {} speed{} ({}) of each sampled road set; a stationary road set: the loads × speeds of its expectation. Its {}\n",
+            "`{}` tunes one design to a duty cycle: {} realisation{} (the road as written and realisations of a stream the validation never draws from) × {} load{} × {} speed{} ({}, each driving the same {distance} m of road) of each sampled road set; a stationary road set: the loads × speeds of its expectation. Its {}\n",
             v.name,
             sc.realisations,
             if sc.realisations == 1 { "" } else { "s" },

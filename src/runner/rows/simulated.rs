@@ -120,6 +120,9 @@ impl Rows<'_> {
                             realisation: road.stationary().is_none().then_some(c.realisation),
                             load: car.scenarios.loads[c.load].name.clone(),
                             speed: c.vehicle.speed,
+                            duration: car
+                                .simulation
+                                .duration_at(car.vehicle.speed, c.vehicle.speed),
                             weight: c.weight,
                             feasible: p.limits.feasible(&m),
                             metrics: m,
