@@ -271,8 +271,9 @@ fn a_motion_ratio_is_its_springs_and_dampers_at_the_wheel() {
     let a = Simulator::new(ratio, 0.001, &u, true).evaluate(&[d])[0];
     let b = Simulator::new(plain, 0.001, &u, true).evaluate(&[at])[0];
     let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * y.abs().max(1e-12);
+    // Every metric measured (the extended ones are not: NaN in both).
     for (x, y) in a.values().iter().zip(b.values()) {
-        assert!(close(*x, y), "{x} {y}");
+        assert!(close(*x, y) || (x.is_nan() && y.is_nan()), "{x} {y}");
     }
     let class_c = StationaryRoad {
         gd0: 256e-6,
