@@ -196,6 +196,25 @@ fn print_warnings(exp: &Experiment) {
     }
 }
 
+/// Prints the verdict's decision and the warnings the run itself raised
+/// (those of the spec were printed before it), from `verdict.json`.
+fn print_verdict(exp: &Experiment, results: &std::path::Path) {
+    let Some((decision, warnings)) = report::json::read_back(results) else {
+        return;
+    };
+    for (kind, place, message) in warnings.iter().filter(|w| w.0 != "event_beyond_distance") {
+        eprintln!(
+            "warning: {}: {place} ({kind}): {message}",
+            exp.path.display()
+        );
+    }
+    eprintln!(
+        "verdict: {} → {}",
+        decision.replace('_', " "),
+        results.join(report::json::FILE).display()
+    );
+}
+
 fn dispatch(command: Command) -> Result<ExitCode, Error> {
     match command {
         Command::Run {
@@ -271,6 +290,7 @@ fn dispatch(command: Command) -> Result<ExitCode, Error> {
                         "report → {}",
                         reports.join(&exp.name).join("report.md").display()
                     );
+                    print_verdict(&exp, &opts.results_root.join(&exp.name));
                 }
                 Outcome::UpToDate => {
                     eprintln!("{}: results/{}/ is up to date (same spec, same binary); --force to recompute", exp.name, exp.name);

@@ -35,6 +35,33 @@ pub struct Margins {
     pub at_bounds: Vec<String>,
 }
 
+impl Margins {
+    /// A design's margins on `road` from its metrics there: its Wk and comfort
+    /// band, its peaks as shares of the limits, the limits that bind, and the
+    /// variables on a bound.
+    pub fn of(
+        road: &str,
+        m: &Metrics,
+        l: &crate::model::Limits,
+        suspension: &Suspension,
+        grouping: Grouping,
+        bounds: &Bounds,
+    ) -> Margins {
+        Margins {
+            road: road.to_string(),
+            wk_accel: m.wk_accel,
+            comfort: comfort_band(m.wk_accel),
+            shares: [
+                100.0 * m.max_suspension_travel / l.max_suspension_travel,
+                100.0 * m.max_roll / l.max_roll,
+                100.0 * m.max_pitch / l.max_pitch,
+            ],
+            binding: binding(m, l),
+            at_bounds: at_bounds(suspension, grouping, bounds),
+        }
+    }
+}
+
 /// ISO 2631-1 Annex C's comfort reactions for a frequency-weighted RMS
 /// acceleration (m/s²); the standard's bands overlap, so a value in two is
 /// "a little uncomfortable to fairly uncomfortable".
@@ -290,19 +317,14 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
                 modes: modes(&vehicle, &suspension),
                 static_deflection: static_deflection(&vehicle, &suspension),
                 margins: metrics.map(|m| {
-                    let l = constraints;
-                    Margins {
-                        road: shown.clone(),
-                        wk_accel: m.wk_accel,
-                        comfort: comfort_band(m.wk_accel),
-                        shares: [
-                            100.0 * m.max_suspension_travel / l.max_suspension_travel,
-                            100.0 * m.max_roll / l.max_roll,
-                            100.0 * m.max_pitch / l.max_pitch,
-                        ],
-                        binding: binding(&m, l),
-                        at_bounds: at_bounds(&suspension, car.grouping, &car.bounds),
-                    }
+                    Margins::of(
+                        &shown,
+                        &m,
+                        constraints,
+                        &suspension,
+                        car.grouping,
+                        &car.bounds,
+                    )
                 }),
                 design,
                 suspension,

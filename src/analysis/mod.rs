@@ -7,6 +7,7 @@
 //! The report renders these values and nothing else.
 
 pub mod compared;
+pub mod decision;
 pub mod engineering;
 pub mod figures;
 pub mod header;
@@ -173,6 +174,9 @@ pub struct Study {
     pub targets: bool,
     /// The design the report opens with and how it holds (car experiments).
     pub verdict: Option<verdict::Verdict>,
+    /// Build or keep the baseline: the candidates on one evaluation set and
+    /// the study's warnings (car studies).
+    pub decision: Option<decision::Decision>,
     /// The Pareto projections of every Table-1 road set.
     pub pareto: Vec<figures::Pareto>,
     /// The convergence of every Table-1 road set (car) or benchmark variant.
@@ -272,6 +276,7 @@ impl Study {
                 .collect()
         };
         let modes = engineering::design_modes(exp, res);
+        let decision = decision::decide(exp, res);
         let compared = Compared::all(res);
         let held = roads
             .iter()
@@ -292,7 +297,8 @@ impl Study {
             conditions: robust::condition_tables(exp, res),
             header: header::Header::of(exp, res),
             compared,
-            verdict: verdict::verdict(exp, res, &modes),
+            verdict: verdict::verdict(exp, res, &modes, decision.as_ref()),
+            decision,
             modes,
             targets: exp
                 .main()

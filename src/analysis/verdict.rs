@@ -86,16 +86,35 @@ pub struct Verdict {
     pub comparisons: Vec<super::Compared>,
 }
 
-/// The verdict of a car experiment: the main variant's first algorithm's
-/// median-seed selected design on the report's road set; `None` for a
-/// benchmark or when no run found a feasible design.
-pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option<Verdict> {
-    let main = exp.main();
+/// The verdict of a car experiment: the selected design the decision builds
+/// (or, keeping the baseline, the closest candidate), described as one run's
+/// median-seed pick on the road set it was tuned to and on the fresh
+/// realisations of the report's road set; `None` for a benchmark, when no run
+/// found a feasible design, or when that candidate is a named design.
+pub fn verdict(
+    exp: &Experiment,
+    res: &Results,
+    modes: &[DesignModes],
+    decision: Option<&super::decision::Decision>,
+) -> Option<Verdict> {
+    let chosen = decision.and_then(|d| d.built().or(d.best()));
+    let (main, tuned_on, algorithm) = match chosen {
+        Some(c) => (
+            exp.variants.iter().find(|v| v.name == c.variant)?,
+            c.tuned_on.clone(),
+            c.algorithm?,
+        ),
+        None => (
+            exp.main(),
+            exp.shown_road.clone()?,
+            exp.main().algorithms.first()?.kind(),
+        ),
+    };
     main.car()?;
-    let road = exp.shown_road.clone()?;
-    let objectives = &main.objectives;
-    let algorithm = main.algorithms.first()?.kind();
-    let (row, seeds) = median_seed(res, &main.name, &road, algorithm, objectives)?;
+    let shown = exp.shown_road.clone()?;
+    let road = tuned_on;
+    let objectives = &exp.main().objectives;
+    let (row, seeds) = median_seed(res, &main.name, &road, algorithm, &main.objectives)?;
     let grouping = row.key.group.grouping?;
     let seed = row.key.seed;
     let all_seeds: Vec<_> = res
@@ -107,7 +126,13 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
     let fresh: Vec<_> = res
         .generalisation
         .iter()
-        .filter(|g| g.design == id && g.road == road && g.tuned_on == road && g.realisation > 0)
+        .filter(|g| {
+            g.variant == main.name
+                && g.design == id
+                && g.road == shown
+                && g.tuned_on == road
+                && g.realisation > 0
+        })
         .collect();
     let indices = objectives
         .iter()
@@ -146,7 +171,23 @@ pub fn verdict(exp: &Experiment, res: &Results, modes: &[DesignModes]) -> Option
             .find(|x| &x.design == d)
             .and_then(|x| x.margins.clone())
     };
-    let margins = margins_of(&DesignId::representative(&main.name, algorithm));
+    // The main variant's designs have their margins from the report's road
+    // set as written; another variant's built design from its row on
+    // realisation 0 of it (the road as written) in the generalisation.
+    let margins = margins_of(&DesignId::representative(&main.name, algorithm)).or_else(|| {
+        let car = main.car()?;
+        let r0 = res.generalisation.iter().find(|g| {
+            g.design == id && g.road == shown && g.tuned_on == road && g.realisation == 0
+        })?;
+        Some(Margins::of(
+            &shown,
+            &r0.metrics,
+            &main.constraints,
+            &grouping.suspension(&row.variables),
+            grouping,
+            &car.bounds,
+        ))
+    });
     let baseline_margins = margins_of(&DesignId::Baseline);
     Some(Verdict {
         variables: grouping

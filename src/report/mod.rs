@@ -6,6 +6,7 @@
 
 pub mod figures;
 pub mod format;
+pub mod json;
 pub mod markdown;
 pub mod plot;
 
@@ -31,6 +32,9 @@ pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Resu
 pub fn write_from(exp: &Experiment, results: &Path, reports_root: &Path) -> Result<PathBuf> {
     let res = crate::analysis::load_dir(exp, results)?;
     let study = Study::of(exp, &res);
+    if let Some(d) = &study.decision {
+        json::write(d, results)?;
+    }
     let target = reports_root.join(&exp.name);
     let staging = Staging::new(&target)?;
     let md = if exp.is_car() {

@@ -56,6 +56,8 @@ pub struct Experiment {
     /// The road set the report's time histories show: `report.road`, or the
     /// main variant's first road set; `None` for a benchmark.
     pub shown_road: Option<String>,
+    /// The verdict's practical margin, % (`verdict.margin`, default 0.5).
+    pub verdict_margin: f64,
 }
 
 impl Experiment {
@@ -106,6 +108,7 @@ impl Experiment {
             name: spec.name.clone(),
             description: spec.description.clone(),
             paper: spec.paper.clone(),
+            verdict_margin: spec.verdict.unwrap_or_default().margin,
             slurm: spec.slurm.clone(),
             expectations,
             declared,

@@ -201,6 +201,21 @@ pub struct ReportOptions {
     pub road: Option<String>,
 }
 
+/// How the verdict decides (`verdict:`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VerdictOptions {
+    /// The practical margin, in %: a candidate is built only when every
+    /// objective's delivered 95 % interval lies at least this far above zero.
+    pub margin: f64,
+}
+
+impl Default for VerdictOptions {
+    fn default() -> Self {
+        VerdictOptions { margin: 0.5 }
+    }
+}
+
 /// Engineering targets the report checks every design against, each a
 /// range `[low, high]`: textbook guides, not laws, so only reported.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -293,6 +308,11 @@ pub struct Spec {
     /// named design simulated on fresh realisations of each road set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<Validation>,
+    /// How the verdict decides between building a candidate and keeping the
+    /// baseline (not part of what results depend on, so not in the hash: the
+    /// report decides again from the same results).
+    #[serde(default, skip_serializing)]
+    pub verdict: Option<VerdictOptions>,
     /// One design for many conditions: realisations, loads and speeds, and
     /// the statistic over them that the optimiser minimises.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -519,6 +519,14 @@ pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -
             }
         }
     }
+    if let Some(v) = &spec.verdict {
+        if !(v.margin.is_finite() && (0.0..=100.0).contains(&v.margin)) {
+            return Err(sources.error(
+                "verdict.margin",
+                format!("expected a margin in % from 0 to 100, got {}", v.margin),
+            ));
+        }
+    }
     if let Some(r) = &spec.report.road {
         if !spec.roads.iter().any(|x| &x.name == r) {
             return Err(sources.error(

@@ -179,7 +179,7 @@ fn a_segment_or_event_past_the_distance_driven_is_warned_of_by_its_key() {
         let warnings: Vec<&str> = o
             .stderr
             .lines()
-            .filter(|l| l.starts_with("warning: "))
+            .filter(|l| l.starts_with("warning: ") && l.contains("event_beyond_distance"))
             .collect();
         assert_eq!(warnings.len(), 2, "{args:?}: {}", o.stderr);
         assert!(

@@ -22,3 +22,4 @@ mod shards;
 mod snapshot;
 mod spec_roads;
 mod stationary;
+mod verdict;

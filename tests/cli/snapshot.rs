@@ -110,10 +110,19 @@ fn another_cars_report_knows_nothing_of_the_paper_and_shows_its_named_design() {
     // One run group: no ablation to compare, only its run time; the limits
     // the conventions state are the spec's.
     assert!(!md.contains("## Ablation") && md.contains("## Run time"));
-    // The report opens with the verdict: the design to build as its values.
+    // The report opens with the verdict: this car's pick does not hold its
+    // J1 gain on fresh roads, so it keeps the baseline and names the closest
+    // candidate with its values.
     let verdict = md.find("## Verdict").expect("a verdict");
     assert!(verdict < md.find("## Designs").unwrap());
-    assert!(md[verdict..].contains("**Build**: front springs "), "{md}");
+    assert!(
+        md[verdict..].starts_with("## Verdict\n\n**Keep the baseline**"),
+        "{md}"
+    );
+    assert!(
+        md[verdict..].contains("The closest candidate: front springs "),
+        "{md}"
+    );
     assert!(md.contains("max |θx| (0.08 rad)"), "{md}");
     let stable = stable(&md);
     insta::assert_snapshot!(stable);

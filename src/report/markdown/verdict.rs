@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use super::super::format::{grouped, pct, sig3};
 use super::words::{p_value, with_article};
+use crate::analysis::decision::{Candidate, Decision};
 use crate::analysis::verdict::Verdict;
 use crate::analysis::Study;
 
@@ -87,26 +88,174 @@ fn conclusion(v: &Verdict) -> String {
     format!("{s}.")
 }
 
-/// The opening section of a car report; nothing for a study without a
-/// feasible selected design.
-pub(super) fn verdict_section(study: &Study, out: &mut String) {
-    let Some(v) = &study.verdict else {
+/// A candidate's delivered gain on one objective with its interval
+/// ("+0.8 [+0.3, +1.4]"), or the gain alone where it has none.
+fn gain(d: &Decision, c: &Candidate, k: usize) -> String {
+    let (lo, hi) = c.interval[k];
+    if d.realisations == 0 || !(lo.is_finite() && hi.is_finite()) {
+        pct(c.delivered[k])
+    } else {
+        format!("{} [{}, {}]", pct(c.delivered[k]), pct(lo), pct(hi))
+    }
+}
+
+/// Which variants the candidates leave out, and why.
+fn excluded_words(d: &Decision) -> String {
+    let list = |validated: bool| -> Vec<String> {
+        d.excluded
+            .iter()
+            .filter(|e| e.1 == validated)
+            .map(|e| format!("`{}`", e.0))
+            .collect()
+    };
+    let mut s = String::new();
+    let (other, none) = (list(true), list(false));
+    if !none.is_empty() {
+        let _ = write!(
+            s,
+            " Not validated on `{}`, so not weighed: {}.",
+            d.road,
+            none.join(", ")
+        );
+    }
+    if !other.is_empty() {
+        let _ = write!(
+            s,
+            " Validated under their own conditions (another car, or a duty cycle's loads and speeds), so not on this set and not weighed: {}.",
+            other.join(", ")
+        );
+    }
+    s
+}
+
+/// The decision's opening lines, the rule it applied, the candidates table
+/// and the study's warnings.
+fn decision_lines(d: &Decision, out: &mut String) {
+    let vars = |v: &[(String, f64)]| -> String {
+        v.iter()
+            .map(|(n, x)| variable(n, *x))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let on = if d.realisations > 0 {
+        format!("on {} fresh realisations of `{}`", d.realisations, d.road)
+    } else {
+        format!("on `{}` itself (the spec has no `validation:`)", d.road)
+    };
+    match (d.built(), d.best()) {
+        (Some(c), _) => {
+            let _ = writeln!(out, "**Build**: {}.\n", vars(&c.variables));
+        }
+        (None, Some(c)) => {
+            let short: Vec<String> = d
+                .shortfalls()
+                .iter()
+                .map(|(m, lo)| {
+                    if lo.is_finite() {
+                        format!("{} (its interval starts at {})", m.name(), pct(*lo))
+                    } else {
+                        m.name().to_string()
+                    }
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "**Keep the baseline**: no candidate improves every index by at least {} % {on}. The closest, {}, falls short on {}.\n",
+                d.margin,
+                c.name(),
+                short.join(" and ")
+            );
+        }
+        (None, None) => {
+            let _ = writeln!(
+                out,
+                "**Keep the baseline**: no run found a feasible design with gains {on} to weigh.\n"
+            );
+        }
+    }
+    if !d.candidates.is_empty() {
         let _ = writeln!(
             out,
-            "## Verdict\n\nNo run found a feasible design: there is nothing to build. The limits may be tighter than any design in the bounds can meet.\n"
+            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), {on}, each paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}\n",
+            d.candidates.len(),
+            d.rule,
+            d.margin,
+            excluded_words(d)
         );
+        let names: Vec<&str> = d.objectives.iter().map(|m| m.name()).collect();
+        let _ = writeln!(
+            out,
+            "| candidate | tuned on | {} | every index better | seeds holding | clears {} % |\n|---|---|{}---:|---:|:---:|",
+            names.join(" | "),
+            d.margin,
+            "---:|".repeat(names.len())
+        );
+        for (i, c) in d.candidates.iter().enumerate() {
+            let cells: Vec<String> = (0..d.objectives.len()).map(|k| gain(d, c, k)).collect();
+            let name = if d.built == Some(i) {
+                format!("**{}** (built)", c.name())
+            } else {
+                c.name()
+            };
+            let _ = writeln!(
+                out,
+                "| {name} | `{}` | {} | {:.0} % | {} | {} |",
+                c.tuned_on,
+                cells.join(" | "),
+                100.0 * c.every_index_better,
+                c.seeds_holding
+                    .map_or("–".into(), |(k, n)| format!("{k} of {n}")),
+                if c.clears(d.margin) { "yes" } else { "no" }
+            );
+        }
+        out.push('\n');
+    }
+    if !d.warnings.is_empty() {
+        let _ = writeln!(out, "Warnings:\n");
+        for w in &d.warnings {
+            let _ = writeln!(out, "- `{}` ({}): {}.", w.place, w.kind, w.message);
+        }
+        out.push('\n');
+    }
+}
+
+/// The opening section of a car report: the decision, then the built (or
+/// closest) design's detail; nothing to build without a feasible design.
+pub(super) fn verdict_section(study: &Study, out: &mut String) {
+    let _ = writeln!(out, "## Verdict\n");
+    if let Some(d) = &study.decision {
+        decision_lines(d, out);
+    }
+    let Some(v) = &study.verdict else {
+        let any_run = study
+            .decision
+            .as_ref()
+            .is_some_and(|d| d.candidates.iter().any(|c| c.algorithm.is_some()));
+        if !any_run {
+            let _ = writeln!(
+                out,
+                "No run found a feasible design: there is nothing to build. The limits may be tighter than any design in the bounds can meet.\n"
+            );
+        }
         return;
     };
-    let _ = writeln!(out, "## Verdict\n");
-    let vars: Vec<String> = v.variables.iter().map(|(n, x)| variable(n, *x)).collect();
-    let _ = writeln!(out, "**Build**: {}.\n", vars.join(", "));
+    let built = study.decision.as_ref().is_none_or(|d| d.built.is_some());
+    if !built {
+        let vars: Vec<String> = v.variables.iter().map(|(n, x)| variable(n, *x)).collect();
+        let _ = writeln!(out, "The closest candidate: {}.\n", vars.join(", "));
+    }
     let _ = writeln!(out, "**{}**\n", conclusion(v));
     let _ = writeln!(
         out,
-        "This is {}'s selected design of seed {} on `{}`, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.\n",
+        "This is {}'s selected design of seed {} on `{}`{}, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.\n",
         v.algorithm.label(),
         v.seed,
         v.road,
+        if study.decision.as_ref().is_some_and(|d| d.candidates.iter().any(|c| c.variant != v.variant)) {
+            format!(" (variant `{}`)", v.variant)
+        } else {
+            String::new()
+        },
         v.selection,
         rule_words(&v.selection),
         v.seeds

@@ -1,0 +1,562 @@
+//! The study's answer to "what do I build?": every variant's and algorithm's
+//! representative selected design and every named design, weighed on one
+//! evaluation set (the fresh realisations of the report's road set, paired
+//! with the baseline on each), built only where every objective's delivered
+//! gain clears a practical margin; otherwise the baseline is kept. Also the
+//! warnings a reader must see before trusting it (CONTRACT.md, "The
+//! verdict, machine-readable").
+
+use crate::algorithms::AlgorithmKind;
+use crate::model::Metric;
+use crate::optim::select::SelectionRule;
+use crate::problems::Grouping;
+use crate::results::{DesignId, GeneralisationRow, Results};
+use crate::spec::{Experiment, Variant};
+
+use super::engineering::median_seed;
+use super::summary::bootstrap_interval;
+
+/// A candidate's generalisation rows below this count give no interval; with
+/// fewer the decision rests on the road tuned to.
+const MIN_REALISATIONS: usize = 2;
+
+/// A design the verdict weighs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Candidate {
+    /// The variant it comes from (a named design: the main variant).
+    pub variant: String,
+    /// The algorithm whose selected design it is; `None` for a named design.
+    pub algorithm: Option<AlgorithmKind>,
+    /// The run (seed) whose selected design it is.
+    pub seed: Option<u64>,
+    /// The road set it was tuned to (a named design: the evaluation road).
+    pub tuned_on: String,
+    /// The selection rule that picked it, or the named design's name.
+    pub label: String,
+    /// Its design variables by name.
+    pub variables: Vec<(String, f64)>,
+    /// Per objective (the main variant's, in order): the mean gain over the
+    /// baseline on the evaluation set, %.
+    pub delivered: Vec<f64>,
+    /// Per objective: the 95 % bootstrap interval of that mean over the
+    /// realisations (the gain itself, twice, without validation).
+    pub interval: Vec<(f64, f64)>,
+    /// The share of the evaluation set's realisations on which every
+    /// objective improves (1 or 0 without validation).
+    pub every_index_better: f64,
+    /// Of the algorithm's seeds with fresh rows, on how many the seed's own
+    /// pick delivers a positive mean gain on every objective, and of how many.
+    pub seeds_holding: Option<(usize, usize)>,
+    /// Its score by the spec's selection rule over the delivered gains.
+    pub score: f64,
+}
+
+impl Candidate {
+    /// True when every objective's interval lies at least `margin` % above zero.
+    pub fn clears(&self, margin: f64) -> bool {
+        self.interval.iter().all(|(lo, _)| *lo >= margin)
+    }
+
+    /// A short name for tables and sentences: "NSGA-II's on `k16` (seed 3)"
+    /// or the named design's name.
+    pub fn name(&self) -> String {
+        match (self.algorithm, self.seed) {
+            (Some(a), Some(s)) => format!("{}'s of `{}` (seed {s})", a.label(), self.variant),
+            _ => format!("`{}`", self.label),
+        }
+    }
+}
+
+/// One warning of the study, as `verdict.json` lists it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StudyWarning {
+    /// The kind, as CONTRACT.md names it.
+    pub kind: &'static str,
+    /// The spec key or the runs it is about.
+    #[serde(rename = "where")]
+    pub place: String,
+    /// What is wrong, what it means and what to do.
+    pub message: String,
+}
+
+/// The decision and the candidates it weighed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decision {
+    /// The road set whose fresh realisations are the evaluation set.
+    pub road: String,
+    /// The objectives the gains are of (the main variant's).
+    pub objectives: Vec<Metric>,
+    /// The practical margin, %.
+    pub margin: f64,
+    /// The selection rule as the spec writes it.
+    pub rule: String,
+    /// How many fresh realisations the evaluation set holds (0: none, so the
+    /// candidates are judged on the road they were tuned to).
+    pub realisations: usize,
+    /// Every candidate, in the study's order (main variant first).
+    pub candidates: Vec<Candidate>,
+    /// The candidate built; `None`: keep the baseline.
+    pub built: Option<usize>,
+    /// The best candidate by the rule, built or not.
+    pub best: Option<usize>,
+    /// Variants left out, each with whether it was validated on the road at
+    /// all: not (`false`), or under other conditions, as its baseline differs
+    /// there (`true`: another car, or a duty cycle's loads and speeds).
+    pub excluded: Vec<(String, bool)>,
+    /// The baseline's design variables, in the main variant's grouping.
+    pub baseline: Vec<(String, f64)>,
+    /// What the reader must know before trusting the answer.
+    pub warnings: Vec<StudyWarning>,
+}
+
+impl Decision {
+    /// The candidate built, if any.
+    pub fn built(&self) -> Option<&Candidate> {
+        self.built.map(|i| &self.candidates[i])
+    }
+
+    /// The best candidate by the rule, if any.
+    pub fn best(&self) -> Option<&Candidate> {
+        self.best.map(|i| &self.candidates[i])
+    }
+
+    /// Where the best candidate falls short of the margin: each objective
+    /// whose interval's lower end is below it, with that end.
+    pub fn shortfalls(&self) -> Vec<(Metric, f64)> {
+        self.best()
+            .map(|c| {
+                self.objectives
+                    .iter()
+                    .zip(&c.interval)
+                    .filter(|(_, (lo, _))| lo.is_nan() || *lo < self.margin)
+                    .map(|(m, (lo, _))| (*m, *lo))
+                    .collect()
+            })
+            .unwrap_or_default()
+    }
+}
+
+/// The score of delivered gains by a selection rule: the worst gain for
+/// `balanced` and `knee` (among a handful of candidates there is no knee),
+/// the weighted mean for weights.
+fn score(rule: &SelectionRule, gains: &[f64]) -> f64 {
+    match rule {
+        SelectionRule::Weights(w) => {
+            let total: f64 = w.iter().sum();
+            gains.iter().zip(w).map(|(g, w)| g * w).sum::<f64>() / total
+        }
+        _ => gains.iter().copied().fold(f64::INFINITY, f64::min),
+    }
+}
+
+/// A design's variables in `grouping`'s names, or every wheel's where that
+/// grouping cannot write it.
+fn variables_of(grouping: Grouping, s: &crate::model::Suspension) -> Vec<(String, f64)> {
+    let (g, x) = match grouping.variables_of(s) {
+        Some(x) => (grouping, x),
+        None => (
+            Grouping::PerWheel,
+            Grouping::PerWheel.variables_of(s).unwrap_or_default(),
+        ),
+    };
+    g.variables().into_iter().zip(x).collect()
+}
+
+/// The delivered gains of a set of rows: mean, interval and the share on
+/// which every objective improves.
+fn gains_on(
+    rows: &[&GeneralisationRow],
+    objectives: &[Metric],
+) -> (Vec<f64>, Vec<(f64, f64)>, f64) {
+    let mut means = Vec::new();
+    let mut intervals = Vec::new();
+    for &m in objectives {
+        let v: Vec<f64> = rows.iter().map(|g| g.improvement_of(m)).collect();
+        means.push(v.iter().sum::<f64>() / v.len() as f64);
+        intervals.push(bootstrap_interval(&v));
+    }
+    let better = rows
+        .iter()
+        .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
+        .count();
+    (means, intervals, better as f64 / rows.len() as f64)
+}
+
+/// The decision of a car study; `None` for a benchmark.
+pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
+    let main = exp.main();
+    let car = main.car()?;
+    let road = exp.shown_road.clone()?;
+    let objectives = main.objectives.clone();
+    let fresh = |variant: &str, id: &DesignId, tuned: &str| -> Vec<&GeneralisationRow> {
+        let mut rows: Vec<&GeneralisationRow> = res
+            .generalisation
+            .iter()
+            .filter(|g| {
+                g.variant == variant
+                    && &g.design == id
+                    && g.road == road
+                    && g.tuned_on == tuned
+                    && g.realisation > 0
+            })
+            .collect();
+        rows.sort_by_key(|g| g.realisation);
+        rows
+    };
+    // The evaluation set: the main variant's baseline on the fresh
+    // realisations; a variant whose baseline differs there ran other
+    // conditions, and its gains are not on the same set.
+    let baseline = fresh(&main.name, &DesignId::Baseline, &road);
+    let realisations = if baseline.len() >= MIN_REALISATIONS {
+        baseline.len()
+    } else {
+        0
+    };
+    let same_set = |v: &Variant| {
+        let theirs = fresh(&v.name, &DesignId::Baseline, &road);
+        theirs.len() == baseline.len()
+            && theirs
+                .iter()
+                .zip(&baseline)
+                .all(|(a, b)| a.realisation == b.realisation && a.metrics == b.metrics)
+    };
+    let mut candidates = Vec::new();
+    let mut excluded = Vec::new();
+    for v in &exp.variants {
+        let Some(vcar) = v.car() else { continue };
+        if realisations > 0 && !same_set(v) {
+            let validated = !fresh(&v.name, &DesignId::Baseline, &road).is_empty();
+            excluded.push((v.name.clone(), validated));
+            continue;
+        }
+        for a in v.algorithms.iter().map(|a| a.kind()) {
+            for t in vcar.roads.iter().map(|r| r.name()) {
+                let Some((row, _)) = median_seed(res, &v.name, t, a, &v.objectives) else {
+                    continue;
+                };
+                let Some(grouping) = row.key.group.grouping else {
+                    continue;
+                };
+                let id = DesignId::seed(&v.name, a, row.key.seed);
+                let rows = fresh(&v.name, &id, t);
+                let (delivered, interval, every) = if realisations > 0 {
+                    if rows.len() != realisations {
+                        continue;
+                    }
+                    gains_on(&rows, &objectives)
+                } else if t == road {
+                    let g: Vec<f64> = objectives.iter().map(|m| row.improvement_of(*m)).collect();
+                    let every = if g.iter().all(|x| *x > 0.0) { 1.0 } else { 0.0 };
+                    (g.clone(), g.iter().map(|x| (*x, *x)).collect(), every)
+                } else {
+                    continue;
+                };
+                let seeds_holding = (realisations > 0).then(|| {
+                    let mut n = 0;
+                    let mut k = 0;
+                    for s in res
+                        .selected
+                        .iter()
+                        .filter(|s| s.key.group == row.key.group && s.feasible)
+                    {
+                        let rows = fresh(&v.name, &DesignId::seed(&v.name, a, s.key.seed), t);
+                        if rows.is_empty() {
+                            continue;
+                        }
+                        n += 1;
+                        let (m, _, _) = gains_on(&rows, &objectives);
+                        if m.iter().all(|x| *x > 0.0) {
+                            k += 1;
+                        }
+                    }
+                    (k, n)
+                });
+                candidates.push(Candidate {
+                    variant: v.name.clone(),
+                    algorithm: Some(a),
+                    seed: Some(row.key.seed),
+                    tuned_on: t.to_string(),
+                    label: row.selection.clone(),
+                    variables: grouping
+                        .variables()
+                        .into_iter()
+                        .zip(row.variables.iter().copied())
+                        .collect(),
+                    score: score(&main.selection, &delivered),
+                    delivered,
+                    interval,
+                    every_index_better: every,
+                    seeds_holding,
+                });
+            }
+        }
+    }
+    // The named designs, on the main variant's rows.
+    for d in &car.designs {
+        let id = DesignId::Named(d.name.clone());
+        let rows = fresh(&main.name, &id, &road);
+        let (delivered, interval, every) = if realisations > 0 && rows.len() == realisations {
+            gains_on(&rows, &objectives)
+        } else if realisations == 0 {
+            let of = |id: &DesignId| {
+                res.designs
+                    .iter()
+                    .find(|r| r.variant == main.name && r.road == road && &r.design == id)
+            };
+            let (Some(row), Some(base)) = (of(&id), of(&DesignId::Baseline)) else {
+                continue;
+            };
+            let g: Vec<f64> = objectives
+                .iter()
+                .map(|m| crate::optim::select::improvement(m.of(&base.metrics), m.of(&row.metrics)))
+                .collect();
+            let every = if g.iter().all(|x| *x > 0.0) { 1.0 } else { 0.0 };
+            (g.clone(), g.iter().map(|x| (*x, *x)).collect(), every)
+        } else {
+            continue;
+        };
+        candidates.push(Candidate {
+            variant: main.name.clone(),
+            algorithm: None,
+            seed: None,
+            tuned_on: road.clone(),
+            label: d.name.clone(),
+            variables: variables_of(car.grouping, &d.suspension),
+            score: score(&main.selection, &delivered),
+            delivered,
+            interval,
+            every_index_better: every,
+            seeds_holding: None,
+        });
+    }
+    let margin = exp.verdict_margin;
+    let best_of = |pick: &dyn Fn(&Candidate) -> bool| {
+        candidates
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| pick(c) && c.score.is_finite())
+            .fold(None, |acc: Option<(usize, f64)>, (i, c)| match acc {
+                Some((_, s)) if s >= c.score => acc,
+                _ => Some((i, c.score)),
+            })
+            .map(|(i, _)| i)
+    };
+    let built = best_of(&|c| c.clears(margin));
+    let best = built.or_else(|| best_of(&|_| true));
+    let mut decision = Decision {
+        road,
+        objectives,
+        margin,
+        rule: serde_json::to_string(&main.selection)
+            .unwrap_or_default()
+            .replace('"', ""),
+        realisations,
+        candidates,
+        built,
+        best,
+        excluded,
+        baseline: variables_of(car.grouping, &car.baseline),
+        warnings: Vec::new(),
+    };
+    decision.warnings = warnings(exp, res, &decision);
+    Some(decision)
+}
+
+/// The study's warnings: the spec's own (`event_beyond_distance`), then
+/// `too_few_seeds`, `not_converged` and `on_bound`.
+pub fn warnings(exp: &Experiment, res: &Results, d: &Decision) -> Vec<StudyWarning> {
+    let mut out: Vec<StudyWarning> = exp
+        .warnings()
+        .into_iter()
+        .map(|w| StudyWarning {
+            kind: w.kind,
+            place: w.key,
+            message: w.message,
+        })
+        .collect();
+    // With n seeds a side, the smallest two-sided Mann–Whitney p is 2/C(2n, n).
+    let seeds = exp
+        .variants
+        .iter()
+        .map(|v| v.seeds.len())
+        .min()
+        .unwrap_or(0);
+    let p = crate::stats::smallest_p(seeds, seeds);
+    if seeds > 0 && p >= 0.05 {
+        out.push(StudyWarning {
+            kind: "too_few_seeds",
+            place: "seeds".into(),
+            message: format!(
+                "with {seeds} seed{} per run group no rank test between algorithms or variants can reach p < 0.05 (the smallest two-sided p is {p:.2}); give `seeds` at least 4 values, 10 for a test with power",
+                if seeds == 1 { "" } else { "s" }
+            ),
+        });
+    }
+    // A run still improving at its budget: its hypervolume grew by more
+    // than 10⁻³ (relative) over its last 10 % of generations.
+    let mut runs: Vec<(&crate::results::RunKey, Vec<(usize, f64)>)> = Vec::new();
+    for g in &res.generations {
+        match runs.iter_mut().find(|(k, _)| *k == &g.key) {
+            Some((_, v)) => v.push((g.generation, g.hypervolume)),
+            None => runs.push((&g.key, vec![(g.generation, g.hypervolume)])),
+        }
+    }
+    let mut groups: Vec<(String, usize, usize)> = Vec::new();
+    for (key, mut hv) in runs {
+        hv.sort_by_key(|x| x.0);
+        let Some(&(last, end)) = hv.last() else {
+            continue;
+        };
+        let from = last - last / 10;
+        let Some(&(_, start)) = hv.iter().find(|x| x.0 >= from) else {
+            continue;
+        };
+        let growing = last >= 10 && end > 0.0 && (end - start) / end > 1e-3;
+        let place = format!(
+            "{}'s {} on {}",
+            key.group.variant, key.group.algorithm, key.group.road
+        );
+        match groups.iter_mut().find(|x| x.0 == place) {
+            Some(x) => {
+                x.1 += growing as usize;
+                x.2 += 1;
+            }
+            None => groups.push((place, growing as usize, 1)),
+        }
+    }
+    let growing: Vec<String> = groups
+        .iter()
+        .filter(|g| g.1 > 0)
+        .map(|(place, k, n)| format!("{place} ({k} of {n} runs)"))
+        .collect();
+    if !growing.is_empty() {
+        out.push(StudyWarning {
+            kind: "not_converged",
+            place: "generations".into(),
+            message: format!(
+                "a run's hypervolume still grew by more than 0.1 % over its last 10 % of generations in {} of {} run groups, so their fronts may not be final: {}; raise `generations` or set a `termination`",
+                growing.len(),
+                groups.len(),
+                growing.join(", ")
+            ),
+        });
+    }
+    // The built (or best) design's variables on a bound in most seeds.
+    let which = if d.built.is_some() {
+        "built"
+    } else {
+        "closest"
+    };
+    if let Some(c) = d.built().or(d.best()) {
+        if let (Some(a), Some(v)) = (
+            c.algorithm,
+            exp.variants.iter().find(|v| v.name == c.variant),
+        ) {
+            if let Some(vc) = v.car() {
+                let picks: Vec<_> = res
+                    .selected
+                    .iter()
+                    .filter(|s| {
+                        let g = &s.key.group;
+                        g.variant == c.variant
+                            && g.road == c.tuned_on
+                            && g.algorithm == a
+                            && s.feasible
+                    })
+                    .collect();
+                let springs = vc.grouping.springs();
+                for (i, (name, _)) in c.variables.iter().enumerate() {
+                    let (bounds, key) = if i < springs {
+                        (vc.bounds.stiffness, "bounds.stiffness")
+                    } else {
+                        (vc.bounds.damping, "bounds.damping")
+                    };
+                    let near = 0.01 * (bounds[1] - bounds[0]);
+                    let low = picks
+                        .iter()
+                        .filter(|s| s.variables[i] <= bounds[0] + near)
+                        .count();
+                    let high = picks
+                        .iter()
+                        .filter(|s| s.variables[i] >= bounds[1] - near)
+                        .count();
+                    let (k, side) = if low >= high {
+                        (low, "lower")
+                    } else {
+                        (high, "upper")
+                    };
+                    if 2 * k > picks.len() {
+                        out.push(StudyWarning {
+                            kind: "on_bound",
+                            place: key.into(),
+                            message: format!(
+                                "{name} of the {which} design's runs is within 1 % of its {side} bound in {k} of {} seeds: the optimum may lie beyond it; widen `{key}`",
+                                picks.len()
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn candidate(interval: [(f64, f64); 2], score: f64) -> Candidate {
+        Candidate {
+            variant: "v".into(),
+            algorithm: Some(AlgorithmKind::Nsga2),
+            seed: Some(1),
+            tuned_on: "r".into(),
+            label: "balanced".into(),
+            variables: Vec::new(),
+            delivered: interval.iter().map(|(lo, hi)| (lo + hi) / 2.0).collect(),
+            interval: interval.to_vec(),
+            every_index_better: 0.5,
+            seeds_holding: None,
+            score,
+        }
+    }
+
+    #[test]
+    fn the_rule_scores_the_worst_gain_or_the_weighted_mean() {
+        assert_eq!(score(&SelectionRule::Balanced, &[2.0, -1.0, 3.0]), -1.0);
+        assert_eq!(score(&SelectionRule::Knee, &[2.0, 0.5]), 0.5);
+        assert_eq!(
+            score(&SelectionRule::Weights(vec![3.0, 1.0]), &[2.0, 6.0]),
+            3.0
+        );
+    }
+
+    #[test]
+    fn a_candidate_clears_the_margin_only_with_every_interval_above_it() {
+        let c = candidate([(0.6, 1.0), (0.5, 2.0)], 0.0);
+        assert!(c.clears(0.5));
+        assert!(!c.clears(0.55));
+        // An interval that cannot be computed (NaN) never clears.
+        assert!(!candidate([(f64::NAN, 1.0), (1.0, 2.0)], 0.0).clears(0.0));
+    }
+
+    #[test]
+    fn the_shortfall_names_each_index_below_the_margin() {
+        let d = Decision {
+            road: "r".into(),
+            objectives: vec![Metric::J1, Metric::J2],
+            margin: 0.5,
+            rule: "balanced".into(),
+            realisations: 30,
+            candidates: vec![candidate([(0.2, 1.0), (0.7, 2.0)], 0.6)],
+            built: None,
+            best: Some(0),
+            excluded: Vec::new(),
+            baseline: Vec::new(),
+            warnings: Vec::new(),
+        };
+        assert_eq!(d.shortfalls(), vec![(Metric::J1, 0.2)]);
+        assert!(d.built().is_none());
+    }
+}

@@ -1,0 +1,161 @@
+//! The verdict decides: a spec whose bounds allow only worse designs keeps the
+//! baseline, a study whose pick clears the margin builds it, the margin alone
+//! turns one into the other on the same results, `verdict.json` carries the
+//! numbers the generalisation rows give, and the warnings are raised.
+
+use crate::common::{run, write};
+use suspension_lab::results::{Table, Values};
+
+/// A road whose pothole lies past the distance driven (15 m/s × 10 s), two
+/// seeds, a tiny NSGA-II, validation on three fresh realisations, and `extra`.
+fn spec(extra: &str) -> String {
+    format!(
+        "name: t
+vehicle: {{speed: 15}}
+simulation: {{duration: 10.0, dt: 0.001}}
+roads:
+  - name: r
+    segments:
+      - iso8608: {{class: C, length: 150, seed: 1}}
+      - bump: {{kind: pothole, height: 0.05, length: 1.0}}
+      - flat: {{length: 20}}
+algorithms:
+  - nsga2: {{population: 12, generations: 4}}
+seeds: [1, 2]
+validation: {{realisations: 3}}
+{extra}"
+    )
+}
+
+fn verdict(dir: &std::path::Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("results/t/verdict.json")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn kinds(v: &serde_json::Value) -> Vec<String> {
+    v["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap().to_string())
+        .collect()
+}
+
+#[test]
+fn bounds_that_allow_only_worse_designs_keep_the_baseline() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // Springs and dampers far stiffer than the baseline's: every design
+    // rides worse (J1), whatever the optimiser does.
+    write(
+        d,
+        "t.yaml",
+        &spec("bounds: {stiffness: [150000, 200000], damping: [9000, 10000]}\nbaseline: {front_stiffness: 30000, rear_stiffness: 32000, front_damping: 1500, rear_damping: 1600}\n"),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    assert_eq!(v["decision"], "keep_baseline", "{v:#}");
+    assert!(v["variant"].is_null() && v["seed"].is_null());
+    // The design kept is the baseline the spec writes.
+    assert_eq!(
+        v["design"]["front_stiffness"].as_f64(),
+        Some(30000.0),
+        "{v:#}"
+    );
+    for c in v["candidates"].as_array().unwrap() {
+        assert_eq!(c["clears_margin"], false, "{c:#}");
+        assert!(c["delivered"]["J1"].as_f64().unwrap() < 0.0, "{c:#}");
+    }
+    assert!(v["shortfall"]["J1"].as_f64().unwrap() < 0.0, "{v:#}");
+    // The never-driven pothole and the two seeds are warned of, in the file
+    // and on stderr.
+    let k = kinds(&v);
+    assert!(k.contains(&"event_beyond_distance".to_string()), "{k:?}");
+    assert!(k.contains(&"too_few_seeds".to_string()), "{k:?}");
+    assert!(o.stderr.contains("seeds (too_few_seeds)"), "{}", o.stderr);
+    assert!(o.stderr.contains("verdict: keep baseline"), "{}", o.stderr);
+    let md = std::fs::read_to_string(d.join("reports/t/report.md")).unwrap();
+    let verdict_section = &md[md.find("## Verdict").unwrap()..];
+    assert!(
+        verdict_section.starts_with("## Verdict\n\n**Keep the baseline**"),
+        "{}",
+        &verdict_section[..300.min(verdict_section.len())]
+    );
+}
+
+#[test]
+fn a_pick_that_clears_the_margin_is_built_and_the_margin_alone_decides() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // One objective, softer dampers allowed: the best J1 of the front rides
+    // better than the baseline on every fresh realisation.
+    let extra = "objectives: [J1]\nbounds: {stiffness: [15000, 25000], damping: [600, 1500]}\n";
+    write(d, "t.yaml", &spec(extra));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    assert_eq!(v["decision"], "build", "{v:#}");
+    let lo = v["interval"]["J1"][0].as_f64().unwrap();
+    assert!(lo >= 0.5, "{v:#}");
+    // The delivered gain is the mean, over the fresh realisations, of the
+    // built run's J1 against the baseline's on the same realisation, from
+    // the generalisation rows' own J1.
+    let g = Table::read_parquet(&d.join("results/t/generalisation.parquet")).unwrap();
+    let (Some(Values::Str(design)), Some(Values::I64(real)), Some(Values::F64(j1))) =
+        (g.get("design"), g.get("realisation"), g.get("J1"))
+    else {
+        panic!("generalisation columns: {:?}", g.names());
+    };
+    let id = format!("main/nsga2/seed{}", v["seed"].as_u64().unwrap());
+    let of = |who: &str, r: i64| {
+        (0..design.len())
+            .find(|&i| design[i] == who && real[i] == r)
+            .map(|i| j1[i])
+            .unwrap()
+    };
+    let gains: Vec<f64> = (1..=3)
+        .map(|r| 100.0 * (of("baseline", r) - of(&id, r)) / of("baseline", r))
+        .collect();
+    let mean = gains.iter().sum::<f64>() / 3.0;
+    assert!(
+        (v["delivered"]["J1"].as_f64().unwrap() - mean).abs() < 1e-9,
+        "{mean} {v:#}"
+    );
+    // Every index better on a realisation exactly where its gain is positive.
+    let share = gains.iter().filter(|x| **x > 0.0).count() as f64 / 3.0;
+    let built = v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["seed"] == v["seed"] && c["variant"] == v["variant"])
+        .unwrap();
+    assert_eq!(built["every_index_better"].as_f64(), Some(share));
+    assert!(o.stderr.contains("verdict: build"), "{}", o.stderr);
+    let md = std::fs::read_to_string(d.join("reports/t/report.md")).unwrap();
+    assert!(md.contains("## Verdict\n\n**Build**: "), "{md}");
+
+    // The same results under a margin above the gain: keep the baseline.
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!(
+            "{extra}verdict: {{margin: {}}}\n",
+            (lo + 1.0).ceil()
+        )),
+    );
+    let o = run(d, &["report", "t.yaml"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert_eq!(verdict(d)["decision"], "keep_baseline");
+}
+
+#[test]
+fn an_impossible_margin_is_refused_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "t.yaml", &spec("verdict: {margin: -1}\n"));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 2, "{}", o.stderr);
+    assert!(o.stderr.contains("verdict.margin"), "{}", o.stderr);
+    assert_eq!(o.stderr.trim().lines().count(), 1, "{}", o.stderr);
+}
