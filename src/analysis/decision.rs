@@ -93,6 +93,10 @@ pub struct Decision {
     /// How many fresh realisations the evaluation set holds (0: none, so the
     /// candidates are judged on the road they were tuned to).
     pub realisations: usize,
+    /// The conditions of each realisation where the set is the common one
+    /// (`verdict_set.parquet`): the variant whose loads and speeds they are,
+    /// and how many loads and speeds; `None`: the vehicle as written.
+    pub conditions: Option<(String, usize, usize)>,
     /// Every candidate, in the study's order (main variant first).
     pub candidates: Vec<Candidate>,
     /// The candidate built; `None`: keep the baseline.
@@ -188,9 +192,28 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     let car = main.car()?;
     let road = exp.shown_road.clone()?;
     let objectives = main.objectives.clone();
+    // The common evaluation set where the run wrote one (a variant runs loads
+    // or speeds), else the generalisation's rows of the report's road set.
+    let common = !res.verdict_set.is_empty();
+    let source = if common {
+        &res.verdict_set
+    } else {
+        &res.generalisation
+    };
+    let conditions = exp
+        .variants
+        .iter()
+        .filter_map(|v| v.car().map(|c| (v, c)))
+        .find(|(_, c)| common && (c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1))
+        .map(|(v, c)| {
+            (
+                v.name.clone(),
+                c.scenarios.loads.len(),
+                c.scenarios.speeds.len(),
+            )
+        });
     let fresh = |variant: &str, id: &DesignId, tuned: &str| -> Vec<&GeneralisationRow> {
-        let mut rows: Vec<&GeneralisationRow> = res
-            .generalisation
+        let mut rows: Vec<&GeneralisationRow> = source
             .iter()
             .filter(|g| {
                 g.variant == variant
@@ -224,7 +247,7 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     let mut excluded = Vec::new();
     for v in &exp.variants {
         let Some(vcar) = v.car() else { continue };
-        if realisations > 0 && !same_set(v) {
+        if realisations > 0 && !common && !same_set(v) {
             let validated = !fresh(&v.name, &DesignId::Baseline, &road).is_empty();
             excluded.push((v.name.clone(), validated));
             continue;
@@ -351,6 +374,7 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
             .unwrap_or_default()
             .replace('"', ""),
         realisations,
+        conditions,
         candidates,
         built,
         best,
@@ -413,7 +437,7 @@ pub fn warnings(exp: &Experiment, res: &Results, d: &Decision) -> Vec<StudyWarni
         };
         let growing = last >= 10 && end > 0.0 && (end - start) / end > 1e-3;
         let place = format!(
-            "{}'s {} on {}",
+            "{}/{} on {}",
             key.group.variant, key.group.algorithm, key.group.road
         );
         match groups.iter_mut().find(|x| x.0 == place) {
@@ -549,6 +573,7 @@ mod tests {
             margin: 0.5,
             rule: "balanced".into(),
             realisations: 30,
+            conditions: None,
             candidates: vec![candidate([(0.2, 1.0), (0.7, 2.0)], 0.6)],
             built: None,
             best: Some(0),

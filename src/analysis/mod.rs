@@ -116,6 +116,14 @@ pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
     if exp.variants.iter().any(|v| v.validation.is_some()) {
         may.push(GeneralisationRow::FILE);
     }
+    if exp.main().validation.is_some()
+        && exp.variants.iter().any(|v| {
+            v.car()
+                .is_some_and(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
+        })
+    {
+        may.push(crate::results::VerdictSetRow::FILE);
+    }
     if exp
         .variants
         .iter()

@@ -123,8 +123,14 @@ pub fn verdict(
         .filter(|s| s.key.group == row.key.group && s.feasible)
         .collect();
     let id = DesignId::seed(&main.name, algorithm, seed);
-    let fresh: Vec<_> = res
-        .generalisation
+    // The same rows the decision weighed: the common evaluation set where
+    // the run wrote one, the generalisation otherwise.
+    let source = if res.verdict_set.is_empty() {
+        &res.generalisation
+    } else {
+        &res.verdict_set
+    };
+    let fresh: Vec<_> = source
         .iter()
         .filter(|g| {
             g.variant == main.name

@@ -97,7 +97,11 @@ pub fn document(d: &Decision) -> Value {
     o.insert("candidates".into(), Value::Array(candidates));
     o.insert(
         "evaluation_set".into(),
-        json!({"realisations": d.realisations, "scenarios": 1}),
+        json!({
+            "realisations": d.realisations,
+            "scenarios": d.conditions.as_ref().map_or(1, |c| c.1 * c.2),
+            "conditions_of": d.conditions.as_ref().map(|c| c.0.clone()),
+        }),
     );
     o.insert(
         "excluded_variants".into(),

@@ -27,6 +27,7 @@ pub mod staging;
 pub mod table;
 pub mod timeseries;
 pub mod values;
+pub mod verdict_set;
 
 use std::path::{Path, PathBuf};
 
@@ -47,6 +48,7 @@ pub use staging::Staging;
 pub use table::{Columns, Table, Values};
 pub use timeseries::TraceRecord;
 pub use values::Scores;
+pub use verdict_set::VerdictSetRow;
 
 use crate::error::{Error, Result};
 
@@ -83,6 +85,7 @@ pub fn declared() -> Vec<(&'static str, Vec<columns::Column>)> {
         (ReferenceRow::FILE, columns_of::<ReferenceRow>()),
         (SelectedRow::FILE, columns_of::<SelectedRow>()),
         (GeneralisationRow::FILE, columns_of::<GeneralisationRow>()),
+        (VerdictSetRow::FILE, columns_of::<VerdictSetRow>()),
         (ScenarioRow::FILE, columns_of::<ScenarioRow>()),
         (ResponseRow::FILE, columns_of::<ResponseRow>()),
         (SpeedClassRow::FILE, columns_of::<SpeedClassRow>()),
@@ -137,6 +140,9 @@ pub struct Results {
     pub timeseries: Vec<TraceRecord>,
     /// The designs on fresh road realisations (empty without `validation:`).
     pub generalisation: Vec<GeneralisationRow>,
+    /// The verdict's common evaluation set (empty where no variant runs loads
+    /// or speeds, or the main variant does not validate).
+    pub verdict_set: Vec<GeneralisationRow>,
     /// Every pair of algorithms compared (empty where one algorithm ran).
     pub comparisons: Vec<ComparisonRow>,
     /// Gains against frequency of the baseline, the named and the selected
@@ -215,6 +221,10 @@ impl Results {
             designs: read_if(&dir, optional(DesignRow::FILE))?,
             timeseries: read_if(&dir, optional(TraceRecord::FILE))?,
             generalisation: read_if(&dir, optional(GeneralisationRow::FILE))?,
+            verdict_set: read_if::<VerdictSetRow>(&dir, optional(VerdictSetRow::FILE))?
+                .into_iter()
+                .map(|r| r.0)
+                .collect(),
             responses: read_if(&dir, optional(ResponseRow::FILE))?,
             speed_class: read_if(&dir, optional(SpeedClassRow::FILE))?,
             comparisons: read_if(&dir, optional(ComparisonRow::FILE))?,

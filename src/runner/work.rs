@@ -492,6 +492,46 @@ pub(super) fn estimate(
             });
         }
     }
+    // The verdict's common evaluation set: every design of every run, the
+    // baseline and the named designs on the report road's realisations
+    // under the first variant with loads or speeds.
+    let conditions = exp.variants.iter().find_map(|v| {
+        v.as_car()
+            .filter(|cv| cv.car.scenarios.loads.len() > 1 || cv.car.scenarios.speeds.len() > 1)
+    });
+    if let (false, Some(val), Some(main), Some(cv), Some(shown)) = (
+        stage == Stage::Shard,
+        &exp.main().validation,
+        exp.main().car(),
+        conditions,
+        exp.shown_road.as_ref(),
+    ) {
+        if let Some(r) = exp.base.car().and_then(|b| b.road(shown)) {
+            let c = road_cost(exp, cv.variant, cv.car, r, roads)?;
+            let sim = &cv.car.simulation;
+            let cases: f64 = cv
+                .car
+                .scenarios
+                .conditions(&[0])
+                .iter()
+                .map(|x| {
+                    sim.steps_at(cv.car.vehicle.speed, x.vehicle.speed) as f64 / sim.steps() as f64
+                })
+                .sum();
+            let designs = (main.evaluated().len() + jobs.len()) as f64;
+            let key = exp
+                .main()
+                .field(exp.declares_variants(), "validation.realisations");
+            parts.push(Part {
+                what: format!(
+                    "the verdict's evaluation set ({} realisations × {designs:.0} designs × {cases:.0} cases of `{}`)",
+                    val.realisations, cv.variant.name
+                ),
+                key,
+                cpu_seconds: val.realisations as f64 * cases * (designs * c.simulation + c.build),
+            });
+        }
+    }
     Ok(Estimate {
         parts,
         threads: rayon::current_num_threads(),

@@ -51,6 +51,7 @@ struct Tables {
     /// A car main variant: the frequency responses and the speed × class map.
     model: Option<(Vec<ResponseRow>, Vec<SpeedClassRow>)>,
     generalisation: Vec<GeneralisationRow>,
+    verdict_set: Vec<crate::results::VerdictSetRow>,
     scenarios: Vec<ScenarioRow>,
     reference: Vec<ReferenceRow>,
     population: Option<Vec<PopulationRow>>,
@@ -107,6 +108,7 @@ fn post(
         car,
         model,
         generalisation,
+        verdict_set: rows.verdict_set()?,
         scenarios: rows.scenarios(),
         // No row where no grid point nor run was feasible: the file is left out.
         reference: rows.reference(&refs),
@@ -136,6 +138,9 @@ impl Tables {
         }
         if !self.generalisation.is_empty() {
             files.push(results::write(dir, &self.generalisation)?);
+        }
+        if !self.verdict_set.is_empty() {
+            files.push(results::write(dir, &self.verdict_set)?);
         }
         if !self.scenarios.is_empty() {
             files.push(results::write(dir, &self.scenarios)?);

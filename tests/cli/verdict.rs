@@ -159,3 +159,90 @@ fn an_impossible_margin_is_refused_naming_the_key() {
     assert!(o.stderr.contains("verdict.margin"), "{}", o.stderr);
     assert_eq!(o.stderr.trim().lines().count(), 1, "{}", o.stderr);
 }
+
+#[test]
+fn a_duty_cycle_and_a_plain_variant_are_weighed_on_one_evaluation_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let extra = "variants:
+  plain: {}
+  cycle:
+    scenarios:
+      loads:
+        - {name: driver, weight: 0.6}
+        - {name: loaded, weight: 0.4, vehicle: {sprung_mass: 1850}}
+      speeds:
+        - {speed: 12, weight: 0.5}
+        - {speed: 18, weight: 0.5}
+";
+    write(d, "t.yaml", &spec(extra));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let read = |f: &str| Table::read_parquet(&d.join("results/t").join(f)).unwrap();
+    let (set, gen) = (read("verdict_set.parquet"), read("generalisation.parquet"));
+    let rows = |t: &Table| -> Vec<(String, String, i64, u64)> {
+        let (
+            Some(Values::Str(v)),
+            Some(Values::Str(id)),
+            Some(Values::I64(r)),
+            Some(Values::F64(j1)),
+        ) = (
+            t.get("variant"),
+            t.get("design"),
+            t.get("realisation"),
+            t.get("J1"),
+        )
+        else {
+            panic!("{:?}", t.names());
+        };
+        (0..v.len())
+            .map(|i| (v[i].clone(), id[i].clone(), r[i], j1[i].to_bits()))
+            .collect()
+    };
+    let (set, gen) = (rows(&set), rows(&gen));
+    // The cycle's own designs and its baseline: the set holds exactly what
+    // the cycle's validation measured under its loads and speeds.
+    let in_gen = |v: &str, id: &str, r: i64| {
+        gen.iter()
+            .find(|g| g.0 == v && g.1 == id && g.2 == r)
+            .map(|g| g.3)
+    };
+    let mut cycle_rows = 0;
+    for (v, id, r, bits) in &set {
+        assert!((1..=3).contains(r), "realisation {r}");
+        if v == "cycle" {
+            cycle_rows += 1;
+            assert_eq!(in_gen("cycle", id, *r), Some(*bits), "{id} r{r}");
+        }
+        if id == "baseline" {
+            assert_eq!(
+                in_gen("cycle", "baseline", *r),
+                Some(*bits),
+                "baseline r{r}"
+            );
+        }
+        // The plain variant's designs are weighed under the cycle's
+        // conditions, not the vehicle as written.
+        if v == "plain" && id != "baseline" {
+            assert_ne!(in_gen("plain", id, *r), Some(*bits), "{id} r{r}");
+        }
+    }
+    assert_eq!(cycle_rows, 2 * 3, "two seeds' picks on three realisations");
+    let v = verdict(d);
+    assert_eq!(v["evaluation_set"]["scenarios"], 4, "{v:#}");
+    assert_eq!(v["evaluation_set"]["realisations"], 3, "{v:#}");
+    assert!(
+        v["excluded_variants"].as_array().unwrap().is_empty(),
+        "{v:#}"
+    );
+    let variants: Vec<&str> = v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["variant"].as_str().unwrap())
+        .collect();
+    assert!(
+        variants.contains(&"plain") && variants.contains(&"cycle"),
+        "{variants:?}"
+    );
+}

@@ -137,7 +137,15 @@ fn decision_lines(d: &Decision, out: &mut String) {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let on = if d.realisations > 0 {
+    let on = if let (true, Some((v, loads, speeds))) = (d.realisations > 0, &d.conditions) {
+        format!(
+            "on {} fresh realisations of `{}`, each under `{v}`'s {loads} load{} × {speeds} speed{} by its statistic",
+            d.realisations,
+            d.road,
+            if *loads == 1 { "" } else { "s" },
+            if *speeds == 1 { "" } else { "s" }
+        )
+    } else if d.realisations > 0 {
         format!("on {} fresh realisations of `{}`", d.realisations, d.road)
     } else {
         format!("on `{}` itself (the spec has no `validation:`)", d.road)
@@ -176,7 +184,7 @@ fn decision_lines(d: &Decision, out: &mut String) {
     if !d.candidates.is_empty() {
         let _ = writeln!(
             out,
-            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), {on}, each paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}\n",
+            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}\n",
             d.candidates.len(),
             d.rule,
             d.margin,

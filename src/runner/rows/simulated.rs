@@ -8,7 +8,9 @@ use super::Rows;
 use crate::error::Result;
 use crate::model::{Metric, Simulator, Suspension};
 use crate::optim::select::improvement;
-use crate::results::{DesignId, DesignRow, GeneralisationRow, ScenarioRow, TraceRecord};
+use crate::results::{
+    DesignId, DesignRow, GeneralisationRow, ScenarioRow, TraceRecord, VerdictSetRow,
+};
 use crate::spec::{CarVariant, RoadSet};
 
 use super::super::plan::{problem_over, Problems, RoadCache};
@@ -236,6 +238,91 @@ impl Rows<'_> {
                     out.extend(rows?);
                 }
             }
+        }
+        Ok(out)
+    }
+
+    /// `verdict_set.parquet`: where a variant runs loads or speeds and the
+    /// main variant validates, the baseline, the named designs and every
+    /// variant's selected design of every run on realisations 1 … R of the
+    /// report's road set under the first such variant's loads and speeds,
+    /// by its statistic: one evaluation set for every candidate, paired
+    /// with the baseline on each realisation. Empty otherwise.
+    pub fn verdict_set(&self) -> Result<Vec<VerdictSetRow>> {
+        let main = self.exp.main();
+        let (Some(val), Some(main_car), Some(shown)) =
+            (&main.validation, main.car(), &self.exp.shown_road)
+        else {
+            return Ok(Vec::new());
+        };
+        let Some((di, d_car)) = self.exp.variants.iter().enumerate().find_map(|(i, v)| {
+            v.car()
+                .filter(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
+                .map(|c| (i, c))
+        }) else {
+            return Ok(Vec::new());
+        };
+        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
+            return Ok(Vec::new());
+        };
+        if !road.description.is_random() || road.stationary().is_some() {
+            return Ok(Vec::new());
+        }
+        let cv = CarVariant {
+            variant: &self.exp.variants[di],
+            car: d_car,
+        };
+        let choices = self.choices();
+        // (identity, its variant, tuned on, suspension): the baseline and
+        // the named designs as the main variant writes them, then every run.
+        let mut designs: Vec<(DesignId, String, String, Suspension)> = main_car
+            .evaluated()
+            .into_iter()
+            .map(|(id, d)| (id, main.name.clone(), shown.clone(), d))
+            .collect();
+        for (k, j) in self.plan.jobs.iter().enumerate() {
+            let (Problems::Car(ps), Some(c)) = (&self.plan.problems[j.variant], choices[k]) else {
+                continue;
+            };
+            let p = &ps[j.road];
+            let g = &j.key.group;
+            designs.push((
+                DesignId::seed(&g.variant, g.algorithm, j.key.seed),
+                g.variant.clone(),
+                p.road.name().to_string(),
+                p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+            ));
+        }
+        let suspensions: Vec<Suspension> = designs.iter().map(|d| d.3).collect();
+        let limits = main.constraints;
+        let per_realisation: Vec<Result<Vec<VerdictSetRow>>> = (1..=val.realisations)
+            .into_par_iter()
+            .map(|r| {
+                let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
+                let p = problem_over(cv, cases);
+                let metrics = p.all_metrics(&suspensions);
+                let base = metrics[0];
+                Ok(designs
+                    .iter()
+                    .zip(&metrics)
+                    .map(|((id, variant, tuned_on, _), m)| {
+                        VerdictSetRow(GeneralisationRow {
+                            variant: variant.clone(),
+                            road: road.name().to_string(),
+                            tuned_on: tuned_on.clone(),
+                            design: id.clone(),
+                            realisation: r,
+                            metrics: *m,
+                            feasible: limits.feasible(m),
+                            improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
+                        })
+                    })
+                    .collect())
+            })
+            .collect();
+        let mut out = Vec::new();
+        for rows in per_realisation {
+            out.extend(rows?);
         }
         Ok(out)
     }
