@@ -105,3 +105,7 @@ uniform.paper_road.nsga2.J1_improvement: {value: 1.7123, tolerance: 0.5}
 uniform.paper_road.nsga2.J2_improvement: {value: 1.3111, tolerance: 0.5}
 uniform.paper_road.nsga2.J3_improvement: {value: 1.2281, tolerance: 0.5}
 uniform.paper_road.nsga2.hypervolume: {value: 0.1668, tolerance: 0.0001}
+verdict.decision: {value: 0.0000, tolerance: 0}
+verdict.delivered.J1: {value: 0.8301, tolerance: 0.1}
+verdict.delivered.J2: {value: 0.9551, tolerance: 0.1}
+verdict.delivered.J3: {value: 3.0998, tolerance: 0.1}

@@ -109,3 +109,7 @@ uniform.paper_road.nsga2.J1_improvement: {value: 3.1424, tolerance: 0.5}
 uniform.paper_road.nsga2.J2_improvement: {value: 1.2668, tolerance: 0.5}
 uniform.paper_road.nsga2.J3_improvement: {value: 1.1359, tolerance: 0.5}
 uniform.paper_road.nsga2.hypervolume: {value: 0.1657, tolerance: 0.0001}
+verdict.decision: {value: 1.0000, tolerance: 0}
+verdict.delivered.J1: {value: 1.7236, tolerance: 0.1}
+verdict.delivered.J2: {value: 1.4892, tolerance: 0.1}
+verdict.delivered.J3: {value: 1.9138, tolerance: 0.1}

@@ -13,6 +13,8 @@ algorithms:
   - nsga3: {population: 24, generations: 10}
 seeds: [1, 2]
 validation: {realisations: 3}
+# The verdict's candidates drawn within a spring's ±5 % and a damper's ±10 %.
+tolerances: {stiffness: 0.05, damping: 0.10, draws: 20}
 # paper.yaml's variants, with the reference fronts on a coarse grid (6⁴
 # designs, refined) so that CI runs the path in seconds. A spec that lists
 # variants runs those, not its base's, so the list is repeated here whole.

@@ -68,6 +68,14 @@ pub enum Guarded {
         /// The metric.
         metric: Metric,
     },
+    /// The verdict's decision: 1 to build, 0 to keep the baseline.
+    Decision,
+    /// The delivered gain of the design the verdict builds (or, keeping the
+    /// baseline, of the closest candidate) on its evaluation set.
+    Delivered {
+        /// The metric.
+        metric: Metric,
+    },
     /// The mean final hypervolume of an algorithm over its seeds.
     Hypervolume {
         /// The variant.
@@ -107,6 +115,8 @@ impl Guarded {
                 "{variant}.{road}.{who}.{}_out_of_sample",
                 improvement_column(*metric)
             ),
+            Guarded::Decision => "verdict.decision".into(),
+            Guarded::Delivered { metric } => format!("verdict.delivered.{}", metric.name()),
             Guarded::Hypervolume {
                 variant,
                 road,
@@ -135,13 +145,15 @@ impl Guarded {
                     0.05
                 }
             }
+            Guarded::Decision => 0.0,
+            Guarded::Delivered { .. } => 0.1,
             Guarded::Hypervolume { .. } => 1e-4,
         }
     }
 
     /// True for an improvement (percent), whose sign `check` also guards.
     pub fn is_improvement(key: &str) -> bool {
-        !key.ends_with(".hypervolume")
+        !key.ends_with(".hypervolume") && key != "verdict.decision"
     }
 }
 
@@ -219,6 +231,15 @@ pub fn figures(study: &Study) -> Vec<(Guarded, f64)> {
             },
             r.stat().mean,
         ));
+    }
+    // The verdict: what it decides and what the design it names delivers.
+    if let Some(d) = &study.decision {
+        out.push((Guarded::Decision, if d.built.is_some() { 1.0 } else { 0.0 }));
+        if let Some(c) = d.built().or(d.best()) {
+            for (m, v) in d.objectives.iter().zip(&c.delivered) {
+                out.push((Guarded::Delivered { metric: *m }, *v));
+            }
+        }
     }
     out.sort_by_key(|f| f.0.key());
     out

@@ -14,7 +14,7 @@ use crate::results::{DesignId, GeneralisationRow, Results};
 use crate::spec::{Experiment, Variant};
 
 use super::engineering::median_seed;
-use super::summary::bootstrap_interval;
+use super::summary::{bootstrap_interval, two_level_interval};
 
 /// A candidate's generalisation rows below this count give no interval; with
 /// fewer the decision rests on the road tuned to.
@@ -47,6 +47,13 @@ pub struct Candidate {
     /// Of the algorithm's seeds with fresh rows, on how many the seed's own
     /// pick delivers a positive mean gain on every objective, and of how many.
     pub seeds_holding: Option<(usize, usize)>,
+    /// Per objective: the 95 % interval of the gain over the algorithm's
+    /// seeds' picks, a two-level bootstrap (seeds, then realisations): what
+    /// running the study again would deliver (NaN with one seed).
+    pub seeds_interval: Vec<(f64, f64)>,
+    /// Per design variable: the lowest and highest value among the seeds'
+    /// picks, how far the other runs' designs lie from the one built.
+    pub seeds_spread: Vec<(String, f64, f64)>,
     /// Its score by the spec's selection rule over the delivered gains.
     pub score: f64,
 }
@@ -111,6 +118,25 @@ pub struct Decision {
     pub baseline: Vec<(String, f64)>,
     /// What the reader must know before trusting the answer.
     pub warnings: Vec<StudyWarning>,
+    /// With `tolerances:`, the built (or closest) candidate's draws.
+    pub tolerance: Option<ToleranceShare>,
+}
+
+/// How a candidate's gains survive its manufacturing tolerances.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ToleranceShare {
+    /// The tolerances drawn within (relative, springs and dampers).
+    pub stiffness: f64,
+    /// The dampers' tolerance.
+    pub damping: f64,
+    /// How many draws.
+    pub draws: usize,
+    /// The share of the draws whose delivered gain is positive on every
+    /// objective.
+    pub every_index_better: f64,
+    /// The share of the draws whose delivered gain clears the margin on
+    /// every objective.
+    pub clears_margin: f64,
 }
 
 impl Decision {
@@ -274,26 +300,47 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                 } else {
                     continue;
                 };
+                // Every seed's own pick of this group on the same set.
+                let picks: Vec<_> = res
+                    .selected
+                    .iter()
+                    .filter(|s| s.key.group == row.key.group && s.feasible)
+                    .collect();
+                let per_seed: Vec<Vec<&GeneralisationRow>> = picks
+                    .iter()
+                    .map(|s| fresh(&v.name, &DesignId::seed(&v.name, a, s.key.seed), t))
+                    .filter(|rows| realisations > 0 && !rows.is_empty())
+                    .collect();
                 let seeds_holding = (realisations > 0).then(|| {
-                    let mut n = 0;
-                    let mut k = 0;
-                    for s in res
-                        .selected
+                    let k = per_seed
                         .iter()
-                        .filter(|s| s.key.group == row.key.group && s.feasible)
-                    {
-                        let rows = fresh(&v.name, &DesignId::seed(&v.name, a, s.key.seed), t);
-                        if rows.is_empty() {
-                            continue;
-                        }
-                        n += 1;
-                        let (m, _, _) = gains_on(&rows, &objectives);
-                        if m.iter().all(|x| *x > 0.0) {
-                            k += 1;
-                        }
-                    }
-                    (k, n)
+                        .filter(|rows| gains_on(rows, &objectives).0.iter().all(|x| *x > 0.0))
+                        .count();
+                    (k, per_seed.len())
                 });
+                let seeds_interval = objectives
+                    .iter()
+                    .map(|m| {
+                        let groups: Vec<Vec<f64>> = per_seed
+                            .iter()
+                            .map(|rows| rows.iter().map(|g| g.improvement_of(*m)).collect())
+                            .collect();
+                        two_level_interval(&groups)
+                    })
+                    .collect();
+                let seeds_spread = grouping
+                    .variables()
+                    .into_iter()
+                    .enumerate()
+                    .map(|(i, name)| {
+                        let (lo, hi) = picks
+                            .iter()
+                            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                                (lo.min(s.variables[i]), hi.max(s.variables[i]))
+                            });
+                        (name, lo, hi)
+                    })
+                    .collect();
                 candidates.push(Candidate {
                     variant: v.name.clone(),
                     algorithm: Some(a),
@@ -310,6 +357,8 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                     interval,
                     every_index_better: every,
                     seeds_holding,
+                    seeds_interval,
+                    seeds_spread,
                 });
             }
         }
@@ -350,6 +399,8 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
             interval,
             every_index_better: every,
             seeds_holding: None,
+            seeds_interval: Vec::new(),
+            seeds_spread: Vec::new(),
         });
     }
     let margin = exp.verdict_margin;
@@ -381,9 +432,47 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
         excluded,
         baseline: variables_of(car.grouping, &car.baseline),
         warnings: Vec::new(),
+        tolerance: None,
     };
     decision.warnings = warnings(exp, res, &decision);
+    decision.tolerance = tolerance_share(exp, res, &decision);
     Some(decision)
+}
+
+/// The built (or closest) candidate's tolerance draws, where the run drew
+/// them (`tolerance.parquet`) for that very design.
+fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<ToleranceShare> {
+    let t = exp.tolerances?;
+    let c = d.built().or(d.best())?;
+    let (a, seed) = (c.algorithm?, c.seed?);
+    let rows: Vec<_> = res
+        .tolerance
+        .iter()
+        .filter(|r| {
+            r.variant == c.variant
+                && r.tuned_on == c.tuned_on
+                && r.algorithm == a
+                && r.seed == seed
+                && r.road == d.road
+                && r.draw > 0
+        })
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let share = |pass: &dyn Fn(f64) -> bool| {
+        rows.iter()
+            .filter(|r| d.objectives.iter().all(|m| pass(r.delivered_of(*m))))
+            .count() as f64
+            / rows.len() as f64
+    };
+    Some(ToleranceShare {
+        stiffness: t.stiffness,
+        damping: t.damping,
+        draws: rows.len(),
+        every_index_better: share(&|g| g > 0.0),
+        clears_margin: share(&|g| g >= d.margin),
+    })
 }
 
 /// The study's warnings: the spec's own (`event_beyond_distance`), then
@@ -542,6 +631,8 @@ mod tests {
             interval: interval.to_vec(),
             every_index_better: 0.5,
             seeds_holding: None,
+            seeds_interval: Vec::new(),
+            seeds_spread: Vec::new(),
             score,
         }
     }
@@ -580,6 +671,7 @@ mod tests {
             excluded: Vec::new(),
             baseline: Vec::new(),
             warnings: Vec::new(),
+            tolerance: None,
         };
         assert_eq!(d.shortfalls(), vec![(Metric::J1, 0.2)]);
         assert!(d.built().is_none());

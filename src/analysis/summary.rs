@@ -69,11 +69,76 @@ pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
     (means[49], means[1949])
 }
 
+/// Two-level percentile bootstrap 95 % interval of the mean over groups
+/// (seeds) of values (realisations): each resample draws the groups with
+/// replacement, then within each drawn group its values with replacement,
+/// and takes the mean of everything drawn (2 000 resamples, a fixed seed).
+/// Groups without a finite value are left out; fewer than two groups give
+/// NaN (no spread over seeds to measure).
+pub fn two_level_interval(groups: &[Vec<f64>]) -> (f64, f64) {
+    use rand::{RngExt, SeedableRng};
+    let g: Vec<Vec<f64>> = groups
+        .iter()
+        .map(|v| {
+            v.iter()
+                .copied()
+                .filter(|x| x.is_finite())
+                .collect::<Vec<_>>()
+        })
+        .filter(|v| !v.is_empty())
+        .collect();
+    if g.len() < 2 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut rng = rand_pcg::Pcg64::seed_from_u64(2027);
+    let mut means: Vec<f64> = (0..2000)
+        .map(|_| {
+            let (mut sum, mut n) = (0.0, 0usize);
+            for _ in 0..g.len() {
+                let v = &g[rng.random_range(0..g.len())];
+                for _ in 0..v.len() {
+                    sum += v[rng.random_range(0..v.len())];
+                }
+                n += v.len();
+            }
+            sum / n as f64
+        })
+        .collect();
+    means.sort_by(f64::total_cmp);
+    (means[49], means[1949])
+}
+
 pub use crate::stats::distinct;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_two_level_interval_spans_the_seeds_and_not_one_seeds_noise() {
+        // Seeds that agree exactly: no spread at either level.
+        assert_eq!(
+            two_level_interval(&[vec![2.0; 5], vec![2.0; 5]]),
+            (2.0, 2.0)
+        );
+        // One seed cannot say how seeds spread.
+        assert!(two_level_interval(&[vec![1.0, 2.0]]).0.is_nan());
+        // Seeds whose picks deliver 0 and 4 with no realisation noise: the
+        // interval lies within their range and is far wider than the
+        // interval of one seed's realisations alone (which has none).
+        let (lo, hi) = two_level_interval(&[vec![0.0; 10], vec![4.0; 10], vec![2.0; 10]]);
+        assert!(
+            (0.0..=4.0).contains(&lo) && (0.0..=4.0).contains(&hi),
+            "{lo} {hi}"
+        );
+        assert!(hi - lo > 2.0, "{lo} {hi}");
+        // Within-seed noise alone, seeds alike: about the pooled interval.
+        let noisy: Vec<f64> = (0..20)
+            .map(|i| if i % 2 == 0 { 1.0 } else { 3.0 })
+            .collect();
+        let (lo, hi) = two_level_interval(&[noisy.clone(), noisy.clone(), noisy.clone()]);
+        assert!(lo > 1.5 && hi < 2.5 && lo < 2.0 && hi > 2.0, "{lo} {hi}");
+    }
 
     #[test]
     fn infeasible_seeds_count_in_n_not_in_the_mean() {

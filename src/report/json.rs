@@ -56,6 +56,13 @@ pub fn document(d: &Decision) -> Value {
                 "interval": interval,
                 "every_index_better": c.every_index_better,
                 "seeds_holding": c.seeds_holding.map(|(k, n)| json!({"holds": k, "of": n})),
+                "seeds_interval": by_objective(d, c.seeds_interval.iter().map(|(lo, hi)| json!([lo, hi]))),
+                "seeds_spread": Value::Object(
+                    c.seeds_spread
+                        .iter()
+                        .map(|(n, lo, hi)| (n.clone(), json!([lo, hi])))
+                        .collect::<Map<_, _>>()
+                ),
                 "clears_margin": c.clears(d.margin),
             })
         })
@@ -108,6 +115,18 @@ pub fn document(d: &Decision) -> Value {
         json!(d.excluded.iter().map(|e| &e.0).collect::<Vec<_>>()),
     );
     o.insert("warnings".into(), json!(d.warnings));
+    if let Some(t) = &d.tolerance {
+        o.insert(
+            "tolerance".into(),
+            json!({
+                "draws": t.draws,
+                "stiffness": t.stiffness,
+                "damping": t.damping,
+                "every_index_better": t.every_index_better,
+                "clears_margin": t.clears_margin,
+            }),
+        );
+    }
     out
 }
 

@@ -26,6 +26,7 @@ pub mod shards;
 pub mod staging;
 pub mod table;
 pub mod timeseries;
+pub mod tolerance;
 pub mod values;
 pub mod verdict_set;
 
@@ -47,6 +48,7 @@ pub use selected::SelectedRow;
 pub use staging::Staging;
 pub use table::{Columns, Table, Values};
 pub use timeseries::TraceRecord;
+pub use tolerance::ToleranceRow;
 pub use values::Scores;
 pub use verdict_set::VerdictSetRow;
 
@@ -86,6 +88,7 @@ pub fn declared() -> Vec<(&'static str, Vec<columns::Column>)> {
         (SelectedRow::FILE, columns_of::<SelectedRow>()),
         (GeneralisationRow::FILE, columns_of::<GeneralisationRow>()),
         (VerdictSetRow::FILE, columns_of::<VerdictSetRow>()),
+        (ToleranceRow::FILE, columns_of::<ToleranceRow>()),
         (ScenarioRow::FILE, columns_of::<ScenarioRow>()),
         (ResponseRow::FILE, columns_of::<ResponseRow>()),
         (SpeedClassRow::FILE, columns_of::<SpeedClassRow>()),
@@ -143,6 +146,8 @@ pub struct Results {
     /// The verdict's common evaluation set (empty where no variant runs loads
     /// or speeds, or the main variant does not validate).
     pub verdict_set: Vec<GeneralisationRow>,
+    /// The verdict candidates' tolerance draws (empty without `tolerances:`).
+    pub tolerance: Vec<ToleranceRow>,
     /// Every pair of algorithms compared (empty where one algorithm ran).
     pub comparisons: Vec<ComparisonRow>,
     /// Gains against frequency of the baseline, the named and the selected
@@ -225,6 +230,7 @@ impl Results {
                 .into_iter()
                 .map(|r| r.0)
                 .collect(),
+            tolerance: read_if(&dir, optional(ToleranceRow::FILE))?,
             responses: read_if(&dir, optional(ResponseRow::FILE))?,
             speed_class: read_if(&dir, optional(SpeedClassRow::FILE))?,
             comparisons: read_if(&dir, optional(ComparisonRow::FILE))?,

@@ -21,7 +21,7 @@ use crate::optim::hypervolume::hypervolume;
 use crate::optim::reference::{grid_size, MIN_REFINE_BUDGET};
 use crate::optim::Problem;
 use crate::problems::{Case, Excitation};
-use crate::spec::{CarSetup, Experiment, RoadSet, Variant};
+use crate::spec::{CarSetup, CarVariant, Experiment, RoadSet, Variant};
 
 /// One hour: the estimated work a command does without `--max-hours`.
 pub const DEFAULT_MAX_HOURS: f64 = 1.0;
@@ -294,6 +294,39 @@ pub(super) enum Stage {
     Merge,
 }
 
+/// The cases of a variant's scenarios on one realisation, each counted as
+/// long as its run lasts (every speed drives the same distance).
+fn cases_of(cv: CarVariant) -> f64 {
+    let sim = &cv.car.simulation;
+    let written = cv.car.vehicle.speed;
+    cv.car
+        .scenarios
+        .conditions(&[0])
+        .iter()
+        .map(|c| sim.steps_at(written, c.vehicle.speed) as f64 / sim.steps() as f64)
+        .sum()
+}
+
+/// One realisation of the report's road set under `cv`'s conditions, for
+/// the verdict's stages: the seconds to simulate one design in every case,
+/// to build those cases, and how many cases; `None` without a report road.
+fn report_road_cost(
+    exp: &Experiment,
+    cv: CarVariant,
+    roads: &RoadCache,
+) -> Result<Option<(f64, f64, f64)>> {
+    let Some(r) = exp
+        .shown_road
+        .as_ref()
+        .and_then(|shown| exp.base.car().and_then(|b| b.road(shown)))
+    else {
+        return Ok(None);
+    };
+    let c = road_cost(exp, cv.variant, cv.car, r, roads)?;
+    let cases = cases_of(cv);
+    Ok(Some((c.simulation * cases, c.build * cases, cases)))
+}
+
 /// What a command will cost over the plan's jobs `which`: building the
 /// cases, the runs' evaluations and hypervolumes (not for a merge), the
 /// shards' fronts evaluated again (a merge), then the reference grids and
@@ -318,16 +351,8 @@ pub(super) fn estimate(
                     .iter()
                     .map(|r| road_cost(exp, v, cv.car, r, roads))
                     .collect::<Result<Vec<_>>>()?;
-                let sc = &cv.car.scenarios;
-                // Each load and speed a case, as long as its run lasts (every
-                // speed drives the same distance).
-                let sim = &cv.car.simulation;
-                let written = cv.car.vehicle.speed;
-                let cases: f64 = sc
-                    .conditions(&[0])
-                    .iter()
-                    .map(|c| sim.steps_at(written, c.vehicle.speed) as f64 / sim.steps() as f64)
-                    .sum();
+                // Each load and speed a case, as long as its run lasts.
+                let cases = cases_of(cv);
                 let per_road = costs
                     .iter()
                     .map(|c| c.simulation * c.training * cases)
@@ -499,25 +524,13 @@ pub(super) fn estimate(
         v.as_car()
             .filter(|cv| cv.car.scenarios.loads.len() > 1 || cv.car.scenarios.speeds.len() > 1)
     });
-    if let (false, Some(val), Some(main), Some(cv), Some(shown)) = (
+    if let (false, Some(val), Some(main), Some(cv)) = (
         stage == Stage::Shard,
         &exp.main().validation,
         exp.main().car(),
         conditions,
-        exp.shown_road.as_ref(),
     ) {
-        if let Some(r) = exp.base.car().and_then(|b| b.road(shown)) {
-            let c = road_cost(exp, cv.variant, cv.car, r, roads)?;
-            let sim = &cv.car.simulation;
-            let cases: f64 = cv
-                .car
-                .scenarios
-                .conditions(&[0])
-                .iter()
-                .map(|x| {
-                    sim.steps_at(cv.car.vehicle.speed, x.vehicle.speed) as f64 / sim.steps() as f64
-                })
-                .sum();
+        if let Some((per_design, build, cases)) = report_road_cost(exp, cv, roads)? {
             let designs = (main.evaluated().len() + jobs.len()) as f64;
             let key = exp
                 .main()
@@ -528,7 +541,34 @@ pub(super) fn estimate(
                     val.realisations, cv.variant.name
                 ),
                 key,
-                cpu_seconds: val.realisations as f64 * cases * (designs * c.simulation + c.build),
+                cpu_seconds: val.realisations as f64 * (designs * per_design + build),
+            });
+        }
+    }
+    // The tolerance draws: every variant's median-seed pick per algorithm
+    // and road set, drawn `draws` times, on the report road's realisations
+    // (under the conditions above where a variant has them).
+    let eval = conditions.or_else(|| exp.main().as_car());
+    if let (false, Some(t), Some(val), Some(cv)) = (
+        stage == Stage::Shard,
+        exp.tolerances,
+        &exp.main().validation,
+        eval,
+    ) {
+        if let Some((per_design, build, cases)) = report_road_cost(exp, cv, roads)? {
+            let picks: usize = exp
+                .variants
+                .iter()
+                .filter_map(|v| v.car().map(|c| v.algorithms.len() * c.roads.len()))
+                .sum();
+            let designs = (picks * (t.draws as usize + 1) + 1) as f64;
+            parts.push(Part {
+                what: format!(
+                    "`tolerances.draws` ({} draws × {picks} candidates × {} realisations × {cases:.0} cases)",
+                    t.draws, val.realisations
+                ),
+                key: "tolerances.draws".into(),
+                cpu_seconds: val.realisations as f64 * (designs * per_design + build),
             });
         }
     }

@@ -52,6 +52,7 @@ struct Tables {
     model: Option<(Vec<ResponseRow>, Vec<SpeedClassRow>)>,
     generalisation: Vec<GeneralisationRow>,
     verdict_set: Vec<crate::results::VerdictSetRow>,
+    tolerance: Vec<crate::results::ToleranceRow>,
     scenarios: Vec<ScenarioRow>,
     reference: Vec<ReferenceRow>,
     population: Option<Vec<PopulationRow>>,
@@ -109,6 +110,7 @@ fn post(
         model,
         generalisation,
         verdict_set: rows.verdict_set()?,
+        tolerance: rows.tolerance()?,
         scenarios: rows.scenarios(),
         // No row where no grid point nor run was feasible: the file is left out.
         reference: rows.reference(&refs),
@@ -141,6 +143,9 @@ impl Tables {
         }
         if !self.verdict_set.is_empty() {
             files.push(results::write(dir, &self.verdict_set)?);
+        }
+        if !self.tolerance.is_empty() {
+            files.push(results::write(dir, &self.tolerance)?);
         }
         if !self.scenarios.is_empty() {
             files.push(results::write(dir, &self.scenarios)?);

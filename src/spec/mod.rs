@@ -58,6 +58,8 @@ pub struct Experiment {
     pub shown_road: Option<String>,
     /// The verdict's practical margin, % (`verdict.margin`, default 0.5).
     pub verdict_margin: f64,
+    /// The tolerances the verdict's candidates are drawn within, when given.
+    pub tolerances: Option<schema::Tolerances>,
 }
 
 impl Experiment {
@@ -109,6 +111,7 @@ impl Experiment {
             description: spec.description.clone(),
             paper: spec.paper.clone(),
             verdict_margin: spec.verdict.unwrap_or_default().margin,
+            tolerances: spec.tolerances,
             slurm: spec.slurm.clone(),
             expectations,
             declared,

@@ -201,6 +201,27 @@ pub struct ReportOptions {
     pub road: Option<String>,
 }
 
+/// Manufacturing tolerances of the design the verdict names (`tolerances:`):
+/// each draw multiplies every design variable by an independent uniform factor
+/// in 1 ± its tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Relative tolerance of every spring (0.05: ±5 %).
+    #[serde(default)]
+    pub stiffness: f64,
+    /// Relative tolerance of every damper.
+    #[serde(default)]
+    pub damping: f64,
+    /// How many draws.
+    #[serde(default = "default_draws")]
+    pub draws: u64,
+}
+
+fn default_draws() -> u64 {
+    200
+}
+
 /// How the verdict decides (`verdict:`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -308,6 +329,9 @@ pub struct Spec {
     /// named design simulated on fresh realisations of each road set.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub validation: Option<Validation>,
+    /// Manufacturing tolerances the verdict's candidates are drawn within.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerances: Option<Tolerances>,
     /// How the verdict decides between building a candidate and keeping the
     /// baseline (not part of what results depend on, so not in the hash: the
     /// report decides again from the same results).

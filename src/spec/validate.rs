@@ -519,6 +519,25 @@ pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -
             }
         }
     }
+    if let Some(t) = &spec.tolerances {
+        for (key, v) in [
+            ("tolerances.stiffness", t.stiffness),
+            ("tolerances.damping", t.damping),
+        ] {
+            if !(v.is_finite() && (0.0..=0.5).contains(&v)) {
+                return Err(sources.error(
+                    key,
+                    format!("expected a relative tolerance from 0 to 0.5 (0.05: ±5 %), got {v}"),
+                ));
+            }
+        }
+        if !(1..=10_000).contains(&t.draws) {
+            return Err(sources.error(
+                "tolerances.draws",
+                format!("expected 1 to 10000 draws, got {}", t.draws),
+            ));
+        }
+    }
     if let Some(v) = &spec.verdict {
         if !(v.margin.is_finite() && (0.0..=100.0).contains(&v.margin)) {
             return Err(sources.error(

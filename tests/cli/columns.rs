@@ -10,7 +10,7 @@ use suspension_lab::results::key::RUN_KEY;
 use suspension_lab::results::{
     self, declared, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow,
     PopulationRow, Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow, SpeedClassRow,
-    Table, TraceRecord, VerdictSetRow,
+    Table, ToleranceRow, TraceRecord, VerdictSetRow,
 };
 
 use crate::common::{root, run, study, write};
@@ -66,6 +66,7 @@ fn codecs(from: &Path, to: &Path) -> (Vec<&'static str>, Vec<String>) {
         rewritten::<SelectedRow>(from, to),
         rewritten::<GeneralisationRow>(from, to),
         rewritten::<VerdictSetRow>(from, to),
+        rewritten::<ToleranceRow>(from, to),
         rewritten::<ScenarioRow>(from, to),
         rewritten::<ResponseRow>(from, to),
         rewritten::<SpeedClassRow>(from, to),

@@ -246,3 +246,106 @@ fn a_duty_cycle_and_a_plain_variant_are_weighed_on_one_evaluation_set() {
         "{variants:?}"
     );
 }
+
+#[test]
+fn tolerance_draws_are_the_design_as_picked_at_zero_tolerance_and_spread_beyond_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let extra = "objectives: [J1]\nbounds: {stiffness: [15000, 25000], damping: [600, 1500]}\n";
+    let rows = |d: &std::path::Path| -> Vec<(String, u64, i64, f64)> {
+        let t = Table::read_parquet(&d.join("results/t/tolerance.parquet")).unwrap();
+        let (
+            Some(Values::Str(v)),
+            Some(Values::I64(seed)),
+            Some(Values::I64(draw)),
+            Some(Values::F64(j1)),
+        ) = (
+            t.get("variant"),
+            t.get("seed"),
+            t.get("draw"),
+            t.get("J1_improvement"),
+        )
+        else {
+            panic!("{:?}", t.names());
+        };
+        (0..v.len())
+            .map(|i| (v[i].clone(), seed[i] as u64, draw[i], j1[i]))
+            .collect()
+    };
+    // At zero tolerance every draw is the design as picked.
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!(
+            "{extra}tolerances: {{stiffness: 0, damping: 0, draws: 5}}\n"
+        )),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    let seed = v["seed"].as_u64().unwrap();
+    let mine: Vec<_> = rows(d).into_iter().filter(|r| r.1 == seed).collect();
+    assert_eq!(mine.len(), 6, "{mine:?}");
+    // Draw 0 delivers what the verdict says the design delivers, from the
+    // generalisation's rows: two paths to one number.
+    assert!(
+        (mine[0].3 - v["delivered"]["J1"].as_f64().unwrap()).abs() < 1e-9,
+        "{mine:?} {v:#}"
+    );
+    assert!(
+        mine.iter().all(|r| r.3.to_bits() == mine[0].3.to_bits()),
+        "{mine:?}"
+    );
+    assert_eq!(v["tolerance"]["every_index_better"], 1.0, "{v:#}");
+    assert_eq!(v["tolerance"]["draws"], 5);
+
+    // ±20 % springs and dampers: the draws differ, and the share the
+    // verdict states is the share of the file's draws that improve.
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!(
+            "{extra}tolerances: {{stiffness: 0.2, damping: 0.2, draws: 16}}\n"
+        )),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    let seed = v["seed"].as_u64().unwrap();
+    let mine: Vec<_> = rows(d)
+        .into_iter()
+        .filter(|r| r.1 == seed && r.2 > 0)
+        .collect();
+    assert_eq!(mine.len(), 16);
+    let distinct = crate::common::distinct_bits(mine.iter().map(|r| r.3));
+    assert!(distinct > 8, "{mine:?}");
+    let share = mine.iter().filter(|r| r.3 > 0.0).count() as f64 / 16.0;
+    assert_eq!(
+        v["tolerance"]["every_index_better"].as_f64(),
+        Some(share),
+        "{v:#}"
+    );
+    let md = std::fs::read_to_string(d.join("reports/t/report.md")).unwrap();
+    assert!(
+        md.contains("Within its tolerances (springs ±20 %, dampers ±20 %"),
+        "{md}"
+    );
+}
+
+#[test]
+fn bad_tolerances_are_refused_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (bad, key) in [
+        ("tolerances: {stiffness: 0.9}", "tolerances.stiffness"),
+        ("tolerances: {damping: -0.1}", "tolerances.damping"),
+        ("tolerances: {draws: 0}", "tolerances.draws"),
+        ("tolerances: {stiffnes: 0.1}", "stiffnes"),
+    ] {
+        write(d, "t.yaml", &spec(&format!("{bad}\n")));
+        let o = run(d, &["run", "t.yaml", "--quiet"]);
+        assert_eq!(o.code, 2, "{bad}: {}", o.stderr);
+        assert!(o.stderr.contains(key), "{bad}: {}", o.stderr);
+        assert_eq!(o.stderr.trim().lines().count(), 1, "{bad}: {}", o.stderr);
+    }
+}

@@ -112,3 +112,12 @@ pub fn quick_runs() -> usize {
         })
         .sum()
 }
+
+/// How many different values (bit for bit) an iterator yields.
+#[allow(dead_code)]
+pub fn distinct_bits(values: impl Iterator<Item = f64>) -> usize {
+    let mut bits: Vec<u64> = values.map(f64::to_bits).collect();
+    bits.sort_unstable();
+    bits.dedup();
+    bits.len()
+}

@@ -11,19 +11,22 @@ use crate::analysis::decision::{Candidate, Decision};
 use crate::analysis::verdict::Verdict;
 use crate::analysis::Study;
 
+/// A design variable's name in words ("front springs").
+fn variable_words(name: &str) -> String {
+    name.replace("_stiffness", " springs")
+        .replace("_damping", " dampers")
+        .replace("stiffness_", "spring ")
+        .replace("damping_", "damper ")
+        .replace('_', " ")
+}
+
 /// A design variable in words with its unit ("front springs 27 800 N/m").
 fn variable(name: &str, v: f64) -> String {
     let unit = match super::tables::variable_unit(name) {
         "–" => "",
         u => u,
     };
-    let words = name
-        .replace("_stiffness", " springs")
-        .replace("_damping", " dampers")
-        .replace("stiffness_", "spring ")
-        .replace("damping_", "damper ")
-        .replace('_', " ");
-    format!("{words} {} {unit}", grouped(v))
+    format!("{} {} {unit}", variable_words(name), grouped(v))
         .trim_end()
         .to_string()
 }
@@ -128,6 +131,46 @@ fn excluded_words(d: &Decision) -> String {
     s
 }
 
+/// How the built (or closest) candidate's algorithm does over its seeds:
+/// the two-level interval of the delivered gains and the picks' spread.
+fn seeds_sentence(d: &Decision, c: &Candidate, out: &mut String) {
+    let Some((_, n)) = c.seeds_holding.filter(|s| s.1 >= 2) else {
+        return;
+    };
+    let gains: Vec<String> = d
+        .objectives
+        .iter()
+        .zip(&c.seeds_interval)
+        .map(|(m, (lo, hi))| format!("{} [{}, {}]", m.name(), pct(*lo), pct(*hi)))
+        .collect();
+    let spread: Vec<String> = c
+        .seeds_spread
+        .iter()
+        .map(|(name, lo, hi)| {
+            let unit = match super::tables::variable_unit(name) {
+                "–" => "",
+                u => u,
+            };
+            format!(
+                "{} {}–{} {unit}",
+                variable_words(name),
+                grouped(*lo),
+                grouped(*hi)
+            )
+            .trim_end()
+            .to_string()
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "Over the {n} seeds of the {} candidate's algorithm and variant (a two-level bootstrap: seeds, then realisations), what running the study again delivers lies in {}; their picks span {}: the {} design is one run's.\n",
+        if d.built.is_some() { "built" } else { "closest" },
+        gains.join(", "),
+        spread.join(", "),
+        if d.built.is_some() { "built" } else { "closest" }
+    );
+}
+
 /// The decision's opening lines, the rule it applied, the candidates table
 /// and the study's warnings.
 fn decision_lines(d: &Decision, out: &mut String) {
@@ -217,6 +260,22 @@ fn decision_lines(d: &Decision, out: &mut String) {
             );
         }
         out.push('\n');
+    }
+    if let Some(c) = d.built().or(d.best()) {
+        seeds_sentence(d, c, out);
+    }
+    if let Some(t) = &d.tolerance {
+        let _ = writeln!(
+            out,
+            "Within its tolerances (springs ±{:.0} %, dampers ±{:.0} %, each variable drawn uniformly and independently, {} draws on the same evaluation set), the {} design improves every index in {:.0} % of the draws and clears the {} % margin on every index in {:.0} %.\n",
+            100.0 * t.stiffness,
+            100.0 * t.damping,
+            t.draws,
+            if d.built.is_some() { "built" } else { "closest" },
+            100.0 * t.every_index_better,
+            d.margin,
+            100.0 * t.clears_margin
+        );
     }
     if !d.warnings.is_empty() {
         let _ = writeln!(out, "Warnings:\n");

@@ -22,6 +22,19 @@ impl Rows<'_> {
         ri: usize,
         choices: &[Option<usize>],
     ) -> Vec<(DesignId, Suspension)> {
+        self.median_seeds(vi, ri, choices)
+            .into_iter()
+            .map(|(id, s, _)| (id, s))
+            .collect()
+    }
+
+    /// The same with each pick's job (its run, so its seed).
+    pub(super) fn median_seeds(
+        &self,
+        vi: usize,
+        ri: usize,
+        choices: &[Option<usize>],
+    ) -> Vec<(DesignId, Suspension, usize)> {
         let v = &self.exp.variants[vi];
         let Problems::Car(ps) = &self.plan.problems[vi] else {
             return Vec::new();
@@ -29,7 +42,7 @@ impl Rows<'_> {
         let p = &ps[ri];
         let mut out = Vec::new();
         for (ai, alg) in v.algorithms.iter().enumerate() {
-            let mut picks: Vec<(f64, Vec<f64>)> = Vec::new();
+            let mut picks: Vec<(f64, (Vec<f64>, usize))> = Vec::new();
             for (k, j) in self.plan.jobs.iter().enumerate() {
                 if j.variant == vi && j.algorithm == ai && j.road == ri {
                     if let Some(c) = choices[k] {
@@ -39,14 +52,15 @@ impl Rows<'_> {
                             .zip(&p.baseline)
                             .map(|(v, b)| improvement(*b, *v))
                             .fold(f64::INFINITY, f64::min);
-                        picks.push((score, self.outputs[k].0.selectable[c].x.clone()));
+                        picks.push((score, (self.outputs[k].0.selectable[c].x.clone(), k)));
                     }
                 }
             }
-            if let Some((x, _)) = median_pick(picks) {
+            if let Some(((x, k), _)) = median_pick(picks) {
                 out.push((
                     DesignId::representative(&v.name, alg.kind()),
                     p.grouping.suspension(&x),
+                    k,
                 ));
             }
         }

@@ -6,10 +6,10 @@ use rayon::prelude::*;
 
 use super::Rows;
 use crate::error::Result;
-use crate::model::{Metric, Simulator, Suspension};
+use crate::model::{Metric, Metrics, Simulator, Suspension};
 use crate::optim::select::improvement;
 use crate::results::{
-    DesignId, DesignRow, GeneralisationRow, ScenarioRow, TraceRecord, VerdictSetRow,
+    DesignId, DesignRow, GeneralisationRow, ScenarioRow, ToleranceRow, TraceRecord, VerdictSetRow,
 };
 use crate::spec::{CarVariant, RoadSet};
 
@@ -323,6 +323,138 @@ impl Rows<'_> {
         let mut out = Vec::new();
         for rows in per_realisation {
             out.extend(rows?);
+        }
+        Ok(out)
+    }
+
+    /// `tolerance.parquet`: with `tolerances:` and the main variant
+    /// validating, every variant's median-seed pick per algorithm and road
+    /// set, as picked (draw 0) and drawn `draws` times within the tolerances
+    /// (every design variable times an independent uniform factor in 1 ± its
+    /// tolerance; draw d's factors the same for every candidate), each on
+    /// realisations 1 … R of the report's road set under the verdict's
+    /// conditions (the first variant with loads or speeds, else the
+    /// candidate's own), its gain over the baseline there averaged over them.
+    pub fn tolerance(&self) -> Result<Vec<ToleranceRow>> {
+        use rand::{RngExt, SeedableRng};
+        let main = self.exp.main();
+        let (Some(tol), Some(val), Some(shown)) =
+            (self.exp.tolerances, &main.validation, &self.exp.shown_road)
+        else {
+            return Ok(Vec::new());
+        };
+        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
+            return Ok(Vec::new());
+        };
+        if !road.description.is_random() || road.stationary().is_some() {
+            return Ok(Vec::new());
+        }
+        let common = self.exp.variants.iter().position(|v| {
+            v.car()
+                .is_some_and(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
+        });
+        let choices = self.choices();
+        // (the variant whose conditions evaluate it, the candidate's row
+        // identity, its drawn suspensions: the pick first).
+        type Drawn = (usize, ToleranceRow, Vec<Suspension>);
+        let mut candidates: Vec<Drawn> = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
+                continue;
+            };
+            for (ri, p) in ps.iter().enumerate() {
+                for (_, suspension, k) in self.median_seeds(vi, ri, &choices) {
+                    let Some(x) = p.grouping.variables_of(&suspension) else {
+                        continue;
+                    };
+                    let springs = p.grouping.springs();
+                    let mut drawn = vec![suspension];
+                    for d in 1..=tol.draws {
+                        let mut rng = rand_pcg::Pcg64::seed_from_u64(0x746f_6c65_7261_6e63 ^ d);
+                        let y: Vec<f64> = x
+                            .iter()
+                            .enumerate()
+                            .map(|(i, v)| {
+                                let t = if i < springs {
+                                    tol.stiffness
+                                } else {
+                                    tol.damping
+                                };
+                                v * (1.0 + t * (2.0 * rng.random::<f64>() - 1.0))
+                            })
+                            .collect();
+                        drawn.push(p.grouping.suspension(&y));
+                    }
+                    let j = &self.plan.jobs[k];
+                    candidates.push((
+                        common.unwrap_or(vi),
+                        ToleranceRow {
+                            variant: v.name.clone(),
+                            road: road.name().to_string(),
+                            tuned_on: car.roads[ri].name().to_string(),
+                            algorithm: j.key.group.algorithm,
+                            seed: j.key.seed,
+                            draw: 0,
+                            delivered: [0.0; Metric::COUNT],
+                            feasible_share: 0.0,
+                        },
+                        drawn,
+                    ));
+                }
+            }
+        }
+        let limits = main.constraints;
+        let draws = tol.draws as usize + 1;
+        let mut sums = vec![[0.0; Metric::COUNT]; candidates.len() * draws];
+        let mut feasible = vec![0usize; candidates.len() * draws];
+        let evaluators: Vec<usize> = crate::stats::distinct(candidates.iter().map(|c| &c.0))
+            .into_iter()
+            .copied()
+            .collect();
+        for e in evaluators {
+            let v = &self.exp.variants[e];
+            let Some(car) = v.car() else { continue };
+            let cv = CarVariant { variant: v, car };
+            let mine: Vec<usize> = (0..candidates.len())
+                .filter(|&i| candidates[i].0 == e)
+                .collect();
+            let designs: Vec<Suspension> = std::iter::once(car.baseline)
+                .chain(mine.iter().flat_map(|&i| candidates[i].2.iter().copied()))
+                .collect();
+            let per_realisation: Vec<Result<Vec<Metrics>>> = (1..=val.realisations)
+                .into_par_iter()
+                .map(|r| {
+                    let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
+                    Ok(problem_over(cv, cases).all_metrics(&designs))
+                })
+                .collect();
+            for metrics in per_realisation {
+                let metrics = metrics?;
+                let base = metrics[0];
+                for (n, &i) in mine.iter().enumerate() {
+                    for d in 0..draws {
+                        let m = &metrics[1 + n * draws + d];
+                        let at = i * draws + d;
+                        for (k, x) in Metric::ALL.iter().enumerate() {
+                            sums[at][k] += improvement(x.of(&base), x.of(m));
+                        }
+                        feasible[at] += limits.feasible(m) as usize;
+                    }
+                }
+            }
+        }
+        let r = val.realisations as f64;
+        let mut out = Vec::new();
+        for (i, (_, row, _)) in candidates.iter().enumerate() {
+            for d in 0..draws {
+                let at = i * draws + d;
+                out.push(ToleranceRow {
+                    draw: d as u64,
+                    delivered: sums[at].map(|s| s / r),
+                    feasible_share: feasible[at] as f64 / r,
+                    ..row.clone()
+                });
+            }
         }
         Ok(out)
     }
