@@ -508,7 +508,13 @@ pub fn warnings(exp: &Experiment, res: &Results, d: &Decision) -> Vec<StudyWarni
     // A run still improving at its budget: its hypervolume grew by more
     // than 10⁻³ (relative) over its last 10 % of generations.
     let mut runs: Vec<(&crate::results::RunKey, Vec<(usize, f64)>)> = Vec::new();
-    for g in &res.generations {
+    // A random search has no generations to converge over: its batches only
+    // add uniform samples.
+    for g in res
+        .generations
+        .iter()
+        .filter(|g| g.key.group.algorithm != AlgorithmKind::RandomSearch)
+    {
         match runs.iter_mut().find(|(k, _)| *k == &g.key) {
             Some((_, v)) => v.push((g.generation, g.hypervolume)),
             None => runs.push((&g.key, vec![(g.generation, g.hypervolume)])),
