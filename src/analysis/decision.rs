@@ -212,6 +212,14 @@ fn gains_on(
     (means, intervals, better as f64 / rows.len() as f64)
 }
 
+/// Gains on the road tuned to, without validation, as [`gains_on`] gives
+/// them: no interval but the gain itself, and every index better (1) or not (0).
+fn in_sample(g: Vec<f64>) -> (Vec<f64>, Vec<(f64, f64)>, f64) {
+    let every = if g.iter().all(|x| *x > 0.0) { 1.0 } else { 0.0 };
+    let interval = g.iter().map(|x| (*x, *x)).collect();
+    (g, interval, every)
+}
+
 /// The decision of a car study; `None` for a benchmark.
 pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     let main = exp.main();
@@ -294,9 +302,7 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                     }
                     gains_on(&rows, &objectives)
                 } else if t == road {
-                    let g: Vec<f64> = objectives.iter().map(|m| row.improvement_of(*m)).collect();
-                    let every = if g.iter().all(|x| *x > 0.0) { 1.0 } else { 0.0 };
-                    (g.clone(), g.iter().map(|x| (*x, *x)).collect(), every)
+                    in_sample(objectives.iter().map(|m| row.improvement_of(*m)).collect())
                 } else {
                     continue;
                 };
@@ -378,12 +384,14 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
             let (Some(row), Some(base)) = (of(&id), of(&DesignId::Baseline)) else {
                 continue;
             };
-            let g: Vec<f64> = objectives
-                .iter()
-                .map(|m| crate::optim::select::improvement(m.of(&base.metrics), m.of(&row.metrics)))
-                .collect();
-            let every = if g.iter().all(|x| *x > 0.0) { 1.0 } else { 0.0 };
-            (g.clone(), g.iter().map(|x| (*x, *x)).collect(), every)
+            in_sample(
+                objectives
+                    .iter()
+                    .map(|m| {
+                        crate::optim::select::improvement(m.of(&base.metrics), m.of(&row.metrics))
+                    })
+                    .collect(),
+            )
         } else {
             continue;
         };

@@ -20,12 +20,17 @@ fn variable_words(name: &str) -> String {
         .replace('_', " ")
 }
 
-/// A design variable in words with its unit ("front springs 27 800 N/m").
-fn variable(name: &str, v: f64) -> String {
-    let unit = match super::tables::variable_unit(name) {
+/// A design variable's unit, none where it has none.
+fn unit_words(name: &str) -> &'static str {
+    match super::tables::variable_unit(name) {
         "–" => "",
         u => u,
-    };
+    }
+}
+
+/// A design variable in words with its unit ("front springs 27 800 N/m").
+fn variable(name: &str, v: f64) -> String {
+    let unit = unit_words(name);
     format!("{} {} {unit}", variable_words(name), grouped(v))
         .trim_end()
         .to_string()
@@ -147,10 +152,7 @@ fn seeds_sentence(d: &Decision, c: &Candidate, out: &mut String) {
         .seeds_spread
         .iter()
         .map(|(name, lo, hi)| {
-            let unit = match super::tables::variable_unit(name) {
-                "–" => "",
-                u => u,
-            };
+            let unit = unit_words(name);
             format!(
                 "{} {}–{} {unit}",
                 variable_words(name),
@@ -311,7 +313,23 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
         let vars: Vec<String> = v.variables.iter().map(|(n, x)| variable(n, *x)).collect();
         let _ = writeln!(out, "The closest candidate: {}.\n", vars.join(", "));
     }
-    let _ = writeln!(out, "**{}**\n", conclusion(v));
+    match study.decision.as_ref().filter(|d| d.built.is_none()) {
+        // Not built: what it does, not in bold, and why that is not enough.
+        Some(d) => {
+            let short: Vec<&str> = d.shortfalls().iter().map(|(m, _)| m.name()).collect();
+            let _ = writeln!(
+                out,
+                "{} It is not built: {} {} short of the {} % margin.\n",
+                conclusion(v),
+                short.join(" and "),
+                if short.len() == 1 { "falls" } else { "fall" },
+                d.margin
+            );
+        }
+        None => {
+            let _ = writeln!(out, "**{}**\n", conclusion(v));
+        }
+    }
     let _ = writeln!(
         out,
         "This is {}'s selected design of seed {} on `{}`{}, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.\n",

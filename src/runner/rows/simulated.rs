@@ -207,35 +207,14 @@ impl Rows<'_> {
                     0
                 };
                 let suspensions: Vec<Suspension> = designs.iter().map(|d| d.2).collect();
-                let per_realisation: Vec<Result<Vec<GeneralisationRow>>> = (0..=last)
-                    .into_par_iter()
-                    .map(|r| {
-                        // Variants validated on the same road set share its
-                        // realisations, and realisation 0 is the road the runs
-                        // saw. With `scenarios:`, each realisation is taken
-                        // under every load and speed, by the same statistic.
-                        let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
-                        let p = problem_over(cv, cases);
-                        let metrics = p.all_metrics(&suspensions);
-                        let base = metrics[0];
-                        Ok(designs
-                            .iter()
-                            .zip(&metrics)
-                            .map(|((id, tuned_on, _), m)| GeneralisationRow {
-                                variant: v.name.clone(),
-                                road: road.name().to_string(),
-                                tuned_on: tuned_on.clone(),
-                                design: id.clone(),
-                                realisation: r,
-                                metrics: *m,
-                                feasible: limits.feasible(m),
-                                improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
-                            })
-                            .collect())
-                    })
-                    .collect();
-                for rows in per_realisation {
-                    out.extend(rows?);
+                // Variants validated on the same road set share its
+                // realisations, and realisation 0 is the road the runs saw.
+                // With `scenarios:`, each realisation is taken under every
+                // load and speed, by the same statistic.
+                for (r, metrics) in self.on_realisations(cv, road, 0..=last, &suspensions)? {
+                    out.extend(designs.iter().zip(&metrics).map(|((id, tuned_on, _), m)| {
+                        validated(&v.name, road, tuned_on, id, r, m, &metrics[0], &limits)
+                    }));
                 }
             }
         }
@@ -295,34 +274,25 @@ impl Rows<'_> {
         }
         let suspensions: Vec<Suspension> = designs.iter().map(|d| d.3).collect();
         let limits = main.constraints;
-        let per_realisation: Vec<Result<Vec<VerdictSetRow>>> = (1..=val.realisations)
-            .into_par_iter()
-            .map(|r| {
-                let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
-                let p = problem_over(cv, cases);
-                let metrics = p.all_metrics(&suspensions);
-                let base = metrics[0];
-                Ok(designs
+        let mut out = Vec::new();
+        for (r, metrics) in self.on_realisations(cv, road, 1..=val.realisations, &suspensions)? {
+            out.extend(
+                designs
                     .iter()
                     .zip(&metrics)
                     .map(|((id, variant, tuned_on, _), m)| {
-                        VerdictSetRow(GeneralisationRow {
-                            variant: variant.clone(),
-                            road: road.name().to_string(),
-                            tuned_on: tuned_on.clone(),
-                            design: id.clone(),
-                            realisation: r,
-                            metrics: *m,
-                            feasible: limits.feasible(m),
-                            improvement: Metric::ALL.map(|x| improvement(x.of(&base), x.of(m))),
-                        })
-                    })
-                    .collect())
-            })
-            .collect();
-        let mut out = Vec::new();
-        for rows in per_realisation {
-            out.extend(rows?);
+                        VerdictSetRow(validated(
+                            variant,
+                            road,
+                            tuned_on,
+                            id,
+                            r,
+                            m,
+                            &metrics[0],
+                            &limits,
+                        ))
+                    }),
+            );
         }
         Ok(out)
     }
@@ -421,15 +391,7 @@ impl Rows<'_> {
             let designs: Vec<Suspension> = std::iter::once(car.baseline)
                 .chain(mine.iter().flat_map(|&i| candidates[i].2.iter().copied()))
                 .collect();
-            let per_realisation: Vec<Result<Vec<Metrics>>> = (1..=val.realisations)
-                .into_par_iter()
-                .map(|r| {
-                    let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
-                    Ok(problem_over(cv, cases).all_metrics(&designs))
-                })
-                .collect();
-            for metrics in per_realisation {
-                let metrics = metrics?;
+            for (_, metrics) in self.on_realisations(cv, road, 1..=val.realisations, &designs)? {
                 let base = metrics[0];
                 for (n, &i) in mine.iter().enumerate() {
                     for d in 0..draws {
@@ -457,5 +419,50 @@ impl Rows<'_> {
             }
         }
         Ok(out)
+    }
+
+    /// Every design's metrics on each realisation r of a road set under a
+    /// variant's conditions (every load and speed, by its statistic), in r's
+    /// order: what the validation, the verdict's set and the tolerance draws
+    /// simulate.
+    fn on_realisations(
+        &self,
+        cv: CarVariant,
+        road: &RoadSet,
+        realisations: std::ops::RangeInclusive<u64>,
+        designs: &[Suspension],
+    ) -> Result<Vec<(u64, Vec<Metrics>)>> {
+        realisations
+            .into_par_iter()
+            .map(|r| {
+                let (cases, _) = self.plan.roads.cases(self.exp, cv, road, &[(r, r)])?;
+                Ok((r, problem_over(cv, cases).all_metrics(designs)))
+            })
+            .collect()
+    }
+}
+
+/// A design's row on one realisation, its improvements against the
+/// baseline's metrics `base` on the same realisation.
+#[allow(clippy::too_many_arguments)]
+fn validated(
+    variant: &str,
+    road: &RoadSet,
+    tuned_on: &str,
+    id: &DesignId,
+    r: u64,
+    m: &Metrics,
+    base: &Metrics,
+    limits: &crate::model::Limits,
+) -> GeneralisationRow {
+    GeneralisationRow {
+        variant: variant.to_string(),
+        road: road.name().to_string(),
+        tuned_on: tuned_on.to_string(),
+        design: id.clone(),
+        realisation: r,
+        metrics: *m,
+        feasible: limits.feasible(m),
+        improvement: Metric::ALL.map(|x| improvement(x.of(base), x.of(m))),
     }
 }
