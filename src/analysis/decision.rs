@@ -182,13 +182,7 @@ fn score(rule: &SelectionRule, gains: &[f64]) -> f64 {
 /// A design's variables in `grouping`'s names, or every wheel's where that
 /// grouping cannot write it.
 fn variables_of(grouping: Grouping, s: &crate::model::Suspension) -> Vec<(String, f64)> {
-    let (g, x) = match grouping.variables_of(s) {
-        Some(x) => (grouping, x),
-        None => (
-            Grouping::PerWheel,
-            Grouping::PerWheel.variables_of(s).unwrap_or_default(),
-        ),
-    };
+    let (g, x) = grouping.variables_or_native(s);
     g.variables().into_iter().zip(x).collect()
 }
 
@@ -591,13 +585,8 @@ pub fn warnings(exp: &Experiment, res: &Results, d: &Decision) -> Vec<StudyWarni
                             && s.feasible
                     })
                     .collect();
-                let springs = vc.grouping.springs();
                 for (i, (name, _)) in c.variables.iter().enumerate() {
-                    let (bounds, key) = if i < springs {
-                        (vc.bounds.stiffness, "bounds.stiffness")
-                    } else {
-                        (vc.bounds.damping, "bounds.damping")
-                    };
+                    let (bounds, key) = vc.bounds.of_variable(name);
                     let near = 0.01 * (bounds[1] - bounds[0]);
                     let low = picks
                         .iter()

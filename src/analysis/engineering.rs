@@ -109,26 +109,12 @@ pub fn binding(m: &Metrics, limits: &Limits) -> Vec<&'static str> {
 /// The design variables (in `grouping`'s names, per wheel where the design
 /// does not fit it) within 1 % of the bounds' span from a bound, or beyond it.
 pub fn at_bounds(s: &Suspension, grouping: Grouping, bounds: &Bounds) -> Vec<String> {
-    let (g, x) = match grouping.variables_of(s) {
-        Some(x) => (grouping, x),
-        None => (
-            Grouping::PerWheel,
-            Grouping::PerWheel
-                .variables_of(s)
-                .expect("every design fits"),
-        ),
-    };
-    let springs = g.springs();
+    let (g, x) = grouping.variables_or_native(s);
     g.variables()
         .iter()
         .zip(&x)
-        .enumerate()
-        .filter_map(|(i, (name, &v))| {
-            let [lo, hi] = if i < springs {
-                bounds.stiffness
-            } else {
-                bounds.damping
-            };
+        .filter_map(|(name, &v)| {
+            let [lo, hi] = bounds.of_variable(name).0;
             let near = 0.01 * (hi - lo);
             if v <= lo + near {
                 Some(format!("{name} at the lower bound"))
@@ -388,13 +374,14 @@ mod tests {
         let b = Bounds {
             stiffness: [20_000.0, 60_000.0],
             damping: [1_000.0, 5_000.0],
+            anti_roll_bar: Some([0.0, 40_000.0]),
         };
         // The weighted sum's front stiffness is exactly the lower bound; a
         // damper at 4 994 of 5 000 is within 1 % (40 Ns/m) of the upper one;
         // 20 401 N/m is 1.0025 % of the span above the lower bound: not flagged.
         let s = Suspension::front_rear(20_000.0, 20_401.0, 4_994.0, 3_000.0);
         assert_eq!(
-            at_bounds(&s, Grouping::FrontRear, &b),
+            at_bounds(&s, Grouping::FRONT_REAR, &b),
             vec![
                 "front_stiffness at the lower bound".to_string(),
                 "front_damping at the upper bound".to_string()
@@ -404,10 +391,23 @@ mod tests {
         let odd = Suspension {
             stiffness: [30_000.0, 31_000.0, 40_000.0, 70_000.0],
             damping: [2_000.0; 4],
+            anti_roll_bar: None,
         };
         assert_eq!(
-            at_bounds(&odd, Grouping::FrontRear, &b),
+            at_bounds(&odd, Grouping::FRONT_REAR, &b),
             vec!["stiffness_4 at the upper bound".to_string()]
+        );
+        // A design's own bars are read against their own bounds.
+        let barred = Suspension {
+            anti_roll_bar: Some(crate::model::vehicle::AntiRollBar {
+                front: 39_900.0,
+                rear: 20_000.0,
+            }),
+            ..Suspension::front_rear(30_000.0, 30_000.0, 3_000.0, 3_000.0)
+        };
+        assert_eq!(
+            at_bounds(&barred, Grouping::FRONT_REAR.with_bars(), &b),
+            vec!["front_anti_roll_bar at the upper bound".to_string()]
         );
         let limits = Limits::default();
         let mut m = Metrics::from_values([0.0; Metric::COUNT]);

@@ -8,18 +8,19 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::model::stationary::Prepared;
+use crate::model::vehicle::AntiRollBar;
 use crate::model::{Limits, Metric, Metrics, Simulator, Suspension, Vehicle, LANES};
 use crate::optim::{Evaluation, Problem};
 use crate::road::WheelInputs;
 
 use super::scenarios::Aggregate;
 
-/// How the eight suspension values are tied to design variables.
+/// How the eight springs and dampers pair into design variables.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default, Serialize, Deserialize,
 )]
 #[serde(rename_all = "snake_case")]
-pub enum Grouping {
+pub enum Pairs {
     /// One spring and one damper for all four wheels: 2 variables.
     Uniform,
     /// The paper's pairs: front and rear springs and dampers, 4 variables.
@@ -31,24 +32,77 @@ pub enum Grouping {
     PerWheel,
 }
 
+impl Pairs {
+    /// Every pairing, simplest first.
+    pub const ALL: [Pairs; 4] = [
+        Pairs::Uniform,
+        Pairs::FrontRear,
+        Pairs::LeftRight,
+        Pairs::PerWheel,
+    ];
+
+    /// The spec name of the pairing (`grouping:`'s value).
+    pub fn name(self) -> &'static str {
+        match self {
+            Pairs::Uniform => "uniform",
+            Pairs::FrontRear => "front_rear",
+            Pairs::LeftRight => "left_right",
+            Pairs::PerWheel => "per_wheel",
+        }
+    }
+}
+
+/// The two anti-roll bar variables, after the springs and dampers when a
+/// grouping has them.
+pub const BAR_VARIABLES: [&str; 2] = ["front_anti_roll_bar", "rear_anti_roll_bar"];
+
+/// How a design's values are tied to design variables: the springs' and
+/// dampers' pairing and, when `bounds.anti_roll_bar` is given, the front and
+/// rear anti-roll bars.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+pub struct Grouping {
+    /// How the springs and dampers pair.
+    pub pairs: Pairs,
+    /// True when the front and rear bars are design variables too.
+    pub anti_roll_bar: bool,
+}
+
 impl Grouping {
-    /// The design variables' names, springs first, as results columns name them.
+    /// One spring and one damper for all four wheels.
+    pub const UNIFORM: Grouping = Grouping::of(Pairs::Uniform);
+    /// The paper's front and rear pairs.
+    pub const FRONT_REAR: Grouping = Grouping::of(Pairs::FrontRear);
+    /// Left and right pairs.
+    pub const LEFT_RIGHT: Grouping = Grouping::of(Pairs::LeftRight);
+    /// Every wheel its own spring and damper.
+    pub const PER_WHEEL: Grouping = Grouping::of(Pairs::PerWheel);
+
+    /// The pairing's springs and dampers alone, the vehicle's bars kept.
+    pub const fn of(pairs: Pairs) -> Grouping {
+        Grouping {
+            pairs,
+            anti_roll_bar: false,
+        }
+    }
+
+    /// The design variables' names, springs first, then dampers, then the
+    /// bars, as results columns name them.
     pub fn variables(self) -> Vec<String> {
-        let s: &[&str] = match self {
-            Grouping::Uniform => &["stiffness", "damping"],
-            Grouping::FrontRear => &[
+        let s: &[&str] = match self.pairs {
+            Pairs::Uniform => &["stiffness", "damping"],
+            Pairs::FrontRear => &[
                 "front_stiffness",
                 "rear_stiffness",
                 "front_damping",
                 "rear_damping",
             ],
-            Grouping::LeftRight => &[
+            Pairs::LeftRight => &[
                 "left_stiffness",
                 "right_stiffness",
                 "left_damping",
                 "right_damping",
             ],
-            Grouping::PerWheel => &[
+            Pairs::PerWheel => &[
                 "stiffness_1",
                 "stiffness_2",
                 "stiffness_3",
@@ -59,62 +113,124 @@ impl Grouping {
                 "damping_4",
             ],
         };
-        s.iter().map(|v| v.to_string()).collect()
+        let bars: &[&str] = if self.anti_roll_bar {
+            &BAR_VARIABLES
+        } else {
+            &[]
+        };
+        s.iter().chain(bars).map(|v| v.to_string()).collect()
     }
 
-    /// Every grouping, for looking a design up by its variable names.
-    pub const ALL: [Grouping; 4] = [
-        Grouping::Uniform,
-        Grouping::FrontRear,
-        Grouping::LeftRight,
-        Grouping::PerWheel,
+    /// Every grouping, for looking a design up by its variable names:
+    /// the four pairings without bars, then with them.
+    pub const ALL: [Grouping; 8] = [
+        Grouping::UNIFORM,
+        Grouping::FRONT_REAR,
+        Grouping::LEFT_RIGHT,
+        Grouping::PER_WHEEL,
+        Grouping::UNIFORM.with_bars(),
+        Grouping::FRONT_REAR.with_bars(),
+        Grouping::LEFT_RIGHT.with_bars(),
+        Grouping::PER_WHEEL.with_bars(),
     ];
 
-    /// The spec name of the grouping.
-    pub fn name(self) -> &'static str {
-        match self {
-            Grouping::Uniform => "uniform",
-            Grouping::FrontRear => "front_rear",
-            Grouping::LeftRight => "left_right",
-            Grouping::PerWheel => "per_wheel",
+    /// The same pairing with the bars as design variables.
+    pub const fn with_bars(self) -> Grouping {
+        Grouping {
+            pairs: self.pairs,
+            anti_roll_bar: true,
         }
     }
 
-    /// The grouping a spec or results column names, if any.
+    /// The name results files give the grouping: the pairing's, with
+    /// `+anti_roll_bar` when the bars are variables (`front_rear+anti_roll_bar`).
+    pub fn name(self) -> String {
+        if self.anti_roll_bar {
+            format!("{}+anti_roll_bar", self.pairs.name())
+        } else {
+            self.pairs.name().to_string()
+        }
+    }
+
+    /// The grouping a results column names, if any.
     pub fn from_name(name: &str) -> Option<Grouping> {
         Self::ALL.into_iter().find(|g| g.name() == name)
     }
 
     /// Number of stiffness variables (the damping variables follow them).
     pub fn springs(self) -> usize {
-        self.variables().len() / 2
+        match self.pairs {
+            Pairs::Uniform => 1,
+            Pairs::FrontRear | Pairs::LeftRight => 2,
+            Pairs::PerWheel => 4,
+        }
     }
 
     /// The suspension these variable values describe.
     pub fn suspension(self, x: &[f64]) -> Suspension {
-        match self {
-            Grouping::Uniform => Suspension::uniform(x[0], x[1]),
-            Grouping::FrontRear => Suspension::front_rear(x[0], x[1], x[2], x[3]),
+        let mut s = match self.pairs {
+            Pairs::Uniform => Suspension::uniform(x[0], x[1]),
+            Pairs::FrontRear => Suspension::front_rear(x[0], x[1], x[2], x[3]),
             // Wheels 1 and 4 are on the left, 2 and 3 on the right.
-            Grouping::LeftRight => Suspension {
+            Pairs::LeftRight => Suspension {
                 stiffness: [x[0], x[1], x[1], x[0]],
                 damping: [x[2], x[3], x[3], x[2]],
+                anti_roll_bar: None,
             },
-            Grouping::PerWheel => Suspension {
+            Pairs::PerWheel => Suspension {
                 stiffness: [x[0], x[1], x[2], x[3]],
                 damping: [x[4], x[5], x[6], x[7]],
+                anti_roll_bar: None,
             },
+        };
+        if self.anti_roll_bar {
+            let n = 2 * self.springs();
+            s.anti_roll_bar = Some(AntiRollBar {
+                front: x[n],
+                rear: x[n + 1],
+            });
+        }
+        s
+    }
+
+    /// The simplest grouping that writes a design (every design fits
+    /// `per_wheel`, with bars where it has its own).
+    pub fn native(s: &Suspension) -> Grouping {
+        Self::ALL
+            .into_iter()
+            .find(|g| g.variables_of(s).is_some())
+            .unwrap_or(Grouping {
+                pairs: Pairs::PerWheel,
+                anti_roll_bar: s.anti_roll_bar.is_some(),
+            })
+    }
+
+    /// This grouping's variables of a design, or the variables of the
+    /// simplest grouping that writes it where this one cannot.
+    pub fn variables_or_native(self, s: &Suspension) -> (Grouping, Vec<f64>) {
+        match self.variables_of(s) {
+            Some(x) => (self, x),
+            None => {
+                let g = Grouping::native(s);
+                let x = g.variables_of(s).unwrap_or_default();
+                (g, x)
+            }
         }
     }
 
-    /// The variable values of a suspension under this grouping, when it fits it.
+    /// The variable values of a suspension under this grouping, when it fits
+    /// it (a grouping with bars fits only a design with its own bars).
     pub fn variables_of(self, s: &Suspension) -> Option<Vec<f64>> {
-        let x = match self {
-            Grouping::Uniform => vec![s.stiffness[0], s.damping[0]],
-            Grouping::FrontRear => vec![s.stiffness[0], s.stiffness[2], s.damping[0], s.damping[2]],
-            Grouping::LeftRight => vec![s.stiffness[0], s.stiffness[1], s.damping[0], s.damping[1]],
-            Grouping::PerWheel => s.stiffness.iter().chain(&s.damping).copied().collect(),
+        let mut x = match self.pairs {
+            Pairs::Uniform => vec![s.stiffness[0], s.damping[0]],
+            Pairs::FrontRear => vec![s.stiffness[0], s.stiffness[2], s.damping[0], s.damping[2]],
+            Pairs::LeftRight => vec![s.stiffness[0], s.stiffness[1], s.damping[0], s.damping[1]],
+            Pairs::PerWheel => s.stiffness.iter().chain(&s.damping).copied().collect(),
         };
+        if self.anti_roll_bar {
+            let bars = s.anti_roll_bar?;
+            x.extend([bars.front, bars.rear]);
+        }
         (self.suspension(&x) == *s).then_some(x)
     }
 }
@@ -226,26 +342,23 @@ pub struct FullCar {
 }
 
 impl FullCar {
-    /// The problem for a road set over its cases (never empty); the
-    /// baseline's objectives are simulated here.
+    /// The problem for a road set over its cases (never empty), within
+    /// `bounds` (each variable's lower and upper bound, in `grouping`'s
+    /// order); the baseline's objectives are simulated here.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         cases: Vec<Case>,
         aggregate: Aggregate,
         dt: f64,
         grouping: Grouping,
-        bounds: ([f64; 2], [f64; 2]),
+        bounds: (Vec<f64>, Vec<f64>),
         objectives: Vec<Metric>,
         limits: Limits,
         baseline: &Suspension,
         reference: Option<Vec<f64>>,
         written: Vehicle,
     ) -> Self {
-        let springs = grouping.springs();
-        let mut lower = vec![bounds.0[0]; springs];
-        lower.extend(vec![bounds.1[0]; springs]);
-        let mut upper = vec![bounds.0[1]; springs];
-        upper.extend(vec![bounds.1[1]; springs]);
+        let (lower, upper) = bounds;
         let n_obj = objectives.len();
         let extended = crate::model::needs_extended(&objectives, &limits).then_some(written);
         let mut p = FullCar {

@@ -98,6 +98,7 @@ impl Record for DesignRow {
                 suspension: Suspension {
                     stiffness: std::array::from_fn(|w| k[w][i]),
                     damping: std::array::from_fn(|w| d[w][i]),
+                    anti_roll_bar: None,
                 },
                 metrics: metrics.get(i),
                 feasible: feasible[i],

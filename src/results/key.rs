@@ -42,7 +42,7 @@ pub const RUN_KEY: [Column; 5] = [
         &[col::GROUPING],
         Kind::Str,
         "",
-        "`uniform`, `front_rear`, `left_right`, `per_wheel`; `none` for benchmarks",
+        "`uniform`, `front_rear`, `left_right`, `per_wheel`, with `+anti_roll_bar` where the bars are variables; `none` for benchmarks",
     ),
     Column::named(
         &[col::ALGORITHM],
@@ -105,7 +105,10 @@ impl RunKey {
     pub fn write(&self, b: &mut Builder) {
         let g = &self.group;
         b.s(col::VARIANT, &g.variant);
-        b.s(col::GROUPING, g.grouping.map(|g| g.name()).unwrap_or(NONE));
+        b.s(
+            col::GROUPING,
+            &g.grouping.map(|g| g.name()).unwrap_or_else(|| NONE.into()),
+        );
         b.s(col::ALGORITHM, g.algorithm.name());
         b.s(col::ROAD, &g.road);
         b.i(col::SEED, self.seed as i64);
@@ -156,7 +159,7 @@ pub fn parse_grouping(cols: &Columns, s: &str) -> Result<Option<Grouping>> {
     }
     Grouping::from_name(s).map(Some).ok_or_else(|| {
         cols.error(format!(
-            "column `{}`: unknown grouping `{s}`; expected uniform, front_rear, left_right, per_wheel or none",
+            "column `{}`: unknown grouping `{s}`; expected uniform, front_rear, left_right or per_wheel (each with or without +anti_roll_bar) or none",
             col::GROUPING
         ))
     })

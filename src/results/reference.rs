@@ -122,7 +122,10 @@ impl Record for ReferenceRow {
         b.s(col::VARIANT, &self.variant);
         b.s(
             col::GROUPING,
-            self.grouping.map(|g| g.name()).unwrap_or(NONE),
+            &self
+                .grouping
+                .map(|g| g.name())
+                .unwrap_or_else(|| NONE.into()),
         );
         b.s(col::ROAD, &self.road);
         b.s(cols::SOURCE, self.source.name());

@@ -274,7 +274,7 @@ pub fn problem_over(cv: CarVariant, cases: Vec<Case>) -> FullCar {
         car.scenarios.aggregate,
         car.simulation.dt,
         car.grouping,
-        (car.bounds.stiffness, car.bounds.damping),
+        car.bounds.of_variables(&car.grouping.variables()),
         v.objectives.clone(),
         v.constraints,
         &car.baseline,

@@ -223,11 +223,11 @@ struct RoadCost {
 fn probe(car: &CarSetup) -> Suspension {
     let g = car.grouping;
     let n = g.variables().len();
-    let (s, c) = (car.bounds.stiffness, car.bounds.damping);
+    let names = g.variables();
     let x: Vec<f64> = (0..n)
         .map(|i| {
             let f = [0.31, 0.67, 0.43, 0.59][i % 4];
-            let [lo, hi] = if i < g.springs() { s } else { c };
+            let [lo, hi] = car.bounds.of_variable(&names[i]).0;
             lo + f * (hi - lo)
         })
         .collect();

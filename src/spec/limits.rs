@@ -366,7 +366,12 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     if let Some(r) = &spec.reference {
         let n_var = match spec.benchmark() {
             Some(b) => b.n_var,
-            None => spec.grouping.variables().len(),
+            None => crate::problems::Grouping {
+                pairs: spec.grouping,
+                anti_roll_bar: spec.bounds.anti_roll_bar.is_some(),
+            }
+            .variables()
+            .len(),
         };
         if r.grid < 2 {
             return Err((

@@ -354,7 +354,10 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
     Ok(CarSetup {
         vehicle: spec.vehicle,
         simulation: spec.simulation,
-        grouping: spec.grouping,
+        grouping: Grouping {
+            pairs: spec.grouping,
+            anti_roll_bar: spec.bounds.anti_roll_bar.is_some(),
+        },
         bounds: spec.bounds,
         detail: spec.report.detail,
         targets: spec.targets.unwrap_or_default(),

@@ -12,7 +12,7 @@ pub use crate::algorithms::AlgorithmSpec;
 use crate::model::{Limits, Metric, Vehicle};
 use crate::optim::select::SelectionRule;
 use crate::problems::benchmark::BenchmarkKind;
-use crate::problems::{Benchmark, Grouping};
+use crate::problems::{Benchmark, Pairs};
 use crate::road::RoadSpec;
 
 /// Which problem a spec optimises.
@@ -100,6 +100,37 @@ pub struct Bounds {
     pub stiffness: [f64; 2],
     /// Damping range `[low, high]` in Ns/m.
     pub damping: [f64; 2],
+    /// Anti-roll bar range `[low, high]` in N/m: given, the front and rear
+    /// bars are design variables (`front_anti_roll_bar`, `rear_anti_roll_bar`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub anti_roll_bar: Option<[f64; 2]>,
+}
+
+impl Bounds {
+    /// Each variable's lower and upper bound, in `variables`' order.
+    pub fn of_variables(&self, variables: &[String]) -> (Vec<f64>, Vec<f64>) {
+        variables
+            .iter()
+            .map(|v| {
+                let [lo, hi] = self.of_variable(v).0;
+                (lo, hi)
+            })
+            .unzip()
+    }
+
+    /// The range of a design variable by its name, and the `bounds` key that sets it.
+    pub fn of_variable(&self, name: &str) -> ([f64; 2], &'static str) {
+        if name.contains("anti_roll_bar") {
+            (
+                self.anti_roll_bar.unwrap_or([0.0, 0.0]),
+                "bounds.anti_roll_bar",
+            )
+        } else if name.contains("damping") {
+            (self.damping, "bounds.damping")
+        } else {
+            (self.stiffness, "bounds.stiffness")
+        }
+    }
 }
 
 impl Default for Bounds {
@@ -107,6 +138,7 @@ impl Default for Bounds {
         Bounds {
             stiffness: [20_000.0, 60_000.0],
             damping: [1_000.0, 5_000.0],
+            anti_roll_bar: None,
         }
     }
 }
@@ -285,9 +317,9 @@ pub struct Spec {
     /// The road sets.
     #[serde(default)]
     pub roads: Vec<RoadSpec>,
-    /// How springs and dampers are grouped into design variables.
+    /// How springs and dampers are paired into design variables.
     #[serde(default)]
-    pub grouping: Grouping,
+    pub grouping: Pairs,
     /// Bounds of the design variables.
     #[serde(default)]
     pub bounds: Bounds,

@@ -20,7 +20,7 @@ fn defaults_are_the_papers_study() {
             dt: 0.001
         }
     );
-    assert_eq!(s.grouping, Grouping::FrontRear);
+    assert_eq!(s.grouping, Grouping::FRONT_REAR);
     assert_eq!(s.bounds, Bounds::default());
     assert_eq!(v.objectives, vec![Metric::J1, Metric::J2, Metric::J3]);
     assert_eq!(v.constraints, Limits::default());
@@ -115,7 +115,7 @@ fn overrides_and_variants() {
     .unwrap();
     assert_eq!(e.variants.len(), 2);
     assert_eq!(e.variants[1].name, "uni");
-    assert_eq!(e.variants[1].grouping(), Some(Grouping::Uniform));
+    assert_eq!(e.variants[1].grouping(), Some(Grouping::UNIFORM));
     assert_eq!(e.variants[1].seeds, vec![4, 5]);
     assert_eq!(e.variants[0].car().unwrap().vehicle.speed, 20.0);
     match &e.variants[1].algorithms[0] {

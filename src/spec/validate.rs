@@ -55,14 +55,25 @@ pub(super) fn design_from_map(
         Some(field),
         format!(
             "expected the variables of one grouping, e.g. front_stiffness, rear_stiffness, front_damping, rear_damping \
-             (or stiffness, damping; left_…/right_…; stiffness_1…4, damping_1…4); got {}",
+             (or stiffness, damping; left_…/right_…; stiffness_1…4, damping_1…4), \
+             with front_anti_roll_bar and rear_anti_roll_bar or neither; got {}",
             keys.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
         ),
     ))
 }
 
-/// A spring or damper value must be a finite positive number.
+/// A spring or damper value must be a finite positive number, a bar's
+/// finite and from 0 to 1e9 N/m (0: no bar).
 fn check_design_value(var: &str, v: f64) -> std::result::Result<(), String> {
+    if var.contains("anti_roll_bar") {
+        return if v.is_finite() && (0.0..=1e9).contains(&v) {
+            Ok(())
+        } else {
+            Err(format!(
+                "expected a bar stiffness from 0 to 1e9 N/m, got {v}"
+            ))
+        };
+    }
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
@@ -143,6 +154,18 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                 &format!("bounds.{kind}"),
                 format!(
                     "expected [low, high] with 0 < low < high, got [{}, {}]",
+                    b[0], b[1]
+                ),
+            );
+        }
+    }
+    if let Some(b) = spec.bounds.anti_roll_bar {
+        let ok = |v: f64| v.is_finite() && (0.0..=1e9).contains(&v);
+        if !(ok(b[0]) && ok(b[1]) && b[0] < b[1]) {
+            return err(
+                "bounds.anti_roll_bar",
+                format!(
+                    "expected [low, high] in N/m with 0 ≤ low < high ≤ 1e9, got [{}, {}]",
                     b[0], b[1]
                 ),
             );

@@ -204,3 +204,96 @@ fn a_segment_or_event_past_the_distance_driven_is_warned_of_by_its_key() {
     let o = run(d, &["evaluate", "u.yaml"]);
     assert!(!o.stderr.contains("warning:"), "{}", o.stderr);
 }
+
+#[test]
+fn anti_roll_bars_are_design_variables_within_their_bounds_and_designs_carry_them() {
+    // `bounds: {anti_roll_bar}` makes the front and rear bars variables
+    // after the springs and dampers: every selected design's bars lie in the
+    // bounds, the rows name the grouping with its bars, and a named design's
+    // own bars act exactly as the same bars on the vehicle.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = "name: t
+simulation: {duration: 10.0, dt: 0.001}
+roads:
+  - name: r
+    segments:
+      - iso8608: {class: C, length: 200, seed: 1}
+algorithms:
+  - nsga2: {population: 8, generations: 2}
+seeds: [1]
+";
+    let own = "  barred: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050, front_anti_roll_bar: 20000, rear_anti_roll_bar: 8000}\n";
+    let plain = "  barred: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050}\n";
+    write(
+        d,
+        "own.yaml",
+        &format!("{base}bounds: {{anti_roll_bar: [2000, 30000]}}\ndesigns:\n{own}"),
+    );
+    write(
+        d,
+        "vehicle.yaml",
+        &format!(
+            "{base}vehicle: {{anti_roll_bar: {{front: 20000, rear: 8000}}}}\ndesigns:\n{plain}"
+        ),
+    );
+    let o = run(d, &["run", "own.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let t = Table::read_parquet(&d.join("results/t/selected.parquet")).unwrap();
+    match t.get("grouping") {
+        Some(Values::Str(g)) => assert!(g.iter().all(|g| g == "front_rear+anti_roll_bar"), "{g:?}"),
+        other => panic!("grouping: {other:?}"),
+    }
+    for bar in ["front_anti_roll_bar", "rear_anti_roll_bar"] {
+        let v = floats(&t, bar);
+        assert!(!v.is_empty());
+        assert!(
+            v.iter().all(|b| (2000.0..=30000.0).contains(b)),
+            "{bar}: {v:?}"
+        );
+    }
+    let line = |spec: &str| -> String {
+        let o = run(d, &["evaluate", spec, "--json"]);
+        assert_eq!(o.code, 0, "{}", o.stderr);
+        o.stdout
+            .lines()
+            .find(|l| l.contains("\"barred\""))
+            .unwrap_or_else(|| panic!("{}", o.stdout))
+            .to_string()
+    };
+    let (a, b) = (line("own.yaml"), line("vehicle.yaml"));
+    for k in ["J1", "J2", "J3", "max_roll", "max_suspension_travel"] {
+        assert_eq!(
+            number(&a, k).to_bits(),
+            number(&b, k).to_bits(),
+            "{k}: {a} | {b}"
+        );
+    }
+    // The bars change the roll: the same springs without them roll otherwise.
+    write(d, "none.yaml", &format!("{base}designs:\n{plain}"));
+    assert_ne!(number(&line("none.yaml"), "J3"), number(&a, "J3"));
+    for (extra, field, expected) in [
+        ("bounds: {anti_roll_bar: [30000, 2000]}\n", "bounds.anti_roll_bar", "0 ≤ low < high"),
+        ("bounds: {anti_roll_bar: [-1, 2000]}\n", "bounds.anti_roll_bar", "0 ≤ low < high"),
+        (
+            "designs:\n  half: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050, front_anti_roll_bar: 20000}\n",
+            "designs.half",
+            "front_anti_roll_bar and rear_anti_roll_bar or neither",
+        ),
+        (
+            "designs:\n  neg: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050, front_anti_roll_bar: -5, rear_anti_roll_bar: 0}\n",
+            "front_anti_roll_bar",
+            "from 0 to 1e9 N/m",
+        ),
+    ] {
+        write(d, "bad.yaml", &format!("{base}{extra}"));
+        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
+        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
+        assert!(
+            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
+            "{extra}: {}",
+            o.stderr
+        );
+        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+    }
+}

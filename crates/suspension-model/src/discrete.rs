@@ -169,6 +169,7 @@ mod tests {
             Suspension {
                 stiffness: [30_000.0, 31_000.0, 40_000.0, 38_000.0],
                 damping: [2_000.0, 2_100.0, 1_500.0, 1_400.0],
+                anti_roll_bar: None,
             },
         ];
         let mut worst: f64 = 0.0;

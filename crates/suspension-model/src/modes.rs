@@ -183,13 +183,14 @@ pub fn per_axle(vehicle: &Vehicle, design: &Suspension) -> PerAxle {
     // Roll: each spring at its lateral arm (c to the left, d to the right),
     // and the axle's bar across the track (δ_left − δ_right = (c + d)·θx).
     let track2 = (vehicle.c + vehicle.d).powi(2);
+    let bars = vehicle.bars(design);
     let roll = [
         design.stiffness[0] * vehicle.c.powi(2)
             + design.stiffness[1] * vehicle.d.powi(2)
-            + vehicle.anti_roll_bar.front * track2,
+            + bars.front * track2,
         design.stiffness[3] * vehicle.c.powi(2)
             + design.stiffness[2] * vehicle.d.powi(2)
-            + vehicle.anti_roll_bar.rear * track2,
+            + bars.rear * track2,
     ];
     let total = roll[0] + roll[1];
     PerAxle {

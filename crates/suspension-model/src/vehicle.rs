@@ -232,6 +232,12 @@ impl Vehicle {
         m
     }
 
+    /// The anti-roll bars a design runs with: its own where they are design
+    /// variables, the vehicle's otherwise.
+    pub fn bars(&self, design: &Suspension) -> AntiRollBar {
+        design.anti_roll_bar.unwrap_or(self.anti_roll_bar)
+    }
+
     /// A design's springs and dampers as they act at the wheels: each rate
     /// times its axle's motion ratio squared (the design itself where the
     /// ratios are 1).
@@ -247,6 +253,7 @@ impl Vehicle {
         Suspension {
             stiffness: std::array::from_fn(|w| design.stiffness[w] * m[w]),
             damping: std::array::from_fn(|w| design.damping[w] * m[w]),
+            anti_roll_bar: design.anti_roll_bar,
         }
     }
 
@@ -270,10 +277,8 @@ impl Vehicle {
             k[(WHEEL + w, WHEEL + w)] += self.tire_stiffness;
         }
         // Each axle's bar: ½·k·(δ_left − δ_right)², left wheels 1 (FL) and 4 (RL).
-        for (bar, left, right) in [
-            (self.anti_roll_bar.front, 0, 1),
-            (self.anti_roll_bar.rear, 3, 2),
-        ] {
+        let bars = self.bars(design);
+        for (bar, left, right) in [(bars.front, 0, 1), (bars.rear, 3, 2)] {
             if bar != 0.0 {
                 let g = self.deflection_row(left) - self.deflection_row(right);
                 k += g * g.transpose() * bar;
@@ -314,6 +319,10 @@ pub struct Suspension {
     pub stiffness: [f64; 4],
     /// Damping coefficient `B_Si` of each wheel in Ns/m.
     pub damping: [f64; 4],
+    /// The design's anti-roll bars, when they are design variables; `None`
+    /// keeps the vehicle's ([`Vehicle::bars`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub anti_roll_bar: Option<AntiRollBar>,
 }
 
 impl Suspension {
@@ -322,6 +331,7 @@ impl Suspension {
         Suspension {
             stiffness: [stiffness; 4],
             damping: [damping; 4],
+            anti_roll_bar: None,
         }
     }
 
@@ -330,6 +340,7 @@ impl Suspension {
         Suspension {
             stiffness: [kf, kf, kr, kr],
             damping: [bf, bf, br, br],
+            anti_roll_bar: None,
         }
     }
 
@@ -343,7 +354,8 @@ impl Suspension {
         Suspension::front_rear(27_800.0, 32_150.0, 3_650.0, 4_050.0)
     }
 
-    /// Checks that every spring and damper value is finite and positive.
+    /// Checks that every spring and damper value is finite and positive, and
+    /// a design's own bars finite and from 0 to 1e9 N/m.
     pub fn validate(&self) -> Result<(), String> {
         for (i, v) in self.stiffness.iter().enumerate() {
             if !(v.is_finite() && *v > 0.0) {
@@ -359,6 +371,15 @@ impl Suspension {
                     "damping of wheel {} must be a positive number, got {v}",
                     i + 1
                 ));
+            }
+        }
+        if let Some(bars) = self.anti_roll_bar {
+            for (axle, v) in [("front", bars.front), ("rear", bars.rear)] {
+                if !(v.is_finite() && (0.0..=1e9).contains(&v)) {
+                    return Err(format!(
+                        "the {axle} anti-roll bar must be from 0 to 1e9 N/m, got {v}"
+                    ));
+                }
             }
         }
         Ok(())

@@ -241,9 +241,10 @@ fn paper_table(study: &Study, t: &RoadTable, out: &mut String) {
     );
 }
 
-/// The unit of a design variable by its name: springs in N/m, dampers in Ns/m.
+/// The unit of a design variable by its name: springs and bars in N/m,
+/// dampers in Ns/m.
 pub(super) fn variable_unit(name: &str) -> &'static str {
-    if name.contains("stiffness") {
+    if name.contains("stiffness") || name.contains("anti_roll_bar") {
         "N/m"
     } else if name.contains("damping") {
         "Ns/m"
@@ -497,7 +498,9 @@ pub fn ablation_table(exp: &Experiment, study: &Study, out: &mut String) {
             out,
             "| {} ({}) | {} | {} | {} | {} | {} | {} | {:.1} |",
             g.variant,
-            g.grouping.map(|g| g.name()).unwrap_or("none"),
+            g.grouping
+                .map(|g| g.name())
+                .unwrap_or_else(|| "none".into()),
             g.algorithm.label(),
             g.road,
             r.finals.len(),

@@ -9,14 +9,12 @@ use crate::problems::Grouping;
 
 /// The simplest grouping a design fits (every design fits `per_wheel`).
 pub(super) fn native_grouping(s: &Suspension) -> Grouping {
-    Grouping::ALL
-        .into_iter()
-        .find(|g| g.variables_of(s).is_some())
-        .unwrap_or(Grouping::PerWheel)
+    Grouping::native(s)
 }
 
 /// A design's springs and dampers in words, in the simplest grouping that fits
-/// it ("27 800 / 32 150 N/m and 3 650 / 4 050 Ns/m").
+/// it ("27 800 / 32 150 N/m and 3 650 / 4 050 Ns/m"), and its own anti-roll
+/// bars where it has them.
 pub fn describe(s: &Suspension) -> String {
     let join = |v: &[f64]| {
         v.iter()
@@ -27,7 +25,15 @@ pub fn describe(s: &Suspension) -> String {
     let g = native_grouping(s);
     let x = g.variables_of(s).unwrap_or_default();
     let k = g.springs();
-    format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..]))
+    let springs = format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..2 * k]));
+    match s.anti_roll_bar {
+        Some(b) => format!(
+            "{springs}, anti-roll bars {} / {} N/m",
+            grouped(b.front),
+            grouped(b.rear)
+        ),
+        None => springs,
+    }
 }
 
 /// The distinct damper values of a design ("3 650 / 4 050").

@@ -345,7 +345,8 @@ impl Rows<'_> {
                             .iter()
                             .enumerate()
                             .map(|(i, v)| {
-                                let t = if i < springs {
+                                // Springs and the bars (springs too, after the dampers).
+                                let t = if i < springs || i >= 2 * springs {
                                     tol.stiffness
                                 } else {
                                     tol.damping

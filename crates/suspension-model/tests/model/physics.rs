@@ -191,6 +191,80 @@ fn anti_roll_bars_leave_in_phase_motion_alone_and_stiffen_roll() {
 }
 
 #[test]
+fn a_designs_own_bars_are_the_vehicles_bars_and_override_them() {
+    // Bars as design variables: a design that carries its own bars behaves
+    // exactly as the same springs on a vehicle with those bars (every metric,
+    // the extended ones included, to the bit, on the split and the dense
+    // path), whatever the vehicle's own bars; one without keeps the vehicle's.
+    use suspension_model::modes::per_axle;
+    use suspension_model::vehicle::AntiRollBar;
+    let bars = AntiRollBar {
+        front: 28_000.0,
+        rear: 9_000.0,
+    };
+    let plain = Vehicle::default();
+    let written = Vehicle {
+        anti_roll_bar: bars,
+        ..plain
+    };
+    let other = Vehicle {
+        anti_roll_bar: AntiRollBar {
+            front: 3_000.0,
+            rear: 40_000.0,
+        },
+        ..plain
+    };
+    let lopsided = Suspension {
+        stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
+        damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+        anti_roll_bar: None,
+    };
+    let designs = [Suspension::paper_optimized(), lopsided];
+    let own: Vec<Suspension> = designs
+        .iter()
+        .map(|d| Suspension {
+            anti_roll_bar: Some(bars),
+            ..*d
+        })
+        .collect();
+    let spec = iso_road('C', 260.0, 3, Tracks::Independent, 500);
+    let u = inputs_for(&spec, &plain, 0.001, 15.0);
+    let want = Simulator::new(written, 0.001, &u, true)
+        .with_extended(written)
+        .evaluate(&designs);
+    let got = Simulator::new(other, 0.001, &u, true)
+        .with_extended(other)
+        .evaluate(&own);
+    let kept = Simulator::new(other, 0.001, &u, true)
+        .with_extended(other)
+        .evaluate(&designs);
+    for ((w, g), k) in want.iter().zip(&got).zip(&kept) {
+        let bits = |m: &suspension_model::Metrics| m.values().map(f64::to_bits);
+        assert_eq!(bits(w), bits(g));
+        assert_ne!(
+            w.j3, k.j3,
+            "the vehicle's other bars roll the car otherwise"
+        );
+    }
+    // The roll-stiffness share counts the design's bars: the front's springs
+    // 2 × 27 800 plus 28 000 · (c + d)², over both axles'.
+    let s = per_axle(&other, &own[0]).roll_share[0];
+    let front = 2.0 * 27_800.0 + 28_000.0 * 4.0;
+    let rear = 2.0 * 32_150.0 + 9_000.0 * 4.0;
+    assert!((s - front / (front + rear)).abs() < 1e-12, "{s}");
+    // A bar below zero or beyond 1e9 N/m is refused, naming the axle.
+    let bad = Suspension {
+        anti_roll_bar: Some(AntiRollBar {
+            front: -1.0,
+            rear: 0.0,
+        }),
+        ..designs[0]
+    };
+    assert!(bad.validate().unwrap_err().contains("front anti-roll bar"));
+    assert!(own[0].validate().is_ok());
+}
+
+#[test]
 fn a_seat_at_the_centre_of_gravity_feels_j1_and_wk_and_off_it_pitch_and_roll() {
     // A point on the body at (x, y) moves x_c − y·θx − x·θy. At (0, 0) its
     // RMS acceleration is J1 and its Wk-weighted RMS the time loop's
@@ -205,6 +279,7 @@ fn a_seat_at_the_centre_of_gravity_feels_j1_and_wk_and_off_it_pitch_and_roll() {
         Suspension {
             stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
             damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+            anti_roll_bar: None,
         },
     ] {
         let m = Simulator::new(v, 0.001, &u, true).evaluate(&[d])[0];
