@@ -123,6 +123,42 @@ fn extended_batch(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
+/// The same batch on a car whose driver sits on a cushion (a seat with its
+/// own mass, 70 kg at 4 Hz) beside a point seat, every metric measured: the
+/// seated path, 16 states stepped one design at a time.
+#[divan::bench]
+fn seated_batch(bencher: Bencher) {
+    use suspension_lab::model::seats::{SeatSpec, Seats};
+    let u = inputs();
+    let seats = [
+        SeatSpec {
+            name: "driver".into(),
+            x: 0.4,
+            y: 0.35,
+            mass: Some(70.0),
+            stiffness: Some(44_000.0),
+            damping: Some(700.0),
+        },
+        SeatSpec {
+            name: "rear".into(),
+            x: -0.7,
+            y: -0.35,
+            mass: None,
+            stiffness: None,
+            damping: None,
+        },
+    ];
+    let v = Vehicle {
+        seats: Seats::from_specs(&seats).unwrap(),
+        ..Vehicle::default()
+    };
+    let sim = Simulator::new(v, 0.001, &u, true).with_extended(v);
+    let d = symmetric(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}
+
 /// A full batch of asymmetric (per-wheel) designs: the general 14-state path.
 #[divan::bench]
 fn asymmetric_batch(bencher: Bencher) {

@@ -41,6 +41,19 @@ pub mod cols {
     pub fn suspension_deflection(w: usize) -> String {
         format!("suspension_deflection_{}", w + 1)
     }
+
+    /// The prefix of a seat mass's acceleration column, `seat_accel_<seat>`.
+    pub const SEAT_ACCEL: &str = "seat_accel_";
+
+    /// A seat mass's acceleration column (`seat_accel_driver`).
+    pub fn seat_accel(seat: &str) -> String {
+        format!("{SEAT_ACCEL}{seat}")
+    }
+
+    /// True for a seat mass's acceleration column.
+    pub fn is_seat_accel(name: &str) -> bool {
+        name.strip_prefix(SEAT_ACCEL).is_some_and(|s| !s.is_empty())
+    }
 }
 
 /// The time histories of one design on one road set.
@@ -104,6 +117,13 @@ impl Record for TraceRecord {
             "m",
             "δ_i",
         ),
+        Column::family(
+            "`seat_accel_<seat>`, one per seat with its own mass",
+            cols::is_seat_accel,
+            Kind::F64,
+            "m/s²",
+            "the seat mass's vertical acceleration on its cushion (what its occupant feels); none without a seat mass",
+        ),
     ];
 
     fn write(&self, b: &mut Builder) {
@@ -131,6 +151,9 @@ impl Record for TraceRecord {
                     t.suspension_deflection[w][k],
                 );
             }
+            for (seat, a) in &t.seat_masses {
+                b.f(&cols::seat_accel(seat), a[k]);
+            }
             b.end();
         }
     }
@@ -155,6 +178,7 @@ impl Record for TraceRecord {
             per_wheel(cols::tire_deflection)?,
             per_wheel(cols::suspension_deflection)?,
         );
+        let seats = c.f64_where(cols::is_seat_accel)?;
         let mut out: Vec<TraceRecord> = Vec::new();
         for i in 0..c.height() {
             let same = out.last().is_some_and(|r| {
@@ -165,7 +189,13 @@ impl Record for TraceRecord {
                     variant: variant[i].clone(),
                     road: road[i].clone(),
                     design: design[i].clone(),
-                    trace: Trace::default(),
+                    trace: Trace {
+                        seat_masses: seats
+                            .iter()
+                            .map(|(n, _)| (n[cols::SEAT_ACCEL.len()..].to_string(), Vec::new()))
+                            .collect(),
+                        ..Trace::default()
+                    },
                 });
             }
             let tr = &mut out.last_mut().expect("just pushed").trace;
@@ -180,6 +210,9 @@ impl Record for TraceRecord {
                 tr.road[w].push(rd[w][i]);
                 tr.tire_deflection[w].push(tire[w][i]);
                 tr.suspension_deflection[w].push(susp[w][i]);
+            }
+            for ((_, a), (_, v)) in tr.seat_masses.iter_mut().zip(&seats) {
+                a.push(v[i]);
             }
         }
         Ok(out)

@@ -327,6 +327,16 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                     return err("objectives", format!("`{}` appears twice", o.name()));
                 }
             }
+            // A seat with its own mass is a degree of freedom the stationary
+            // path (the 7-DOF car's frequency response) does not hold.
+            if let Some(i) = spec.vehicle.seats.iter().position(|s| s.has_mass()) {
+                if let Some(r) = spec.roads.iter().position(|r| r.stationary.is_some()) {
+                    return err(
+                        &format!("vehicle.seats[{i}].mass"),
+                        format!("a seat with its own mass is simulated in the time domain only, and `roads[{r}]` is stationary: make the seat a point on the body (no `mass`, `stiffness`, `damping`) or drop the stationary road set"),
+                    );
+                }
+            }
             // The seats' metrics need seats; the VDV and the crest factor
             // a simulated road (a Gaussian response has its RMS values only).
             let seat_metrics = spec

@@ -297,3 +297,118 @@ seeds: [1]
         assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
     }
 }
+
+#[test]
+fn a_seat_with_its_own_mass_is_simulated_with_the_car_and_bad_cushions_are_refused() {
+    // A seat with mass, stiffness and damping is a degree of freedom: the
+    // run optimises its comfort, the time histories hold its mass's
+    // acceleration, and the report's seat table is what `evaluate` measures.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = "name: s
+simulation: {duration: 10.0, dt: 0.001}
+roads:
+  - name: r
+    segments:
+      - iso8608: {class: C, length: 150, seed: 2}
+algorithms:
+  - nsga2: {population: 8, generations: 2}
+seeds: [1]
+";
+    let seats = "vehicle:\n  seats:\n    - {name: driver, x: 0.4, y: 0.35, mass: 70, stiffness: 45000, damping: 900}\n    - {name: rear, x: -0.6, y: -0.35}\n";
+    write(
+        d,
+        "s.yaml",
+        &format!("{base}{seats}objectives: [J1, J2, seat_wk]\n"),
+    );
+    let o = run(d, &["evaluate", "s.yaml", "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let line = o.stdout.lines().next().unwrap();
+    let v: serde_json::Value = serde_json::from_str(line).unwrap();
+    let driver = v["seats"]["driver"]["accel"].as_f64().unwrap();
+    let rear = v["seats"]["rear"]["accel"].as_f64().unwrap();
+    assert_eq!(number(line, "seat_accel"), driver.max(rear));
+    // The same car with the driver a point on the body: the cushion filters
+    // the body's motion, and the seat's mass loads the tyres.
+    write(
+        d,
+        "p.yaml",
+        &format!("{base}vehicle:\n  seats:\n    - {{name: driver, x: 0.4, y: 0.35}}\n    - {{name: rear, x: -0.6, y: -0.35}}\n"),
+    );
+    let o = run(d, &["evaluate", "p.yaml", "--json"]);
+    let point: serde_json::Value = serde_json::from_str(o.stdout.lines().next().unwrap()).unwrap();
+    assert_ne!(point["seats"]["driver"]["accel"].as_f64().unwrap(), driver);
+    let load = |v: &serde_json::Value| -> f64 {
+        v["static_tyre_load"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .sum()
+    };
+    assert!(
+        (load(&v) - load(&point) - 70.0 * 9.81).abs() < 1e-6,
+        "{} {}",
+        load(&v),
+        load(&point)
+    );
+    let o = run(d, &["run", "s.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let ts = Table::read_parquet(&d.join("results/s/timeseries.parquet")).unwrap();
+    assert!(!floats(&ts, "seat_accel_driver").is_empty());
+    assert!(
+        ts.get("seat_accel_rear").is_none(),
+        "a point seat has no column of its own"
+    );
+    let report = std::fs::read_to_string(d.join("reports/s/report.md")).unwrap();
+    let row = report
+        .lines()
+        .find(|l| l.starts_with("| baseline | driver |"))
+        .unwrap_or_else(|| panic!("{report}"));
+    let baseline: serde_json::Value = serde_json::from_str(
+        run(d, &["evaluate", "s.yaml", "--json"])
+            .stdout
+            .lines()
+            .next()
+            .unwrap(),
+    )
+    .unwrap();
+    let want = baseline["seats"]["driver"]["accel"].as_f64().unwrap();
+    let shown: f64 = row.split('|').nth(3).unwrap().trim().parse().unwrap();
+    assert!((shown / want - 1.0).abs() < 5e-3, "{row} against {want}");
+    for (extra, field, expected) in [
+        (
+            "vehicle: {seats: [{name: d, x: 0.4, y: 0.3, mass: 70}]}\n",
+            "seats[0].stiffness",
+            "together",
+        ),
+        (
+            "vehicle: {seats: [{name: d, x: 0.4, y: 0.3, mass: 70, stiffness: -5, damping: 900}]}\n",
+            "seats[0].stiffness",
+            "N/m",
+        ),
+        (
+            "vehicle: {seats: [{name: d, x: 0.4, y: 0.3, mass: 70, stiffness: 45000, damping: 900}]}\nroads:\n  - name: st\n    stationary: {class: C}\n",
+            "vehicle.seats[0].mass",
+            "stationary",
+        ),
+    ] {
+        let spec = format!(
+            "name: b\nsimulation: {{duration: 10.0, dt: 0.001}}\n{}",
+            if extra.contains("roads:") {
+                extra.to_string()
+            } else {
+                format!("{extra}roads:\n  - name: r\n    segments:\n      - iso8608: {{class: C, length: 150, seed: 2}}\n")
+            }
+        );
+        write(d, "bad.yaml", &spec);
+        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
+        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
+        assert!(
+            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
+            "{extra}: {}",
+            o.stderr
+        );
+        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+    }
+}

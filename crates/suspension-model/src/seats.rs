@@ -4,9 +4,11 @@
 //! factor (peak over RMS; the basic RMS method holds at or below 9, VDV is
 //! asked for above). Definitions are CONTRACT.md's "Anti-roll bars and seats".
 //!
-//! A seat here is a point on the body: its motion is a linear output of the
-//! model, so the split kernel still holds. A seat with its own mass on a
-//! cushion (a degree of freedom) is not modelled yet and is refused.
+//! A seat is a point on the body, whose motion is a linear output of the
+//! model (the split kernel still holds), or, with `mass`, `stiffness` and
+//! `damping`, the occupant's mass on a cushion spring and damper to that
+//! point: a degree of freedom of its own, which the time loop's seated path
+//! ([`crate::simulate`]) simulates with the car.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -28,7 +30,7 @@ pub struct SeatSpec {
     pub x: f64,
     /// m to the left of it.
     pub y: f64,
-    /// The occupant's mass on a cushion, kg (a seat degree of freedom; not modelled yet).
+    /// The occupant's mass on a cushion, kg: a seat degree of freedom.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
     /// The cushion's stiffness, N/m (with `mass`).
@@ -49,12 +51,33 @@ pub struct Seat {
     pub x: f64,
     /// m to the left of it.
     pub y: f64,
+    /// The occupant's mass on the cushion, kg; 0 for a point on the body.
+    pub mass: f64,
+    /// The cushion's stiffness, N/m (0 for a point).
+    pub stiffness: f64,
+    /// The cushion's damping, Ns/m (0 for a point).
+    pub damping: f64,
 }
 
 impl Seat {
     /// Its name.
     pub fn name(&self) -> &str {
         std::str::from_utf8(&self.name[..self.len as usize]).unwrap_or("seat")
+    }
+
+    /// True for a seat with its own mass on a cushion (a degree of freedom).
+    pub fn has_mass(&self) -> bool {
+        self.mass > 0.0
+    }
+
+    /// The seat point's displacement as a row over the body's and wheels'
+    /// displacements: `x_c − y·θx − x·θy`.
+    pub fn row(&self) -> [f64; crate::vehicle::DOF] {
+        let mut r = [0.0; crate::vehicle::DOF];
+        r[crate::vehicle::HEAVE] = 1.0;
+        r[crate::vehicle::ROLL] = -self.y;
+        r[crate::vehicle::PITCH] = -self.x;
+        r
     }
 }
 
@@ -76,6 +99,12 @@ impl Seats {
         self.seats[..self.n as usize].iter()
     }
 
+    /// True when some seat has its own mass: the car then has more than
+    /// seven degrees of freedom and takes the seated path.
+    pub fn has_dofs(&self) -> bool {
+        self.iter().any(Seat::has_mass)
+    }
+
     /// The seats as the spec writes them.
     pub fn specs(&self) -> Vec<SeatSpec> {
         self.iter()
@@ -83,9 +112,9 @@ impl Seats {
                 name: s.name().to_string(),
                 x: s.x,
                 y: s.y,
-                mass: None,
-                stiffness: None,
-                damping: None,
+                mass: s.has_mass().then_some(s.mass),
+                stiffness: s.has_mass().then_some(s.stiffness),
+                damping: s.has_mass().then_some(s.damping),
             })
             .collect()
     }
@@ -121,12 +150,38 @@ impl Seats {
                     return Err((key(k), format!("expected −100 to 100 m, got {v}")));
                 }
             }
-            if s.mass.is_some() || s.stiffness.is_some() || s.damping.is_some() {
-                return Err((
-                    key("mass"),
-                    "a seat with its own mass on a cushion (a degree of freedom) is not modelled yet: give `x` and `y` only, a point on the body".into(),
-                ));
-            }
+            let cushion = match (s.mass, s.stiffness, s.damping) {
+                (None, None, None) => (0.0, 0.0, 0.0),
+                (Some(m), Some(k), Some(c)) => {
+                    for (k_, v, lo, hi, unit) in [
+                        ("mass", m, 1.0, 1e4, "kg"),
+                        ("stiffness", k, 1.0, 1e9, "N/m"),
+                        ("damping", c, 0.0, 1e9, "Ns/m"),
+                    ] {
+                        if !(v.is_finite() && v >= lo && v <= hi) {
+                            return Err((
+                                key(k_),
+                                format!("expected {lo} to {hi:e} {unit}, got {v}"),
+                            ));
+                        }
+                    }
+                    (m, k, c)
+                }
+                _ => {
+                    let missing = [
+                        ("mass", s.mass),
+                        ("stiffness", s.stiffness),
+                        ("damping", s.damping),
+                    ]
+                    .into_iter()
+                    .find(|(_, v)| v.is_none())
+                    .map_or("mass", |(k, _)| k);
+                    return Err((
+                        key(missing),
+                        "a seat with its own mass on a cushion needs `mass`, `stiffness` and `damping` together (or none of them: a point on the body)".into(),
+                    ));
+                }
+            };
             let mut name = [0u8; MAX_SEAT_NAME];
             name[..s.name.len()].copy_from_slice(s.name.as_bytes());
             out.seats[i] = Seat {
@@ -134,6 +189,9 @@ impl Seats {
                 len: s.name.len() as u8,
                 x: s.x,
                 y: s.y,
+                mass: cushion.0,
+                stiffness: cushion.1,
+                damping: cushion.2,
             };
             out.n += 1;
         }
@@ -201,9 +259,10 @@ impl SeatComfort {
         }
     }
 
-    /// Comfort at a seat over a traced run.
+    /// Comfort at a seat over a traced run: the seat mass's acceleration
+    /// for a seat with its own mass, the point's on the body otherwise.
     pub fn at(trace: &Trace, seat: &Seat, dt: f64) -> SeatComfort {
-        SeatComfort::of_signal(&trace.point_accel(seat.x, seat.y), dt)
+        SeatComfort::of_signal(&trace.seat_accel(seat), dt)
     }
 }
 
@@ -224,7 +283,7 @@ mod tests {
     }
 
     #[test]
-    fn seats_are_checked_and_a_seat_with_mass_is_refused_naming_its_key() {
+    fn seats_are_checked_and_a_cushion_needs_all_its_keys() {
         let ok = |name: &str| SeatSpec {
             name: name.into(),
             x: 0.4,
@@ -244,8 +303,29 @@ mod tests {
             ..ok("passenger")
         };
         assert_eq!(
-            Seats::from_specs(&[ok("a"), heavy]).unwrap_err().0,
-            "seats[1].mass"
+            Seats::from_specs(&[ok("a"), heavy.clone()]).unwrap_err().0,
+            "seats[1].stiffness"
+        );
+        let cushioned = SeatSpec {
+            stiffness: Some(45_000.0),
+            damping: Some(900.0),
+            ..heavy.clone()
+        };
+        let s = Seats::from_specs(&[ok("a"), cushioned.clone()]).unwrap();
+        assert!(s.has_dofs() && !s.iter().next().unwrap().has_mass());
+        assert_eq!(s.specs()[1], cushioned);
+        let light = SeatSpec {
+            mass: Some(0.0),
+            ..cushioned.clone()
+        };
+        assert_eq!(Seats::from_specs(&[light]).unwrap_err().0, "seats[0].mass");
+        let soft = SeatSpec {
+            stiffness: Some(f64::NAN),
+            ..cushioned
+        };
+        assert_eq!(
+            Seats::from_specs(&[soft]).unwrap_err().0,
+            "seats[0].stiffness"
         );
         assert_eq!(
             Seats::from_specs(&[ok("a"), ok("a")]).unwrap_err().0,

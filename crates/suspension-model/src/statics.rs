@@ -32,13 +32,20 @@ pub struct DesignPosition {
 
 impl DesignPosition {
     /// The static equilibrium `K q = f` with gravity on the body's heave and
-    /// on each wheel, `K` the model's stiffness matrix (springs and tyres).
+    /// on each wheel, `K` the model's stiffness matrix (springs, bars and
+    /// tyres); a seat with its own mass adds its weight at its point (the
+    /// force its cushion carries at rest).
     pub fn of(vehicle: &Vehicle, design: &Suspension) -> DesignPosition {
         let (_, k) = vehicle.damping_stiffness(design);
         let mut f = SVector::<f64, DOF>::zeros();
         f[HEAVE] = -vehicle.sprung_mass * G;
         for w in 0..4 {
             f[WHEEL + w] = -vehicle.unsprung_mass * G;
+        }
+        for seat in vehicle.seats.iter().filter(|s| s.has_mass()) {
+            for (j, r) in seat.row().into_iter().enumerate() {
+                f[j] -= seat.mass * G * r;
+            }
         }
         let q = k
             .lu()
@@ -271,6 +278,7 @@ mod tests {
             suspension_deflection: std::array::from_fn(|_| col(&travel)),
             roll_accel: vec![0.0; n],
             pitch_accel: vec![0.0; n],
+            seat_masses: Vec::new(),
             time,
         }
     }

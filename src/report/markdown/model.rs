@@ -75,7 +75,7 @@ fn seats_table(study: &Study, out: &mut String) {
     let _ = writeln!(out, "### At the seats\n");
     let _ = writeln!(
         out,
-        "ISO 2631-1 at each seat of `vehicle.seats` on `{road}`, a point on the body that moves x_c − y·θx − x·θy: the RMS vertical acceleration, its Wk-weighted RMS with the standard's comfort reaction (Annex C), the vibration dose value of the weighted acceleration and its crest factor. The standard's basic RMS method holds at a crest factor of 9 or below; above it the VDV is the measure to use (the last column says which).\n"
+        "ISO 2631-1 at each seat of `vehicle.seats` on `{road}`, a point on the body that moves x_c − y·θx − x·θy (for a seat with its own mass, that mass on its cushion): the RMS vertical acceleration, its Wk-weighted RMS with the standard's comfort reaction (Annex C), the vibration dose value of the weighted acceleration and its crest factor. The standard's basic RMS method holds at a crest factor of 9 or below; above it the VDV is the measure to use (the last column says which).\n"
     );
     let _ = writeln!(out, "| design | seat | RMS [m/s²] | Wk-weighted RMS [m/s²] | ISO 2631-1 comfort | VDV [m/s^1.75] | crest factor | method |");
     let _ = writeln!(out, "|---|---|---:|---:|---|---:|---:|---|");

@@ -79,6 +79,7 @@ macro_rules! isa_variants {
 mod extended;
 mod kernel;
 mod passes;
+pub mod seated;
 mod steppers;
 
 use kernel::run_batch;
@@ -147,9 +148,23 @@ pub struct Trace {
     pub roll_accel: Vec<f64>,
     /// Pitch acceleration `θ̈y` in rad/s².
     pub pitch_accel: Vec<f64>,
+    /// The vertical acceleration of each seat with its own mass (its name
+    /// and the mass's acceleration), m/s²; empty for a car without one.
+    pub seat_masses: Vec<(String, Vec<f64>)>,
 }
 
 impl Trace {
+    /// The vertical acceleration an occupant of `seat` feels: the seat
+    /// mass's for a seat with its own mass, the point's on the body otherwise.
+    pub fn seat_accel(&self, seat: &crate::seats::Seat) -> Vec<f64> {
+        if seat.has_mass() {
+            if let Some((_, a)) = self.seat_masses.iter().find(|(n, _)| n == seat.name()) {
+                return a.clone();
+            }
+        }
+        self.point_accel(seat.x, seat.y)
+    }
+
     /// The vertical acceleration of the point `(x, y)` on the body (m from
     /// the centre of gravity, x forward, y to the left), which moves
     /// `x_c − y·θx − x·θy`.
@@ -464,6 +479,9 @@ impl<'a> Simulator<'a> {
     /// one; which path a design takes depends on the design alone, never on the
     /// others in its batch, so its result is the same in any batch.
     pub fn evaluate(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        if self.vehicle.seats.has_dofs() {
+            return designs.iter().map(|d| self.seated(d).0).collect();
+        }
         let mut out: Vec<Option<Metrics>> = vec![None; designs.len()];
         for split in [true, false] {
             let idx: Vec<usize> = (0..designs.len())
@@ -499,9 +517,35 @@ impl<'a> Simulator<'a> {
         out
     }
 
+    /// Metrics of each design by the seated path, whatever the car: what a
+    /// car with seat masses takes, and on one without, the reference the
+    /// kernels are held against (tested within rounding).
+    pub fn evaluate_seated(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        designs.iter().map(|d| self.seated(d).0).collect()
+    }
+
+    /// A design on a car with seat masses: its metrics and its response,
+    /// by the seated path ([`seated`]), which holds the seats' own degrees
+    /// of freedom.
+    fn seated(&self, design: &Suspension) -> (Metrics, Trace) {
+        let t = seated::trace(&self.vehicle, design, self.inputs, self.dt);
+        let m = seated::metrics(
+            &self.vehicle,
+            design,
+            &t,
+            self.dt,
+            self.wk.is_some(),
+            self.extended.as_ref().map(|e| &e.0),
+        );
+        (m, t)
+    }
+
     /// Metrics of each design through the dense 14-state path only: the reference
     /// the split path is tested against.
     pub fn evaluate_dense(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        if self.vehicle.seats.has_dofs() {
+            return self.evaluate(designs);
+        }
         designs
             .chunks(LANES)
             .flat_map(|c| self.run(c, false, None))
@@ -510,6 +554,9 @@ impl<'a> Simulator<'a> {
 
     /// Metrics (those [`Simulator::evaluate`] gives) and full time histories of one design.
     pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
+        if self.vehicle.seats.has_dofs() {
+            return self.seated(design);
+        }
         let mut steps = Vec::with_capacity(self.inputs.len());
         let split = is_symmetric(&self.vehicle, design);
         self.run(std::slice::from_ref(design), split, Some(&mut steps));

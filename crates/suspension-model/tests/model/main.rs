@@ -9,6 +9,7 @@
 
 mod physics;
 mod reference;
+mod seated;
 
 use std::path::Path;
 
