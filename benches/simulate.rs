@@ -159,6 +159,31 @@ fn seated_batch(bencher: Bencher) {
         .bench(|| sim.evaluate(divan::black_box(&d)));
 }
 
+/// The same batch with every nonlinear element: a rebound ratio of 3, bump
+/// stops 30 mm from the design position and one-sided tyres, on the paper's
+/// car and road (the general path's nonlinear loop, one design at a time).
+#[divan::bench]
+fn nonlinear_batch(bencher: Bencher) {
+    use suspension_lab::model::vehicle::{BumpStops, Contact, Dampers, Tyres};
+    let u = inputs();
+    let v = Vehicle {
+        dampers: Dampers { rebound_ratio: 3.0 },
+        bump_stops: Some(BumpStops {
+            clearance: 0.03,
+            stiffness: 250_000.0,
+        }),
+        tyres: Tyres {
+            contact: Contact::OneSided,
+        },
+        ..Vehicle::default()
+    };
+    let sim = Simulator::new(v, 0.001, &u, false);
+    let d = symmetric(LANES);
+    bencher
+        .counter(divan::counter::ItemsCount::new(LANES))
+        .bench(|| sim.evaluate(divan::black_box(&d)));
+}
+
 /// A full batch of asymmetric (per-wheel) designs: the general 14-state path.
 #[divan::bench]
 fn asymmetric_batch(bencher: Bencher) {

@@ -297,8 +297,7 @@ pub fn design_modes(exp: &Experiment, res: &Results) -> Vec<DesignModes> {
                 }),
                 missed: missed_targets(&axles, &car.targets),
                 axles,
-                tyres: trace
-                    .map(|t| TyresAndTravel::of(t, &position, vehicle.tire_stiffness, [0.0; 4])),
+                tyres: trace.map(|t| TyresAndTravel::of(t, &position, &vehicle, [0.0; 4])),
                 position,
                 modes: modes(&vehicle, &suspension),
                 static_deflection: static_deflection(&vehicle, &suspension),
@@ -375,6 +374,7 @@ mod tests {
             stiffness: [20_000.0, 60_000.0],
             damping: [1_000.0, 5_000.0],
             anti_roll_bar: Some([0.0, 40_000.0]),
+            rebound_ratio: None,
         };
         // The weighted sum's front stiffness is exactly the lower bound; a
         // damper at 4 994 of 5 000 is within 1 % (40 Ns/m) of the upper one;
@@ -392,6 +392,7 @@ mod tests {
             stiffness: [30_000.0, 31_000.0, 40_000.0, 70_000.0],
             damping: [2_000.0; 4],
             anti_roll_bar: None,
+            rebound_ratio: None,
         };
         assert_eq!(
             at_bounds(&odd, Grouping::FRONT_REAR, &b),
@@ -403,6 +404,7 @@ mod tests {
                 front: 39_900.0,
                 rear: 20_000.0,
             }),
+            rebound_ratio: None,
             ..Suspension::front_rear(30_000.0, 30_000.0, 3_000.0, 3_000.0)
         };
         assert_eq!(

@@ -208,6 +208,30 @@ pub struct Study {
     pub compared: Vec<Compared>,
     /// The fewest seeds a comparison had and the smallest p-value they allow.
     pub fewest_seeds: Option<(usize, f64)>,
+    /// What the modes, frequency responses and per-axle quantities leave
+    /// out of the main variant's car, in words, where they leave anything
+    /// (its nonlinear elements, its seats' own masses).
+    pub linearised: Option<String>,
+}
+
+/// What the linear tools (modes, frequency responses, per-axle quantities)
+/// leave out of a car, in words, or `None` when they hold all of it.
+fn linearised(v: &crate::model::Vehicle) -> Option<String> {
+    let mut parts = Vec::new();
+    if v.nonlinear().is_some() {
+        parts.push("the linearised car: the design's mean damping, two-sided tyres and no bump stops (the time histories and every metric are the nonlinear car's)");
+    }
+    if v.seats.has_dofs() {
+        parts.push(
+            "the car without its seats' own masses, which the time histories and every metric hold",
+        );
+    }
+    (!parts.is_empty()).then(|| {
+        format!(
+            "The modes, frequency responses and per-axle ride quantities are those of {}.",
+            parts.join("; and of ")
+        )
+    })
 }
 
 impl Study {
@@ -305,6 +329,7 @@ impl Study {
             .collect();
         Study {
             fewest_seeds: compared::fewest_seeds(&compared),
+            linearised: exp.main().car().and_then(|c| linearised(&c.vehicle)),
             conditions: robust::condition_tables(exp, res),
             header: header::Header::of(exp, res),
             compared,

@@ -56,15 +56,21 @@ impl Pairs {
 /// grouping has them.
 pub const BAR_VARIABLES: [&str; 2] = ["front_anti_roll_bar", "rear_anti_roll_bar"];
 
+/// The two rebound-ratio variables, last when a grouping has them.
+pub const REBOUND_VARIABLES: [&str; 2] = ["front_rebound_ratio", "rear_rebound_ratio"];
+
 /// How a design's values are tied to design variables: the springs' and
-/// dampers' pairing and, when `bounds.anti_roll_bar` is given, the front and
-/// rear anti-roll bars.
+/// dampers' pairing and, when `bounds.anti_roll_bar` or
+/// `bounds.rebound_ratio` is given, the front and rear anti-roll bars or the
+/// front and rear dampers' rebound ratios.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Grouping {
     /// How the springs and dampers pair.
     pub pairs: Pairs,
     /// True when the front and rear bars are design variables too.
     pub anti_roll_bar: bool,
+    /// True when the front and rear rebound ratios are design variables too.
+    pub rebound_ratio: bool,
 }
 
 impl Grouping {
@@ -82,6 +88,7 @@ impl Grouping {
         Grouping {
             pairs,
             anti_roll_bar: false,
+            rebound_ratio: false,
         }
     }
 
@@ -118,38 +125,69 @@ impl Grouping {
         } else {
             &[]
         };
-        s.iter().chain(bars).map(|v| v.to_string()).collect()
+        let ratios: &[&str] = if self.rebound_ratio {
+            &REBOUND_VARIABLES
+        } else {
+            &[]
+        };
+        s.iter()
+            .chain(bars)
+            .chain(ratios)
+            .map(|v| v.to_string())
+            .collect()
     }
 
     /// Every grouping, for looking a design up by its variable names:
-    /// the four pairings without bars, then with them.
-    pub const ALL: [Grouping; 8] = [
-        Grouping::UNIFORM,
-        Grouping::FRONT_REAR,
-        Grouping::LEFT_RIGHT,
-        Grouping::PER_WHEEL,
-        Grouping::UNIFORM.with_bars(),
-        Grouping::FRONT_REAR.with_bars(),
-        Grouping::LEFT_RIGHT.with_bars(),
-        Grouping::PER_WHEEL.with_bars(),
-    ];
+    /// the four pairings, each alone, with the bars, with the rebound
+    /// ratios and with both.
+    pub const ALL: [Grouping; 16] = {
+        let pairs = [
+            Pairs::Uniform,
+            Pairs::FrontRear,
+            Pairs::LeftRight,
+            Pairs::PerWheel,
+        ];
+        let mut all = [Grouping::UNIFORM; 16];
+        let mut i = 0;
+        while i < 16 {
+            all[i] = Grouping {
+                pairs: pairs[i % 4],
+                anti_roll_bar: (i / 4) % 2 == 1,
+                rebound_ratio: i / 8 == 1,
+            };
+            i += 1;
+        }
+        all
+    };
 
     /// The same pairing with the bars as design variables.
     pub const fn with_bars(self) -> Grouping {
         Grouping {
-            pairs: self.pairs,
             anti_roll_bar: true,
+            ..self
+        }
+    }
+
+    /// The same pairing with the rebound ratios as design variables.
+    pub const fn with_rebound_ratios(self) -> Grouping {
+        Grouping {
+            rebound_ratio: true,
+            ..self
         }
     }
 
     /// The name results files give the grouping: the pairing's, with
-    /// `+anti_roll_bar` when the bars are variables (`front_rear+anti_roll_bar`).
+    /// `+anti_roll_bar` and `+rebound_ratio` where those are variables
+    /// (`front_rear+anti_roll_bar`).
     pub fn name(self) -> String {
+        let mut name = self.pairs.name().to_string();
         if self.anti_roll_bar {
-            format!("{}+anti_roll_bar", self.pairs.name())
-        } else {
-            self.pairs.name().to_string()
+            name.push_str("+anti_roll_bar");
         }
+        if self.rebound_ratio {
+            name.push_str("+rebound_ratio");
+        }
+        name
     }
 
     /// The grouping a results column names, if any.
@@ -176,19 +214,25 @@ impl Grouping {
                 stiffness: [x[0], x[1], x[1], x[0]],
                 damping: [x[2], x[3], x[3], x[2]],
                 anti_roll_bar: None,
+                rebound_ratio: None,
             },
             Pairs::PerWheel => Suspension {
                 stiffness: [x[0], x[1], x[2], x[3]],
                 damping: [x[4], x[5], x[6], x[7]],
                 anti_roll_bar: None,
+                rebound_ratio: None,
             },
         };
+        let mut n = 2 * self.springs();
         if self.anti_roll_bar {
-            let n = 2 * self.springs();
             s.anti_roll_bar = Some(AntiRollBar {
                 front: x[n],
                 rear: x[n + 1],
             });
+            n += 2;
+        }
+        if self.rebound_ratio {
+            s.rebound_ratio = Some([x[n], x[n + 1]]);
         }
         s
     }
@@ -202,6 +246,7 @@ impl Grouping {
             .unwrap_or(Grouping {
                 pairs: Pairs::PerWheel,
                 anti_roll_bar: s.anti_roll_bar.is_some(),
+                rebound_ratio: s.rebound_ratio.is_some(),
             })
     }
 
@@ -230,6 +275,9 @@ impl Grouping {
         if self.anti_roll_bar {
             let bars = s.anti_roll_bar?;
             x.extend([bars.front, bars.rear]);
+        }
+        if self.rebound_ratio {
+            x.extend(s.rebound_ratio?);
         }
         (self.suspension(&x) == *s).then_some(x)
     }

@@ -6,5 +6,5 @@ pub mod full_car;
 pub mod scenarios;
 
 pub use benchmark::Benchmark;
-pub use full_car::{Case, Excitation, FullCar, Grouping, Pairs, BAR_VARIABLES};
+pub use full_car::{Case, Excitation, FullCar, Grouping, Pairs, BAR_VARIABLES, REBOUND_VARIABLES};
 pub use scenarios::{Aggregate, Feasibility, Statistic};

@@ -99,6 +99,7 @@ impl Record for DesignRow {
                     stiffness: std::array::from_fn(|w| k[w][i]),
                     damping: std::array::from_fn(|w| d[w][i]),
                     anti_roll_bar: None,
+                    rebound_ratio: None,
                 },
                 metrics: metrics.get(i),
                 feasible: feasible[i],

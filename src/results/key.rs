@@ -42,7 +42,7 @@ pub const RUN_KEY: [Column; 5] = [
         &[col::GROUPING],
         Kind::Str,
         "",
-        "`uniform`, `front_rear`, `left_right`, `per_wheel`, with `+anti_roll_bar` where the bars are variables; `none` for benchmarks",
+        "`uniform`, `front_rear`, `left_right`, `per_wheel`, with `+anti_roll_bar` and `+rebound_ratio` where those are variables; `none` for benchmarks",
     ),
     Column::named(
         &[col::ALGORITHM],
@@ -159,7 +159,7 @@ pub fn parse_grouping(cols: &Columns, s: &str) -> Result<Option<Grouping>> {
     }
     Grouping::from_name(s).map(Some).ok_or_else(|| {
         cols.error(format!(
-            "column `{}`: unknown grouping `{s}`; expected uniform, front_rear, left_right or per_wheel (each with or without +anti_roll_bar) or none",
+            "column `{}`: unknown grouping `{s}`; expected uniform, front_rear, left_right or per_wheel (each with or without +anti_roll_bar, then +rebound_ratio) or none",
             col::GROUPING
         ))
     })

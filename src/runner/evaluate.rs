@@ -151,7 +151,7 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
                                 .collect(),
                         ));
                     }
-                    TyresAndTravel::of(&trace, &at, kt, [0.0; 4])
+                    TyresAndTravel::of(&trace, &at, &p.vehicle, [0.0; 4])
                 }
                 // A Gaussian response's standard deviations; the seats' RMS
                 // values from their spectra (no VDV or crest factor: null).

@@ -369,6 +369,7 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
             None => crate::problems::Grouping {
                 pairs: spec.grouping,
                 anti_roll_bar: spec.bounds.anti_roll_bar.is_some(),
+                rebound_ratio: spec.bounds.rebound_ratio.is_some(),
             }
             .variables()
             .len(),
@@ -411,7 +412,14 @@ pub fn check(spec: &Spec, n_obj: usize) -> Result<(), Refusal> {
     }
     // The time histories of the baseline, the named and the selected designs.
     let traced = 1.0 + spec.designs.len() as f64 + spec.algorithms.len() as f64;
-    let trace_bytes = sampled * traced * steps * 18.0 * 8.0;
+    let mut trace_bytes = sampled * traced * steps * 18.0 * 8.0;
+    // A car with a seat mass takes the seated path, which holds one design's
+    // whole response (and its weighted signals) per thread at a time.
+    if spec.vehicle.seats.has_dofs() {
+        let seats = spec.vehicle.seats.iter().count() as f64;
+        let threads = rayon::current_num_threads() as f64;
+        trace_bytes += threads * (steps + 1.0) * (24.0 + 2.0 * seats) * 8.0;
+    }
     // The wheel inputs of every scenario of every sampled road set, kept for
     // the whole run: (steps + 1) × 4 heights each.
     let scenario_bytes = match &spec.scenarios {

@@ -357,6 +357,7 @@ fn car_setup(spec: &Spec, path: &Path) -> Result<CarSetup> {
         grouping: Grouping {
             pairs: spec.grouping,
             anti_roll_bar: spec.bounds.anti_roll_bar.is_some(),
+            rebound_ratio: spec.bounds.rebound_ratio.is_some(),
         },
         bounds: spec.bounds,
         detail: spec.report.detail,

@@ -104,6 +104,11 @@ pub struct Bounds {
     /// bars are design variables (`front_anti_roll_bar`, `rear_anti_roll_bar`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<[f64; 2]>,
+    /// Rebound-ratio range `[low, high]`: given, the front and rear dampers'
+    /// rebound ratios are design variables (`front_rebound_ratio`,
+    /// `rear_rebound_ratio`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rebound_ratio: Option<[f64; 2]>,
 }
 
 impl Bounds {
@@ -120,7 +125,12 @@ impl Bounds {
 
     /// The range of a design variable by its name, and the `bounds` key that sets it.
     pub fn of_variable(&self, name: &str) -> ([f64; 2], &'static str) {
-        if name.contains("anti_roll_bar") {
+        if name.contains("rebound_ratio") {
+            (
+                self.rebound_ratio.unwrap_or([1.0, 1.0]),
+                "bounds.rebound_ratio",
+            )
+        } else if name.contains("anti_roll_bar") {
             (
                 self.anti_roll_bar.unwrap_or([0.0, 0.0]),
                 "bounds.anti_roll_bar",
@@ -139,6 +149,7 @@ impl Default for Bounds {
             stiffness: [20_000.0, 60_000.0],
             damping: [1_000.0, 5_000.0],
             anti_roll_bar: None,
+            rebound_ratio: None,
         }
     }
 }

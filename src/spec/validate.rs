@@ -56,7 +56,7 @@ pub(super) fn design_from_map(
         format!(
             "expected the variables of one grouping, e.g. front_stiffness, rear_stiffness, front_damping, rear_damping \
              (or stiffness, damping; left_…/right_…; stiffness_1…4, damping_1…4), \
-             with front_anti_roll_bar and rear_anti_roll_bar or neither; got {}",
+             with front_anti_roll_bar and rear_anti_roll_bar or neither, and front_rebound_ratio and rear_rebound_ratio or neither; got {}",
             keys.iter().map(|k| k.as_str()).collect::<Vec<_>>().join(", ")
         ),
     ))
@@ -65,6 +65,15 @@ pub(super) fn design_from_map(
 /// A spring or damper value must be a finite positive number, a bar's
 /// finite and from 0 to 1e9 N/m (0: no bar).
 fn check_design_value(var: &str, v: f64) -> std::result::Result<(), String> {
+    if var.contains("rebound_ratio") {
+        return if v.is_finite() && (0.1..=10.0).contains(&v) {
+            Ok(())
+        } else {
+            Err(format!(
+                "expected a rebound-to-bump ratio from 0.1 to 10, got {v}"
+            ))
+        };
+    }
     if var.contains("anti_roll_bar") {
         return if v.is_finite() && (0.0..=1e9).contains(&v) {
             Ok(())
@@ -166,6 +175,18 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                 "bounds.anti_roll_bar",
                 format!(
                     "expected [low, high] in N/m with 0 ≤ low < high ≤ 1e9, got [{}, {}]",
+                    b[0], b[1]
+                ),
+            );
+        }
+    }
+    if let Some(b) = spec.bounds.rebound_ratio {
+        let ok = |v: f64| v.is_finite() && (0.1..=10.0).contains(&v);
+        if !(ok(b[0]) && ok(b[1]) && b[0] < b[1]) {
+            return err(
+                "bounds.rebound_ratio",
+                format!(
+                    "expected [low, high] with 0.1 ≤ low < high ≤ 10, got [{}, {}]",
                     b[0], b[1]
                 ),
             );
@@ -334,6 +355,24 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                     return err(
                         &format!("vehicle.seats[{i}].mass"),
                         format!("a seat with its own mass is simulated in the time domain only, and `roads[{r}]` is stationary: make the seat a point on the body (no `mass`, `stiffness`, `damping`) or drop the stationary road set"),
+                    );
+                }
+            }
+            // Nor does it hold a nonlinear element: refused by its key.
+            let nonlinear = spec
+                .vehicle
+                .nonlinear()
+                .map(|k| format!("vehicle.{k}"))
+                .or_else(|| {
+                    spec.bounds
+                        .rebound_ratio
+                        .map(|_| "bounds.rebound_ratio".to_string())
+                });
+            if let Some(key) = nonlinear {
+                if let Some(r) = spec.roads.iter().position(|r| r.stationary.is_some()) {
+                    return err(
+                        &key,
+                        format!("a nonlinear element is simulated in the time domain only, and `roads[{r}]` is stationary (its expected values come from the linear car's frequency response): drop the element or the stationary road set"),
                     );
                 }
             }

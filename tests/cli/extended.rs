@@ -412,3 +412,85 @@ seeds: [1]
         assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
     }
 }
+
+#[test]
+fn nonlinear_elements_and_rebound_ratios_run_from_the_spec_and_bad_values_are_named() {
+    // A spec with a damper split, bump stops and one-sided tyres evaluates
+    // and runs; the rebound ratios as design variables stay in their bounds
+    // and name the grouping; a spec with the linear values is the linear car.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = "name: n
+simulation: {duration: 10.0, dt: 0.001}
+roads:
+  - name: r
+    segments:
+      - iso8608: {class: C, length: 150, seed: 2}
+      - bump: {height: 0.05, length: 1.0}
+algorithms:
+  - nsga2: {population: 8, generations: 2}
+seeds: [1]
+";
+    let nonlinear = "vehicle: {dampers: {rebound_ratio: 3}, bump_stops: {clearance: 0.03, stiffness: 250000}, tyres: {contact: one_sided}}\n";
+    write(
+        d,
+        "n.yaml",
+        &format!("{base}{nonlinear}bounds: {{rebound_ratio: [1, 4]}}\n"),
+    );
+    let o = run(d, &["evaluate", "n.yaml", "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let nl = o.stdout.lines().next().unwrap().to_string();
+    write(
+        d,
+        "l.yaml",
+        &format!(
+            "{base}vehicle: {{dampers: {{rebound_ratio: 1}}, tyres: {{contact: two_sided}}}}\n"
+        ),
+    );
+    write(d, "p.yaml", base);
+    let linear = run(d, &["evaluate", "l.yaml", "--json"]).stdout;
+    let plain = run(d, &["evaluate", "p.yaml", "--json"]).stdout;
+    assert_eq!(linear, plain, "the linear values are the paper's car");
+    let p = plain.lines().next().unwrap();
+    assert_ne!(number(&nl, "J1"), number(p, "J1"));
+    let o = run(d, &["run", "n.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let t = Table::read_parquet(&d.join("results/n/selected.parquet")).unwrap();
+    match t.get("grouping") {
+        Some(Values::Str(g)) => assert!(g.iter().all(|g| g == "front_rear+rebound_ratio"), "{g:?}"),
+        other => panic!("grouping: {other:?}"),
+    }
+    for v in ["front_rebound_ratio", "rear_rebound_ratio"] {
+        let x = floats(&t, v);
+        assert!(
+            !x.is_empty() && x.iter().all(|r| (1.0..=4.0).contains(r)),
+            "{v}: {x:?}"
+        );
+    }
+    for (extra, field, expected) in [
+        ("vehicle: {dampers: {rebound_ratio: 0}}\n", "dampers.rebound_ratio", "0.1 to 10"),
+        ("vehicle: {bump_stops: {clearance: -0.01, stiffness: 250000}}\n", "bump_stops.clearance", "0 to 1 m"),
+        ("vehicle: {tyres: {contact: sticky}}\n", "contact", "one_sided"),
+        ("bounds: {rebound_ratio: [4, 1]}\n", "bounds.rebound_ratio", "0.1 ≤ low < high ≤ 10"),
+        (
+            "vehicle: {tyres: {contact: one_sided}}\nroads:\n  - name: st\n    stationary: {class: C}\n",
+            "vehicle.tyres.contact",
+            "stationary",
+        ),
+    ] {
+        let spec = if extra.contains("roads:") {
+            format!("name: b\nsimulation: {{duration: 10.0, dt: 0.001}}\n{extra}")
+        } else {
+            format!("{base}{extra}")
+        };
+        write(d, "bad.yaml", &spec);
+        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
+        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
+        assert!(
+            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
+            "{extra}: {}",
+            o.stderr
+        );
+        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+    }
+}

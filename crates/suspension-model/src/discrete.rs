@@ -170,6 +170,7 @@ mod tests {
                 stiffness: [30_000.0, 31_000.0, 40_000.0, 38_000.0],
                 damping: [2_000.0, 2_100.0, 1_500.0, 1_400.0],
                 anti_roll_bar: None,
+                rebound_ratio: None,
             },
         ];
         let mut worst: f64 = 0.0;

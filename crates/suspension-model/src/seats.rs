@@ -7,7 +7,7 @@
 //! A seat is a point on the body, whose motion is a linear output of the
 //! model (the split kernel still holds), or, with `mass`, `stiffness` and
 //! `damping`, the occupant's mass on a cushion spring and damper to that
-//! point: a degree of freedom of its own, which the time loop's seated path
+//! point: a degree of freedom of its own, which the time loop's general path
 //! ([`crate::simulate`]) simulates with the car.
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -100,7 +100,7 @@ impl Seats {
     }
 
     /// True when some seat has its own mass: the car then has more than
-    /// seven degrees of freedom and takes the seated path.
+    /// seven degrees of freedom and takes the general path.
     pub fn has_dofs(&self) -> bool {
         self.iter().any(Seat::has_mass)
     }

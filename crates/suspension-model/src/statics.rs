@@ -88,16 +88,25 @@ pub struct TyresAndTravel {
 
 impl TyresAndTravel {
     /// From a simulated response (`trace`, about the design position
-    /// `at`), the tyre stiffness and each wheel's extra static compression
-    /// under a load (zeros for the vehicle as written). RMS values use the
+    /// `at`), the vehicle (its tyres' stiffness and contact: a one-sided
+    /// tyre's dynamic force is clipped at −load) and each wheel's extra static
+    /// compression under a load (zeros for the vehicle as written). RMS values use the
     /// trapezoidal rule over the run, as J1–J3 do.
     // Wheel loops index the trace's, the position's and the counts' arrays at once.
     #[allow(clippy::needless_range_loop)]
-    pub fn of(trace: &Trace, at: &DesignPosition, tire_stiffness: f64, sag: [f64; 4]) -> Self {
+    pub fn of(trace: &Trace, at: &DesignPosition, vehicle: &Vehicle, sag: [f64; 4]) -> Self {
         let n = trace.time.len();
+        let kt = vehicle.tire_stiffness;
+        let one_sided = vehicle.tyres.contact == crate::vehicle::Contact::OneSided;
         let dlc_per_wheel: [f64; 4] = std::array::from_fn(|w| {
-            tire_stiffness * crate::seats::trapezoid_rms(&trace.tire_deflection[w])
-                / at.tyre_load[w]
+            let d = &trace.tire_deflection[w];
+            if one_sided {
+                // The force the tyre gives never falls below −load: clipped.
+                let force: Vec<f64> = d.iter().map(|x| (-kt * x).max(-at.tyre_load[w])).collect();
+                crate::seats::trapezoid_rms(&force) / at.tyre_load[w]
+            } else {
+                kt * crate::seats::trapezoid_rms(d) / at.tyre_load[w]
+            }
         });
         let mut lifted = [0usize; 4];
         let mut any = 0usize;
@@ -298,7 +307,7 @@ mod tests {
             |t| amplitude * (std::f64::consts::TAU * t).sin(),
             |t| 0.03 * (std::f64::consts::TAU * t).cos(),
         );
-        let got = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.0; 4]);
+        let got = TyresAndTravel::of(&tr, &at, &v, [0.0; 4]);
         let dlc_front = v.tire_stiffness * amplitude / 2f64.sqrt() / at.tyre_load[0];
         assert!((got.dlc_per_wheel[0] - dlc_front).abs() < 1e-6 * dlc_front);
         // The rear carries less, so its DLC is the largest.
@@ -324,7 +333,7 @@ mod tests {
         assert!((got.max_bump_travel - 0.03).abs() < 1e-12);
         assert!((got.max_rebound_travel - 0.03).abs() < 1e-12);
         // A load's extra sag moves travel from rebound to bump.
-        let sagged = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.01; 4]);
+        let sagged = TyresAndTravel::of(&tr, &at, &v, [0.01; 4]);
         assert!((sagged.max_bump_travel - 0.04).abs() < 1e-12);
         assert!((sagged.max_rebound_travel - 0.02).abs() < 1e-12);
     }
@@ -348,7 +357,7 @@ mod tests {
         let at = DesignPosition::of(&v, &Suspension::baseline());
         let s = at.tyre_deflection[2];
         let tr = trace(1001, 1e-3, |t| 0.9 * s * t.sin(), |_| 0.0);
-        let got = TyresAndTravel::of(&tr, &at, v.tire_stiffness, [0.0; 4]);
+        let got = TyresAndTravel::of(&tr, &at, &v, [0.0; 4]);
         assert_eq!(got.lift_off, 0.0);
         assert_eq!(got.longest_lift_off, None);
     }

@@ -57,6 +57,77 @@ pub struct Vehicle {
     /// (none by default).
     #[serde(skip_serializing_if = "crate::seats::Seats::is_empty")]
     pub seats: crate::seats::Seats,
+    /// The dampers' bump/rebound split (symmetric, linear, by default).
+    #[serde(skip_serializing_if = "Dampers::is_linear")]
+    pub dampers: Dampers,
+    /// Bump stops at every wheel (none by default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bump_stops: Option<BumpStops>,
+    /// How the tyres touch the road (two-sided, linear, by default).
+    #[serde(skip_serializing_if = "Tyres::is_linear")]
+    pub tyres: Tyres,
+}
+
+/// The dampers' asymmetry: a design's damping `c` is the mean of the bump
+/// and the rebound coefficients, `c_bump = 2c/(1+r)`, `c_rebound = 2rc/(1+r)`
+/// (rebound is extension, the wheel moving away from the body).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Dampers {
+    /// Rebound over bump coefficient, `r`; 1 is the paper's linear damper.
+    pub rebound_ratio: f64,
+}
+
+impl Default for Dampers {
+    fn default() -> Self {
+        Dampers { rebound_ratio: 1.0 }
+    }
+}
+
+impl Dampers {
+    /// True for the symmetric (linear) damper.
+    pub fn is_linear(&self) -> bool {
+        self.rebound_ratio == 1.0
+    }
+}
+
+/// A bump stop at every wheel: a force `k·max(0, compression − clearance)`
+/// resisting compression, the compression from the design position (a
+/// load's extra sag counted).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BumpStops {
+    /// Compression from the design position at which the stop is met, m.
+    pub clearance: f64,
+    /// Its stiffness, N/m.
+    pub stiffness: f64,
+}
+
+/// How a tyre touches the road.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Contact {
+    /// The paper's linear spring: it pulls on the road as it pushes.
+    #[default]
+    TwoSided,
+    /// A tyre that never pulls: its force is never below zero, the wheel
+    /// leaves the road instead.
+    OneSided,
+}
+
+/// The tyres' contact with the road.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tyres {
+    /// Two-sided (linear) or one-sided.
+    pub contact: Contact,
+}
+
+impl Tyres {
+    /// True for the two-sided (linear) tyre.
+    pub fn is_linear(&self) -> bool {
+        self.contact == Contact::TwoSided
+    }
 }
 
 /// The motion ratio of each axle: a design's spring and damper rates act at
@@ -121,6 +192,9 @@ impl Default for Vehicle {
             anti_roll_bar: AntiRollBar::default(),
             motion_ratio: MotionRatio::default(),
             seats: crate::seats::Seats::default(),
+            dampers: Dampers::default(),
+            bump_stops: None,
+            tyres: Tyres::default(),
         }
     }
 }
@@ -186,6 +260,30 @@ impl Vehicle {
                 ));
             }
         }
+        let r = self.dampers.rebound_ratio;
+        if !(r.is_finite() && (0.1..=10.0).contains(&r)) {
+            return Err((
+                "dampers.rebound_ratio",
+                format!("expected a rebound-to-bump ratio from 0.1 to 10, got {r}"),
+            ));
+        }
+        if let Some(b) = self.bump_stops {
+            if !(b.clearance.is_finite() && (0.0..=1.0).contains(&b.clearance)) {
+                return Err((
+                    "bump_stops.clearance",
+                    format!("expected a clearance from 0 to 1 m, got {}", b.clearance),
+                ));
+            }
+            if !(b.stiffness.is_finite() && b.stiffness > 0.0 && b.stiffness <= 1e9) {
+                return Err((
+                    "bump_stops.stiffness",
+                    format!(
+                        "expected a stiffness above 0 and at most 1e9 N/m, got {}",
+                        b.stiffness
+                    ),
+                ));
+            }
+        }
         for ((name, lo, hi, unit), value) in Self::RANGES.into_iter().zip(values) {
             if !(value.is_finite() && (lo..=hi).contains(&value)) {
                 return Err((
@@ -232,6 +330,41 @@ impl Vehicle {
         m
     }
 
+    /// The first nonlinear element the vehicle has, by its spec key
+    /// (`dampers.rebound_ratio`, `bump_stops`, `tyres.contact`), if any: with
+    /// one the time loop is the general path's nonlinear one.
+    pub fn nonlinear(&self) -> Option<&'static str> {
+        if !self.dampers.is_linear() {
+            Some("dampers.rebound_ratio")
+        } else if self.bump_stops.is_some() {
+            Some("bump_stops")
+        } else if !self.tyres.is_linear() {
+            Some("tyres.contact")
+        } else {
+            None
+        }
+    }
+
+    /// True when the kernels cannot hold the car: a seat with its own mass
+    /// or a nonlinear element; it then takes the general path.
+    pub fn needs_general_path(&self) -> bool {
+        self.seats.has_dofs() || self.nonlinear().is_some()
+    }
+
+    /// Each axle's rebound ratio for a design: its own where the ratios are
+    /// design variables, the vehicle's otherwise.
+    pub fn rebound_ratios(&self, design: &Suspension) -> [f64; 2] {
+        design
+            .rebound_ratio
+            .unwrap_or([self.dampers.rebound_ratio; 2])
+    }
+
+    /// True when a design on this car needs the general path: the car does,
+    /// or the design's own rebound ratios split its dampers.
+    pub fn needs_general_path_for(&self, design: &Suspension) -> bool {
+        self.needs_general_path() || self.rebound_ratios(design) != [1.0, 1.0]
+    }
+
     /// The anti-roll bars a design runs with: its own where they are design
     /// variables, the vehicle's otherwise.
     pub fn bars(&self, design: &Suspension) -> AntiRollBar {
@@ -254,6 +387,7 @@ impl Vehicle {
             stiffness: std::array::from_fn(|w| design.stiffness[w] * m[w]),
             damping: std::array::from_fn(|w| design.damping[w] * m[w]),
             anti_roll_bar: design.anti_roll_bar,
+            rebound_ratio: design.rebound_ratio,
         }
     }
 
@@ -323,6 +457,11 @@ pub struct Suspension {
     /// keeps the vehicle's ([`Vehicle::bars`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub anti_roll_bar: Option<AntiRollBar>,
+    /// The design's rebound ratios, front and rear, when they are design
+    /// variables; `None` keeps the vehicle's `dampers.rebound_ratio`
+    /// ([`Vehicle::rebound_ratios`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rebound_ratio: Option<[f64; 2]>,
 }
 
 impl Suspension {
@@ -332,6 +471,7 @@ impl Suspension {
             stiffness: [stiffness; 4],
             damping: [damping; 4],
             anti_roll_bar: None,
+            rebound_ratio: None,
         }
     }
 
@@ -341,6 +481,7 @@ impl Suspension {
             stiffness: [kf, kf, kr, kr],
             damping: [bf, bf, br, br],
             anti_roll_bar: None,
+            rebound_ratio: None,
         }
     }
 
@@ -354,8 +495,9 @@ impl Suspension {
         Suspension::front_rear(27_800.0, 32_150.0, 3_650.0, 4_050.0)
     }
 
-    /// Checks that every spring and damper value is finite and positive, and
-    /// a design's own bars finite and from 0 to 1e9 N/m.
+    /// Checks that every spring and damper value is finite and positive, a
+    /// design's own bars finite and from 0 to 1e9 N/m and its own rebound
+    /// ratios from 0.1 to 10.
     pub fn validate(&self) -> Result<(), String> {
         for (i, v) in self.stiffness.iter().enumerate() {
             if !(v.is_finite() && *v > 0.0) {
@@ -371,6 +513,15 @@ impl Suspension {
                     "damping of wheel {} must be a positive number, got {v}",
                     i + 1
                 ));
+            }
+        }
+        if let Some(r) = self.rebound_ratio {
+            for (axle, v) in [("front", r[0]), ("rear", r[1])] {
+                if !(v.is_finite() && (0.1..=10.0).contains(&v)) {
+                    return Err(format!(
+                        "the {axle} rebound ratio must be from 0.1 to 10, got {v}"
+                    ));
+                }
             }
         }
         if let Some(bars) = self.anti_roll_bar {

@@ -175,6 +175,9 @@ fn modes_table(study: &Study, out: &mut String) {
         out,
         "Natural frequency and damping ratio ζ of each mode: the undamped modes of M q̈ + K q = 0 (a mode is named by what holds most of its kinetic energy) with the dampers projected on each (φᵀCφ / 2ωφᵀMφ), the undamped approximation, which understates how differently a design damped near critically moves; and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).\n"
     );
+    if let Some(l) = &study.linearised {
+        let _ = writeln!(out, "{l}\n");
+    }
     let mut head = "| design".to_string();
     for k in kinds {
         head.push_str(&format!(" | {} [Hz] (ζ)", k.label()));

@@ -25,15 +25,18 @@ pub fn describe(s: &Suspension) -> String {
     let g = native_grouping(s);
     let x = g.variables_of(s).unwrap_or_default();
     let k = g.springs();
-    let springs = format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..2 * k]));
-    match s.anti_roll_bar {
-        Some(b) => format!(
-            "{springs}, anti-roll bars {} / {} N/m",
+    let mut words = format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..2 * k]));
+    if let Some(b) = s.anti_roll_bar {
+        words.push_str(&format!(
+            ", anti-roll bars {} / {} N/m",
             grouped(b.front),
             grouped(b.rear)
-        ),
-        None => springs,
+        ));
     }
+    if let Some([f, r]) = s.rebound_ratio {
+        words.push_str(&format!(", rebound ratios {f:.2} / {r:.2}"));
+    }
+    words
 }
 
 /// The distinct damper values of a design ("3 650 / 4 050").

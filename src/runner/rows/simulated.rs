@@ -337,7 +337,7 @@ impl Rows<'_> {
                     let Some(x) = p.grouping.variables_of(&suspension) else {
                         continue;
                     };
-                    let springs = p.grouping.springs();
+                    let names = p.grouping.variables();
                     let mut drawn = vec![suspension];
                     for d in 1..=tol.draws {
                         let mut rng = rand_pcg::Pcg64::seed_from_u64(0x746f_6c65_7261_6e63 ^ d);
@@ -345,11 +345,14 @@ impl Rows<'_> {
                             .iter()
                             .enumerate()
                             .map(|(i, v)| {
-                                // Springs and the bars (springs too, after the dampers).
-                                let t = if i < springs || i >= 2 * springs {
-                                    tol.stiffness
-                                } else {
+                                // Springs and the bars (springs too) by the
+                                // stiffness tolerance, dampers and their
+                                // rebound ratios by the damping one.
+                                let n = &names[i];
+                                let t = if n.contains("damping") || n.contains("rebound_ratio") {
                                     tol.damping
+                                } else {
+                                    tol.stiffness
                                 };
                                 v * (1.0 + t * (2.0 * rng.random::<f64>() - 1.0))
                             })

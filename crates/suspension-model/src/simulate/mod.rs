@@ -77,9 +77,9 @@ macro_rules! isa_variants {
 }
 
 mod extended;
+pub mod general;
 mod kernel;
 mod passes;
-pub mod seated;
 mod steppers;
 
 use kernel::run_batch;
@@ -479,8 +479,27 @@ impl<'a> Simulator<'a> {
     /// one; which path a design takes depends on the design alone, never on the
     /// others in its batch, so its result is the same in any batch.
     pub fn evaluate(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        if self.vehicle.seats.has_dofs() {
-            return designs.iter().map(|d| self.seated(d).0).collect();
+        if self.vehicle.needs_general_path() {
+            return designs.iter().map(|d| self.general(d).0).collect();
+        }
+        // A design with its own split dampers takes the general path alone;
+        // the others the kernels, batched as ever (a lane's result does not
+        // depend on its batch).
+        if designs
+            .iter()
+            .any(|d| self.vehicle.needs_general_path_for(d))
+        {
+            let (general, kernel): (Vec<usize>, Vec<usize>) =
+                (0..designs.len()).partition(|&i| self.vehicle.needs_general_path_for(&designs[i]));
+            let mut out = vec![Metrics::nan(); designs.len()];
+            for &i in &general {
+                out[i] = self.general(&designs[i]).0;
+            }
+            let batch: Vec<Suspension> = kernel.iter().map(|&i| designs[i]).collect();
+            for (&i, m) in kernel.iter().zip(self.evaluate(&batch)) {
+                out[i] = m;
+            }
+            return out;
         }
         let mut out: Vec<Option<Metrics>> = vec![None; designs.len()];
         for split in [true, false] {
@@ -517,19 +536,19 @@ impl<'a> Simulator<'a> {
         out
     }
 
-    /// Metrics of each design by the seated path, whatever the car: what a
-    /// car with seat masses takes, and on one without, the reference the
-    /// kernels are held against (tested within rounding).
-    pub fn evaluate_seated(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        designs.iter().map(|d| self.seated(d).0).collect()
+    /// Metrics of each design by the general path, whatever the car: what a
+    /// car with a seat mass or a nonlinear element takes, and on one without,
+    /// the reference the kernels are held against (tested within rounding).
+    pub fn evaluate_general(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        designs.iter().map(|d| self.general(d).0).collect()
     }
 
-    /// A design on a car with seat masses: its metrics and its response,
-    /// by the seated path ([`seated`]), which holds the seats' own degrees
-    /// of freedom.
-    fn seated(&self, design: &Suspension) -> (Metrics, Trace) {
-        let t = seated::trace(&self.vehicle, design, self.inputs, self.dt);
-        let m = seated::metrics(
+    /// A design on a car the kernels cannot hold: its metrics and its
+    /// response, by the general path ([`general`]), which holds the seats'
+    /// own degrees of freedom and the nonlinear elements.
+    fn general(&self, design: &Suspension) -> (Metrics, Trace) {
+        let t = general::trace(&self.vehicle, design, self.inputs, self.dt);
+        let m = general::metrics(
             &self.vehicle,
             design,
             &t,
@@ -543,7 +562,10 @@ impl<'a> Simulator<'a> {
     /// Metrics of each design through the dense 14-state path only: the reference
     /// the split path is tested against.
     pub fn evaluate_dense(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        if self.vehicle.seats.has_dofs() {
+        if designs
+            .iter()
+            .any(|d| self.vehicle.needs_general_path_for(d))
+        {
             return self.evaluate(designs);
         }
         designs
@@ -554,8 +576,8 @@ impl<'a> Simulator<'a> {
 
     /// Metrics (those [`Simulator::evaluate`] gives) and full time histories of one design.
     pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
-        if self.vehicle.seats.has_dofs() {
-            return self.seated(design);
+        if self.vehicle.needs_general_path_for(design) {
+            return self.general(design);
         }
         let mut steps = Vec::with_capacity(self.inputs.len());
         let split = is_symmetric(&self.vehicle, design);

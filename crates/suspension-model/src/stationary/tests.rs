@@ -79,6 +79,7 @@ fn the_integral_agrees_with_an_independent_computation_to_a_tenth_of_a_percent()
             stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
             damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
             anti_roll_bar: None,
+            rebound_ratio: None,
         },
     ] {
         let e = expected(&v, &design, &road);
@@ -121,6 +122,7 @@ fn coherent_tracks_agree_with_the_independent_integral_and_have_the_right_limits
         stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
         damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
         anti_roll_bar: None,
+        rebound_ratio: None,
     };
     for design in [Suspension::baseline(), Suspension::paper_optimized(), asym] {
         let e = expected(&v, &design, &coherent);

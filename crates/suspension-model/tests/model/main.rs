@@ -7,6 +7,7 @@
 //! design position, tyres, bars, seats, motion ratios) do. They need nothing above the model: `cargo test -p
 //! suspension-model` builds neither polars nor plotters.
 
+mod nonlinear;
 mod physics;
 mod reference;
 mod seated;
@@ -202,6 +203,7 @@ fn identical_tracks_give_no_roll_and_a_left_bump_rolls_left_up() {
         stiffness: [30_000.0, 40_000.0, 40_000.0, 30_000.0],
         damping: [1_500.0; 4],
         anti_roll_bar: None,
+        rebound_ratio: None,
     };
     let m = sim.evaluate_dense(&[lopsided])[0];
     assert!(
@@ -429,6 +431,7 @@ fn exact_discretisation_agrees_with_fine_step_runge_kutta_on_the_papers_equation
         stiffness: [27_000.0, 31_000.0, 45_000.0, 38_000.0],
         damping: [3_600.0, 2_100.0, 4_000.0, 1_200.0],
         anti_roll_bar: None,
+        rebound_ratio: None,
     };
     let spec = paper_road(Tracks::Independent, Track::Left);
     let dt = 0.001;
@@ -519,6 +522,7 @@ fn the_split_symmetric_path_agrees_with_the_dense_system() {
         stiffness: [30_000.0, 31_000.0, 40_000.0, 40_000.0],
         damping: [2_000.0; 4],
         anti_roll_bar: None,
+        rebound_ratio: None,
     };
     let alone = sim.evaluate(&[odd])[0];
     let mixed = sim.evaluate(&[designs[0], odd, designs[1]])[1];
@@ -598,6 +602,7 @@ fn stationary_against_simulation(
             stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
             damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
             anti_roll_bar: None,
+            rebound_ratio: None,
         },
     ];
     let seeds = 16u64;

@@ -71,7 +71,7 @@ fn stationary_tyre_keys_match_long_simulations_of_the_same_class() {
         for (k, d) in designs.iter().enumerate() {
             let at = DesignPosition::of(&v, d);
             let (_, trace) = sim.trace(d);
-            let t = TyresAndTravel::of(&trace, &at, v.tire_stiffness, [0.0; 4]);
+            let t = TyresAndTravel::of(&trace, &at, &v, [0.0; 4]);
             for w in 0..4 {
                 dlc2[k][w].push(t.dlc_per_wheel[w].powi(2));
                 lift[k][w].push(t.lift_off_per_wheel[w]);
@@ -218,6 +218,7 @@ fn a_designs_own_bars_are_the_vehicles_bars_and_override_them() {
         stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
         damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
         anti_roll_bar: None,
+        rebound_ratio: None,
     };
     let designs = [Suspension::paper_optimized(), lopsided];
     let own: Vec<Suspension> = designs
@@ -280,6 +281,7 @@ fn a_seat_at_the_centre_of_gravity_feels_j1_and_wk_and_off_it_pitch_and_roll() {
             stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
             damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
             anti_roll_bar: None,
+            rebound_ratio: None,
         },
     ] {
         let m = Simulator::new(v, 0.001, &u, true).evaluate(&[d])[0];
@@ -456,7 +458,7 @@ fn the_extended_pass_measures_what_the_trace_measures() {
             let at = DesignPosition::of(&vehicle, d);
             let written = DesignPosition::of(&reference, d);
             let sag = std::array::from_fn(|w| at.compression[w] - written.compression[w]);
-            let t = TyresAndTravel::of(&trace, &at, vehicle.tire_stiffness, sag);
+            let t = TyresAndTravel::of(&trace, &at, &vehicle, sag);
             let x = e.extended;
             let close = |a: f64, b: f64, tol: f64, what: &str| {
                 assert!(

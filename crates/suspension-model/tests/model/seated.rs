@@ -1,5 +1,5 @@
 //! Seats with their own mass on a cushion (degrees of freedom of their own):
-//! the seated path against the kernels where both hold, a seat's
+//! the general path against the kernels where both hold, a seat's
 //! transmissibility against its hand solution, the rigid-cushion limit, and
 //! the static loads by force balance.
 
@@ -53,8 +53,8 @@ fn rms(v: &[f64]) -> f64 {
 }
 
 #[test]
-fn the_seated_path_measures_what_the_kernels_measure_where_both_hold() {
-    // Without a seat mass the kernels hold the car; the seated path run on
+fn the_general_path_measures_what_the_kernels_measure_where_both_hold() {
+    // Without a seat mass the kernels hold the car; the general path run on
     // the same car (points on the body, bars, an asymmetric design) gives
     // every metric, the extended ones included, within rounding: the
     // definitions are the same.
@@ -77,6 +77,7 @@ fn the_seated_path_measures_what_the_kernels_measure_where_both_hold() {
             stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
             damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
             anti_roll_bar: None,
+            rebound_ratio: None,
         },
     ];
     let u = inputs_for(
@@ -87,7 +88,7 @@ fn the_seated_path_measures_what_the_kernels_measure_where_both_hold() {
     );
     let sim = Simulator::new(v, 0.001, &u, true).with_extended(v);
     let kernel = sim.evaluate(&designs);
-    let seated = sim.evaluate_seated(&designs);
+    let seated = sim.evaluate_general(&designs);
     for (k, s) in kernel.iter().zip(&seated) {
         for (i, (a, b)) in k.values().iter().zip(s.values()).enumerate() {
             if i == 9 {

@@ -1,0 +1,249 @@
+//! The nonlinear elements (a damper's bump/rebound split, bump stops,
+//! one-sided tyres) against an independent solution of the equations with
+//! the forces written out (`tests/data/nonlinear_reference.py`: RK4 at
+//! 20 µs), the convergence of the time loop in `dt`, and the linear path
+//! untouched by the keys at their linear values.
+
+use std::path::Path;
+
+use suspension_model::road::{file, WheelInputs};
+use suspension_model::seats::{SeatSpec, Seats};
+use suspension_model::vehicle::{AntiRollBar, BumpStops, Contact, Dampers, Tyres};
+use suspension_model::{Metric, Simulator, Suspension, Vehicle};
+
+fn data(name: &str) -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data")
+        .join(name)
+}
+
+/// The reference road's wheel inputs at `dt` for 15 s.
+fn inputs(v: &Vehicle, dt: f64) -> Vec<[f64; 4]> {
+    let path = data("iso_c_left_bump.csv");
+    let profile = file::read(&path).unwrap();
+    let steps = (15.0 / dt).round() as usize;
+    WheelInputs::new("r", &profile, v.speed, v.wheelbase(), dt, steps, &path)
+        .unwrap()
+        .u
+}
+
+/// The vehicle of one of the reference script's cases.
+fn case(name: &str) -> Vehicle {
+    let v = Vehicle::default();
+    match name {
+        "rebound_ratio" => Vehicle {
+            dampers: Dampers { rebound_ratio: 3.0 },
+            ..v
+        },
+        "bump_stops" => Vehicle {
+            bump_stops: Some(BumpStops {
+                clearance: 0.02,
+                stiffness: 250_000.0,
+            }),
+            ..v
+        },
+        "one_sided" => Vehicle {
+            tyres: Tyres {
+                contact: Contact::OneSided,
+            },
+            ..v
+        },
+        "all" => Vehicle {
+            dampers: Dampers { rebound_ratio: 2.5 },
+            bump_stops: Some(BumpStops {
+                clearance: 0.03,
+                stiffness: 250_000.0,
+            }),
+            tyres: Tyres {
+                contact: Contact::OneSided,
+            },
+            anti_roll_bar: AntiRollBar {
+                front: 20_000.0,
+                rear: 8_000.0,
+            },
+            seats: Seats::from_specs(&[SeatSpec {
+                name: "driver".into(),
+                x: 0.4,
+                y: 0.35,
+                mass: None,
+                stiffness: None,
+                damping: None,
+            }])
+            .unwrap(),
+            ..v
+        },
+        other => panic!("case {other}"),
+    }
+}
+
+fn design(name: &str) -> Suspension {
+    match name {
+        "baseline" => Suspension::baseline(),
+        "paper_optimized" => Suspension::paper_optimized(),
+        other => panic!("design {other}"),
+    }
+}
+
+fn metrics(v: Vehicle, d: &Suspension, dt: f64) -> suspension_model::Metrics {
+    let u = inputs(&v, dt);
+    Simulator::new(v, dt, &u, true)
+        .with_extended(v)
+        .evaluate(std::slice::from_ref(d))[0]
+}
+
+#[test]
+fn every_metric_is_within_one_percent_of_an_independent_solution() {
+    let text = std::fs::read_to_string(data("iso_c_left_bump.nonlinear.json")).unwrap();
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+    assert_eq!(rows.len(), 8);
+    let mut worst = (0.0f64, String::new());
+    for row in &rows {
+        let (c, d) = (
+            row["case"].as_str().unwrap(),
+            row["design"].as_str().unwrap(),
+        );
+        let m = metrics(case(c), &design(d), 0.001);
+        for (key, want) in row.as_object().unwrap() {
+            let Some(want) = want.as_f64() else { continue };
+            let metric = Metric::from_name(key).unwrap_or_else(|| panic!("{key}"));
+            let got = metric.of(&m);
+            if key == "lift_off" {
+                assert!(
+                    (got - want).abs() <= 0.002,
+                    "{c}/{d} {key}: {got} against {want}"
+                );
+                continue;
+            }
+            let error = (got / want - 1.0).abs();
+            assert!(error <= 0.01, "{c}/{d} {key}: {got} against {want}");
+            if error > worst.0 {
+                worst = (error, format!("{c}/{d} {key}"));
+            }
+        }
+    }
+    eprintln!("largest relative error {:.2e} ({})", worst.0, worst.1);
+}
+
+#[test]
+fn the_nonlinear_loop_converges_in_the_time_step() {
+    // The error at dt = 1 ms against dt = 0.1 ms, per metric, on the case
+    // with every element: the loop's own error, apart from the reference's.
+    let v = case("all");
+    let d = Suspension::paper_optimized();
+    let coarse = metrics(v, &d, 0.001);
+    let fine = metrics(v, &d, 0.0001);
+    for metric in Metric::ALL {
+        let (a, b) = (metric.of(&coarse), metric.of(&fine));
+        eprintln!(
+            "{:>22}: {a:.6e} at 1 ms, {b:.6e} at 0.1 ms, {:+.2e}",
+            metric.name(),
+            a / b - 1.0
+        );
+        if metric == Metric::LiftOff {
+            assert!((a - b).abs() <= 0.002, "lift_off {a} {b}");
+        } else if b.is_finite() {
+            // The Wk metrics' filter and the VDV change with dt on their own.
+            let tol = if matches!(
+                metric,
+                Metric::WkAccel | Metric::SeatWk | Metric::SeatVdv | Metric::SeatCrestFactor
+            ) {
+                0.02
+            } else {
+                0.01
+            };
+            assert!(
+                (a / b - 1.0).abs() <= tol,
+                "{}: {a} at 1 ms, {b} at 0.1 ms",
+                metric.name()
+            );
+        }
+    }
+}
+
+#[test]
+fn the_linear_values_of_the_keys_keep_the_kernels_bits() {
+    // rebound_ratio 1, no stops and two-sided tyres are the linear car: it
+    // takes today's kernel and gives its bits.
+    let v = Vehicle {
+        dampers: Dampers { rebound_ratio: 1.0 },
+        bump_stops: None,
+        tyres: Tyres {
+            contact: Contact::TwoSided,
+        },
+        ..Vehicle::default()
+    };
+    assert!(v.nonlinear().is_none() && !v.needs_general_path());
+    let d = [Suspension::baseline(), Suspension::paper_optimized()];
+    let u = inputs(&v, 0.001);
+    let a = Simulator::new(v, 0.001, &u, true).evaluate(&d);
+    let b = Simulator::new(Vehicle::default(), 0.001, &u, true).evaluate(&d);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.values().map(f64::to_bits), y.values().map(f64::to_bits));
+    }
+    // And a rebound ratio just off 1 takes the nonlinear loop, within
+    // rounding of the linear car where the split is below the loop's error.
+    let near = Vehicle {
+        dampers: Dampers {
+            rebound_ratio: 1.0 + 1e-9,
+        },
+        ..v
+    };
+    let c = Simulator::new(near, 0.001, &u, true).evaluate(&d);
+    for (x, y) in c.iter().zip(&b) {
+        assert!((x.j1 / y.j1 - 1.0).abs() < 1e-6, "{} {}", x.j1, y.j1);
+        assert!((x.j2 / y.j2 - 1.0).abs() < 1e-6, "{} {}", x.j2, y.j2);
+    }
+}
+
+#[test]
+fn a_one_sided_tyre_never_pulls_and_a_bump_stop_only_pushes() {
+    // On the one-sided car a lifted wheel's tyre gives no force: its
+    // clipped dynamic force is −load there; and a stop whose clearance is
+    // beyond every compression changes nothing.
+    let v = case("one_sided");
+    let u = inputs(&v, 0.001);
+    let d = Suspension::paper_optimized();
+    let two = Simulator::new(Vehicle::default(), 0.001, &u, true)
+        .with_extended(Vehicle::default())
+        .evaluate(std::slice::from_ref(&d))[0];
+    let one = Simulator::new(v, 0.001, &u, true)
+        .with_extended(v)
+        .evaluate(std::slice::from_ref(&d))[0];
+    assert!(
+        two.extended.lift_off > 0.0,
+        "the published design lifts a wheel"
+    );
+    assert!(
+        one.extended.dlc < two.extended.dlc,
+        "{} {}",
+        one.extended.dlc,
+        two.extended.dlc
+    );
+    assert_ne!(one.j1, two.j1);
+    let far = Vehicle {
+        bump_stops: Some(BumpStops {
+            clearance: 0.9,
+            stiffness: 250_000.0,
+        }),
+        ..Vehicle::default()
+    };
+    let stopped = Simulator::new(far, 0.001, &u, true)
+        .with_extended(far)
+        .evaluate(std::slice::from_ref(&d))[0];
+    for (metric, (a, b)) in Metric::ALL
+        .iter()
+        .zip(stopped.values().iter().zip(two.values()))
+    {
+        // The lift-off share counts samples: one on the threshold may differ.
+        let tol = if *metric == Metric::LiftOff {
+            1e-4
+        } else {
+            1e-9 * b.abs().max(1e-12)
+        };
+        assert!(
+            (a - b).abs() <= tol || (a.is_nan() && b.is_nan()),
+            "{}: {a} {b}",
+            metric.name()
+        );
+    }
+}
