@@ -212,6 +212,9 @@ pub struct Study {
     /// out of the main variant's car, in words, where they leave anything
     /// (its nonlinear elements, its seats' own masses).
     pub linearised: Option<String>,
+    /// True when the main variant's tyres are one-sided: a wheel that lifts
+    /// is off the road, not pulled down by a linear tyre.
+    pub one_sided: bool,
 }
 
 /// What the linear tools (modes, frequency responses, per-axle quantities)
@@ -330,6 +333,9 @@ impl Study {
         Study {
             fewest_seeds: compared::fewest_seeds(&compared),
             linearised: exp.main().car().and_then(|c| linearised(&c.vehicle)),
+            one_sided: exp.main().car().is_some_and(|c| {
+                c.vehicle.tyres.contact == crate::model::vehicle::Contact::OneSided
+            }),
             conditions: robust::condition_tables(exp, res),
             header: header::Header::of(exp, res),
             compared,

@@ -62,6 +62,10 @@ pub struct EvalLine {
     /// change.
     #[serde(skip)]
     pub peak_sigmas: Option<f64>,
+    /// True when the tyres are one-sided: a lifted wheel is off the road,
+    /// which the table states as modelled (the JSON line does not change).
+    #[serde(skip)]
+    pub one_sided: bool,
 }
 
 /// The seat keys of an `evaluate --json` line (CONTRACT.md, "Anti-roll
@@ -133,6 +137,7 @@ pub fn evaluate(exp: &Experiment, realisation: u64, max_hours: f64) -> Result<Ve
         for ((id, d), m) in designs.iter().zip(p.all_metrics(&suspensions)) {
             let mut l = line(p.road.name(), &id.to_string(), &m, &v.constraints);
             l.peak_sigmas = sigmas;
+            l.one_sided = p.vehicle.tyres.contact == crate::model::vehicle::Contact::OneSided;
             let at = DesignPosition::of(&p.vehicle, d);
             l.static_tyre_load = at.tyre_load;
             l.static_compression = at.compression;
@@ -204,6 +209,7 @@ fn line(road: &str, design: &str, m: &Metrics, limits: &Limits) -> EvalLine {
         tyres: None,
         seat: None,
         peak_sigmas: None,
+        one_sided: false,
     }
 }
 
@@ -265,12 +271,12 @@ pub fn table(lines: &[EvalLine]) -> String {
             "~ {road}: stationary, expected values; its peaks are {k}-σ estimates, not maxima\n"
         ));
     }
-    // Where a tyre would pull on the road the linear model does not hold:
-    // say where, once per design and road set.
+    // Where a tyre would pull on the road the linear model does not hold
+    // (one-sided tyres model it): say where, once per design and road set.
     for l in lines {
         if let Some(t) = l.tyres.as_ref().filter(|t| t.lift_off > 0.0) {
             s.push_str(&format!(
-                "! {} {}: {}; a wheel is off the road for {:.1} % of the run (DLC {:.2}), where the linear tyre pulls on the road and the model does not hold\n",
+                "! {} {}: {}; a wheel is off the road for {:.1} % of the run (DLC {:.2}), {}\n",
                 l.road,
                 l.design,
                 match t.longest_lift_off {
@@ -283,7 +289,12 @@ pub fn table(lines: &[EvalLine]) -> String {
                     None => "a wheel leaves the road".into(),
                 },
                 100.0 * t.lift_off,
-                t.dlc
+                t.dlc,
+                if l.one_sided {
+                    "which the one-sided tyres model: no force there"
+                } else {
+                    "where the linear tyre pulls on the road and the model does not hold"
+                }
             ));
         }
     }

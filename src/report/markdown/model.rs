@@ -101,7 +101,8 @@ fn seats_table(study: &Study, out: &mut String) {
 
 /// What each model design's tyres and travel do on the report's road set,
 /// about its design position under gravity, and where a wheel leaves the
-/// road (the linear tyre pulls on it there, and the model does not hold).
+/// road (the linear tyre pulls on it there, and the model does not hold,
+/// unless the tyres are one-sided).
 fn tyres_table(study: &Study, out: &mut String) {
     let rows: Vec<_> = study
         .modes
@@ -142,7 +143,7 @@ fn tyres_table(study: &Study, out: &mut String) {
     if lifting > 0 {
         let _ = writeln!(
             out,
-            "\n{} a wheel off `{road}`. The model's tyre is a linear spring that pulls the wheel down when it would leave the road, which no tyre does: over those parts of the run (above) the model does not hold, and the figures there, J1's peaks among them, are the linear model's, not a car's.",
+            "\n{} a wheel off `{road}`. {}",
             if lifting == rows.len() {
                 format!("Every one of the {} designs lifts", rows.len())
             } else {
@@ -151,6 +152,11 @@ fn tyres_table(study: &Study, out: &mut String) {
                     rows.len(),
                     if lifting == 1 { "lifts" } else { "lift" }
                 )
+            },
+            if study.one_sided {
+                "The tyres are one-sided (`vehicle.tyres.contact`): there the wheel leaves the road and its tyre gives no force, as a car's does, and the figures are the nonlinear car's."
+            } else {
+                "The model's tyre is a linear spring that pulls the wheel down when it would leave the road, which no tyre does: over those parts of the run (above) the model does not hold, and the figures there, J1's peaks among them, are the linear model's, not a car's."
             }
         );
     }

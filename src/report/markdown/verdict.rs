@@ -28,10 +28,20 @@ fn unit_words(name: &str) -> &'static str {
     }
 }
 
+/// A design variable's value as the report writes it: grouped digits for
+/// rates, two decimals for a ratio (a variable without a unit).
+fn value_words(name: &str, v: f64) -> String {
+    if unit_words(name).is_empty() {
+        format!("{v:.2}")
+    } else {
+        grouped(v)
+    }
+}
+
 /// A design variable in words with its unit ("front springs 27 800 N/m").
 fn variable(name: &str, v: f64) -> String {
     let unit = unit_words(name);
-    format!("{} {} {unit}", variable_words(name), grouped(v))
+    format!("{} {} {unit}", variable_words(name), value_words(name, v))
         .trim_end()
         .to_string()
 }
@@ -156,8 +166,8 @@ fn seeds_sentence(d: &Decision, c: &Candidate, out: &mut String) {
             format!(
                 "{} {}–{} {unit}",
                 variable_words(name),
-                grouped(*lo),
-                grouped(*hi)
+                value_words(name, *lo),
+                value_words(name, *hi)
             )
             .trim_end()
             .to_string()
@@ -422,12 +432,21 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
                     at
                 )
             });
-            said.push(format!(
-                "A wheel leaves `{}` for {:.1} % of the run{longest} (dynamic load coefficient {:.2}): there the model's linear tyre pulls on the road and the model does not hold.",
-                m.road,
-                100.0 * t.lift_off,
-                t.dlc
-            ));
+            said.push(if study.one_sided {
+                format!(
+                    "A wheel is off `{}` for {:.1} % of the run{longest} (dynamic load coefficient {:.2}): the one-sided tyres let it leave the road and give no force there, as a car's do.",
+                    m.road,
+                    100.0 * t.lift_off,
+                    t.dlc
+                )
+            } else {
+                format!(
+                    "A wheel leaves `{}` for {:.1} % of the run{longest} (dynamic load coefficient {:.2}): there the model's linear tyre pulls on the road and the model does not hold.",
+                    m.road,
+                    100.0 * t.lift_off,
+                    t.dlc
+                )
+            });
         }
         let j1_better = v
             .indices
