@@ -376,6 +376,58 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                     );
                 }
             }
+            // The nonlinear loop's correction converges where a step's stiff
+            // force moves the wheel less than it pushes it: k·dt²/m ≤ ½.
+            let dt = spec.simulation.dt;
+            let wheel = spec.vehicle.unsprung_mass;
+            let stiff = [
+                spec.vehicle
+                    .bump_stops
+                    .map(|b| ("vehicle.bump_stops.stiffness", b.stiffness)),
+                (spec.vehicle.tyres.contact == crate::model::vehicle::Contact::OneSided)
+                    .then_some(("vehicle.tire_stiffness", spec.vehicle.tire_stiffness)),
+            ];
+            for (key, k) in stiff.into_iter().flatten() {
+                let most = 0.5 * wheel / (dt * dt);
+                if k > most {
+                    return err(
+                        key,
+                        format!("{k} N/m is too stiff for the nonlinear loop at `simulation.dt` {dt} s with {wheel} kg wheels (its step correction converges up to {most:.3e} N/m): give a smaller `simulation.dt` or a softer element"),
+                    );
+                }
+            }
+            // A named design or the baseline with its own split dampers is
+            // nonlinear too.
+            fn split(mut vars: impl Iterator<Item = (String, f64)>) -> bool {
+                vars.any(|(k, v)| k.contains("rebound_ratio") && v != 1.0)
+            }
+            let own_split = spec
+                .baseline
+                .as_ref()
+                .filter(|b| split(b.iter().map(|(k, v)| (k.clone(), *v))))
+                .map(|_| "baseline".to_string())
+                .or_else(|| {
+                    spec.designs
+                        .iter()
+                        .find_map(|(name, d)| match (name.as_str(), d) {
+                            (Some(n), Value::Mapping(vars)) => {
+                                split(&mut vars.iter().filter_map(|(k, v)| {
+                                    Some((k.as_str()?.to_string(), v.as_f64()?))
+                                }))
+                                .then(|| format!("designs.{n}"))
+                            }
+                            _ => None,
+                        })
+                });
+            if let (Some(key), Some(r)) = (
+                own_split,
+                spec.roads.iter().position(|r| r.stationary.is_some()),
+            ) {
+                return err(
+                    &key,
+                    format!("a design with its own rebound ratios is simulated in the time domain only, and `roads[{r}]` is stationary: drop the ratios or the stationary road set"),
+                );
+            }
             // The seats' metrics need seats; the VDV and the crest factor
             // a simulated road (a Gaussian response has its RMS values only).
             let seat_metrics = spec

@@ -477,6 +477,16 @@ seeds: [1]
             "vehicle.tyres.contact",
             "stationary",
         ),
+        (
+            "vehicle: {bump_stops: {clearance: 0.03, stiffness: 1.0e9}}\n",
+            "bump_stops.stiffness",
+            "too stiff for the nonlinear loop",
+        ),
+        (
+            "designs:\n  split: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050, front_rebound_ratio: 2, rear_rebound_ratio: 3}\nroads:\n  - name: st\n    stationary: {class: C}\n",
+            "designs.split",
+            "stationary",
+        ),
     ] {
         let spec = if extra.contains("roads:") {
             format!("name: b\nsimulation: {{duration: 10.0, dt: 0.001}}\n{extra}")

@@ -15,10 +15,13 @@ tyre deflection x_w − u; the DLC from the tyre force the wheel feels).
 
     pip install numpy
     python3 tests/data/nonlinear_reference.py > tests/data/iso_c_left_bump.nonlinear.json
+
+(or name cases to run only those: `python3 tests/data/nonlinear_reference.py seat_mass`).
 """
 
 import json
 import math
+import sys
 
 import numpy as np
 
@@ -34,6 +37,11 @@ CASES = {
     "one_sided": {"one_sided": True},
     "all": {"rebound_ratio": 2.5, "stops": (0.03, 250000.0), "one_sided": True,
             "bars": (20000.0, 8000.0), "seat": (0.4, 0.35)},
+    # The same with the driver on a cushion: a seat mass of 70 kg, 45 kN/m,
+    # 900 Ns/m at (0.4, 0.35), coupled to its point on the body.
+    "seat_mass": {"rebound_ratio": 2.5, "stops": (0.03, 250000.0), "one_sided": True,
+                  "bars": (20000.0, 8000.0), "seat": (0.4, 0.35),
+                  "cushion": (70.0, 45000.0, 900.0)},
 }
 
 
@@ -44,10 +52,30 @@ def rows():
     return g
 
 
-def loads():
+def loads(case=None, design=None):
+    """Each tyre's static load: by force balance for the car alone; with a
+    seat mass (its weight at its point, statically indeterminate over four
+    wheels) from the springs' and tyres' equilibrium, solved here."""
     body_front = M * G * B / (A + B) / 2.0
     body_rear = M * G * A / (A + B) / 2.0
-    return np.array([body_front + MW * G] * 2 + [body_rear + MW * G] * 2)
+    alone = np.array([body_front + MW * G] * 2 + [body_rear + MW * G] * 2)
+    if case is None or "cushion" not in case:
+        return alone
+    kf, kr, _, _ = design
+    k = np.array([kf, kf, kr, kr])
+    g = rows()
+    kk = sum(k[w] * np.outer(g[w], g[w]) for w in range(4))
+    kk[3:, 3:] += KT * np.eye(4)
+    for kb, left, right in ((case["bars"][0], 0, 1), (case["bars"][1], 3, 2)):
+        gb = g[left] - g[right]
+        kk += kb * np.outer(gb, gb)
+    sx, sy = case["seat"]
+    f = np.zeros(7)
+    f[0] = -M * G
+    f[3:] = -MW * G
+    f += -case["cushion"][0] * G * np.array([1.0, -sy, -sx, 0, 0, 0, 0])
+    q = np.linalg.solve(kk, f)
+    return -KT * q[3:]
 
 
 def simulate(design, case, t, u, sub=50):
@@ -60,10 +88,18 @@ def simulate(design, case, t, u, sub=50):
     one_sided = case.get("one_sided", False)
     bars = case.get("bars", (0.0, 0.0))
     g = rows()
-    load = loads()
-    minv = 1.0 / np.array([M, IX, IY, MW, MW, MW, MW])
+    load = loads(case, design)
+    cushion = case.get("cushion")
+    n = 8 if cushion else 7
+    masses = [M, IX, IY, MW, MW, MW, MW] + ([cushion[0]] if cushion else [])
+    minv = 1.0 / np.array(masses)
+    if cushion:
+        sx, sy = case["seat"]
+        point = np.array([1.0, -sy, -sx, 0, 0, 0, 0])
 
-    def forces(q, v, uw):
+    def forces(y8, v8, uw):
+        q, v = y8[:7], v8[:7]
+        out = np.zeros(n)
         delta = g @ q
         rate = g @ v
         damper = np.where(rate > 0.0, cb, cre) * rate
@@ -80,18 +116,24 @@ def simulate(design, case, t, u, sub=50):
         if one_sided:
             tyre = np.maximum(tyre, -load)
         f[3:] += tyre
-        return f, tyre
+        out[:7] = f
+        if cushion:
+            # The cushion between the seat mass z and its point p on the body.
+            push = cushion[1] * (y8[7] - point @ q) + cushion[2] * (v8[7] - point @ v)
+            out[:7] += push * point
+            out[7] = -push
+        return out, tyre
 
     def rhs(y, uw):
-        q, v = y[:7], y[7:]
+        q, v = y[:n], y[n:]
         f, _ = forces(q, v, uw)
         return np.concatenate([v, minv * f])
 
-    y = np.zeros(14)
+    y = np.zeros(2 * n)
     out = [y.copy()]
     h = (t[1] - t[0]) / sub
-    for n in range(len(t) - 1):
-        u0, u1 = u[n], u[n + 1]
+    for i in range(len(t) - 1):
+        u0, u1 = u[i], u[i + 1]
         for j in range(sub):
             ua = u0 + j / sub * (u1 - u0)
             ub = u0 + (j + 0.5) / sub * (u1 - u0)
@@ -103,12 +145,12 @@ def simulate(design, case, t, u, sub=50):
             y = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
         out.append(y.copy())
     y = np.array(out)
-    acc = np.zeros((len(t), 7))
+    acc = np.zeros((len(t), n))
     tyres = np.zeros((len(t), 4))
-    for n in range(len(t)):
-        f, tyre = forces(y[n, :7], y[n, 7:], u[n])
-        acc[n] = minv * f
-        tyres[n] = tyre
+    for i in range(len(t)):
+        f, tyre = forces(y[i, :n], y[i, n:], u[i])
+        acc[i] = minv * f
+        tyres[i] = tyre
     return y, acc, tyres
 
 
@@ -123,7 +165,7 @@ def metrics(design, case, t, u):
     q = y[:, :7]
     tire = q[:, 3:] - u
     delta = q @ rows().T
-    load = loads()
+    load = loads(case, design)
     out = {
         "J1": trapezoid_rms(acc[:, 0]),
         "J2": summed(tire),
@@ -137,7 +179,9 @@ def metrics(design, case, t, u):
         "max_bump_travel": float(delta.max()),
         "max_rebound_travel": float((-delta).max()),
     }
-    if "seat" in case:
+    if "cushion" in case:
+        out["seat_accel"] = trapezoid_rms(acc[:, 7])
+    elif "seat" in case:
         sx, sy = case["seat"]
         out["seat_accel"] = trapezoid_rms(acc[:, 0] - sy * acc[:, 1] - sx * acc[:, 2])
     return out
@@ -146,7 +190,10 @@ def metrics(design, case, t, u):
 def main():
     t, u = road()
     rows_out = []
+    only = sys.argv[1:]
     for cname, case in CASES.items():
+        if only and cname not in only:
+            continue
         for dname, design in DESIGNS.items():
             row = {"case": cname, "design": dname}
             row.update(metrics(design, case, t, u))
