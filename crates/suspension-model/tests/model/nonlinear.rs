@@ -1,8 +1,9 @@
 //! The nonlinear elements (a damper's bump/rebound split, bump stops,
-//! one-sided tyres) against an independent solution of the equations with
-//! the forces written out (`tests/data/nonlinear_reference.py`: RK4 at
-//! 20 µs), the convergence of the time loop in `dt`, and the linear path
-//! untouched by the keys at their linear values.
+//! one-sided tyres, all three with bars and a seat, and with a seat mass)
+//! against an independent solution of the equations with the forces written
+//! out (`tests/data/nonlinear_reference.py`: RK4 at 20 µs), the convergence
+//! of the time loop in `dt`, and the linear path untouched by the keys at
+//! their linear values.
 
 use std::path::Path;
 
@@ -72,6 +73,18 @@ fn case(name: &str) -> Vehicle {
             .unwrap(),
             ..v
         },
+        "seat_mass" => Vehicle {
+            seats: Seats::from_specs(&[SeatSpec {
+                name: "driver".into(),
+                x: 0.4,
+                y: 0.35,
+                mass: Some(70.0),
+                stiffness: Some(45_000.0),
+                damping: Some(900.0),
+            }])
+            .unwrap(),
+            ..case("all")
+        },
         other => panic!("case {other}"),
     }
 }
@@ -95,7 +108,7 @@ fn metrics(v: Vehicle, d: &Suspension, dt: f64) -> suspension_model::Metrics {
 fn every_metric_is_within_one_percent_of_an_independent_solution() {
     let text = std::fs::read_to_string(data("iso_c_left_bump.nonlinear.json")).unwrap();
     let rows: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
-    assert_eq!(rows.len(), 8);
+    assert_eq!(rows.len(), 10);
     let mut worst = (0.0f64, String::new());
     for row in &rows {
         let (c, d) = (
