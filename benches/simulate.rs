@@ -104,14 +104,7 @@ fn symmetric_batch_with_bars(bencher: Bencher) {
 fn extended_batch(bencher: Bencher) {
     use suspension_lab::model::seats::{SeatSpec, Seats};
     let u = inputs();
-    let seat = |name: &str, x: f64, y: f64| SeatSpec {
-        name: name.into(),
-        x,
-        y,
-        mass: None,
-        stiffness: None,
-        damping: None,
-    };
+    let seat = SeatSpec::point;
     let v = Vehicle {
         seats: Seats::from_specs(&[seat("driver", 0.4, 0.35), seat("rear", -0.7, -0.35)]).unwrap(),
         ..Vehicle::default()
@@ -131,22 +124,8 @@ fn seated_batch(bencher: Bencher) {
     use suspension_lab::model::seats::{SeatSpec, Seats};
     let u = inputs();
     let seats = [
-        SeatSpec {
-            name: "driver".into(),
-            x: 0.4,
-            y: 0.35,
-            mass: Some(70.0),
-            stiffness: Some(44_000.0),
-            damping: Some(700.0),
-        },
-        SeatSpec {
-            name: "rear".into(),
-            x: -0.7,
-            y: -0.35,
-            mass: None,
-            stiffness: None,
-            damping: None,
-        },
+        SeatSpec::cushioned("driver", 0.4, 0.35, 70.0, 44_000.0, 700.0),
+        SeatSpec::point("rear", -0.7, -0.35),
     ];
     let v = Vehicle {
         seats: Seats::from_specs(&seats).unwrap(),

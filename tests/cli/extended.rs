@@ -29,6 +29,20 @@ designs:
     )
 }
 
+/// Runs `evaluate` on `spec` written as `bad.yaml` in `d` and asserts a
+/// one-line refusal (exit 2, no panic) naming the file, `field` and `expected`.
+fn refused(d: &std::path::Path, spec: &str, field: &str, expected: &str) {
+    write(d, "bad.yaml", spec);
+    let o = run(d, &["evaluate", "bad.yaml", "--json"]);
+    assert_eq!(o.code, 2, "{spec}: {}", o.stderr);
+    assert!(
+        o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
+        "{spec}: {}",
+        o.stderr
+    );
+    assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+}
+
 fn floats<'a>(t: &'a Table, name: &str) -> &'a [f64] {
     match t.get(name) {
         Some(Values::F64(v)) => v,
@@ -286,15 +300,7 @@ seeds: [1]
             "from 0 to 1e9 N/m",
         ),
     ] {
-        write(d, "bad.yaml", &format!("{base}{extra}"));
-        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
-        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
-        assert!(
-            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
-            "{extra}: {}",
-            o.stderr
-        );
-        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+        refused(d, &format!("{base}{extra}"), field, expected);
     }
 }
 
@@ -401,15 +407,7 @@ seeds: [1]
                 format!("{extra}roads:\n  - name: r\n    segments:\n      - iso8608: {{class: C, length: 150, seed: 2}}\n")
             }
         );
-        write(d, "bad.yaml", &spec);
-        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
-        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
-        assert!(
-            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
-            "{extra}: {}",
-            o.stderr
-        );
-        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+        refused(d, &spec, field, expected);
     }
 }
 
@@ -493,14 +491,6 @@ seeds: [1]
         } else {
             format!("{base}{extra}")
         };
-        write(d, "bad.yaml", &spec);
-        let o = run(d, &["evaluate", "bad.yaml", "--json"]);
-        assert_eq!(o.code, 2, "{extra}: {}", o.stderr);
-        assert!(
-            o.stderr.contains("bad.yaml") && o.stderr.contains(field) && o.stderr.contains(expected),
-            "{extra}: {}",
-            o.stderr
-        );
-        assert!(!o.stderr.contains("panicked"), "{}", o.stderr);
+        refused(d, &spec, field, expected);
     }
 }

@@ -41,6 +41,38 @@ pub struct SeatSpec {
     pub damping: Option<f64>,
 }
 
+impl SeatSpec {
+    /// A seat that is a point on the body at `(x, y)`.
+    pub fn point(name: &str, x: f64, y: f64) -> SeatSpec {
+        SeatSpec {
+            name: name.into(),
+            x,
+            y,
+            mass: None,
+            stiffness: None,
+            damping: None,
+        }
+    }
+
+    /// A seat with its own mass on a cushion of `stiffness` and `damping`
+    /// to the point `(x, y)`.
+    pub fn cushioned(
+        name: &str,
+        x: f64,
+        y: f64,
+        mass: f64,
+        stiffness: f64,
+        damping: f64,
+    ) -> SeatSpec {
+        SeatSpec {
+            mass: Some(mass),
+            stiffness: Some(stiffness),
+            damping: Some(damping),
+            ..SeatSpec::point(name, x, y)
+        }
+    }
+}
+
 /// A point on the body where someone sits, kept in a fixed-size record so
 /// that the vehicle stays a plain value.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -62,26 +62,13 @@ fn case(name: &str) -> Vehicle {
                 front: 20_000.0,
                 rear: 8_000.0,
             },
-            seats: Seats::from_specs(&[SeatSpec {
-                name: "driver".into(),
-                x: 0.4,
-                y: 0.35,
-                mass: None,
-                stiffness: None,
-                damping: None,
-            }])
-            .unwrap(),
+            seats: Seats::from_specs(&[SeatSpec::point("driver", 0.4, 0.35)]).unwrap(),
             ..v
         },
         "seat_mass" => Vehicle {
-            seats: Seats::from_specs(&[SeatSpec {
-                name: "driver".into(),
-                x: 0.4,
-                y: 0.35,
-                mass: Some(70.0),
-                stiffness: Some(45_000.0),
-                damping: Some(900.0),
-            }])
+            seats: Seats::from_specs(&[SeatSpec::cushioned(
+                "driver", 0.4, 0.35, 70.0, 45_000.0, 900.0,
+            )])
             .unwrap(),
             ..case("all")
         },

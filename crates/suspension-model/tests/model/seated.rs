@@ -13,13 +13,9 @@ use suspension_model::road::iso8608::Tracks;
 use suspension_model::road::Track;
 
 fn seat(name: &str, x: f64, y: f64, cushion: Option<(f64, f64, f64)>) -> SeatSpec {
-    SeatSpec {
-        name: name.into(),
-        x,
-        y,
-        mass: cushion.map(|c| c.0),
-        stiffness: cushion.map(|c| c.1),
-        damping: cushion.map(|c| c.2),
+    match cushion {
+        Some((m, k, c)) => SeatSpec::cushioned(name, x, y, m, k, c),
+        None => SeatSpec::point(name, x, y),
     }
 }
 
