@@ -4,6 +4,7 @@
 //! results alone. Nothing here computes a number the report states, and
 //! nothing imports the runner.
 
+pub mod doc;
 pub mod figures;
 pub mod format;
 pub mod json;
@@ -105,7 +106,7 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
     for r in &study.robustness {
         figs.promise.push(figures::promise_delivery(r, dir)?);
     }
-    Ok(markdown::car(exp, study, &figs))
+    Ok(markdown::print::print(&markdown::car(exp, study, &figs)))
 }
 
 fn benchmark_report(exp: &Experiment, study: &Study, dir: &Path) -> Result<String> {
@@ -123,7 +124,9 @@ fn benchmark_report(exp: &Experiment, study: &Study, dir: &Path) -> Result<Strin
         figs.ablation = Some(figures::ablation(study, dir)?);
     }
     figs.reference = reference_figures(study, dir)?;
-    Ok(markdown::benchmark(exp, study, &figs))
+    Ok(markdown::print::print(&markdown::benchmark(
+        exp, study, &figs,
+    )))
 }
 
 /// Draws the distance figure of every reference front.

@@ -13,6 +13,7 @@ use crate::error::Result;
 use crate::results::DesignId;
 use crate::style::{palette, Marker, Rgb};
 
+use super::doc::Doc;
 use super::plot::{self, Category, Line, Panel, Points};
 use crate::analysis::figures::{BenchmarkStudy, Convergence, Pareto, ParetoSet};
 use crate::analysis::reference::ReferenceStudy;
@@ -116,15 +117,15 @@ impl Figure {
         }
     }
 
-    /// The Markdown line that embeds it.
-    pub fn embed(&self) -> String {
-        format!("![{}]({})", self.caption(), self.file())
+    /// Embeds it in the report's document.
+    pub fn embed(&self, doc: &mut Doc) {
+        doc.figure(self.caption(), self.file());
     }
 
     /// The same for a report without the paper: no reference to its figures.
-    pub fn embed_for(&self, paper: bool) -> String {
+    pub fn embed_for(&self, paper: bool, doc: &mut Doc) {
         if paper {
-            return self.embed();
+            return self.embed(doc);
         }
         let caption = self.caption();
         let caption = caption
@@ -132,7 +133,7 @@ impl Figure {
             .next()
             .unwrap_or(&caption)
             .to_string();
-        format!("![{}]({})", caption, self.file())
+        doc.figure(caption, self.file());
     }
 }
 

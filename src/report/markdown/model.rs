@@ -1,8 +1,7 @@
 //! The model section: frequency responses, output PSDs and the speed × class
 //! map, what the linear model says without a road sample.
 
-use std::fmt::Write as _;
-
+use super::super::doc::{Doc, Table};
 use super::super::figures::Figure;
 use super::super::format::{pct, sig3};
 use super::Figures;
@@ -11,45 +10,40 @@ use crate::analysis::Study;
 /// Each model design per axle, from quarter-car models (each corner's share
 /// of the body on its spring, the tyre in series), with the spec's
 /// `targets:` where it gives them.
-fn axles_table(study: &Study, out: &mut String) {
+fn axles_table(study: &Study, doc: &mut Doc) {
     let targets = study.modes.iter().any(|d| !d.missed.is_empty()) || study.targets;
-    let _ = writeln!(
-        out,
-        "Per axle, front / rear, from quarter-car models (each corner's share of the body on its spring, the tyre in series): the ride frequency, the rear's over the front's (flat-ride practice keeps the rear 10–20 % higher), the damping ratio c / 2√(k·m) of the corner on its spring, and the front axle's share of the roll stiffness (its springs at their lateral arms). Rates are at the wheel: the design's spring and damper rates times the axle's motion ratio squared (`vehicle.motion_ratio`, 1 by default). Textbook ranges for these are guides, not laws{}.\n",
+    doc.paragraph(format!(
+        "Per axle, front / rear, from quarter-car models (each corner's share of the body on its spring, the tyre in series): the ride frequency, the rear's over the front's (flat-ride practice keeps the rear 10–20 % higher), the damping ratio c / 2√(k·m) of the corner on its spring, and the front axle's share of the roll stiffness (its springs at their lateral arms). Rates are at the wheel: the design's spring and damper rates times the axle's motion ratio squared (`vehicle.motion_ratio`, 1 by default). Textbook ranges for these are guides, not laws{}.",
         if targets { "; the last column checks the spec's `targets:`" } else { "" }
-    );
-    let _ = writeln!(
-        out,
-        "| design | ride frequency [Hz] | rear / front | damping ratio | front roll stiffness share |{}",
-        if targets { " targets |" } else { "" }
-    );
-    let _ = writeln!(
-        out,
-        "|---|---:|---:|---:|---:|{}",
-        if targets { "---|" } else { "" }
-    );
+    ));
+    let mut table = Table::new()
+        .text("design")
+        .number("ride frequency [Hz]")
+        .number("rear / front")
+        .number("damping ratio")
+        .number("front roll stiffness share");
+    if targets {
+        table = table.text("targets");
+    }
     for d in &study.modes {
         let a = &d.axles;
-        let check = if !targets {
-            String::new()
-        } else if d.missed.is_empty() {
-            " all met |".into()
-        } else {
-            format!(" missed: {} |", d.missed.join("; "))
-        };
-        let _ = writeln!(
-            out,
-            "| {} | {:.2} / {:.2} | {:.2} | {:.2} / {:.2} | {:.0} % |{check}",
-            d.design,
-            a.ride_frequency[0],
-            a.ride_frequency[1],
-            a.frequency_ratio,
-            a.damping_ratio[0],
-            a.damping_ratio[1],
-            100.0 * a.roll_share[0],
-        );
+        let mut row = vec![
+            d.design.to_string(),
+            format!("{:.2} / {:.2}", a.ride_frequency[0], a.ride_frequency[1]),
+            format!("{:.2}", a.frequency_ratio),
+            format!("{:.2} / {:.2}", a.damping_ratio[0], a.damping_ratio[1]),
+            format!("{:.0} %", 100.0 * a.roll_share[0]),
+        ];
+        if targets {
+            row.push(if d.missed.is_empty() {
+                "all met".into()
+            } else {
+                format!("missed: {}", d.missed.join("; "))
+            });
+        }
+        table.row(row);
     }
-    out.push('\n');
+    doc.table(table);
 }
 
 /// The road set the model section's per-design tables are on (the
@@ -63,7 +57,7 @@ fn shown_road(study: &Study) -> Option<String> {
 
 /// ISO 2631-1 comfort at each seat of each model design on the report's road
 /// set, with the method the standard asks for by the crest factor.
-fn seats_table(study: &Study, out: &mut String) {
+fn seats_table(study: &Study, doc: &mut Doc) {
     let rows: Vec<_> = study
         .modes
         .iter()
@@ -72,38 +66,44 @@ fn seats_table(study: &Study, out: &mut String) {
     let Some(road) = shown_road(study).filter(|_| !rows.is_empty()) else {
         return;
     };
-    let _ = writeln!(out, "### At the seats\n");
-    let _ = writeln!(
-        out,
-        "ISO 2631-1 at each seat of `vehicle.seats` on `{road}`, a point on the body that moves x_c − y·θx − x·θy (for a seat with its own mass, that mass on its cushion): the RMS vertical acceleration, its Wk-weighted RMS with the standard's comfort reaction (Annex C), the vibration dose value of the weighted acceleration and its crest factor. The standard's basic RMS method holds at a crest factor of 9 or below; above it the VDV is the measure to use (the last column says which).\n"
-    );
-    let _ = writeln!(out, "| design | seat | RMS [m/s²] | Wk-weighted RMS [m/s²] | ISO 2631-1 comfort | VDV [m/s^1.75] | crest factor | method |");
-    let _ = writeln!(out, "|---|---|---:|---:|---|---:|---:|---|");
+    doc.heading(3, "At the seats");
+    doc.paragraph(format!(
+        "ISO 2631-1 at each seat of `vehicle.seats` on `{road}`, a point on the body that moves x_c − y·θx − x·θy (for a seat with its own mass, that mass on its cushion): the RMS vertical acceleration, its Wk-weighted RMS with the standard's comfort reaction (Annex C), the vibration dose value of the weighted acceleration and its crest factor. The standard's basic RMS method holds at a crest factor of 9 or below; above it the VDV is the measure to use (the last column says which)."
+    ));
+    let mut table = Table::new()
+        .text("design")
+        .text("seat")
+        .number("RMS [m/s²]")
+        .number("Wk-weighted RMS [m/s²]")
+        .text("ISO 2631-1 comfort")
+        .number("VDV [m/s^1.75]")
+        .number("crest factor")
+        .text("method");
     for (d, (name, c)) in rows {
-        let _ = writeln!(
-            out,
-            "| {} | {name} | {} | {} | {} | {} | {:.1} | {} |",
-            d.design,
+        table.row(vec![
+            d.design.to_string(),
+            name.clone(),
             sig3(c.accel),
             sig3(c.wk),
-            crate::analysis::engineering::comfort_band(c.wk),
+            crate::analysis::engineering::comfort_band(c.wk).to_string(),
             sig3(c.vdv),
-            c.crest_factor,
+            format!("{:.1}", c.crest_factor),
             if c.crest_factor <= 9.0 {
                 "basic RMS"
             } else {
                 "VDV (crest factor above 9)"
             }
-        );
+            .to_string(),
+        ]);
     }
-    out.push('\n');
+    doc.table(table);
 }
 
 /// What each model design's tyres and travel do on the report's road set,
 /// about its design position under gravity, and where a wheel leaves the
 /// road (the linear tyre pulls on it there, and the model does not hold,
 /// unless the tyres are one-sided).
-fn tyres_table(study: &Study, out: &mut String) {
+fn tyres_table(study: &Study, doc: &mut Doc) {
     let rows: Vec<_> = study
         .modes
         .iter()
@@ -112,13 +112,18 @@ fn tyres_table(study: &Study, out: &mut String) {
     let Some(road) = shown_road(study).filter(|_| !rows.is_empty()) else {
         return;
     };
-    let _ = writeln!(out, "### The tyres on the road\n");
-    let _ = writeln!(
-        out,
-        "The tyres on `{road}`, about each design's static position under gravity (g = 9.81 m/s², solved from the model's stiffness matrix; the response is simulated about it, so J1–J3 do not depend on it): each tyre's static load, the dynamic load coefficient (the largest over the wheels of the RMS dynamic tyre force over the static load), the share of the run at which a tyre's deflection exceeds its static deflection, so that a real wheel would leave the road (the longest such time with its wheel), and the largest compression and extension of a suspension from the static position.\n"
-    );
-    let _ = writeln!(out, "| design | static tyre load front / rear [N] | DLC | wheel off the road [% of the run] | longest | bump travel [mm] | rebound travel [mm] |");
-    let _ = writeln!(out, "|---|---:|---:|---:|---|---:|---:|");
+    doc.heading(3, "The tyres on the road");
+    doc.paragraph(format!(
+        "The tyres on `{road}`, about each design's static position under gravity (g = 9.81 m/s², solved from the model's stiffness matrix; the response is simulated about it, so J1–J3 do not depend on it): each tyre's static load, the dynamic load coefficient (the largest over the wheels of the RMS dynamic tyre force over the static load), the share of the run at which a tyre's deflection exceeds its static deflection, so that a real wheel would leave the road (the longest such time with its wheel), and the largest compression and extension of a suspension from the static position."
+    ));
+    let mut table = Table::new()
+        .text("design")
+        .number("static tyre load front / rear [N]")
+        .number("DLC")
+        .number("wheel off the road [% of the run]")
+        .text("longest")
+        .number("bump travel [mm]")
+        .number("rebound travel [mm]");
     let wheels = crate::model::statics::WHEELS;
     for (d, t) in &rows {
         let longest = match t.longest_lift_off {
@@ -127,23 +132,24 @@ fn tyres_table(study: &Study, out: &mut String) {
             }
             None => "–".into(),
         };
-        let _ = writeln!(
-            out,
-            "| {} | {:.0} / {:.0} | {:.2} | {:.2} % | {longest} | {:.0} | {:.0} |",
-            d.design,
-            d.position.tyre_load[0],
-            d.position.tyre_load[2],
-            t.dlc,
-            100.0 * t.lift_off,
-            1e3 * t.max_bump_travel,
-            1e3 * t.max_rebound_travel,
-        );
+        table.row(vec![
+            d.design.to_string(),
+            format!(
+                "{:.0} / {:.0}",
+                d.position.tyre_load[0], d.position.tyre_load[2]
+            ),
+            format!("{:.2}", t.dlc),
+            format!("{:.2} %", 100.0 * t.lift_off),
+            longest,
+            format!("{:.0}", 1e3 * t.max_bump_travel),
+            format!("{:.0}", 1e3 * t.max_rebound_travel),
+        ]);
     }
+    doc.table(table);
     let lifting = rows.iter().filter(|(_, t)| t.lift_off > 0.0).count();
     if lifting > 0 {
-        let _ = writeln!(
-            out,
-            "\n{} a wheel off `{road}`. {}",
+        doc.paragraph(format!(
+            "{} a wheel off `{road}`. {}",
             if lifting == rows.len() {
                 format!("Every one of the {} designs lifts", rows.len())
             } else {
@@ -158,14 +164,13 @@ fn tyres_table(study: &Study, out: &mut String) {
             } else {
                 "The model's tyre is a linear spring that pulls the wheel down when it would leave the road, which no tyre does: over those parts of the run (above) the model does not hold, and the figures there, J1's peaks among them, are the linear model's, not a car's."
             }
-        );
+        ));
     }
-    out.push('\n');
 }
 
 /// The ride and wheel-hop modes of each model design: natural frequency and
 /// damping ratio from the eigenvalues, and the springs' static deflection.
-fn modes_table(study: &Study, out: &mut String) {
+fn modes_table(study: &Study, doc: &mut Doc) {
     if study.modes.is_empty() {
         return;
     }
@@ -177,36 +182,31 @@ fn modes_table(study: &Study, out: &mut String) {
         ModeKind::FrontHop,
         ModeKind::RearHop,
     ];
-    let _ = writeln!(
-        out,
-        "Natural frequency and damping ratio ζ of each mode: the undamped modes of M q̈ + K q = 0 (a mode is named by what holds most of its kinetic energy) with the dampers projected on each (φᵀCφ / 2ωφᵀMφ), the undamped approximation, which understates how differently a design damped near critically moves; and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).\n"
+    doc.paragraph(
+        "Natural frequency and damping ratio ζ of each mode: the undamped modes of M q̈ + K q = 0 (a mode is named by what holds most of its kinetic energy) with the dampers projected on each (φᵀCφ / 2ωφᵀMφ), the undamped approximation, which understates how differently a design damped near critically moves; and the springs' static deflection under the body's weight (front / rear, the weight shared by the lever arms).",
     );
     if let Some(l) = &study.linearised {
-        let _ = writeln!(out, "{l}\n");
+        doc.paragraph(l.clone());
     }
-    let mut head = "| design".to_string();
+    let mut table = Table::new().text("design");
     for k in kinds {
-        head.push_str(&format!(" | {} [Hz] (ζ)", k.label()));
+        table = table.number(format!("{} [Hz] (ζ)", k.label()));
     }
-    let _ = writeln!(out, "{head} | static deflection [mm] |");
-    let _ = writeln!(out, "|---{}|---:|", "|---:".repeat(kinds.len()));
+    let mut table = table.number("static deflection [mm]");
     for d in &study.modes {
-        let mut row = format!("| {}", d.design);
+        let mut row = vec![d.design.to_string()];
         for k in kinds {
-            match mode_of(&d.modes, k) {
-                Some(m) => row.push_str(&format!(
-                    " | {} ({:.2})",
-                    sig3(m.frequency),
-                    m.damping_ratio
-                )),
-                None => row.push_str(" | –"),
-            }
+            row.push(match mode_of(&d.modes, k) {
+                Some(m) => format!("{} ({:.2})", sig3(m.frequency), m.damping_ratio),
+                None => "–".into(),
+            });
         }
         let (f, r) = d.static_deflection;
-        let _ = writeln!(out, "{row} | {:.0} / {:.0} |", 1e3 * f, 1e3 * r);
+        row.push(format!("{:.0} / {:.0}", 1e3 * f, 1e3 * r));
+        table.row(row);
     }
-    out.push('\n');
-    axles_table(study, out);
+    doc.table(table);
+    axles_table(study, doc);
     let margins: Vec<_> = study
         .modes
         .iter()
@@ -215,13 +215,19 @@ fn modes_table(study: &Study, out: &mut String) {
     let Some((_, first)) = margins.first() else {
         return;
     };
-    let _ = writeln!(
-        out,
-        "On `{}`: the ISO 2631-1 frequency-weighted RMS vertical acceleration (Wk) with the standard's comfort reaction (Annex C; its bands overlap), each peak as a share of its limit, the limits a peak reaches within 1 % (they bind), and the design variables within 1 % of the bounds' span from a bound.\n",
+    doc.paragraph(format!(
+        "On `{}`: the ISO 2631-1 frequency-weighted RMS vertical acceleration (Wk) with the standard's comfort reaction (Annex C; its bands overlap), each peak as a share of its limit, the limits a peak reaches within 1 % (they bind), and the design variables within 1 % of the bounds' span from a bound.",
         first.road
-    );
-    let _ = writeln!(out, "| design | Wk-weighted RMS [m/s²] | ISO 2631-1 comfort | peak travel [% of limit] | peak roll [% of limit] | peak pitch [% of limit] | limits that bind | on a bound |");
-    let _ = writeln!(out, "|---|---:|---|---:|---:|---:|---|---|");
+    ));
+    let mut table = Table::new()
+        .text("design")
+        .number("Wk-weighted RMS [m/s²]")
+        .text("ISO 2631-1 comfort")
+        .number("peak travel [% of limit]")
+        .number("peak roll [% of limit]")
+        .number("peak pitch [% of limit]")
+        .text("limits that bind")
+        .text("on a bound");
     for (d, m) in margins {
         let list = |v: &[String]| {
             if v.is_empty() {
@@ -230,65 +236,66 @@ fn modes_table(study: &Study, out: &mut String) {
                 v.join(", ")
             }
         };
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {:.0} % | {:.0} % | {:.0} % | {} | {} |",
-            d.design,
+        table.row(vec![
+            d.design.to_string(),
             sig3(m.wk_accel),
-            m.comfort,
-            m.shares[0],
-            m.shares[1],
-            m.shares[2],
+            m.comfort.to_string(),
+            format!("{:.0} %", m.shares[0]),
+            format!("{:.0} %", m.shares[1]),
+            format!("{:.0} %", m.shares[2]),
             list(&m.binding.iter().map(|s| s.to_string()).collect::<Vec<_>>()),
-            list(&m.at_bounds)
-        );
+            list(&m.at_bounds),
+        ]);
     }
-    out.push('\n');
+    doc.table(table);
 }
 
 /// The frequency responses, output PSDs and the speed × class map: what the
 /// linear model says without a road sample.
-pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut String) {
+pub(super) fn frequency_section(study: &Study, figures: &Figures, doc: &mut Doc) {
     if study.model.gains.is_empty() {
         return;
     }
-    let _ = writeln!(out, "## Frequency responses\n");
-    let _ = writeln!(
-        out,
-        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.\n",
+    doc.heading(2, "Frequency responses");
+    doc.paragraph(format!(
+        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.",
         study.model.responses.as_ref().map_or(f64::NAN, |r| r.speed)
-    );
-    modes_table(study, out);
-    let _ = writeln!(out, "| design | body mode: accel gain peak | accel gain, 2–8 Hz, vs baseline | wheel hop: tire gain peak | tire gain, 8–15 Hz, vs baseline |");
-    let _ = writeln!(out, "|---|---:|---:|---:|---:|");
+    ));
+    modes_table(study, doc);
+    let mut table = Table::new()
+        .text("design")
+        .number("body mode: accel gain peak")
+        .number("accel gain, 2–8 Hz, vs baseline")
+        .number("wheel hop: tire gain peak")
+        .number("tire gain, 8–15 Hz, vs baseline");
     for g in &study.model.gains {
-        let _ = writeln!(
-            out,
-            "| {} | {} (m/s²)/m at {:.2} Hz | {:.2}× | {} m/m at {:.1} Hz | {:.2}× |",
-            g.design,
-            sig3(g.body_peak),
-            g.body_frequency,
-            g.accel_ratio,
-            sig3(g.tire_peak),
-            g.tire_frequency,
-            g.tire_ratio
-        );
+        table.row(vec![
+            g.design.to_string(),
+            format!(
+                "{} (m/s²)/m at {:.2} Hz",
+                sig3(g.body_peak),
+                g.body_frequency
+            ),
+            format!("{:.2}×", g.accel_ratio),
+            format!("{} m/m at {:.1} Hz", sig3(g.tire_peak), g.tire_frequency),
+            format!("{:.2}×", g.tire_ratio),
+        ]);
     }
-    out.push('\n');
+    doc.table(table);
     for f in figures
         .model
         .iter()
         .filter(|f| !matches!(f, Figure::SpeedClass))
     {
-        let _ = writeln!(out, "{}\n", f.embed());
+        f.embed(doc);
     }
-    tyres_table(study, out);
-    seats_table(study, out);
+    tyres_table(study, doc);
+    seats_table(study, doc);
     // The speed × class map.
     let Some(map) = &study.model.speed_map else {
         return;
     };
-    let _ = writeln!(out, "### Over speed and road class\n");
+    doc.heading(3, "Over speed and road class");
     let broken: Vec<String> = map
         .broken
         .iter()
@@ -310,9 +317,8 @@ pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut Stri
         &map.rows,
     );
     let design = &map.design;
-    let _ = writeln!(
-        out,
-        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: the figure draws one line per index over speed (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.\n",
+    doc.paragraph(format!(
+        "{}'s selected design (median seed, `{design}`) against the baseline on stationary ISO roads of classes {} to {} at {} to {} m/s, expected values from the frequency responses (`speed_class.parquet`). Over the speeds J1 improves by {} to {}, J2 by {} to {}, J3 by {} to {}. The model is linear and every class has the same spectrum shape, so every RMS value scales with sqrt(Gd(n0)) and an improvement cannot depend on the class: the figure draws one line per index over speed (largest difference between classes at one speed: {} percentage points). The class decides only whether the peak estimates stay within the limits: {}{}.",
         map.algorithm.label(),
         map.classes.0,
         map.classes.1,
@@ -335,12 +341,12 @@ pub(super) fn frequency_section(study: &Study, figures: &Figures, out: &mut Stri
         } else {
             String::new()
         }
-    );
+    ));
     for f in figures
         .model
         .iter()
         .filter(|f| matches!(f, Figure::SpeedClass))
     {
-        let _ = writeln!(out, "{}\n", f.embed());
+        f.embed(doc);
     }
 }

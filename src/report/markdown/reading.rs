@@ -2,8 +2,7 @@
 //! how the selected designs hold out of sample, and how the paper's
 //! ambiguities were resolved.
 
-use std::fmt::Write as _;
-
+use super::super::doc::Doc;
 use super::super::format::{pct, sig};
 use super::words::{dampers, median_gap, p_value, who_subject, with_article};
 use crate::analysis::{Stat, Study};
@@ -11,8 +10,9 @@ use crate::model::{Metric, Suspension};
 use crate::results::comparisons::HYPERVOLUME;
 use crate::spec::Experiment;
 
-pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
-    let _ = writeln!(out, "## Reading\n");
+pub(super) fn reading(exp: &Experiment, study: &Study, doc: &mut Doc) {
+    doc.heading(2, "Reading");
+    let mut items: Vec<String> = Vec::new();
     let objectives = &study.objectives;
     let mut reproduces = Vec::new();
     let mut fails = Vec::new();
@@ -35,16 +35,14 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
         }
     }
     if !reproduces.is_empty() {
-        let _ = writeln!(
-            out,
-            "- The paper's published design improves every index over the baseline on {}.",
+        items.push(format!(
+            "The paper's published design improves every index over the baseline on {}.",
             reproduces.join(", ")
-        );
+        ));
     }
     if !fails.is_empty() {
-        let _ = write!(
-            out,
-            "- The paper's design does not improve every index on {}",
+        let head = format!(
+            "The paper's design does not improve every index on {}",
             fails.join(", ")
         );
         let mean_damping = |s: &Suspension| s.damping.iter().sum::<f64>() / 4.0;
@@ -56,16 +54,12 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
                     .and_then(|x| x.improvement.get(Metric::J1.name()))
                     .map(|v| format!(", not {v} % better"))
                     .unwrap_or_default();
-                let _ = writeln!(
-                    out,
-                    ": its dampers ({} Ns/m against {}) are far firmer, and on a road with broad-band content above the body's resonance a firmer damper passes more of it to the body, so ride comfort J1 gets worse{claim}.",
+                items.push(format!("{head}: its dampers ({} Ns/m against {}) are far firmer, and on a road with broad-band content above the body's resonance a firmer damper passes more of it to the body, so ride comfort J1 gets worse{claim}.",
                     dampers(&p.suspension),
                     dampers(b)
-                );
+                ));
             }
-            _ => {
-                let _ = writeln!(out, ".");
-            }
+            _ => items.push(format!("{head}.")),
         }
     }
     // The fronts compared, one line per road set: the mean final
@@ -116,13 +110,11 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
                 ),
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "- On `{}`, by the final fronts at the same number of evaluations (mean hypervolume {}): {}.",
+        items.push(format!("On `{}`, by the final fronts at the same number of evaluations (mean hypervolume {}): {}.",
             t.road,
             means.join(", "),
             parts.join("; ")
-        );
+        ));
     }
     for o in &study.out_of_sample {
         // Each index on its own: holds where the interval over fresh
@@ -158,35 +150,29 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
             o.all_improve.0, o.all_improve.1
         );
         if study.stationary.contains(&o.tuned_on) {
-            let _ = writeln!(
-                out,
-                "- {} tuned to the expectation of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}. An expectation has no sample to overfit: what does not carry over is what the expectation leaves out of `{}`.",
+            items.push(format!("{} tuned to the expectation of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}. An expectation has no sample to overfit: what does not carry over is what the expectation leaves out of `{}`.",
                 capitalise(&who_subject(&o.who)),
                 o.tuned_on,
                 o.realisations,
                 o.road,
                 verdicts.join(", "),
                 o.road
-            );
+            ));
         } else if o.elsewhere() {
-            let _ = writeln!(
-                out,
-                "- {} tuned to the sample of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}.",
+            items.push(format!("{} tuned to the sample of `{}` improves every index there ({tuned_in}); on {} fresh realisations of `{}`: {}; {pairs}.",
                 capitalise(&who_subject(&o.who)),
                 o.tuned_on,
                 o.realisations,
                 o.road,
                 verdicts.join(", ")
-            );
+            ));
         } else {
-            let _ = writeln!(
-                out,
-                "- On `{}` {} improves every index on the sample it was tuned to ({tuned_in}); on {} fresh realisations: {}; {pairs}. Read its in-sample gain as partly the sample's.",
+            items.push(format!("On `{}` {} improves every index on the sample it was tuned to ({tuned_in}); on {} fresh realisations: {}; {pairs}. Read its in-sample gain as partly the sample's.",
                 o.road,
                 who_subject(&o.who),
                 o.realisations,
                 verdicts.join(", ")
-            );
+            ));
         }
     }
     // The tuned pairs, one line per validated road set: each algorithm's
@@ -239,20 +225,19 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
                 format!("{}: {said}", t.algorithm.label())
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "- On fresh realisations of `{road}`, designs tuned to the expectation of `{elsewhere}` against those tuned to the sample of `{sample}` (the tables above): {}. Each index is decided on its own, Holm-adjusted within an algorithm's {}.",
+        items.push(format!("On fresh realisations of `{road}`, designs tuned to the expectation of `{elsewhere}` against those tuned to the sample of `{sample}` (the tables above): {}. Each index is decided on its own, Holm-adjusted within an algorithm's {}.",
             parts.join("; "),
             these.first().map(|t| t.metrics.len()).unwrap_or(0)
-        );
+        ));
     }
     let paper = study.paper.is_some();
-    let _ = writeln!(out, "- The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest{}. Where that worst improvement is negative, no design on the front improves every index at once.", if paper { ": the paper's \"balanced improvement across all objectives\"" } else { "" });
+    items.push(format!("The balanced selection picks, from each front, the feasible design whose worst improvement over the baseline is largest{}. Where that worst improvement is negative, no design on the front improves every index at once.", if paper { ": the paper's \"balanced improvement across all objectives\"" } else { "" }));
     let l = &exp.main().constraints;
     if !paper {
         // Another car: the model's conventions, without the paper's wording.
-        let _ = writeln!(out, "\n### Conventions\n");
-        let _ = writeln!(out, "- **J1** is the RMS of the body's vertical acceleration ẍ_c, J2 the root of the summed squared tire deflections of the four wheels, J3 the RMS of pitch and roll together.");
+        doc.list(std::mem::take(&mut items));
+        doc.heading(3, "Conventions");
+        items.push("**J1** is the RMS of the body's vertical acceleration ẍ_c, J2 the root of the summed squared tire deflections of the four wheels, J3 the RMS of pitch and roll together.".into());
         let extended: Vec<String> = l
             .extended()
             .iter()
@@ -263,12 +248,14 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
         } else {
             format!(" Also limited: {}.", extended.join(", "))
         };
-        let _ = writeln!(out, "- **Limits**: `max_roll` bounds max |θx| ({} rad), `max_pitch` max |θy| ({} rad), `max_suspension_travel` the largest spring deflection ({} m); a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.{extended}", l.max_roll, l.max_pitch, l.max_suspension_travel);
-        let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out of the dynamics (it only sets the static deflection).");
+        items.push(format!("**Limits**: `max_roll` bounds max |θx| ({} rad), `max_pitch` max |θy| ({} rad), `max_suspension_travel` the largest spring deflection ({} m); a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.{extended}", l.max_roll, l.max_pitch, l.max_suspension_travel));
+        items.push("**Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out of the dynamics (it only sets the static deflection).".into());
+        doc.list(items);
         return;
     }
-    let _ = writeln!(out, "\n### How the paper's ambiguities were resolved\n");
-    let _ = writeln!(out, "- **J1** is printed as the RMS of ẋ_c but named chassis acceleration and given in m/s²: this tool uses the body's vertical acceleration ẍ_c.");
+    doc.list(std::mem::take(&mut items));
+    doc.heading(3, "How the paper's ambiguities were resolved");
+    items.push("**J1** is printed as the RMS of ẋ_c but named chassis acceleration and given in m/s²: this tool uses the body's vertical acceleration ẍ_c.".into());
     let swap = if l.max_roll == l.max_pitch {
         format!(
             "Both limits are {} rad here, so the swap cannot change a result.",
@@ -277,12 +264,13 @@ pub(super) fn reading(exp: &Experiment, study: &Study, out: &mut String) {
     } else {
         format!("The limits differ here ({} rad roll, {} rad pitch), so the reading matters: this one follows the angles' definitions, not the constraint's labels.", l.max_roll, l.max_pitch)
     };
-    let _ = writeln!(out, "- **The constraints' angle names are swapped** in the paper (\"pitch |θx|\", \"roll |θy|\", while θx is roll and θy pitch everywhere else): `max_roll` is max |θx|, `max_pitch` is max |θy|. {swap}");
-    let _ = writeln!(out, "- **The limits** are written as strict inequalities (\"< 0.15 m\"); here a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.");
-    let _ = writeln!(out, "- **The road** is described only as \"random broad-band excitation followed by a single road bump, 15 s\": the spec states the road set used (see `roads:` in `{}`), with the rear wheels seeing the front profile (a + b)/v later, as the paper says.", exp.path.display());
-    let _ = writeln!(out, "- **J2** sums the squared tire deflections of the four wheels inside the root, as printed (not their mean).");
-    let _ = writeln!(out, "- **Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out, as in the paper's equations.");
-    let _ = writeln!(out, "- **\"A balanced weighting of three objectives\"**: NSGA-II has no weights; the balance enters only in choosing one design from the front (the selection rule above).");
+    items.push(format!("**The constraints' angle names are swapped** in the paper (\"pitch |θx|\", \"roll |θy|\", while θx is roll and θy pitch everywhere else): `max_roll` is max |θx|, `max_pitch` is max |θy|. {swap}"));
+    items.push("**The limits** are written as strict inequalities (\"< 0.15 m\"); here a design is feasible when every peak is at or below its limit, the same rule for the optimisers, the tables and `evaluate`.".into());
+    items.push(format!("**The road** is described only as \"random broad-band excitation followed by a single road bump, 15 s\": the spec states the road set used (see `roads:` in `{}`), with the rear wheels seeing the front profile (a + b)/v later, as the paper says.", exp.path.display()));
+    items.push("**J2** sums the squared tire deflections of the four wheels inside the root, as printed (not their mean).".into());
+    items.push("**Start and gravity**: the car starts at rest in static equilibrium with all states 0; gravity is left out, as in the paper's equations.".into());
+    items.push("**\"A balanced weighting of three objectives\"**: NSGA-II has no weights; the balance enters only in choosing one design from the front (the selection rule above).".into());
+    doc.list(items);
 }
 
 /// What an out-of-sample interval allows one to say of an improvement: it

@@ -2,8 +2,7 @@
 //! contributes its points, and each algorithm's distance to it with the
 //! evaluations it needed against the budget it was given.
 
-use std::fmt::Write as _;
-
+use super::super::doc::{Doc, Table};
 use super::super::figures::Figure;
 use super::super::format::{grouped, sig};
 use crate::analysis::reference::{BudgetRow, Reach, CANDIDATE_TOLS, CANDIDATE_WINDOWS, KEEP};
@@ -138,12 +137,12 @@ fn setting_words(b: &BudgetRow) -> String {
 
 /// `## Distance to the reference front`, one part per reference front, its
 /// figure embedded; nothing where the study has none.
-pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
+pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
     if study.references.is_empty() {
         return;
     }
-    let _ = writeln!(out, "## Distance to the reference front\n");
-    let _ = writeln!(out, "Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.\n", SETTINGS.growth);
+    doc.heading(2, "Distance to the reference front");
+    doc.paragraph(format!("Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.", SETTINGS.growth));
     for (r, fig) in study.references.iter().zip(figures) {
         let s = &r.search;
         let heading = if r.road == crate::results::key::NONE {
@@ -151,7 +150,7 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
         } else {
             format!("{} (variant {})", r.road, r.variant)
         };
-        let _ = writeln!(out, "### {heading}\n");
+        doc.heading(3, heading);
         let sources: Vec<String> = r
             .by_source
             .iter()
@@ -167,9 +166,8 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
                 )
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "A grid of {} values per variable ({}{} = {} designs) and {} refinement rounds ({} designs): {} evaluations in all; {}. The front has {} points: {}. Its hypervolume is {} (the grid alone {}, refined {}).\n",
+        doc.paragraph(format!(
+            "A grid of {} values per variable ({}{} = {} designs) and {} refinement rounds ({} designs): {} evaluations in all; {}. The front has {} points: {}. Its hypervolume is {} (the grid alone {}, refined {}).",
             s.grid,
             s.grid,
             superscript(r.n_var),
@@ -183,29 +181,35 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
             sig(s.hypervolume),
             sig(s.grid_hypervolume),
             sig(s.refined_hypervolume),
-        );
-        let _ = writeln!(out, "| algorithm | seeds | budget (evaluations) | evaluations to 99 % of the reference hypervolume: median (range) | to 99.9 % | final hypervolume fraction: median (range) | final IGD+: median (range) |");
-        let _ = writeln!(out, "|---|---:|---:|---:|---:|---:|---:|");
+        ));
+        let mut table = Table::new()
+            .text("algorithm")
+            .number("seeds")
+            .number("budget (evaluations)")
+            .number("evaluations to 99 % of the reference hypervolume: median (range)")
+            .number("to 99.9 %")
+            .number("final hypervolume fraction: median (range)")
+            .number("final IGD+: median (range)");
         for b in &r.budgets {
             let (f, flo, fhi) = b.final_fraction;
             let (d, dlo, dhi) = b.final_igd_plus;
-            let _ = writeln!(
-                out,
-                "| {} | {} | {} | {} | {} | {} ({}–{}) | {} ({}–{}) |",
-                b.algorithm.label(),
-                b.seeds,
+            table.row(vec![
+                b.algorithm.label().to_string(),
+                b.seeds.to_string(),
                 evals(b.budget),
                 reach_cell(&b.reach[0], b.seeds),
                 reach_cell(&b.reach[1], b.seeds),
-                percent_share(f),
-                percent_share(flo),
-                percent_share(fhi),
-                sig(d),
-                sig(dlo),
-                sig(dhi),
-            );
+                format!(
+                    "{} ({}–{})",
+                    percent_share(f),
+                    percent_share(flo),
+                    percent_share(fhi)
+                ),
+                format!("{} ({}–{})", sig(d), sig(dlo), sig(dhi)),
+            ]);
         }
-        let _ = writeln!(out);
+        doc.table(table);
+        let mut items = Vec::new();
         for b in &r.budgets {
             let (f, _, _) = b.final_fraction;
             let first = &b.reach[0];
@@ -221,15 +225,15 @@ pub fn reference_section(study: &Study, figures: &[Figure], out: &mut String) {
                     evals(b.budget)
                 ),
             };
-            let _ = writeln!(
-                out,
-                "- {} {bought}; its final fronts hold {} of it (median).{}{}",
+            items.push(format!(
+                "{} {bought}; its final fronts hold {} of it (median).{}{}",
                 capitalised(b.algorithm.label()),
                 percent_share(f),
                 control_words(b, &r.budgets),
                 setting_words(b)
-            );
+            ));
         }
-        let _ = writeln!(out, "\n{}\n", fig.embed());
+        doc.list(items);
+        fig.embed(doc);
     }
 }

@@ -3,8 +3,7 @@
 //! how each load differs from the vehicle, and, per load and speed, the
 //! selected designs' gains and how often they stay within the limits.
 
-use std::fmt::Write as _;
-
+use super::super::doc::{Doc, Table};
 use super::super::figures::Figure;
 use super::super::format::pct;
 use crate::analysis::robust::{ConditionTable, Robustness, Tuning};
@@ -37,7 +36,7 @@ fn load_words(car: &crate::spec::CarSetup, load: &crate::spec::scenarios::Load) 
 }
 
 /// `## Scenarios`, when some variant has more than one scenario.
-pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
+pub fn scenarios_section(exp: &Experiment, study: &Study, doc: &mut Doc) {
     let many: Vec<CarVariant> = exp
         .variants
         .iter()
@@ -47,7 +46,7 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
     if many.is_empty() {
         return;
     }
-    let _ = writeln!(out, "## Scenarios\n");
+    doc.heading(2, "Scenarios");
     let rule = |cv: &CarVariant| {
         let agg = cv.car.scenarios.aggregate;
         let objectives: Vec<&str> = cv.variant.objectives.iter().map(|m| m.name()).collect();
@@ -78,9 +77,8 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
             .map(|cv| cv.car.scenarios.realisations.to_string())
             .collect();
         let same_rule = only_roads.iter().all(|v| rule(v) == rule(first));
-        let _ = writeln!(
-            out,
-            "{} tune{} one design to K = {} realisations of each random sampled road set at once: the road as written and realisations 1 … K − 1 of a stream the validation never draws from. {}\n",
+        doc.paragraph(format!(
+            "{} tune{} one design to K = {} realisations of each random sampled road set at once: the road as written and realisations 1 … K − 1 of a stream the validation never draws from. {}",
             names.join(", "),
             if names.len() == 1 { "s" } else { "" },
             ks.join(", "),
@@ -93,7 +91,7 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
                     .collect::<Vec<_>>()
                     .join(" ")
             }
-        );
+        ));
     }
     for cv in many.into_iter().filter(|cv| conditions(cv) > 1) {
         let (v, car) = (cv.variant, cv.car);
@@ -111,9 +109,8 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
             })
             .collect();
         let distance = car.vehicle.speed * car.simulation.duration;
-        let _ = writeln!(
-            out,
-            "`{}` tunes one design to a duty cycle: {} realisation{} (the road as written and realisations of a stream the validation never draws from) × {} load{} × {} speed{} ({}, each driving the same {distance} m of road) of each sampled road set; a stationary road set: the loads × speeds of its expectation. Its {}\n",
+        doc.paragraph(format!(
+            "`{}` tunes one design to a duty cycle: {} realisation{} (the road as written and realisations of a stream the validation never draws from) × {} load{} × {} speed{} ({}, each driving the same {distance} m of road) of each sampled road set; a stationary road set: the loads × speeds of its expectation. Its {}",
             v.name,
             sc.realisations,
             if sc.realisations == 1 { "" } else { "s" },
@@ -123,23 +120,21 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
             if sc.speeds.len() == 1 { "" } else { "s" },
             speeds.join(", "),
             rule(&cv)
-        );
-        let _ = writeln!(
-            out,
-            "| load | weight | differs from the vehicle in |\n|---|---:|---|"
-        );
+        ));
+        let mut table = Table::new()
+            .text("load")
+            .number("weight")
+            .text("differs from the vehicle in");
         for l in &sc.loads {
-            let _ = writeln!(
-                out,
-                "| {} | {:.0} % | {} |",
-                l.name,
-                100.0 * l.weight,
-                load_words(car, l)
-            );
+            table.row(vec![
+                l.name.clone(),
+                format!("{:.0} %", 100.0 * l.weight),
+                load_words(car, l),
+            ]);
         }
-        out.push('\n');
+        doc.table(table);
         for t in study.conditions.iter().filter(|t| t.variant == v.name) {
-            by_condition(t, &v.objectives, out);
+            by_condition(t, &v.objectives, doc);
         }
     }
 }
@@ -147,34 +142,28 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, out: &mut String) {
 /// One road set's table: per load and speed, the selected designs' mean gain
 /// over seeds and realisations, and the share of (seed, realisation) pairs
 /// within every limit.
-fn by_condition(t: &ConditionTable, objectives: &[Metric], out: &mut String) {
+fn by_condition(t: &ConditionTable, objectives: &[Metric], doc: &mut Doc) {
     let (road, runs, cells) = (&t.road, t.runs, &t.cells);
-    let _ = writeln!(
-        out,
-        "Road set `{road}`, the selected designs ({runs} run{}) by load and speed, gains over the baseline in the same scenarios, mean over runs and realisations:\n",
+    doc.paragraph(format!(
+        "Road set `{road}`, the selected designs ({runs} run{}) by load and speed, gains over the baseline in the same scenarios, mean over runs and realisations:",
         if runs == 1 { "" } else { "s" }
-    );
-    let mut head = "| load | speed | weight".to_string();
-    let mut rule = "|---|---:|---:".to_string();
+    ));
+    let mut table = Table::new().text("load").number("speed").number("weight");
     for m in objectives {
-        let _ = write!(head, " | {} gain", m.name());
-        rule.push_str("|---:");
+        table = table.number(format!("{} gain", m.name()));
     }
-    let _ = writeln!(out, "{head} | within limits |\n{rule}|---:|");
+    let mut table = table.number("within limits");
     for c in cells {
-        let g: Vec<String> = c.gains.iter().map(|x| pct(*x)).collect();
-        let _ = writeln!(
-            out,
-            "| {} | {} m/s | {:.0} % | {} | {} of {} |",
-            c.load,
-            c.speed,
-            100.0 * c.weight,
-            g.join(" | "),
-            c.feasible,
-            c.pairs
-        );
+        let mut row = vec![
+            c.load.clone(),
+            format!("{} m/s", c.speed),
+            format!("{:.0} %", 100.0 * c.weight),
+        ];
+        row.extend(c.gains.iter().map(|x| pct(*x)));
+        row.push(format!("{} of {}", c.feasible, c.pairs));
+        table.row(row);
     }
-    out.push('\n');
+    doc.table(table);
 }
 
 /// What a tuning was tuned to, in words: `1 realisation`, `8 realisations`,
@@ -196,52 +185,39 @@ fn tuned_to(t: &Tuning) -> String {
 /// scenarios, each variant's gain as tuned beside its gain on fresh
 /// realisations, the rank tests against the single-sample variant, where the
 /// gap closes, and the figure.
-pub fn promise_section(study: &Study, figures: &[Figure], out: &mut String) {
+pub fn promise_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
     if study.robustness.is_empty() {
         return;
     }
-    let _ = writeln!(
-        out,
-        "## Promise against delivery
-"
-    );
+    doc.heading(2, "Promise against delivery");
     for r in &study.robustness {
-        promise_table(r, out);
+        promise_table(r, doc);
         if let Some(f) = figures
             .iter()
             .find(|f| **f == Figure::PromiseDelivery(r.road.clone()))
         {
-            let _ = writeln!(
-                out,
-                "{}
-",
-                f.embed()
-            );
+            f.embed(doc);
         }
     }
 }
 
-fn promise_table(r: &Robustness, out: &mut String) {
+/// One road set's promise against delivery: the table, the rank tests
+/// against the single-sample variant and where the gap closes.
+fn promise_table(r: &Robustness, doc: &mut Doc) {
     let Some(first) = r.tunings.first() else {
         return;
     };
-    let _ = writeln!(
-        out,
-        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).\n",
+    doc.paragraph(format!(
+        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).",
         r.algorithm.label(),
         r.road,
         r.realisations
-    );
-    let mut head = "| variant | tuned to".to_string();
-    let mut rule = "|---|---".to_string();
+    ));
+    let mut table = Table::new().text("variant").text("tuned to");
     for g in &first.gaps {
-        let _ = write!(head, " | {} promise → delivery", g.metric.name());
-        rule.push_str("|---:");
+        table = table.number(format!("{} promise → delivery", g.metric.name()));
     }
-    let _ = writeln!(
-        out,
-        "{head} | every index better | within limits |\n{rule}|---:|---:|"
-    );
+    let mut table = table.number("every index better").number("within limits");
     for t in &r.tunings {
         let cells: Vec<String> = t
             .gaps
@@ -257,19 +233,13 @@ fn promise_table(r: &Robustness, out: &mut String) {
                 )
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} of {} | {} of {} |",
-            t.variant,
-            tuned_to(t),
-            cells.join(" | "),
-            t.all_improve.0,
-            t.all_improve.1,
-            t.feasible.0,
-            t.feasible.1
-        );
+        let mut row = vec![t.variant.clone(), tuned_to(t)];
+        row.extend(cells);
+        row.push(format!("{} of {}", t.all_improve.0, t.all_improve.1));
+        row.push(format!("{} of {}", t.feasible.0, t.feasible.1));
+        table.row(row);
     }
-    out.push('\n');
+    doc.table(table);
     if let Some(reference) = &r.reference {
         let decided: Vec<String> = r
             .tests
@@ -290,16 +260,15 @@ fn promise_table(r: &Robustness, out: &mut String) {
                 )
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "Against `{reference}` (tuned to one realisation, as the paper is), by a two-sided Mann–Whitney test over the seeds' mean delivered gains, Holm-adjusted over the {} other single-condition variants per index (a duty cycle delivers under its own loads and speeds, so it is not tested against them): {}.\n",
+        doc.paragraph(format!(
+            "Against `{reference}` (tuned to one realisation, as the paper is), by a two-sided Mann–Whitney test over the seeds' mean delivered gains, Holm-adjusted over the {} other single-condition variants per index (a duty cycle delivers under its own loads and speeds, so it is not tested against them): {}.",
             r.tunings.iter().filter(|t| t.conditions == 1).count().saturating_sub(1),
             if decided.is_empty() {
                 format!("no difference is decided at 5 % ({} tests, {} seeds a side)", r.tests.len(), first.per_seed.first().map(|s| s.len()).unwrap_or(0))
             } else {
                 decided.join("; ")
             }
-        );
+        ));
     }
     let ks = r.by_realisations();
     if ks.len() >= 2 {
@@ -311,9 +280,8 @@ fn promise_table(r: &Robustness, out: &mut String) {
                 .join(", ")
         };
         let (lo, hi) = (ks[0], ks[ks.len() - 1]);
-        let _ = writeln!(
-            out,
-            "Promise minus delivery at K = {}: {}; at K = {}: {}. {}\n",
+        doc.paragraph(format!(
+            "Promise minus delivery at K = {}: {}; at K = {}: {}. {}",
             lo.realisations,
             gap(lo),
             hi.realisations,
@@ -323,6 +291,6 @@ fn promise_table(r: &Robustness, out: &mut String) {
                 Some(k) => format!("From K = {k} on, every delivery's interval reaches its promise: that is where the gap closes."),
                 None => "No K closes the gap for every index: at the largest K some promise is still above its delivery's interval.".to_string(),
             }
-        );
+        ));
     }
 }

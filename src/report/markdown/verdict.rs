@@ -5,6 +5,7 @@
 
 use std::fmt::Write as _;
 
+use super::super::doc::{Doc, Table};
 use super::super::format::{grouped, pct, sig3};
 use super::words::{p_value, with_article};
 use crate::analysis::decision::{Candidate, Decision};
@@ -148,7 +149,7 @@ fn excluded_words(d: &Decision) -> String {
 
 /// How the built (or closest) candidate's algorithm does over its seeds:
 /// the two-level interval of the delivered gains and the picks' spread.
-fn seeds_sentence(d: &Decision, c: &Candidate, out: &mut String) {
+fn seeds_sentence(d: &Decision, c: &Candidate, doc: &mut Doc) {
     let Some((_, n)) = c.seeds_holding.filter(|s| s.1 >= 2) else {
         return;
     };
@@ -173,19 +174,18 @@ fn seeds_sentence(d: &Decision, c: &Candidate, out: &mut String) {
             .to_string()
         })
         .collect();
-    let _ = writeln!(
-        out,
-        "Over the {n} seeds of the {} candidate's algorithm and variant (a two-level bootstrap: seeds, then realisations), what running the study again delivers lies in {}; their picks span {}: the {} design is one run's.\n",
+    doc.paragraph(format!(
+        "Over the {n} seeds of the {} candidate's algorithm and variant (a two-level bootstrap: seeds, then realisations), what running the study again delivers lies in {}; their picks span {}: the {} design is one run's.",
         if d.built.is_some() { "built" } else { "closest" },
         gains.join(", "),
         spread.join(", "),
         if d.built.is_some() { "built" } else { "closest" }
-    );
+    ));
 }
 
 /// The decision's opening lines, the rule it applied, the candidates table
 /// and the study's warnings.
-fn decision_lines(d: &Decision, out: &mut String) {
+fn decision_lines(d: &Decision, doc: &mut Doc) {
     let vars = |v: &[(String, f64)]| -> String {
         v.iter()
             .map(|(n, x)| variable(n, *x))
@@ -207,7 +207,7 @@ fn decision_lines(d: &Decision, out: &mut String) {
     };
     match (d.built(), d.best()) {
         (Some(c), _) => {
-            let _ = writeln!(out, "**Build**: {}.\n", vars(&c.variables));
+            doc.paragraph(format!("**Build**: {}.", vars(&c.variables)));
         }
         (None, Some(c)) => {
             let short: Vec<String> = d
@@ -221,38 +221,35 @@ fn decision_lines(d: &Decision, out: &mut String) {
                     }
                 })
                 .collect();
-            let _ = writeln!(
-                out,
-                "**Keep the baseline**: no candidate improves every index by at least {} % {on}. The closest, {}, falls short on {}.\n",
+            doc.paragraph(format!(
+                "**Keep the baseline**: no candidate improves every index by at least {} % {on}. The closest, {}, falls short on {}.",
                 d.margin,
                 c.name(),
                 short.join(" and ")
-            );
+            ));
         }
         (None, None) => {
-            let _ = writeln!(
-                out,
-                "**Keep the baseline**: no run found a feasible design with gains {on} to weigh.\n"
-            );
+            doc.paragraph(format!(
+                "**Keep the baseline**: no run found a feasible design with gains {on} to weigh."
+            ));
         }
     }
     if !d.candidates.is_empty() {
-        let _ = writeln!(
-            out,
-            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}\n",
+        doc.paragraph(format!(
+            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}",
             d.candidates.len(),
             d.rule,
             d.margin,
             excluded_words(d)
-        );
-        let names: Vec<&str> = d.objectives.iter().map(|m| m.name()).collect();
-        let _ = writeln!(
-            out,
-            "| candidate | tuned on | {} | every index better | seeds holding | clears {} % |\n|---|---|{}---:|---:|:---:|",
-            names.join(" | "),
-            d.margin,
-            "---:|".repeat(names.len())
-        );
+        ));
+        let mut table = Table::new().text("candidate").text("tuned on");
+        for m in &d.objectives {
+            table = table.number(m.name());
+        }
+        let mut table = table
+            .number("every index better")
+            .number("seeds holding")
+            .mark(format!("clears {} %", d.margin));
         for (i, c) in d.candidates.iter().enumerate() {
             let cells: Vec<String> = (0..d.objectives.len()).map(|k| gain(d, c, k)).collect();
             let name = if d.built == Some(i) {
@@ -260,26 +257,24 @@ fn decision_lines(d: &Decision, out: &mut String) {
             } else {
                 c.name()
             };
-            let _ = writeln!(
-                out,
-                "| {name} | `{}` | {} | {:.0} % | {} | {} |",
-                c.tuned_on,
-                cells.join(" | "),
-                100.0 * c.every_index_better,
+            let mut row = vec![name, format!("`{}`", c.tuned_on)];
+            row.extend(cells);
+            row.push(format!("{:.0} %", 100.0 * c.every_index_better));
+            row.push(
                 c.seeds_holding
                     .map_or("–".into(), |(k, n)| format!("{k} of {n}")),
-                if c.clears(d.margin) { "yes" } else { "no" }
             );
+            row.push(if c.clears(d.margin) { "yes" } else { "no" }.into());
+            table.row(row);
         }
-        out.push('\n');
+        doc.table(table);
     }
     if let Some(c) = d.built().or(d.best()) {
-        seeds_sentence(d, c, out);
+        seeds_sentence(d, c, doc);
     }
     if let Some(t) = &d.tolerance {
-        let _ = writeln!(
-            out,
-            "Within its tolerances (springs ±{:.0} %, dampers ±{:.0} %, each variable drawn uniformly and independently, {} draws on the same evaluation set), the {} design improves every index in {:.0} % of the draws and clears the {} % margin on every index in {:.0} %.\n",
+        doc.paragraph(format!(
+            "Within its tolerances (springs ±{:.0} %, dampers ±{:.0} %, each variable drawn uniformly and independently, {} draws on the same evaluation set), the {} design improves every index in {:.0} % of the draws and clears the {} % margin on every index in {:.0} %.",
             100.0 * t.stiffness,
             100.0 * t.damping,
             t.draws,
@@ -287,23 +282,25 @@ fn decision_lines(d: &Decision, out: &mut String) {
             100.0 * t.every_index_better,
             d.margin,
             100.0 * t.clears_margin
-        );
+        ));
     }
     if !d.warnings.is_empty() {
-        let _ = writeln!(out, "Warnings:\n");
-        for w in &d.warnings {
-            let _ = writeln!(out, "- `{}` ({}): {}.", w.place, w.kind, w.message);
-        }
-        out.push('\n');
+        doc.paragraph("Warnings:");
+        doc.list(
+            d.warnings
+                .iter()
+                .map(|w| format!("`{}` ({}): {}.", w.place, w.kind, w.message))
+                .collect(),
+        );
     }
 }
 
 /// The opening section of a car report: the decision, then the built (or
 /// closest) design's detail; nothing to build without a feasible design.
-pub(super) fn verdict_section(study: &Study, out: &mut String) {
-    let _ = writeln!(out, "## Verdict\n");
+pub(super) fn verdict_section(study: &Study, doc: &mut Doc) {
+    doc.heading(2, "Verdict");
     if let Some(d) = &study.decision {
-        decision_lines(d, out);
+        decision_lines(d, doc);
     }
     let Some(v) = &study.verdict else {
         let any_run = study
@@ -311,9 +308,8 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
             .as_ref()
             .is_some_and(|d| d.candidates.iter().any(|c| c.algorithm.is_some()));
         if !any_run {
-            let _ = writeln!(
-                out,
-                "No run found a feasible design: there is nothing to build. The limits may be tighter than any design in the bounds can meet.\n"
+            doc.paragraph(
+                "No run found a feasible design: there is nothing to build. The limits may be tighter than any design in the bounds can meet.",
             );
         }
         return;
@@ -321,28 +317,26 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
     let built = study.decision.as_ref().is_none_or(|d| d.built.is_some());
     if !built {
         let vars: Vec<String> = v.variables.iter().map(|(n, x)| variable(n, *x)).collect();
-        let _ = writeln!(out, "The closest candidate: {}.\n", vars.join(", "));
+        doc.paragraph(format!("The closest candidate: {}.", vars.join(", ")));
     }
     match study.decision.as_ref().filter(|d| d.built.is_none()) {
         // Not built: what it does, not in bold, and why that is not enough.
         Some(d) => {
             let short: Vec<&str> = d.shortfalls().iter().map(|(m, _)| m.name()).collect();
-            let _ = writeln!(
-                out,
-                "{} It is not built: {} {} short of the {} % margin.\n",
+            doc.paragraph(format!(
+                "{} It is not built: {} {} short of the {} % margin.",
                 conclusion(v),
                 short.join(" and "),
                 if short.len() == 1 { "falls" } else { "fall" },
                 d.margin
-            );
+            ));
         }
         None => {
-            let _ = writeln!(out, "**{}**\n", conclusion(v));
+            doc.paragraph(format!("**{}**", conclusion(v)));
         }
     }
-    let _ = writeln!(
-        out,
-        "This is {}'s selected design of seed {} on `{}`{}, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.\n",
+    doc.paragraph(format!(
+        "This is {}'s selected design of seed {} on `{}`{}, picked from that run's front by `{}` ({}); of the {} seeds' picks it is the median by that score: one run's design, not a mean of parameters.",
         v.algorithm.label(),
         v.seed,
         v.road,
@@ -354,33 +348,29 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
         v.selection,
         rule_words(&v.selection),
         v.seeds
-    );
-    let seeds_col = format!("in sample ({} seeds' range)", v.seeds);
-    match &v.delivery {
-        Some(d) => {
-            let _ = writeln!(
-                out,
-                "| index | {seeds_col} | out of sample, {} fresh realisations [95 %] |\n|---|---:|---:|",
-                d.realisations
-            );
-        }
-        None => {
-            let _ = writeln!(out, "| index | {seeds_col} |\n|---|---:|");
-        }
+    ));
+    let mut table = Table::new()
+        .text("index")
+        .number(format!("in sample ({} seeds' range)", v.seeds));
+    if let Some(d) = &v.delivery {
+        table = table.number(format!(
+            "out of sample, {} fresh realisations [95 %]",
+            d.realisations
+        ));
     }
     for i in &v.indices {
-        let mut line = format!(
-            "| {} ({}) | {} ({} to {})",
-            i.metric.name(),
-            i.metric.meaning(),
-            pct(i.in_sample),
-            pct(i.seeds_range.0),
-            pct(i.seeds_range.1)
-        );
+        let mut row = vec![
+            format!("{} ({})", i.metric.name(), i.metric.meaning()),
+            format!(
+                "{} ({} to {})",
+                pct(i.in_sample),
+                pct(i.seeds_range.0),
+                pct(i.seeds_range.1)
+            ),
+        ];
         if let Some((m, lo, hi)) = i.out {
-            let _ = write!(
-                line,
-                " | {} [{}, {}]{}",
+            row.push(format!(
+                "{} [{}, {}]{}",
                 pct(m),
                 pct(lo),
                 pct(hi),
@@ -391,11 +381,11 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
                 } else {
                     ""
                 }
-            );
+            ));
         }
-        let _ = writeln!(out, "{line} |");
+        table.row(row);
     }
-    out.push('\n');
+    doc.table(table);
     let mut said = Vec::new();
     if let Some(d) = &v.delivery {
         said.push(format!(
@@ -473,7 +463,7 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
         }
     }
     for s in said {
-        let _ = writeln!(out, "{s}\n");
+        doc.paragraph(s);
     }
     if !v.comparisons.is_empty() {
         let parts: Vec<String> = v
@@ -494,12 +484,11 @@ pub(super) fn verdict_section(study: &Study, out: &mut String) {
                 ),
             })
             .collect();
-        let _ = writeln!(
-            out,
-            "Algorithms on `{}`, at equal evaluations: {}.\n",
+        doc.paragraph(format!(
+            "Algorithms on `{}`, at equal evaluations: {}.",
             v.road,
             parts.join("; ")
-        );
+        ));
     }
 }
 
