@@ -13,11 +13,13 @@
 pub mod algorithms;
 pub mod analysis;
 pub mod check;
+pub mod identity;
 pub mod problems;
 pub mod report;
 pub mod results;
 pub mod runner;
 pub mod spec;
+pub mod staging;
 pub mod style;
 
 /// The car, its time loop and its roads: the `suspension-model` crate.

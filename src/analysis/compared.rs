@@ -30,6 +30,11 @@ pub struct Compared {
 }
 
 impl Compared {
+    /// True for a comparison of the final hypervolumes (the fronts).
+    pub fn is_hypervolume(&self) -> bool {
+        self.row.metric == crate::results::comparisons::HYPERVOLUME
+    }
+
     /// What one row decides.
     pub fn of(row: &ComparisonRow) -> Compared {
         let winner = (row.p_holm < LEVEL).then(|| {

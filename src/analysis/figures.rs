@@ -320,3 +320,137 @@ impl BenchmarkStudy {
         out
     }
 }
+
+/// Which of the report's looks a design in a figure takes: the baseline's,
+/// the published design's, another named design's, or its algorithm's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Look {
+    /// The baseline.
+    Baseline,
+    /// The paper's published design.
+    Published,
+    /// Another design of `designs:`.
+    Named,
+    /// An algorithm's selected design.
+    Selected(AlgorithmKind),
+}
+
+/// One design's time history as the figures show it.
+#[derive(Debug, Clone)]
+pub struct ShownTrace {
+    /// Who it is.
+    pub id: DesignId,
+    /// Its legend.
+    pub legend: String,
+    /// How it is drawn.
+    pub look: Look,
+    /// Every time step.
+    pub trace: suspension_model::simulate::Trace,
+}
+
+/// The time histories the report draws (the paper's Figs. 3–5 and the body
+/// attitude) on the road set it shows: the baseline, the published and other
+/// named designs the results traced, and the first algorithm's selected
+/// design of the median seed, with the detail window and the sentence that
+/// says what they show.
+#[derive(Debug, Clone)]
+pub struct TimeHistories {
+    /// The road set.
+    pub road: String,
+    /// The designs with a trace, the baseline first.
+    pub shown: Vec<ShownTrace>,
+    /// The enlarged details' window, s ([`detail_window`]).
+    pub window: (f64, f64),
+    /// What they show, in one sentence.
+    pub sentence: String,
+}
+
+impl TimeHistories {
+    /// The time histories of the road set the report shows (the spec's
+    /// `report.road`, else the first Table-1 road set); `None` without a
+    /// traced design there.
+    pub fn of(
+        exp: &Experiment,
+        res: &Results,
+        roads: &[super::RoadTable],
+        published: Option<&Published>,
+    ) -> Option<TimeHistories> {
+        let t = exp
+            .shown_road
+            .as_ref()
+            .and_then(|r| roads.iter().find(|t| &t.road == r))
+            .or(roads.first())?;
+        let (road, variant) = (&t.road, &t.variant);
+        let first = t.selected.first().map(|s| s.group.algorithm);
+        let mut shown = vec![(DesignId::Baseline, "baseline".to_string(), Look::Baseline)];
+        if let Some(p) = published {
+            shown.push((
+                DesignId::Named(p.name.clone()),
+                format!("{} (published)", p.name),
+                Look::Published,
+            ));
+        }
+        // Every other named design the results traced on this road.
+        for tr in res.timeseries.iter().filter(|tr| &tr.road == road) {
+            let is_published = published.is_some_and(|p| tr.design.named() == Some(&p.name));
+            if tr.design.named().is_some()
+                && !is_published
+                && !shown.iter().any(|s| s.0 == tr.design)
+            {
+                shown.push((tr.design.clone(), tr.design.to_string(), Look::Named));
+            }
+        }
+        if let Some(a) = first {
+            shown.push((
+                DesignId::representative(variant, a),
+                format!("{} selected ({variant})", a.label()),
+                Look::Selected(a),
+            ));
+        }
+        let traced: Vec<(ShownTrace, &TraceRecord)> = shown
+            .into_iter()
+            .filter_map(|(id, legend, look)| {
+                res.trace(road, &id).map(|r| {
+                    let s = ShownTrace {
+                        id,
+                        legend,
+                        look,
+                        trace: r.trace.clone(),
+                    };
+                    (s, r)
+                })
+            })
+            .collect();
+        let base = traced.first()?.1;
+        let window = detail_window(base, exp.main().car().and_then(|c| c.detail));
+        let mut what: Vec<String> = vec!["the baseline".into()];
+        if traced.iter().any(|(s, _)| s.look == Look::Published) {
+            what.push("the paper's published design".into());
+        }
+        if let Some(a) = first {
+            if traced.len() > what.len() {
+                what.push(format!(
+                    "{}'s selected design (the median seed by the balanced score)",
+                    a.label()
+                ));
+            }
+        }
+        let sentence = format!(
+            "Time histories on road `{road}`: {}.",
+            match what.len() {
+                1 => what[0].clone(),
+                _ => format!(
+                    "{} and {}",
+                    what[..what.len() - 1].join(", "),
+                    what[what.len() - 1]
+                ),
+            }
+        );
+        Some(TimeHistories {
+            road: road.clone(),
+            shown: traced.into_iter().map(|(s, _)| s).collect(),
+            window,
+            sentence,
+        })
+    }
+}

@@ -215,6 +215,13 @@ pub struct Study {
     /// True when the main variant's tyres are one-sided: a wheel that lifts
     /// is off the road, not pulled down by a linear tyre.
     pub one_sided: bool,
+    /// The time histories the report draws, on the road set it shows.
+    pub time: Option<figures::TimeHistories>,
+    /// Each variant's selected designs as their design variables.
+    pub variables: Vec<tables::VariablesTable>,
+    /// The experiment as resolved: the typed setup whose names, limits,
+    /// scenarios and selection rule the report states (never the raw spec).
+    pub experiment: Experiment,
 }
 
 /// What the linear tools (modes, frequency responses, per-axle quantities)
@@ -302,6 +309,8 @@ impl Study {
             })
             .collect();
         let benchmarks = figures::BenchmarkStudy::all(exp, res, &ablation);
+        let time = figures::TimeHistories::of(exp, res, &roads, published.as_ref());
+        let variables = tables::variables_tables(exp, &selected, published.as_ref());
         let convergence = if exp.is_car() {
             roads
                 .iter()
@@ -331,6 +340,9 @@ impl Study {
             .cloned()
             .collect();
         Study {
+            time,
+            variables,
+            experiment: exp.clone(),
             fewest_seeds: compared::fewest_seeds(&compared),
             linearised: exp.main().car().and_then(|c| linearised(&c.vehicle)),
             one_sided: exp.main().car().is_some_and(|c| {
@@ -368,6 +380,20 @@ impl Study {
             design_improvements,
             model: model::ModelStudy::of(exp, res),
         }
+    }
+
+    /// Loads an experiment's results folder and computes its study; a car
+    /// experiment without `designs.parquet` is an error naming it.
+    pub fn load(exp: &Experiment, results: &std::path::Path) -> crate::Result<Study> {
+        let res = load_dir(exp, results)?;
+        if exp.is_car() && res.designs.is_empty() {
+            return Err(crate::Error::input(
+                &res.dir,
+                None,
+                "designs.parquet is missing: rerun with --force",
+            ));
+        }
+        Ok(Study::of(exp, &res))
     }
 
     /// The ablation row of a group, if it ran.

@@ -110,6 +110,15 @@ pub fn two_level_interval(groups: &[Vec<f64>]) -> (f64, f64) {
 
 pub use crate::stats::distinct;
 
+/// A design's spring and damper rates in the simplest grouping that writes
+/// it: one value per pair of that grouping (one, two or four of each).
+pub fn native_rates(s: &crate::model::Suspension) -> (Vec<f64>, Vec<f64>) {
+    let g = crate::problems::Grouping::native(s);
+    let x = g.variables_of(s).unwrap_or_default();
+    let k = g.springs();
+    (x[..k].to_vec(), x[k..2 * k].to_vec())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -330,3 +330,76 @@ pub fn ablation(exp: &Experiment, res: &Results) -> Vec<AblationRow> {
         })
         .collect()
 }
+
+/// One variant's selected designs as their design variables, for the table
+/// of selected designs: each run group's values over seeds, and the
+/// published design's where it is written in this variant's grouping.
+#[derive(Debug, Clone)]
+pub struct VariablesTable {
+    /// The variant.
+    pub variant: String,
+    /// Its grouping's name (`front_rear`, `front_rear+anti_roll_bar`, …).
+    pub grouping: String,
+    /// The design variables' names, in the grouping's order.
+    pub variables: Vec<String>,
+    /// Each run group: road sets in order, then algorithms in order, as the
+    /// runs were written.
+    pub rows: Vec<VariablesRow>,
+    /// The published design's variables, where this grouping is the simplest
+    /// that writes it.
+    pub published: Option<Vec<f64>>,
+}
+
+/// One run group's selected designs as their variables.
+#[derive(Debug, Clone)]
+pub struct VariablesRow {
+    /// The algorithm.
+    pub algorithm: crate::algorithms::AlgorithmKind,
+    /// The road set it ran on.
+    pub road: String,
+    /// Seeds whose front had a feasible design (`k`) of the seeds run (`n`).
+    pub feasible: Stat,
+    /// Each variable's selected values over those seeds.
+    pub values: Vec<Stat>,
+}
+
+/// The selected designs of every car variant that selected any, as their
+/// variables.
+pub fn variables_tables(
+    exp: &Experiment,
+    selected: &[SelectedStats],
+    published: Option<&Published>,
+) -> Vec<VariablesTable> {
+    let mut tables = Vec::new();
+    for v in &exp.variants {
+        let groups: Vec<_> = selected
+            .iter()
+            .filter(|s| s.group.variant == v.name)
+            .collect();
+        let Some(grouping) = v.grouping().filter(|_| !groups.is_empty()) else {
+            continue;
+        };
+        let mut rows = Vec::new();
+        for road in distinct(groups.iter().map(|s| s.group.road.as_str())) {
+            for s in groups.iter().filter(|s| s.group.road == road) {
+                rows.push(VariablesRow {
+                    algorithm: s.group.algorithm,
+                    road: road.to_string(),
+                    feasible: s.feasible,
+                    values: s.variables.iter().map(|(_, st)| *st).collect(),
+                });
+            }
+        }
+        let published = published
+            .filter(|p| crate::problems::Grouping::native(&p.suspension) == grouping)
+            .and_then(|p| grouping.variables_of(&p.suspension));
+        tables.push(VariablesTable {
+            variant: v.name.clone(),
+            grouping: grouping.name(),
+            variables: grouping.variables(),
+            rows,
+            published,
+        });
+    }
+    tables
+}

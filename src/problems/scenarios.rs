@@ -87,6 +87,17 @@ pub enum Feasibility {
     Probability(f64),
 }
 
+impl Feasibility {
+    /// The weighted share of scenarios a design must keep within every
+    /// limit; `None` for `all`.
+    pub fn share(self) -> Option<f64> {
+        match self {
+            Feasibility::All => None,
+            Feasibility::Probability(p) => Some(p),
+        }
+    }
+}
+
 /// The statistic and the feasibility rule of a run's scenarios.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Aggregate {

@@ -15,9 +15,10 @@ use std::path::{Path, PathBuf};
 
 use crate::analysis::Study;
 use crate::error::{Error, Result};
-use crate::results::{Results, Staging};
 use crate::spec::Experiment;
+use crate::staging::Staging;
 
+use doc::Doc;
 use figures::Figure;
 use markdown::Figures;
 
@@ -31,49 +32,33 @@ pub fn write(exp: &Experiment, results_root: &Path, reports_root: &Path) -> Resu
 /// its staged results before swapping them in, so that results whose report
 /// failed never replace the old ones.
 pub fn write_from(exp: &Experiment, results: &Path, reports_root: &Path) -> Result<PathBuf> {
-    let res = crate::analysis::load_dir(exp, results)?;
-    let study = Study::of(exp, &res);
+    let study = Study::load(exp, results)?;
     if let Some(d) = &study.decision {
         json::write(d, results)?;
     }
-    let target = reports_root.join(&exp.name);
+    let target = reports_root.join(&study.header.name);
     let staging = Staging::new(&target)?;
-    let md = if exp.is_car() {
-        car_report(exp, &res, &study, &staging.dir)?
-    } else {
-        benchmark_report(exp, &study, &staging.dir)?
-    };
+    let md = markdown::print::print(&render(&study, &staging.dir)?);
     let path = staging.dir.join("report.md");
     std::fs::write(&path, md).map_err(|e| Error::io(&path, e))?;
     staging.commit()?;
     Ok(target.join("report.md"))
 }
 
-fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Result<String> {
-    if res.designs.is_empty() {
-        return Err(Error::input(
-            &res.dir,
-            None,
-            "designs.parquet is missing: rerun with --force",
-        ));
+/// The report of a study: draws its figures into `dir` and returns the
+/// document that embeds them.
+pub fn render(study: &Study, dir: &Path) -> Result<Doc> {
+    if study.experiment.is_car() {
+        car_report(study, dir)
+    } else {
+        benchmark_report(study, dir)
     }
+}
+
+fn car_report(study: &Study, dir: &Path) -> Result<Doc> {
     let mut figs = Figures::default();
-    let shown = exp
-        .shown_road
-        .as_ref()
-        .and_then(|r| study.roads.iter().find(|t| &t.road == r))
-        .or(study.roads.first());
-    if let Some(t) = shown {
-        let algorithms: Vec<_> = t.selected.iter().map(|s| s.group.algorithm).collect();
-        figs.time = figures::time_histories(
-            res,
-            study,
-            &t.road,
-            &t.variant,
-            &algorithms,
-            exp.main().car().and_then(|c| c.detail),
-            dir,
-        )?;
+    if let Some(h) = &study.time {
+        figs.time = figures::time_histories(study, h, dir)?;
     }
     for (t, c) in study.roads.iter().zip(&study.convergence) {
         if let Some(p) = study.pareto.iter().find(|p| p.road == t.road) {
@@ -91,11 +76,11 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
             figs.others.push(f);
         }
     }
-    if let Some(f) = figures::frequency_response(exp, study, dir)? {
+    if let Some(f) = figures::frequency_response(study, dir)? {
         figs.model.push(f);
     }
-    figs.model.extend(figures::output_psds(exp, study, dir)?);
-    if let Some(f) = figures::speed_class(exp, study, dir)? {
+    figs.model.extend(figures::output_psds(study, dir)?);
+    if let Some(f) = figures::speed_class(study, dir)? {
         figs.model.push(f);
     }
     // One run group compares nothing: no ablation figure.
@@ -106,10 +91,10 @@ fn car_report(exp: &Experiment, res: &Results, study: &Study, dir: &Path) -> Res
     for r in &study.robustness {
         figs.promise.push(figures::promise_delivery(r, dir)?);
     }
-    Ok(markdown::print::print(&markdown::car(exp, study, &figs)))
+    Ok(markdown::car(study, &figs))
 }
 
-fn benchmark_report(exp: &Experiment, study: &Study, dir: &Path) -> Result<String> {
+fn benchmark_report(study: &Study, dir: &Path) -> Result<Doc> {
     let mut figs = Figures::default();
     for (b, c) in study.benchmarks.iter().zip(&study.convergence) {
         figs.others.push(figures::benchmark_front(b, dir)?);
@@ -124,9 +109,7 @@ fn benchmark_report(exp: &Experiment, study: &Study, dir: &Path) -> Result<Strin
         figs.ablation = Some(figures::ablation(study, dir)?);
     }
     figs.reference = reference_figures(study, dir)?;
-    Ok(markdown::print::print(&markdown::benchmark(
-        exp, study, &figs,
-    )))
+    Ok(markdown::benchmark(study, &figs))
 }
 
 /// Draws the distance figure of every reference front.

@@ -60,7 +60,7 @@ pub const RUN_KEY: [Column; 5] = [
 ];
 
 /// The `road` and `grouping` value of a benchmark run, which has neither.
-pub const NONE: &str = "none";
+pub const NONE: &str = crate::identity::NO_ROAD;
 
 /// The runs that differ only by seed: one cell of the comparison, such as
 /// "variant front_rear, NSGA-II, road paper_road".

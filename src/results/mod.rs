@@ -23,7 +23,6 @@ pub mod responses;
 pub mod scenarios;
 pub mod selected;
 pub mod shards;
-pub mod staging;
 pub mod table;
 pub mod timeseries;
 pub mod tolerance;
@@ -32,6 +31,7 @@ pub mod verdict_set;
 
 use std::path::{Path, PathBuf};
 
+pub use crate::staging::Staging;
 pub use comparisons::ComparisonRow;
 pub use design_id::DesignId;
 pub use designs::DesignRow;
@@ -45,7 +45,6 @@ pub use reference::ReferenceRow;
 pub use responses::{ResponseRow, SpeedClassRow};
 pub use scenarios::ScenarioRow;
 pub use selected::SelectedRow;
-pub use staging::Staging;
 pub use table::{Columns, Table, Values};
 pub use timeseries::TraceRecord;
 pub use tolerance::ToleranceRow;

@@ -2,7 +2,6 @@
 //! `reference:`, one row per point, with where the point came from and what
 //! the search that made the front cost.
 
-use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
 use crate::optim::reference::Stop;
 use crate::problems::Grouping;
@@ -37,27 +36,10 @@ pub mod cols {
     /// Why the refinement stopped: `converged`, `front_cap`, `evaluation_cap` or `round_cap`.
     pub const STOPPED: &str = "stopped";
     /// The `source` of a grid point.
-    pub const GRID_SOURCE: &str = "grid";
+    pub const GRID_SOURCE: &str = crate::identity::GRID_SOURCE;
 }
 
-/// Where a reference point came from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum ReferenceSource {
-    /// The grid over the bounds and its refinement.
-    Grid,
-    /// A run's final front.
-    Algorithm(AlgorithmKind),
-}
-
-impl ReferenceSource {
-    /// Its `source` cell.
-    pub fn name(self) -> &'static str {
-        match self {
-            ReferenceSource::Grid => cols::GRID_SOURCE,
-            ReferenceSource::Algorithm(a) => a.name(),
-        }
-    }
-}
+pub use crate::identity::ReferenceSource;
 
 /// What the search for one reference front cost and found (the same on
 /// every row of that front).

@@ -10,7 +10,7 @@ mod time;
 use std::path::Path;
 
 use crate::error::Result;
-use crate::results::DesignId;
+use crate::identity::{DesignId, NO_ROAD};
 use crate::style::{palette, Marker, Rgb};
 
 use super::doc::Doc;
@@ -68,7 +68,7 @@ impl Figure {
             Figure::Pareto(road) => format!("pareto_{road}.png"),
             Figure::Convergence(of) => format!("convergence_{of}.png"),
             Figure::Front(variant) => format!("front_{variant}.png"),
-            Figure::Distance(variant, road) if road == crate::results::key::NONE => {
+            Figure::Distance(variant, road) if road == NO_ROAD => {
                 format!("distance_{variant}.png")
             }
             Figure::Distance(variant, road) => format!("distance_{variant}_{road}.png"),
@@ -95,7 +95,7 @@ impl Figure {
             ),
             Figure::Convergence(of) => format!("Convergence on {of}"),
             Figure::Front(v) => format!("Final fronts of {v} against the true front"),
-            Figure::Distance(v, road) if road == crate::results::key::NONE => {
+            Figure::Distance(v, road) if road == NO_ROAD => {
                 format!("Hypervolume fraction of the reference front, variant {v}")
             }
             Figure::Distance(v, road) => {
@@ -244,7 +244,7 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
 /// set: the median over seeds, shaded between the lowest and the highest.
 pub fn convergence(c: &Convergence, fig: Figure, dir: &Path) -> Result<Figure> {
     let (variant, road) = (&c.variant, c.road.as_str());
-    let title = if road == crate::results::key::NONE {
+    let title = if road == NO_ROAD {
         format!("Convergence — hypervolume against evaluations (variant {variant})")
     } else {
         format!("Convergence — hypervolume against evaluations (road {road}, variant {variant})")
@@ -255,7 +255,7 @@ pub fn convergence(c: &Convergence, fig: Figure, dir: &Path) -> Result<Figure> {
         &[Panel {
             title: "median over seeds, shaded: range".into(),
             x_label: "evaluations".into(),
-            y_label: if road == crate::results::key::NONE {
+            y_label: if road == NO_ROAD {
                 "hypervolume".into()
             } else {
                 "hypervolume (baseline-normalised)".into()
@@ -333,7 +333,7 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
             faint: true,
         });
     }
-    let title = if r.road == crate::results::key::NONE {
+    let title = if r.road == NO_ROAD {
         format!("Distance to the reference front (variant {})", r.variant)
     } else {
         format!(
@@ -373,7 +373,7 @@ pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let roads = crate::analysis::summary::distinct(compared.iter().map(|r| r.group.road.clone()));
     for road in roads {
         let rows: Vec<_> = compared.iter().filter(|r| r.group.road == road).collect();
-        let place = if road == crate::results::key::NONE {
+        let place = if road == NO_ROAD {
             "benchmarks".to_string()
         } else {
             road.clone()

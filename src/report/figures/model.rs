@@ -8,13 +8,14 @@ use super::{design_color, Figure};
 use crate::analysis::model::Curves;
 use crate::analysis::Study;
 use crate::error::Result;
-use crate::results::DesignId;
+use crate::identity::DesignId;
 use crate::style::Rgb;
 
 /// How a design of the model-only files is drawn: its legend and colour
 /// (`<variant>/<algorithm>` of the main variant in the algorithm's colour, of
 /// a variant tuned to a stationary road set lighter).
-fn model_look(exp: &crate::spec::Experiment, study: &Study, id: &DesignId) -> (String, Rgb) {
+fn model_look(study: &Study, id: &DesignId) -> (String, Rgb) {
+    let exp = &study.experiment;
     if let DesignId::Selected {
         variant,
         algorithm: kind,
@@ -58,21 +59,14 @@ const LABELS: [(&str, &str, &str); 4] = [
 
 /// Draws a 2 × 2 grid of log–log panels, one per quantity, every design a line
 /// (legends on the first panel only, one legend for the figure).
-fn quantity_grid(
-    exp: &crate::spec::Experiment,
-    study: &Study,
-    c: &Curves,
-    fig: &Figure,
-    title: &str,
-    dir: &Path,
-) -> Result<()> {
+fn quantity_grid(study: &Study, c: &Curves, fig: &Figure, title: &str, dir: &Path) -> Result<()> {
     // At most five designs in colour (the baseline, the named designs, then
     // the main variant's selected ones, in order); the rest grey, under them.
     const HIGHLIGHTED: usize = 5;
     let mut looks: Vec<(String, Rgb)> = c
         .designs
         .iter()
-        .map(|(id, _)| model_look(exp, study, id))
+        .map(|(id, _)| model_look(study, id))
         .collect();
     let others = looks.len().saturating_sub(HIGHLIGHTED);
     for l in looks.iter_mut().skip(HIGHLIGHTED) {
@@ -119,11 +113,7 @@ fn quantity_grid(
 }
 
 /// The gains of every model design (`frequency_response.parquet`), 0.5–30 Hz.
-pub fn frequency_response(
-    exp: &crate::spec::Experiment,
-    study: &Study,
-    dir: &Path,
-) -> Result<Option<Figure>> {
+pub fn frequency_response(study: &Study, dir: &Path) -> Result<Option<Figure>> {
     let Some(c) = &study.model.responses else {
         return Ok(None);
     };
@@ -132,16 +122,12 @@ pub fn frequency_response(
         "Gains per unit road height at {} m/s (independent tracks, rear wheels (a+b)/v later)",
         c.speed
     );
-    quantity_grid(exp, study, c, &fig, &title, dir)?;
+    quantity_grid(study, c, &fig, &title, dir)?;
     Ok(Some(fig))
 }
 
 /// The output PSDs (gain² × the road's temporal PSD) under each stationary road set.
-pub fn output_psds(
-    exp: &crate::spec::Experiment,
-    study: &Study,
-    dir: &Path,
-) -> Result<Vec<Figure>> {
+pub fn output_psds(study: &Study, dir: &Path) -> Result<Vec<Figure>> {
     let mut out = Vec::new();
     for c in &study.model.psds {
         let Some((road, class)) = &c.under else {
@@ -152,7 +138,7 @@ pub fn output_psds(
             "Output PSDs under {road} (ISO class {class}) at {} m/s: gain² × the road's PSD",
             c.speed
         );
-        quantity_grid(exp, study, c, &fig, &title, dir)?;
+        quantity_grid(study, c, &fig, &title, dir)?;
         out.push(fig);
     }
     Ok(out)
@@ -160,11 +146,7 @@ pub fn output_psds(
 
 /// Heat maps of the main variant's first algorithm's selected design's
 /// expected J1–J3 improvement over speed × class (`speed_class.parquet`).
-pub fn speed_class(
-    exp: &crate::spec::Experiment,
-    study: &Study,
-    dir: &Path,
-) -> Result<Option<Figure>> {
+pub fn speed_class(study: &Study, dir: &Path) -> Result<Option<Figure>> {
     let Some(map) = &study.model.speed_map else {
         return Ok(None);
     };
@@ -238,7 +220,7 @@ pub fn speed_class(
             "a peak estimate breaks a limit".into(),
         ),
     };
-    let (legend, _) = model_look(exp, study, design);
+    let (legend, _) = model_look(study, design);
     let fig = Figure::SpeedClass;
     plot::lines_and_flags(
         &dir.join(fig.file()),

@@ -5,93 +5,53 @@ use std::path::Path;
 
 use super::super::plot::{self, Line, Panel};
 use super::Figure;
-use crate::algorithms::AlgorithmKind;
-use crate::analysis::figures::detail_window;
+use crate::analysis::figures::{Look, ShownTrace, TimeHistories};
 use crate::analysis::Study;
 use crate::error::Result;
-use crate::results::{DesignId, Results, TraceRecord};
+use crate::model::simulate::Trace;
 use crate::style::{palette, Rgb};
 
 /// Lines of a panel, one per shown design, borrowing their points.
-fn to_lines<'a>(data: &'a [(&Shown, Vec<(f64, f64)>)]) -> Vec<Line<'a>> {
+fn to_lines<'a>(data: &'a [(&ShownTrace, Vec<(f64, f64)>)]) -> Vec<Line<'a>> {
     data.iter()
         .map(|(s, p)| Line {
             label: s.legend.clone(),
-            color: s.color,
+            color: color(s.look),
             points: p.as_slice(),
-            faint: s.id.is_baseline(),
+            faint: s.look == Look::Baseline,
         })
         .collect()
 }
 
-/// What the time-history figures show: the designs' trace labels with their
-/// legend text and colour.
-struct Shown {
-    id: DesignId,
-    legend: String,
-    color: Rgb,
+/// The colour of a look in the time histories.
+fn color(look: Look) -> Rgb {
+    match look {
+        Look::Baseline => palette::BASELINE,
+        Look::Published => palette::PUBLISHED,
+        Look::Named => palette::OTHERS[0],
+        Look::Selected(a) => a.identity().color,
+    }
 }
 
-/// The time-history figures (Figs. 3–5 and attitude) on one road set: the
-/// baseline, the published design and the first algorithm's selected design of
-/// the median seed. Returns the figures and a sentence saying what they show.
+/// Draws the time-history figures (Figs. 3–5 and attitude) the analysis laid
+/// out; returns the sentence that says what they show and the figures.
 pub fn time_histories(
-    res: &Results,
     study: &Study,
-    road: &str,
-    variant: &str,
-    algorithms: &[AlgorithmKind],
-    detail: Option<[f64; 2]>,
+    h: &TimeHistories,
     dir: &Path,
 ) -> Result<Option<(String, Vec<Figure>)>> {
-    let mut shown = vec![Shown {
-        id: DesignId::Baseline,
-        legend: DesignId::Baseline.to_string(),
-        color: palette::BASELINE,
-    }];
-    if let Some(p) = &study.published {
-        shown.push(Shown {
-            id: DesignId::Named(p.name.clone()),
-            legend: format!("{} (published)", p.name),
-            color: palette::PUBLISHED,
-        });
-    }
-    // Every other named design the results traced on this road.
-    for t in res.timeseries.iter().filter(|t| t.road == road) {
-        let is_published = study
-            .published
-            .as_ref()
-            .is_some_and(|p| t.design.named() == Some(&p.name));
-        if t.design.named().is_some() && !is_published && !shown.iter().any(|s| s.id == t.design) {
-            shown.push(Shown {
-                id: t.design.clone(),
-                legend: t.design.to_string(),
-                color: super::design_color(study, &t.design),
-            });
-        }
-    }
-    if let Some(a) = algorithms.first() {
-        shown.push(Shown {
-            id: DesignId::representative(variant, *a),
-            legend: format!("{} selected ({variant})", a.label()),
-            color: a.identity().color,
-        });
-    }
-    let traces: Vec<(&Shown, &TraceRecord)> = shown
-        .iter()
-        .filter_map(|s| res.trace(road, &s.id).map(|t| (s, t)))
-        .collect();
-    let Some((_, base)) = traces.first() else {
+    let Some(base) = h.shown.first() else {
         return Ok(None);
     };
-    let series = |f: &dyn Fn(&TraceRecord) -> &[f64]| -> Vec<(&Shown, Vec<(f64, f64)>)> {
-        traces
+    let road = &h.road;
+    let series = |f: &dyn Fn(&Trace) -> &[f64]| -> Vec<(&ShownTrace, Vec<(f64, f64)>)> {
+        h.shown
             .iter()
-            .map(|(s, t)| {
-                let y = f(t);
+            .map(|s| {
+                let y = f(&s.trace);
                 (
-                    *s,
-                    t.trace
+                    s,
+                    s.trace
                         .time
                         .iter()
                         .copied()
@@ -108,7 +68,7 @@ pub fn time_histories(
     // Fig. 3: road and chassis displacement.
     let road_fl = time_of(&t.road[0]);
     let road_fr = time_of(&t.road[1]);
-    let heave = series(&|r| &r.trace.heave);
+    let heave = series(&|r| &r.heave);
     plot::stacked(
         &dir.join(Figure::RoadHeave.file()),
         &title(
@@ -151,8 +111,8 @@ pub fn time_histories(
 
     // Fig. 4: body acceleration, whole run and a detail around the baseline's
     // largest front-left tire deflection.
-    let window = detail_window(base, detail);
-    let accel = series(&|r| &r.trace.accel);
+    let window = h.window;
+    let accel = series(&|r| &r.accel);
     plot::stacked(
         &dir.join(Figure::Accel.file()),
         &title(
@@ -181,7 +141,7 @@ pub fn time_histories(
     )?;
 
     // Fig. 5: tire deflection with an enlarged detail.
-    let tire = series(&|r| &r.trace.tire_deflection[0]);
+    let tire = series(&|r| &r.tire_deflection[0]);
     plot::stacked(
         &dir.join(Figure::Tire.file()),
         &title(
@@ -212,8 +172,8 @@ pub fn time_histories(
     )?;
 
     // Body attitude.
-    let pitch = series(&|r| &r.trace.pitch);
-    let roll = series(&|r| &r.trace.roll);
+    let pitch = series(&|r| &r.pitch);
+    let roll = series(&|r| &r.roll);
     plot::stacked(
         &dir.join(Figure::Attitude.file()),
         &format!("Body attitude — pitch θy and roll θx (road {road})"),
@@ -237,29 +197,7 @@ pub fn time_histories(
         ],
     )?;
 
-    let mut what: Vec<String> = vec!["the baseline".into()];
-    if traces.iter().any(|(s, _)| s.color == palette::PUBLISHED) {
-        what.push("the paper's published design".into());
-    }
-    if let Some(a) = algorithms.first() {
-        if traces.len() > what.len() {
-            what.push(format!(
-                "{}'s selected design (the median seed by the balanced score)",
-                a.label()
-            ));
-        }
-    }
-    let sentence = format!(
-        "Time histories on road `{road}`: {}.",
-        match what.len() {
-            1 => what[0].clone(),
-            _ => format!(
-                "{} and {}",
-                what[..what.len() - 1].join(", "),
-                what[what.len() - 1]
-            ),
-        }
-    );
+    let sentence = h.sentence.clone();
     Ok(Some((
         sentence,
         vec![

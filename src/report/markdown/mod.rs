@@ -21,7 +21,6 @@ use super::doc::{Doc, Table};
 use super::figures::Figure;
 use super::format::{mean_sd4, pct, sig};
 use crate::analysis::{Stat, Study, Subject};
-use crate::spec::Experiment;
 
 pub use tables::ablation_table;
 pub use words::{describe, p_value, verdict};
@@ -177,7 +176,8 @@ fn road_summary(study: &Study, doc: &mut Doc) {
 }
 
 /// The whole report of a car experiment.
-pub fn car(exp: &Experiment, study: &Study, figures: &Figures) -> Doc {
+pub fn car(study: &Study, figures: &Figures) -> Doc {
+    let exp = &study.experiment;
     let mut doc = Doc::new();
     title(study, &mut doc);
     let main = exp.main();
@@ -215,7 +215,8 @@ pub fn car(exp: &Experiment, study: &Study, figures: &Figures) -> Doc {
 }
 
 /// The whole report of a benchmark experiment.
-pub fn benchmark(exp: &Experiment, study: &Study, figures: &Figures) -> Doc {
+pub fn benchmark(study: &Study, figures: &Figures) -> Doc {
+    let exp = &study.experiment;
     let mut doc = Doc::new();
     title(study, &mut doc);
     provenance(study, &mut doc);

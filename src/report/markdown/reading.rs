@@ -7,7 +7,6 @@ use super::super::format::{pct, sig};
 use super::words::{dampers, median_gap, p_value, who_subject, with_article};
 use crate::analysis::{Stat, Study};
 use crate::model::{Metric, Suspension};
-use crate::results::comparisons::HYPERVOLUME;
 use crate::spec::Experiment;
 
 pub(super) fn reading(exp: &Experiment, study: &Study, doc: &mut Doc) {
@@ -68,7 +67,7 @@ pub(super) fn reading(exp: &Experiment, study: &Study, doc: &mut Doc) {
         let pairs: Vec<_> = study
             .compared
             .iter()
-            .filter(|c| c.variant == t.variant && c.road == t.road && c.metric == HYPERVOLUME)
+            .filter(|c| c.variant == t.variant && c.road == t.road && c.is_hypervolume())
             .collect();
         if pairs.is_empty() {
             continue;

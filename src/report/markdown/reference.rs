@@ -145,7 +145,7 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
     doc.paragraph(format!("Where the true front is unknown, each road set's reference front is the best that could be found: every point of a grid over the bounds, the feasible non-dominated set refined by a pattern search (steps halving) until a round grows its hypervolume by less than {:e} relative, then joined with every run's final front, so that no run can beat it. Hypervolumes are in baseline-normalised objectives with the runs' reference point; IGD+ (Ishibuchi et al. 2015) is the mean distance from the reference points to the region a front dominates, in the same units.", SETTINGS.growth));
     for (r, fig) in study.references.iter().zip(figures) {
         let s = &r.search;
-        let heading = if r.road == crate::results::key::NONE {
+        let heading = if r.road == crate::identity::NO_ROAD {
             format!("variant {}", r.variant)
         } else {
             format!("{} (variant {})", r.road, r.variant)
@@ -158,9 +158,8 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
                 format!(
                     "{n} from {}",
                     match src {
-                        crate::results::reference::ReferenceSource::Grid =>
-                            "the grid search".to_string(),
-                        crate::results::reference::ReferenceSource::Algorithm(a) =>
+                        crate::identity::ReferenceSource::Grid => "the grid search".to_string(),
+                        crate::identity::ReferenceSource::Algorithm(a) =>
                             format!("{}'s runs", a.label()),
                     }
                 )

@@ -9,7 +9,6 @@ use super::super::format::pct;
 use crate::analysis::robust::{ConditionTable, Robustness, Tuning};
 use crate::analysis::Study;
 use crate::model::Metric;
-use crate::problems::Feasibility;
 use crate::spec::{CarVariant, Experiment, Variant};
 
 /// How a load's vehicle differs from the variant's: `sprung_mass 1850` …
@@ -54,9 +53,9 @@ pub fn scenarios_section(exp: &Experiment, study: &Study, doc: &mut Doc) {
             "{} in every table are the **{}** over the scenarios, weights multiplied, and the gains are (statistic(baseline) − statistic(design))/statistic(baseline). {}",
             objectives.join(", "),
             agg.statistic.label(),
-            match agg.feasibility {
-                Feasibility::All => "A design is feasible when every scenario is within every limit; its peaks are the largest over the scenarios.".to_string(),
-                Feasibility::Probability(p) => format!("A design is feasible when the scenarios within every limit weigh at least {p}; its peaks are those of the scenario at that share."),
+            match agg.feasibility.share() {
+                None => "A design is feasible when every scenario is within every limit; its peaks are the largest over the scenarios.".to_string(),
+                Some(p) => format!("A design is feasible when the scenarios within every limit weigh at least {p}; its peaks are those of the scenario at that share."),
             }
         )
     };

@@ -3,7 +3,7 @@
 
 use super::super::doc::{Doc, Table};
 use super::super::format::{grouped, mean_sd, mean_sd4, pct, pct_sd, points, sig, sig3};
-use super::words::{describe, median_gap, native_grouping, p_value, verdict, who_label};
+use super::words::{describe, median_gap, p_value, verdict, who_label};
 use crate::algorithms::AlgorithmKind;
 use crate::analysis::{RoadTable, Stat, Study};
 use crate::model::Metric;
@@ -253,43 +253,25 @@ pub(super) fn selected_designs(exp: &Experiment, study: &Study, doc: &mut Doc) {
             None => String::new(),
         }
     ));
-    for v in &exp.variants {
-        let groups: Vec<_> = study
-            .selected
-            .iter()
-            .filter(|s| s.group.variant == v.name)
-            .collect();
-        let Some(grouping) = v.grouping().filter(|_| !groups.is_empty()) else {
-            continue;
-        };
-        let vars = grouping.variables();
+    for t in &study.variables {
+        let vars = &t.variables;
         doc.paragraph(format!(
             "Variant `{}` (grouping `{}`):",
-            v.name,
-            grouping.name()
+            t.variant, t.grouping
         ));
-        // Road sets in order, then algorithms in order, as the runs were written.
-        let mut rows: Vec<(String, String, Vec<String>)> = Vec::new();
-        for road in crate::analysis::summary::distinct(groups.iter().map(|s| s.group.road.as_str()))
-        {
-            for s in groups.iter().filter(|s| s.group.road == road) {
-                rows.push((
-                    format!("{} on {road}", s.group.algorithm.label()),
-                    format!("{}/{}", s.feasible.k, s.feasible.n),
-                    s.variables
-                        .iter()
-                        .map(|(_, st)| mean_sd(st.mean, st.sd))
-                        .collect(),
-                ));
-            }
-        }
+        let mut rows: Vec<(String, String, Vec<String>)> = t
+            .rows
+            .iter()
+            .map(|r| {
+                (
+                    format!("{} on {}", r.algorithm.label(), r.road),
+                    format!("{}/{}", r.feasible.k, r.feasible.n),
+                    r.values.iter().map(|st| mean_sd(st.mean, st.sd)).collect(),
+                )
+            })
+            .collect();
         // The published design, in the grouping it is written in.
-        if let Some(x) = study
-            .published
-            .as_ref()
-            .filter(|p| native_grouping(&p.suspension) == grouping)
-            .and_then(|p| grouping.variables_of(&p.suspension))
-        {
+        if let Some(x) = &t.published {
             rows.push((
                 "*paper*".into(),
                 "–".into(),

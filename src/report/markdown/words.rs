@@ -5,12 +5,6 @@ use super::super::format::grouped;
 use crate::analysis::Compared;
 use crate::analysis::Subject;
 use crate::model::Suspension;
-use crate::problems::Grouping;
-
-/// The simplest grouping a design fits (every design fits `per_wheel`).
-pub(super) fn native_grouping(s: &Suspension) -> Grouping {
-    Grouping::native(s)
-}
 
 /// A design's springs and dampers in words, in the simplest grouping that fits
 /// it ("27 800 / 32 150 N/m and 3 650 / 4 050 Ns/m"), and its own anti-roll
@@ -22,10 +16,8 @@ pub fn describe(s: &Suspension) -> String {
             .collect::<Vec<_>>()
             .join(" / ")
     };
-    let g = native_grouping(s);
-    let x = g.variables_of(s).unwrap_or_default();
-    let k = g.springs();
-    let mut words = format!("{} N/m and {} Ns/m", join(&x[..k]), join(&x[k..2 * k]));
+    let (springs, dampers) = crate::analysis::summary::native_rates(s);
+    let mut words = format!("{} N/m and {} Ns/m", join(&springs), join(&dampers));
     if let Some(b) = s.anti_roll_bar {
         words.push_str(&format!(
             ", anti-roll bars {} / {} N/m",
