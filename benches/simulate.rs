@@ -146,7 +146,10 @@ fn nonlinear_batch(bencher: Bencher) {
     use suspension_lab::model::vehicle::{BumpStops, Contact, Dampers, Tyres};
     let u = inputs();
     let v = Vehicle {
-        dampers: Dampers { rebound_ratio: 3.0 },
+        dampers: Dampers {
+            rebound_ratio: 3.0,
+            ..Dampers::default()
+        },
         bump_stops: Some(BumpStops {
             clearance: 0.03,
             stiffness: 250_000.0,

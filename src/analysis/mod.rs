@@ -229,7 +229,11 @@ pub struct Study {
 fn linearised(v: &crate::model::Vehicle) -> Option<String> {
     let mut parts = Vec::new();
     if v.nonlinear().is_some() {
-        parts.push("the linearised car: the design's mean damping, two-sided tyres and no bump stops (the time histories and every metric are the nonlinear car's)");
+        parts.push(if v.dampers.knee.is_some() || v.rebound_stops.is_some() {
+            "the linearised car: the design's mean damping, linear in velocity, two-sided tyres and no travel stops (the time histories and every metric are the nonlinear car's)"
+        } else {
+            "the linearised car: the design's mean damping, two-sided tyres and no bump stops (the time histories and every metric are the nonlinear car's)"
+        });
     }
     if v.seats.has_dofs() {
         parts.push(

@@ -384,6 +384,9 @@ pub(super) fn spec(spec: &Spec, sources: &Sources) -> Result<()> {
                 spec.vehicle
                     .bump_stops
                     .map(|b| ("vehicle.bump_stops.stiffness", b.stiffness)),
+                spec.vehicle
+                    .rebound_stops
+                    .map(|b| ("vehicle.rebound_stops.stiffness", b.stiffness)),
                 (spec.vehicle.tyres.contact == crate::model::vehicle::Contact::OneSided)
                     .then_some(("vehicle.tire_stiffness", spec.vehicle.tire_stiffness)),
             ];

@@ -451,6 +451,27 @@ seeds: [1]
     assert_eq!(linear, plain, "the linear values are the paper's car");
     let p = plain.lines().next().unwrap();
     assert_ne!(number(&nl, "J1"), number(p, "J1"));
+    // A digressive curve and rebound stops change the answer; a knee whose
+    // slope does not change (high_speed_ratio 1) is the split damper again.
+    write(
+        d,
+        "k.yaml",
+        &format!("{base}vehicle: {{dampers: {{rebound_ratio: 3, knee: {{bump: 0.1, rebound: 0.15}}, high_speed_ratio: 0.4}}, rebound_stops: {{clearance: 0.01, stiffness: 150000}}, bump_stops: {{clearance: 0.03, stiffness: 250000}}, tyres: {{contact: one_sided}}}}\n"),
+    );
+    let o = run(d, &["evaluate", "k.yaml", "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let k = o.stdout.lines().next().unwrap().to_string();
+    assert_ne!(number(&k, "J1"), number(&nl, "J1"));
+    write(
+        d,
+        "s.yaml",
+        &format!("{base}vehicle: {{dampers: {{rebound_ratio: 3, knee: 0.1, high_speed_ratio: 1}}, bump_stops: {{clearance: 0.03, stiffness: 250000}}, tyres: {{contact: one_sided}}}}\n"),
+    );
+    let o = run(d, &["evaluate", "s.yaml", "--json"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let straight = o.stdout.lines().next().unwrap().to_string();
+    let (a, b) = (number(&straight, "J1"), number(&nl, "J1"));
+    assert!((a / b - 1.0).abs() < 1e-12, "{a} against {b}");
     let o = run(d, &["run", "n.yaml", "--quiet"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let t = Table::read_parquet(&d.join("results/n/selected.parquet")).unwrap();
@@ -479,6 +500,22 @@ seeds: [1]
             "vehicle: {bump_stops: {clearance: 0.03, stiffness: 1.0e9}}\n",
             "bump_stops.stiffness",
             "too stiff for the nonlinear loop",
+        ),
+        (
+            "vehicle: {rebound_stops: {clearance: 0.02, stiffness: 1.0e9}}\n",
+            "rebound_stops.stiffness",
+            "too stiff for the nonlinear loop",
+        ),
+        ("vehicle: {dampers: {knee: 0.1}}\n", "dampers.high_speed_ratio", "with `dampers.knee`"),
+        (
+            "vehicle: {dampers: {knee: {bump: 0.1, rebound: -1}, high_speed_ratio: 0.4}}\n",
+            "dampers.knee",
+            "above 0 and at most 10 m/s",
+        ),
+        (
+            "vehicle: {dampers: {knee: 0.1, high_speed_ratio: 0.4}}\nroads:\n  - name: st\n    stationary: {class: C}\n",
+            "vehicle.dampers.knee",
+            "stationary",
         ),
         (
             "designs:\n  split: {front_stiffness: 27800, rear_stiffness: 32150, front_damping: 3650, rear_damping: 4050, front_rebound_ratio: 2, rear_rebound_ratio: 3}\nroads:\n  - name: st\n    stationary: {class: C}\n",

@@ -8,7 +8,11 @@ The forces, per wheel w with compression δ_w = x_w − x_c + s_w θx + l_w θy
 (from the design position) and its rate δ̇_w:
 - damper: c_bump·δ̇ when δ̇ > 0 (bump), c_rebound·δ̇ otherwise, with
   c_bump = 2c/(1+r), c_rebound = 2rc/(1+r) (c the design's damping);
+- digressive damper (where the case gives a knee): below the knee velocity
+  v_k of its direction the force is c_dir·δ̇, above it the slope falls to
+  h_dir·c_dir: c_dir·sign(δ̇)·(v_k + h_dir·(|δ̇| − v_k));
 - bump stop: k_stop·max(0, δ − clearance), resisting compression;
+- rebound stop: k_stop·max(0, −δ − clearance), resisting extension;
 - tyre: kt·(u − x_w) about the static load L_w, one-sided: never below −L_w.
 Metrics as CONTRACT.md defines them (J2 and the lift-off from the geometric
 tyre deflection x_w − u; the DLC from the tyre force the wheel feels).
@@ -42,6 +46,11 @@ CASES = {
     "seat_mass": {"rebound_ratio": 2.5, "stops": (0.03, 250000.0), "one_sided": True,
                   "bars": (20000.0, 8000.0), "seat": (0.4, 0.35),
                   "cushion": (70.0, 45000.0, 900.0)},
+    # Digressive dampers (knee 0.10 m/s in bump, 0.15 m/s in rebound; slopes
+    # above it 0.35 and 0.5 of the low-speed ones), bump and rebound stops.
+    "digressive": {"rebound_ratio": 2.5, "knee": (0.10, 0.15), "high_speed": (0.35, 0.5),
+                   "stops": (0.03, 250000.0), "rebound_stops": (0.012, 150000.0),
+                   "one_sided": True},
 }
 
 
@@ -85,6 +94,9 @@ def simulate(design, case, t, u, sub=50):
     r = case.get("rebound_ratio", 1.0)
     cb, cre = 2.0 * c / (1.0 + r), 2.0 * r * c / (1.0 + r)
     stops = case.get("stops")
+    rebound_stops = case.get("rebound_stops")
+    knee = case.get("knee")
+    high = case.get("high_speed")
     one_sided = case.get("one_sided", False)
     bars = case.get("bars", (0.0, 0.0))
     g = rows()
@@ -102,10 +114,19 @@ def simulate(design, case, t, u, sub=50):
         out = np.zeros(n)
         delta = g @ q
         rate = g @ v
-        damper = np.where(rate > 0.0, cb, cre) * rate
+        coef = np.where(rate > 0.0, cb, cre)
+        if knee is None:
+            damper = coef * rate
+        else:
+            vk = np.where(rate > 0.0, knee[0], knee[1])
+            h = np.where(rate > 0.0, high[0], high[1])
+            a = np.abs(rate)
+            damper = coef * np.sign(rate) * np.where(a <= vk, a, vk + h * (a - vk))
         along = k * delta + damper
         if stops is not None:
             along = along + stops[1] * np.maximum(0.0, delta - stops[0])
+        if rebound_stops is not None:
+            along = along - rebound_stops[1] * np.maximum(0.0, -delta - rebound_stops[0])
         # Bars: ½ k (δ_left − δ_right)², front FL−FR, rear RL−RR.
         f = -(g.T @ along)
         for kb, left, right in ((bars[0], 0, 1), (bars[1], 3, 2)):

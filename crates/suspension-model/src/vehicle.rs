@@ -63,37 +63,109 @@ pub struct Vehicle {
     /// Bump stops at every wheel (none by default).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bump_stops: Option<BumpStops>,
+    /// Rebound stops at every wheel, the same form resisting extension
+    /// (none by default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rebound_stops: Option<BumpStops>,
     /// How the tyres touch the road (two-sided, linear, by default).
     #[serde(skip_serializing_if = "Tyres::is_linear")]
     pub tyres: Tyres,
 }
 
-/// The dampers' asymmetry: a design's damping `c` is the mean of the bump
-/// and the rebound coefficients, `c_bump = 2c/(1+r)`, `c_rebound = 2rc/(1+r)`
-/// (rebound is extension, the wheel moving away from the body).
+/// The dampers' asymmetry and curve: a design's damping `c` is the mean of
+/// the bump and the rebound coefficients, `c_bump = 2c/(1+r)`,
+/// `c_rebound = 2rc/(1+r)` (rebound is extension, the wheel moving away
+/// from the body); a digressive curve keeps that coefficient up to its
+/// direction's `knee` velocity and `high_speed_ratio` times it above.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Dampers {
     /// Rebound over bump coefficient, `r`; 1 is the paper's linear damper.
     pub rebound_ratio: f64,
+    /// The knee velocity of a digressive curve, m/s (one number for both
+    /// directions, or `{bump, rebound}`); none: linear in velocity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub knee: Option<PerDirection>,
+    /// The slope above the knee over the slope below it (1 is linear, below
+    /// 1 digressive), per direction as `knee`; given with `knee` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub high_speed_ratio: Option<PerDirection>,
 }
 
 impl Default for Dampers {
     fn default() -> Self {
-        Dampers { rebound_ratio: 1.0 }
+        Dampers {
+            rebound_ratio: 1.0,
+            knee: None,
+            high_speed_ratio: None,
+        }
     }
 }
 
 impl Dampers {
-    /// True for the symmetric (linear) damper.
+    /// True for the symmetric damper linear in velocity.
     pub fn is_linear(&self) -> bool {
-        self.rebound_ratio == 1.0
+        self.rebound_ratio == 1.0 && self.knee.is_none() && self.high_speed_ratio.is_none()
+    }
+
+    /// The damper's force at compression rate `rate` (positive in bump) for
+    /// a mean coefficient `c` split into `(c_bump, c_rebound)` factors.
+    pub fn force(&self, split: (f64, f64), c: f64, rate: f64) -> f64 {
+        let bump = rate > 0.0;
+        let coefficient = c * if bump { split.0 } else { split.1 };
+        match (self.knee, self.high_speed_ratio) {
+            (Some(knee), Some(ratio)) => {
+                let (v_k, h) = if bump {
+                    (knee.bump(), ratio.bump())
+                } else {
+                    (knee.rebound(), ratio.rebound())
+                };
+                let a = rate.abs();
+                let mag = if a <= v_k { a } else { v_k + h * (a - v_k) };
+                coefficient * mag.copysign(rate)
+            }
+            _ => coefficient * rate,
+        }
     }
 }
 
-/// A bump stop at every wheel: a force `k·max(0, compression − clearance)`
-/// resisting compression, the compression from the design position (a
-/// load's extra sag counted).
+/// A damper parameter given for both directions at once or for each.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PerDirection {
+    /// The same in bump and in rebound.
+    Both(f64),
+    /// `{bump, rebound}`.
+    Each {
+        /// In bump (compression).
+        bump: f64,
+        /// In rebound (extension).
+        rebound: f64,
+    },
+}
+
+impl PerDirection {
+    /// Its value in bump.
+    pub fn bump(self) -> f64 {
+        match self {
+            PerDirection::Both(v) => v,
+            PerDirection::Each { bump, .. } => bump,
+        }
+    }
+
+    /// Its value in rebound.
+    pub fn rebound(self) -> f64 {
+        match self {
+            PerDirection::Both(v) => v,
+            PerDirection::Each { rebound, .. } => rebound,
+        }
+    }
+}
+
+/// A travel stop at every wheel: as a bump stop a force
+/// `k·max(0, compression − clearance)` resisting compression, as a rebound
+/// stop `k·max(0, extension − clearance)` resisting extension, both from the
+/// design position (a load's extra sag counted).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BumpStops {
@@ -194,6 +266,7 @@ impl Default for Vehicle {
             seats: crate::seats::Seats::default(),
             dampers: Dampers::default(),
             bump_stops: None,
+            rebound_stops: None,
             tyres: Tyres::default(),
         }
     }
@@ -267,16 +340,65 @@ impl Vehicle {
                 format!("expected a rebound-to-bump ratio from 0.1 to 10, got {r}"),
             ));
         }
-        if let Some(b) = self.bump_stops {
+        match (self.dampers.knee, self.dampers.high_speed_ratio) {
+            (None, None) => {}
+            (Some(knee), Some(ratio)) => {
+                for (name, v) in [
+                    ("dampers.knee", knee.bump()),
+                    ("dampers.knee", knee.rebound()),
+                ] {
+                    if !(v.is_finite() && v > 0.0 && v <= 10.0) {
+                        return Err((
+                            name,
+                            format!("expected a knee velocity above 0 and at most 10 m/s, got {v}"),
+                        ));
+                    }
+                }
+                for (name, v) in [
+                    ("dampers.high_speed_ratio", ratio.bump()),
+                    ("dampers.high_speed_ratio", ratio.rebound()),
+                ] {
+                    if !(v.is_finite() && (0.0..=10.0).contains(&v)) {
+                        return Err((
+                            name,
+                            format!("expected a slope ratio from 0 to 10 (below 1 digressive), got {v}"),
+                        ));
+                    }
+                }
+            }
+            (Some(_), None) => {
+                return Err((
+                    "dampers.high_speed_ratio",
+                    "expected with `dampers.knee`: the slope above the knee over the slope below it".into(),
+                ))
+            }
+            (None, Some(_)) => {
+                return Err((
+                    "dampers.knee",
+                    "expected with `dampers.high_speed_ratio`: the velocity where the slope changes, m/s".into(),
+                ))
+            }
+        }
+        for (stop, keys) in [
+            (
+                self.bump_stops,
+                ("bump_stops.clearance", "bump_stops.stiffness"),
+            ),
+            (
+                self.rebound_stops,
+                ("rebound_stops.clearance", "rebound_stops.stiffness"),
+            ),
+        ] {
+            let Some(b) = stop else { continue };
             if !(b.clearance.is_finite() && (0.0..=1.0).contains(&b.clearance)) {
                 return Err((
-                    "bump_stops.clearance",
+                    keys.0,
                     format!("expected a clearance from 0 to 1 m, got {}", b.clearance),
                 ));
             }
             if !(b.stiffness.is_finite() && b.stiffness > 0.0 && b.stiffness <= 1e9) {
                 return Err((
-                    "bump_stops.stiffness",
+                    keys.1,
                     format!(
                         "expected a stiffness above 0 and at most 1e9 N/m, got {}",
                         b.stiffness
@@ -331,13 +453,18 @@ impl Vehicle {
     }
 
     /// The first nonlinear element the vehicle has, by its spec key
-    /// (`dampers.rebound_ratio`, `bump_stops`, `tyres.contact`), if any: with
-    /// one the time loop is the general path's nonlinear one.
+    /// (`dampers.rebound_ratio`, `dampers.knee`, `bump_stops`,
+    /// `rebound_stops`, `tyres.contact`), if any: with one the time loop is
+    /// the general path's nonlinear one.
     pub fn nonlinear(&self) -> Option<&'static str> {
-        if !self.dampers.is_linear() {
+        if self.dampers.rebound_ratio != 1.0 {
             Some("dampers.rebound_ratio")
+        } else if !self.dampers.is_linear() {
+            Some("dampers.knee")
         } else if self.bump_stops.is_some() {
             Some("bump_stops")
+        } else if self.rebound_stops.is_some() {
+            Some("rebound_stops")
         } else if !self.tyres.is_linear() {
             Some("tyres.contact")
         } else {

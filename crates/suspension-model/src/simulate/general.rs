@@ -30,7 +30,9 @@ use crate::discrete::first_order_hold;
 use crate::metrics::{Extended, Metrics};
 use crate::seats::{trapezoid_rms, SeatComfort};
 use crate::statics::{DesignPosition, TyresAndTravel};
-use crate::vehicle::{Contact, Suspension, Vehicle, DOF, HEAVE, INPUTS, PITCH, ROLL, WHEEL};
+use crate::vehicle::{
+    Contact, Dampers, Suspension, Vehicle, DOF, HEAVE, INPUTS, PITCH, ROLL, WHEEL,
+};
 
 /// The nonlinear force channels: one along each wheel's compression (the
 /// damper's split and the bump stop), one on each wheel (the tyre's correction).
@@ -80,8 +82,12 @@ struct Nonlinear {
     /// Each wheel's bump and rebound coefficients over the mean: `2/(1+r)`
     /// and `2r/(1+r)`, `r` its axle's rebound ratio.
     split: [(f64, f64); 4],
+    /// The dampers' curve (its split is `split`).
+    dampers: Dampers,
     /// Bump stops: clearance and stiffness.
     stops: Option<(f64, f64)>,
+    /// Rebound stops: clearance and stiffness.
+    rebound_stops: Option<(f64, f64)>,
     /// Each tyre's static load when the tyres are one-sided.
     one_sided: Option<[f64; 4]>,
     tire_stiffness: f64,
@@ -102,7 +108,9 @@ impl Nonlinear {
                 let r = ratios[w / 2];
                 (2.0 / (1.0 + r), 2.0 * r / (1.0 + r))
             }),
+            dampers: vehicle.dampers,
             stops: vehicle.bump_stops.map(|b| (b.clearance, b.stiffness)),
+            rebound_stops: vehicle.rebound_stops.map(|b| (b.clearance, b.stiffness)),
             one_sided: (vehicle.tyres.contact == Contact::OneSided)
                 .then(|| DesignPosition::of(vehicle, design).tyre_load),
             tire_stiffness: vehicle.tire_stiffness,
@@ -130,17 +138,20 @@ impl Nonlinear {
 
     /// The channels' forces from the observed quantities `y` (each wheel's
     /// compression, its rate, the wheel's displacement) and the road heights
-    /// `u`: along each compression, minus what the split and the stop add to
-    /// the mean damper; on each wheel, what keeps a one-sided tyre from pulling.
+    /// `u`: along each compression, minus what the damper's split and curve
+    /// and the stops add to the mean linear damper; on each wheel, what keeps
+    /// a one-sided tyre from pulling.
     fn forces(&self, y: &[f64], u: &[f64; INPUTS]) -> [f64; CHANNELS] {
         let mut f = [0.0; CHANNELS];
         for w in 0..4 {
             let (delta, rate) = (y[w], y[4 + w]);
-            let (bump, rebound) = self.split[w];
-            let coefficient = if rate > 0.0 { bump } else { rebound };
-            let mut along = (coefficient - 1.0) * self.damping[w] * rate;
+            let c = self.damping[w];
+            let mut along = self.dampers.force(self.split[w], c, rate) - c * rate;
             if let Some((clearance, k)) = self.stops {
                 along += k * (delta - clearance).max(0.0);
+            }
+            if let Some((clearance, k)) = self.rebound_stops {
+                along -= k * (-delta - clearance).max(0.0);
             }
             f[w] = -along;
             if let Some(load) = self.one_sided {

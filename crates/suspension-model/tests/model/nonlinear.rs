@@ -9,7 +9,7 @@ use std::path::Path;
 
 use suspension_model::road::{file, WheelInputs};
 use suspension_model::seats::{SeatSpec, Seats};
-use suspension_model::vehicle::{AntiRollBar, BumpStops, Contact, Dampers, Tyres};
+use suspension_model::vehicle::{AntiRollBar, BumpStops, Contact, Dampers, PerDirection, Tyres};
 use suspension_model::{Metric, Simulator, Suspension, Vehicle};
 
 fn data(name: &str) -> std::path::PathBuf {
@@ -33,7 +33,10 @@ fn case(name: &str) -> Vehicle {
     let v = Vehicle::default();
     match name {
         "rebound_ratio" => Vehicle {
-            dampers: Dampers { rebound_ratio: 3.0 },
+            dampers: Dampers {
+                rebound_ratio: 3.0,
+                ..Dampers::default()
+            },
             ..v
         },
         "bump_stops" => Vehicle {
@@ -50,7 +53,10 @@ fn case(name: &str) -> Vehicle {
             ..v
         },
         "all" => Vehicle {
-            dampers: Dampers { rebound_ratio: 2.5 },
+            dampers: Dampers {
+                rebound_ratio: 2.5,
+                ..Dampers::default()
+            },
             bump_stops: Some(BumpStops {
                 clearance: 0.03,
                 stiffness: 250_000.0,
@@ -71,6 +77,31 @@ fn case(name: &str) -> Vehicle {
             )])
             .unwrap(),
             ..case("all")
+        },
+        "digressive" => Vehicle {
+            dampers: Dampers {
+                rebound_ratio: 2.5,
+                knee: Some(PerDirection::Each {
+                    bump: 0.10,
+                    rebound: 0.15,
+                }),
+                high_speed_ratio: Some(PerDirection::Each {
+                    bump: 0.35,
+                    rebound: 0.5,
+                }),
+            },
+            bump_stops: Some(BumpStops {
+                clearance: 0.03,
+                stiffness: 250_000.0,
+            }),
+            rebound_stops: Some(BumpStops {
+                clearance: 0.012,
+                stiffness: 150_000.0,
+            }),
+            tyres: Tyres {
+                contact: Contact::OneSided,
+            },
+            ..v
         },
         other => panic!("case {other}"),
     }
@@ -95,7 +126,7 @@ fn metrics(v: Vehicle, d: &Suspension, dt: f64) -> suspension_model::Metrics {
 fn every_metric_is_within_one_percent_of_an_independent_solution() {
     let text = std::fs::read_to_string(data("iso_c_left_bump.nonlinear.json")).unwrap();
     let rows: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
-    assert_eq!(rows.len(), 10);
+    assert_eq!(rows.len(), 12);
     let mut worst = (0.0f64, String::new());
     for row in &rows {
         let (c, d) = (
@@ -165,8 +196,9 @@ fn the_linear_values_of_the_keys_keep_the_kernels_bits() {
     // rebound_ratio 1, no stops and two-sided tyres are the linear car: it
     // takes today's kernel and gives its bits.
     let v = Vehicle {
-        dampers: Dampers { rebound_ratio: 1.0 },
+        dampers: Dampers::default(),
         bump_stops: None,
+        rebound_stops: None,
         tyres: Tyres {
             contact: Contact::TwoSided,
         },
@@ -185,6 +217,7 @@ fn the_linear_values_of_the_keys_keep_the_kernels_bits() {
     let near = Vehicle {
         dampers: Dampers {
             rebound_ratio: 1.0 + 1e-9,
+            ..Dampers::default()
         },
         ..v
     };
