@@ -168,14 +168,31 @@ fn numbered(name: &str, prefix: &str) -> bool {
         .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) && n != "0")
 }
 
-/// The Markdown table `docs/results.md` shows for these columns.
+/// The Markdown table `docs/results.md` shows for these columns: one row per
+/// declaration, consecutive named columns of the same type, unit and
+/// meaning in one row.
 pub fn markdown(columns: &[Column]) -> String {
     let mut out = String::from("| column | type | unit | meaning |\n|---|---|---|---|\n");
+    let mut rows: Vec<(String, Column)> = Vec::new();
     for c in columns {
+        let same = |p: &Column| {
+            matches!((p.names, c.names), (Names::Exactly(_), Names::Exactly(_)))
+                && p.kind == c.kind
+                && p.unit == c.unit
+                && p.meaning == c.meaning
+        };
+        match rows.last_mut() {
+            Some((label, p)) if same(p) => {
+                label.push_str(", ");
+                label.push_str(&c.label());
+            }
+            _ => rows.push((c.label(), *c)),
+        }
+    }
+    for (label, c) in rows {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} |",
-            c.label(),
+            "| {label} | {} | {} | {} |",
             c.kind.name(),
             c.unit,
             c.meaning

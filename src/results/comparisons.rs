@@ -5,12 +5,8 @@
 //! are computed by [`crate::analysis::comparisons`].
 
 use crate::algorithms::AlgorithmKind;
-use crate::error::Result;
 
-use super::columns::{Column, Kind};
-use super::key::{col, parse_algorithm};
-use super::table::{Builder, Columns};
-use super::Record;
+use super::key::col;
 
 /// Column names of this file.
 pub mod cols {
@@ -87,74 +83,20 @@ pub struct ComparisonRow {
     pub a12: f64,
 }
 
-impl Record for ComparisonRow {
-    const FILE: &'static str = "comparisons.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[col::VARIANT, col::ROAD, cols::METRIC], Kind::Str, "", ""),
-        Column::named(&[cols::ALGORITHM_A, cols::ALGORITHM_B], Kind::Str, "", "the pair, in the spec's order"),
-        Column::named(&[cols::N_A, cols::N_B], Kind::I64, "", "values compared"),
-        Column::named(&[cols::MEDIAN_A, cols::MEDIAN_B], Kind::F64, "", ""),
-        Column::named(&[cols::U], Kind::F64, "", "Mann–Whitney U of a: pairs with a > b, plus half the ties"),
-        Column::named(&[cols::P_VALUE], Kind::F64, "", "two-sided; exact when there are no ties and both samples have fewer than 50 values, otherwise the normal approximation with tie and continuity correction"),
-        Column::named(&[cols::EXACT], Kind::Bool, "", "which of the two"),
-        Column::named(&[cols::P_HOLM], Kind::F64, "", "Holm's adjustment over the pairs of the same variant × road set × metric"),
-        Column::named(&[cols::A12], Kind::F64, "", "Vargha–Delaney: P(a > b) + ½·P(a = b)"),
-    ];
-
-    fn write(&self, b: &mut Builder) {
-        b.s(col::VARIANT, &self.variant);
-        b.s(col::ROAD, &self.road);
-        b.s(cols::METRIC, &self.metric);
-        b.s(cols::ALGORITHM_A, self.algorithm_a.name());
-        b.s(cols::ALGORITHM_B, self.algorithm_b.name());
-        b.i(cols::N_A, self.n_a as i64);
-        b.i(cols::N_B, self.n_b as i64);
-        b.f(cols::MEDIAN_A, self.median_a);
-        b.f(cols::MEDIAN_B, self.median_b);
-        b.f(cols::U, self.u);
-        b.f(cols::P_VALUE, self.p_value);
-        b.b(cols::EXACT, self.exact);
-        b.f(cols::P_HOLM, self.p_holm);
-        b.f(cols::A12, self.a12);
-        b.end();
-    }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let (variant, road, metric) = (
-            c.str(col::VARIANT)?,
-            c.str(col::ROAD)?,
-            c.str(cols::METRIC)?,
-        );
-        let (aa, ab) = (c.str(cols::ALGORITHM_A)?, c.str(cols::ALGORITHM_B)?);
-        let (na, nb) = (c.count(cols::N_A)?, c.count(cols::N_B)?);
-        let (ma, mb, u, p, ph, e) = (
-            c.f64(cols::MEDIAN_A)?,
-            c.f64(cols::MEDIAN_B)?,
-            c.f64(cols::U)?,
-            c.f64(cols::P_VALUE)?,
-            c.f64(cols::P_HOLM)?,
-            c.f64(cols::A12)?,
-        );
-        let exact = c.bool(cols::EXACT)?;
-        (0..c.height())
-            .map(|i| {
-                Ok(ComparisonRow {
-                    variant: variant[i].clone(),
-                    road: road[i].clone(),
-                    metric: metric[i].clone(),
-                    algorithm_a: parse_algorithm(c, &aa[i])?,
-                    algorithm_b: parse_algorithm(c, &ab[i])?,
-                    n_a: na[i] as usize,
-                    n_b: nb[i] as usize,
-                    median_a: ma[i],
-                    median_b: mb[i],
-                    u: u[i],
-                    p_value: p[i],
-                    exact: exact[i],
-                    p_holm: ph[i],
-                    a12: e[i],
-                })
-            })
-            .collect()
-    }
+crate::record! {
+    ComparisonRow => "comparisons.parquet";
+    [variant] = cell(col::VARIANT, "", ""),
+    [road] = cell(col::ROAD, "", ""),
+    [metric] = cell(cols::METRIC, "", ""),
+    [algorithm_a] = cell(cols::ALGORITHM_A, "", "the pair, in the spec's order"),
+    [algorithm_b] = cell(cols::ALGORITHM_B, "", "the pair, in the spec's order"),
+    [n_a] = cell(cols::N_A, "", "values compared"),
+    [n_b] = cell(cols::N_B, "", "values compared"),
+    [median_a] = cell(cols::MEDIAN_A, "", ""),
+    [median_b] = cell(cols::MEDIAN_B, "", ""),
+    [u] = cell(cols::U, "", "Mann–Whitney U of a: pairs with a > b, plus half the ties"),
+    [p_value] = cell(cols::P_VALUE, "", "two-sided; exact when there are no ties and both samples have fewer than 50 values, otherwise the normal approximation with tie and continuity correction"),
+    [exact] = cell(cols::EXACT, "", "which of the two"),
+    [p_holm] = cell(cols::P_HOLM, "", "Holm's adjustment over the pairs of the same variant × road set × metric"),
+    [a12] = cell(cols::A12, "", "Vargha–Delaney: P(a > b) + ½·P(a = b)"),
 }

@@ -7,15 +7,12 @@ use crate::algorithms::AlgorithmKind;
 use crate::error::Result;
 use crate::model::{Metric, Metrics};
 
+use super::codec::{Cell, Part};
 use super::columns::{is_improvement, is_metric, Column, Kind};
 use super::key::{col, parse_algorithm};
-use super::selected::improvement_column;
 use super::table::{Builder, Columns};
-use super::values::{
-    per_metric_columns, per_metric_row, write_metrics, write_per_metric, MetricColumns,
-};
+use super::values::{Improvements, MetricsPart};
 use super::DesignId;
-use super::Record;
 
 /// Column names of this file besides the metrics.
 pub mod cols {
@@ -67,77 +64,57 @@ impl GeneralisationRow {
     }
 }
 
-impl Record for GeneralisationRow {
-    const FILE: &'static str = "generalisation.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[col::VARIANT, col::ROAD], Kind::Str, "", "`road`: the road set validated on"),
-        Column::named(&[cols::TUNED_ON], Kind::Str, "", "the road set the selected design was optimised on (`road` itself, or for instance a stationary road set); `road` for the baseline and named designs"),
+crate::record! {
+    GeneralisationRow => "generalisation.parquet";
+    [variant] = cell(col::VARIANT, "", "`road`: the road set validated on"),
+    [road] = cell(col::ROAD, "", "`road`: the road set validated on"),
+    [tuned_on] = cell(cols::TUNED_ON, "", "the road set the selected design was optimised on (`road` itself, or for instance a stationary road set); `road` for the baseline and named designs"),
+    [design] = part(SeededDesign, (), &[
         Column::named(&[col::DESIGN], Kind::Str, "", "`baseline`, a `designs:` name, or `<variant>/<algorithm>/seed<seed>`"),
         Column::named(&[col::ALGORITHM], Kind::Str, "", "a selected design's run; `\"\"` for the others"),
         Column::named(&[col::SEED], Kind::I64, "", "a selected design's run; −1 for the others"),
-        Column::named(&[cols::REALISATION], Kind::I64, "", "r"),
-        Column::family("metrics", is_metric, Kind::F64, "", "as in `fronts.parquet`"),
-        Column::named(&[col::FEASIBLE], Kind::Bool, "", ""),
-        Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "against the baseline on the same realisation"),
-    ];
+    ]),
+    [realisation] = cell(cols::REALISATION, "", "r"),
+    [metrics] = part(MetricsPart, (), &[Column::family("metrics", is_metric, Kind::F64, "", "as in `fronts.parquet`")]),
+    [feasible] = cell(col::FEASIBLE, "", ""),
+    [improvement] = part(Improvements, (), &[Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "against the baseline on the same realisation")]),
+}
 
-    fn write(&self, b: &mut Builder) {
-        b.s(col::VARIANT, &self.variant);
-        b.s(col::ROAD, &self.road);
-        b.s(cols::TUNED_ON, &self.tuned_on);
-        b.s(col::DESIGN, &self.design.to_string());
-        b.s(
-            col::ALGORITHM,
-            self.selected().map(|s| s.0.name()).unwrap_or(""),
-        );
-        b.i(col::SEED, self.selected().map(|s| s.1 as i64).unwrap_or(-1));
-        b.i(cols::REALISATION, self.realisation as i64);
-        write_metrics(b, &self.metrics);
-        b.b(col::FEASIBLE, self.feasible);
-        write_per_metric(b, &self.improvement, improvement_column);
-        b.end();
+/// A design with the run that selected it: its `design` cell, then its
+/// algorithm (`""` for the baseline and a named design) and seed (−1), which
+/// must say what the design's name does.
+pub struct SeededDesign;
+
+impl Part for SeededDesign {
+    type Value = DesignId;
+    type Ctx = ();
+    type Reader<'c> = (Vec<DesignId>, &'c [String], &'c [i64]);
+    fn put(d: &DesignId, b: &mut Builder, _: ()) {
+        let seeded = d.seeded();
+        b.s(col::DESIGN, &d.to_string());
+        b.s(col::ALGORITHM, seeded.map(|s| s.0.name()).unwrap_or(""));
+        b.i(col::SEED, seeded.map(|s| s.1 as i64).unwrap_or(-1));
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let (variant, road, design, algorithm) = (
-            c.str(col::VARIANT)?,
-            c.str(col::ROAD)?,
-            super::design_id::read_column(c)?,
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        Ok((
+            Cell::column(c, col::DESIGN)?,
             c.str(col::ALGORITHM)?,
-        );
-        let tuned_on = c.str(cols::TUNED_ON)?;
-        let seed = c.i64(col::SEED)?;
-        let realisation = c.count(cols::REALISATION)?;
-        let metrics = MetricColumns::new(c)?;
-        let feasible = c.bool(col::FEASIBLE)?;
-        let imp = per_metric_columns(c, improvement_column)?;
-        (0..c.height())
-            .map(|i| {
-                Ok(GeneralisationRow {
-                    variant: variant[i].clone(),
-                    road: road[i].clone(),
-                    tuned_on: tuned_on[i].clone(),
-                    design: {
-                        // The algorithm and seed columns must say what the design's name does.
-                        let written = if algorithm[i].is_empty() {
-                            None
-                        } else {
-                            Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
-                        };
-                        let d = design[i].clone();
-                        if d.seeded() != written {
-                            return Err(c.error(format!(
-                                "row {i}: design `{d}` disagrees with its `algorithm` and `seed` columns"
-                            )));
-                        }
-                        d
-                    },
-                    realisation: realisation[i],
-                    metrics: metrics.get(i),
-                    feasible: feasible[i],
-                    improvement: per_metric_row(&imp, i),
-                })
-            })
-            .collect()
+            c.i64(col::SEED)?,
+        ))
+    }
+    fn get<'c>(r: &mut Self::Reader<'c>, c: &'c Columns, i: usize, _: ()) -> Result<DesignId> {
+        let (design, algorithm, seed) = r;
+        let written = if algorithm[i].is_empty() {
+            None
+        } else {
+            Some((parse_algorithm(c, &algorithm[i])?, seed[i].max(0) as u64))
+        };
+        let d = design[i].clone();
+        if d.seeded() != written {
+            return Err(c.error(format!(
+                "row {i}: design `{d}` disagrees with its `algorithm` and `seed` columns"
+            )));
+        }
+        Ok(d)
     }
 }

@@ -4,10 +4,10 @@ use std::collections::BTreeMap;
 
 use crate::error::Result;
 
+use super::codec::Part;
 use super::columns::{is_score, Column, Kind};
-use super::key::{col, KeyColumns, RunKey};
+use super::key::{col, Key, RunKey, RUN_KEY};
 use super::table::{Builder, Columns};
-use super::Record;
 
 /// Column names of this file besides the key.
 pub mod cols {
@@ -55,58 +55,37 @@ pub struct GenerationRow {
     pub best: Vec<(String, f64)>,
 }
 
-impl Record for GenerationRow {
-    const FILE: &'static str = "generations.parquet";
-    const KEYED: bool = true;
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[col::GENERATION], Kind::I64, "", "0 is the initial population"),
-        Column::named(&[cols::EVALUATIONS], Kind::I64, "", "evaluations so far"),
-        Column::named(&[cols::HYPERVOLUME], Kind::F64, "", "of the feasible non-dominated set, baseline-normalised objectives, reference `hypervolume_reference` (1.5 each by default)"),
-        Column::named(&[cols::FEASIBLE_FRACTION], Kind::F64, "", "of the whole population the algorithm carries"),
-        Column::named(&[cols::HV_FRACTION], Kind::F64, "", "`hypervolume` over the hypervolume of the run's reference front (same reference point); NaN where the variant has no `reference:`"),
-        Column::named(&[cols::IGD_PLUS], Kind::F64, "", "IGD+ (Ishibuchi et al. 2015) of the population's feasible non-dominated set to the reference front, baseline-normalised objectives (raw for benchmarks): the mean over reference points z of the distance to the nearest front point a counting only max(a − z, 0); NaN without a reference, infinite where no member is feasible"),
-        Column::family("`best_J1`, … (`best_f1`, …)", is_best, Kind::F64, "", "the smallest value of each objective among the feasible members of the whole population (for the weighted sum, all its sub-populations); NaN when none is feasible, and in the rows of a variant without that objective"),
-    ];
+crate::record! {
+    GenerationRow => "generations.parquet";
+    [key] = part(Key, (), &RUN_KEY),
+    [generation] = cell(col::GENERATION, "", "0 is the initial population"),
+    [evaluations] = cell(cols::EVALUATIONS, "", "evaluations so far"),
+    [hypervolume] = cell(cols::HYPERVOLUME, "", "of the feasible non-dominated set, baseline-normalised objectives, reference `hypervolume_reference` (1.5 each by default)"),
+    [feasible_fraction] = cell(cols::FEASIBLE_FRACTION, "", "of the whole population the algorithm carries"),
+    [hv_fraction] = cell(cols::HV_FRACTION, "", "`hypervolume` over the hypervolume of the run's reference front (same reference point); NaN where the variant has no `reference:`"),
+    [igd_plus] = cell(cols::IGD_PLUS, "", "IGD+ (Ishibuchi et al. 2015) of the population's feasible non-dominated set to the reference front, baseline-normalised objectives (raw for benchmarks): the mean over reference points z of the distance to the nearest front point a counting only max(a − z, 0); NaN without a reference, infinite where no member is feasible"),
+    [best] = part(Best, (), &[Column::family("`best_J1`, … (`best_f1`, …)", is_best, Kind::F64, "", "the smallest value of each objective among the feasible members of the whole population (for the weighted sum, all its sub-populations); NaN when none is feasible, and in the rows of a variant without that objective")]),
+}
 
-    fn write(&self, b: &mut Builder) {
-        self.key.write(b);
-        b.i(col::GENERATION, self.generation as i64);
-        b.i(cols::EVALUATIONS, self.evaluations as i64);
-        b.f(cols::HYPERVOLUME, self.hypervolume);
-        b.f(cols::FEASIBLE_FRACTION, self.feasible_fraction);
-        b.f(cols::HV_FRACTION, self.hv_fraction);
-        b.f(cols::IGD_PLUS, self.igd_plus);
-        for (name, v) in &self.best {
-            b.f(&format!("{}{name}", cols::BEST_PREFIX), *v);
+/// The best value of each objective, `best_<objective>`, in the order written.
+pub struct Best;
+
+impl Part for Best {
+    type Value = Vec<(String, f64)>;
+    type Ctx = ();
+    type Reader<'c> = Vec<(String, &'c [f64])>;
+    fn put(v: &Vec<(String, f64)>, b: &mut Builder, _: ()) {
+        for (name, x) in v {
+            b.f(&format!("{}{name}", cols::BEST_PREFIX), *x);
         }
-        b.end();
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let keys = KeyColumns::new(c)?;
-        let generation = c.count(col::GENERATION)?;
-        let evaluations = c.count(cols::EVALUATIONS)?;
-        let hv = c.f64(cols::HYPERVOLUME)?;
-        let ff = c.f64(cols::FEASIBLE_FRACTION)?;
-        let (hvf, igd) = (c.f64(cols::HV_FRACTION)?, c.f64(cols::IGD_PLUS)?);
-        let best = c.f64_where(|n| n.starts_with(cols::BEST_PREFIX))?;
-        (0..c.height())
-            .map(|i| {
-                Ok(GenerationRow {
-                    key: keys.get(i)?,
-                    generation: generation[i] as usize,
-                    evaluations: evaluations[i],
-                    hypervolume: hv[i],
-                    feasible_fraction: ff[i],
-                    hv_fraction: hvf[i],
-                    igd_plus: igd[i],
-                    best: best
-                        .iter()
-                        .map(|(n, v)| (n[cols::BEST_PREFIX.len()..].to_string(), v[i]))
-                        .collect(),
-                })
-            })
-            .collect()
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        c.f64_where(|n| n.starts_with(cols::BEST_PREFIX))
+    }
+    fn get<'c>(r: &mut Self::Reader<'c>, _: &'c Columns, i: usize, _: ()) -> Result<Self::Value> {
+        Ok(r.iter()
+            .map(|(n, v)| (n[cols::BEST_PREFIX.len()..].to_string(), v[i]))
+            .collect())
     }
 }
 

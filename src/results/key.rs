@@ -167,11 +167,45 @@ pub fn parse_grouping(cols: &Columns, s: &str) -> Result<Option<Grouping>> {
 
 /// The algorithm an `algorithm` cell names.
 pub fn parse_algorithm(cols: &Columns, s: &str) -> Result<AlgorithmKind> {
+    parse_algorithm_in(cols, col::ALGORITHM, s)
+}
+
+/// The algorithm a cell of column `name` names.
+pub fn parse_algorithm_in(cols: &Columns, name: &str, s: &str) -> Result<AlgorithmKind> {
     AlgorithmKind::from_name(s).ok_or_else(|| {
         cols.error(format!(
-            "column `{}`: unknown algorithm `{s}`; expected one of {}",
-            col::ALGORITHM,
+            "column `{name}`: unknown algorithm `{s}`; expected one of {}",
             AlgorithmKind::names().join(", ")
         ))
     })
+}
+
+/// The run key as a part of a row: its five columns first in every per-run
+/// file.
+pub struct Key;
+
+impl super::codec::Part for Key {
+    type Value = RunKey;
+    type Ctx = ();
+    type Reader<'c> = KeyColumns<'c>;
+    fn put(v: &RunKey, b: &mut Builder, _: ()) {
+        v.write(b);
+    }
+    fn reader(c: &Columns) -> Result<KeyColumns<'_>> {
+        KeyColumns::new(c)
+    }
+    fn get<'c>(r: &mut KeyColumns<'c>, _: &'c Columns, i: usize, _: ()) -> Result<RunKey> {
+        r.get(i)
+    }
+}
+
+/// A grouping's cell (`none`: a benchmark's, which has none).
+impl super::codec::Cell for Option<Grouping> {
+    const KIND: Kind = Kind::Str;
+    fn put(&self, b: &mut Builder, name: &str) {
+        b.s(name, &self.map(|g| g.name()).unwrap_or_else(|| NONE.into()));
+    }
+    fn column(c: &Columns, name: &str) -> Result<Vec<Self>> {
+        c.str(name)?.iter().map(|s| parse_grouping(c, s)).collect()
+    }
 }

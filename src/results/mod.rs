@@ -8,9 +8,9 @@
 //! ([`staging`]), so a failed or interrupted run never leaves half-written
 //! files in place of good ones.
 
+pub mod codec;
 pub mod columns;
 pub mod comparisons;
-pub mod design_id;
 pub mod designs;
 pub mod fronts;
 pub mod generalisation;
@@ -31,9 +31,9 @@ pub mod verdict_set;
 
 use std::path::{Path, PathBuf};
 
+pub use crate::identity::DesignId;
 pub use crate::staging::Staging;
 pub use comparisons::ComparisonRow;
-pub use design_id::DesignId;
 pub use designs::DesignRow;
 pub use fronts::FrontRow;
 pub use generalisation::GeneralisationRow;
@@ -54,26 +54,25 @@ pub use verdict_set::VerdictSetRow;
 use crate::error::{Error, Result};
 
 /// A results file's row type: its file name, and how one record becomes rows
-/// of the table and the table becomes records again.
+/// of the table and the table becomes records again. Every row type but the
+/// grouped time series is declared by [`record!`](crate::record), which
+/// generates all three from one line per field.
 pub trait Record: Sized {
     /// The file's name within `results/<name>/`.
     const FILE: &'static str;
-    /// True when every row starts with the run key's columns ([`key::RUN_KEY`]).
-    const KEYED: bool = false;
-    /// The file's own columns (after the run key's where [`Record::KEYED`]),
-    /// declared once: `docs/results.md` is printed from them and every file a
-    /// run writes is held against them (tested).
-    const COLUMNS: &'static [columns::Column];
+    /// The file's columns in order, declared once: `docs/results.md` is
+    /// printed from them and every file a run writes is held against them
+    /// (tested).
+    fn columns() -> Vec<columns::Column>;
     /// Appends this record's row (or rows) to the table being built.
     fn write(&self, b: &mut table::Builder);
     /// Reads every record of a file; a missing or mistyped column is an error.
     fn read(c: &Columns) -> Result<Vec<Self>>;
 }
 
-/// Every column of `R`'s file: the run key's where it has one, then its own.
+/// Every column of `R`'s file, in order.
 pub fn columns_of<R: Record>() -> Vec<columns::Column> {
-    let key: &[columns::Column] = if R::KEYED { &key::RUN_KEY } else { &[] };
-    key.iter().chain(R::COLUMNS).copied().collect()
+    R::columns()
 }
 
 /// Every results file's name with its declared columns, in the order

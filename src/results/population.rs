@@ -3,11 +3,11 @@
 use crate::error::Result;
 use crate::model::Metric;
 
+use super::codec::Part;
 use super::columns::{is_score, is_variable, Column, Kind};
-use super::key::{col, KeyColumns, RunKey};
+use super::key::{col, Key, RunKey, RUN_KEY};
 use super::table::{Builder, Columns};
-use super::values::{write_variables, DesignColumns};
-use super::Record;
+use super::values::Variables;
 
 /// One evaluated design.
 #[derive(Debug, Clone, PartialEq)]
@@ -26,80 +26,44 @@ pub struct PopulationRow {
     pub feasible: bool,
 }
 
-impl Record for PopulationRow {
-    const FILE: &'static str = "population.parquet";
-    const KEYED: bool = true;
-    const COLUMNS: &'static [Column] = &[
-        Column::named(
-            &[col::GENERATION],
-            Kind::I64,
-            "",
-            "the generation that evaluated the design",
-        ),
-        Column::family(
-            "design variables",
-            is_variable,
-            Kind::F64,
-            "N/m, Ns/m",
-            "the design",
-        ),
-        Column::family(
-            "objectives (`J1`, …; `f1`, …)",
-            is_score,
-            Kind::F64,
-            "",
-            "what the optimiser saw",
-        ),
-        Column::named(
-            &[col::VIOLATION],
-            Kind::F64,
-            "",
-            "total constraint violation",
-        ),
-        Column::named(&[col::FEASIBLE], Kind::Bool, "", ""),
-    ];
+crate::record! {
+    PopulationRow => "population.parquet";
+    [key] = part(Key, (), &RUN_KEY),
+    [generation] = cell(col::GENERATION, "", "the generation that evaluated the design"),
+    [variables] = part(Variables, key.group.grouping, &[Column::family("design variables", is_variable, Kind::F64, "N/m, Ns/m", "the design")]),
+    [objectives] = part(Objectives, key.group.is_car(), &[Column::family("objectives (`J1`, …; `f1`, …)", is_score, Kind::F64, "", "what the optimiser saw")]),
+    [violation] = cell(col::VIOLATION, "", "total constraint violation"),
+    [feasible] = cell(col::FEASIBLE, "", ""),
+}
 
-    fn write(&self, b: &mut Builder) {
-        self.key.write(b);
-        b.i(col::GENERATION, self.generation as i64);
-        write_variables(b, &self.key.group, &self.variables);
-        for (n, v) in &self.objectives {
-            b.f(n, *v);
+/// The objectives the optimiser saw, by name: the car's metrics present in
+/// the row (the ctx says it is a car's), or a benchmark's `f1`, `f2`, ….
+pub struct Objectives;
+
+impl Part for Objectives {
+    type Value = Vec<(String, f64)>;
+    type Ctx = bool;
+    type Reader<'c> = Vec<(String, &'c [f64])>;
+    fn put(v: &Vec<(String, f64)>, b: &mut Builder, _: bool) {
+        for (n, x) in v {
+            b.f(n, *x);
         }
-        b.f(col::VIOLATION, self.violation);
-        b.b(col::FEASIBLE, self.feasible);
-        b.end();
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let keys = KeyColumns::new(c)?;
-        let designs = DesignColumns::new(c)?;
-        let generation = c.count(col::GENERATION)?;
-        let violation = c.f64(col::VIOLATION)?;
-        let feasible = c.bool(col::FEASIBLE)?;
-        // Objectives: the car's metric columns present, or f1, f2, ….
-        let objectives = c.f64_where(|n| {
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        c.f64_where(|n| {
             Metric::from_name(n).is_some()
                 || (n.starts_with('f') && n[1..].parse::<usize>().is_ok())
-        })?;
-        (0..c.height())
-            .map(|i| {
-                let key = keys.get(i)?;
-                Ok(PopulationRow {
-                    variables: designs.variables(&key.group, i)?,
-                    objectives: objectives
-                        .iter()
-                        .filter(|(n, v)| {
-                            key.group.is_car() == Metric::from_name(n).is_some() && !v[i].is_nan()
-                        })
-                        .map(|(n, v)| (n.clone(), v[i]))
-                        .collect(),
-                    generation: generation[i] as usize,
-                    violation: violation[i],
-                    feasible: feasible[i],
-                    key,
-                })
-            })
-            .collect()
+        })
+    }
+    fn get<'c>(
+        r: &mut Self::Reader<'c>,
+        _: &'c Columns,
+        i: usize,
+        car: bool,
+    ) -> Result<Self::Value> {
+        Ok(r.iter()
+            .filter(|(n, v)| car == Metric::from_name(n).is_some() && !v[i].is_nan())
+            .map(|(n, v)| (n.clone(), v[i]))
+            .collect())
     }
 }

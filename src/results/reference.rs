@@ -6,11 +6,11 @@ use crate::error::Result;
 use crate::optim::reference::Stop;
 use crate::problems::Grouping;
 
+use super::codec::{Cell, Part};
 use super::columns::{is_score, is_variable, Column, Kind};
-use super::key::{col, parse_algorithm, parse_grouping, NONE};
+use super::key::{col, parse_algorithm_in};
 use super::table::{Builder, Columns};
-use super::values::{DesignColumns, Scores};
-use super::Record;
+use super::values::{Scores, ScoresPart, Variables};
 
 /// Column names of this file besides the variables and scores.
 pub mod cols {
@@ -86,43 +86,54 @@ pub struct ReferenceRow {
     pub search: ReferenceSearch,
 }
 
-impl Record for ReferenceRow {
-    const FILE: &'static str = "reference.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[col::VARIANT, col::GROUPING, col::ROAD], Kind::Str, "", "whose front (`none` for a benchmark's grouping and road)"),
-        Column::named(&[cols::SOURCE], Kind::Str, "", "`grid` (the grid and its refinement) or the algorithm whose run found the point"),
-        Column::family("design variables by name (`x1`, … for benchmarks)", is_variable, Kind::F64, "N/m, Ns/m", ""),
-        Column::family("every metric (`J1`, …, `wk_accel`; `f1`, … for benchmarks)", is_score, Kind::F64, "", "the point simulated again with every output"),
-        Column::named(&[col::FEASIBLE], Kind::Bool, "", "true on every row: the front is of feasible designs"),
+crate::record! {
+    ReferenceRow => "reference.parquet";
+    [variant] = cell(col::VARIANT, "", WHOSE),
+    [grouping] = cell(col::GROUPING, "", WHOSE),
+    [road] = cell(col::ROAD, "", WHOSE),
+    [source] = cell(cols::SOURCE, "", "`grid` (the grid and its refinement) or the algorithm whose run found the point"),
+    [variables] = part(Variables, grouping.as_ref().copied(), &[Column::family("design variables by name (`x1`, … for benchmarks)", is_variable, Kind::F64, "N/m, Ns/m", "")]),
+    [scores] = part(ScoresPart, grouping.is_some(), &[Column::family("every metric (`J1`, …, `wk_accel`; `f1`, … for benchmarks)", is_score, Kind::F64, "", "the point simulated again with every output")]),
+    [feasible] = cell(col::FEASIBLE, "", "true on every row: the front is of feasible designs"),
+    [search] = part(Search, (), &[
         Column::named(&[cols::GRID, cols::EVALUATIONS, cols::GRID_EVALUATIONS, cols::ROUNDS], Kind::I64, "", "the search: grid values per variable, designs evaluated in all and on the grid, refinement rounds (the same on every row of a front)"),
         Column::named(&[cols::GRID_HYPERVOLUME, cols::REFINED_HYPERVOLUME, cols::HYPERVOLUME], Kind::F64, "", "of the grid's front, the refined front, and the whole reference front (`hv_fraction`'s denominator), normalised objectives"),
         Column::named(&[cols::LAST_GROWTH], Kind::F64, "", "the relative hypervolume growth of the refinement's last round"),
         Column::named(&[cols::STOPPED], Kind::Str, "", "why the refinement stopped: `converged` (the first round at a halved step grew it by less than 10⁻⁴), `front_cap` (more than 10 000 points), `evaluation_cap` (as many designs as the grid, at least 20 000) or `round_cap`"),
-    ];
+    ]),
+}
 
-    fn write(&self, b: &mut Builder) {
-        b.s(col::VARIANT, &self.variant);
-        b.s(
-            col::GROUPING,
-            &self
-                .grouping
-                .map(|g| g.name())
-                .unwrap_or_else(|| NONE.into()),
-        );
-        b.s(col::ROAD, &self.road);
-        b.s(cols::SOURCE, self.source.name());
-        let names = match self.grouping {
-            Some(g) => g.variables(),
-            None => (1..=self.variables.len())
-                .map(|i| format!("x{i}"))
-                .collect(),
-        };
-        for (n, v) in names.iter().zip(&self.variables) {
-            b.f(n, *v);
-        }
-        self.scores.write(b);
-        b.b(col::FEASIBLE, self.feasible);
-        let s = &self.search;
+/// What the key columns of a reference point say.
+const WHOSE: &str = "whose front (`none` for a benchmark's grouping and road)";
+
+/// A reference point's source cell: `grid` or an algorithm's name.
+impl Cell for ReferenceSource {
+    const KIND: Kind = Kind::Str;
+    fn put(&self, b: &mut Builder, name: &str) {
+        b.s(name, self.name());
+    }
+    fn column(c: &Columns, name: &str) -> Result<Vec<Self>> {
+        c.str(name)?
+            .iter()
+            .map(|s| {
+                if s == cols::GRID_SOURCE {
+                    Ok(ReferenceSource::Grid)
+                } else {
+                    parse_algorithm_in(c, name, s).map(ReferenceSource::Algorithm)
+                }
+            })
+            .collect()
+    }
+}
+
+/// What the search for a reference front cost and found, on each of its rows.
+pub struct Search;
+
+impl Part for Search {
+    type Value = ReferenceSearch;
+    type Ctx = ();
+    type Reader<'c> = ([Vec<u64>; 4], [&'c [f64]; 4], &'c [String]);
+    fn put(s: &ReferenceSearch, b: &mut Builder, _: ()) {
         b.i(cols::GRID, s.grid as i64);
         b.i(cols::EVALUATIONS, s.evaluations as i64);
         b.i(cols::GRID_EVALUATIONS, s.grid_evaluations as i64);
@@ -132,66 +143,48 @@ impl Record for ReferenceRow {
         b.f(cols::HYPERVOLUME, s.hypervolume);
         b.f(cols::LAST_GROWTH, s.last_growth);
         b.s(cols::STOPPED, s.stopped.name());
-        b.end();
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let (variant, grouping, road, source) = (
-            c.str(col::VARIANT)?,
-            c.str(col::GROUPING)?,
-            c.str(col::ROAD)?,
-            c.str(cols::SOURCE)?,
-        );
-        let mut designs = DesignColumns::new(c)?;
-        let feasible = c.bool(col::FEASIBLE)?;
-        let (grid, evaluations, grid_evaluations, rounds) = (
-            c.count(cols::GRID)?,
-            c.count(cols::EVALUATIONS)?,
-            c.count(cols::GRID_EVALUATIONS)?,
-            c.count(cols::ROUNDS)?,
-        );
-        let (ghv, rhv, hv) = (
-            c.f64(cols::GRID_HYPERVOLUME)?,
-            c.f64(cols::REFINED_HYPERVOLUME)?,
-            c.f64(cols::HYPERVOLUME)?,
-        );
-        let (growth, stopped) = (c.f64(cols::LAST_GROWTH)?, c.str(cols::STOPPED)?);
-        (0..c.height())
-            .map(|i| {
-                let g = parse_grouping(c, &grouping[i])?;
-                let stop = Stop::from_name(&stopped[i]).ok_or_else(|| {
-                    c.error(format!(
-                        "column `{}`: unknown value `{}`; expected converged, front_cap, evaluation_cap or round_cap",
-                        cols::STOPPED,
-                        stopped[i]
-                    ))
-                })?;
-                let source = if source[i] == cols::GRID_SOURCE {
-                    ReferenceSource::Grid
-                } else {
-                    ReferenceSource::Algorithm(parse_algorithm(c, &source[i])?)
-                };
-                Ok(ReferenceRow {
-                    variant: variant[i].clone(),
-                    grouping: g,
-                    road: road[i].clone(),
-                    source,
-                    variables: designs.variables_of(g, i)?,
-                    scores: designs.scores_of(g.is_some(), i)?,
-                    feasible: feasible[i],
-                    search: ReferenceSearch {
-                        grid: grid[i] as usize,
-                        evaluations: evaluations[i],
-                        grid_evaluations: grid_evaluations[i],
-                        rounds: rounds[i] as usize,
-                        grid_hypervolume: ghv[i],
-                        refined_hypervolume: rhv[i],
-                        hypervolume: hv[i],
-                        last_growth: growth[i],
-                        stopped: stop,
-                    },
-                })
-            })
-            .collect()
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        Ok((
+            [
+                c.count(cols::GRID)?,
+                c.count(cols::EVALUATIONS)?,
+                c.count(cols::GRID_EVALUATIONS)?,
+                c.count(cols::ROUNDS)?,
+            ],
+            [
+                c.f64(cols::GRID_HYPERVOLUME)?,
+                c.f64(cols::REFINED_HYPERVOLUME)?,
+                c.f64(cols::HYPERVOLUME)?,
+                c.f64(cols::LAST_GROWTH)?,
+            ],
+            c.str(cols::STOPPED)?,
+        ))
+    }
+    fn get<'c>(
+        r: &mut Self::Reader<'c>,
+        c: &'c Columns,
+        i: usize,
+        _: (),
+    ) -> Result<ReferenceSearch> {
+        let (counts, values, stopped) = r;
+        let stop = Stop::from_name(&stopped[i]).ok_or_else(|| {
+            c.error(format!(
+                "column `{}`: unknown value `{}`; expected converged, front_cap, evaluation_cap or round_cap",
+                cols::STOPPED,
+                stopped[i]
+            ))
+        })?;
+        Ok(ReferenceSearch {
+            grid: counts[0][i] as usize,
+            evaluations: counts[1][i],
+            grid_evaluations: counts[2][i],
+            rounds: counts[3][i] as usize,
+            grid_hypervolume: values[0][i],
+            refined_hypervolume: values[1][i],
+            hypervolume: values[2][i],
+            last_growth: values[3][i],
+            stopped: stop,
+        })
     }
 }

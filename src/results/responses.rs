@@ -7,11 +7,11 @@
 use crate::error::Result;
 use crate::model::stationary::Gains;
 
+use super::codec::Part;
 use super::columns::{Column, Kind};
 use super::key::col;
 use super::table::{Builder, Columns};
 use super::DesignId;
-use super::Record;
 
 /// Column names of these files.
 pub mod cols {
@@ -47,63 +47,52 @@ pub struct ResponseRow {
     pub gains: Gains,
 }
 
-impl Record for ResponseRow {
-    const FILE: &'static str = "frequency_response.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(
-            &[col::DESIGN],
-            Kind::Str,
-            "",
-            "`baseline`, a `designs:` name, or `<variant>/<algorithm>`",
-        ),
-        Column::named(&[cols::FREQUENCY], Kind::F64, "Hz", ""),
+crate::record! {
+    ResponseRow => "frequency_response.parquet";
+    [design] = cell(col::DESIGN, "", "`baseline`, a `designs:` name, or `<variant>/<algorithm>`"),
+    [frequency] = cell(cols::FREQUENCY, "Hz", ""),
+    [gains] = part(GainsPart, (), &[
         Column::named(&[cols::ACCEL], Kind::F64, "(m/s²)/m", "body acceleration"),
-        Column::named(
-            &[cols::TIRE, cols::TRAVEL],
-            Kind::F64,
-            "m/m",
-            "tire deflection and suspension travel summed over the wheels as J2 sums them",
-        ),
+        Column::named(&[cols::TIRE, cols::TRAVEL], Kind::F64, "m/m", "tire deflection and suspension travel summed over the wheels as J2 sums them"),
         Column::named(&[cols::PITCH, cols::ROLL], Kind::F64, "rad/m", ""),
-    ];
+    ]),
+}
 
-    fn write(&self, b: &mut Builder) {
-        b.s(col::DESIGN, &self.design.to_string());
-        b.f(cols::FREQUENCY, self.frequency);
-        b.f(cols::ACCEL, self.gains.accel);
-        b.f(cols::TIRE, self.gains.tire);
-        b.f(cols::TRAVEL, self.gains.travel);
-        b.f(cols::PITCH, self.gains.pitch);
-        b.f(cols::ROLL, self.gains.roll);
-        b.end();
+/// A design's gains per unit road height at one frequency, one column each.
+pub struct GainsPart;
+
+/// The gains' columns, in [`Gains`]' order.
+const GAINS: [&str; 5] = [
+    cols::ACCEL,
+    cols::TIRE,
+    cols::TRAVEL,
+    cols::PITCH,
+    cols::ROLL,
+];
+
+impl Part for GainsPart {
+    type Value = Gains;
+    type Ctx = ();
+    type Reader<'c> = Vec<&'c [f64]>;
+    fn put(g: &Gains, b: &mut Builder, _: ()) {
+        for (name, v) in GAINS
+            .iter()
+            .zip([g.accel, g.tire, g.travel, g.pitch, g.roll])
+        {
+            b.f(name, v);
+        }
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let design = super::design_id::read_column(c)?;
-        let f = c.f64(cols::FREQUENCY)?;
-        let g: Vec<&[f64]> = [
-            cols::ACCEL,
-            cols::TIRE,
-            cols::TRAVEL,
-            cols::PITCH,
-            cols::ROLL,
-        ]
-        .iter()
-        .map(|n| c.f64(n))
-        .collect::<Result<_>>()?;
-        Ok((0..c.height())
-            .map(|i| ResponseRow {
-                design: design[i].clone(),
-                frequency: f[i],
-                gains: Gains {
-                    accel: g[0][i],
-                    tire: g[1][i],
-                    travel: g[2][i],
-                    pitch: g[3][i],
-                    roll: g[4][i],
-                },
-            })
-            .collect())
+    fn reader(c: &Columns) -> Result<Vec<&[f64]>> {
+        GAINS.iter().map(|n| c.f64(n)).collect()
+    }
+    fn get<'c>(g: &mut Vec<&'c [f64]>, _: &'c Columns, i: usize, _: ()) -> Result<Gains> {
+        Ok(Gains {
+            accel: g[0][i],
+            tire: g[1][i],
+            travel: g[2][i],
+            pitch: g[3][i],
+            roll: g[4][i],
+        })
     }
 }
 
@@ -131,92 +120,52 @@ pub struct SpeedClassRow {
 
 const J: [&str; 3] = ["J1", "J2", "J3"];
 
-impl Record for SpeedClassRow {
-    const FILE: &'static str = "speed_class.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(
-            &[col::DESIGN],
-            Kind::Str,
-            "",
-            "as in `frequency_response.parquet`",
-        ),
-        Column::named(&[cols::SPEED], Kind::F64, "m/s", ""),
-        Column::named(&[cols::CLASS], Kind::Str, "", "one letter"),
-        Column::named(
-            &["baseline_J1", "baseline_J2", "baseline_J3"],
-            Kind::F64,
-            "",
-            "the baseline's expected values",
-        ),
-        Column::named(
-            &["J1", "J2", "J3"],
-            Kind::F64,
-            "",
-            "the design's expected values",
-        ),
-        Column::named(
-            &["J1_improvement", "J2_improvement", "J3_improvement"],
-            Kind::F64,
-            "%",
-            "the improvement",
-        ),
-        Column::named(
-            &[col::FEASIBLE, cols::BASELINE_FEASIBLE],
-            Kind::Bool,
-            "",
-            "the peak estimates within the limits",
-        ),
-    ];
+crate::record! {
+    SpeedClassRow => "speed_class.parquet";
+    [design] = cell(col::DESIGN, "", "as in `frequency_response.parquet`"),
+    [speed] = cell(cols::SPEED, "m/s", ""),
+    [class] = cell(cols::CLASS, "", "one letter"),
+    [baseline, values, improvement] = part(Indices, (), &[
+        Column::named(&["baseline_J1", "baseline_J2", "baseline_J3"], Kind::F64, "", "the baseline's expected values"),
+        Column::named(&["J1", "J2", "J3"], Kind::F64, "", "the design's expected values"),
+        Column::named(&["J1_improvement", "J2_improvement", "J3_improvement"], Kind::F64, "%", "the improvement"),
+    ]),
+    [feasible] = cell(col::FEASIBLE, "", "the peak estimates within the limits"),
+    [baseline_feasible] = cell(cols::BASELINE_FEASIBLE, "", "the peak estimates within the limits"),
+}
 
-    fn write(&self, b: &mut Builder) {
-        b.s(col::DESIGN, &self.design.to_string());
-        b.f(cols::SPEED, self.speed);
-        b.s(cols::CLASS, &self.class.to_string());
+/// J1–J3 of the baseline and the design with the improvement, index by
+/// index (`baseline_J1`, `J1`, `J1_improvement`, then J2's, J3's).
+pub struct Indices;
+
+impl Part for Indices {
+    type Value = ([f64; 3], [f64; 3], [f64; 3]);
+    type Ctx = ();
+    type Reader<'c> = [Vec<&'c [f64]>; 3];
+    fn put(v: &Self::Value, b: &mut Builder, _: ()) {
+        let (base, values, imp) = v;
         for (k, j) in J.iter().enumerate() {
-            b.f(&format!("baseline_{j}"), self.baseline[k]);
-            b.f(j, self.values[k]);
-            b.f(&format!("{j}_improvement"), self.improvement[k]);
+            b.f(&format!("baseline_{j}"), base[k]);
+            b.f(j, values[k]);
+            b.f(&format!("{j}_improvement"), imp[k]);
         }
-        b.b(col::FEASIBLE, self.feasible);
-        b.b(cols::BASELINE_FEASIBLE, self.baseline_feasible);
-        b.end();
     }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let design = super::design_id::read_column(c)?;
-        let speed = c.f64(cols::SPEED)?;
-        let class = c.str(cols::CLASS)?;
-        let base: Vec<&[f64]> = J
-            .iter()
-            .map(|j| c.f64(&format!("baseline_{j}")))
-            .collect::<Result<_>>()?;
-        let val: Vec<&[f64]> = J.iter().map(|j| c.f64(j)).collect::<Result<_>>()?;
-        let imp: Vec<&[f64]> = J
-            .iter()
-            .map(|j| c.f64(&format!("{j}_improvement")))
-            .collect::<Result<_>>()?;
-        let (feasible, bf) = (c.bool(col::FEASIBLE)?, c.bool(cols::BASELINE_FEASIBLE)?);
-        (0..c.height())
-            .map(|i| {
-                let mut chars = class[i].chars();
-                let (Some(letter), None) = (chars.next(), chars.next()) else {
-                    return Err(c.error(format!(
-                        "column `{}`: expected one ISO class letter, got `{}`",
-                        cols::CLASS,
-                        class[i]
-                    )));
-                };
-                Ok(SpeedClassRow {
-                    design: design[i].clone(),
-                    speed: speed[i],
-                    class: letter,
-                    baseline: std::array::from_fn(|k| base[k][i]),
-                    values: std::array::from_fn(|k| val[k][i]),
-                    improvement: std::array::from_fn(|k| imp[k][i]),
-                    feasible: feasible[i],
-                    baseline_feasible: bf[i],
-                })
-            })
-            .collect()
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        let named = |name: &dyn Fn(&str) -> String| -> Result<Vec<&[f64]>> {
+            J.iter().map(|j| c.f64(&name(j))).collect()
+        };
+        Ok([
+            named(&|j| format!("baseline_{j}"))?,
+            named(&|j| j.to_string())?,
+            named(&|j| format!("{j}_improvement"))?,
+        ])
+    }
+    fn get<'c>(r: &mut Self::Reader<'c>, _: &'c Columns, i: usize, _: ()) -> Result<Self::Value> {
+        let [base, values, imp] = r;
+        Ok((
+            std::array::from_fn(|k| base[k][i]),
+            std::array::from_fn(|k| values[k][i]),
+            std::array::from_fn(|k| imp[k][i]),
+        ))
     }
 }

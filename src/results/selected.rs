@@ -1,15 +1,10 @@
 //! `selected.parquet`: one row per run, the design its selection rule picks.
 
-use crate::error::Result;
 use crate::model::Metric;
 
 use super::columns::{is_improvement, is_score, is_variable, Column, Kind};
-use super::key::{col, KeyColumns, RunKey};
-use super::table::{Builder, Columns};
-use super::values::{
-    per_metric_columns, per_metric_row, write_per_metric, write_variables, DesignColumns, Scores,
-};
-use super::Record;
+use super::key::{col, Key, RunKey, RUN_KEY};
+use super::values::{CarImprovements, Scores, ScoresPart, Variables};
 
 /// Column names of this file besides the key, variables and scores.
 pub mod cols {
@@ -58,60 +53,13 @@ impl SelectedRow {
     }
 }
 
-impl Record for SelectedRow {
-    const FILE: &'static str = "selected.parquet";
-    const KEYED: bool = true;
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[cols::SELECTION], Kind::Str, "", "the rule"),
-        Column::named(&[cols::STOPPED_AT], Kind::I64, "", "the run's last generation (0 is the initial population): its budget's, or where its `termination:` stopped it; for `random_search`, its last batch"),
-        Column::family("design variables", is_variable, Kind::F64, "N/m, Ns/m", "as in `fronts.parquet` (NaN when no design is feasible)"),
-        Column::family("metrics (`J1`, …; `f1`, … for benchmarks)", is_score, Kind::F64, "", "as in `fronts.parquet` (NaN when no design is feasible)"),
-        Column::named(&[col::FEASIBLE], Kind::Bool, "", "false when the front has no feasible design (the report counts such seeds in \"k of n seeds\" and leaves them out of the means)"),
-        Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "`100·(baseline − design)/baseline`: positive is better"),
-    ];
-
-    fn write(&self, b: &mut Builder) {
-        self.key.write(b);
-        b.s(cols::SELECTION, &self.selection);
-        b.i(cols::STOPPED_AT, self.stopped_at as i64);
-        write_variables(b, &self.key.group, &self.variables);
-        self.scores.write(b);
-        b.b(col::FEASIBLE, self.feasible);
-        if let Some(imp) = &self.improvement {
-            write_per_metric(b, imp, improvement_column);
-        }
-        b.end();
-    }
-
-    fn read(c: &Columns) -> Result<Vec<Self>> {
-        let keys = KeyColumns::new(c)?;
-        let mut designs = DesignColumns::new(c)?;
-        let selection = c.str(cols::SELECTION)?;
-        let stopped_at = c.count(cols::STOPPED_AT)?;
-        let feasible = c.bool(col::FEASIBLE)?;
-        let mut improvements: Option<Vec<Option<&[f64]>>> = None;
-        (0..c.height())
-            .map(|i| {
-                let key = keys.get(i)?;
-                let improvement = if key.group.is_car() {
-                    if improvements.is_none() {
-                        improvements = Some(per_metric_columns(c, improvement_column)?);
-                    }
-                    let cols = improvements.as_ref().expect("just set");
-                    Some(per_metric_row(cols, i))
-                } else {
-                    None
-                };
-                Ok(SelectedRow {
-                    variables: designs.variables(&key.group, i)?,
-                    scores: designs.scores(&key.group, i)?,
-                    selection: selection[i].clone(),
-                    stopped_at: stopped_at[i] as usize,
-                    feasible: feasible[i],
-                    improvement,
-                    key,
-                })
-            })
-            .collect()
-    }
+crate::record! {
+    SelectedRow => "selected.parquet";
+    [key] = part(Key, (), &RUN_KEY),
+    [selection] = cell(cols::SELECTION, "", "the rule"),
+    [stopped_at] = cell(cols::STOPPED_AT, "", "the run's last generation (0 is the initial population): its budget's, or where its `termination:` stopped it; for `random_search`, its last batch"),
+    [variables] = part(Variables, key.group.grouping, &[Column::family("design variables", is_variable, Kind::F64, "N/m, Ns/m", "as in `fronts.parquet` (NaN when no design is feasible)")]),
+    [scores] = part(ScoresPart, key.group.is_car(), &[Column::family("metrics (`J1`, …; `f1`, … for benchmarks)", is_score, Kind::F64, "", "as in `fronts.parquet` (NaN when no design is feasible)")]),
+    [feasible] = cell(col::FEASIBLE, "", "false when the front has no feasible design (the report counts such seeds in \"k of n seeds\" and leaves them out of the means)"),
+    [improvement] = part(CarImprovements, key.group.is_car(), &[Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "`100·(baseline − design)/baseline`: positive is better")]),
 }

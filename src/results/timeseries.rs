@@ -4,6 +4,7 @@
 use crate::error::Result;
 use crate::model::Trace;
 
+use super::codec::Part;
 use super::columns::{Column, Kind};
 use super::key::col;
 use super::table::{Builder, Columns};
@@ -69,150 +70,201 @@ pub struct TraceRecord {
     pub trace: Trace,
 }
 
+/// One time step of one design's record: a row of `timeseries.parquet`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceSample {
+    /// The variant whose road set it is.
+    pub variant: String,
+    /// The road set's name.
+    pub road: String,
+    /// Whose response it is.
+    pub design: DesignId,
+    /// Time, s.
+    pub t: f64,
+    /// Road height under each wheel, m.
+    pub road_height: [f64; 4],
+    /// Body heave `x_c`, m.
+    pub heave: f64,
+    /// Roll `θx`, rad.
+    pub roll: f64,
+    /// Pitch `θy`, rad.
+    pub pitch: f64,
+    /// Body acceleration `ẍ_c`, m/s².
+    pub accel: f64,
+    /// Roll acceleration, rad/s².
+    pub roll_accel: f64,
+    /// Pitch acceleration, rad/s².
+    pub pitch_accel: f64,
+    /// Each tyre's deflection, m.
+    pub tire_deflection: [f64; 4],
+    /// Each suspension's deflection, m.
+    pub suspension_deflection: [f64; 4],
+    /// Each seat mass's acceleration, by seat.
+    pub seat_accel: Vec<(String, f64)>,
+}
+
+crate::record! {
+    TraceSample => "timeseries.parquet";
+    [variant] = cell(col::VARIANT, "", ""),
+    [road] = cell(col::ROAD, "", ""),
+    [design] = cell(col::DESIGN, "", "`baseline`, a named design, or `<variant>/<algorithm>`"),
+    [t] = cell(cols::T, "s", ""),
+    [road_height] = part(PerWheel<RoadHeight>, (), &[Column::named(&["road_1", "road_2", "road_3", "road_4"], Kind::F64, "m", "road height under each wheel")]),
+    [heave] = cell(cols::HEAVE, "m", "x_c"),
+    [roll] = cell(cols::ROLL, "rad", "θx, θy"),
+    [pitch] = cell(cols::PITCH, "rad", "θx, θy"),
+    [accel] = cell(cols::ACCEL, "m/s²", "ẍ_c"),
+    [roll_accel] = cell(cols::ROLL_ACCEL, "rad/s²", "θ̈x, θ̈y (a seat at (x, y) feels ẍ_c − y·θ̈x − x·θ̈y)"),
+    [pitch_accel] = cell(cols::PITCH_ACCEL, "rad/s²", "θ̈x, θ̈y (a seat at (x, y) feels ẍ_c − y·θ̈x − x·θ̈y)"),
+    [tire_deflection] = part(PerWheel<TireDeflection>, (), &[Column::named(&["tire_deflection_1", "tire_deflection_2", "tire_deflection_3", "tire_deflection_4"], Kind::F64, "m", "x_wi − x_ri")]),
+    [suspension_deflection] = part(PerWheel<SuspensionDeflection>, (), &[Column::named(&["suspension_deflection_1", "suspension_deflection_2", "suspension_deflection_3", "suspension_deflection_4"], Kind::F64, "m", "δ_i")]),
+    [seat_accel] = part(SeatAccels, (), &[Column::family("`seat_accel_<seat>`, one per seat with its own mass", cols::is_seat_accel, Kind::F64, "m/s²", "the seat mass's vertical acceleration on its cushion (what its occupant feels); none without a seat mass")]),
+}
+
+/// How a per-wheel quantity's four columns are named.
+pub trait WheelColumns {
+    /// The column of wheel `w` (0-based).
+    fn name(w: usize) -> String;
+}
+
+/// `road_1` … `road_4`.
+pub struct RoadHeight;
+impl WheelColumns for RoadHeight {
+    fn name(w: usize) -> String {
+        cols::road(w)
+    }
+}
+
+/// `tire_deflection_1` … `tire_deflection_4`.
+pub struct TireDeflection;
+impl WheelColumns for TireDeflection {
+    fn name(w: usize) -> String {
+        cols::tire_deflection(w)
+    }
+}
+
+/// `suspension_deflection_1` … `suspension_deflection_4`.
+pub struct SuspensionDeflection;
+impl WheelColumns for SuspensionDeflection {
+    fn name(w: usize) -> String {
+        cols::suspension_deflection(w)
+    }
+}
+
+/// One value per wheel, in four columns named by `N`.
+pub struct PerWheel<N>(std::marker::PhantomData<N>);
+
+impl<N: WheelColumns> Part for PerWheel<N> {
+    type Value = [f64; 4];
+    type Ctx = ();
+    type Reader<'c> = Vec<&'c [f64]>;
+    fn put(v: &[f64; 4], b: &mut Builder, _: ()) {
+        for (w, x) in v.iter().enumerate() {
+            b.f(&N::name(w), *x);
+        }
+    }
+    fn reader(c: &Columns) -> Result<Vec<&[f64]>> {
+        (0..4).map(|w| c.f64(&N::name(w))).collect()
+    }
+    fn get<'c>(r: &mut Vec<&'c [f64]>, _: &'c Columns, i: usize, _: ()) -> Result<[f64; 4]> {
+        Ok(std::array::from_fn(|w| r[w][i]))
+    }
+}
+
+/// Each seat mass's acceleration, `seat_accel_<seat>`, in the order written.
+pub struct SeatAccels;
+
+impl Part for SeatAccels {
+    type Value = Vec<(String, f64)>;
+    type Ctx = ();
+    type Reader<'c> = Vec<(String, &'c [f64])>;
+    fn put(v: &Vec<(String, f64)>, b: &mut Builder, _: ()) {
+        for (seat, a) in v {
+            b.f(&cols::seat_accel(seat), *a);
+        }
+    }
+    fn reader(c: &Columns) -> Result<Self::Reader<'_>> {
+        c.f64_where(cols::is_seat_accel)
+    }
+    fn get<'c>(r: &mut Self::Reader<'c>, _: &'c Columns, i: usize, _: ()) -> Result<Self::Value> {
+        Ok(r.iter()
+            .map(|(n, v)| (n[cols::SEAT_ACCEL.len()..].to_string(), v[i]))
+            .collect())
+    }
+}
+
+/// A design's record is its samples, one row each, in time order; reading
+/// groups consecutive rows of the same variant, road set and design.
 impl Record for TraceRecord {
-    const FILE: &'static str = "timeseries.parquet";
-    const COLUMNS: &'static [Column] = &[
-        Column::named(&[col::VARIANT, col::ROAD], Kind::Str, "", ""),
-        Column::named(
-            &[col::DESIGN],
-            Kind::Str,
-            "",
-            "`baseline`, a named design, or `<variant>/<algorithm>`",
-        ),
-        Column::named(&[cols::T], Kind::F64, "s", ""),
-        Column::named(
-            &["road_1", "road_2", "road_3", "road_4"],
-            Kind::F64,
-            "m",
-            "road height under each wheel",
-        ),
-        Column::named(&[cols::HEAVE], Kind::F64, "m", "x_c"),
-        Column::named(&[cols::ROLL, cols::PITCH], Kind::F64, "rad", "θx, θy"),
-        Column::named(&[cols::ACCEL], Kind::F64, "m/s²", "ẍ_c"),
-        Column::named(
-            &[cols::ROLL_ACCEL, cols::PITCH_ACCEL],
-            Kind::F64,
-            "rad/s²",
-            "θ̈x, θ̈y (a seat at (x, y) feels ẍ_c − y·θ̈x − x·θ̈y)",
-        ),
-        Column::named(
-            &[
-                "tire_deflection_1",
-                "tire_deflection_2",
-                "tire_deflection_3",
-                "tire_deflection_4",
-            ],
-            Kind::F64,
-            "m",
-            "x_wi − x_ri",
-        ),
-        Column::named(
-            &[
-                "suspension_deflection_1",
-                "suspension_deflection_2",
-                "suspension_deflection_3",
-                "suspension_deflection_4",
-            ],
-            Kind::F64,
-            "m",
-            "δ_i",
-        ),
-        Column::family(
-            "`seat_accel_<seat>`, one per seat with its own mass",
-            cols::is_seat_accel,
-            Kind::F64,
-            "m/s²",
-            "the seat mass's vertical acceleration on its cushion (what its occupant feels); none without a seat mass",
-        ),
-    ];
+    const FILE: &'static str = TraceSample::FILE;
+
+    fn columns() -> Vec<Column> {
+        TraceSample::columns()
+    }
 
     fn write(&self, b: &mut Builder) {
         let t = &self.trace;
         for k in 0..t.time.len() {
-            b.s(col::VARIANT, &self.variant);
-            b.s(col::ROAD, &self.road);
-            b.s(col::DESIGN, &self.design.to_string());
-            b.f(cols::T, t.time[k]);
-            for w in 0..4 {
-                b.f(&cols::road(w), t.road[w][k]);
+            TraceSample {
+                variant: self.variant.clone(),
+                road: self.road.clone(),
+                design: self.design.clone(),
+                t: t.time[k],
+                road_height: std::array::from_fn(|w| t.road[w][k]),
+                heave: t.heave[k],
+                roll: t.roll[k],
+                pitch: t.pitch[k],
+                accel: t.accel[k],
+                roll_accel: t.roll_accel[k],
+                pitch_accel: t.pitch_accel[k],
+                tire_deflection: std::array::from_fn(|w| t.tire_deflection[w][k]),
+                suspension_deflection: std::array::from_fn(|w| t.suspension_deflection[w][k]),
+                seat_accel: t
+                    .seat_masses
+                    .iter()
+                    .map(|(seat, a)| (seat.clone(), a[k]))
+                    .collect(),
             }
-            b.f(cols::HEAVE, t.heave[k]);
-            b.f(cols::ROLL, t.roll[k]);
-            b.f(cols::PITCH, t.pitch[k]);
-            b.f(cols::ACCEL, t.accel[k]);
-            b.f(cols::ROLL_ACCEL, t.roll_accel[k]);
-            b.f(cols::PITCH_ACCEL, t.pitch_accel[k]);
-            for w in 0..4 {
-                b.f(&cols::tire_deflection(w), t.tire_deflection[w][k]);
-            }
-            for w in 0..4 {
-                b.f(
-                    &cols::suspension_deflection(w),
-                    t.suspension_deflection[w][k],
-                );
-            }
-            for (seat, a) in &t.seat_masses {
-                b.f(&cols::seat_accel(seat), a[k]);
-            }
-            b.end();
+            .write(b);
         }
     }
 
     fn read(c: &Columns) -> Result<Vec<Self>> {
-        let variant = c.str(col::VARIANT)?;
-        let road = c.str(col::ROAD)?;
-        let design = super::design_id::read_column(c)?;
-        let per_wheel = |name: fn(usize) -> String| -> Result<Vec<&[f64]>> {
-            (0..4).map(|w| c.f64(&name(w))).collect()
-        };
-        let (t, heave, roll, pitch, accel) = (
-            c.f64(cols::T)?,
-            c.f64(cols::HEAVE)?,
-            c.f64(cols::ROLL)?,
-            c.f64(cols::PITCH)?,
-            c.f64(cols::ACCEL)?,
-        );
-        let (roll_accel, pitch_accel) = (c.f64(cols::ROLL_ACCEL)?, c.f64(cols::PITCH_ACCEL)?);
-        let (rd, tire, susp) = (
-            per_wheel(cols::road)?,
-            per_wheel(cols::tire_deflection)?,
-            per_wheel(cols::suspension_deflection)?,
-        );
-        let seats = c.f64_where(cols::is_seat_accel)?;
         let mut out: Vec<TraceRecord> = Vec::new();
-        for i in 0..c.height() {
+        for s in TraceSample::read(c)? {
             let same = out.last().is_some_and(|r| {
-                r.variant == variant[i] && r.road == road[i] && r.design == design[i]
+                r.variant == s.variant && r.road == s.road && r.design == s.design
             });
             if !same {
                 out.push(TraceRecord {
-                    variant: variant[i].clone(),
-                    road: road[i].clone(),
-                    design: design[i].clone(),
+                    variant: s.variant.clone(),
+                    road: s.road.clone(),
+                    design: s.design.clone(),
                     trace: Trace {
-                        seat_masses: seats
+                        seat_masses: s
+                            .seat_accel
                             .iter()
-                            .map(|(n, _)| (n[cols::SEAT_ACCEL.len()..].to_string(), Vec::new()))
+                            .map(|(seat, _)| (seat.clone(), Vec::new()))
                             .collect(),
                         ..Trace::default()
                     },
                 });
             }
             let tr = &mut out.last_mut().expect("just pushed").trace;
-            tr.time.push(t[i]);
-            tr.heave.push(heave[i]);
-            tr.roll.push(roll[i]);
-            tr.pitch.push(pitch[i]);
-            tr.accel.push(accel[i]);
-            tr.roll_accel.push(roll_accel[i]);
-            tr.pitch_accel.push(pitch_accel[i]);
+            tr.time.push(s.t);
+            tr.heave.push(s.heave);
+            tr.roll.push(s.roll);
+            tr.pitch.push(s.pitch);
+            tr.accel.push(s.accel);
+            tr.roll_accel.push(s.roll_accel);
+            tr.pitch_accel.push(s.pitch_accel);
             for w in 0..4 {
-                tr.road[w].push(rd[w][i]);
-                tr.tire_deflection[w].push(tire[w][i]);
-                tr.suspension_deflection[w].push(susp[w][i]);
+                tr.road[w].push(s.road_height[w]);
+                tr.tire_deflection[w].push(s.tire_deflection[w]);
+                tr.suspension_deflection[w].push(s.suspension_deflection[w]);
             }
-            for ((_, a), (_, v)) in tr.seat_masses.iter_mut().zip(&seats) {
-                a.push(v[i]);
+            for ((_, a), (_, v)) in tr.seat_masses.iter_mut().zip(&s.seat_accel) {
+                a.push(*v);
             }
         }
         Ok(out)

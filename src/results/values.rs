@@ -6,7 +6,6 @@ use crate::error::Result;
 use crate::model::{Metric, Metrics};
 use crate::problems::Grouping;
 
-use super::key::RunGroup;
 use super::table::{Builder, Columns};
 
 /// What one design scored.
@@ -152,11 +151,6 @@ impl<'a> DesignColumns<'a> {
         })
     }
 
-    /// The variables of row `i` of a run of `group`.
-    pub fn variables(&self, group: &RunGroup, i: usize) -> Result<Vec<f64>> {
-        self.variables_of(group.grouping, i)
-    }
-
     /// The variables of row `i` of a design of `grouping` (a benchmark's: `None`).
     pub fn variables_of(&self, grouping: Option<Grouping>, i: usize) -> Result<Vec<f64>> {
         match grouping {
@@ -167,11 +161,6 @@ impl<'a> DesignColumns<'a> {
                 .collect(),
             None => Ok(numbered_row(&self.xs, i)),
         }
-    }
-
-    /// The scores of row `i` of a run of `group`.
-    pub fn scores(&mut self, group: &RunGroup, i: usize) -> Result<Scores> {
-        self.scores_of(group.is_car(), i)
     }
 
     /// The scores of row `i`: every car metric when `car`, else a benchmark's objectives.
@@ -192,9 +181,126 @@ impl<'a> DesignColumns<'a> {
     }
 }
 
-/// Writes a design's variables by name.
-pub fn write_variables(b: &mut Builder, group: &RunGroup, x: &[f64]) {
-    for (name, v) in group.variable_names(x.len()).iter().zip(x) {
-        b.f(name, *v);
+/// Every car metric as a part of a row, one column each (an extended one
+/// only where measured).
+pub struct MetricsPart;
+
+impl super::codec::Part for MetricsPart {
+    type Value = Metrics;
+    type Ctx = ();
+    type Reader<'c> = MetricColumns<'c>;
+    fn put(v: &Metrics, b: &mut Builder, _: ()) {
+        write_metrics(b, v);
+    }
+    fn reader(c: &Columns) -> Result<MetricColumns<'_>> {
+        MetricColumns::new(c)
+    }
+    fn get<'c>(r: &mut MetricColumns<'c>, _: &'c Columns, i: usize, _: ()) -> Result<Metrics> {
+        Ok(r.get(i))
+    }
+}
+
+/// A design's variables as a part of a row, named by the row's grouping
+/// (`x1`, `x2`, … for a benchmark, whose grouping is `None`).
+pub struct Variables;
+
+impl super::codec::Part for Variables {
+    type Value = Vec<f64>;
+    type Ctx = Option<Grouping>;
+    type Reader<'c> = DesignColumns<'c>;
+    fn put(v: &Vec<f64>, b: &mut Builder, grouping: Option<Grouping>) {
+        let names = match grouping {
+            Some(g) => g.variables(),
+            None => (1..=v.len()).map(|i| format!("x{i}")).collect(),
+        };
+        for (name, x) in names.iter().zip(v) {
+            b.f(name, *x);
+        }
+    }
+    fn reader(c: &Columns) -> Result<DesignColumns<'_>> {
+        DesignColumns::new(c)
+    }
+    fn get<'c>(
+        r: &mut DesignColumns<'c>,
+        _: &'c Columns,
+        i: usize,
+        grouping: Option<Grouping>,
+    ) -> Result<Vec<f64>> {
+        r.variables_of(grouping, i)
+    }
+}
+
+/// What a design scored as a part of a row: every car metric where the
+/// row is a car's (the ctx), else the benchmark's `f1`, `f2`, ….
+pub struct ScoresPart;
+
+impl super::codec::Part for ScoresPart {
+    type Value = Scores;
+    type Ctx = bool;
+    type Reader<'c> = DesignColumns<'c>;
+    fn put(v: &Scores, b: &mut Builder, _: bool) {
+        v.write(b);
+    }
+    fn reader(c: &Columns) -> Result<DesignColumns<'_>> {
+        DesignColumns::new(c)
+    }
+    fn get<'c>(r: &mut DesignColumns<'c>, _: &'c Columns, i: usize, car: bool) -> Result<Scores> {
+        r.scores_of(car, i)
+    }
+}
+
+/// Every metric's improvement over the baseline as a part of a row
+/// (`J1_improvement`, …; an extended metric's only where measured).
+pub struct Improvements;
+
+impl super::codec::Part for Improvements {
+    type Value = [f64; Metric::COUNT];
+    type Ctx = ();
+    type Reader<'c> = Vec<Option<&'c [f64]>>;
+    fn put(v: &[f64; Metric::COUNT], b: &mut Builder, _: ()) {
+        write_per_metric(b, v, super::selected::improvement_column);
+    }
+    fn reader(c: &Columns) -> Result<Vec<Option<&[f64]>>> {
+        per_metric_columns(c, super::selected::improvement_column)
+    }
+    fn get<'c>(
+        r: &mut Vec<Option<&'c [f64]>>,
+        _: &'c Columns,
+        i: usize,
+        _: (),
+    ) -> Result<[f64; Metric::COUNT]> {
+        Ok(per_metric_row(r, i))
+    }
+}
+
+/// The improvements of a car row only (the ctx says whether it is one),
+/// fetched on the file's first car row: a benchmark's selected design has none.
+pub struct CarImprovements;
+
+impl super::codec::Part for CarImprovements {
+    type Value = Option<[f64; Metric::COUNT]>;
+    type Ctx = bool;
+    type Reader<'c> = Option<Vec<Option<&'c [f64]>>>;
+    fn put(v: &Option<[f64; Metric::COUNT]>, b: &mut Builder, _: bool) {
+        if let Some(imp) = v {
+            write_per_metric(b, imp, super::selected::improvement_column);
+        }
+    }
+    fn reader(_: &Columns) -> Result<Option<Vec<Option<&[f64]>>>> {
+        Ok(None)
+    }
+    fn get<'c>(
+        r: &mut Option<Vec<Option<&'c [f64]>>>,
+        c: &'c Columns,
+        i: usize,
+        car: bool,
+    ) -> Result<Option<[f64; Metric::COUNT]>> {
+        if !car {
+            return Ok(None);
+        }
+        if r.is_none() {
+            *r = Some(per_metric_columns(c, super::selected::improvement_column)?);
+        }
+        Ok(r.as_ref().map(|cols| per_metric_row(cols, i)))
     }
 }

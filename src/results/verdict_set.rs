@@ -20,7 +20,10 @@ pub struct VerdictSetRow(pub GeneralisationRow);
 
 impl Record for VerdictSetRow {
     const FILE: &'static str = "verdict_set.parquet";
-    const COLUMNS: &'static [Column] = GeneralisationRow::COLUMNS;
+
+    fn columns() -> Vec<Column> {
+        GeneralisationRow::columns()
+    }
 
     fn write(&self, b: &mut Builder) {
         self.0.write(b);
