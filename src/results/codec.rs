@@ -317,7 +317,7 @@ mod tests {
             count: 7 * seed,
             realisation,
             value: 0.25 * seed as f64,
-            ok: seed % 2 == 0,
+            ok: seed.is_multiple_of(2),
             variables: vec![20_000.0, 30_000.0, 1_500.0, 2_500.0 + seed as f64],
         }
     }

@@ -21,7 +21,7 @@ use crate::optim::hypervolume::hypervolume;
 use crate::optim::reference::{grid_size, MIN_REFINE_BUDGET};
 use crate::optim::Problem;
 use crate::problems::{Case, Excitation};
-use crate::spec::{CarSetup, CarVariant, Experiment, RoadSet, Variant};
+use crate::spec::{CarSetup, CarVariant, Experiment, RoadSet, Setup, Variant};
 
 /// One hour: the estimated work a command does without `--max-hours`.
 pub const DEFAULT_MAX_HOURS: f64 = 1.0;
@@ -343,8 +343,9 @@ pub(super) fn estimate(
     let mut parts = Vec::new();
     for (vi, v) in exp.variants.iter().enumerate() {
         // Per road set: the seconds of one evaluation (every case) and the cases.
-        let (per_road, costs, cases): (Vec<f64>, Vec<RoadCost>, f64) = match v.as_car() {
-            Some(cv) => {
+        let (per_road, costs, cases): (Vec<f64>, Vec<RoadCost>, f64) = match &v.problem {
+            Setup::Car(car) => {
+                let cv = CarVariant { variant: v, car };
                 let costs = cv
                     .car
                     .roads
@@ -376,10 +377,7 @@ pub(super) fn estimate(
                 }
                 (per_road, costs, cases)
             }
-            None => {
-                let b = v.benchmark().expect("a benchmark where not a car");
-                (vec![benchmark_seconds(b)], Vec::new(), 1.0)
-            }
+            Setup::Benchmark(b) => (vec![benchmark_seconds(b)], Vec::new(), 1.0),
         };
         for (a, alg) in v.algorithms.iter().enumerate() {
             let mine: Vec<&Job> = which
