@@ -11,6 +11,7 @@ pub mod decision;
 pub mod engineering;
 pub mod figures;
 pub mod header;
+pub mod linearised;
 pub mod model;
 pub mod out_of_sample;
 pub mod reference;
@@ -137,6 +138,18 @@ pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
     if exp.variants.iter().any(|v| v.reference.is_some()) {
         may.push(ReferenceRow::FILE);
     }
+    // A nonlinear car (or a design with its own split dampers) is checked
+    // against its linearisation.
+    if exp.variants.iter().any(|v| {
+        v.car().is_some_and(|c| {
+            c.grouping.rebound_ratio
+                || c.evaluated()
+                    .iter()
+                    .any(|(_, d)| c.vehicle.nonlinear_for(d))
+        })
+    }) {
+        may.push(crate::results::LinearisedRow::FILE);
+    }
     (always, may)
 }
 
@@ -217,6 +230,9 @@ pub struct Study {
     pub one_sided: bool,
     /// The time histories the report draws, on the road set it shows.
     pub time: Option<figures::TimeHistories>,
+    /// What a linear model misjudges of the main variant's car, where it
+    /// has a nonlinear element.
+    pub linear_check: Option<linearised::LinearCheck>,
     /// Each variant's selected designs as their design variables.
     pub variables: Vec<tables::VariablesTable>,
     /// The experiment as resolved: the typed setup whose names, limits,
@@ -344,6 +360,7 @@ impl Study {
             .cloned()
             .collect();
         Study {
+            linear_check: linearised::LinearCheck::of(exp, res),
             time,
             variables,
             experiment: exp.clone(),

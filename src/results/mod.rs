@@ -16,6 +16,7 @@ pub mod fronts;
 pub mod generalisation;
 pub mod generations;
 pub mod key;
+pub mod linearised;
 pub mod manifest;
 pub mod population;
 pub mod reference;
@@ -39,6 +40,7 @@ pub use fronts::FrontRow;
 pub use generalisation::GeneralisationRow;
 pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
+pub use linearised::LinearisedRow;
 pub use manifest::{Manifest, RunTiming};
 pub use population::PopulationRow;
 pub use reference::ReferenceRow;
@@ -92,6 +94,7 @@ pub fn declared() -> Vec<(&'static str, Vec<columns::Column>)> {
         (SpeedClassRow::FILE, columns_of::<SpeedClassRow>()),
         (ComparisonRow::FILE, columns_of::<ComparisonRow>()),
         (DesignRow::FILE, columns_of::<DesignRow>()),
+        (LinearisedRow::FILE, columns_of::<LinearisedRow>()),
         (TraceRecord::FILE, columns_of::<TraceRecord>()),
         (PopulationRow::FILE, columns_of::<PopulationRow>()),
     ]
@@ -146,6 +149,9 @@ pub struct Results {
     pub verdict_set: Vec<GeneralisationRow>,
     /// The verdict candidates' tolerance draws (empty without `tolerances:`).
     pub tolerance: Vec<ToleranceRow>,
+    /// A nonlinear car's designs under it and under its linearisation
+    /// (empty for a linear car).
+    pub linearised: Vec<LinearisedRow>,
     /// Every pair of algorithms compared (empty where one algorithm ran).
     pub comparisons: Vec<ComparisonRow>,
     /// Gains against frequency of the baseline, the named and the selected
@@ -229,6 +235,7 @@ impl Results {
                 .map(|r| r.0)
                 .collect(),
             tolerance: read_if(&dir, optional(ToleranceRow::FILE))?,
+            linearised: read_if(&dir, optional(LinearisedRow::FILE))?,
             responses: read_if(&dir, optional(ResponseRow::FILE))?,
             speed_class: read_if(&dir, optional(SpeedClassRow::FILE))?,
             comparisons: read_if(&dir, optional(ComparisonRow::FILE))?,

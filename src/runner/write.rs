@@ -53,6 +53,7 @@ struct Tables {
     generalisation: Vec<GeneralisationRow>,
     verdict_set: Vec<crate::results::VerdictSetRow>,
     tolerance: Vec<crate::results::ToleranceRow>,
+    linearised: Vec<crate::results::LinearisedRow>,
     scenarios: Vec<ScenarioRow>,
     reference: Vec<ReferenceRow>,
     population: Option<Vec<PopulationRow>>,
@@ -111,6 +112,7 @@ fn post(
         generalisation,
         verdict_set: rows.verdict_set()?,
         tolerance: rows.tolerance()?,
+        linearised: rows.linearised(),
         scenarios: rows.scenarios(),
         // No row where no grid point nor run was feasible: the file is left out.
         reference: rows.reference(&refs),
@@ -149,6 +151,9 @@ impl Tables {
         }
         if !self.scenarios.is_empty() {
             files.push(results::write(dir, &self.scenarios)?);
+        }
+        if !self.linearised.is_empty() {
+            files.push(results::write(dir, &self.linearised)?);
         }
         if !self.reference.is_empty() {
             files.push(results::write(dir, &self.reference)?);

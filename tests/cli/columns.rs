@@ -9,8 +9,8 @@ use suspension_lab::results::columns::{markdown, mismatches, Kind};
 use suspension_lab::results::key::RUN_KEY;
 use suspension_lab::results::{
     self, declared, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow,
-    PopulationRow, Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow, SpeedClassRow,
-    Table, ToleranceRow, TraceRecord, VerdictSetRow,
+    LinearisedRow, PopulationRow, Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow,
+    SpeedClassRow, Table, ToleranceRow, TraceRecord, VerdictSetRow,
 };
 
 use crate::common::{root, run, study, write};
@@ -72,6 +72,7 @@ fn codecs(from: &Path, to: &Path) -> (Vec<&'static str>, Vec<String>) {
         rewritten::<SpeedClassRow>(from, to),
         rewritten::<ComparisonRow>(from, to),
         rewritten::<DesignRow>(from, to),
+        rewritten::<LinearisedRow>(from, to),
         rewritten::<TraceRecord>(from, to),
         rewritten::<PopulationRow>(from, to),
     ]
@@ -86,6 +87,32 @@ fn every_file_a_run_writes_has_exactly_its_declared_columns_and_reads_back_lossl
     let o = run(d.path(), &["run", "quick.yaml", "--quiet", "--history"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let dir = d.path().join("results/quick");
+    // quick.yaml's cars are linear: a nonlinear car's run writes
+    // linearised.parquet, which joins quick's files for the checks.
+    write(
+        d.path(),
+        "nl.yaml",
+        "name: nl
+simulation: {duration: 10.0, dt: 0.001}
+vehicle: {dampers: {rebound_ratio: 2.5, knee: 0.1, high_speed_ratio: 0.5}, bump_stops: {clearance: 0.03, stiffness: 250000}, rebound_stops: {clearance: 0.02, stiffness: 150000}, tyres: {contact: one_sided}}
+roads:
+  - name: r
+    segments:
+      - iso8608: {class: C, length: 120, seed: 2}
+      - bump: {height: 0.05, length: 1.0}
+      - iso8608: {class: C, length: 40, seed: 3}
+algorithms:
+  - nsga2: {population: 8, generations: 2}
+seeds: [1]
+",
+    );
+    let o = run(d.path(), &["run", "nl.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    std::fs::copy(
+        d.path().join("results/nl").join(LinearisedRow::FILE),
+        dir.join(LinearisedRow::FILE),
+    )
+    .unwrap();
     let all: Vec<&str> = declared().iter().map(|(f, _)| *f).collect();
     for f in &all {
         assert!(dir.join(f).exists(), "quick.yaml --history writes no {f}");

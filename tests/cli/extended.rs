@@ -486,6 +486,41 @@ seeds: [1]
             "{v}: {x:?}"
         );
     }
+    // linearised.parquet holds each design under the car as specified and
+    // under its linearisation: the baseline's rows are what `evaluate`
+    // gives for the nonlinear spec and for the paper's linear car.
+    let t = Table::read_parquet(&d.join("results/n/linearised.parquet")).unwrap();
+    let (Some(Values::Str(design)), Some(Values::Bool(lin))) =
+        (t.get("design"), t.get("linearised"))
+    else {
+        panic!("linearised.parquet: {:?}", t.names());
+    };
+    let j1 = floats(&t, "J1");
+    let at = |linear: bool| {
+        (0..design.len())
+            .find(|&i| design[i] == "baseline" && lin[i] == linear)
+            .map(|i| j1[i])
+            .unwrap()
+    };
+    let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+    assert!(
+        rel(at(false), number(&nl, "J1")) < 1e-12,
+        "{} against {}",
+        at(false),
+        number(&nl, "J1")
+    );
+    assert!(
+        rel(at(true), number(p, "J1")) < 1e-12,
+        "{} against {}",
+        at(true),
+        number(p, "J1")
+    );
+    assert!(design.iter().any(|x| x == "main/nsga2"), "{design:?}");
+    let report = std::fs::read_to_string(d.join("reports/n/report.md")).unwrap();
+    assert!(
+        report.contains("## The linear model against the car"),
+        "{report}"
+    );
     for (extra, field, expected) in [
         ("vehicle: {dampers: {rebound_ratio: 0}}\n", "dampers.rebound_ratio", "0.1 to 10"),
         ("vehicle: {bump_stops: {clearance: -0.01, stiffness: 250000}}\n", "bump_stops.clearance", "0 to 1 m"),

@@ -486,6 +486,25 @@ impl Vehicle {
             .unwrap_or([self.dampers.rebound_ratio; 2])
     }
 
+    /// True when a design on this car is nonlinear: the car has a
+    /// nonlinear element, or the design's own rebound ratios split its dampers.
+    pub fn nonlinear_for(&self, design: &Suspension) -> bool {
+        self.nonlinear().is_some() || self.rebound_ratios(design) != [1.0, 1.0]
+    }
+
+    /// The car the linear tools describe: symmetric dampers linear in
+    /// velocity at the design's mean damping, two-sided tyres and no stops
+    /// (its seats, bars and everything else as they are).
+    pub fn linearised(&self) -> Vehicle {
+        Vehicle {
+            dampers: Dampers::default(),
+            bump_stops: None,
+            rebound_stops: None,
+            tyres: Tyres::default(),
+            ..*self
+        }
+    }
+
     /// True when a design on this car needs the general path: the car does,
     /// or the design's own rebound ratios split its dampers.
     pub fn needs_general_path_for(&self, design: &Suspension) -> bool {

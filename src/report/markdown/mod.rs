@@ -8,6 +8,7 @@
 //! Lines that differ between two runs of the same spec (wall times, the commit)
 //! carry the words "this run", so a staleness check can ignore exactly them.
 
+mod linear;
 mod model;
 pub mod print;
 mod reading;
@@ -193,6 +194,7 @@ pub fn car(study: &Study, figures: &Figures) -> Doc {
 
     selected_designs(exp, study, &mut doc);
     out_of_sample_table(study, &mut doc);
+    linear::linear_section(study, &mut doc);
     frequency_section(study, figures, &mut doc);
     ablation_table(exp, study, &mut doc);
     reference::reference_section(study, &figures.reference, &mut doc);

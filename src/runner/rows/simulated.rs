@@ -9,7 +9,8 @@ use crate::error::Result;
 use crate::model::{Metric, Metrics, Simulator, Suspension};
 use crate::optim::select::improvement;
 use crate::results::{
-    DesignId, DesignRow, GeneralisationRow, ScenarioRow, ToleranceRow, TraceRecord, VerdictSetRow,
+    DesignId, DesignRow, GeneralisationRow, LinearisedRow, ScenarioRow, ToleranceRow, TraceRecord,
+    VerdictSetRow,
 };
 use crate::spec::{CarVariant, RoadSet};
 
@@ -50,6 +51,74 @@ impl Rows<'_> {
                         design: id,
                         trace,
                     });
+                }
+            }
+        }
+        rows
+    }
+
+    /// `linearised.parquet`: for each car variant with one scenario and a
+    /// nonlinear design, the baseline, the named designs and each
+    /// algorithm's median-seed pick on each sampled road set as written,
+    /// under the car as specified and under its linearisation (the design's
+    /// own rebound ratios dropped with the vehicle's nonlinear elements).
+    pub fn linearised(&self) -> Vec<LinearisedRow> {
+        let choices = self.choices();
+        let mut rows = Vec::new();
+        for (vi, v) in self.exp.variants.iter().enumerate() {
+            let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
+                continue;
+            };
+            for (ri, p) in ps.iter().enumerate() {
+                let ([case], Some(_)) = (p.cases.as_slice(), p.road.sampled()) else {
+                    continue;
+                };
+                let mut designs = car.evaluated();
+                designs.extend(self.median_picks(vi, ri, &choices));
+                if !designs.iter().any(|(_, d)| case.vehicle.nonlinear_for(d)) {
+                    continue;
+                }
+                let as_specified: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
+                let linear: Vec<Suspension> = as_specified
+                    .iter()
+                    .map(|d| Suspension {
+                        rebound_ratio: None,
+                        ..*d
+                    })
+                    .collect();
+                let reference = p.extended.map(|e| e.linearised());
+                let cars = [
+                    (
+                        false,
+                        case.excitation.metrics(
+                            &case.vehicle,
+                            p.dt,
+                            &as_specified,
+                            true,
+                            p.extended.as_ref(),
+                        ),
+                    ),
+                    (
+                        true,
+                        case.excitation.metrics(
+                            &case.vehicle.linearised(),
+                            p.dt,
+                            &linear,
+                            true,
+                            reference.as_ref(),
+                        ),
+                    ),
+                ];
+                for (linearised, metrics) in cars {
+                    for ((id, _), m) in designs.iter().zip(metrics) {
+                        rows.push(LinearisedRow {
+                            variant: v.name.clone(),
+                            road: p.road.name().to_string(),
+                            design: id.clone(),
+                            linearised,
+                            metrics: m,
+                        });
+                    }
                 }
             }
         }
