@@ -95,6 +95,14 @@ pub(super) fn reading(exp: &Experiment, study: &Study, doc: &mut Doc) {
                     p_value(c.p_holm),
                     c.a12
                 ),
+                None if c.below_margin => format!(
+                    "{} and {} differ consistently but by less than the practical margin (medians {} apart, Holm-adjusted p = {}, A12 = {:.2})",
+                    c.algorithm_a.label(),
+                    with_article(c.algorithm_b.label()),
+                    median_gap(c),
+                    p_value(c.p_holm),
+                    c.a12
+                ),
                 None => format!(
                     "{} cannot tell {} and {} apart (Holm-adjusted p = {}; the smallest possible is {})",
                     if c.n_a == c.n_b {

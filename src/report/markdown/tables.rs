@@ -533,13 +533,16 @@ pub(super) fn comparison_table(study: &Study, doc: &mut Doc) {
     };
     doc.heading(2, "Algorithm comparison");
     doc.paragraph(format!(
-        "Per metric, the pairs of algorithms a two-sided Mann–Whitney test over their seeds decides after Holm's adjustment (p < 0.05), with the road sets where it does; every pair with its effect size A12 and the medians' difference is in the appendix. With {n} seeds per algorithm the smallest p-value the exact test can give is {}.",
+        "Per metric, the pairs of algorithms a two-sided Mann–Whitney test over their seeds decides after Holm's adjustment (p < 0.05) and whose medians differ by at least a practical margin ({} points for an improvement, {:.0} % of the larger median for a hypervolume or its fraction, {:.0} % for IGD+), with the road sets where it does; every pair with its effect size A12 and the medians' difference is in the appendix. Holm's family: the pairs of one variant, road set and metric. With {n} seeds per algorithm the smallest p-value the exact test can give is {}.",
+        crate::analysis::compared::IMPROVEMENT_MARGIN,
+        100.0 * crate::analysis::compared::HYPERVOLUME_MARGIN,
+        100.0 * crate::analysis::compared::IGD_MARGIN,
         p_value(smallest)
     ));
     let mut table = Table::new()
         .text("metric")
         .text("decided")
-        .number("cannot tell");
+        .number("not called better");
     for metric in
         crate::analysis::summary::distinct(study.compared.iter().map(|c| c.metric.as_str()))
     {
@@ -566,6 +569,7 @@ pub(super) fn comparison_table(study: &Study, doc: &mut Doc) {
             })
             .collect();
         let n_decided: usize = rows.iter().filter(|c| c.winner.is_some()).count();
+        let small = rows.iter().filter(|c| c.below_margin).count();
         table.row(vec![
             metric.to_string(),
             if decided.is_empty() {
@@ -573,7 +577,15 @@ pub(super) fn comparison_table(study: &Study, doc: &mut Doc) {
             } else {
                 format!("better: {}", decided.join("; "))
             },
-            format!("{} of {}", rows.len() - n_decided, rows.len()),
+            if small == 0 {
+                format!("{} of {}", rows.len() - n_decided, rows.len())
+            } else {
+                format!(
+                    "{} of {} ({small} decided below the margin)",
+                    rows.len() - n_decided,
+                    rows.len()
+                )
+            },
         ]);
     }
     doc.table(table);
@@ -586,7 +598,7 @@ pub(super) fn comparison_appendix(study: &Study, doc: &mut Doc) {
     }
     doc.heading(2, "Appendix: every algorithm comparison");
     doc.paragraph(
-        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is), beside the size of the difference: A's median minus B's, in percentage points for improvements, else in the metric's units with its share of B's median. An algorithm is called better only where the adjusted p-value is below 0.05.",
+        "Each pair of algorithms that ran with the same seeds, per variant and road set: the final hypervolume of every run (and, with a reference front, its fraction of the reference's and its IGD+ to it), each objective's improvement by the run's selected design (seeds without a feasible design have none), and, with validation, that design's mean improvement over the fresh realisations (`_out_of_sample`). Two-sided Mann–Whitney U test (exact without ties, both samples under 50), Holm's adjustment over the pairs of one variant, road set and metric, and the Vargha–Delaney A12: the chance that a run of A has the larger value (½: no tendency; larger is better for every metric but `igd_plus`, the distance to the reference front, where smaller is), beside the size of the difference: A's median minus B's, in percentage points for improvements, else in the metric's units with its share of B's median. An algorithm is called better only where the adjusted p-value is below 0.05 and the medians differ by at least the practical margin (above); a decided difference below it is said so, not called better.",
     );
     let mut table = Table::new()
         .text("variant/road")

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use super::super::doc::{Doc, Table};
 use super::super::format::{grouped, pct, sig3};
-use super::words::{p_value, with_article};
+use super::words::{median_gap, p_value, with_article};
 use crate::analysis::decision::{Candidate, Decision};
 use crate::analysis::verdict::Verdict;
 use crate::analysis::Study;
@@ -475,6 +475,13 @@ pub(super) fn verdict_section(study: &Study, doc: &mut Doc) {
                     with_article(w.label()),
                     with_article(l.label()),
                     p_value(c.p_holm)
+                ),
+                None if c.below_margin => format!(
+                    "{} and {} differ consistently but by less than the practical margin (Holm p = {}, medians {} apart)",
+                    with_article(c.algorithm_a.label()),
+                    with_article(c.algorithm_b.label()),
+                    p_value(c.p_holm),
+                    median_gap(c)
                 ),
                 None => format!(
                     "{} and {} cannot be told apart by their fronts (Holm p = {})",

@@ -83,10 +83,13 @@ pub fn median_gap(c: &Compared) -> String {
 }
 
 /// What a comparison allows one to say: which algorithm is better at the 0.05
-/// level after Holm's adjustment, or that n seeds cannot tell.
+/// level after Holm's adjustment and by the practical margin, that the test
+/// decides a difference too small to matter, or that n seeds cannot tell.
 pub fn verdict(c: &Compared) -> String {
     if let Some((w, _)) = c.winner {
         format!("{} better", w.label())
+    } else if c.below_margin {
+        "decided, but below the practical margin".to_string()
     } else if c.n_a == c.n_b {
         format!("cannot tell with {} seeds", c.n_a)
     } else {
