@@ -361,6 +361,10 @@ pub struct TimeHistories {
     pub shown: Vec<ShownTrace>,
     /// The enlarged details' window, s ([`detail_window`]).
     pub window: (f64, f64),
+    /// The baseline's static front-left tyre deflection, m: above it the
+    /// wheel would leave the road (its tyre pulls, or with one-sided tyres
+    /// it is off the road).
+    pub lift_off_deflection: Option<f64>,
     /// What they show, in one sentence.
     pub sentence: String,
 }
@@ -446,7 +450,12 @@ impl TimeHistories {
                 ),
             }
         );
+        let lift_off_deflection = exp.main().car().map(|c| {
+            crate::model::statics::DesignPosition::of(&c.vehicle, &c.baseline).tyre_load[0]
+                / c.vehicle.tire_stiffness
+        });
         Some(TimeHistories {
+            lift_off_deflection,
             road: road.clone(),
             shown: traced.into_iter().map(|(s, _)| s).collect(),
             window,

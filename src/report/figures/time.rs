@@ -142,6 +142,28 @@ pub fn time_histories(
 
     // Fig. 5: tire deflection with an enlarged detail.
     let tire = series(&|r| &r.tire_deflection[0]);
+    // Where the wheel would leave the road: the static deflection, across the run.
+    let lift: Vec<(f64, f64)> = match (h.lift_off_deflection, t.time.first(), t.time.last()) {
+        // Its ends, and the detail window's, so the detail draws it too.
+        (Some(d), Some(&t0), Some(&t1)) => {
+            let mut at = vec![t0, window.0.clamp(t0, t1), window.1.clamp(t0, t1), t1];
+            at.dedup();
+            at.into_iter().map(|t| (t, d)).collect()
+        }
+        _ => Vec::new(),
+    };
+    let tire_lines = || {
+        let mut lines = to_lines(&tire);
+        if !lift.is_empty() {
+            lines.push(Line {
+                label: "static deflection: the wheel leaves the road above it".into(),
+                color: palette::ROAD,
+                points: &lift,
+                faint: true,
+            });
+        }
+        lines
+    };
     plot::stacked(
         &dir.join(Figure::Tire.file()),
         &title(
@@ -156,7 +178,7 @@ pub fn time_histories(
                 title: "whole run".into(),
                 x_label: "time [s]".into(),
                 y_label: "x_w1 − x_r1 [m]".into(),
-                lines: to_lines(&tire),
+                lines: tire_lines(),
                 axes: plot::Axes::Linear(None),
                 bands: vec![],
             },
@@ -164,7 +186,7 @@ pub fn time_histories(
                 title: format!("enlarged detail, {:.2}–{:.2} s", window.0, window.1),
                 x_label: "time [s]".into(),
                 y_label: "x_w1 − x_r1 [m]".into(),
-                lines: to_lines(&tire),
+                lines: tire_lines(),
                 axes: plot::Axes::Linear(Some(window)),
                 bands: vec![],
             },
