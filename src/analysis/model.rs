@@ -53,6 +53,8 @@ pub struct SpeedMap {
     pub cells: usize,
     /// Cells where the baseline breaks one.
     pub baseline_broken: usize,
+    /// The speed the design was tuned at (the main variant's vehicle speed), m/s.
+    pub tuned_speed: Option<f64>,
 }
 
 /// One design's curves: its identity and, per quantity, (frequency in Hz,
@@ -245,6 +247,7 @@ fn speed_map(exp: &Experiment, res: &Results) -> Option<SpeedMap> {
         })
         .collect();
     Some(SpeedMap {
+        tuned_speed: main.car().map(|c| c.vehicle.speed),
         classes: (
             rows.iter().map(|r| r.class).min().unwrap_or('A'),
             rows.iter().map(|r| r.class).max().unwrap_or('E'),

@@ -181,6 +181,16 @@ pub fn speed_class(study: &Study, dir: &Path) -> Result<Option<Figure>> {
         crate::style::palette::GREEN,
         crate::style::palette::PURPLE,
     ];
+    // The speed it was tuned at, a vertical line across the indices' range.
+    let ys = lines.iter().flatten().map(|p| p.1);
+    let (lo, hi) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+        (a.min(y), b.max(y))
+    });
+    let tuned: Vec<(f64, f64)> = map
+        .tuned_speed
+        .filter(|v| lo.is_finite() && (speeds[0]..=speeds[speeds.len() - 1]).contains(v))
+        .map(|v| vec![(v, lo), (v, hi)])
+        .unwrap_or_default();
     let panel = Panel {
         title: "expected improvement over the baseline (the same on every class)".into(),
         x_label: "speed [m/s]".into(),
@@ -195,6 +205,12 @@ pub fn speed_class(study: &Study, dir: &Path) -> Result<Option<Figure>> {
                 points,
                 faint: false,
             })
+            .chain((!tuned.is_empty()).then(|| Line {
+                label: format!("tuned at {} m/s", map.tuned_speed.unwrap_or_default()),
+                color: crate::style::palette::ROAD,
+                points: &tuned,
+                faint: true,
+            }))
             .collect(),
         axes: plot::Axes::Linear(Some((speeds[0], speeds[speeds.len() - 1]))),
         bands: vec![],
