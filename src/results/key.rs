@@ -93,10 +93,7 @@ impl RunGroup {
 
     /// The names of this group's design variables, `n` of them for a benchmark.
     pub fn variable_names(&self, n: usize) -> Vec<String> {
-        match self.grouping {
-            Some(g) => g.variables(),
-            None => (1..=n).map(|i| format!("x{i}")).collect(),
-        }
+        variable_names(self.grouping, n)
     }
 }
 
@@ -178,6 +175,15 @@ pub fn parse_algorithm_in(cols: &Columns, name: &str, s: &str) -> Result<Algorit
             AlgorithmKind::names().join(", ")
         ))
     })
+}
+
+/// The names of a grouping's design variables, `x1` … `xn` for a benchmark's
+/// (no grouping).
+pub fn variable_names(grouping: Option<Grouping>, n: usize) -> Vec<String> {
+    match grouping {
+        Some(g) => g.variables(),
+        None => (1..=n).map(|i| format!("x{i}")).collect(),
+    }
 }
 
 /// The run key as a part of a row: its five columns first in every per-run

@@ -209,11 +209,7 @@ impl super::codec::Part for Variables {
     type Ctx = Option<Grouping>;
     type Reader<'c> = DesignColumns<'c>;
     fn put(v: &Vec<f64>, b: &mut Builder, grouping: Option<Grouping>) {
-        let names = match grouping {
-            Some(g) => g.variables(),
-            None => (1..=v.len()).map(|i| format!("x{i}")).collect(),
-        };
-        for (name, x) in names.iter().zip(v) {
+        for (name, x) in super::key::variable_names(grouping, v.len()).iter().zip(v) {
             b.f(name, *x);
         }
     }
