@@ -36,6 +36,9 @@ pub struct Part {
     pub what: String,
     /// Its CPU seconds at this machine's measured speed.
     pub cpu_seconds: f64,
+    /// Other spec keys its size grows with (the tolerance draws are
+    /// simulated on every validation realisation).
+    pub also: Vec<String>,
 }
 
 /// What a command is estimated to cost: its parts and the threads that share them.
@@ -53,12 +56,27 @@ impl Estimate {
         self.parts.iter().map(|p| p.cpu_seconds).sum::<f64>() / self.threads.max(1) as f64
     }
 
-    /// The largest part, if there is any work.
-    fn largest(&self) -> Option<&Part> {
-        self.parts
-            .iter()
-            .filter(|p| p.cpu_seconds.is_finite())
-            .max_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds))
+    /// The key that drives the most work (summed over every part whose size
+    /// grows with it), the CPU seconds that grow with it and the largest of
+    /// those parts; `None` if there is no finite work.
+    fn driver(&self) -> Option<(&str, f64, &Part)> {
+        let finite = || self.parts.iter().filter(|p| p.cpu_seconds.is_finite());
+        let grows = |p: &Part, key: &str| p.key == key || p.also.iter().any(|k| k == key);
+        let mut best: Option<(&str, f64)> = None;
+        for key in finite().flat_map(|p| std::iter::once(&p.key).chain(&p.also)) {
+            let total: f64 = finite()
+                .filter(|p| grows(p, key))
+                .map(|p| p.cpu_seconds)
+                .sum();
+            if best.is_none_or(|(_, b)| total > b) {
+                best = Some((key, total));
+            }
+        }
+        let (key, total) = best?;
+        let largest = finite()
+            .filter(|p| grows(p, key))
+            .max_by(|a, b| a.cpu_seconds.total_cmp(&b.cpu_seconds))?;
+        Some((key, total, largest))
     }
 
     /// Refuses a command estimated above `max_hours` of wall time, naming the
@@ -68,15 +86,20 @@ impl Estimate {
         if seconds <= max_hours * 3600.0 {
             return Ok(());
         }
-        let part = self.largest();
-        let (key, share) = match part {
-            Some(p) => (
-                Some(p.key.as_str()),
-                format!(
-                    ", {} of it for {}",
-                    duration(p.cpu_seconds / self.threads.max(1) as f64),
-                    p.what
-                ),
+        let threads = self.threads.max(1) as f64;
+        let (key, share) = match self.driver() {
+            Some((key, total, largest)) => (
+                Some(key),
+                if largest.key == key && largest.cpu_seconds == total {
+                    format!(", {} of it for {}", duration(total / threads), largest.what)
+                } else {
+                    format!(
+                        ", {} of it growing with `{key}`, the most ({}) for {}",
+                        duration(total / threads),
+                        duration(largest.cpu_seconds / threads),
+                        largest.what
+                    )
+                },
             ),
             None => (None, String::new()),
         };
@@ -373,6 +396,7 @@ pub(super) fn estimate(
                         ),
                         key,
                         cpu_seconds: build,
+                        also: Vec::new(),
                     });
                 }
                 (per_road, costs, cases)
@@ -403,6 +427,7 @@ pub(super) fn estimate(
                     ),
                     cpu_seconds: mine.iter().map(|j| designs * per_road[j.road]).sum(),
                     key,
+                    also: Vec::new(),
                 });
                 continue;
             }
@@ -427,6 +452,7 @@ pub(super) fn estimate(
                 ),
                 key,
                 cpu_seconds: cpu,
+                also: Vec::new(),
             });
             if hv > 0.01 * cpu {
                 let key =
@@ -444,6 +470,7 @@ pub(super) fn estimate(
                     ),
                     key,
                     cpu_seconds: hv,
+                    also: Vec::new(),
                 });
             }
         }
@@ -465,6 +492,7 @@ pub(super) fn estimate(
                 ),
                 key,
                 cpu_seconds: per_road.iter().map(|s| points * s).sum(),
+                also: Vec::new(),
             });
         }
         if let (Some(val), Some(car)) = (&v.validation, v.car()) {
@@ -512,6 +540,7 @@ pub(super) fn estimate(
                 ),
                 key,
                 cpu_seconds: cpu,
+                also: Vec::new(),
             });
         }
     }
@@ -540,6 +569,7 @@ pub(super) fn estimate(
                 ),
                 key,
                 cpu_seconds: val.realisations as f64 * (designs * per_design + build),
+                also: Vec::new(),
             });
         }
     }
@@ -567,6 +597,9 @@ pub(super) fn estimate(
                 ),
                 key: "tolerances.draws".into(),
                 cpu_seconds: val.realisations as f64 * (designs * per_design + build),
+                also: vec![exp
+                    .main()
+                    .field(exp.declares_variants(), "validation.realisations")],
             });
         }
     }
@@ -588,6 +621,7 @@ pub fn estimate_evaluate(design: Suspension, designs: usize, cases: &[Case], dt:
             key: "designs".into(),
             what: format!("`designs` ({designs} designs × {} road sets)", cases.len()),
             cpu_seconds: cpu,
+            also: Vec::new(),
         }],
         threads: rayon::current_num_threads(),
     }
@@ -619,5 +653,50 @@ mod tests {
         assert_eq!(reference_points(2, 2), 20_004.0);
         assert_eq!(reference_points(56, 4), 9_834_496.0 + 50_000.0);
         assert!(reference_points(usize::MAX, 40).is_infinite());
+    }
+
+    fn part(key: &str, cpu_seconds: f64, also: &[&str]) -> Part {
+        Part {
+            key: key.into(),
+            what: format!("`{key}`"),
+            cpu_seconds,
+            also: also.iter().map(|k| k.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn the_key_named_is_the_one_most_work_grows_with_not_the_largest_part() {
+        // The tolerance draws are the largest single part, but they and the
+        // validation both grow with the realisations: the realisations drive.
+        let e = Estimate {
+            parts: vec![
+                part("validation.realisations", 3.0, &[]),
+                part("tolerances.draws", 4.0, &["validation.realisations"]),
+                part("algorithms[0].nsga2.generations", 2.0, &[]),
+            ],
+            threads: 2,
+        };
+        let (key, total, largest) = e.driver().unwrap();
+        assert_eq!(
+            (key, total, largest.key.as_str()),
+            ("validation.realisations", 7.0, "tolerances.draws")
+        );
+        // Without the shared key the largest part names itself.
+        let e = Estimate {
+            parts: vec![
+                part("a", 3.0, &[]),
+                part("b", 4.0, &[]),
+                part("c", f64::INFINITY, &[]),
+            ],
+            threads: 1,
+        };
+        let (key, total, _) = e.driver().unwrap();
+        assert_eq!((key, total), ("b", 4.0));
+        assert!(Estimate {
+            parts: Vec::new(),
+            threads: 1
+        }
+        .driver()
+        .is_none());
     }
 }
