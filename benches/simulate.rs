@@ -140,7 +140,7 @@ fn seated_batch(bencher: Bencher) {
 
 /// The same batch with every nonlinear element: a rebound ratio of 3, bump
 /// stops 30 mm from the design position and one-sided tyres, on the paper's
-/// car and road (the general path's nonlinear loop, one design at a time).
+/// car and road (the nonlinear kernel, one design per lane).
 #[divan::bench]
 fn nonlinear_batch(bencher: Bencher) {
     use suspension_lab::model::vehicle::{BumpStops, Contact, Dampers, Tyres};

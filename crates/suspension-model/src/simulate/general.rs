@@ -10,13 +10,16 @@
 //! tyre's correction (it never pulls) on the wheel.
 //!
 //! The time loop is the exact first-order hold of the linear part with the
-//! nonlinear forces as eight more piecewise-linear inputs: each step starts
-//! from the last sample's forces and is corrected until the forces at its
-//! end are those of the state they give (a fixed point, each correction a
-//! contraction of about `Δc·dt/m_wheel`; 1e-12 of the force scale or 12
-//! rounds). Where a force switches within a step its piecewise-linear
-//! assumption is what errs, by O(dt²) at that step; docs/validation.md gives
-//! the convergence in `dt` and the agreement with an independent solution.
+//! nonlinear forces as eight more piecewise-linear inputs: each step's end
+//! forces are the fixed point `f = F(O·x⁻ + R f)` of the state they give
+//! (`x⁻` the step without them, `R = O·F1` their own response), found by
+//! Newton rounds per channel from the last sample's forces (each force over
+//! `1 − ∂F_i/∂f_i`; the forces are piecewise linear, so a round in the right
+//! regime leaves only the small coupling between channels), until a round
+//! changes none by more than 1e-12 of the force scale, or 12 rounds. Where a
+//! force switches within a step its piecewise-linear assumption is what
+//! errs, by O(dt²) at that step; docs/validation.md gives the convergence in
+//! `dt` and the agreement with an independent solution.
 //! Every metric is measured from the recorded response by the kernels'
 //! definitions (the trapezoidal rule, the Wk cascade, [`TyresAndTravel::of`],
 //! [`SeatComfort`]); on a linear car without a seat mass this path gives the
@@ -36,7 +39,7 @@ use crate::vehicle::{
 
 /// The nonlinear force channels: one along each wheel's compression (the
 /// damper's split and the bump stop), one on each wheel (the tyre's correction).
-const CHANNELS: usize = 8;
+pub(super) const CHANNELS: usize = 8;
 
 /// The enlarged model's mass (diagonal), damping and stiffness matrices,
 /// `N = 7 + s` square: the car's, then one row per seat with its own mass,
@@ -76,33 +79,40 @@ pub fn seated_matrices(
 
 /// What the nonlinear forces of one design need: its dampers at the wheel,
 /// the split's coefficients, the stops and each tyre's static load.
-struct Nonlinear {
+pub(super) struct Nonlinear {
     /// Each wheel's mean damping at the wheel, Ns/m (what the linear part holds).
-    damping: [f64; 4],
+    pub(super) damping: [f64; 4],
     /// Each wheel's bump and rebound coefficients over the mean: `2/(1+r)`
     /// and `2r/(1+r)`, `r` its axle's rebound ratio.
-    split: [(f64, f64); 4],
+    pub(super) split: [(f64, f64); 4],
     /// The dampers' curve (its split is `split`).
-    dampers: Dampers,
+    pub(super) dampers: Dampers,
     /// Bump stops: clearance and stiffness.
-    stops: Option<(f64, f64)>,
+    pub(super) stops: Option<(f64, f64)>,
     /// Rebound stops: clearance and stiffness.
-    rebound_stops: Option<(f64, f64)>,
+    pub(super) rebound_stops: Option<(f64, f64)>,
     /// Each tyre's static load when the tyres are one-sided.
-    one_sided: Option<[f64; 4]>,
-    tire_stiffness: f64,
+    pub(super) one_sided: Option<[f64; 4]>,
+    /// The tyres' vertical stiffness, N/m.
+    pub(super) tire_stiffness: f64,
     /// Each wheel's compression row over the displacements.
-    rows: [[f64; DOF]; 4],
+    pub(super) rows: [[f64; DOF]; 4],
 }
 
 impl Nonlinear {
-    fn new(vehicle: &Vehicle, design: &Suspension) -> Option<Nonlinear> {
+    /// The nonlinear forces of `design` on `vehicle`; `None` for a linear design.
+    pub(super) fn new(vehicle: &Vehicle, design: &Suspension) -> Option<Nonlinear> {
+        vehicle
+            .nonlinear_for(design)
+            .then(|| Nonlinear::of(vehicle, design))
+    }
+
+    /// The forces of `design` on `vehicle` as channels, whether or not they
+    /// are nonlinear (a linear design's are zero).
+    pub(super) fn of(vehicle: &Vehicle, design: &Suspension) -> Nonlinear {
         let ratios = vehicle.rebound_ratios(design);
-        if vehicle.nonlinear().is_none() && ratios == [1.0, 1.0] {
-            return None;
-        }
         let at = vehicle.at_wheel(design);
-        Some(Nonlinear {
+        Nonlinear {
             damping: at.damping,
             split: std::array::from_fn(|w| {
                 let r = ratios[w / 2];
@@ -118,13 +128,13 @@ impl Nonlinear {
                 let g = vehicle.deflection_row(w);
                 std::array::from_fn(|j| g[j])
             }),
-        })
+        }
     }
 
     /// The rows of the state `x = [q; q̇]` (N displacements first) the
     /// forces read: each wheel's compression, its rate and the wheel's
     /// displacement.
-    fn observed(&self, n: usize) -> DMatrix<f64> {
+    pub(super) fn observed(&self, n: usize) -> DMatrix<f64> {
         let mut o = DMatrix::<f64>::zeros(OBSERVED, 2 * n);
         for w in 0..4 {
             for j in 0..DOF {
@@ -136,17 +146,54 @@ impl Nonlinear {
         o
     }
 
+    /// The Newton factors of wheel `w`'s channels over the end forces'
+    /// response `r` (`R = O·F1`): [`newton_factor`] of each force's slope in
+    /// its own channel, for the damper in each regime and for the tyre off
+    /// the road. The stops' slopes are left out: they change the factor by
+    /// about `k·R_δδ` (10⁻³ at 250 kN/m), which costs the rounds nothing.
+    pub(super) fn newton_factors(&self, w: usize, r: &DMatrix<f64>) -> NewtonFactors {
+        let c = self.damping[w];
+        let high = match self.dampers.high_speed_ratio {
+            Some(h) if self.dampers.knee.is_some() => (h.bump(), h.rebound()),
+            _ => (1.0, 1.0),
+        };
+        let (cb, cr) = (c * self.split[w].0, c * self.split[w].1);
+        let damper = |slope: f64| newton_factor(-(slope - c) * r[(4 + w, w)]);
+        NewtonFactors {
+            dampers: [
+                damper(cb),
+                damper(cr),
+                damper(cb * high.0),
+                damper(cr * high.1),
+            ],
+            tyre: newton_factor(self.tire_stiffness * r[(8 + w, 4 + w)]),
+        }
+    }
+
     /// The channels' forces from the observed quantities `y` (each wheel's
     /// compression, its rate, the wheel's displacement) and the road heights
     /// `u`: along each compression, minus what the damper's split and curve
     /// and the stops add to the mean linear damper; on each wheel, what keeps
-    /// a one-sided tyre from pulling.
-    fn forces(&self, y: &[f64], u: &[f64; INPUTS]) -> [f64; CHANNELS] {
+    /// a one-sided tyre from pulling. Beside them, each channel's Newton
+    /// factor in the regime it is in, from `factors`.
+    fn forces(
+        &self,
+        y: &[f64],
+        u: &[f64; INPUTS],
+        factors: &[NewtonFactors; 4],
+    ) -> ([f64; CHANNELS], [f64; CHANNELS]) {
         let mut f = [0.0; CHANNELS];
+        let mut g = [1.0; CHANNELS];
         for w in 0..4 {
             let (delta, rate) = (y[w], y[4 + w]);
             let c = self.damping[w];
             let mut along = self.dampers.force(self.split[w], c, rate) - c * rate;
+            let bump = rate > 0.0;
+            let below = match self.dampers.knee {
+                Some(k) => rate.abs() <= if bump { k.bump() } else { k.rebound() },
+                None => true,
+            };
+            g[w] = factors[w].dampers[usize::from(!bump) + if below { 0 } else { 2 }];
             if let Some((clearance, k)) = self.stops {
                 along += k * (delta - clearance).max(0.0);
             }
@@ -158,27 +205,46 @@ impl Nonlinear {
                 // The linear tyre's dynamic force kt·(u − x_w) may not fall below −load.
                 let linear = self.tire_stiffness * (u[w] - y[8 + w]);
                 f[4 + w] = (-load[w] - linear).max(0.0);
+                if f[4 + w] > 0.0 {
+                    g[4 + w] = factors[w].tyre;
+                }
             }
         }
-        f
+        (f, g)
     }
 }
 
-/// The quantities the nonlinear forces read: 4 compressions, 4 rates, 4 wheels.
-const OBSERVED: usize = 12;
+/// Wheel `w`'s Newton factors: its damper channel's in bump and in rebound
+/// below the knee, then above it, and its tyre channel's off the road.
+pub(super) struct NewtonFactors {
+    /// `[bump, rebound, bump above the knee, rebound above the knee]`.
+    pub(super) dampers: [f64; 4],
+    /// The tyre's, where it is off the road (1 on it: the force is zero there).
+    pub(super) tyre: f64,
+}
 
-/// The response of one design over the inputs, about its design position:
-/// the trace the report and `evaluate` read, every seat mass's acceleration
-/// included.
-pub(super) fn trace(
+/// The most rounds of a step's fixed point.
+pub(super) const ROUNDS: usize = 12;
+
+/// A channel's Newton factor `1/(1 − d)`, `d` its force's slope in its own
+/// channel (held below ½, so that a round never overshoots): a round moves
+/// the force by the factor times the change the state asks for.
+pub(super) fn newton_factor(d: f64) -> f64 {
+    1.0 / (1.0 - d.min(0.5))
+}
+
+/// The quantities the nonlinear forces read: 4 compressions, 4 rates, 4 wheels.
+pub(super) const OBSERVED: usize = 12;
+
+/// The enlarged car's state-space form `ẋ = A x + B [u; f]` over `x = [q; q̇]`:
+/// the road's inputs, then (where `nonlinear`) the force channels, along each
+/// wheel's compression and on each wheel.
+pub(super) fn system(
     vehicle: &Vehicle,
-    design: &Suspension,
-    inputs: &[[f64; INPUTS]],
-    dt: f64,
-) -> Trace {
-    let (m, c, k) = seated_matrices(vehicle, design);
+    (m, c, k): &(Vec<f64>, DMatrix<f64>, DMatrix<f64>),
+    nonlinear: Option<&Nonlinear>,
+) -> (DMatrix<f64>, DMatrix<f64>) {
     let n = m.len();
-    let nonlinear = Nonlinear::new(vehicle, design);
     let channels = if nonlinear.is_some() { CHANNELS } else { 0 };
     let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
     let mut b = DMatrix::<f64>::zeros(2 * n, INPUTS + channels);
@@ -192,7 +258,7 @@ pub(super) fn trace(
     for w in 0..INPUTS {
         b[(n + WHEEL + w, w)] = vehicle.tire_stiffness / vehicle.unsprung_mass;
     }
-    if let Some(nl) = &nonlinear {
+    if let Some(nl) = nonlinear {
         for w in 0..4 {
             for j in 0..DOF {
                 b[(n + j, INPUTS + w)] = nl.rows[w][j] / m[j];
@@ -200,6 +266,23 @@ pub(super) fn trace(
             b[(n + WHEEL + w, INPUTS + 4 + w)] = 1.0 / m[WHEEL + w];
         }
     }
+    (a, b)
+}
+
+/// The response of one design over the inputs, about its design position:
+/// the trace the report and `evaluate` read, every seat mass's acceleration
+/// included.
+pub(super) fn trace(
+    vehicle: &Vehicle,
+    design: &Suspension,
+    inputs: &[[f64; INPUTS]],
+    dt: f64,
+) -> Trace {
+    let matrices = seated_matrices(vehicle, design);
+    let n = matrices.0.len();
+    let nonlinear = Nonlinear::new(vehicle, design);
+    let channels = if nonlinear.is_some() { CHANNELS } else { 0 };
+    let (a, b) = system(vehicle, &matrices, nonlinear.as_ref());
     let (phi, g0, g1) = first_order_hold(&a, &b, dt);
     // The road's weights on both ends of a step side by side, and the
     // forces' at its start and at its end.
@@ -213,6 +296,10 @@ pub(super) fn trace(
     // What the forces read of the state, and how the end-of-step forces move it.
     let observed = nonlinear.as_ref().map(|nl| nl.observed(n));
     let response = observed.as_ref().map(|o| o * &f1);
+    let factors: Option<[NewtonFactors; 4]> = nonlinear
+        .as_ref()
+        .zip(response.as_ref())
+        .map(|(nl, r)| std::array::from_fn(|w| nl.newton_factors(w, r)));
     // The accelerations of the body's heave, roll and pitch and of each
     // seat mass: rows of `−M⁻¹ (K, C)` over the state and of the channels'
     // input matrix (the road enters the wheel rows only).
@@ -246,23 +333,26 @@ pub(super) fn trace(
             }
             next.gemv(1.0, &phi, &x, 0.0);
             next.gemv(1.0, &road, &both, 1.0);
-            if let (Some(nl), Some(o), Some(r)) = (&nonlinear, &observed, &response) {
+            if let (Some(nl), Some(o), Some(r), Some(factors)) =
+                (&nonlinear, &observed, &response, &factors)
+            {
                 next.gemv(1.0, &f0, &f, 1.0);
                 // The forces at the step's end, from the state they give:
                 // the fixed point on the observed quantities alone.
                 seen.gemv(1.0, o, &next, 0.0);
-                let scale = 1.0 + f.amax();
-                let mut end = nl.forces(seen.as_slice(), u1);
-                for _ in 0..12 {
+                let tolerance = 1e-12 * (1.0 + f.amax());
+                let mut end: [f64; CHANNELS] = std::array::from_fn(|i| f[i]);
+                for _ in 0..ROUNDS {
                     y.copy_from(&seen);
                     y.gemv(1.0, r, &DVector::from_column_slice(&end), 1.0);
-                    let again = nl.forces(y.as_slice(), u1);
-                    let change = again
-                        .iter()
-                        .zip(&end)
-                        .fold(0.0f64, |s, (p, q)| s.max((p - q).abs()));
-                    end = again;
-                    if change <= 1e-12 * scale {
+                    let (again, g) = nl.forces(y.as_slice(), u1, factors);
+                    let mut change = 0.0f64;
+                    for i in 0..CHANNELS {
+                        let step = (again[i] - end[i]) * g[i];
+                        end[i] += step;
+                        change = change.max(step.abs());
+                    }
+                    if change <= tolerance {
                         break;
                     }
                 }
@@ -272,7 +362,8 @@ pub(super) fn trace(
             std::mem::swap(&mut x, &mut next);
         } else if let (Some(nl), Some(o)) = (&nonlinear, &observed) {
             y.gemv(1.0, o, &x, 0.0);
-            f.copy_from_slice(&nl.forces(y.as_slice(), u));
+            let factors = factors.as_ref().expect("with the forces");
+            f.copy_from_slice(&nl.forces(y.as_slice(), u, factors).0);
         }
         accel.gemv(1.0, &acc_rows, &x, 0.0);
         if channels > 0 {

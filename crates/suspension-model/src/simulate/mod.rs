@@ -79,6 +79,7 @@ macro_rules! isa_variants {
 mod extended;
 pub mod general;
 mod kernel;
+mod nonlinear;
 mod passes;
 mod steppers;
 
@@ -479,24 +480,22 @@ impl<'a> Simulator<'a> {
     /// one; which path a design takes depends on the design alone, never on the
     /// others in its batch, so its result is the same in any batch.
     pub fn evaluate(&self, designs: &[Suspension]) -> Vec<Metrics> {
-        if self.vehicle.needs_general_path() {
+        if self.vehicle.seats.has_dofs() {
             return designs.iter().map(|d| self.general(d).0).collect();
         }
-        // A design with its own split dampers takes the general path alone;
-        // the others the kernels, batched as ever (a lane's result does not
-        // depend on its batch).
-        if designs
-            .iter()
-            .any(|d| self.vehicle.needs_general_path_for(d))
-        {
-            let (general, kernel): (Vec<usize>, Vec<usize>) =
-                (0..designs.len()).partition(|&i| self.vehicle.needs_general_path_for(&designs[i]));
+        // A nonlinear design (the car's elements, or its own split dampers)
+        // takes the nonlinear kernel, batched with the others like it; the
+        // rest the linear kernels (a lane's result does not depend on its batch).
+        if designs.iter().any(|d| self.vehicle.nonlinear_for(d)) {
+            let (nonlinear, linear): (Vec<usize>, Vec<usize>) =
+                (0..designs.len()).partition(|&i| self.vehicle.nonlinear_for(&designs[i]));
             let mut out = vec![Metrics::nan(); designs.len()];
-            for &i in &general {
-                out[i] = self.general(&designs[i]).0;
+            let batch: Vec<Suspension> = nonlinear.iter().map(|&i| designs[i]).collect();
+            for (&i, m) in nonlinear.iter().zip(self.nonlinear(&batch)) {
+                out[i] = m;
             }
-            let batch: Vec<Suspension> = kernel.iter().map(|&i| designs[i]).collect();
-            for (&i, m) in kernel.iter().zip(self.evaluate(&batch)) {
+            let batch: Vec<Suspension> = linear.iter().map(|&i| designs[i]).collect();
+            for (&i, m) in linear.iter().zip(self.evaluate(&batch)) {
                 out[i] = m;
             }
             return out;
@@ -534,6 +533,42 @@ impl<'a> Simulator<'a> {
             }
         }
         out
+    }
+
+    /// Metrics of nonlinear designs on a car without seat masses, by the
+    /// nonlinear kernel in sub-batches as wide as the instruction set's vectors.
+    fn nonlinear(&self, designs: &[Suspension]) -> Vec<Metrics> {
+        let params = nonlinear::Params::new(&self.vehicle);
+        let reference = self.extended.as_ref().map_or(&self.vehicle, |e| &e.0);
+        let seat_filter = self.extended.as_ref().map(|e| &e.1);
+        let width = |c: &[Suspension], w: usize| -> Vec<Metrics> {
+            let m = if w == 8 {
+                let b = nonlinear::Batch::<8>::new(&self.vehicle, reference, c, self.dt);
+                nonlinear::run::<8>(
+                    &b,
+                    &params,
+                    self.inputs,
+                    self.wk.as_ref(),
+                    seat_filter,
+                    self.dt,
+                )
+                .to_vec()
+            } else {
+                let b = nonlinear::Batch::<4>::new(&self.vehicle, reference, c, self.dt);
+                nonlinear::run::<4>(
+                    &b,
+                    &params,
+                    self.inputs,
+                    self.wk.as_ref(),
+                    seat_filter,
+                    self.dt,
+                )
+                .to_vec()
+            };
+            m[..c.len()].to_vec()
+        };
+        let w = if isa() == Isa::Avx512 { 8 } else { 4 };
+        designs.chunks(w).flat_map(|c| width(c, w)).collect()
     }
 
     /// Metrics of each design by the general path, whatever the car: what a
@@ -577,7 +612,10 @@ impl<'a> Simulator<'a> {
     /// Metrics (those [`Simulator::evaluate`] gives) and full time histories of one design.
     pub fn trace(&self, design: &Suspension) -> (Metrics, Trace) {
         if self.vehicle.needs_general_path_for(design) {
-            return self.general(design);
+            // The figures' response from the general path, the metrics
+            // `evaluate`'s to the bit (the kernel's, within rounding of it).
+            let (_, t) = self.general(design);
+            return (self.evaluate(std::slice::from_ref(design)).remove(0), t);
         }
         let mut steps = Vec::with_capacity(self.inputs.len());
         let split = is_symmetric(&self.vehicle, design);

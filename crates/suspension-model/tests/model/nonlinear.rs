@@ -280,3 +280,69 @@ fn a_one_sided_tyre_never_pulls_and_a_bump_stop_only_pushes() {
         );
     }
 }
+
+#[test]
+fn the_nonlinear_kernel_is_the_general_loop_and_a_lane_does_not_see_its_batch() {
+    // Every case without a seat mass takes the SIMD kernel; its metrics are
+    // the general path's (the loop written out one design at a time) within
+    // rounding, and a design's bits do not depend on the designs beside it.
+    let designs: Vec<Suspension> = vec![
+        Suspension::baseline(),
+        Suspension::paper_optimized(),
+        Suspension {
+            stiffness: [30_000.0, 31_000.0, 40_000.0, 41_000.0],
+            damping: [2_000.0, 2_100.0, 2_200.0, 2_300.0],
+            ..Suspension::baseline()
+        },
+        Suspension {
+            rebound_ratio: Some([1.5, 3.5]),
+            ..Suspension::paper_optimized()
+        },
+    ];
+    for name in [
+        "rebound_ratio",
+        "bump_stops",
+        "one_sided",
+        "all",
+        "digressive",
+    ] {
+        let v = case(name);
+        let u = inputs(&v, 0.001);
+        let sim = Simulator::new(v, 0.001, &u, true).with_extended(v);
+        let kernel = sim.evaluate(&designs);
+        let general = sim.evaluate_general(&designs);
+        for (d, (k, g)) in kernel.iter().zip(&general).enumerate() {
+            for (metric, (a, b)) in Metric::ALL.iter().zip(k.values().iter().zip(g.values())) {
+                let tol = if *metric == Metric::LiftOff {
+                    1e-4
+                } else {
+                    1e-9 * b.abs().max(1e-12)
+                };
+                assert!(
+                    (a - b).abs() <= tol || (a.is_nan() && b.is_nan()),
+                    "{name}, design {d}, {}: kernel {a}, general {b}",
+                    metric.name()
+                );
+            }
+        }
+        // Alone, or in a full batch in another order, the same bits.
+        let mut shuffled: Vec<Suspension> = designs.iter().rev().copied().collect();
+        shuffled.extend(designs.iter().copied());
+        let batch = sim.evaluate(&shuffled);
+        for (i, d) in designs.iter().enumerate() {
+            let alone = sim.evaluate(std::slice::from_ref(d))[0];
+            let bits = |m: &suspension_model::Metrics| m.values().map(f64::to_bits);
+            assert_eq!(bits(&alone), bits(&kernel[i]), "{name}, design {i} alone");
+            assert_eq!(
+                bits(&batch[designs.len() - 1 - i]),
+                bits(&kernel[i]),
+                "{name}, design {i} in another batch"
+            );
+            assert_eq!(
+                bits(&batch[designs.len() + i]),
+                bits(&kernel[i]),
+                "{name}, design {i} in another lane"
+            );
+        }
+    }
+}
