@@ -4,8 +4,8 @@
 # it, the same car with symmetric dampers: what split to build, and what the
 # split buys over the best symmetric design, on fresh realisations.
 #   cargo run -- experiments/dampers.yaml
-# A reduced budget (the nonlinear loop costs about 10 ms a design): NSGA-II
-# 80 × 60 and 5 seeds per variant.
+# The paper's budget for NSGA-II (150 × 200, 5 seeds per variant); the
+# nonlinear kernel costs about 3.4 ms a design, so it runs in minutes.
 extends: paper.yaml
 name: dampers
 description: >
@@ -24,8 +24,7 @@ roads:
     segments:
       - iso8608: {class: D, length: 240, seed: 4}
 algorithms:
-  - nsga2: {population: 80, generations: 60}
-validation: {realisations: 20}
+  - nsga2: {population: 150, generations: 200}
 variants:
   split:                                 # the rebound ratio per axle a variable
     roads: [paper_road]
