@@ -14,7 +14,7 @@ use crate::results::{DesignId, GeneralisationRow, Results};
 use crate::spec::{Experiment, Variant};
 
 use super::engineering::median_seed;
-use super::summary::{bootstrap_interval, two_level_interval};
+use super::summary::{bootstrap_interval, bootstrap_interval_90, two_level_interval};
 
 /// A candidate's generalisation rows below this count give no interval; with
 /// fewer the decision rests on the road tuned to.
@@ -56,6 +56,13 @@ pub struct Candidate {
     pub seeds_spread: Vec<(String, f64, f64)>,
     /// Its score by the spec's selection rule over the delivered gains.
     pub score: f64,
+    /// Per objective, its gain on each realisation of the evaluation set in
+    /// order (empty without validation): what two candidates are paired on.
+    pub per_realisation: Vec<Vec<f64>>,
+    /// How many conditions it was tuned to: the training realisations ×
+    /// loads × speeds of its variant (0 for a named design, tuned to none
+    /// here): the simpler of two equivalent candidates has fewer.
+    pub conditions: u64,
 }
 
 impl Candidate {
@@ -120,6 +127,45 @@ pub struct Decision {
     pub warnings: Vec<StudyWarning>,
     /// With `tolerances:`, the built (or closest) candidate's draws.
     pub tolerance: Option<ToleranceShare>,
+    /// Where the candidate built is not the best by the rule: the best, and
+    /// how the two were found equivalent.
+    pub equivalent: Option<Equivalent>,
+}
+
+/// Two candidates equivalent within the margin: the best by the rule, and
+/// the simpler one built in its place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equivalent {
+    /// The best candidate by the rule (an index into the candidates).
+    pub best: usize,
+    /// Over the objectives, the largest magnitude of an end of the 90 %
+    /// interval of the paired difference (built − best), %: inside the margin.
+    pub largest: f64,
+}
+
+/// Whether two candidates' delivered gains are equivalent within `margin`:
+/// on every objective the 90 % bootstrap interval of the mean paired
+/// difference `a − b` over the same realisations lies inside ±margin, which
+/// is two one-sided tests at 5 % each (TOST). Returns the largest magnitude
+/// of an interval end, or `None` where they cannot be paired (no
+/// realisations, or not the same number) or are not equivalent.
+pub fn equivalent(a: &[Vec<f64>], b: &[Vec<f64>], margin: f64) -> Option<f64> {
+    if a.is_empty() || a.len() != b.len() {
+        return None;
+    }
+    let mut largest = 0.0f64;
+    for (x, y) in a.iter().zip(b) {
+        if x.len() != y.len() || x.len() < MIN_REALISATIONS {
+            return None;
+        }
+        let d: Vec<f64> = x.iter().zip(y).map(|(p, q)| p - q).collect();
+        let (lo, hi) = bootstrap_interval_90(&d);
+        if !(lo > -margin && hi < margin) {
+            return None;
+        }
+        largest = largest.max(lo.abs()).max(hi.abs());
+    }
+    Some(largest)
 }
 
 /// How a candidate's gains survive its manufacturing tolerances.
@@ -204,6 +250,39 @@ fn gains_on(
         .filter(|g| objectives.iter().all(|m| g.improvement_of(*m) > 0.0))
         .count();
     (means, intervals, better as f64 / rows.len() as f64)
+}
+
+/// The candidate to build in place of `best` (the best by the rule): one
+/// tuned to fewer conditions that clears the margin too and is
+/// [`equivalent`] to it within the margin, the fewest conditions first, then
+/// the score; with the largest interval end of their paired difference.
+pub fn simpler_equivalent(
+    candidates: &[Candidate],
+    best: usize,
+    margin: f64,
+) -> Option<(usize, f64)> {
+    let top = &candidates[best];
+    candidates
+        .iter()
+        .enumerate()
+        .filter(|(i, c)| *i != best && c.clears(margin) && c.conditions < top.conditions)
+        .filter_map(|(i, c)| {
+            equivalent(&c.per_realisation, &top.per_realisation, margin).map(|e| (i, e))
+        })
+        .min_by(|(i, _), (j, _)| {
+            let (a, b) = (&candidates[*i], &candidates[*j]);
+            a.conditions
+                .cmp(&b.conditions)
+                .then(b.score.total_cmp(&a.score))
+        })
+}
+
+/// Per objective, the gain on each of the rows (realisations) in order.
+fn per_realisation(rows: &[&GeneralisationRow], objectives: &[Metric]) -> Vec<Vec<f64>> {
+    objectives
+        .iter()
+        .map(|m| rows.iter().map(|g| g.improvement_of(*m)).collect())
+        .collect()
 }
 
 /// Gains on the road tuned to, without validation, as [`gains_on`] gives
@@ -359,6 +438,14 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                     seeds_holding,
                     seeds_interval,
                     seeds_spread,
+                    per_realisation: if realisations > 0 {
+                        per_realisation(&rows, &objectives)
+                    } else {
+                        Vec::new()
+                    },
+                    conditions: vcar.scenarios.realisations.max(1)
+                        * vcar.scenarios.loads.len() as u64
+                        * vcar.scenarios.speeds.len() as u64,
                 });
             }
         }
@@ -403,6 +490,12 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
             seeds_holding: None,
             seeds_interval: Vec::new(),
             seeds_spread: Vec::new(),
+            per_realisation: if realisations > 0 {
+                per_realisation(&rows, &objectives)
+            } else {
+                Vec::new()
+            },
+            conditions: 0,
         });
     }
     let margin = exp.verdict_margin;
@@ -417,8 +510,13 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
             })
             .map(|(i, _)| i)
     };
-    let built = best_of(&|c| c.clears(margin));
-    let best = built.or_else(|| best_of(&|_| true));
+    let by_rule = best_of(&|c| c.clears(margin));
+    let best = by_rule.or_else(|| best_of(&|_| true));
+    let simpler = by_rule.and_then(|b| simpler_equivalent(&candidates, b, margin));
+    let built = simpler.map(|(i, _)| i).or(by_rule);
+    let equivalent = simpler
+        .zip(by_rule)
+        .map(|((_, largest), best)| Equivalent { best, largest });
     let mut decision = Decision {
         road,
         objectives,
@@ -435,6 +533,7 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
         baseline: variables_of(car.grouping, &car.baseline),
         warnings: Vec::new(),
         tolerance: None,
+        equivalent,
     };
     decision.warnings = warnings(exp, res, &decision);
     decision.tolerance = tolerance_share(exp, res, &decision);
@@ -637,7 +736,69 @@ mod tests {
             seeds_interval: Vec::new(),
             seeds_spread: Vec::new(),
             score,
+            per_realisation: Vec::new(),
+            conditions: 1,
         }
+    }
+
+    #[test]
+    fn a_simpler_candidate_is_built_only_when_equivalent_clearing_and_tuned_to_fewer_conditions() {
+        // Three candidates on 20 realisations: the best by the rule, tuned to
+        // 16 conditions; one 0.2 point below it on each realisation, tuned to
+        // 1; one 0.2 below but tuned to 16 as well.
+        let road: Vec<f64> = (0..20).map(|r| 2.0 + ((r as f64) * 1.3).sin()).collect();
+        let with = |shift: f64, conditions: u64, score: f64| Candidate {
+            per_realisation: vec![road.iter().map(|x| x - shift).collect(); 2],
+            conditions,
+            ..candidate([(1.0, 3.0), (1.0, 3.0)], score)
+        };
+        let cands = vec![with(0.0, 16, 2.0), with(0.2, 1, 1.8), with(0.2, 16, 1.8)];
+        let (i, e) = simpler_equivalent(&cands, 0, 0.5).expect("the simpler one");
+        assert_eq!(i, 1);
+        assert!((e - 0.2).abs() < 1e-9, "{e}");
+        // Not equivalent at a margin below their difference.
+        assert!(simpler_equivalent(&cands, 0, 0.15).is_none());
+        // A simpler one that does not clear the margin is never built.
+        let mut short = cands.clone();
+        short[1].interval = vec![(0.3, 3.0), (1.0, 3.0)];
+        assert!(simpler_equivalent(&short, 0, 0.5).is_none());
+        // Of two simpler equivalent ones, the fewest conditions.
+        let mut two = cands.clone();
+        two[2].conditions = 0;
+        assert_eq!(simpler_equivalent(&two, 0, 0.5).map(|x| x.0), Some(2));
+    }
+
+    #[test]
+    fn two_candidates_are_equivalent_only_when_their_paired_difference_stays_inside_the_margin() {
+        // Thirty realisations whose gains vary a lot between realisations but
+        // little between the two candidates on each: pairing cancels the
+        // road's noise, and a difference of 0.1 point is inside 0.5.
+        let road: Vec<f64> = (0..30).map(|r| 3.0 * ((r as f64) * 1.7).sin()).collect();
+        let jitter = |r: usize| 0.05 * ((r as f64) * 0.9).cos();
+        let a = vec![road.clone(), road.iter().map(|x| x + 1.0).collect()];
+        let b: Vec<Vec<f64>> = a
+            .iter()
+            .map(|v| {
+                v.iter()
+                    .enumerate()
+                    .map(|(r, x)| x - 0.1 + jitter(r))
+                    .collect()
+            })
+            .collect();
+        let e = equivalent(&a, &b, 0.5).expect("equivalent within 0.5");
+        assert!(e > 0.05 && e < 0.5, "{e}");
+        // Shifted by 0.6 on one index: not equivalent, whatever the other.
+        let mut far = b.clone();
+        far[1] = a[1].iter().map(|x| x - 0.6).collect();
+        assert!(equivalent(&a, &far, 0.5).is_none());
+        // The same mean difference with the road's noise unpaired (another
+        // order of the realisations) is too uncertain to call equivalent.
+        let mut shuffled = b.clone();
+        shuffled[0].rotate_left(7);
+        assert!(equivalent(&a, &shuffled, 0.5).is_none());
+        // Nothing to pair: no verdict of equivalence.
+        assert!(equivalent(&a, &b[..1], 0.5).is_none());
+        assert!(equivalent(&[], &[], 0.5).is_none());
     }
 
     #[test]
@@ -675,6 +836,7 @@ mod tests {
             baseline: Vec::new(),
             warnings: Vec::new(),
             tolerance: None,
+            equivalent: None,
         };
         assert_eq!(d.shortfalls(), vec![(Metric::J1, 0.2)]);
         assert!(d.built().is_none());

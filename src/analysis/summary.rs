@@ -51,10 +51,22 @@ pub use crate::stats::median;
 /// Percentile bootstrap 95 % interval of the mean (2 000 resamples, a fixed seed:
 /// the same values give the same interval).
 pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
+    bootstrap_means(v).map_or((f64::NAN, f64::NAN), |m| (m[49], m[1949]))
+}
+
+/// The same bootstrap's 90 % interval: the one two one-sided tests at 5 %
+/// each read (an equivalence test).
+pub fn bootstrap_interval_90(v: &[f64]) -> (f64, f64) {
+    bootstrap_means(v).map_or((f64::NAN, f64::NAN), |m| (m[99], m[1899]))
+}
+
+/// The 2 000 bootstrap means of the finite values, sorted; `None` with fewer
+/// than two.
+fn bootstrap_means(v: &[f64]) -> Option<Vec<f64>> {
     use rand::{RngExt, SeedableRng};
     let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
     if f.len() < 2 {
-        return (f64::NAN, f64::NAN);
+        return None;
     }
     let mut rng = rand_pcg::Pcg64::seed_from_u64(2026);
     let mut means: Vec<f64> = (0..2000)
@@ -66,7 +78,7 @@ pub fn bootstrap_interval(v: &[f64]) -> (f64, f64) {
         })
         .collect();
     means.sort_by(f64::total_cmp);
-    (means[49], means[1949])
+    Some(means)
 }
 
 /// Two-level percentile bootstrap 95 % interval of the mean over groups

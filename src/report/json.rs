@@ -115,6 +115,21 @@ pub fn document(d: &Decision) -> Value {
         json!(d.excluded.iter().map(|e| &e.0).collect::<Vec<_>>()),
     );
     o.insert("warnings".into(), json!(d.warnings));
+    if let Some(e) = &d.equivalent {
+        // The best by the rule, equivalent within the margin to the simpler
+        // candidate built in its place.
+        let best = &d.candidates[e.best];
+        o.insert(
+            "instead_of".into(),
+            json!({
+                "variant": best.variant,
+                "algorithm": best.algorithm.map(|a| a.name()),
+                "seed": best.seed,
+                "label": best.label,
+                "largest_difference": e.largest,
+            }),
+        );
+    }
     if let Some(t) = &d.tolerance {
         o.insert(
             "tolerance".into(),

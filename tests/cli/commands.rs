@@ -545,8 +545,14 @@ fn same_bits_as_portable(isa: &str, available: bool) {
     let nonlinear = write(dir.path(), "nonlinear.yaml", &format!("{REF_SPEC}  odd: {{stiffness_1: 30000, stiffness_2: 31000, stiffness_3: 40000, stiffness_4: 41000, damping_1: 2000, damping_2: 2100, damping_3: 2200, damping_4: 2300}}\nvehicle:\n  dampers: {{rebound_ratio: 2.5, knee: 0.12, high_speed_ratio: 0.5}}\n  bump_stops: {{clearance: 0.03, stiffness: 250000}}\n  rebound_stops: {{clearance: 0.015, stiffness: 150000}}\n  tyres: {{contact: one_sided}}\n"));
     let wide = evaluate_with(dir.path(), &nonlinear, isa);
     let portable = evaluate_with(dir.path(), &nonlinear, "portable");
-    assert!(wide.lines().count() >= 3 && wide.contains("lift_off"), "{wide}");
-    assert_eq!(wide, portable, "{isa} and portable differ on the nonlinear car");
+    assert!(
+        wide.lines().count() >= 3 && wide.contains("lift_off"),
+        "{wide}"
+    );
+    assert_eq!(
+        wide, portable,
+        "{isa} and portable differ on the nonlinear car"
+    );
 }
 
 #[test]

@@ -208,6 +208,20 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
     match (d.built(), d.best()) {
         (Some(c), _) => {
             doc.paragraph(format!("**Build**: {}.", vars(&c.variables)));
+            if let Some(e) = &d.equivalent {
+                let best = &d.candidates[e.best];
+                doc.paragraph(format!(
+                    "{} is built in place of {}, the best by `{}`: on every index their paired difference lies within ±{} % (the largest end of its 90 % interval is {:.2} %: two one-sided tests at 5 %, equivalent), and {} is the simpler, tuned to {} against {}.",
+                    c.name(),
+                    best.name(),
+                    d.rule,
+                    d.margin,
+                    e.largest,
+                    c.name(),
+                    conditions(c.conditions),
+                    conditions(best.conditions)
+                ));
+            }
         }
         (None, Some(c)) => {
             let short: Vec<String> = d
@@ -236,9 +250,10 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
     }
     if !d.candidates.is_empty() {
         doc.paragraph(format!(
-            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero; if none does, keep the baseline.{}",
+            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero, or in its place one tuned to fewer conditions that also clears it and is equivalent to it within ±{} % on every index (the 90 % interval of their paired difference inside the margin: two one-sided tests at 5 %); if none clears it, keep the baseline.{}",
             d.candidates.len(),
             d.rule,
+            d.margin,
             d.margin,
             excluded_words(d)
         ));
@@ -496,6 +511,16 @@ pub(super) fn verdict_section(study: &Study, doc: &mut Doc) {
             v.road,
             parts.join("; ")
         ));
+    }
+}
+
+/// How many conditions a candidate was tuned to, in words: "24 conditions",
+/// "1 condition", or none of this study (a named design).
+fn conditions(n: u64) -> String {
+    match n {
+        0 => "no condition of this study (a named design)".into(),
+        1 => "1 condition".into(),
+        n => format!("{n} conditions"),
     }
 }
 
