@@ -53,6 +53,9 @@ pub mod palette {
     pub const REFERENCE: Rgb = Rgb(200, 200, 200);
     /// Road profiles.
     pub const ROAD: Rgb = Rgb(120, 85, 60);
+    /// Target lines in grey, lighter to darker as the target tightens (the
+    /// 99 % and 99.9 % of the reference front's hypervolume).
+    pub const TARGETS: [Rgb; 2] = [Rgb(165, 165, 165), Rgb(60, 60, 60)];
     /// Further series, in order: black (other named designs, far from
     /// NSGA-II's blue), sky blue, vermillion.
     pub const OTHERS: [Rgb; 3] = [Rgb(0, 0, 0), Rgb(86, 180, 233), Rgb(213, 94, 0)];

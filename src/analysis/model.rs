@@ -84,13 +84,33 @@ pub struct ModelStudy {
     pub gains: Vec<GainRow>,
     /// The gains of every model design, when the results have them.
     pub responses: Option<Curves>,
-    /// The output PSDs under each stationary road set of the spec.
+    /// The outputs' cumulative RMS over frequency (from their PSDs) under
+    /// each stationary road set a variant optimises on.
     pub psds: Vec<Curves>,
     /// The speed × class map, when there is one.
     pub speed_map: Option<SpeedMap>,
 }
 
 /// Each model design's curves, `map(frequency, gain)` of each quantity.
+/// The cumulative RMS of a one-sided PSD sampled at increasing frequencies:
+/// at each frequency, `(∫ PSD df)^½` from the first one (the trapezoidal
+/// rule), so the curve's last value is the RMS over the band and its steps
+/// show which frequencies carry it.
+pub fn cumulative_rms(psd: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut sorted: Vec<(f64, f64)> = psd.to_vec();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut total = 0.0;
+    let mut out = Vec::with_capacity(sorted.len());
+    for (k, &(f, p)) in sorted.iter().enumerate() {
+        if k > 0 {
+            let (f0, p0) = sorted[k - 1];
+            total += 0.5 * (p + p0) * (f - f0);
+        }
+        out.push((f, total.max(0.0).sqrt()));
+    }
+    out
+}
+
 fn curves(res: &Results, map: &dyn Fn(f64, f64) -> f64) -> Vec<DesignCurves> {
     distinct(res.responses.iter().map(|r| &r.design))
         .into_iter()
@@ -136,15 +156,29 @@ impl ModelStudy {
                 .car()
                 .map(|c| c.roads.as_slice())
                 .unwrap_or_default();
+            // Only under a stationary road set some variant optimises on: a
+            // road set the study declares but never tunes to gets no figure.
+            let optimised = |name: &str| {
+                exp.variants.iter().any(|v| {
+                    v.car()
+                        .is_some_and(|c| c.roads.iter().any(|x| x.name() == name))
+                })
+            };
             let psds = roads
                 .iter()
+                .filter(|r| optimised(r.name()))
                 .filter_map(|r| {
                     let (road, _) = r.stationary()?;
+                    // The gains are amplitude ratios; the PSD is gain² × the
+                    // road's, and the figure shows its cumulative RMS.
+                    let psd = curves(res, &|f, g| g * g * road.temporal_psd(f, speed));
                     Some(Curves {
                         under: Some((r.name().to_string(), r.class().unwrap_or('?'))),
                         speed,
-                        // The gains are amplitude ratios; the PSD is gain² × the road's.
-                        designs: curves(res, &|f, g| g * g * road.temporal_psd(f, speed)),
+                        designs: psd
+                            .into_iter()
+                            .map(|(id, q)| (id, q.map(|points| cumulative_rms(&points))))
+                            .collect(),
                     })
                 })
                 .collect();

@@ -107,7 +107,7 @@ impl Figure {
             }
             Figure::OutOfSample(road) => format!("Out-of-sample improvements on {road}"),
             Figure::FrequencyResponse => "Gains per unit road height against frequency".into(),
-            Figure::OutputPsd(road) => format!("Output PSDs under {road}"),
+            Figure::OutputPsd(road) => format!("Cumulative RMS under {road}"),
             Figure::SpeedClass => {
                 "Expected improvement of the selected design over speed and ISO class".into()
             }
@@ -325,12 +325,17 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
             faint: false,
         })
         .collect();
-    for (t, pts) in crate::analysis::reference::TARGETS.iter().zip(&targets) {
+    // Each target its own grey, the tighter darker, so that the two read apart.
+    for (i, (t, pts)) in crate::analysis::reference::TARGETS
+        .iter()
+        .zip(&targets)
+        .enumerate()
+    {
         lines.push(Line {
-            label: format!("{:.1} %", t * 100.0).replace(".0 %", " %"),
-            color: palette::BASELINE,
+            label: format!("{:.1} % of the reference", t * 100.0).replace(".0 %", " %"),
+            color: palette::TARGETS[i.min(palette::TARGETS.len() - 1)],
             points: pts,
-            faint: true,
+            faint: false,
         });
     }
     let title = if r.road == NO_ROAD {
@@ -369,6 +374,7 @@ pub fn distance(r: &ReferenceStudy, dir: &Path) -> Result<Figure> {
 /// variant's first algorithm in another; at most three panels a row.
 pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
     let mut panels: Vec<(String, Vec<Category>)> = Vec::new();
+    let mut scales: Vec<String> = Vec::new();
     let compared = &study.compared_ablation;
     let roads = crate::analysis::summary::distinct(compared.iter().map(|r| r.group.road.clone()));
     for road in roads {
@@ -390,10 +396,12 @@ pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
         let others: Vec<_> = rows.iter().filter(|r| r.group.variant != variant).collect();
         if others.is_empty() {
             panels.push((format!("{place}: {variant}"), algorithms));
+            scales.push(road.clone());
             continue;
         }
         if algorithms.len() > 1 {
             panels.push((format!("{place}: algorithms, {variant}"), algorithms));
+            scales.push(road.clone());
         }
         let variants: Vec<Category> = rows
             .iter()
@@ -410,15 +418,20 @@ pub fn ablation(study: &Study, dir: &Path) -> Result<Figure> {
             format!("{place}: variants, {}", algorithm.label()),
             variants,
         ));
+        scales.push(road.clone());
     }
+    // The panels of one road set share a scale: their hypervolumes are of
+    // one problem, so equal heights are equal values.
     let rows: Vec<Vec<(String, Vec<Category>)>> = panels.chunks(3).map(|c| c.to_vec()).collect();
+    let scales: Vec<Vec<String>> = scales.chunks(3).map(|c| c.to_vec()).collect();
     let fig = Figure::Ablation;
     plot::strips(
         &dir.join(fig.file()),
-        "Ablation — final hypervolume of each seed (box: quartiles; bar: median)",
+        "Ablation — final hypervolume of each seed (box: quartiles; bar: median; one scale per road set)",
         "hypervolume",
         &rows,
         false,
+        &scales,
     )?;
     Ok(fig)
 }
@@ -542,6 +555,9 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
         "improvement [%]",
         &rows,
         true,
+        // Each panel its own scale: a named design far off (the published
+        // one's −40 %) would flatten the selected designs' spread.
+        &[],
     )?;
     Ok(Some(fig))
 }

@@ -49,12 +49,12 @@ fn model_look(study: &Study, id: &DesignId) -> (String, Rgb) {
 
 /// The titles and units of the four quantities, in the order of
 /// [`crate::analysis::model::QUANTITIES`]:
-/// title, gain unit, PSD unit.
+/// title, gain unit, the quantity's own unit (its cumulative RMS).
 const LABELS: [(&str, &str, &str); 4] = [
-    ("Body acceleration", "(m/s²)/m", "(m/s²)²/Hz"),
-    ("Tire deflection (Σ wheels)", "m/m", "m²/Hz"),
-    ("Pitch", "rad/m", "rad²/Hz"),
-    ("Roll", "rad/m", "rad²/Hz"),
+    ("Body acceleration", "(m/s²)/m", "m/s²"),
+    ("Tire deflection (Σ wheels)", "m/m", "m"),
+    ("Pitch", "rad/m", "rad"),
+    ("Roll", "rad/m", "rad"),
 ];
 
 /// Draws a 2 × 2 grid of log–log panels, one per quantity, every design a line
@@ -87,7 +87,7 @@ fn quantity_grid(study: &Study, c: &Curves, fig: &Figure, title: &str, dir: &Pat
             x_label: "frequency [Hz]".into(),
             y_label: match c.under {
                 None => format!("gain [{gain}]"),
-                Some(_) => format!("PSD [{psd}]"),
+                Some(_) => format!("cumulative RMS [{psd}]"),
             },
             lines: order
                 .iter()
@@ -105,7 +105,10 @@ fn quantity_grid(study: &Study, c: &Curves, fig: &Figure, title: &str, dir: &Pat
                     }
                 })
                 .collect(),
-            axes: plot::Axes::LogLog((0.5, 30.0)),
+            axes: match c.under {
+                None => plot::Axes::LogLog((0.5, 30.0)),
+                Some(_) => plot::Axes::LogX((0.5, 30.0)),
+            },
             bands: vec![],
         })
         .collect();
@@ -126,7 +129,8 @@ pub fn frequency_response(study: &Study, dir: &Path) -> Result<Option<Figure>> {
     Ok(Some(fig))
 }
 
-/// The output PSDs (gain² × the road's temporal PSD) under each stationary road set.
+/// The outputs' cumulative RMS over frequency (from gain² × the road's
+/// temporal PSD) under each stationary road set the study optimises on.
 pub fn output_psds(study: &Study, dir: &Path) -> Result<Vec<Figure>> {
     let mut out = Vec::new();
     for c in &study.model.psds {
@@ -135,7 +139,7 @@ pub fn output_psds(study: &Study, dir: &Path) -> Result<Vec<Figure>> {
         };
         let fig = Figure::OutputPsd(road.clone());
         let title = format!(
-            "Output PSDs under {road} (ISO class {class}) at {} m/s: gain² × the road's PSD",
+            "Cumulative RMS under {road} (ISO class {class}) at {} m/s, from 0.5 Hz",
             c.speed
         );
         quantity_grid(study, c, &fig, &title, dir)?;

@@ -39,7 +39,7 @@ pub struct Figures {
     pub others: Vec<Figure>,
     /// The ablation figure.
     pub ablation: Option<Figure>,
-    /// The model-only figures: frequency responses, output PSDs, speed × class.
+    /// The model-only figures: frequency responses, cumulative RMS, speed × class.
     pub model: Vec<Figure>,
     /// The distance to each reference front, in the study's order.
     pub reference: Vec<Figure>,

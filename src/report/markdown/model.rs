@@ -1,4 +1,4 @@
-//! The model section: frequency responses, output PSDs and the speed × class
+//! The model section: frequency responses, cumulative RMS and the speed × class
 //! map, what the linear model says without a road sample.
 
 use super::super::doc::{Doc, Table};
@@ -250,7 +250,7 @@ fn modes_table(study: &Study, doc: &mut Doc) {
     doc.table(table);
 }
 
-/// The frequency responses, output PSDs and the speed × class map: what the
+/// The frequency responses, cumulative RMS and the speed × class map: what the
 /// linear model says without a road sample.
 pub(super) fn frequency_section(study: &Study, figures: &Figures, doc: &mut Doc) {
     if study.model.gains.is_empty() {
@@ -258,7 +258,7 @@ pub(super) fn frequency_section(study: &Study, figures: &Figures, doc: &mut Doc)
     }
     doc.heading(2, "Frequency responses");
     doc.paragraph(format!(
-        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road. Rows: `frequency_response.parquet`.",
+        "The gains per unit road height of the baseline, the named designs and each algorithm's selected design (median seed), from the 7-DOF model at {} m/s: each the square root of the output's PSD over one track's PSD with the two tracks independent and the rear wheels seeing each track (a + b)/v later, so the wheelbase filtering is in them. Multiplied by a road's spectrum they give the output PSDs, whose integrals are the expected J1², J2² and pitch² + roll² on a stationary road; the cumulative RMS figures under a stationary road set the study optimises on show those integrals' square roots growing with frequency (from 0.5 Hz), so the frequencies that carry each index are its steepest stretches. Rows: `frequency_response.parquet`.",
         study.model.responses.as_ref().map_or(f64::NAN, |r| r.speed)
     ));
     modes_table(study, doc);

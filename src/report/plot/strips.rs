@@ -26,21 +26,47 @@ pub fn strips(
     y_label: &str,
     rows: &[Vec<(String, Vec<Category>)>],
     zero: bool,
+    scales: &[Vec<String>],
 ) -> Result<()> {
+    // Panels with the same scale key share one y range: the range of all
+    // their values together, so that equal heights mean equal values.
+    let key = |r: usize, k: usize| scales.get(r).and_then(|row| row.get(k));
+    let mut shared: Vec<(String, (f64, f64))> = Vec::new();
+    for (r, panels) in rows.iter().enumerate() {
+        for k in 0..panels.len() {
+            let Some(name) = key(r, k) else { continue };
+            if shared.iter().any(|(n, _)| n == name) {
+                continue;
+            }
+            let values = rows.iter().enumerate().flat_map(|(r2, ps)| {
+                ps.iter()
+                    .enumerate()
+                    .filter(move |(k2, _)| key(r2, *k2) == Some(name))
+                    .flat_map(|(_, p)| p.1.iter().flat_map(|c| c.2.iter().copied()))
+            });
+            shared.push((name.clone(), honest_range(values, zero)));
+        }
+    }
+    let range_of = |r: usize, k: usize| {
+        key(r, k).and_then(|name| shared.iter().find(|(n, _)| n == name).map(|x| x.1))
+    };
     render(path, title, |root| {
         let areas = root.split_evenly((rows.len().max(1), 1));
-        for (row_area, panels) in areas.iter().zip(rows) {
-            strip_row(row_area, y_label, panels, zero, path)?;
+        for (r, (row_area, panels)) in areas.iter().zip(rows).enumerate() {
+            let ranges: Vec<Option<(f64, f64)>> =
+                (0..panels.len()).map(|k| range_of(r, k)).collect();
+            strip_row(row_area, y_label, panels, &ranges, zero, path)?;
         }
         Ok(())
     })
 }
 
-/// One row of panels.
+/// One row of panels, each on its own range or the shared one `ranges` gives.
 fn strip_row(
     root: &Area,
     y_label: &str,
     panels: &[(String, Vec<Category>)],
+    ranges: &[Option<(f64, f64)>],
     zero: bool,
     path: &Path,
 ) -> Result<()> {
@@ -51,8 +77,18 @@ fn strip_row(
     // the whole width, so that every label fits on a line or two.
     if panels.iter().any(|p| p.1.len() > 7) || panels.iter().map(weight).sum::<f64>() > 12.0 {
         let rows = root.split_evenly((panels.len(), 1));
-        for (area, (panel_title, categories)) in rows.iter().zip(panels) {
-            strip_panel(area, panel_title, y_label, categories, path, true, zero)?;
+        for (k, (area, (panel_title, categories))) in rows.iter().zip(panels).enumerate() {
+            let range = ranges.get(k).copied().flatten();
+            strip_panel(
+                area,
+                panel_title,
+                y_label,
+                categories,
+                range,
+                path,
+                true,
+                zero,
+            )?;
         }
         return Ok(());
     }
@@ -72,6 +108,7 @@ fn strip_row(
             panel_title,
             if k == 0 { y_label } else { "" },
             categories,
+            ranges.get(k).copied().flatten(),
             path,
             false,
             zero,
@@ -100,17 +137,20 @@ fn honest_range(values: impl Iterator<Item = f64> + Clone, zero: bool) -> (f64, 
     (lo, hi)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn strip_panel(
     area: &Area,
     title: &str,
     y_label: &str,
     categories: &[Category],
+    range: Option<(f64, f64)>,
     path: &Path,
     wide: bool,
     zero: bool,
 ) -> Result<()> {
     let n = categories.len().max(1);
-    let (y0, y1) = honest_range(categories.iter().flat_map(|c| c.2.iter().copied()), zero);
+    let (y0, y1) = range
+        .unwrap_or_else(|| honest_range(categories.iter().flat_map(|c| c.2.iter().copied()), zero));
     let mut chart = ChartBuilder::on(area)
         .caption(title, ("sans-serif", px(20)))
         .margin(px(if wide { 8 } else { 16 }))
