@@ -130,6 +130,20 @@ pub struct Decision {
     /// Where the candidate built is not the best by the rule: the best, and
     /// how the two were found equivalent.
     pub equivalent: Option<Equivalent>,
+    /// With `round:`, the built (or closest) candidate rounded to the
+    /// catalogue steps and what it delivers on the same evaluation set.
+    pub rounded: Option<Rounded>,
+}
+
+/// A candidate rounded to the catalogue steps (`round:`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rounded {
+    /// Its design variables by name, rounded.
+    pub variables: Vec<(String, f64)>,
+    /// Per objective: the mean gain over the baseline on the evaluation set, %.
+    pub delivered: Vec<f64>,
+    /// The share of the realisations within every limit.
+    pub feasible_share: f64,
 }
 
 /// Two candidates equivalent within the margin: the best by the rule, and
@@ -534,9 +548,11 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
         warnings: Vec::new(),
         tolerance: None,
         equivalent,
+        rounded: None,
     };
     decision.warnings = warnings(exp, res, &decision);
     decision.tolerance = tolerance_share(exp, res, &decision);
+    decision.rounded = rounded(exp, res, &decision);
     Some(decision)
 }
 
@@ -573,6 +589,29 @@ fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<Tole
         draws: rows.len(),
         every_index_better: share(&|g| g > 0.0),
         clears_margin: share(&|g| g >= d.margin),
+    })
+}
+
+/// The built (or closest) candidate rounded to the catalogue steps, where
+/// the run evaluated it (`tolerance.parquet`'s rounded row for that design).
+fn rounded(exp: &Experiment, res: &Results, d: &Decision) -> Option<Rounded> {
+    let r = exp.round?;
+    let c = d.built().or(d.best())?;
+    let (a, seed) = (c.algorithm?, c.seed?);
+    let row = res.tolerance.iter().find(|t| {
+        t.rounded
+            && t.variant == c.variant
+            && t.tuned_on == c.tuned_on
+            && t.algorithm == a
+            && t.seed == seed
+            && t.road == d.road
+    })?;
+    let names: Vec<String> = c.variables.iter().map(|(n, _)| n.clone()).collect();
+    let x: Vec<f64> = c.variables.iter().map(|(_, v)| *v).collect();
+    Some(Rounded {
+        variables: names.iter().cloned().zip(r.round(&names, &x)).collect(),
+        delivered: d.objectives.iter().map(|m| row.delivered_of(*m)).collect(),
+        feasible_share: row.feasible_share,
     })
 }
 
@@ -837,6 +876,7 @@ mod tests {
             warnings: Vec::new(),
             tolerance: None,
             equivalent: None,
+            rounded: None,
         };
         assert_eq!(d.shortfalls(), vec![(Metric::J1, 0.2)]);
         assert!(d.built().is_none());

@@ -125,7 +125,7 @@ pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
     {
         may.push(crate::results::VerdictSetRow::FILE);
     }
-    if exp.tolerances.is_some() && exp.main().validation.is_some() {
+    if (exp.tolerances.is_some() || exp.round.is_some()) && exp.main().validation.is_some() {
         may.push(crate::results::ToleranceRow::FILE);
     }
     if exp

@@ -130,6 +130,16 @@ pub fn document(d: &Decision) -> Value {
             }),
         );
     }
+    if let Some(r) = &d.rounded {
+        o.insert(
+            "rounded".into(),
+            json!({
+                "design": variables(&r.variables),
+                "delivered": by_objective(d, r.delivered.iter().map(|g| json!(g))),
+                "feasible_share": r.feasible_share,
+            }),
+        );
+    }
     if let Some(t) = &d.tolerance {
         o.insert(
             "tolerance".into(),

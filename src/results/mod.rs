@@ -147,7 +147,8 @@ pub struct Results {
     /// The verdict's common evaluation set (empty where no variant runs loads
     /// or speeds, or the main variant does not validate).
     pub verdict_set: Vec<GeneralisationRow>,
-    /// The verdict candidates' tolerance draws (empty without `tolerances:`).
+    /// The verdict candidates' tolerance draws and rounded designs (empty
+    /// without `tolerances:` and `round:`).
     pub tolerance: Vec<ToleranceRow>,
     /// A nonlinear car's designs under it and under its linearisation
     /// (empty for a linear car).

@@ -1,7 +1,8 @@
-//! `tolerance.parquet` (with `tolerances:`): each verdict candidate's design
-//! drawn within its manufacturing tolerances, every draw's delivered gain on
-//! the verdict's evaluation set (the report road's fresh realisations, under
-//! the conditions the verdict weighs), paired with the baseline on each.
+//! `tolerance.parquet` (with `tolerances:` or `round:`): each verdict
+//! candidate's design as picked, drawn within its manufacturing tolerances
+//! and rounded to the catalogue steps, each one's delivered gain on the
+//! verdict's evaluation set (the report road's fresh realisations, under the
+//! conditions the verdict weighs), paired with the baseline on each.
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
@@ -17,6 +18,8 @@ pub mod cols {
     pub const DRAW: &str = "draw";
     /// The share of the realisations on which the drawn design is within every limit.
     pub const FEASIBLE_SHARE: &str = "feasible_share";
+    /// True for the design rounded to the catalogue steps.
+    pub const ROUNDED: &str = "rounded";
 }
 
 /// One draw of one candidate.
@@ -32,8 +35,11 @@ pub struct ToleranceRow {
     pub algorithm: AlgorithmKind,
     /// The run (seed) whose selected design it is: the median seed's.
     pub seed: u64,
-    /// 0: the design as picked; 1 … N: a draw within the tolerances.
+    /// 0: the design as picked (or, `rounded`, rounded); 1 … N: a draw
+    /// within the tolerances.
     pub draw: u64,
+    /// True for the design rounded to the catalogue steps (`round:`), draw 0.
+    pub rounded: bool,
     /// The mean over the realisations of `100·(baseline − design)/baseline`,
     /// in [`Metric::ALL`]'s order.
     pub delivered: [f64; Metric::COUNT],
@@ -60,6 +66,7 @@ crate::record! {
     [algorithm] = cell(col::ALGORITHM, "", "the candidate's algorithm"),
     [seed] = cell(col::SEED, "", "the run whose selected design it is (the median seed's)"),
     [draw] = cell(cols::DRAW, "", "0: the design as picked; 1 … N: a draw, every variable times an independent uniform factor in 1 ± its tolerance"),
+    [rounded] = cell(cols::ROUNDED, "", "true: the design as picked rounded to the catalogue steps (`round:`), draw 0"),
     [delivered] = part(Improvements, (), &[Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "mean over the fresh realisations of the gain over the baseline on the same realisation")]),
     [feasible_share] = cell(cols::FEASIBLE_SHARE, "", "share of the realisations within every limit"),
 }

@@ -573,29 +573,41 @@ pub(super) fn estimate(
             });
         }
     }
-    // The tolerance draws: every variant's median-seed pick per algorithm
-    // and road set, drawn `draws` times, on the report road's realisations
+    // The tolerance draws and the rounded designs: every variant's
+    // median-seed pick per algorithm and road set, drawn `draws` times and
+    // rounded to the catalogue steps, on the report road's realisations
     // (under the conditions above where a variant has them).
     let eval = conditions.or_else(|| exp.main().as_car());
-    if let (false, Some(t), Some(val), Some(cv)) = (
-        stage == Stage::Shard,
-        exp.tolerances,
-        &exp.main().validation,
-        eval,
-    ) {
+    let draws = match (exp.tolerances, exp.round) {
+        (None, None) => None,
+        (t, r) => Some(t.map_or(0, |t| t.draws) + u64::from(r.is_some())),
+    };
+    if let (false, Some(n), Some(val), Some(cv)) =
+        (stage == Stage::Shard, draws, &exp.main().validation, eval)
+    {
         if let Some((per_design, build, cases)) = report_road_cost(exp, cv, roads)? {
             let picks: usize = exp
                 .variants
                 .iter()
                 .filter_map(|v| v.car().map(|c| v.algorithms.len() * c.roads.len()))
                 .sum();
-            let designs = (picks * (t.draws as usize + 1) + 1) as f64;
+            let designs = (picks * (n as usize + 1) + 1) as f64;
+            let key = if exp.tolerances.is_some() {
+                "tolerances.draws"
+            } else {
+                "round"
+            };
             parts.push(Part {
                 what: format!(
-                    "`tolerances.draws` ({} draws × {picks} candidates × {} realisations × {cases:.0} cases)",
-                    t.draws, val.realisations
+                    "`{key}` ({} × {picks} candidates × {} realisations × {cases:.0} cases)",
+                    match (exp.tolerances, exp.round) {
+                        (Some(t), Some(_)) => format!("{} draws and the rounded design", t.draws),
+                        (Some(t), None) => format!("{} draws", t.draws),
+                        _ => "the rounded design".to_string(),
+                    },
+                    val.realisations
                 ),
-                key: "tolerances.draws".into(),
+                key: key.into(),
                 cpu_seconds: val.realisations as f64 * (designs * per_design + build),
                 also: vec![exp
                     .main()

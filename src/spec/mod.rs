@@ -60,6 +60,8 @@ pub struct Experiment {
     pub verdict_margin: f64,
     /// The tolerances the verdict's candidates are drawn within, when given.
     pub tolerances: Option<schema::Tolerances>,
+    /// The catalogue steps the verdict's candidates are rounded to, when given.
+    pub round: Option<schema::Rounding>,
 }
 
 impl Experiment {
@@ -112,6 +114,7 @@ impl Experiment {
             paper: spec.paper.clone(),
             verdict_margin: spec.verdict.unwrap_or_default().margin,
             tolerances: spec.tolerances,
+            round: spec.round,
             slurm: spec.slurm.clone(),
             expectations,
             declared,

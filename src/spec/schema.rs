@@ -265,6 +265,49 @@ fn default_draws() -> u64 {
     200
 }
 
+/// Catalogue steps the verdict's candidates are rounded to (`round:`), each
+/// variable to the nearest multiple of its step: what a supplier can build.
+/// A step left out leaves those variables as they are.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rounding {
+    /// Springs and anti-roll bars, N/m (500: to the nearest 500 N/m).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+    /// Dampers, Ns/m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping: Option<f64>,
+    /// Rebound ratios (0.25: to the nearest quarter).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rebound_ratio: Option<f64>,
+}
+
+impl Rounding {
+    /// The step of the design variable `name` (its grouping's name), if
+    /// that kind of variable is rounded.
+    pub fn step_of(&self, name: &str) -> Option<f64> {
+        if name.contains("rebound_ratio") {
+            self.rebound_ratio
+        } else if name.contains("damping") {
+            self.damping
+        } else {
+            self.stiffness
+        }
+    }
+
+    /// `x` (the variables named `names`) rounded to the catalogue steps.
+    pub fn round(&self, names: &[String], x: &[f64]) -> Vec<f64> {
+        names
+            .iter()
+            .zip(x)
+            .map(|(n, v)| match self.step_of(n) {
+                Some(step) => (v / step).round() * step,
+                None => *v,
+            })
+            .collect()
+    }
+}
+
 /// How the verdict decides (`verdict:`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -375,6 +418,9 @@ pub struct Spec {
     /// Manufacturing tolerances the verdict's candidates are drawn within.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerances: Option<Tolerances>,
+    /// Catalogue steps the verdict's candidates are rounded to and evaluated at.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub round: Option<Rounding>,
     /// How the verdict decides between building a candidate and keeping the
     /// baseline (not part of what results depend on, so not in the hash: the
     /// report decides again from the same results).

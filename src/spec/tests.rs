@@ -425,3 +425,40 @@ fn bad_scenarios_are_named() {
         .to_string();
     assert!(e.contains("scenarios") && e.contains("full-car"), "{e}");
 }
+
+#[test]
+fn round_takes_each_variable_to_its_kinds_nearest_step_and_bad_steps_name_the_key() {
+    let e = load(&format!("{MIN}round: {{stiffness: 500, damping: 50}}\n")).unwrap();
+    let r = e.round.unwrap();
+    let names: Vec<String> = [
+        "front_stiffness",
+        "rear_stiffness",
+        "front_damping",
+        "rear_damping",
+        "front_anti_roll_bar",
+        "front_rebound_ratio",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let x = [20_254.0, 31_749.9, 1_747.0, 1_724.9, 12_260.0, 1.37];
+    // Springs and bars to 500 N/m, dampers to 50 Ns/m, rebound ratios kept
+    // (no step given).
+    assert_eq!(
+        r.round(&names, &x),
+        vec![20_500.0, 31_500.0, 1_750.0, 1_700.0, 12_500.0, 1.37]
+    );
+    assert!(load(MIN).unwrap().round.is_none());
+    for (bad, key) in [
+        ("{stiffness: 0}", "round.stiffness"),
+        ("{damping: -50}", "round.damping"),
+        ("{rebound_ratio: 3}", "round.rebound_ratio"),
+        ("{stiffness: .nan}", "round.stiffness"),
+    ] {
+        let err = load(&format!("{MIN}round: {bad}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(key), "{bad}: {err}");
+    }
+    assert!(load(&format!("{MIN}round: {{springs: 500}}\n")).is_err());
+}

@@ -665,6 +665,22 @@ pub(super) fn experiment(spec: &Spec, variants: &[Variant], sources: &Sources) -
             ));
         }
     }
+    if let Some(r) = &spec.round {
+        for (key, v, most) in [
+            ("round.stiffness", r.stiffness, 100_000.0),
+            ("round.damping", r.damping, 10_000.0),
+            ("round.rebound_ratio", r.rebound_ratio, 1.0),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0 && v <= most) {
+                    return Err(sources.error(
+                        key,
+                        format!("expected a catalogue step above 0 and at most {most}, got {v}"),
+                    ));
+                }
+            }
+        }
+    }
     if let Some(v) = &spec.verdict {
         if !(v.margin.is_finite() && (0.0..=100.0).contains(&v.margin)) {
             return Err(sources.error(

@@ -349,3 +349,64 @@ fn bad_tolerances_are_refused_naming_the_key() {
         assert_eq!(o.stderr.trim().lines().count(), 1, "{bad}: {}", o.stderr);
     }
 }
+
+#[test]
+fn the_rounded_design_is_the_pick_on_catalogue_steps_evaluated_on_the_same_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let extra = "objectives: [J1]\nbounds: {stiffness: [15000, 25000], damping: [600, 1500]}\n";
+    let steps = [("stiffness", 1000.0), ("damping", 100.0)];
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!(
+            "{extra}round: {{stiffness: 1000, damping: 100}}\n"
+        )),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    let rounded = v["rounded"]["design"]
+        .as_object()
+        .expect("a rounded design");
+    let picked = v["design"].as_object().unwrap();
+    assert_eq!(rounded.len(), picked.len(), "{v:#}");
+    for (name, x) in rounded {
+        let x = x.as_f64().unwrap();
+        let step = steps.iter().find(|(k, _)| name.contains(k)).unwrap().1;
+        // A whole number of steps, and the nearest one to the pick.
+        assert!((x / step - (x / step).round()).abs() < 1e-9, "{name} {x}");
+        let was = picked[name].as_f64().unwrap();
+        assert!((x - was).abs() <= step / 2.0 + 1e-9, "{name}: {was} → {x}");
+    }
+    assert!(v["rounded"]["delivered"]["J1"]
+        .as_f64()
+        .unwrap()
+        .is_finite());
+    // Without `tolerances:` the file holds each candidate as picked and
+    // rounded only: one rounded row for each draw-0 row.
+    let t = Table::read_parquet(&d.join("results/t/tolerance.parquet")).unwrap();
+    let (Some(Values::Bool(r)), Some(Values::I64(draw))) = (t.get("rounded"), t.get("draw")) else {
+        panic!("{:?}", t.names());
+    };
+    assert!(draw.iter().all(|x| *x == 0), "{draw:?}");
+    assert_eq!(2 * r.iter().filter(|x| **x).count(), r.len(), "{r:?}");
+
+    // Steps far below a design's resolution change nothing measurable: the
+    // rounded design delivers what the pick delivers.
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!(
+            "{extra}round: {{stiffness: 0.001, damping: 0.001}}\n"
+        )),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet", "--force"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    let (a, b) = (
+        v["rounded"]["delivered"]["J1"].as_f64().unwrap(),
+        v["delivered"]["J1"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-3, "{a} against {b}");
+}

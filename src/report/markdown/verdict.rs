@@ -299,6 +299,25 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
             100.0 * t.clears_margin
         ));
     }
+    if let (Some(r), Some(c)) = (&d.rounded, d.built().or(d.best())) {
+        let gains: Vec<String> = d
+            .objectives
+            .iter()
+            .zip(&r.delivered)
+            .zip(&c.delivered)
+            .map(|((m, g), was)| format!("{} {} (as picked {})", m.name(), pct(*g), pct(*was)))
+            .collect();
+        let clears = r.delivered.iter().all(|g| *g >= d.margin);
+        doc.paragraph(format!(
+            "Rounded to the catalogue steps (`round:`), the {} design is {}; on the same evaluation set it delivers {}, within every limit on {:.0} % of the realisations: its mean gains {} the {} % margin (a mean, not an interval: the rounded design was not resampled).",
+            if d.built.is_some() { "built" } else { "closest" },
+            vars(&r.variables),
+            gains.join(", "),
+            100.0 * r.feasible_share,
+            if clears { "still clear" } else { "no longer all clear" },
+            d.margin
+        ));
+    }
     if !d.warnings.is_empty() {
         doc.paragraph("Warnings:");
         doc.list(

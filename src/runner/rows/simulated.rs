@@ -366,9 +366,10 @@ impl Rows<'_> {
         Ok(out)
     }
 
-    /// `tolerance.parquet`: with `tolerances:` and the main variant
+    /// `tolerance.parquet`: with `tolerances:` or `round:` and the main variant
     /// validating, every variant's median-seed pick per algorithm and road
-    /// set, as picked (draw 0) and drawn `draws` times within the tolerances
+    /// set, as picked (draw 0), rounded to the catalogue steps (`round:`,
+    /// `rounded`) and drawn `draws` times within the tolerances
     /// (every design variable times an independent uniform factor in 1 ± its
     /// tolerance; draw d's factors the same for every candidate), each on
     /// realisations 1 … R of the report's road set under the verdict's
@@ -377,11 +378,21 @@ impl Rows<'_> {
     pub fn tolerance(&self) -> Result<Vec<ToleranceRow>> {
         use rand::{RngExt, SeedableRng};
         let main = self.exp.main();
-        let (Some(tol), Some(val), Some(shown)) =
-            (self.exp.tolerances, &main.validation, &self.exp.shown_road)
-        else {
+        let (Some(val), Some(shown)) = (&main.validation, &self.exp.shown_road) else {
             return Ok(Vec::new());
         };
+        if self.exp.tolerances.is_none() && self.exp.round.is_none() {
+            return Ok(Vec::new());
+        }
+        // Without `tolerances:` no draw; without `round:` no rounded design.
+        let tol = self
+            .exp
+            .tolerances
+            .unwrap_or(crate::spec::schema::Tolerances {
+                stiffness: 0.0,
+                damping: 0.0,
+                draws: 0,
+            });
         let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
             return Ok(Vec::new());
         };
@@ -428,6 +439,10 @@ impl Rows<'_> {
                             .collect();
                         drawn.push(p.grouping.suspension(&y));
                     }
+                    // The rounded design last, after the draws.
+                    if let Some(r) = &self.exp.round {
+                        drawn.push(p.grouping.suspension(&r.round(&names, &x)));
+                    }
                     let j = &self.plan.jobs[k];
                     candidates.push((
                         common.unwrap_or(vi),
@@ -438,6 +453,7 @@ impl Rows<'_> {
                             algorithm: j.key.group.algorithm,
                             seed: j.key.seed,
                             draw: 0,
+                            rounded: false,
                             delivered: [0.0; Metric::COUNT],
                             feasible_share: 0.0,
                         },
@@ -447,7 +463,7 @@ impl Rows<'_> {
             }
         }
         let limits = main.constraints;
-        let draws = tol.draws as usize + 1;
+        let draws = tol.draws as usize + 1 + usize::from(self.exp.round.is_some());
         let mut sums = vec![[0.0; Metric::COUNT]; candidates.len() * draws];
         let mut feasible = vec![0usize; candidates.len() * draws];
         let evaluators: Vec<usize> = crate::stats::distinct(candidates.iter().map(|c| &c.0))
@@ -483,8 +499,11 @@ impl Rows<'_> {
         for (i, (_, row, _)) in candidates.iter().enumerate() {
             for d in 0..draws {
                 let at = i * draws + d;
+                // The last of a candidate's designs with `round:` is the rounded one.
+                let rounded = self.exp.round.is_some() && d + 1 == draws;
                 out.push(ToleranceRow {
-                    draw: d as u64,
+                    draw: if rounded { 0 } else { d as u64 },
+                    rounded,
                     delivered: sums[at].map(|s| s / r),
                     feasible_share: feasible[at] as f64 / r,
                     ..row.clone()
