@@ -379,7 +379,7 @@ impl Study {
                 .main()
                 .car()
                 .is_some_and(|c| c.targets != crate::spec::Targets::default()),
-            references: reference::ReferenceStudy::all(res, &ablation),
+            references: reference::ReferenceStudy::all(res, &ablation, exp),
             robustness: robust::robustness(exp, res, &objectives),
             scenario_variants,
             pareto,

@@ -7,9 +7,11 @@
 use std::collections::BTreeMap;
 
 use crate::algorithms::AlgorithmKind;
+use crate::model::Metric;
 use crate::optim::terminate::{stop_generation, Termination};
 use crate::results::reference::{ReferenceSearch, ReferenceSource};
 use crate::results::Results;
+use crate::spec::Experiment;
 
 use super::figures::Curve;
 use super::summary::distinct;
@@ -48,6 +50,10 @@ pub struct BudgetRow {
     pub final_fraction: (f64, f64, f64),
     /// Final IGD+ (baseline-normalised units): median, lowest, highest.
     pub final_igd_plus: (f64, f64, f64),
+    /// Final hypervolume with the objectives normalised by the reference
+    /// front's ideal and nadir points and the reference point `1 + 1/H` in
+    /// every objective ([`normalised_hypervolume`]): median, lowest, highest.
+    pub final_normalised: (f64, f64, f64),
     /// The runs were stopped by a `termination:` rule of their own, so the
     /// full-budget front is not known and no setting is measured.
     pub terminated: bool,
@@ -164,6 +170,8 @@ pub struct ReferenceStudy {
     pub points: usize,
     /// Points contributed by each source, grid first.
     pub by_source: Vec<(ReferenceSource, usize)>,
+    /// The reference front's own normalised hypervolume and its `H`.
+    pub normalised: (f64, usize),
     /// Hypervolume fraction against evaluations, per algorithm.
     pub curves: Vec<Curve>,
     /// The budget table, per algorithm.
@@ -182,7 +190,7 @@ fn spread(mut v: Vec<f64>) -> (f64, f64, f64) {
 impl ReferenceStudy {
     /// Every reference front of the results, in the order written; the
     /// ablation's rows give each group's budget and termination rule.
-    pub fn all(res: &Results, ablation: &[AblationRow]) -> Vec<ReferenceStudy> {
+    pub fn all(res: &Results, ablation: &[AblationRow], exp: &Experiment) -> Vec<ReferenceStudy> {
         let cells: Vec<(String, String)> = distinct(
             res.reference
                 .iter()
@@ -190,13 +198,24 @@ impl ReferenceStudy {
         );
         cells
             .into_iter()
-            .map(|(variant, road)| Self::of(res, ablation, variant, road))
+            .map(|(variant, road)| {
+                // The variant's objectives, and one population for every
+                // algorithm's normalised hypervolume: its first algorithm's.
+                let v = exp.variants.iter().find(|x| x.name == variant);
+                let objectives = v.map_or_else(Vec::new, |v| v.objectives.clone());
+                let population = v
+                    .and_then(|v| v.algorithms.first())
+                    .map_or(0, |a| a.shape().0);
+                Self::of(res, ablation, &objectives, population, variant, road)
+            })
             .collect()
     }
 
     fn of(
         res: &Results,
         ablation: &[AblationRow],
+        objectives: &[Metric],
+        population: usize,
         variant: String,
         road: String,
     ) -> ReferenceStudy {
@@ -204,6 +223,11 @@ impl ReferenceStudy {
             .reference
             .iter()
             .filter(|r| r.variant == variant && r.road == road)
+            .collect();
+        let reference: Vec<Vec<f64>> = rows
+            .iter()
+            .filter(|r| r.feasible)
+            .map(|r| r.scores.objectives(objectives))
             .collect();
         let search = rows[0].search;
         let mut counts: BTreeMap<ReferenceSource, usize> = BTreeMap::new();
@@ -270,6 +294,18 @@ impl ReferenceStudy {
                     .map(|x| if k == 0 { x.1 } else { x.2 })
                     .collect()
             };
+            // Each seed's final feasible front, normalised as Ishibuchi et al. do.
+            let mut fronts: BTreeMap<u64, Vec<Vec<f64>>> = BTreeMap::new();
+            for f in res.fronts_of(g).filter(|f| f.feasible) {
+                fronts
+                    .entry(f.key.seed)
+                    .or_default()
+                    .push(f.scores.objectives(objectives));
+            }
+            let normalised: Vec<f64> = fronts
+                .values()
+                .map(|front| normalised_hypervolume(front, &reference, population).0)
+                .collect();
             budgets.push(BudgetRow {
                 algorithm: g.algorithm,
                 seeds,
@@ -277,6 +313,7 @@ impl ReferenceStudy {
                 reach,
                 final_fraction: spread(last(0)),
                 final_igd_plus: spread(last(1)),
+                final_normalised: spread(normalised),
                 terminated,
                 setting,
                 control: None,
@@ -295,7 +332,9 @@ impl ReferenceStudy {
                 }
             }
         }
+        let (own, h) = normalised_hypervolume(&reference, &reference, population);
         ReferenceStudy {
+            normalised: (own, h),
             n_var: rows[0].variables.len(),
             points: rows.len(),
             by_source: counts.into_iter().collect(),
@@ -315,6 +354,61 @@ impl ReferenceStudy {
             .map(|s| s.1)
             .sum()
     }
+}
+
+/// The hypervolume of `front` with every objective normalised by the
+/// reference front's ideal and nadir points, `(f − ideal)/(nadir − ideal)`,
+/// and the reference point `1 + 1/H` in each (Ishibuchi et al. 2017, "How to
+/// specify a reference point in hypervolume calculation"): `H` the largest
+/// number of divisions whose simplex lattice, `C(H + m − 1, m − 1)` points,
+/// fits in the population (1 at least). So a front's share of the box
+/// rewards reaching the reference front's extremes no more than its middle.
+/// Returns the hypervolume and `H`; NaN for an empty front or reference.
+pub fn normalised_hypervolume(
+    front: &[Vec<f64>],
+    reference: &[Vec<f64>],
+    population: usize,
+) -> (f64, usize) {
+    let m = reference.first().map_or(0, |r| r.len());
+    let mut h = 1usize;
+    let lattice = |h: usize| -> f64 {
+        // C(h + m − 1, m − 1)
+        (1..m).fold(1.0, |c, k| c * (h + k) as f64 / k as f64)
+    };
+    while m > 0 && lattice(h + 1) <= population as f64 {
+        h += 1;
+    }
+    if front.is_empty() || reference.is_empty() {
+        return (f64::NAN, h);
+    }
+    let ideal: Vec<f64> = (0..m)
+        .map(|k| reference.iter().map(|p| p[k]).fold(f64::INFINITY, f64::min))
+        .collect();
+    let nadir: Vec<f64> = (0..m)
+        .map(|k| {
+            reference
+                .iter()
+                .map(|p| p[k])
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
+    let scaled: Vec<Vec<f64>> = front
+        .iter()
+        .map(|p| {
+            (0..m)
+                .map(|k| {
+                    let span = nadir[k] - ideal[k];
+                    if span > 0.0 {
+                        (p[k] - ideal[k]) / span
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let r = vec![1.0 + 1.0 / h as f64; m];
+    (crate::optim::hypervolume::hypervolume(&scaled, &r), h)
 }
 
 /// When each seed's run (its `(evaluations, hv_fraction, igd_plus)` per
@@ -359,6 +453,38 @@ impl ReachBuilder {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_normalised_hypervolume_is_the_box_to_one_plus_one_over_h_from_the_reference_corners() {
+        // Three objectives and a population of 150: the largest simplex
+        // lattice that fits has H = 15 divisions (136 points; 16 would need 153).
+        let reference = vec![
+            vec![0.0, 5.0, 5.0],
+            vec![5.0, 0.0, 5.0],
+            vec![5.0, 5.0, 0.0],
+        ];
+        let r: f64 = 1.0 + 1.0 / 15.0;
+        // A front at the ideal corner holds the whole box; one at the nadir
+        // only its 1/H corner; scale and offset of the objectives drop out.
+        let (ideal, h) = normalised_hypervolume(&[vec![0.0, 0.0, 0.0]], &reference, 150);
+        assert_eq!(h, 15);
+        assert!((ideal - r.powi(3)).abs() < 1e-12, "{ideal}");
+        let (nadir, _) = normalised_hypervolume(&[vec![5.0, 5.0, 5.0]], &reference, 150);
+        assert!((nadir - (1.0 / 15.0f64).powi(3)).abs() < 1e-12, "{nadir}");
+        let shifted: Vec<Vec<f64>> = reference
+            .iter()
+            .map(|p| p.iter().map(|x| 10.0 + 2.0 * x).collect())
+            .collect();
+        let (a, _) = normalised_hypervolume(&reference, &reference, 150);
+        let (b, _) = normalised_hypervolume(&shifted, &shifted, 150);
+        assert!((a - b).abs() < 1e-12 && a > nadir && a < ideal, "{a} {b}");
+        // Two objectives and 100 points: H = 99; nothing to measure: NaN.
+        assert_eq!(
+            normalised_hypervolume(&[vec![0.0, 0.0]], &[vec![0.0, 1.0], vec![1.0, 0.0]], 100).1,
+            99
+        );
+        assert!(normalised_hypervolume(&[], &reference, 150).0.is_nan());
+    }
 
     /// A run of 100 generations of 10 evaluations whose hypervolume rises
     /// linearly to 1 at generation 10, then jumps by `jump` at generation

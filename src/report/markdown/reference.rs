@@ -188,10 +188,12 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
             .number("evaluations to 99 % of the reference hypervolume: median (range)")
             .number("to 99.9 %")
             .number("final hypervolume fraction: median (range)")
-            .number("final IGD+: median (range)");
+            .number("final IGD+: median (range)")
+            .number("final normalised hypervolume: median (range)");
         for b in &r.budgets {
             let (f, flo, fhi) = b.final_fraction;
             let (d, dlo, dhi) = b.final_igd_plus;
+            let (n, nlo, nhi) = b.final_normalised;
             table.row(vec![
                 b.algorithm.label().to_string(),
                 b.seeds.to_string(),
@@ -205,9 +207,16 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
                     percent_share(fhi)
                 ),
                 format!("{} ({}–{})", sig(d), sig(dlo), sig(dhi)),
+                format!("{} ({}–{})", sig(n), sig(nlo), sig(nhi)),
             ]);
         }
         doc.table(table);
+        let (own, h) = r.normalised;
+        doc.paragraph(format!(
+            "Normalised hypervolume (Ishibuchi et al. 2017): every objective scaled by the reference front's ideal and nadir points to 0–1 and the reference point 1 + 1/H = {:.4} in each, H = {h} the divisions of the largest simplex lattice the population holds, so a front's extremes count no more than its middle; the reference front's own is {}. The fraction above uses the runs' reference point in baseline units, which rewards a front's extremes more.",
+            1.0 + 1.0 / h as f64,
+            sig(own)
+        ));
         let mut items = Vec::new();
         for b in &r.budgets {
             let (f, _, _) = b.final_fraction;
