@@ -50,6 +50,10 @@ pub struct BudgetRow {
     pub final_fraction: (f64, f64, f64),
     /// Final IGD+ (baseline-normalised units): median, lowest, highest.
     pub final_igd_plus: (f64, f64, f64),
+    /// Final IGD+ to the grid's refined front alone, the runs' own points
+    /// left out of the reference (baseline-normalised units, car studies
+    /// only; NaN otherwise): median, lowest, highest.
+    pub final_igd_plus_grid: (f64, f64, f64),
     /// Final hypervolume with the objectives normalised by the reference
     /// front's ideal and nadir points and the reference point `1 + 1/H` in
     /// every objective ([`normalised_hypervolume`]): median, lowest, highest.
@@ -229,6 +233,22 @@ impl ReferenceStudy {
             .filter(|r| r.feasible)
             .map(|r| r.scores.objectives(objectives))
             .collect();
+        // The grid's refined front alone, in baseline units (a car's
+        // objectives over the baseline's on the same road set).
+        let baseline: Option<Vec<f64>> = res
+            .designs
+            .iter()
+            .find(|d| d.variant == variant && d.road == road && d.design.is_baseline())
+            .map(|d| objectives.iter().map(|m| m.of(&d.metrics)).collect());
+        let in_baseline_units = |p: Vec<f64>| -> Option<Vec<f64>> {
+            let b = baseline.as_ref()?;
+            Some(p.iter().zip(b).map(|(x, y)| x / y).collect())
+        };
+        let grid: Vec<Vec<f64>> = rows
+            .iter()
+            .filter(|r| r.feasible && r.source == ReferenceSource::Grid)
+            .filter_map(|r| in_baseline_units(r.scores.objectives(objectives)))
+            .collect();
         let search = rows[0].search;
         let mut counts: BTreeMap<ReferenceSource, usize> = BTreeMap::new();
         for r in &rows {
@@ -306,6 +326,20 @@ impl ReferenceStudy {
                 .values()
                 .map(|front| normalised_hypervolume(front, &reference, population).0)
                 .collect();
+            let to_grid: Vec<f64> = fronts
+                .values()
+                .map(|front| {
+                    let f: Vec<Vec<f64>> = front
+                        .iter()
+                        .filter_map(|p| in_baseline_units(p.clone()))
+                        .collect();
+                    if f.is_empty() || grid.is_empty() {
+                        f64::NAN
+                    } else {
+                        crate::optim::pareto::igd_plus(&f, &grid)
+                    }
+                })
+                .collect();
             budgets.push(BudgetRow {
                 algorithm: g.algorithm,
                 seeds,
@@ -313,6 +347,7 @@ impl ReferenceStudy {
                 reach,
                 final_fraction: spread(last(0)),
                 final_igd_plus: spread(last(1)),
+                final_igd_plus_grid: spread(to_grid),
                 final_normalised: spread(normalised),
                 terminated,
                 setting,

@@ -188,13 +188,20 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
             .number("evaluations to 99 % of the reference hypervolume: median (range)")
             .number("to 99.9 %")
             .number("final hypervolume fraction: median (range)")
-            .number("final IGD+: median (range)")
-            .number("final normalised hypervolume: median (range)");
+            .number("final IGD+: median (range)");
+        let grid_only = r
+            .budgets
+            .iter()
+            .any(|b| b.final_igd_plus_grid.0.is_finite());
+        if grid_only {
+            table = table.number("final IGD+ to the grid's front alone");
+        }
+        let mut table = table.number("final normalised hypervolume: median (range)");
         for b in &r.budgets {
             let (f, flo, fhi) = b.final_fraction;
             let (d, dlo, dhi) = b.final_igd_plus;
             let (n, nlo, nhi) = b.final_normalised;
-            table.row(vec![
+            let mut row = vec![
                 b.algorithm.label().to_string(),
                 b.seeds.to_string(),
                 evals(b.budget),
@@ -207,15 +214,25 @@ pub fn reference_section(study: &Study, figures: &[Figure], doc: &mut Doc) {
                     percent_share(fhi)
                 ),
                 format!("{} ({}–{})", sig(d), sig(dlo), sig(dhi)),
-                format!("{} ({}–{})", sig(n), sig(nlo), sig(nhi)),
-            ]);
+            ];
+            if grid_only {
+                let (g, glo, ghi) = b.final_igd_plus_grid;
+                row.push(format!("{} ({}–{})", sig(g), sig(glo), sig(ghi)));
+            }
+            row.push(format!("{} ({}–{})", sig(n), sig(nlo), sig(nhi)));
+            table.row(row);
         }
         doc.table(table);
         let (own, h) = r.normalised;
         doc.paragraph(format!(
-            "Normalised hypervolume (Ishibuchi et al. 2017): every objective scaled by the reference front's ideal and nadir points to 0–1 and the reference point 1 + 1/H = {:.4} in each, H = {h} the divisions of the largest simplex lattice the population holds, so a front's extremes count no more than its middle; the reference front's own is {}. The fraction above uses the runs' reference point in baseline units, which rewards a front's extremes more.",
+            "Normalised hypervolume (Ishibuchi et al. 2017): every objective scaled by the reference front's ideal and nadir points to 0–1 and the reference point 1 + 1/H = {:.4} in each, H = {h} the divisions of the largest simplex lattice the population holds, so a front's extremes count no more than its middle; the reference front's own is {}. The fraction above uses the runs' reference point in baseline units, which rewards a front's extremes more.{}",
             1.0 + 1.0 / h as f64,
-            sig(own)
+            sig(own),
+            if grid_only {
+                " IGD+ to the grid's front alone measures every run against the grid search's refined points only, so that no algorithm is measured partly against its own points, as it is against the joined front."
+            } else {
+                ""
+            }
         ));
         let mut items = Vec::new();
         for b in &r.budgets {
