@@ -309,7 +309,7 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
             .collect();
         let clears = r.delivered.iter().all(|g| *g >= d.margin);
         doc.paragraph(format!(
-            "Rounded to the catalogue steps (`round:`), the {} design is {}; on the same evaluation set it delivers {}, within every limit on {:.0} % of the realisations: its mean gains {} the {} % margin (a mean, not an interval: the rounded design was not resampled).",
+            "Rounded to the catalogue steps (`round:`), the {} design is {}; on the same evaluation set it delivers {}, within every limit on {:.0} % of the realisations: its mean gains {} the {} % margin (means over the realisations: no interval is kept for the rounded design).",
             if d.built.is_some() { "built" } else { "closest" },
             vars(&r.variables),
             gains.join(", "),
