@@ -24,6 +24,9 @@ pub struct Gap {
     pub promise: f64,
     /// Its smallest and largest value over seeds.
     pub promise_range: (f64, f64),
+    /// The 95 % bootstrap interval of the promise's mean over seeds: the
+    /// same kind of interval as the delivery's, for the figure.
+    pub promise_interval: (f64, f64),
     /// The gain on the fresh realisations: mean over realisations of the mean over seeds, %.
     pub delivery: f64,
     /// The 95 % bootstrap interval of `delivery` over realisations.
@@ -203,6 +206,7 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
                         finite.iter().copied().fold(f64::INFINITY, f64::min),
                         finite.iter().copied().fold(f64::NEG_INFINITY, f64::max),
                     ),
+                    promise_interval: bootstrap_interval(&finite),
                     delivery: Stat::of(&means).mean,
                     interval: bootstrap_interval(&means),
                 });
@@ -401,6 +405,7 @@ mod tests {
             metric: Metric::J1,
             promise,
             promise_range: (promise, promise),
+            promise_interval: (promise, promise),
             delivery: (lo + hi) / 2.0,
             interval: (lo, hi),
         }

@@ -563,8 +563,8 @@ pub fn out_of_sample(study: &Study, road: &str, dir: &Path) -> Result<Option<Fig
 }
 
 /// Promise and delivery against K, the realisations tuned to, one panel per
-/// objective: the promise (mean over seeds, shaded: the seeds' range) and the
-/// delivery (mean over fresh realisations, shaded: its 95 % interval) of the
+/// objective: the promise (mean over seeds) and the delivery (mean over fresh
+/// realisations), each shaded with its 95 % bootstrap interval, of the
 /// single-condition tunings; a duty-cycle tuning as a short stroke at its K.
 pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> Result<Figure> {
     let fig = Figure::PromiseDelivery(r.road.clone());
@@ -610,7 +610,10 @@ pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> 
             (
                 palette::BLUE.lighter(),
                 ks.iter()
-                    .map(|t| (at(t), t.gaps[k].promise_range.0, t.gaps[k].promise_range.1))
+                    .map(|t| {
+                        let (lo, hi) = t.gaps[k].promise_interval;
+                        (at(t), lo, hi)
+                    })
                     .collect(),
             ),
             (
@@ -621,11 +624,13 @@ pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> 
             ),
         ];
         for t in &duty {
-            let (x, (lo, hi)) = (at(t), t.gaps[k].interval);
-            these.push((
-                palette::OTHERS[1].lighter(),
-                vec![(x * 0.85, lo, hi), (x * 1.15, lo, hi)],
-            ));
+            let x = at(t);
+            for (c, (lo, hi)) in [
+                (palette::OTHERS[0], t.gaps[k].promise_interval),
+                (palette::OTHERS[1], t.gaps[k].interval),
+            ] {
+                these.push((c.lighter(), vec![(x * 0.85, lo, hi), (x * 1.15, lo, hi)]));
+            }
         }
         bands.push(these);
     }
@@ -634,7 +639,7 @@ pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> 
             let metric = ks.first().or(duty.first()).expect("a tuning").gaps[k].metric;
             let mut lines = vec![
                 Line {
-                    label: "promise: gain as tuned (shaded: range over seeds)".into(),
+                    label: "promise: gain as tuned, mean over seeds (shaded: 95 % interval)".into(),
                     color: palette::BLUE,
                     points: &data[k][0],
                     faint: false,
@@ -674,7 +679,7 @@ pub fn promise_delivery(r: &crate::analysis::robust::Robustness, dir: &Path) -> 
                 x_label: "realisations tuned to, K".into(),
                 y_label: format!("{} gain over the baseline [%]", metric.name()),
                 lines,
-                axes: plot::Axes::LogX((0.8, kmax * 1.25)),
+                axes: plot::Axes::LogTwo((0.8, kmax * 1.25)),
                 bands: bands[k].clone(),
             }
         })

@@ -22,6 +22,9 @@ pub enum Axes {
     /// Logarithmic x over this range (positive), linear y over the data's range
     /// (bands included).
     LogX((f64, f64)),
+    /// [`Axes::LogX`] with its ticks at the powers of two (1, 2, 4, 8, 16: a
+    /// count that doubles).
+    LogTwo((f64, f64)),
 }
 
 /// One panel of lines.
@@ -155,7 +158,7 @@ pub fn lines_and_flags(
         let (top, bottom) = body.split_vertically(bh - cells);
         draw_panel(&top, panel, path)?;
         let (x0, x1) = match panel.axes {
-            Axes::Linear(Some(r)) | Axes::LogLog(r) | Axes::LogX(r) => r,
+            Axes::Linear(Some(r)) | Axes::LogLog(r) | Axes::LogX(r) | Axes::LogTwo(r) => r,
             Axes::Linear(None) => range(flags.x.iter().copied()),
         };
         let n = flags.rows.len().max(1);
@@ -220,13 +223,13 @@ pub fn stacked(path: &Path, title: &str, panels: &[Panel]) -> Result<(), crate::
 fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
     let look = match p.axes {
         Axes::Linear(_) => &LINEAR,
-        Axes::LogLog(_) | Axes::LogX(_) => &LOG,
+        Axes::LogLog(_) | Axes::LogX(_) | Axes::LogTwo(_) => &LOG,
     };
     let (x0, x1) = match p.axes {
         Axes::Linear(r) => {
             r.unwrap_or_else(|| range(p.lines.iter().flat_map(|l| l.points.iter().map(|q| q.0))))
         }
-        Axes::LogLog(r) | Axes::LogX(r) => log_range(r.0, r.1, MAX_X_DECADES),
+        Axes::LogLog(r) | Axes::LogX(r) | Axes::LogTwo(r) => log_range(r.0, r.1, MAX_X_DECADES),
     };
     let log = matches!(p.axes, Axes::LogLog(_));
     let shown = |q: &(f64, f64)| q.0 >= x0 && q.0 <= x1 && (!log || q.1 > 0.0);
@@ -278,6 +281,30 @@ fn draw_panel(area: &Area, p: &Panel, path: &Path) -> Result<(), crate::Error> {
                         .flat_map(|b| b.1.iter().flat_map(|q| [q.1, q.2])),
                 ),
         );
+        if matches!(p.axes, Axes::LogTwo(_)) {
+            use plotters::coord::combinators::BindKeyPoints;
+            let keys: Vec<f64> = (0..40)
+                .map(|k| 2f64.powi(k))
+                .filter(|v| *v >= x0 && *v <= x1)
+                .collect();
+            let mut chart = builder()
+                .build_cartesian_2d((x0..x1).log_scale().with_key_points(keys), y0..y1)
+                .map_err(err(path))?;
+            house_mesh(
+                &mut chart.configure_mesh(),
+                look.text,
+                RGBColor(225, 225, 225),
+            )
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .light_line_style(WHITE.mix(0.0))
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&ticks(y0, y1))
+            .draw()
+            .map_err(err(path))?;
+            draw_bands(&mut chart, p, path)?;
+            return draw_lines(&mut chart, p, look, &shown, path);
+        }
         if matches!(p.axes, Axes::LogX(_)) {
             let mut chart = builder()
                 .build_cartesian_2d((x0..x1).log_scale(), y0..y1)
