@@ -9,6 +9,7 @@
 pub mod compared;
 pub mod decision;
 pub mod engineering;
+pub mod equivalence;
 pub mod figures;
 pub mod header;
 pub mod linearised;

@@ -69,14 +69,61 @@ impl<const W: usize> Setup<W> {
 }
 
 /// One seat's running sums: the acceleration², the weighted acceleration²
-/// and ⁴ (trapezoidal), the weighted acceleration's peak², and the filter.
-struct SeatSums<const W: usize> {
-    accel2: Lanes<W>,
-    wk2: Lanes<W>,
-    wk4: Lanes<W>,
-    peak2: Lanes<W>,
-    z: [Lanes<W>; WK_ORDER],
-    prev: Lanes<W>,
+/// and ⁴ (trapezoidal), the weighted acceleration's peak², and the filter;
+/// the nonlinear kernel keeps the same.
+pub(super) struct SeatSums<const W: usize> {
+    pub(super) accel2: Lanes<W>,
+    pub(super) wk2: Lanes<W>,
+    pub(super) wk4: Lanes<W>,
+    pub(super) peak2: Lanes<W>,
+    pub(super) z: [Lanes<W>; WK_ORDER],
+    pub(super) prev: Lanes<W>,
+}
+
+impl<const W: usize> SeatSums<W> {
+    /// Every sum zero and the filter at rest.
+    pub(super) fn zero() -> Self {
+        let z = [0.0; W];
+        SeatSums {
+            accel2: z,
+            wk2: z,
+            wk4: z,
+            peak2: z,
+            z: [z; WK_ORDER],
+            prev: z,
+        }
+    }
+
+    /// Adds sample `k` (weight `h` in the trapezoidal rule) of the seat's
+    /// vertical acceleration `a`.
+    #[inline(always)]
+    pub(super) fn add(&mut self, wk: &WkFilter, k: usize, h: f64, a: &Lanes<W>) {
+        let y2 = weigh(wk, &mut self.z, (k > 0).then_some(&self.prev), a);
+        self.prev = *a;
+        for l in 0..W {
+            self.accel2[l] += h * (a[l] * a[l]);
+            self.wk2[l] += h * y2[l];
+            self.wk4[l] += h * (y2[l] * y2[l]);
+            self.peak2[l] = self.peak2[l].max(y2[l]);
+        }
+    }
+
+    /// Lane `l`'s comfort at this seat over `steps` intervals of `dt`, each
+    /// figure kept in `e` where it is the worst seat's so far.
+    pub(super) fn worst_into(
+        &self,
+        e: &mut crate::metrics::Extended,
+        l: usize,
+        steps: f64,
+        dt: f64,
+    ) {
+        let wk = (self.wk2[l] / steps).sqrt();
+        let worst = |old: f64, new: f64| if old.is_nan() { new } else { old.max(new) };
+        e.seat_accel = worst(e.seat_accel, (self.accel2[l] / steps).sqrt());
+        e.seat_wk = worst(e.seat_wk, wk);
+        e.seat_vdv = worst(e.seat_vdv, (self.wk4[l] * dt).powf(0.25));
+        e.seat_crest_factor = worst(e.seat_crest_factor, self.peak2[l].sqrt() / wk);
+    }
 }
 
 /// The pass proper over the dense stepper; the values per lane.
@@ -94,18 +141,7 @@ pub(super) fn pass<const W: usize>(
     let mut lifted = [0.0; W];
     let mut bump = [f64::NEG_INFINITY; W];
     let mut rebound = [f64::NEG_INFINITY; W];
-    let mut seats: Vec<SeatSums<W>> = setup
-        .seats
-        .iter()
-        .map(|_| SeatSums {
-            accel2: [0.0; W],
-            wk2: [0.0; W],
-            wk4: [0.0; W],
-            peak2: [0.0; W],
-            z: [[0.0; W]; WK_ORDER],
-            prev: [0.0; W],
-        })
-        .collect();
+    let mut seats: Vec<SeatSums<W>> = setup.seats.iter().map(|_| SeatSums::zero()).collect();
     let mut x = dense.rest();
     for k in 0..n {
         if k > 0 {
@@ -146,14 +182,7 @@ pub(super) fn pass<const W: usize>(
             for l in 0..W {
                 a[l] = acc[0][l] - py * acc[1][l] - px * acc[2][l];
             }
-            let y2 = weigh(wk, &mut s.z, (k > 0).then_some(&s.prev), &a);
-            s.prev = a;
-            for l in 0..W {
-                s.accel2[l] += h * (a[l] * a[l]);
-                s.wk2[l] += h * y2[l];
-                s.wk4[l] += h * (y2[l] * y2[l]);
-                s.peak2[l] = s.peak2[l].max(y2[l]);
-            }
+            s.add(wk, k, h, &a);
         }
     }
     let steps = (n - 1) as f64;
@@ -169,12 +198,7 @@ pub(super) fn pass<const W: usize>(
             ..Extended::NONE
         };
         for s in &seats {
-            let wk = (s.wk2[l] / steps).sqrt();
-            let worst = |old: f64, new: f64| if old.is_nan() { new } else { old.max(new) };
-            e.seat_accel = worst(e.seat_accel, (s.accel2[l] / steps).sqrt());
-            e.seat_wk = worst(e.seat_wk, wk);
-            e.seat_vdv = worst(e.seat_vdv, (s.wk4[l] * dt).powf(0.25));
-            e.seat_crest_factor = worst(e.seat_crest_factor, s.peak2[l].sqrt() / wk);
+            s.worst_into(&mut e, l, steps, dt);
         }
         e
     })

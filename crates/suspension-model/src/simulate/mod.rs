@@ -539,36 +539,36 @@ impl<'a> Simulator<'a> {
     /// nonlinear kernel in sub-batches as wide as the instruction set's vectors.
     fn nonlinear(&self, designs: &[Suspension]) -> Vec<Metrics> {
         let params = nonlinear::Params::new(&self.vehicle);
+        match isa() {
+            Isa::Avx512 => designs
+                .chunks(8)
+                .flat_map(|c| self.nonlinear_lanes::<8>(&params, c))
+                .collect(),
+            _ => designs
+                .chunks(4)
+                .flat_map(|c| self.nonlinear_lanes::<4>(&params, c))
+                .collect(),
+        }
+    }
+
+    /// Up to `W` nonlinear designs in one call of the nonlinear kernel.
+    fn nonlinear_lanes<const W: usize>(
+        &self,
+        params: &nonlinear::Params,
+        designs: &[Suspension],
+    ) -> Vec<Metrics> {
         let reference = self.extended.as_ref().map_or(&self.vehicle, |e| &e.0);
         let seat_filter = self.extended.as_ref().map(|e| &e.1);
-        let width = |c: &[Suspension], w: usize| -> Vec<Metrics> {
-            let m = if w == 8 {
-                let b = nonlinear::Batch::<8>::new(&self.vehicle, reference, c, self.dt);
-                nonlinear::run::<8>(
-                    &b,
-                    &params,
-                    self.inputs,
-                    self.wk.as_ref(),
-                    seat_filter,
-                    self.dt,
-                )
-                .to_vec()
-            } else {
-                let b = nonlinear::Batch::<4>::new(&self.vehicle, reference, c, self.dt);
-                nonlinear::run::<4>(
-                    &b,
-                    &params,
-                    self.inputs,
-                    self.wk.as_ref(),
-                    seat_filter,
-                    self.dt,
-                )
-                .to_vec()
-            };
-            m[..c.len()].to_vec()
-        };
-        let w = if isa() == Isa::Avx512 { 8 } else { 4 };
-        designs.chunks(w).flat_map(|c| width(c, w)).collect()
+        let b = nonlinear::Batch::<W>::new(&self.vehicle, reference, designs, self.dt);
+        let m = nonlinear::run::<W>(
+            &b,
+            params,
+            self.inputs,
+            self.wk.as_ref(),
+            seat_filter,
+            self.dt,
+        );
+        m[..designs.len()].to_vec()
     }
 
     /// Metrics of each design by the general path, whatever the car: what a

@@ -15,6 +15,7 @@
 // Lane loops (`for l in 0..W`) index several arrays at once on purpose.
 #![allow(clippy::needless_range_loop)]
 
+use super::extended::SeatSums;
 use super::general::{seated_matrices, system, Nonlinear, CHANNELS, OBSERVED};
 use super::*;
 use crate::discrete::first_order_hold;
@@ -407,17 +408,6 @@ fn end_forces<const W: usize>(
     }
 }
 
-/// One seat's running sums: the acceleration², the weighted acceleration²
-/// and ⁴ (trapezoidal), the weighted acceleration's peak², and the filter.
-struct SeatSums<const W: usize> {
-    accel2: Lanes<W>,
-    wk2: Lanes<W>,
-    wk4: Lanes<W>,
-    peak2: Lanes<W>,
-    z: [Lanes<W>; WK_ORDER],
-    prev: Lanes<W>,
-}
-
 /// The time loop over a batch: each lane's metrics, the extended ones
 /// where `extended` (the Wk-weighted RMS where `wk` is given).
 #[inline(always)]
@@ -441,18 +431,7 @@ pub(super) fn pass<const W: usize>(
     let mut lifted = z;
     let (mut bump, mut rebound) = (z, z);
     let mut seats: Vec<SeatSums<W>> = match extended {
-        Some(_) => p
-            .seats
-            .iter()
-            .map(|_| SeatSums {
-                accel2: z,
-                wk2: z,
-                wk4: z,
-                peak2: z,
-                z: [z; WK_ORDER],
-                prev: z,
-            })
-            .collect(),
+        Some(_) => p.seats.iter().map(|_| SeatSums::zero()).collect(),
         None => Vec::new(),
     };
     let mut x = [z; STATES];
@@ -546,14 +525,7 @@ pub(super) fn pass<const W: usize>(
                 for l in 0..W {
                     a[l] = acc[0][l] - py * acc[1][l] - px * acc[2][l];
                 }
-                let y2 = weigh(filter_seat, &mut s.z, (k > 0).then_some(&s.prev), &a);
-                s.prev = a;
-                for l in 0..W {
-                    s.accel2[l] += h * (a[l] * a[l]);
-                    s.wk2[l] += h * y2[l];
-                    s.wk4[l] += h * (y2[l] * y2[l]);
-                    s.peak2[l] = s.peak2[l].max(y2[l]);
-                }
+                s.add(filter_seat, k, h, &a);
             }
         }
     }
@@ -584,12 +556,7 @@ pub(super) fn pass<const W: usize>(
                     ..Extended::NONE
                 };
                 for s in &seats {
-                    let wk = rms(s.wk2[l]);
-                    let worst = |old: f64, new: f64| if old.is_nan() { new } else { old.max(new) };
-                    e.seat_accel = worst(e.seat_accel, rms(s.accel2[l]));
-                    e.seat_wk = worst(e.seat_wk, wk);
-                    e.seat_vdv = worst(e.seat_vdv, (s.wk4[l] * dt).powf(0.25));
-                    e.seat_crest_factor = worst(e.seat_crest_factor, s.peak2[l].sqrt() / wk);
+                    s.worst_into(&mut e, l, steps, dt);
                 }
                 e
             }
