@@ -109,8 +109,9 @@ pub struct Decision {
     /// candidates are judged on the road they were tuned to).
     pub realisations: usize,
     /// The conditions of each realisation where the set is the common one
-    /// (`verdict_set.parquet`): the variant whose loads and speeds they are,
-    /// and how many loads and speeds; `None`: the vehicle as written.
+    /// (`verdict_set.parquet`): the variant whose loads and speeds they are
+    /// (the union's variants joined by ` + `), and how many loads and
+    /// speeds; `None`: the vehicle as written.
     pub conditions: Option<(String, usize, usize)>,
     /// Every candidate, in the study's order (main variant first).
     pub candidates: Vec<Candidate>,
@@ -261,18 +262,13 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     } else {
         &res.generalisation
     };
-    let conditions = exp
-        .variants
-        .iter()
-        .filter_map(|v| v.car().map(|c| (v, c)))
-        .find(|(_, c)| common && (c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1))
-        .map(|(v, c)| {
-            (
-                v.name.clone(),
-                c.scenarios.loads.len(),
-                c.scenarios.speeds.len(),
-            )
-        });
+    let conditions = exp.evaluation.as_ref().filter(|_| common).map(|e| {
+        (
+            e.name(),
+            e.car.scenarios.loads.len(),
+            e.car.scenarios.speeds.len(),
+        )
+    });
     let fresh = |variant: &str, id: &DesignId, tuned: &str| -> Vec<&GeneralisationRow> {
         let mut rows: Vec<&GeneralisationRow> = source
             .iter()

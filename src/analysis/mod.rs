@@ -118,12 +118,7 @@ pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
     if exp.variants.iter().any(|v| v.validation.is_some()) {
         may.push(GeneralisationRow::FILE);
     }
-    if exp.main().validation.is_some()
-        && exp.variants.iter().any(|v| {
-            v.car()
-                .is_some_and(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
-        })
-    {
+    if exp.main().validation.is_some() && exp.evaluation.is_some() {
         may.push(crate::results::VerdictSetRow::FILE);
     }
     if (exp.tolerances.is_some() || exp.round.is_some()) && exp.main().validation.is_some() {

@@ -546,11 +546,8 @@ pub(super) fn estimate(
     }
     // The verdict's common evaluation set: every design of every run, the
     // baseline and the named designs on the report road's realisations
-    // under the first variant with loads or speeds.
-    let conditions = exp.variants.iter().find_map(|v| {
-        v.as_car()
-            .filter(|cv| cv.car.scenarios.loads.len() > 1 || cv.car.scenarios.speeds.len() > 1)
-    });
+    // under its loads and speeds.
+    let conditions = exp.evaluation();
     if let (false, Some(val), Some(main), Some(cv)) = (
         stage == Stage::Shard,
         &exp.main().validation,
@@ -565,7 +562,8 @@ pub(super) fn estimate(
             parts.push(Part {
                 what: format!(
                     "the verdict's evaluation set ({} realisations × {designs:.0} designs × {cases:.0} cases of `{}`)",
-                    val.realisations, cv.variant.name
+                    val.realisations,
+                    exp.evaluation.as_ref().map_or(String::new(), |e| e.name())
                 ),
                 key,
                 cpu_seconds: val.realisations as f64 * (designs * per_design + build),

@@ -62,6 +62,33 @@ pub struct Experiment {
     pub tolerances: Option<schema::Tolerances>,
     /// The catalogue steps the verdict's candidates are rounded to, when given.
     pub round: Option<schema::Rounding>,
+    /// The conditions the verdict evaluates every candidate under, when a
+    /// variant runs several loads or speeds or `verdict.on` names one.
+    pub evaluation: Option<Evaluation>,
+    /// `verdict.on` as written, which the results depend on.
+    verdict_on: Option<String>,
+}
+
+/// The loads and speeds of the verdict's common evaluation set: the variant
+/// `verdict.on` names, the one variant with several, or the union of all
+/// that have several ([`Scenarios::union`]).
+#[derive(Debug, Clone)]
+pub struct Evaluation {
+    /// The variant whose objectives, constraints and keys the set is
+    /// evaluated with: the one named, or the first of the union.
+    pub variant: usize,
+    /// The variants whose conditions it joins, in the spec's order.
+    pub of: Vec<String>,
+    /// That variant's car with the set's scenarios.
+    pub car: CarSetup,
+}
+
+impl Evaluation {
+    /// The set's name in results and reports: the variant's, or the
+    /// union's variants joined by ` + `.
+    pub fn name(&self) -> String {
+        self.of.join(" + ")
+    }
 }
 
 impl Experiment {
@@ -112,7 +139,9 @@ impl Experiment {
             name: spec.name.clone(),
             description: spec.description.clone(),
             paper: spec.paper.clone(),
-            verdict_margin: spec.verdict.unwrap_or_default().margin,
+            verdict_margin: spec.verdict.clone().unwrap_or_default().margin,
+            evaluation: evaluation(path, spec.verdict.as_ref(), &variants)?,
+            verdict_on: spec.verdict.as_ref().and_then(|v| v.on.clone()),
             tolerances: spec.tolerances,
             round: spec.round,
             slurm: spec.slurm.clone(),
@@ -121,6 +150,15 @@ impl Experiment {
             base: Variant::resolve("base".into(), spec, path)?,
             variants,
             shown_road,
+        })
+    }
+
+    /// The verdict's evaluation conditions as a variant with its car, when
+    /// there are any.
+    pub fn evaluation(&self) -> Option<CarVariant<'_>> {
+        self.evaluation.as_ref().map(|e| CarVariant {
+            variant: &self.variants[e.variant],
+            car: &e.car,
         })
     }
 
@@ -174,6 +212,12 @@ impl Experiment {
         })?;
         h.update(json.as_bytes());
         h.update([history as u8]);
+        // `verdict.on` chooses what the evaluation set simulates (the rest of
+        // `verdict:` only how the report decides); absent, nothing is added,
+        // so results written before it stay current.
+        if let Some(on) = &self.verdict_on {
+            h.update(format!("verdict.on={on}").as_bytes());
+        }
         for v in &self.variants {
             for r in v.car().map_or(&[][..], |c| &c.roads[..]) {
                 if let Some(f) = &r.description.file {
@@ -188,4 +232,65 @@ impl Experiment {
         }
         Ok(format!("{:x}", h.finalize()))
     }
+}
+
+/// The verdict's evaluation conditions ([`Evaluation`]): `verdict.on`'s
+/// variant (an error names the key when it is not a car variant of the
+/// spec), else the variants with several loads or speeds, joined.
+fn evaluation(
+    path: &Path,
+    verdict: Option<&schema::VerdictOptions>,
+    variants: &[Variant],
+) -> Result<Option<Evaluation>> {
+    if let Some(name) = verdict.and_then(|v| v.on.as_ref()) {
+        let cars: Vec<&str> = variants
+            .iter()
+            .filter(|v| v.car().is_some())
+            .map(|v| v.name.as_str())
+            .collect();
+        let Some((i, car)) = variants
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| v.car().filter(|_| &v.name == name).map(|c| (i, c)))
+        else {
+            return Err(Error::input(
+                path,
+                Some("verdict.on"),
+                format!(
+                    "expected the name of a car variant ({}), got `{name}`",
+                    cars.iter()
+                        .map(|c| format!("`{c}`"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        };
+        return Ok(Some(Evaluation {
+            variant: i,
+            of: vec![name.clone()],
+            car: car.clone(),
+        }));
+    }
+    let many: Vec<(usize, &CarSetup)> = variants
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| v.car().map(|c| (i, c)))
+        .filter(|(_, c)| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
+        .collect();
+    let Some(&(first, car)) = many.first() else {
+        return Ok(None);
+    };
+    let of: Vec<(&str, &Scenarios)> = many
+        .iter()
+        .map(|(i, c)| (variants[*i].name.as_str(), &c.scenarios))
+        .collect();
+    let mut car = car.clone();
+    if many.len() > 1 {
+        car.scenarios = Scenarios::union(&of);
+    }
+    Ok(Some(Evaluation {
+        variant: first,
+        of: of.iter().map(|o| o.0.to_string()).collect(),
+        car,
+    }))
 }

@@ -182,6 +182,59 @@ impl Scenarios {
         }
     }
 
+    /// The union of several variants' conditions, `(variant, scenarios)` in
+    /// the spec's order: every load and every speed any of them runs (a load
+    /// by its name and vehicle, a speed by its value), each weighted by the
+    /// mean of its normalised weights over them (zero where one lacks it),
+    /// with the first's statistic and feasibility rule. A load named alike
+    /// with another vehicle is called `name (variant)`; the speeds of all but
+    /// the first lose their index, which errors name.
+    pub fn union(of: &[(&str, &Scenarios)]) -> Scenarios {
+        let n = of.len().max(1) as f64;
+        let mut loads: Vec<Load> = Vec::new();
+        // Each union load's name as its variant wrote it.
+        let mut written: Vec<&str> = Vec::new();
+        let mut speeds: Vec<Speed> = Vec::new();
+        for (i, (variant, s)) in of.iter().enumerate() {
+            for l in &s.loads {
+                let same = (0..loads.len())
+                    .find(|&u| written[u] == l.name && loads[u].vehicle == l.vehicle);
+                match same {
+                    Some(u) => loads[u].weight += l.weight / n,
+                    None => {
+                        let name = if written.contains(&l.name.as_str()) {
+                            format!("{} ({variant})", l.name)
+                        } else {
+                            l.name.clone()
+                        };
+                        written.push(&l.name);
+                        loads.push(Load {
+                            name,
+                            weight: l.weight / n,
+                            vehicle: l.vehicle,
+                        });
+                    }
+                }
+            }
+            for v in &s.speeds {
+                match speeds.iter_mut().find(|u| u.speed == v.speed) {
+                    Some(u) => u.weight += v.weight / n,
+                    None => speeds.push(Speed {
+                        speed: v.speed,
+                        weight: v.weight / n,
+                        index: if i == 0 { v.index } else { None },
+                    }),
+                }
+            }
+        }
+        Scenarios {
+            realisations: 1,
+            loads,
+            speeds,
+            aggregate: of.first().map(|o| o.1.aggregate).unwrap_or_default(),
+        }
+    }
+
     /// True when there is more than one condition or a statistic to apply.
     pub fn is_many(&self) -> bool {
         self.realisations > 1 || self.loads.len() > 1 || self.speeds.len() > 1

@@ -309,17 +309,24 @@ impl Rounding {
 }
 
 /// How the verdict decides (`verdict:`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VerdictOptions {
     /// The practical margin, in %: a candidate is built only when every
     /// objective's delivered 95 % interval lies at least this far above zero.
     pub margin: f64,
+    /// The variant whose loads and speeds every candidate is evaluated
+    /// under; without it, the union of every variant's that has several.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub on: Option<String>,
 }
 
 impl Default for VerdictOptions {
     fn default() -> Self {
-        VerdictOptions { margin: 0.5 }
+        VerdictOptions {
+            margin: 0.5,
+            on: None,
+        }
     }
 }
 

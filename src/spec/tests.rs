@@ -462,3 +462,70 @@ fn round_takes_each_variable_to_its_kinds_nearest_step_and_bad_steps_name_the_ke
     }
     assert!(load(&format!("{MIN}round: {{springs: 500}}\n")).is_err());
 }
+
+#[test]
+fn the_evaluation_set_is_the_one_duty_cycle_the_union_of_several_or_the_variant_named() {
+    let variants = "variants:\n  plain: {}\n  loads:\n    scenarios:\n      loads:\n        - {name: driver, weight: 3}\n        - {name: loaded, vehicle: {sprung_mass: 1850}}\n  speeds:\n    vehicle: {sprung_mass: 1700}\n    scenarios:\n      loads:\n        - {name: loaded, vehicle: {sprung_mass: 1850}}\n        - {name: driver}\n      speeds:\n        - {speed: 10}\n        - {speed: 20, weight: 3}\n      statistic: worst\n";
+    // No variant with several conditions: no set of its own.
+    assert!(load(RANDOM).unwrap().evaluation.is_none());
+    // One: its conditions as they are.
+    let one = load(&format!(
+        "{RANDOM}variants:\n  plain: {{}}\n  loads:\n    scenarios:\n      loads:\n        - {{name: driver}}\n        - {{name: loaded, vehicle: {{sprung_mass: 1850}}}}\n"
+    ))
+    .unwrap();
+    let e = one.evaluation.as_ref().unwrap();
+    assert_eq!((e.variant, e.name()), (1, "loads".to_string()));
+    assert_eq!(e.car.scenarios, one.variants[1].car().unwrap().scenarios);
+    // Two: every load and speed of either, each by its mean weight.
+    let two = load(&format!("{RANDOM}{variants}")).unwrap();
+    let e = two.evaluation.as_ref().unwrap();
+    assert_eq!((e.variant, e.name()), (1, "loads + speeds".to_string()));
+    let sc = &e.car.scenarios;
+    let names: Vec<&str> = sc.loads.iter().map(|l| l.name.as_str()).collect();
+    // `speeds`' driver is another car (1700 kg), so a load of its own; its
+    // `loaded` is the same vehicle as `loads`' and is joined.
+    assert_eq!(names, ["driver", "loaded", "driver (speeds)"]);
+    let w: Vec<f64> = sc.loads.iter().map(|l| l.weight).collect();
+    for (got, want) in w.iter().zip([0.75 / 2.0, (0.25 + 0.5) / 2.0, 0.5 / 2.0]) {
+        assert!((got - want).abs() < 1e-15, "{w:?}");
+    }
+    assert_eq!(sc.loads[2].vehicle.sprung_mass, 1700.0);
+    let speeds: Vec<(Option<f64>, f64)> = sc.speeds.iter().map(|s| (s.speed, s.weight)).collect();
+    assert_eq!(
+        speeds,
+        [
+            (None, 0.5),
+            (Some(10.0), 0.25 / 2.0),
+            (Some(20.0), 0.75 / 2.0)
+        ]
+    );
+    let total: f64 = sc.conditions(&[1]).iter().map(|c| c.weight).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    // The first's statistic (`mean`), not the second's `worst`.
+    assert_eq!(
+        sc.aggregate,
+        two.variants[1].car().unwrap().scenarios.aggregate
+    );
+    // `verdict.on` names the variant; the plain one is a set too (the vehicle
+    // as written), and the name is part of the results' hash.
+    let on = load(&format!("{RANDOM}{variants}verdict: {{on: plain}}\n")).unwrap();
+    let e = on.evaluation.as_ref().unwrap();
+    assert_eq!((e.variant, e.name()), (0, "plain".to_string()));
+    assert_eq!(
+        e.car.scenarios.loads.len() * e.car.scenarios.speeds.len(),
+        1
+    );
+    assert_ne!(on.hash(false).unwrap(), two.hash(false).unwrap());
+    let margin = load(&format!("{RANDOM}{variants}verdict: {{margin: 1}}\n")).unwrap();
+    assert_eq!(margin.hash(false).unwrap(), two.hash(false).unwrap());
+    // A name that is not a variant is refused naming the key and the choices.
+    let err = load(&format!("{RANDOM}{variants}verdict: {{on: duty}}\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("verdict.on")
+            && err.contains("`duty`")
+            && err.contains("`plain`, `loads`, `speeds`"),
+        "{err}"
+    );
+}

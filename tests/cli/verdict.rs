@@ -247,6 +247,108 @@ fn a_duty_cycle_and_a_plain_variant_are_weighed_on_one_evaluation_set() {
     );
 }
 
+/// The baseline's J1 bits per realisation in a results file, for `variant`.
+fn baseline_j1(file: &std::path::Path, variant: &str) -> Vec<(i64, u64)> {
+    let t = Table::read_parquet(file).unwrap();
+    let (Some(Values::Str(v)), Some(Values::Str(id)), Some(Values::I64(r)), Some(Values::F64(j1))) = (
+        t.get("variant"),
+        t.get("design"),
+        t.get("realisation"),
+        t.get("J1"),
+    ) else {
+        panic!("{:?}", t.names());
+    };
+    let mut out: Vec<(i64, u64)> = (0..v.len())
+        .filter(|&i| v[i] == variant && id[i] == "baseline" && r[i] > 0)
+        .map(|i| (r[i], j1[i].to_bits()))
+        .collect();
+    out.sort();
+    out
+}
+
+#[test]
+fn two_duty_cycles_are_weighed_on_the_union_of_their_conditions_or_on_the_variant_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // One cycle of loads at the vehicle's speed, one of speeds with the
+    // vehicle as written: their union is three loads × three speeds.
+    let cycles = "variants:
+  plain: {}
+  loads:
+    scenarios:
+      loads:
+        - {name: driver}
+        - {name: loaded, vehicle: {sprung_mass: 1850}}
+  speeds:
+    scenarios:
+      speeds:
+        - {speed: 12}
+        - {speed: 18}
+";
+    write(d, "t.yaml", &spec(cycles));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let set = baseline_j1(&d.join("results/t/verdict_set.parquet"), "plain");
+    assert_eq!(set.len(), 3, "{set:?}");
+    let v = verdict(d);
+    assert_eq!(v["evaluation_set"]["scenarios"], 9, "{v:#}");
+    assert_eq!(
+        v["evaluation_set"]["conditions_of"], "loads + speeds",
+        "{v:#}"
+    );
+    let mut variants: Vec<&str> = v["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["variant"].as_str().unwrap())
+        .collect();
+    variants.dedup();
+    assert_eq!(variants, ["plain", "loads", "speeds"], "{v:#}");
+    let report = std::fs::read_to_string(d.join("reports/t/report.md")).unwrap();
+    assert!(
+        report
+            .contains("the union of `loads`'s and `speeds`'s loads and speeds (3 loads × 3 speeds"),
+        "{report}"
+    );
+    // The union written out as one variant's scenarios (weights that
+    // normalise exactly: each cycle's share halved), validated on its own:
+    // its baseline is the set's, bit for bit.
+    let written = "scenarios:
+  loads:
+    - {name: driver, weight: 1}
+    - {name: loaded, weight: 1, vehicle: {sprung_mass: 1850}}
+    - {name: vehicle, weight: 2}
+  speeds:
+    - {speed: 15, weight: 2}
+    - {speed: 12, weight: 1}
+    - {speed: 18, weight: 1}
+";
+    let other = tempfile::tempdir().unwrap();
+    write(other.path(), "t.yaml", &spec(written));
+    let o = run(other.path(), &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let by_hand = baseline_j1(
+        &other.path().join("results/t/generalisation.parquet"),
+        "main",
+    );
+    assert_eq!(set, by_hand);
+    // `verdict.on` names the plain variant: the set is the vehicle as
+    // written, its baseline the plain variant's validation.
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!("{cycles}verdict: {{on: plain}}\n")),
+    );
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let v = verdict(d);
+    assert_eq!(v["evaluation_set"]["scenarios"], 1, "{v:#}");
+    assert_eq!(
+        baseline_j1(&d.join("results/t/verdict_set.parquet"), "plain"),
+        baseline_j1(&d.join("results/t/generalisation.parquet"), "plain")
+    );
+}
+
 #[test]
 fn tolerance_draws_are_the_design_as_picked_at_zero_tolerance_and_spread_beyond_it() {
     let dir = tempfile::tempdir().unwrap();

@@ -193,13 +193,24 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
             .join(", ")
     };
     let on = if let (true, Some((v, loads, speeds))) = (d.realisations > 0, &d.conditions) {
-        format!(
-            "on {} fresh realisations of `{}`, each under `{v}`'s {loads} load{} × {speeds} speed{} by its statistic",
-            d.realisations,
-            d.road,
-            if *loads == 1 { "" } else { "s" },
-            if *speeds == 1 { "" } else { "s" }
-        )
+        let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+        let each = format!("{} × {}", plural(*loads, "load"), plural(*speeds, "speed"));
+        match v.split(" + ").collect::<Vec<_>>()[..] {
+            [one] => format!(
+                "on {} fresh realisations of `{}`, each under `{one}`'s {each} by its statistic",
+                d.realisations, d.road
+            ),
+            ref many => format!(
+                "on {} fresh realisations of `{}`, each under the union of {} loads and speeds ({each}, each weighted by the mean of its weights over them, by `{}`'s statistic)",
+                d.realisations,
+                d.road,
+                many.iter()
+                    .map(|m| format!("`{m}`'s"))
+                    .collect::<Vec<_>>()
+                    .join(" and "),
+                many[0]
+            ),
+        }
     } else if d.realisations > 0 {
         format!("on {} fresh realisations of `{}`", d.realisations, d.road)
     } else {

@@ -290,11 +290,11 @@ impl Rows<'_> {
         Ok(out)
     }
 
-    /// `verdict_set.parquet`: where a variant runs loads or speeds and the
-    /// main variant validates, the baseline, the named designs and every
-    /// variant's selected design of every run on realisations 1 … R of the
-    /// report's road set under the first such variant's loads and speeds,
-    /// by its statistic: one evaluation set for every candidate, paired
+    /// `verdict_set.parquet`: where the experiment has an evaluation set
+    /// ([`crate::spec::Evaluation`]) and the main variant validates, the
+    /// baseline, the named designs and every variant's selected design of
+    /// every run on realisations 1 … R of the report's road set under its
+    /// loads and speeds, by its statistic: one evaluation set for every candidate, paired
     /// with the baseline on each realisation. Empty otherwise.
     pub fn verdict_set(&self) -> Result<Vec<VerdictSetRow>> {
         let main = self.exp.main();
@@ -303,11 +303,7 @@ impl Rows<'_> {
         else {
             return Ok(Vec::new());
         };
-        let Some((di, d_car)) = self.exp.variants.iter().enumerate().find_map(|(i, v)| {
-            v.car()
-                .filter(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
-                .map(|c| (i, c))
-        }) else {
+        let Some(cv) = self.exp.evaluation() else {
             return Ok(Vec::new());
         };
         let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
@@ -316,10 +312,6 @@ impl Rows<'_> {
         if !road.description.is_random() || road.stationary().is_some() {
             return Ok(Vec::new());
         }
-        let cv = CarVariant {
-            variant: &self.exp.variants[di],
-            car: d_car,
-        };
         let choices = self.choices();
         // (identity, its variant, tuned on, suspension): the baseline and
         // the named designs as the main variant writes them, then every run.
@@ -373,8 +365,7 @@ impl Rows<'_> {
     /// (every design variable times an independent uniform factor in 1 ± its
     /// tolerance; draw d's factors the same for every candidate), each on
     /// realisations 1 … R of the report's road set under the verdict's
-    /// conditions (the first variant with loads or speeds, else the
-    /// candidate's own), its gain over the baseline there averaged over them.
+    /// conditions (the evaluation set's, else the candidate's own variant's), its gain over the baseline there averaged over them.
     pub fn tolerance(&self) -> Result<Vec<ToleranceRow>> {
         use rand::{RngExt, SeedableRng};
         let main = self.exp.main();
@@ -399,14 +390,12 @@ impl Rows<'_> {
         if !road.description.is_random() || road.stationary().is_some() {
             return Ok(Vec::new());
         }
-        let common = self.exp.variants.iter().position(|v| {
-            v.car()
-                .is_some_and(|c| c.scenarios.loads.len() > 1 || c.scenarios.speeds.len() > 1)
-        });
+        // `None` for the verdict's evaluation set, else the candidate's own variant.
+        let common = self.exp.evaluation.is_some();
         let choices = self.choices();
         // (the variant whose conditions evaluate it, the candidate's row
         // identity, its drawn suspensions: the pick first).
-        type Drawn = (usize, ToleranceRow, Vec<Suspension>);
+        type Drawn = (Option<usize>, ToleranceRow, Vec<Suspension>);
         let mut candidates: Vec<Drawn> = Vec::new();
         for (vi, v) in self.exp.variants.iter().enumerate() {
             let (Problems::Car(ps), Some(car)) = (&self.plan.problems[vi], v.car()) else {
@@ -445,7 +434,7 @@ impl Rows<'_> {
                     }
                     let j = &self.plan.jobs[k];
                     candidates.push((
-                        common.unwrap_or(vi),
+                        (!common).then_some(vi),
                         ToleranceRow {
                             variant: v.name.clone(),
                             road: road.name().to_string(),
@@ -466,14 +455,19 @@ impl Rows<'_> {
         let draws = tol.draws as usize + 1 + usize::from(self.exp.round.is_some());
         let mut sums = vec![[0.0; Metric::COUNT]; candidates.len() * draws];
         let mut feasible = vec![0usize; candidates.len() * draws];
-        let evaluators: Vec<usize> = crate::stats::distinct(candidates.iter().map(|c| &c.0))
-            .into_iter()
-            .copied()
-            .collect();
+        let evaluators: Vec<Option<usize>> =
+            crate::stats::distinct(candidates.iter().map(|c| &c.0))
+                .into_iter()
+                .copied()
+                .collect();
         for e in evaluators {
-            let v = &self.exp.variants[e];
-            let Some(car) = v.car() else { continue };
-            let cv = CarVariant { variant: v, car };
+            let Some(cv) = (match e {
+                Some(vi) => self.exp.variants[vi].as_car(),
+                None => self.exp.evaluation(),
+            }) else {
+                continue;
+            };
+            let car = cv.car;
             let mine: Vec<usize> = (0..candidates.len())
                 .filter(|&i| candidates[i].0 == e)
                 .collect();
