@@ -88,9 +88,16 @@ impl Compared {
         }
     }
 
-    /// Every comparison of a results folder, in the file's order.
+    /// Every comparison of a results folder, in the file's order, but for
+    /// the `hv_fraction` rows of results written before they were dropped:
+    /// the hypervolume over one reference per cell, their tests are the
+    /// hypervolume's again.
     pub fn all(res: &Results) -> Vec<Compared> {
-        res.comparisons.iter().map(Compared::of).collect()
+        res.comparisons
+            .iter()
+            .filter(|c| c.metric != crate::results::comparisons::HV_FRACTION)
+            .map(Compared::of)
+            .collect()
     }
 }
 

@@ -174,13 +174,10 @@ fn on_zdt1_the_reference_lies_on_the_true_front_and_bounds_every_run() {
             last.igd_plus
         );
     }
-    // The final distances are compared between the algorithms like the other metrics.
-    for m in ["hv_fraction", "igd_plus"] {
-        assert!(
-            res.comparisons.iter().any(|c| c.metric == m),
-            "no {m} comparison"
-        );
-    }
+    // The final IGD+ is compared between the algorithms like the other
+    // metrics; `hv_fraction` is not, its tests being the hypervolume's.
+    assert!(res.comparisons.iter().any(|c| c.metric == "igd_plus"));
+    assert!(res.comparisons.iter().all(|c| c.metric != "hv_fraction"));
 }
 
 #[test]

@@ -262,9 +262,10 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
     let c = Table::read_parquet(&res.join("comparisons.parquet")).unwrap();
     // Two variants run three algorithms on one road set each (front_rear on
     // paper_road, expectation on d_expected, validated on paper_road), each
-    // with a reference front: 2 × 3 pairs × (hypervolume, hv_fraction,
-    // igd_plus, J1–J3 in sample, J1–J3 out of sample).
-    assert_eq!(c.height(), 54);
+    // with a reference front: 2 × 3 pairs × (hypervolume, igd_plus, J1–J3
+    // in sample, J1–J3 out of sample); no `hv_fraction`, whose tests would
+    // be the hypervolume's (one reference per variant and road).
+    assert_eq!(c.height(), 48);
     let (metric, a, b) = (
         c.str("metric").unwrap(),
         c.str("algorithm_a").unwrap(),
@@ -294,12 +295,7 @@ fn comparisons_hold_every_pair_and_agree_with_the_runs() {
             .collect()
     };
     let variant = c.str("variant").unwrap();
-    for i in (0..c.height()).filter(|&i| metric[i] == "hv_fraction") {
-        let (fa, fb) = (finals(&variant[i], &a[i]), finals(&variant[i], &b[i]));
-        // The same order as the hypervolumes: one reference per variant and road.
-        let t = suspension_lab::stats::mann_whitney(&fa, &fb);
-        assert_eq!(t.p, p[i], "{} vs {}", a[i], b[i]);
-    }
+    assert!(metric.iter().all(|m| m != "hv_fraction"));
     for i in (0..c.height()).filter(|&i| metric[i] == "hypervolume") {
         let (fa, fb) = (finals(&variant[i], &a[i]), finals(&variant[i], &b[i]));
         assert_eq!(fa.len(), 2);

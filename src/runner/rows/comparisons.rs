@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
-use crate::results::comparisons::{ComparisonRow, HV_FRACTION, HYPERVOLUME, IGD_PLUS};
+use crate::results::comparisons::{ComparisonRow, HYPERVOLUME, IGD_PLUS};
 use crate::results::selected::improvement_column;
 use crate::results::{GeneralisationRow, GenerationRow, SelectedRow};
 use crate::stats::{a12, holm, mann_whitney};
@@ -21,7 +21,7 @@ use crate::stats::{distinct, median};
 /// selected designs (`objectives` of each variant by name; seeds without a
 /// feasible design have no value), and, with validation, on each seed's mean
 /// improvement over the fresh realisations (`<metric>_improvement_out_of_sample`);
-/// with a reference front, on the final `hv_fraction` and `igd_plus`.
+/// with a reference front, on the final `igd_plus`.
 /// Pairs whose seeds differ are left out.
 pub fn compare(
     generations: &[GenerationRow],
@@ -60,13 +60,9 @@ pub fn compare(
         let has_reference = algs
             .iter()
             .all(|(_, f)| !f.is_empty() && f.values().all(|r| !r.hv_fraction.is_nan()));
+        // Not `hv_fraction`: the hypervolume over one reference per cell, its
+        // ranks, p and A12 would be the hypervolume's again.
         if has_reference {
-            metrics.push((
-                HV_FRACTION.to_string(),
-                algs.iter()
-                    .map(|(_, f)| f.values().map(|r| r.hv_fraction).collect())
-                    .collect(),
-            ));
             metrics.push((
                 IGD_PLUS.to_string(),
                 algs.iter()
