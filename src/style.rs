@@ -31,6 +31,8 @@ pub enum Marker {
     Square,
     /// Large filled circle with an outline.
     Ring,
+    /// A wide open circle drawn around another marker (the design built).
+    Halo,
 }
 
 /// The report's palette (Okabe–Ito, readable by colour-blind readers).
@@ -51,6 +53,8 @@ pub mod palette {
     pub const OLIVE: Rgb = Rgb(160, 140, 0);
     /// A reference front, drawn under everything else.
     pub const REFERENCE: Rgb = Rgb(200, 200, 200);
+    /// The ring around the design the verdict builds.
+    pub const BUILT: Rgb = Rgb(0, 0, 0);
     /// Road profiles.
     pub const ROAD: Rgb = Rgb(120, 85, 60);
     /// Target lines in grey, lighter to darker as the target tightens (the

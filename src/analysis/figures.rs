@@ -97,6 +97,9 @@ pub enum ParetoSet {
     /// An algorithm's representative selected design (its median seed, the
     /// one the verdict and the time histories show).
     Selected(AlgorithmKind),
+    /// The design the verdict builds, where it was tuned to this road set
+    /// by this variant (or is a named design): drawn around its marker.
+    Built,
 }
 
 /// The Pareto projections of one road set: every algorithm's fronts, the
@@ -117,15 +120,48 @@ pub struct Pareto {
     /// True when the points are improvements over the baseline (positive is
     /// better), false when they are objective values.
     pub improvement: bool,
+    /// Per objective, the range the projections show: the region of the
+    /// candidates (the baseline, the selected designs and the one built),
+    /// widened by half its span and at least 0.5 each way; `None` shows
+    /// every point. A design outside it is drawn at the edge, pointing out.
+    pub window: Option<Vec<(f64, f64)>>,
+}
+
+/// The region of the candidates ([`Pareto::window`]) from their points.
+pub fn candidate_window(points: &[&Vec<f64>], n: usize) -> Option<Vec<(f64, f64)>> {
+    if points.is_empty() {
+        return None;
+    }
+    let window: Vec<(f64, f64)> = (0..n)
+        .map(|k| {
+            let (lo, hi) = points
+                .iter()
+                .map(|p| p[k])
+                .filter(|v| v.is_finite())
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
+            let pad = (0.5 * (hi - lo)).max(0.5);
+            (lo - pad, hi + pad)
+        })
+        .collect();
+    window
+        .iter()
+        .all(|(a, b)| a.is_finite() && b.is_finite())
+        .then_some(window)
 }
 
 impl Pareto {
-    /// The projections of a Table-1 road set; `None` with fewer than two objectives.
+    /// The projections of a Table-1 road set; `None` with fewer than two
+    /// objectives. `built` is the verdict's design, marked where it is this
+    /// variant's pick on this road set or a named design; with a baseline,
+    /// the projections are zoomed to the candidates ([`Pareto::window`]).
     pub fn of(
         res: &Results,
         objectives: &[Metric],
         selected: &[SelectedStats],
         published: Option<&Published>,
+        built: Option<&super::decision::Candidate>,
         variant: &str,
         road: &str,
     ) -> Option<Pareto> {
@@ -191,6 +227,24 @@ impl Pareto {
                 ));
             }
         }
+        // The design built: a pick of this variant on this road (the
+        // candidates are median-seed picks), or a named design.
+        if let Some(c) = built {
+            let point = match (c.algorithm, c.seed) {
+                (Some(a), Some(seed)) if c.variant == variant && c.tuned_on == road => {
+                    median_seed(res, variant, road, a, objectives)
+                        .filter(|(r, _)| r.key.seed == seed)
+                        .map(|(r, _)| r.scores.objectives(objectives))
+                }
+                (None, _) => res
+                    .design(variant, road, &DesignId::Named(c.label.clone()))
+                    .map(|d| objectives.iter().map(|m| m.of(&d.metrics)).collect()),
+                _ => None,
+            };
+            if let Some(p) = point {
+                sets.push((ParetoSet::Built, vec![p]));
+            }
+        }
         // As improvements over the baseline on this road set, where it has one.
         let baseline = res.design(variant, road, &DesignId::Baseline).map(|d| {
             objectives
@@ -207,12 +261,29 @@ impl Pareto {
                 }
             }
         }
+        let focus: Vec<&Vec<f64>> = sets
+            .iter()
+            .filter(|(w, _)| {
+                matches!(
+                    w,
+                    ParetoSet::Design(DesignId::Baseline)
+                        | ParetoSet::Selected(_)
+                        | ParetoSet::Built
+                )
+            })
+            .flat_map(|(_, p)| p)
+            .collect();
+        let window = baseline
+            .is_some()
+            .then(|| candidate_window(&focus, objectives.len()))
+            .flatten();
         Some(Pareto {
             variant: variant.to_string(),
             road: road.to_string(),
             objectives: objectives.to_vec(),
             sets,
             improvement: baseline.is_some(),
+            window,
         })
     }
 }
@@ -461,5 +532,31 @@ impl TimeHistories {
             window,
             sentence,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::candidate_window;
+
+    #[test]
+    fn the_window_holds_every_candidate_with_half_its_span_or_half_a_percent_each_way() {
+        let (a, b, c) = (vec![0.0, 0.0], vec![6.0, 0.2], vec![2.0, 1.0]);
+        let w = candidate_window(&[&a, &b, &c], 2).unwrap();
+        // J1 spans 6 points: 3 each way; J2 spans 1: 0.5 each way.
+        assert_eq!(w, vec![(-3.0, 9.0), (-0.5, 1.5)]);
+        // One candidate alone: the least width, 0.5 each way.
+        assert_eq!(
+            candidate_window(&[&a], 2).unwrap(),
+            vec![(-0.5, 0.5), (-0.5, 0.5)]
+        );
+        // A NaN is no candidate's position; none at all is no window.
+        let n = vec![f64::NAN, 1.0];
+        assert_eq!(
+            candidate_window(&[&a, &n], 2).unwrap(),
+            vec![(-0.5, 0.5), (-0.5, 1.5)]
+        );
+        assert_eq!(candidate_window(&[], 2), None);
+        assert_eq!(candidate_window(&[&n], 2), None);
     }
 }

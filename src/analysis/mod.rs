@@ -311,6 +311,7 @@ impl Study {
             .map(|r| r.name().to_string())
             .collect();
         let tuned = tuned_pairs(&out_of_sample, &stationary);
+        let decision = decision::decide(exp, res);
         let pareto = roads
             .iter()
             .filter_map(|t| {
@@ -319,6 +320,7 @@ impl Study {
                     &objectives,
                     &selected,
                     published.as_ref(),
+                    decision.as_ref().and_then(|d| d.built()),
                     &t.variant,
                     &t.road,
                 )
@@ -339,7 +341,6 @@ impl Study {
                 .collect()
         };
         let modes = engineering::design_modes(exp, res);
-        let decision = decision::decide(exp, res);
         let compared = Compared::all(res);
         let held = roads
             .iter()

@@ -91,7 +91,7 @@ impl Figure {
             Figure::Tire => "Tire deflection, with an enlarged detail (the paper's Fig. 5)".into(),
             Figure::Attitude => "Pitch and roll".into(),
             Figure::Pareto(road) => format!(
-                "Pareto fronts on {road}: each algorithm's non-dominated points over all its seeds"
+                "Pareto fronts on {road}: each algorithm's non-dominated points over all its seeds, zoomed to the candidates (the baseline, the selected designs and the one built, ringed); a design outside the panel is an arrow at its edge with its gains"
             ),
             Figure::Convergence(of) => format!("Convergence on {of}"),
             Figure::Front(v) => format!("Final fronts of {v} against the true front"),
@@ -211,6 +211,11 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                         Marker::Square,
                     )
                 }
+                ParetoSet::Built => (
+                    "built (the verdict's design)".to_string(),
+                    palette::BUILT,
+                    Marker::Halo,
+                ),
             };
             Points {
                 label,
@@ -218,6 +223,7 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
                 marker,
                 points: points.clone(),
                 tag,
+                pin: !matches!(who, ParetoSet::Reference | ParetoSet::Front(_)),
             }
         })
         .collect();
@@ -225,7 +231,12 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
     plot::pairwise(
         &dir.join(fig.file()),
         &format!(
-            "Pareto fronts, pairwise projections (road {}){}",
+            "Pareto fronts{} (road {}){}",
+            if p.window.is_some() {
+                ", zoomed to the candidates"
+            } else {
+                ", pairwise projections"
+            },
             p.road,
             if p.improvement {
                 ": gain over the baseline, up and right is better"
@@ -236,6 +247,7 @@ pub fn pareto(study: &Study, p: &Pareto, dir: &Path) -> Result<Figure> {
         &names,
         &sets,
         None,
+        p.window.as_deref(),
     )?;
     Ok(fig)
 }
@@ -451,6 +463,7 @@ pub fn benchmark_front(b: &BenchmarkStudy, dir: &Path) -> Result<Figure> {
                 marker: id.marker,
                 points: points.clone(),
                 tag: None,
+                pin: false,
             }
         })
         .collect();
@@ -461,6 +474,7 @@ pub fn benchmark_front(b: &BenchmarkStudy, dir: &Path) -> Result<Figure> {
         &names,
         &sets,
         Some(&b.true_front),
+        None,
     )?;
     Ok(fig)
 }

@@ -23,6 +23,9 @@ pub struct Points {
     pub points: Vec<Vec<f64>>,
     /// Text written beside each point (the selected designs' algorithm), if any.
     pub tag: Option<String>,
+    /// Outside a zoomed panel's window, drawn as an arrow at its edge
+    /// pointing to where it lies (a design); `false`: left out (a front).
+    pub pin: bool,
 }
 
 /// One layer of a marker, in pixel offsets from its point (drawing pixels).
@@ -62,6 +65,16 @@ fn layers(marker: Marker, c: RGBColor) -> Vec<Prim> {
             Prim::Circle(px(9), BLACK.filled()),
             Prim::Circle(px(7), c.filled()),
         ],
+        Marker::Halo => vec![Prim::Outline(
+            (0..=24)
+                .map(|k| {
+                    let t = k as f64 * std::f64::consts::TAU / 24.0;
+                    let r = px(15) as f64;
+                    ((r * t.cos()).round() as i32, (r * t.sin()).round() as i32)
+                })
+                .collect(),
+            c.stroke_width(width(3)),
+        )],
     }
 }
 
@@ -124,13 +137,16 @@ fn draw_marker_at(
 }
 
 /// Pairwise projections of point sets: one panel per pair of objectives, with
-/// the legend in one row under them.
+/// the legend in one row under them. With `window` (a range per objective)
+/// every panel shows that range: points outside it are left out, and a
+/// pinned set's are drawn as an arrow at the edge with their values.
 pub fn pairwise(
     path: &Path,
     title: &str,
     names: &[String],
     sets: &[Points],
     true_front: Option<&[Vec<f64>]>,
+    window: Option<&[(f64, f64)]>,
 ) -> Result<()> {
     render(path, title, |root| {
         let h = root.dim_in_pixel().1 as i32;
@@ -150,8 +166,14 @@ pub fn pairwise(
                 .flat_map(|s| s.points.iter())
                 .chain(true_front.into_iter().flatten())
                 .collect();
-            let (x0, x1) = range(pts.iter().map(|p| p[a]));
-            let (y0, y1) = range(pts.iter().map(|p| p[b]));
+            let ((x0, x1), (y0, y1)) = match window {
+                Some(w) => (w[a], w[b]),
+                None => (
+                    range(pts.iter().map(|p| p[a])),
+                    range(pts.iter().map(|p| p[b])),
+                ),
+            };
+            let inside = |p: &Vec<f64>| (x0..=x1).contains(&p[a]) && (y0..=y1).contains(&p[b]);
             let mut chart = ChartBuilder::on(area)
                 .margin(px(14))
                 .x_label_area_size(px(48))
@@ -179,10 +201,75 @@ pub fn pairwise(
                     )
                     .map_err(err(path))?;
             }
+            // A pinned design outside the window: an arrow at the edge, on
+            // the line from the window's centre to it, with its values;
+            // beneath the markers, which its label must not hide.
+            let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+            for s in sets.iter().filter(|s| s.pin) {
+                let c = color(s.color);
+                for p in s
+                    .points
+                    .iter()
+                    .filter(|p| !inside(p) && p[a].is_finite() && p[b].is_finite())
+                {
+                    // The largest step along the line that stays inside, in
+                    // units of each axis's half-width.
+                    let (dx, dy) = ((p[a] - cx) / (x1 - x0) * 2.0, (p[b] - cy) / (y1 - y0) * 2.0);
+                    let t = 0.94 / dx.abs().max(dy.abs());
+                    let edge = (cx + (p[a] - cx) * t, cy + (p[b] - cy) * t);
+                    let (ex, ey) = chart.backend_coord(&edge);
+                    let (fx, fy) = chart.backend_coord(&(cx, cy));
+                    let (vx, vy) = ((ex - fx) as f64, (ey - fy) as f64);
+                    let n = (vx * vx + vy * vy).sqrt().max(1.0);
+                    let (ux, uy) = (vx / n, vy / n);
+                    let at = |along: f64, across: f64| {
+                        (
+                            (ux * along - uy * across).round() as i32,
+                            (uy * along + ux * across).round() as i32,
+                        )
+                    };
+                    let l = px(26) as f64;
+                    let h = px(9) as f64;
+                    let stroke = c.stroke_width(width(3));
+                    let label = format!(
+                        "{} ({:.1}, {:.1})",
+                        s.tag.clone().unwrap_or_else(|| s.label.clone()),
+                        p[a],
+                        p[b]
+                    );
+                    // The text inside the window, away from the edge it points at.
+                    let (tw, th) = (px(6) * label.chars().count() as i32 + px(4), px(16));
+                    let tx = if ux > 0.0 { -tw - px(6) } else { px(6) };
+                    let ty = if uy > 0.0 { -l as i32 - th } else { l as i32 };
+                    let style = TextStyle::from(("sans-serif", px(13)).into_font())
+                        .pos(Pos::new(HPos::Left, VPos::Top))
+                        .color(&c);
+                    chart
+                        .draw_series(std::iter::once(
+                            EmptyElement::at(edge)
+                                + PathElement::new(vec![at(-l, 0.0), at(0.0, 0.0)], stroke)
+                                + PathElement::new(
+                                    vec![at(-h, h * 0.6), at(0.0, 0.0), at(-h, -h * 0.6)],
+                                    stroke,
+                                )
+                                + Rectangle::new(
+                                    [(tx - px(3), ty - px(2)), (tx + tw + px(3), ty + th + px(2))],
+                                    WHITE.mix(0.85).filled(),
+                                )
+                                + Text::new(label, (tx, ty), style),
+                        ))
+                        .map_err(err(path))?;
+                }
+            }
             for s in sets {
                 let c = color(s.color);
                 let marker = s.marker;
-                let pts: Vec<(f64, f64)> = s.points.iter().map(|p| (p[a], p[b])).collect();
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .filter(|p| inside(p))
+                    .map(|p| (p[a], p[b]))
+                    .collect();
                 draw_markers(&mut chart, &pts, marker, c, path)?;
             }
             // Tags last, over every marker: each at the first of a few places
@@ -191,7 +278,12 @@ pub fn pairwise(
             let tagged: Vec<(i32, i32)> = sets
                 .iter()
                 .filter(|s| s.tag.is_some())
-                .flat_map(|s| s.points.iter().map(|p| chart.backend_coord(&(p[a], p[b]))))
+                .flat_map(|s| {
+                    s.points
+                        .iter()
+                        .filter(|p| inside(p))
+                        .map(|p| chart.backend_coord(&(p[a], p[b])))
+                })
                 .collect();
             let mut placed: Vec<(i32, i32, i32, i32)> = Vec::new();
             let (lo_x, hi_x) = (
@@ -202,7 +294,7 @@ pub fn pairwise(
                 let tag = s.tag.clone().unwrap_or_default();
                 let c = color(s.color);
                 let (w, h) = (px(7) * tag.chars().count() as i32 + px(4), px(19));
-                for p in &s.points {
+                for p in s.points.iter().filter(|p| inside(p)) {
                     let (cx, cy) = chart.backend_coord(&(p[a], p[b]));
                     let candidates = [
                         (px(12), -px(14)),
