@@ -76,9 +76,22 @@ impl Candidate {
     /// or the named design's name.
     pub fn name(&self) -> String {
         match (self.algorithm, self.seed) {
+            (Some(a), Some(s)) if self.is_knee() => format!(
+                "{}'s {} knee of `{}` (seed {s})",
+                a.label(),
+                self.label,
+                self.variant
+            ),
             (Some(a), Some(s)) => format!("{}'s of `{}` (seed {s})", a.label(), self.variant),
             _ => format!("`{}`", self.label),
         }
+    }
+
+    /// True for a run's comfort-first or road-holding-first knee rather than
+    /// its pick by the selection rule or a named design.
+    pub fn is_knee(&self) -> bool {
+        self.algorithm.is_some()
+            && (self.label == COMFORT_FIRST || self.label == ROAD_HOLDING_FIRST)
     }
 }
 
@@ -248,6 +261,48 @@ fn in_sample(g: Vec<f64>) -> (Vec<f64>, Vec<(f64, f64)>, f64) {
     (g, interval, every)
 }
 
+/// The label of a run's comfort-first knee: the best on J1 among its front
+/// designs no worse than the baseline on the other objectives.
+pub const COMFORT_FIRST: &str = "comfort-first";
+
+/// The label of a run's road-holding-first knee (the best on J2 so).
+pub const ROAD_HOLDING_FIRST: &str = "road-holding-first";
+
+/// A 95 % interval, lower and upper end.
+type Interval = (f64, f64);
+
+/// One seed's knee: its rows on the evaluation set and its design variables.
+type SeedKnee<'a> = (Vec<&'a GeneralisationRow>, Vec<(String, f64)>);
+
+/// Of a candidate's seeds' own designs on the evaluation set (each seed's
+/// rows), on how many the mean gain is positive on every objective, of how
+/// many (`None` without fresh rows), and per objective the two-level
+/// bootstrap interval of the gain over them.
+fn over_seeds(
+    per_seed: &[Vec<&GeneralisationRow>],
+    realisations: usize,
+    objectives: &[Metric],
+) -> (Option<(usize, usize)>, Vec<Interval>) {
+    let holding = (realisations > 0).then(|| {
+        let k = per_seed
+            .iter()
+            .filter(|rows| gains_on(rows, objectives).0.iter().all(|x| *x > 0.0))
+            .count();
+        (k, per_seed.len())
+    });
+    let interval = objectives
+        .iter()
+        .map(|m| {
+            let groups: Vec<Vec<f64>> = per_seed
+                .iter()
+                .map(|rows| rows.iter().map(|g| g.improvement_of(*m)).collect())
+                .collect();
+            two_level_interval(&groups)
+        })
+        .collect();
+    (holding, interval)
+}
+
 /// The decision of a car study; `None` for a benchmark.
 pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     let main = exp.main();
@@ -340,23 +395,8 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                     .map(|s| fresh(&v.name, &DesignId::seed(&v.name, a, s.key.seed), t))
                     .filter(|rows| realisations > 0 && !rows.is_empty())
                     .collect();
-                let seeds_holding = (realisations > 0).then(|| {
-                    let k = per_seed
-                        .iter()
-                        .filter(|rows| gains_on(rows, &objectives).0.iter().all(|x| *x > 0.0))
-                        .count();
-                    (k, per_seed.len())
-                });
-                let seeds_interval = objectives
-                    .iter()
-                    .map(|m| {
-                        let groups: Vec<Vec<f64>> = per_seed
-                            .iter()
-                            .map(|rows| rows.iter().map(|g| g.improvement_of(*m)).collect())
-                            .collect();
-                        two_level_interval(&groups)
-                    })
-                    .collect();
+                let (seeds_holding, seeds_interval) =
+                    over_seeds(&per_seed, realisations, &objectives);
                 let seeds_spread = grouping
                     .variables()
                     .into_iter()
@@ -397,6 +437,82 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
                         * vcar.scenarios.loads.len() as u64
                         * vcar.scenarios.speeds.len() as u64,
                 });
+                // The same run's knees, where they are other designs than
+                // its balanced pick, on the same set.
+                let balanced = row.variables.clone();
+                for (m, label) in [
+                    (Metric::J1, COMFORT_FIRST),
+                    (Metric::J2, ROAD_HOLDING_FIRST),
+                ] {
+                    let knee = |seed: u64| -> SeedKnee {
+                        let id = DesignId::seed(&v.name, a, seed);
+                        let of: Vec<&crate::results::KneeRow> = res
+                            .knees
+                            .iter()
+                            .filter(|k| {
+                                k.knee == m
+                                    && k.row.variant == v.name
+                                    && k.row.design == id
+                                    && k.row.road == road
+                                    && k.row.tuned_on == t
+                                    && k.row.realisation > 0
+                            })
+                            .collect();
+                        let mut rows: Vec<&GeneralisationRow> = of.iter().map(|k| &k.row).collect();
+                        rows.sort_by_key(|g| g.realisation);
+                        (
+                            rows,
+                            of.first().map(|k| k.variables.clone()).unwrap_or_default(),
+                        )
+                    };
+                    let (rows, variables) = knee(row.key.seed);
+                    let same = variables.iter().map(|v| v.1).eq(balanced.iter().copied());
+                    if realisations == 0 || rows.len() != realisations || same {
+                        continue;
+                    }
+                    let seeds: Vec<SeedKnee> = picks
+                        .iter()
+                        .map(|s| knee(s.key.seed))
+                        .filter(|(rows, _)| !rows.is_empty())
+                        .collect();
+                    let per_seed: Vec<Vec<&GeneralisationRow>> =
+                        seeds.iter().map(|s| s.0.clone()).collect();
+                    let (seeds_holding, seeds_interval) =
+                        over_seeds(&per_seed, realisations, &objectives);
+                    let seeds_spread = variables
+                        .iter()
+                        .enumerate()
+                        .map(|(i, (name, _))| {
+                            let (lo, hi) = seeds
+                                .iter()
+                                .filter_map(|s| s.1.get(i).map(|x| x.1))
+                                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+                                    (lo.min(x), hi.max(x))
+                                });
+                            (name.clone(), lo, hi)
+                        })
+                        .collect();
+                    let (delivered, interval, every) = gains_on(&rows, &objectives);
+                    candidates.push(Candidate {
+                        variant: v.name.clone(),
+                        algorithm: Some(a),
+                        seed: Some(row.key.seed),
+                        tuned_on: t.to_string(),
+                        label: label.to_string(),
+                        variables,
+                        score: score(&main.selection, &delivered),
+                        delivered,
+                        interval,
+                        every_index_better: every,
+                        seeds_holding,
+                        seeds_interval,
+                        seeds_spread,
+                        per_realisation: per_realisation(&rows, &objectives),
+                        conditions: vcar.scenarios.realisations.max(1)
+                            * vcar.scenarios.loads.len() as u64
+                            * vcar.scenarios.speeds.len() as u64,
+                    });
+                }
             }
         }
     }
@@ -496,7 +612,8 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
 /// them (`tolerance.parquet`) for that very design.
 fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<ToleranceShare> {
     let t = exp.tolerances?;
-    let c = d.built().or(d.best())?;
+    // The draws are of the runs' picks by the rule, not of their knees.
+    let c = d.built().or(d.best()).filter(|c| !c.is_knee())?;
     let (a, seed) = (c.algorithm?, c.seed?);
     let rows: Vec<_> = res
         .tolerance
@@ -532,7 +649,7 @@ fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<Tole
 /// the run evaluated it (`tolerance.parquet`'s rounded row for that design).
 fn rounded(exp: &Experiment, res: &Results, d: &Decision) -> Option<Rounded> {
     let r = exp.round?;
-    let c = d.built().or(d.best())?;
+    let c = d.built().or(d.best()).filter(|c| !c.is_knee())?;
     let (a, seed) = (c.algorithm?, c.seed?);
     let row = res.tolerance.iter().find(|t| {
         t.rounded

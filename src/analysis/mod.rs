@@ -118,6 +118,9 @@ pub fn files_of(exp: &Experiment) -> (Vec<&'static str>, Vec<&'static str>) {
     if exp.variants.iter().any(|v| v.validation.is_some()) {
         may.push(GeneralisationRow::FILE);
     }
+    if exp.main().validation.is_some() && exp.is_car() {
+        may.push(crate::results::KneeRow::FILE);
+    }
     if exp.main().validation.is_some() && exp.evaluation.is_some() {
         may.push(crate::results::VerdictSetRow::FILE);
     }

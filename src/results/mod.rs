@@ -16,6 +16,7 @@ pub mod fronts;
 pub mod generalisation;
 pub mod generations;
 pub mod key;
+pub mod knees;
 pub mod linearised;
 pub mod manifest;
 pub mod population;
@@ -40,6 +41,7 @@ pub use fronts::FrontRow;
 pub use generalisation::GeneralisationRow;
 pub use generations::GenerationRow;
 pub use key::{RunGroup, RunKey};
+pub use knees::KneeRow;
 pub use linearised::LinearisedRow;
 pub use manifest::{Manifest, RunTiming};
 pub use population::PopulationRow;
@@ -88,6 +90,7 @@ pub fn declared() -> Vec<(&'static str, Vec<columns::Column>)> {
         (SelectedRow::FILE, columns_of::<SelectedRow>()),
         (GeneralisationRow::FILE, columns_of::<GeneralisationRow>()),
         (VerdictSetRow::FILE, columns_of::<VerdictSetRow>()),
+        (KneeRow::FILE, columns_of::<KneeRow>()),
         (ToleranceRow::FILE, columns_of::<ToleranceRow>()),
         (ScenarioRow::FILE, columns_of::<ScenarioRow>()),
         (ResponseRow::FILE, columns_of::<ResponseRow>()),
@@ -147,6 +150,9 @@ pub struct Results {
     /// The verdict's common evaluation set (empty where no variant runs loads
     /// or speeds, or the main variant does not validate).
     pub verdict_set: Vec<GeneralisationRow>,
+    /// Each run's two knee designs on the verdict's evaluation set (empty
+    /// where the main variant does not validate).
+    pub knees: Vec<KneeRow>,
     /// The verdict candidates' tolerance draws and rounded designs (empty
     /// without `tolerances:` and `round:`).
     pub tolerance: Vec<ToleranceRow>,
@@ -235,6 +241,7 @@ impl Results {
                 .into_iter()
                 .map(|r| r.0)
                 .collect(),
+            knees: read_if(&dir, optional(KneeRow::FILE))?,
             tolerance: read_if(&dir, optional(ToleranceRow::FILE))?,
             linearised: read_if(&dir, optional(LinearisedRow::FILE))?,
             responses: read_if(&dir, optional(ResponseRow::FILE))?,

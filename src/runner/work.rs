@@ -613,6 +613,45 @@ pub(super) fn estimate(
             });
         }
     }
+    // The runs' knees: two designs a run on the report road's realisations,
+    // under the evaluation set's conditions, else each validating variant's.
+    if let (false, Some(val)) = (stage == Stage::Shard, &exp.main().validation) {
+        let evaluators: Vec<(CarVariant, usize)> = match conditions {
+            Some(cv) => vec![(cv, jobs.len())],
+            None => exp
+                .variants
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.validation.is_some())
+                .filter_map(|(i, v)| {
+                    v.as_car()
+                        .map(|cv| (cv, jobs.iter().filter(|j| j.variant == i).count()))
+                })
+                .collect(),
+        };
+        let mut cpu = 0.0;
+        let mut knees = 0;
+        for (cv, runs) in evaluators {
+            if let Some((per_design, build, _)) = report_road_cost(exp, cv, roads)? {
+                let designs = (2 * runs + 1) as f64;
+                cpu += val.realisations as f64 * (designs * per_design + build);
+                knees += 2 * runs;
+            }
+        }
+        if knees > 0 {
+            parts.push(Part {
+                what: format!(
+                    "the runs' knees ({} realisations × {knees} designs)",
+                    val.realisations
+                ),
+                key: exp
+                    .main()
+                    .field(exp.declares_variants(), "validation.realisations"),
+                cpu_seconds: cpu,
+                also: Vec::new(),
+            });
+        }
+    }
     Ok(Estimate {
         parts,
         threads: rayon::current_num_threads(),

@@ -52,6 +52,7 @@ struct Tables {
     model: Option<(Vec<ResponseRow>, Vec<SpeedClassRow>)>,
     generalisation: Vec<GeneralisationRow>,
     verdict_set: Vec<crate::results::VerdictSetRow>,
+    knees: Vec<crate::results::KneeRow>,
     tolerance: Vec<crate::results::ToleranceRow>,
     linearised: Vec<crate::results::LinearisedRow>,
     scenarios: Vec<ScenarioRow>,
@@ -111,6 +112,7 @@ fn post(
         model,
         generalisation,
         verdict_set: rows.verdict_set()?,
+        knees: rows.knee_rows()?,
         tolerance: rows.tolerance()?,
         linearised: rows.linearised(),
         scenarios: rows.scenarios(),
@@ -145,6 +147,9 @@ impl Tables {
         }
         if !self.verdict_set.is_empty() {
             files.push(results::write(dir, &self.verdict_set)?);
+        }
+        if !self.knees.is_empty() {
+            files.push(results::write(dir, &self.knees)?);
         }
         if !self.tolerance.is_empty() {
             files.push(results::write(dir, &self.tolerance)?);

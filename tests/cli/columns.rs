@@ -8,7 +8,7 @@ use std::path::Path;
 use suspension_lab::results::columns::{markdown, mismatches, Kind};
 use suspension_lab::results::key::RUN_KEY;
 use suspension_lab::results::{
-    self, declared, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow,
+    self, declared, ComparisonRow, DesignRow, FrontRow, GeneralisationRow, GenerationRow, KneeRow,
     LinearisedRow, PopulationRow, Record, ReferenceRow, ResponseRow, ScenarioRow, SelectedRow,
     SpeedClassRow, Table, ToleranceRow, TraceRecord, VerdictSetRow,
 };
@@ -66,6 +66,7 @@ fn codecs(from: &Path, to: &Path) -> (Vec<&'static str>, Vec<String>) {
         rewritten::<SelectedRow>(from, to),
         rewritten::<GeneralisationRow>(from, to),
         rewritten::<VerdictSetRow>(from, to),
+        rewritten::<KneeRow>(from, to),
         rewritten::<ToleranceRow>(from, to),
         rewritten::<ScenarioRow>(from, to),
         rewritten::<ResponseRow>(from, to),

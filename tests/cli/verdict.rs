@@ -350,6 +350,108 @@ fn two_duty_cycles_are_weighed_on_the_union_of_their_conditions_or_on_the_varian
 }
 
 #[test]
+fn each_runs_knees_are_its_fronts_best_on_comfort_and_on_road_holding_no_worse_elsewhere() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(d, "t.yaml", &spec(""));
+    let o = run(d, &["run", "t.yaml", "--quiet"]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    let read = |f: &str| Table::read_parquet(&d.join("results/t").join(f)).unwrap();
+    let (fronts, designs, knees) = (
+        read("fronts.parquet"),
+        read("designs.parquet"),
+        read("knees.parquet"),
+    );
+    const VARS: [&str; 4] = [
+        "front_stiffness",
+        "rear_stiffness",
+        "front_damping",
+        "rear_damping",
+    ];
+    // The baseline in sample, on the road tuned to.
+    let (dn, dm): (&[String], Vec<&[f64]>) = (
+        designs.str("design").unwrap(),
+        ["J1", "J2", "J3"]
+            .iter()
+            .map(|m| designs.f64(m).unwrap())
+            .collect(),
+    );
+    let b = dn.iter().position(|n| n == "baseline").unwrap();
+    let base: Vec<f64> = dm.iter().map(|c| c[b]).collect();
+    let gain = |k: usize, v: f64| 100.0 * (base[k] - v) / base[k];
+    let (seed, feasible) = (
+        fronts.i64("seed").unwrap(),
+        fronts.bool("feasible").unwrap(),
+    );
+    let fm: Vec<&[f64]> = ["J1", "J2", "J3"]
+        .iter()
+        .map(|m| fronts.f64(m).unwrap())
+        .collect();
+    let fv: Vec<&[f64]> = VARS.iter().map(|v| fronts.f64(v).unwrap()).collect();
+    let (kk, ks, kr) = (
+        knees.str("knee").unwrap(),
+        knees.i64("seed").unwrap(),
+        knees.i64("realisation").unwrap(),
+    );
+    let kv: Vec<&[f64]> = VARS.iter().map(|v| knees.f64(v).unwrap()).collect();
+    let mut found = 0;
+    for s in [1, 2] {
+        for (k, name) in [(0, "J1"), (1, "J2")] {
+            // NSGA-II picks from its front: the best on index k among the
+            // feasible front designs no worse than the baseline elsewhere.
+            let best = (0..fronts.height())
+                .filter(|&i| seed[i] == s && feasible[i])
+                .filter(|&i| (0..3).all(|o| o == k || gain(o, fm[o][i]) >= 0.0))
+                .fold(None, |acc: Option<usize>, i| match acc {
+                    Some(j) if gain(k, fm[k][j]) >= gain(k, fm[k][i]) => acc,
+                    _ => Some(i),
+                });
+            let rows: Vec<usize> = (0..knees.height())
+                .filter(|&i| ks[i] == s && kk[i] == name)
+                .collect();
+            match best {
+                None => assert!(rows.is_empty(), "seed {s} {name}"),
+                Some(j) => {
+                    found += 1;
+                    let mut rs: Vec<i64> = rows.iter().map(|&i| kr[i]).collect();
+                    rs.sort();
+                    assert_eq!(
+                        rs,
+                        [1, 2, 3],
+                        "seed {s} {name}: one row per fresh realisation"
+                    );
+                    for &i in &rows {
+                        let want: Vec<f64> = fv.iter().map(|c| c[j]).collect();
+                        let got: Vec<f64> = kv.iter().map(|c| c[i]).collect();
+                        assert_eq!(got, want, "seed {s} {name}");
+                    }
+                }
+            }
+        }
+    }
+    assert!(found > 0, "no run had a knee");
+    // The verdict weighs each median-seed knee that is another design than
+    // the pick, its delivered gain the mean of its rows.
+    let v = verdict(d);
+    let imp = knees.f64("J1_improvement").unwrap();
+    for c in v["candidates"].as_array().unwrap() {
+        let label = c["label"].as_str().unwrap();
+        let name = match label {
+            "comfort-first" => "J1",
+            "road-holding-first" => "J2",
+            _ => continue,
+        };
+        let s = c["seed"].as_i64().unwrap();
+        let rows: Vec<usize> = (0..knees.height())
+            .filter(|&i| ks[i] == s && kk[i] == name)
+            .collect();
+        let mean = rows.iter().map(|&i| imp[i]).sum::<f64>() / rows.len() as f64;
+        let got = c["delivered"]["J1"].as_f64().unwrap();
+        assert!((got - mean).abs() < 1e-9, "{label}: {got} vs {mean}");
+    }
+}
+
+#[test]
 fn tolerance_draws_are_the_design_as_picked_at_zero_tolerance_and_spread_beyond_it() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();

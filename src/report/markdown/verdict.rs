@@ -261,7 +261,7 @@ fn decision_lines(d: &Decision, doc: &mut Doc) {
     }
     if !d.candidates.is_empty() {
         doc.paragraph(format!(
-            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick, and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero, or in its place one tuned to fewer conditions that also clears it and is equivalent to it within ±{} % on every index (the 90 % interval of their paired difference inside the margin: two one-sided tests at 5 %); if none clears it, keep the baseline.{}",
+            "The rule: of the {} candidates below (each variant's and algorithm's median-seed pick by the rule, that run's comfort-first and road-holding-first knees — the best on J1, resp. J2, among its front designs no worse than the baseline on the other objectives in sample, where they are other designs — and every named design), weighed {on} and paired with the baseline on every realisation, build the best by `{}` among those whose every delivered 95 % interval lies at least {} % above zero, or in its place one tuned to fewer conditions that also clears it and is equivalent to it within ±{} % on every index (the 90 % interval of their paired difference inside the margin: two one-sided tests at 5 %); if none clears it, keep the baseline.{}",
             d.candidates.len(),
             d.rule,
             d.margin,

@@ -130,6 +130,45 @@ impl Rows<'_> {
             .collect()
     }
 
+    /// Each run's knees, `[comfort first, road holding first]`: among its
+    /// feasible selectable designs no worse than the baseline on every other
+    /// objective, the index of the best on J1 and on J2; `None` where the
+    /// variant does not minimise that index or no design qualifies.
+    fn knees(&self) -> Vec<[Option<usize>; 2]> {
+        self.runs()
+            .map(|(j, r)| {
+                let v = &self.exp.variants[j.variant];
+                let base = self.baseline_objectives(j);
+                [Metric::J1, Metric::J2].map(|m| {
+                    let k = v.objectives.iter().position(|o| *o == m)?;
+                    r.selectable
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, i)| i.eval.feasible())
+                        .map(|(n, i)| {
+                            let gains: Vec<f64> = i
+                                .eval
+                                .objectives
+                                .iter()
+                                .zip(&base)
+                                .map(|(x, b)| improvement(*b, *x))
+                                .collect();
+                            (n, gains)
+                        })
+                        .filter(|(_, g)| {
+                            g.iter().enumerate().all(|(o, x)| o == k || *x >= 0.0)
+                                && g[k].is_finite()
+                        })
+                        .fold(None, |best: Option<(usize, f64)>, (n, g)| match best {
+                            Some((_, b)) if b >= g[k] => best,
+                            _ => Some((n, g[k])),
+                        })
+                        .map(|(n, _)| n)
+                })
+            })
+            .collect()
+    }
+
     /// `selected.parquet`.
     pub fn selected(&self) -> Result<Vec<SelectedRow>> {
         let mut rows = Vec::new();

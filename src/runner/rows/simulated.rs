@@ -9,8 +9,8 @@ use crate::error::Result;
 use crate::model::{Metric, Metrics, Simulator, Suspension};
 use crate::optim::select::improvement;
 use crate::results::{
-    DesignId, DesignRow, GeneralisationRow, LinearisedRow, ScenarioRow, ToleranceRow, TraceRecord,
-    VerdictSetRow,
+    DesignId, DesignRow, GeneralisationRow, KneeRow, LinearisedRow, ScenarioRow, ToleranceRow,
+    TraceRecord, VerdictSetRow,
 };
 use crate::spec::{CarVariant, RoadSet};
 
@@ -354,6 +354,101 @@ impl Rows<'_> {
                         ))
                     }),
             );
+        }
+        Ok(out)
+    }
+
+    /// `knees.parquet`: with the main variant validating, every run's two
+    /// knees ([`Rows::knees`]) on realisations 1 … R of the report's road set,
+    /// under the verdict's evaluation set where there is one, else under
+    /// their own variant's conditions (variants that validate), each row's
+    /// gains against the baseline under the same conditions.
+    pub fn knee_rows(&self) -> Result<Vec<KneeRow>> {
+        let main = self.exp.main();
+        let (Some(val), Some(shown)) = (&main.validation, &self.exp.shown_road) else {
+            return Ok(Vec::new());
+        };
+        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
+            return Ok(Vec::new());
+        };
+        if !road.description.is_random() || road.stationary().is_some() {
+            return Ok(Vec::new());
+        }
+        let common = self.exp.evaluation.is_some();
+        let knees = self.knees();
+        // (the variant whose conditions evaluate it, the index, its row
+        // identity, its suspension).
+        type Knee = (
+            Option<usize>,
+            Metric,
+            (DesignId, String, String),
+            Suspension,
+            Vec<(String, f64)>,
+        );
+        let mut all: Vec<Knee> = Vec::new();
+        for (k, j) in self.plan.jobs.iter().enumerate() {
+            let v = &self.exp.variants[j.variant];
+            let Problems::Car(ps) = &self.plan.problems[j.variant] else {
+                continue;
+            };
+            if !common && v.validation.is_none() {
+                continue;
+            }
+            let p = &ps[j.road];
+            let g = &j.key.group;
+            for (m, c) in [Metric::J1, Metric::J2].into_iter().zip(knees[k]) {
+                let Some(c) = c else { continue };
+                let x = &self.outputs[k].0.selectable[c].x;
+                all.push((
+                    (!common).then_some(j.variant),
+                    m,
+                    (
+                        DesignId::seed(&g.variant, g.algorithm, j.key.seed),
+                        g.variant.clone(),
+                        p.road.name().to_string(),
+                    ),
+                    p.grouping.suspension(x),
+                    p.grouping
+                        .variables()
+                        .into_iter()
+                        .zip(x.iter().copied())
+                        .collect(),
+                ));
+            }
+        }
+        let limits = main.constraints;
+        let evaluators: Vec<Option<usize>> = crate::stats::distinct(all.iter().map(|c| &c.0))
+            .into_iter()
+            .copied()
+            .collect();
+        let mut out = Vec::new();
+        for e in evaluators {
+            let Some(cv) = (match e {
+                Some(vi) => self.exp.variants[vi].as_car(),
+                None => self.exp.evaluation(),
+            }) else {
+                continue;
+            };
+            let mine: Vec<&Knee> = all.iter().filter(|c| c.0 == e).collect();
+            // The baseline as the set's rows write it: the main variant's in
+            // the common set, else the variant's own.
+            let baseline = match e {
+                Some(_) => cv.car.baseline,
+                None => main.car().map_or(cv.car.baseline, |c| c.baseline),
+            };
+            let designs: Vec<Suspension> = std::iter::once(baseline)
+                .chain(mine.iter().map(|c| c.3))
+                .collect();
+            for (r, metrics) in self.on_realisations(cv, road, 1..=val.realisations, &designs)? {
+                for (c, m) in mine.iter().zip(&metrics[1..]) {
+                    let (id, variant, tuned_on) = &c.2;
+                    out.push(KneeRow {
+                        knee: c.1,
+                        variables: c.4.clone(),
+                        row: validated(variant, road, tuned_on, id, r, m, &metrics[0], &limits),
+                    });
+                }
+            }
         }
         Ok(out)
     }
