@@ -323,7 +323,7 @@ fn duty_cycle_batch_of_8_in_24_scenarios(bencher: Bencher) {
             &exp,
             v.as_car().unwrap(),
             road,
-            &suspension_lab::runner::RoadCache::training(v.car().unwrap(), road),
+            &suspension_lab::runner::RoadCache::training(v.car().unwrap(), road, 1),
         )
         .unwrap();
     let sims: Vec<Simulator> = cases

@@ -5,10 +5,10 @@
 d_expected.paper_optimized.J1_improvement: {value: -28.4521, tolerance: 0.05}
 d_expected.paper_optimized.J2_improvement: {value: -5.2874, tolerance: 0.05}
 d_expected.paper_optimized.J3_improvement: {value: 1.5735, tolerance: 0.05}
-duty_cycle.paper_road.nsga2.J1_improvement: {value: -2.7008, tolerance: 0.5}
-duty_cycle.paper_road.nsga2.J2_improvement: {value: 1.9190, tolerance: 0.5}
-duty_cycle.paper_road.nsga2.J3_improvement: {value: 2.0404, tolerance: 0.5}
-duty_cycle.paper_road.nsga2.hypervolume: {value: 0.1370, tolerance: 0.0001}
+duty_cycle.paper_road.nsga2.J1_improvement: {value: 1.6267, tolerance: 0.5}
+duty_cycle.paper_road.nsga2.J2_improvement: {value: 1.0044, tolerance: 0.5}
+duty_cycle.paper_road.nsga2.J3_improvement: {value: 0.9127, tolerance: 0.5}
+duty_cycle.paper_road.nsga2.hypervolume: {value: 0.1468, tolerance: 0.0001}
 expectation.d_expected.nsga2.J1_improvement: {value: 2.0695, tolerance: 0.5}
 expectation.d_expected.nsga2.J2_improvement: {value: 2.2343, tolerance: 0.5}
 expectation.d_expected.nsga2.J3_improvement: {value: 1.9601, tolerance: 0.5}

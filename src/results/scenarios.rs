@@ -15,7 +15,9 @@ use super::DesignId;
 
 /// Column names of this file besides the metrics.
 pub mod cols {
-    /// The scenario's realisation of the road set (0 … K − 1; null on a stationary road set).
+    /// The scenario's realisation of the road set: 0, the road as written
+    /// (K = 1), or the road realisation of the run's seed's own set (K ≥ 2);
+    /// null on a stationary road set.
     pub const REALISATION: &str = "realisation";
     /// The load's name (`vehicle` for the vehicle as written).
     pub const LOAD: &str = "load";
@@ -63,7 +65,7 @@ crate::record! {
         Column::named(&[col::ROAD], Kind::Str, "", ""),
         Column::named(&[col::DESIGN], Kind::Str, "", "`baseline`, a `designs:` name, or `<variant>/<algorithm>/seed<seed>`"),
     ]),
-    [realisation] = cell(cols::REALISATION, "", "k = 0 … K − 1 (0: the road as written); null on a stationary road set"),
+    [realisation] = cell(cols::REALISATION, "", "the road realisation driven: 0 (the road as written, K = 1) or one of the run's seed's own K (`evaluate --realisation` simulates it; the baseline and named designs have rows on every seed's); null on a stationary road set"),
     [load] = cell(cols::LOAD, "", "the load's name; `vehicle` for the vehicle as written"),
     [speed] = cell(cols::SPEED, "m/s", ""),
     [duration] = cell(cols::DURATION, "s", "every speed drives the distance `vehicle.speed × simulation.duration` of the spec as written, so the run lasts that distance over `speed` (rounded to whole steps)"),

@@ -70,7 +70,7 @@ pub(super) fn execute(
         .map(|&k| {
             let job = &plan.jobs[k];
             let v = &exp.variants[job.variant];
-            let problem = plan.problems[job.variant].get(job.road);
+            let problem = plan.problem_of(job);
             let alg = &v.algorithms[job.algorithm];
             let bar = mp.add(ProgressBar::new(plan.budget(exp, job)));
             bar.set_style(run_style.clone());

@@ -235,17 +235,28 @@ impl RoadCache {
         Ok((cases, conditions))
     }
 
-    /// The scenario realisations a run on `road` is evaluated on, each with
-    /// its road realisation: 0 … K − 1 of the scenarios' stream for a random
-    /// sampled road set, only 0 for any other.
-    pub fn training(car: &CarSetup, road: &RoadSet) -> Vec<(u64, u64)> {
+    /// The scenario realisations a run of `seed` on `road` is evaluated on,
+    /// each labelled by its road realisation: with K = 1, or a road set that
+    /// is not random and sampled, only the road as written (0); with K ≥ 2,
+    /// the seed's own K realisations of the scenarios' stream
+    /// ([`Scenarios::road_realisation`]), which no other seed draws.
+    pub fn training(car: &CarSetup, road: &RoadSet, seed: u64) -> Vec<(u64, u64)> {
         let k = car.scenarios.realisations;
-        if road.stationary().is_some() || !road.description.is_random() {
+        if k <= 1 || road.stationary().is_some() || !road.description.is_random() {
             return vec![(0, 0)];
         }
         (0..k)
-            .map(|k| (k, Scenarios::road_realisation(k)))
+            .map(|k| {
+                let r = Scenarios::road_realisation(seed, k);
+                (r, r)
+            })
             .collect()
+    }
+
+    /// True when runs of different seeds on `road` train on different
+    /// realisations (K ≥ 2 of a random sampled road set).
+    pub fn per_seed(car: &CarSetup, road: &RoadSet) -> bool {
+        Self::training(car, road, 0) != Self::training(car, road, 1)
     }
 
     fn key(&self, car: &CarSetup, road: &RoadSet, r: u64, vehicle: &Vehicle) -> String {
@@ -286,10 +297,15 @@ pub fn problem_over(cv: CarVariant, cases: Vec<Case>) -> FullCar {
 /// The runs of an experiment: every variant × algorithm × road set × seed, in
 /// the order results are written, with the problems they run on.
 pub(super) struct Plan {
+    /// Each variant's problems, one per road set: on the realisations its
+    /// first seed trains on (the road as written with K = 1).
     pub problems: Vec<Problems>,
     pub jobs: Vec<Job>,
     /// The road inputs the runs drive the car with, shared by the validation.
     pub roads: RoadCache,
+    /// The problems of the other seeds where each seed trains on its own
+    /// realisations, by (variant, road set, seed).
+    pub own: HashMap<(usize, usize, u64), FullCar>,
 }
 
 impl Plan {
@@ -339,8 +355,9 @@ impl Plan {
                         .iter()
                         .map(|r| {
                             let cv = CarVariant { variant: v, car };
+                            let first = v.seeds.first().copied().unwrap_or(0);
                             let (cases, _) =
-                                roads.cases(exp, cv, r, &RoadCache::training(car, r))?;
+                                roads.cases(exp, cv, r, &RoadCache::training(car, r, first))?;
                             Ok(problem_over(cv, cases))
                         })
                         .collect::<Result<Vec<_>>>()?,
@@ -348,11 +365,51 @@ impl Plan {
                 Setup::Benchmark(b) => Ok(Problems::Benchmark(b.clone())),
             })
             .collect::<Result<Vec<_>>>()?;
+        // Every other seed's own training set, where seeds have their own.
+        let mut own = HashMap::new();
+        for j in &jobs {
+            let v = &exp.variants[j.variant];
+            let Setup::Car(car) = &v.problem else {
+                continue;
+            };
+            let r = &car.roads[j.road];
+            let key = (j.variant, j.road, j.key.seed);
+            if v.seeds.first() == Some(&j.key.seed)
+                || !RoadCache::per_seed(car, r)
+                || own.contains_key(&key)
+            {
+                continue;
+            }
+            let cv = CarVariant { variant: v, car };
+            let (cases, _) = roads.cases(exp, cv, r, &RoadCache::training(car, r, j.key.seed))?;
+            own.insert(key, problem_over(cv, cases));
+        }
         Ok(Plan {
             problems,
             jobs,
             roads,
+            own,
         })
+    }
+
+    /// The car problem a run trains on: its seed's own where seeds have
+    /// their own realisations, else its variant's for the road set; `None`
+    /// for a benchmark.
+    pub fn car_of(&self, j: &Job) -> Option<&FullCar> {
+        self.own
+            .get(&(j.variant, j.road, j.key.seed))
+            .or(match &self.problems[j.variant] {
+                Problems::Car(v) => Some(&v[j.road]),
+                Problems::Benchmark(_) => None,
+            })
+    }
+
+    /// The problem a run optimises: [`Plan::car_of`], or the benchmark.
+    pub fn problem_of(&self, j: &Job) -> &dyn Problem {
+        match self.car_of(j) {
+            Some(p) => p,
+            None => self.problems[j.variant].get(j.road),
+        }
     }
 
     pub fn budget(&self, exp: &Experiment, j: &Job) -> u64 {

@@ -133,7 +133,7 @@ pub fn merge(exp: &Experiment, opts: &RunOptions, finish: super::Finish) -> Resu
                 ),
             ));
         }
-        let problem = plan.problems[job.variant].get(job.road);
+        let problem = plan.problem_of(job);
         check_run(problem, plan.budget(exp, job), &f.result).map_err(|m| {
             Error::input(
                 &path,

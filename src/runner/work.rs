@@ -281,7 +281,7 @@ fn road_cost(
             probe(car),
             extended,
         ),
-        training: RoadCache::training(car, r).len() as f64,
+        training: RoadCache::training(car, r, 0).len() as f64,
         random: r.stationary().is_none() && r.description.is_random(),
     })
 }

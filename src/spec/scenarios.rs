@@ -14,8 +14,8 @@ use crate::problems::{Aggregate, Feasibility, Statistic};
 /// Most scenarios (realisations × loads × speeds) one road set may have.
 pub const MAX_SCENARIOS: u64 = 10_000;
 
-/// Realisation k ≥ 1 of the scenarios' stream is the road's realisation
-/// `TRAINING_STREAM + k`: far above any the validation draws (at most
+/// The scenarios' stream starts at the road's realisation `TRAINING_STREAM`:
+/// far above any the validation draws (at most
 /// [`super::limits::MAX_REALISATIONS`]), so the two never share a road.
 pub const TRAINING_STREAM: u64 = 1 << 62;
 
@@ -172,14 +172,12 @@ impl Scenarios {
         out
     }
 
-    /// The road realisation that scenario realisation `k` (0 … K − 1) is: 0,
-    /// the road as written, then realisations of the scenarios' own stream.
-    pub fn road_realisation(k: u64) -> u64 {
-        if k == 0 {
-            0
-        } else {
-            TRAINING_STREAM + k
-        }
+    /// The road realisation that scenario realisation `k` (0 … K − 1) of a
+    /// run of `seed` is, with K ≥ 2: the seed's own block of the scenarios'
+    /// stream, 2²⁰ realisations a seed (K is at most [`MAX_SCENARIOS`]), so
+    /// that no two seeds below 2⁴⁰ share one and none is the validation's.
+    pub fn road_realisation(seed: u64, k: u64) -> u64 {
+        TRAINING_STREAM + (seed % (1 << 40)) * (1 << 20) + k + 1
     }
 
     /// The union of several variants' conditions, `(variant, scenarios)` in

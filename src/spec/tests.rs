@@ -361,9 +361,14 @@ fn scenarios_resolve_to_weighted_conditions() {
     assert!((c[1].weight - 0.75 * 0.75 / 3.0).abs() < 1e-15);
     assert_eq!(c[1].vehicle.speed, 15.0);
     assert_eq!(c[2].vehicle.a, 1.7);
-    // Realisations of the scenarios are never the validation's.
-    assert_eq!(super::scenarios::Scenarios::road_realisation(0), 0);
-    assert!(super::scenarios::Scenarios::road_realisation(1) > limits::MAX_REALISATIONS);
+    // Realisations of the scenarios are never the validation's, and two
+    // seeds' blocks never meet (K is at most MAX_SCENARIOS).
+    let r = super::scenarios::Scenarios::road_realisation;
+    assert!(r(0, 0) > limits::MAX_REALISATIONS);
+    let last = super::scenarios::MAX_SCENARIOS - 1;
+    for seed in [0, 1, 7, (1 << 40) - 2] {
+        assert!(r(seed, last) < r(seed + 1, 0), "seed {seed}");
+    }
     // Without the block: one condition, the vehicle as written.
     let e = load(RANDOM).unwrap();
     let sc = &e.main().car().unwrap().scenarios;

@@ -96,8 +96,11 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
             assert!(close(w, 1.0), "{r} {des}: {w}");
         }
     }
-    // The loaded car at 10 m/s on realisation 0 (the road as written) is what
-    // `evaluate` simulates for that vehicle, bit for bit.
+    // The loaded car at 10 m/s on the first realisation the run trained on
+    // (of its seed's own stream, none the validation's) is what `evaluate
+    // --realisation` simulates for that vehicle, bit for bit.
+    let r0 = (0..t.height()).filter_map(realisation).min().unwrap();
+    assert!(r0 > 100_000, "{r0}: not of the scenarios' stream");
     let sets = [
         "--set",
         "vehicle.sprung_mass=1850",
@@ -113,7 +116,8 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
         "--set",
         "simulation.duration=22.5",
     ];
-    let mut args = vec!["evaluate", "t.yaml", "--json"];
+    let r0_text = r0.to_string();
+    let mut args = vec!["evaluate", "t.yaml", "--json", "--realisation", &r0_text];
     args.extend(sets);
     let ev = run(d, &args);
     assert_eq!(ev.code, 0, "{}", ev.stderr);
@@ -126,7 +130,7 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
                     && e["design"] == design[i].as_str()
                     && load[i] == "loaded"
                     && speed[i] == 10.0
-                    && realisation(i).unwrap_or(0) == 0
+                    && realisation(i).is_none_or(|r| r == r0)
             })
             .unwrap_or_else(|| panic!("no scenario row for {line}"));
         assert_eq!(
@@ -212,6 +216,71 @@ fn scenario_rows_are_what_evaluate_simulates_and_objectives_their_statistic() {
         }
     }
     assert!(close(g.f64("J1").unwrap()[gi], sum.sqrt()));
+}
+
+#[test]
+fn each_seed_trains_on_its_own_realisations_and_is_judged_against_the_baseline_there() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    write(
+        d,
+        "t.yaml",
+        &spec(&format!("{SCENARIOS}validation: {{realisations: 2}}\n"))
+            .replace("seeds: [1]", "seeds: [1, 2]"),
+    );
+    let out = run(d, &["t.yaml", "--quiet"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let t = Table::read_parquet(&d.join("results/t/scenarios.parquet")).unwrap();
+    let (road, design, weight, j1) = (
+        t.str("road").unwrap(),
+        t.str("design").unwrap(),
+        t.f64("weight").unwrap(),
+        t.f64("J1").unwrap(),
+    );
+    let Some(suspension_lab::results::Values::OptI64(real)) = t.get("realisation") else {
+        panic!("realisation is a nullable integer column");
+    };
+    let set_of = |des: &str| -> std::collections::BTreeSet<i64> {
+        (0..t.height())
+            .filter(|&i| road[i] == "r" && design[i] == des)
+            .filter_map(|i| real[i])
+            .collect()
+    };
+    let (one, two) = (set_of("main/nsga2/seed1"), set_of("main/nsga2/seed2"));
+    // K = 2 realisations each, none shared, none the road as written or the validation's.
+    assert_eq!((one.len(), two.len()), (2, 2), "{one:?} {two:?}");
+    assert!(one.is_disjoint(&two), "{one:?} {two:?}");
+    assert!(one.iter().chain(&two).all(|&r| r > 100_000));
+    // The baseline is on both sets, so each seed's gain is paired.
+    let base = set_of("baseline");
+    assert!(base.is_superset(&one) && base.is_superset(&two), "{base:?}");
+    // Each seed's objectives and improvements are the statistic (rms) over
+    // its own rows, against the baseline's over the same rows.
+    let rms = |des: &str, on: &std::collections::BTreeSet<i64>| {
+        (0..t.height())
+            .filter(|&i| {
+                road[i] == "r" && design[i] == des && real[i].is_some_and(|r| on.contains(&r))
+            })
+            .map(|i| weight[i] * j1[i] * j1[i])
+            .sum::<f64>()
+            .sqrt()
+    };
+    let sel = Table::read_parquet(&d.join("results/t/selected.parquet")).unwrap();
+    let mut seen = 0;
+    for i in (0..sel.height()).filter(|&i| sel.str("road").unwrap()[i] == "r") {
+        let seed = sel.i64("seed").unwrap()[i];
+        let id = format!("main/nsga2/seed{seed}");
+        let on = set_of(&id);
+        let (s, b) = (rms(&id, &on), rms("baseline", &on));
+        assert!(close(sel.f64("J1").unwrap()[i], s), "seed {seed}");
+        let imp = sel.f64("J1_improvement").unwrap()[i];
+        assert!(
+            (imp - 100.0 * (b - s) / b).abs() < 1e-9,
+            "seed {seed}: {imp}"
+        );
+        seen += 1;
+    }
+    assert_eq!(seen, 2);
 }
 
 #[test]

@@ -207,7 +207,7 @@ fn promise_table(r: &Robustness, doc: &mut Doc) {
         return;
     };
     doc.paragraph(format!(
-        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).",
+        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds; with K ≥ 2 each seed trains on K realisations of its own (no two seeds share one; K = 1 is the road as written for every seed), so the seeds of one K are independent samples of its promise. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).",
         r.algorithm.label(),
         r.road,
         r.realisations

@@ -34,15 +34,10 @@ impl Rows<'_> {
     /// Every metric of designs of a car problem (the optimiser kept only the
     /// objectives); `None` for a benchmark.
     fn car_metrics(&self, j: &Job, xs: &[Vec<f64>]) -> Option<Vec<Metrics>> {
-        match &self.plan.problems[j.variant] {
-            Problems::Car(v) => {
-                let p = &v[j.road];
-                let designs: Vec<crate::model::Suspension> =
-                    xs.iter().map(|x| p.grouping.suspension(x)).collect();
-                Some(p.all_metrics(&designs))
-            }
-            Problems::Benchmark(_) => None,
-        }
+        let p = self.plan.car_of(j)?;
+        let designs: Vec<crate::model::Suspension> =
+            xs.iter().map(|x| p.grouping.suspension(x)).collect();
+        Some(p.all_metrics(&designs))
     }
 
     /// What a design scored: every car metric, or the benchmark's objectives.
@@ -108,9 +103,11 @@ impl Rows<'_> {
 
     /// The baseline's objectives of a run's problem (ones for a benchmark).
     fn baseline_objectives(&self, j: &Job) -> Vec<f64> {
-        match &self.plan.problems[j.variant] {
-            Problems::Car(v) => v[j.road].baseline.clone(),
-            Problems::Benchmark(b) => vec![1.0; b.n_obj],
+        match (self.plan.car_of(j), &self.plan.problems[j.variant]) {
+            (Some(p), _) => p.baseline.clone(),
+            (None, Problems::Benchmark(b)) => vec![1.0; b.n_obj],
+            // `car_of` has every car run's problem.
+            (None, Problems::Car(_)) => Vec::new(),
         }
     }
 
@@ -194,9 +191,8 @@ impl Rows<'_> {
                 ),
             };
             let car = self.exp.variants[j.variant].car();
-            let (scores, improvement_values) = match (&self.plan.problems[j.variant], car) {
-                (Problems::Car(v), Some(car)) => {
-                    let p = &v[j.road];
+            let (scores, improvement_values) = match (self.plan.car_of(j), car) {
+                (Some(p), Some(car)) => {
                     let base = p.all_metrics(&[car.baseline])[0];
                     let m = if feasible {
                         self.car_metrics(j, std::slice::from_ref(&x))

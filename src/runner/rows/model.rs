@@ -47,9 +47,10 @@ impl Rows<'_> {
                 if j.variant == vi && j.algorithm == ai && j.road == ri {
                     if let Some(c) = choices[k] {
                         let f = &self.outputs[k].0.selectable[c].eval.objectives;
+                        let base = self.plan.car_of(j).map_or(&p.baseline, |q| &q.baseline);
                         let score = f
                             .iter()
-                            .zip(&p.baseline)
+                            .zip(base)
                             .map(|(v, b)| improvement(*b, *v))
                             .fold(f64::INFINITY, f64::min);
                         picks.push((score, (self.outputs[k].0.selectable[c].x.clone(), k)));

@@ -165,39 +165,56 @@ impl Rows<'_> {
             if !car.scenarios.is_many() {
                 continue;
             }
-            for (ri, p) in ps.iter().enumerate() {
+            for (ri, shared) in ps.iter().enumerate() {
                 let road = &car.roads[ri];
-                let mut designs = car.evaluated();
-                for (k, j) in self.plan.jobs.iter().enumerate() {
-                    if let (true, Some(c)) = (j.variant == vi && j.road == ri, choices[k]) {
-                        let g = &j.key.group;
-                        designs.push((
-                            DesignId::seed(&g.variant, g.algorithm, j.key.seed),
-                            p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
-                        ));
+                // One training set for every seed, or each seed's own: the
+                // baseline and the named designs on each, every run on its own.
+                let per_seed = RoadCache::per_seed(car, road);
+                let first = v.seeds.first().copied().unwrap_or(0);
+                let sets: Vec<u64> = if per_seed {
+                    v.seeds.clone()
+                } else {
+                    vec![first]
+                };
+                for seed in sets {
+                    let p = self.plan.own.get(&(vi, ri, seed)).unwrap_or(shared);
+                    let mut designs = car.evaluated();
+                    for (k, j) in self.plan.jobs.iter().enumerate() {
+                        let mine =
+                            j.variant == vi && j.road == ri && (!per_seed || j.key.seed == seed);
+                        if let (true, Some(c)) = (mine, choices[k]) {
+                            let g = &j.key.group;
+                            designs.push((
+                                DesignId::seed(&g.variant, g.algorithm, j.key.seed),
+                                p.grouping.suspension(&self.outputs[k].0.selectable[c].x),
+                            ));
+                        }
                     }
-                }
-                let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
-                let labels: Vec<u64> = RoadCache::training(car, road).iter().map(|r| r.0).collect();
-                let conditions = car.scenarios.conditions(&labels);
-                let per_case = p.case_metrics(&suspensions);
-                for (i, (id, _)) in designs.iter().enumerate() {
-                    for (c, m) in conditions.iter().zip(&per_case) {
-                        let m = m[i];
-                        rows.push(ScenarioRow {
-                            variant: v.name.clone(),
-                            road: road.name().to_string(),
-                            design: id.clone(),
-                            realisation: road.stationary().is_none().then_some(c.realisation),
-                            load: car.scenarios.loads[c.load].name.clone(),
-                            speed: c.vehicle.speed,
-                            duration: car
-                                .simulation
-                                .duration_at(car.vehicle.speed, c.vehicle.speed),
-                            weight: c.weight,
-                            feasible: p.limits.feasible(&m),
-                            metrics: m,
-                        });
+                    let suspensions: Vec<Suspension> = designs.iter().map(|d| d.1).collect();
+                    let labels: Vec<u64> = RoadCache::training(car, road, seed)
+                        .iter()
+                        .map(|r| r.0)
+                        .collect();
+                    let conditions = car.scenarios.conditions(&labels);
+                    let per_case = p.case_metrics(&suspensions);
+                    for (i, (id, _)) in designs.iter().enumerate() {
+                        for (c, m) in conditions.iter().zip(&per_case) {
+                            let m = m[i];
+                            rows.push(ScenarioRow {
+                                variant: v.name.clone(),
+                                road: road.name().to_string(),
+                                design: id.clone(),
+                                realisation: road.stationary().is_none().then_some(c.realisation),
+                                load: car.scenarios.loads[c.load].name.clone(),
+                                speed: c.vehicle.speed,
+                                duration: car
+                                    .simulation
+                                    .duration_at(car.vehicle.speed, c.vehicle.speed),
+                                weight: c.weight,
+                                feasible: p.limits.feasible(&m),
+                                metrics: m,
+                            });
+                        }
                     }
                 }
             }
