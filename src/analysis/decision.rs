@@ -90,8 +90,17 @@ impl Candidate {
     /// True for a run's comfort-first or road-holding-first knee rather than
     /// its pick by the selection rule or a named design.
     pub fn is_knee(&self) -> bool {
-        self.algorithm.is_some()
-            && (self.label == COMFORT_FIRST || self.label == ROAD_HOLDING_FIRST)
+        self.knee().is_some()
+    }
+
+    /// The index a knee is best on (J1 comfort first, J2 road holding
+    /// first); `None` for a pick by the rule or a named design.
+    pub fn knee(&self) -> Option<Metric> {
+        match (self.algorithm, self.label.as_str()) {
+            (Some(_), COMFORT_FIRST) => Some(Metric::J1),
+            (Some(_), ROAD_HOLDING_FIRST) => Some(Metric::J2),
+            _ => None,
+        }
     }
 }
 
@@ -612,8 +621,7 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
 /// them (`tolerance.parquet`) for that very design.
 fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<ToleranceShare> {
     let t = exp.tolerances?;
-    // The draws are of the runs' picks by the rule, not of their knees.
-    let c = d.built().or(d.best()).filter(|c| !c.is_knee())?;
+    let c = d.built().or(d.best())?;
     let (a, seed) = (c.algorithm?, c.seed?);
     let rows: Vec<_> = res
         .tolerance
@@ -623,6 +631,7 @@ fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<Tole
                 && r.tuned_on == c.tuned_on
                 && r.algorithm == a
                 && r.seed == seed
+                && r.knee == c.knee()
                 && r.road == d.road
                 && r.draw > 0
         })
@@ -649,7 +658,7 @@ fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<Tole
 /// the run evaluated it (`tolerance.parquet`'s rounded row for that design).
 fn rounded(exp: &Experiment, res: &Results, d: &Decision) -> Option<Rounded> {
     let r = exp.round?;
-    let c = d.built().or(d.best()).filter(|c| !c.is_knee())?;
+    let c = d.built().or(d.best())?;
     let (a, seed) = (c.algorithm?, c.seed?);
     let row = res.tolerance.iter().find(|t| {
         t.rounded
@@ -657,6 +666,7 @@ fn rounded(exp: &Experiment, res: &Results, d: &Decision) -> Option<Rounded> {
             && t.tuned_on == c.tuned_on
             && t.algorithm == a
             && t.seed == seed
+            && t.knee == c.knee()
             && t.road == d.road
     })?;
     let names: Vec<String> = c.variables.iter().map(|(n, _)| n.clone()).collect();

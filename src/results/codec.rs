@@ -96,6 +96,32 @@ impl Cell for Option<u64> {
     }
 }
 
+/// A knee's index (`J1`, `J2`), or none (`""`): the pick by the rule. A
+/// file written before the column was added has none in every row.
+impl Cell for Option<crate::model::Metric> {
+    const KIND: Kind = Kind::Str;
+    fn put(&self, b: &mut Builder, name: &str) {
+        b.s(name, self.map_or("", |m| m.name()));
+    }
+    fn column(c: &Columns, name: &str) -> Result<Vec<Self>> {
+        if !c.has(name) {
+            return Ok(vec![None; c.height()]);
+        }
+        c.str(name)?
+            .iter()
+            .enumerate()
+            .map(|(i, v)| match v.as_str() {
+                "" => Ok(None),
+                v => crate::model::Metric::from_name(v).map(Some).ok_or_else(|| {
+                    c.error(format!(
+                        "row {i}: column `{name}`: expected a metric's name or nothing, got `{v}`"
+                    ))
+                }),
+            })
+            .collect()
+    }
+}
+
 impl Cell for crate::identity::DesignId {
     const KIND: Kind = Kind::Str;
     fn put(&self, b: &mut Builder, name: &str) {

@@ -366,6 +366,11 @@ impl Columns {
         }
     }
 
+    /// True when the file has column `name` (of any type).
+    pub fn has(&self, name: &str) -> bool {
+        self.table.get(name).is_some()
+    }
+
     /// A required integer column.
     pub fn i64(&self, name: &str) -> Result<&[i64]> {
         self.typed(name, "int64", |v| match v {

@@ -20,6 +20,8 @@ pub mod cols {
     pub const FEASIBLE_SHARE: &str = "feasible_share";
     /// True for the design rounded to the catalogue steps.
     pub const ROUNDED: &str = "rounded";
+    /// The knee the candidate is, or `""` for the pick by the rule.
+    pub const KNEE: &str = "knee";
 }
 
 /// One draw of one candidate.
@@ -35,6 +37,9 @@ pub struct ToleranceRow {
     pub algorithm: AlgorithmKind,
     /// The run (seed) whose selected design it is: the median seed's.
     pub seed: u64,
+    /// `None`: the run's pick by the selection rule; `Some(J1)`, `Some(J2)`:
+    /// its comfort-first or road-holding-first knee.
+    pub knee: Option<Metric>,
     /// 0: the design as picked (or, `rounded`, rounded); 1 … N: a draw
     /// within the tolerances.
     pub draw: u64,
@@ -65,6 +70,7 @@ crate::record! {
     [tuned_on] = cell(TUNED_ON, "", "the road set the candidate was tuned on"),
     [algorithm] = cell(col::ALGORITHM, "", "the candidate's algorithm"),
     [seed] = cell(col::SEED, "", "the run whose selected design it is (the median seed's)"),
+    [knee] = cell(cols::KNEE, "", "`\"\"`: the run's pick by the selection rule; `J1`, `J2`: its comfort-first or road-holding-first knee (as in `knees.parquet`); absent from files written before it: every row a pick"),
     [draw] = cell(cols::DRAW, "", "0: the design as picked; 1 … N: a draw, every variable times an independent uniform factor in 1 ± its tolerance"),
     [rounded] = cell(cols::ROUNDED, "", "true: the design as picked rounded to the catalogue steps (`round:`), draw 0"),
     [delivered] = part(Improvements, (), &[Column::family("`J1_improvement`, … (every metric)", is_improvement, Kind::F64, "%", "mean over the fresh realisations of the gain over the baseline on the same realisation")]),

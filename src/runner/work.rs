@@ -589,7 +589,8 @@ pub(super) fn estimate(
                 .iter()
                 .filter_map(|v| v.car().map(|c| v.algorithms.len() * c.roads.len()))
                 .sum();
-            let designs = (picks * (n as usize + 1) + 1) as f64;
+            // Each pick and, at most, its run's two knees.
+            let designs = (3 * picks * (n as usize + 1) + 1) as f64;
             let key = if exp.tolerances.is_some() {
                 "tolerances.draws"
             } else {

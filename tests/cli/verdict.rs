@@ -353,7 +353,11 @@ fn two_duty_cycles_are_weighed_on_the_union_of_their_conditions_or_on_the_varian
 fn each_runs_knees_are_its_fronts_best_on_comfort_and_on_road_holding_no_worse_elsewhere() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    write(d, "t.yaml", &spec(""));
+    write(
+        d,
+        "t.yaml",
+        &spec("tolerances: {stiffness: 0, damping: 0, draws: 2}\n"),
+    );
     let o = run(d, &["run", "t.yaml", "--quiet"]);
     assert_eq!(o.code, 0, "{}", o.stderr);
     let read = |f: &str| Table::read_parquet(&d.join("results/t").join(f)).unwrap();
@@ -434,6 +438,7 @@ fn each_runs_knees_are_its_fronts_best_on_comfort_and_on_road_holding_no_worse_e
     // the pick, its delivered gain the mean of its rows.
     let v = verdict(d);
     let imp = knees.f64("J1_improvement").unwrap();
+    let mut seen_knee = false;
     for c in v["candidates"].as_array().unwrap() {
         let label = c["label"].as_str().unwrap();
         let name = match label {
@@ -448,7 +453,25 @@ fn each_runs_knees_are_its_fronts_best_on_comfort_and_on_road_holding_no_worse_e
         let mean = rows.iter().map(|&i| imp[i]).sum::<f64>() / rows.len() as f64;
         let got = c["delivered"]["J1"].as_f64().unwrap();
         assert!((got - mean).abs() < 1e-9, "{label}: {got} vs {mean}");
+        // Its tolerance draws are its own: at zero tolerance, every draw
+        // delivers what it does.
+        let t = read("tolerance.parquet");
+        let (tk, ts, tj) = (
+            t.str("knee").unwrap(),
+            t.i64("seed").unwrap(),
+            t.f64("J1_improvement").unwrap(),
+        );
+        let draws: Vec<f64> = (0..t.height())
+            .filter(|&i| ts[i] == s && tk[i] == name)
+            .map(|i| tj[i])
+            .collect();
+        assert_eq!(draws.len(), 3, "{label}: the design and two draws");
+        for x in draws {
+            assert!((x - mean).abs() < 1e-9, "{label}: {x} vs {mean}");
+        }
+        seen_knee = true;
     }
+    assert!(seen_knee, "no knee among the candidates");
 }
 
 #[test]
@@ -463,16 +486,20 @@ fn tolerance_draws_are_the_design_as_picked_at_zero_tolerance_and_spread_beyond_
             Some(Values::I64(seed)),
             Some(Values::I64(draw)),
             Some(Values::F64(j1)),
+            Some(Values::Str(knee)),
         ) = (
             t.get("variant"),
             t.get("seed"),
             t.get("draw"),
             t.get("J1_improvement"),
+            t.get("knee"),
         )
         else {
             panic!("{:?}", t.names());
         };
+        // The picks by the rule (a knee's rows name it).
         (0..v.len())
+            .filter(|&i| knee[i].is_empty())
             .map(|i| (v[i].clone(), seed[i] as u64, draw[i], j1[i]))
             .collect()
     };

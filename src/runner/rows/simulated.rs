@@ -505,6 +505,7 @@ impl Rows<'_> {
         // `None` for the verdict's evaluation set, else the candidate's own variant.
         let common = self.exp.evaluation.is_some();
         let choices = self.choices();
+        let knees = self.knees();
         // (the variant whose conditions evaluate it, the candidate's row
         // identity, its drawn suspensions: the pick first).
         type Drawn = (Option<usize>, ToleranceRow, Vec<Suspension>);
@@ -515,51 +516,64 @@ impl Rows<'_> {
             };
             for (ri, p) in ps.iter().enumerate() {
                 for (_, suspension, k) in self.median_seeds(vi, ri, &choices) {
-                    let Some(x) = p.grouping.variables_of(&suspension) else {
+                    let Some(pick) = p.grouping.variables_of(&suspension) else {
                         continue;
                     };
                     let names = p.grouping.variables();
-                    let mut drawn = vec![suspension];
-                    for d in 1..=tol.draws {
-                        let mut rng = rand_pcg::Pcg64::seed_from_u64(0x746f_6c65_7261_6e63 ^ d);
-                        let y: Vec<f64> = x
-                            .iter()
-                            .enumerate()
-                            .map(|(i, v)| {
-                                // Springs and the bars (springs too) by the
-                                // stiffness tolerance, dampers and their
-                                // rebound ratios by the damping one.
-                                let n = &names[i];
-                                let t = if n.contains("damping") || n.contains("rebound_ratio") {
-                                    tol.damping
-                                } else {
-                                    tol.stiffness
-                                };
-                                v * (1.0 + t * (2.0 * rng.random::<f64>() - 1.0))
-                            })
-                            .collect();
-                        drawn.push(p.grouping.suspension(&y));
+                    // The pick, then the run's knees where they are other designs.
+                    let mut designs: Vec<(Option<Metric>, Vec<f64>)> = vec![(None, pick.clone())];
+                    for (m, c) in [Metric::J1, Metric::J2].into_iter().zip(knees[k]) {
+                        let Some(c) = c else { continue };
+                        let x = &self.outputs[k].0.selectable[c].x;
+                        if *x != pick {
+                            designs.push((Some(m), x.clone()));
+                        }
                     }
-                    // The rounded design last, after the draws.
-                    if let Some(r) = &self.exp.round {
-                        drawn.push(p.grouping.suspension(&r.round(&names, &x)));
+                    for (knee, x) in designs {
+                        let mut drawn = vec![p.grouping.suspension(&x)];
+                        for d in 1..=tol.draws {
+                            let mut rng = rand_pcg::Pcg64::seed_from_u64(0x746f_6c65_7261_6e63 ^ d);
+                            let y: Vec<f64> = x
+                                .iter()
+                                .enumerate()
+                                .map(|(i, v)| {
+                                    // Springs and the bars (springs too) by the
+                                    // stiffness tolerance, dampers and their
+                                    // rebound ratios by the damping one.
+                                    let n = &names[i];
+                                    let t = if n.contains("damping") || n.contains("rebound_ratio")
+                                    {
+                                        tol.damping
+                                    } else {
+                                        tol.stiffness
+                                    };
+                                    v * (1.0 + t * (2.0 * rng.random::<f64>() - 1.0))
+                                })
+                                .collect();
+                            drawn.push(p.grouping.suspension(&y));
+                        }
+                        // The rounded design last, after the draws.
+                        if let Some(r) = &self.exp.round {
+                            drawn.push(p.grouping.suspension(&r.round(&names, &x)));
+                        }
+                        let j = &self.plan.jobs[k];
+                        candidates.push((
+                            (!common).then_some(vi),
+                            ToleranceRow {
+                                variant: v.name.clone(),
+                                road: road.name().to_string(),
+                                tuned_on: car.roads[ri].name().to_string(),
+                                algorithm: j.key.group.algorithm,
+                                seed: j.key.seed,
+                                knee,
+                                draw: 0,
+                                rounded: false,
+                                delivered: [0.0; Metric::COUNT],
+                                feasible_share: 0.0,
+                            },
+                            drawn,
+                        ));
                     }
-                    let j = &self.plan.jobs[k];
-                    candidates.push((
-                        (!common).then_some(vi),
-                        ToleranceRow {
-                            variant: v.name.clone(),
-                            road: road.name().to_string(),
-                            tuned_on: car.roads[ri].name().to_string(),
-                            algorithm: j.key.group.algorithm,
-                            seed: j.key.seed,
-                            draw: 0,
-                            rounded: false,
-                            delivered: [0.0; Metric::COUNT],
-                            feasible_share: 0.0,
-                        },
-                        drawn,
-                    ));
                 }
             }
         }
