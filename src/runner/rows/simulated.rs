@@ -307,6 +307,16 @@ impl Rows<'_> {
         Ok(out)
     }
 
+    /// The main variant's validation and the report's road set, where the
+    /// verdict's stages can draw fresh realisations of it (it validates, and
+    /// the road set is random and sampled); `None` otherwise.
+    fn verdict_road(&self) -> Option<(&crate::spec::Validation, &RoadSet)> {
+        let val = self.exp.main().validation.as_ref()?;
+        let shown = self.exp.shown_road.as_ref()?;
+        let road = self.exp.base.car().and_then(|b| b.road(shown))?;
+        (road.description.is_random() && road.stationary().is_none()).then_some((val, road))
+    }
+
     /// `verdict_set.parquet`: where the experiment has an evaluation set
     /// ([`crate::spec::Evaluation`]) and the main variant validates, the
     /// baseline, the named designs and every variant's selected design of
@@ -315,27 +325,18 @@ impl Rows<'_> {
     /// with the baseline on each realisation. Empty otherwise.
     pub fn verdict_set(&self) -> Result<Vec<VerdictSetRow>> {
         let main = self.exp.main();
-        let (Some(val), Some(main_car), Some(shown)) =
-            (&main.validation, main.car(), &self.exp.shown_road)
+        let (Some((val, road)), Some(main_car), Some(cv)) =
+            (self.verdict_road(), main.car(), self.exp.evaluation())
         else {
             return Ok(Vec::new());
         };
-        let Some(cv) = self.exp.evaluation() else {
-            return Ok(Vec::new());
-        };
-        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
-            return Ok(Vec::new());
-        };
-        if !road.description.is_random() || road.stationary().is_some() {
-            return Ok(Vec::new());
-        }
         let choices = self.choices();
         // (identity, its variant, tuned on, suspension): the baseline and
         // the named designs as the main variant writes them, then every run.
         let mut designs: Vec<(DesignId, String, String, Suspension)> = main_car
             .evaluated()
             .into_iter()
-            .map(|(id, d)| (id, main.name.clone(), shown.clone(), d))
+            .map(|(id, d)| (id, main.name.clone(), road.name().to_string(), d))
             .collect();
         for (k, j) in self.plan.jobs.iter().enumerate() {
             let (Problems::Car(ps), Some(c)) = (&self.plan.problems[j.variant], choices[k]) else {
@@ -382,15 +383,9 @@ impl Rows<'_> {
     /// gains against the baseline under the same conditions.
     pub fn knee_rows(&self) -> Result<Vec<KneeRow>> {
         let main = self.exp.main();
-        let (Some(val), Some(shown)) = (&main.validation, &self.exp.shown_road) else {
+        let Some((val, road)) = self.verdict_road() else {
             return Ok(Vec::new());
         };
-        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
-            return Ok(Vec::new());
-        };
-        if !road.description.is_random() || road.stationary().is_some() {
-            return Ok(Vec::new());
-        }
         let common = self.exp.evaluation.is_some();
         let knees = self.knees();
         // (the variant whose conditions evaluate it, the index, its row
@@ -477,11 +472,12 @@ impl Rows<'_> {
     /// (every design variable times an independent uniform factor in 1 ± its
     /// tolerance; draw d's factors the same for every candidate), each on
     /// realisations 1 … R of the report's road set under the verdict's
-    /// conditions (the evaluation set's, else the candidate's own variant's), its gain over the baseline there averaged over them.
+    /// conditions (the evaluation set's, else the candidate's own variant's),
+    /// its gain over the baseline there averaged over them.
     pub fn tolerance(&self) -> Result<Vec<ToleranceRow>> {
         use rand::{RngExt, SeedableRng};
         let main = self.exp.main();
-        let (Some(val), Some(shown)) = (&main.validation, &self.exp.shown_road) else {
+        let Some((val, road)) = self.verdict_road() else {
             return Ok(Vec::new());
         };
         if self.exp.tolerances.is_none() && self.exp.round.is_none() {
@@ -496,12 +492,6 @@ impl Rows<'_> {
                 damping: 0.0,
                 draws: 0,
             });
-        let Some(road) = self.exp.base.car().and_then(|b| b.road(shown)) else {
-            return Ok(Vec::new());
-        };
-        if !road.description.is_random() || road.stationary().is_some() {
-            return Ok(Vec::new());
-        }
         // `None` for the verdict's evaluation set, else the candidate's own variant.
         let common = self.exp.evaluation.is_some();
         let choices = self.choices();
