@@ -31,14 +31,20 @@ pub struct Gap {
     pub delivery: f64,
     /// The 95 % bootstrap interval of `delivery` over realisations.
     pub interval: (f64, f64),
+    /// The 90 % two-level bootstrap interval (seeds, then realisations) of
+    /// the mean paired gap, each seed's promise minus its delivery on each
+    /// fresh realisation, in percentage points.
+    pub gap_interval: (f64, f64),
 }
 
 impl Gap {
-    /// True when the delivery's interval reaches the promise: the design
-    /// delivers at least what it promised, within noise (a delivery above the
-    /// promise keeps it too).
-    pub fn kept(&self) -> bool {
-        self.promise <= self.interval.1
+    /// True when the promise and the delivery are equivalent within
+    /// `margin` points: the paired gap's 90 % interval lies inside
+    /// ±margin (two one-sided tests at 5 % each). A wide interval, from few
+    /// seeds or noisy deliveries, does not close it.
+    pub fn closed(&self, margin: f64) -> bool {
+        let (lo, hi) = self.gap_interval;
+        lo > -margin && hi < margin
     }
 }
 
@@ -91,8 +97,11 @@ pub struct Robustness {
     pub reference: Option<String>,
     /// The tests, per objective then variant.
     pub tests: Vec<RobustTest>,
-    /// The smallest K from which on every single-condition tuning keeps every
-    /// promise (the delivery's interval reaches it); `None` if none does.
+    /// The equivalence margin, points (the verdict's).
+    pub margin: f64,
+    /// The smallest K from which on every single-condition tuning's promise
+    /// is equivalent to its delivery within the margin on every index
+    /// ([`Gap::closed`]); `None` if none is.
     pub gap_closes_at: Option<u64>,
 }
 
@@ -105,6 +114,7 @@ impl Robustness {
         tunings: Vec<Tuning>,
         reference: Option<String>,
         tests: Vec<RobustTest>,
+        margin: f64,
     ) -> Robustness {
         let mut r = Robustness {
             road,
@@ -113,6 +123,7 @@ impl Robustness {
             tunings,
             reference,
             tests,
+            margin,
             gap_closes_at: None,
         };
         r.gap_closes_at = r.closing();
@@ -129,7 +140,11 @@ impl Robustness {
     fn closing(&self) -> Option<u64> {
         let t = self.by_realisations();
         (0..t.len())
-            .find(|&i| t[i..].iter().all(|x| x.gaps.iter().all(Gap::kept)))
+            .find(|&i| {
+                t[i..]
+                    .iter()
+                    .all(|x| x.gaps.iter().all(|g| g.closed(self.margin)))
+            })
             .map(|i| t[i].realisations)
     }
 }
@@ -199,6 +214,19 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
                 let p: Vec<f64> = promised.iter().map(|s| s.improvement_of(m)).collect();
                 let finite: Vec<f64> = p.iter().copied().filter(|x| x.is_finite()).collect();
                 let means = realisation_means(&fresh, m, r_max);
+                // Each seed's promise minus its delivery on each realisation.
+                let paired: Vec<Vec<f64>> = promised
+                    .iter()
+                    .map(|s| {
+                        let id = crate::results::DesignId::seed(&v.name, algorithm, s.key.seed);
+                        let promise = s.improvement_of(m);
+                        fresh
+                            .iter()
+                            .filter(|g| g.design == id)
+                            .map(|g| promise - g.improvement_of(m))
+                            .collect()
+                    })
+                    .collect();
                 gaps.push(Gap {
                     metric: m,
                     promise: Stat::of(&p).mean,
@@ -209,6 +237,7 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
                     promise_interval: bootstrap_interval(&finite),
                     delivery: Stat::of(&means).mean,
                     interval: bootstrap_interval(&means),
+                    gap_interval: super::summary::two_level_interval_90(&paired),
                 });
                 per_seed.push(seed_means(&fresh, m));
             }
@@ -266,6 +295,7 @@ pub fn robustness(exp: &Experiment, res: &Results, objectives: &[Metric]) -> Vec
             tunings,
             reference,
             tests,
+            exp.verdict_margin,
         ));
     }
     out
@@ -400,14 +430,16 @@ pub fn by_condition(
 mod tests {
     use super::*;
 
-    fn gap(promise: f64, lo: f64, hi: f64) -> Gap {
+    /// A gap whose paired promise − delivery has the 90 % interval [lo, hi].
+    fn gap(lo: f64, hi: f64) -> Gap {
         Gap {
             metric: Metric::J1,
-            promise,
-            promise_range: (promise, promise),
-            promise_interval: (promise, promise),
-            delivery: (lo + hi) / 2.0,
-            interval: (lo, hi),
+            promise: 1.0,
+            promise_range: (1.0, 1.0),
+            promise_interval: (1.0, 1.0),
+            delivery: 1.0 - (lo + hi) / 2.0,
+            interval: (0.0, 2.0),
+            gap_interval: (lo, hi),
         }
     }
 
@@ -424,17 +456,27 @@ mod tests {
     }
 
     #[test]
-    fn the_gap_closes_where_every_later_promise_is_kept() {
-        let r =
-            |tunings| Robustness::new("r".into(), AlgorithmKind::Nsga2, 30, tunings, None, vec![]);
-        // K = 1 promises 2.2 and delivers 0.3 [0.0, 0.6]; K = 2 and 4 keep
-        // theirs (2 by delivering more) but K = 8 does not, so the gap closes at 16.
+    fn the_gap_closes_where_every_later_promise_is_equivalent_to_its_delivery() {
+        let r = |tunings| {
+            Robustness::new(
+                "r".into(),
+                AlgorithmKind::Nsga2,
+                30,
+                tunings,
+                None,
+                vec![],
+                0.5,
+            )
+        };
+        // K = 2 and 4 are equivalent within ±0.5 (4 by delivering more), but
+        // K = 8's interval is too wide to say so although it holds zero: the
+        // gap closes at 16, not at 2.
         let x = r(vec![
-            tuning(8, vec![gap(1.5, 0.2, 1.0)]),
-            tuning(1, vec![gap(2.2, 0.0, 0.6)]),
-            tuning(2, vec![gap(0.2, 0.5, 1.5)]),
-            tuning(4, vec![gap(1.0, 0.5, 1.5)]),
-            tuning(16, vec![gap(1.2, 0.9, 1.6)]),
+            tuning(8, vec![gap(-0.2, 0.7)]),
+            tuning(1, vec![gap(1.2, 2.0)]),
+            tuning(2, vec![gap(-0.3, 0.4)]),
+            tuning(4, vec![gap(-0.45, -0.1)]),
+            tuning(16, vec![gap(-0.1, 0.3)]),
         ]);
         assert_eq!(
             x.by_realisations()
@@ -444,10 +486,23 @@ mod tests {
             vec![1, 2, 4, 8, 16]
         );
         assert_eq!(x.gap_closes_at, Some(16));
+        // The margin decides: at ±1 point K = 8 is equivalent too.
+        let wide = Robustness::new(
+            "r".into(),
+            AlgorithmKind::Nsga2,
+            30,
+            x.tunings.clone(),
+            None,
+            vec![],
+            1.0,
+        );
+        assert_eq!(wide.gap_closes_at, Some(2));
         let y = r(vec![
-            tuning(1, vec![gap(2.2, 0.0, 0.6)]),
-            tuning(2, vec![gap(3.0, 0.0, 0.6)]),
+            tuning(1, vec![gap(1.2, 2.0)]),
+            tuning(2, vec![gap(0.0, 0.6)]),
         ]);
         assert_eq!(y.gap_closes_at, None);
+        // An interval reaching the margin's edge is not inside it.
+        assert!(!gap(-0.5, 0.2).closed(0.5) && gap(-0.49, 0.49).closed(0.5));
     }
 }

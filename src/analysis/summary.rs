@@ -88,6 +88,17 @@ fn bootstrap_means(v: &[f64]) -> Option<Vec<f64>> {
 /// Groups without a finite value are left out; fewer than two groups give
 /// NaN (no spread over seeds to measure).
 pub fn two_level_interval(groups: &[Vec<f64>]) -> (f64, f64) {
+    two_level(groups, 49, 1949)
+}
+
+/// The same at 90 % (the 5th and 95th percentiles): what two one-sided tests
+/// at 5 % each hold against an equivalence margin.
+pub fn two_level_interval_90(groups: &[Vec<f64>]) -> (f64, f64) {
+    two_level(groups, 99, 1899)
+}
+
+/// The two-level bootstrap's means, sorted, at two of its 2 000 ranks.
+fn two_level(groups: &[Vec<f64>], lo: usize, hi: usize) -> (f64, f64) {
     use rand::{RngExt, SeedableRng};
     let g: Vec<Vec<f64>> = groups
         .iter()
@@ -117,7 +128,7 @@ pub fn two_level_interval(groups: &[Vec<f64>]) -> (f64, f64) {
         })
         .collect();
     means.sort_by(f64::total_cmp);
-    (means[49], means[1949])
+    (means[lo], means[hi])
 }
 
 pub use crate::stats::distinct;

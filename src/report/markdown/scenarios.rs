@@ -207,10 +207,11 @@ fn promise_table(r: &Robustness, doc: &mut Doc) {
         return;
     };
     doc.paragraph(format!(
-        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds; with K ≥ 2 each seed trains on K realisations of its own (no two seeds share one; K = 1 is the road as written for every seed), so the seeds of one K are independent samples of its promise. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: the delivery's interval reaches the promise (it delivers what it promised, within noise).",
+        "{} on `{}`. Promise: the selected designs' gain as tuned, the statistic over the scenarios the optimiser saw, mean over seeds; with K ≥ 2 each seed trains on K realisations of its own (no two seeds share one; K = 1 is the road as written for every seed), so the seeds of one K are independent samples of its promise. Delivery: their gain on the same {} fresh realisations of the road set (never one tuned to), mean over realisations of the mean over seeds, with its 95 % bootstrap interval; a duty-cycle variant's delivery is its statistic over its loads and speeds on each fresh realisation. ✓: promise and delivery are equivalent within ±{} points (each seed's promise minus its delivery on each realisation, the 90 % two-level bootstrap interval of their mean, seeds then realisations, inside the margin: two one-sided tests at 5 %); a wide interval does not earn it.",
         r.algorithm.label(),
         r.road,
-        r.realisations
+        r.realisations,
+        r.margin
     ));
     let mut table = Table::new().text("variant").text("tuned to");
     for g in &first.gaps {
@@ -228,7 +229,7 @@ fn promise_table(r: &Robustness, doc: &mut Doc) {
                     g.delivery,
                     g.interval.0,
                     g.interval.1,
-                    if g.kept() { " ✓" } else { "" }
+                    if g.closed(r.margin) { " ✓" } else { "" }
                 )
             })
             .collect();
@@ -274,21 +275,48 @@ fn promise_table(r: &Robustness, doc: &mut Doc) {
         let gap = |t: &Tuning| {
             t.gaps
                 .iter()
-                .map(|g| format!("{} {:+.1} pp", g.metric.name(), g.promise - g.delivery))
+                .map(|g| {
+                    format!(
+                        "{} {:+.1} pp [{:+.2}, {:+.2}]",
+                        g.metric.name(),
+                        g.promise - g.delivery,
+                        g.gap_interval.0,
+                        g.gap_interval.1
+                    )
+                })
                 .collect::<Vec<_>>()
                 .join(", ")
         };
         let (lo, hi) = (ks[0], ks[ks.len() - 1]);
         doc.paragraph(format!(
-            "Promise minus delivery at K = {}: {}; at K = {}: {}. {}",
+            "Promise minus delivery (mean paired gap [90 % two-level interval]) at K = {}: {}; at K = {}: {}. {}",
             lo.realisations,
             gap(lo),
             hi.realisations,
             gap(hi),
             match r.gap_closes_at {
-                Some(k) if k == lo.realisations => "Every delivery's interval reaches its promise at every K: the single-sample designs already keep their word here.".to_string(),
-                Some(k) => format!("From K = {k} on, every delivery's interval reaches its promise: that is where the gap closes."),
-                None => "No K closes the gap for every index: at the largest K some promise is still above its delivery's interval.".to_string(),
+                Some(k) if k == lo.realisations => format!("At every K promise and delivery are equivalent within ±{} points on every index: the single-sample designs already keep their word here.", r.margin),
+                Some(k) => format!("From K = {k} on, promise and delivery are equivalent within ±{} points on every index (two one-sided tests): that is where the gap closes.", r.margin),
+                None => {
+                    let open: Vec<String> = hi
+                        .gaps
+                        .iter()
+                        .filter(|g| !g.closed(r.margin))
+                        .map(|g| {
+                            if g.gap_interval.1 >= r.margin {
+                                format!("{} may deliver less than it promises (its gap's interval reaches {:+.2})", g.metric.name(), g.gap_interval.1)
+                            } else {
+                                format!("{} delivers more than it promises (its gap's interval reaches {:+.2})", g.metric.name(), g.gap_interval.0)
+                            }
+                        })
+                        .collect();
+                    format!(
+                        "No K closes the gap on every index within ±{} points: at K = {}, {}.",
+                        r.margin,
+                        hi.realisations,
+                        open.join("; ")
+                    )
+                }
             }
         ));
     }
