@@ -405,10 +405,45 @@ fn quick_runs_end_to_end_with_documented_results() {
                     && designs.str("design").unwrap()[i] == "baseline"
             })
             .unwrap();
-        let b: Vec<f64> = ["J1", "J2", "J3"]
+        let mut b: Vec<f64> = ["J1", "J2", "J3"]
             .iter()
             .map(|m| designs.f64(m).unwrap()[base])
             .collect();
+        // A run tuned to K ≥ 2 realisations trains on its seed's own, where
+        // designs.parquet's baseline is on the first seed's: its baseline is
+        // then the statistic (quick's duty cycle: `mean`) of the baseline's
+        // scenario rows on the realisations the run's design has rows on.
+        let id = format!("{}/{}/seed{}", key.0, key.1, key.3);
+        let sc = Table::read_parquet(&res.join("scenarios.parquet")).unwrap();
+        let (sv, sr, sd, sw) = (
+            sc.str("variant").unwrap(),
+            sc.str("road").unwrap(),
+            sc.str("design").unwrap(),
+            sc.f64("weight").unwrap(),
+        );
+        let sreal: Vec<Option<i64>> = match sc.get("realisation") {
+            Some(suspension_lab::results::Values::OptI64(v)) => v.clone(),
+            Some(suspension_lab::results::Values::I64(v)) => v.iter().map(|&r| Some(r)).collect(),
+            _ => panic!("realisation is an integer column"),
+        };
+        let on: Vec<Option<i64>> = (0..sc.height())
+            .filter(|&i| &sv[i] == key.0 && &sr[i] == key.2 && sd[i] == id)
+            .map(|i| sreal[i])
+            .collect();
+        if !on.is_empty() {
+            for (m, name) in ["J1", "J2", "J3"].iter().enumerate() {
+                let col = sc.f64(name).unwrap();
+                b[m] = (0..sc.height())
+                    .filter(|&i| {
+                        &sv[i] == key.0
+                            && &sr[i] == key.2
+                            && sd[i] == "baseline"
+                            && on.contains(&sreal[i])
+                    })
+                    .map(|i| sw[i] * col[i])
+                    .sum();
+            }
+        }
         let score = |o: &[f64]| {
             (0..3)
                 .map(|m| (b[m] - o[m]) / b[m])
