@@ -2,9 +2,9 @@
 //! representative selected design and every named design, weighed on one
 //! evaluation set (the fresh realisations of the report's road set, paired
 //! with the baseline on each), built only where every objective's delivered
-//! gain clears a practical margin; otherwise the baseline is kept. Also the
-//! warnings a reader must see before trusting it (CONTRACT.md, "The
-//! verdict, machine-readable").
+//! gain clears a practical margin; otherwise the baseline is kept. The
+//! warnings a reader must see before trusting it are [`super::warnings`]'s,
+//! the built design's tolerances and rounding [`super::manufacture`]'s.
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::Metric;
@@ -15,7 +15,9 @@ use crate::spec::{Experiment, Variant};
 
 use super::engineering::median_seed;
 use super::equivalence::{simpler_equivalent, Equivalent};
+use super::manufacture::{rounded, tolerance_share, Rounded, ToleranceShare};
 use super::summary::{bootstrap_interval, two_level_interval};
+use super::warnings::{warnings, StudyWarning};
 
 /// A candidate's generalisation rows below this count give no interval; with
 /// fewer the decision rests on the road tuned to.
@@ -104,18 +106,6 @@ impl Candidate {
     }
 }
 
-/// One warning of the study, as `verdict.json` lists it.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct StudyWarning {
-    /// The kind, as CONTRACT.md names it.
-    pub kind: &'static str,
-    /// The spec key or the runs it is about.
-    #[serde(rename = "where")]
-    pub place: String,
-    /// What is wrong, what it means and what to do.
-    pub message: String,
-}
-
 /// The decision and the candidates it weighed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decision {
@@ -157,34 +147,6 @@ pub struct Decision {
     /// With `round:`, the built (or closest) candidate rounded to the
     /// catalogue steps and what it delivers on the same evaluation set.
     pub rounded: Option<Rounded>,
-}
-
-/// A candidate rounded to the catalogue steps (`round:`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Rounded {
-    /// Its design variables by name, rounded.
-    pub variables: Vec<(String, f64)>,
-    /// Per objective: the mean gain over the baseline on the evaluation set, %.
-    pub delivered: Vec<f64>,
-    /// The share of the realisations within every limit.
-    pub feasible_share: f64,
-}
-
-/// How a candidate's gains survive its manufacturing tolerances.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ToleranceShare {
-    /// The tolerances drawn within (relative, springs and dampers).
-    pub stiffness: f64,
-    /// The dampers' tolerance.
-    pub damping: f64,
-    /// How many draws.
-    pub draws: usize,
-    /// The share of the draws whose delivered gain is positive on every
-    /// objective.
-    pub every_index_better: f64,
-    /// The share of the draws whose delivered gain clears the margin on
-    /// every objective.
-    pub clears_margin: f64,
 }
 
 impl Decision {
@@ -615,208 +577,6 @@ pub fn decide(exp: &Experiment, res: &Results) -> Option<Decision> {
     decision.tolerance = tolerance_share(exp, res, &decision);
     decision.rounded = rounded(exp, res, &decision);
     Some(decision)
-}
-
-/// The built (or closest) candidate's tolerance draws, where the run drew
-/// them (`tolerance.parquet`) for that very design.
-fn tolerance_share(exp: &Experiment, res: &Results, d: &Decision) -> Option<ToleranceShare> {
-    let t = exp.tolerances?;
-    let c = d.built().or(d.best())?;
-    let (a, seed) = (c.algorithm?, c.seed?);
-    let rows: Vec<_> = res
-        .tolerance
-        .iter()
-        .filter(|r| {
-            r.variant == c.variant
-                && r.tuned_on == c.tuned_on
-                && r.algorithm == a
-                && r.seed == seed
-                && r.knee == c.knee()
-                && r.road == d.road
-                && r.draw > 0
-        })
-        .collect();
-    if rows.is_empty() {
-        return None;
-    }
-    let share = |pass: &dyn Fn(f64) -> bool| {
-        rows.iter()
-            .filter(|r| d.objectives.iter().all(|m| pass(r.delivered_of(*m))))
-            .count() as f64
-            / rows.len() as f64
-    };
-    Some(ToleranceShare {
-        stiffness: t.stiffness,
-        damping: t.damping,
-        draws: rows.len(),
-        every_index_better: share(&|g| g > 0.0),
-        clears_margin: share(&|g| g >= d.margin),
-    })
-}
-
-/// The built (or closest) candidate rounded to the catalogue steps, where
-/// the run evaluated it (`tolerance.parquet`'s rounded row for that design).
-fn rounded(exp: &Experiment, res: &Results, d: &Decision) -> Option<Rounded> {
-    let r = exp.round?;
-    let c = d.built().or(d.best())?;
-    let (a, seed) = (c.algorithm?, c.seed?);
-    let row = res.tolerance.iter().find(|t| {
-        t.rounded
-            && t.variant == c.variant
-            && t.tuned_on == c.tuned_on
-            && t.algorithm == a
-            && t.seed == seed
-            && t.knee == c.knee()
-            && t.road == d.road
-    })?;
-    let names: Vec<String> = c.variables.iter().map(|(n, _)| n.clone()).collect();
-    let x: Vec<f64> = c.variables.iter().map(|(_, v)| *v).collect();
-    Some(Rounded {
-        variables: names.iter().cloned().zip(r.round(&names, &x)).collect(),
-        delivered: d.objectives.iter().map(|m| row.delivered_of(*m)).collect(),
-        feasible_share: row.feasible_share,
-    })
-}
-
-/// The study's warnings: the spec's own (`event_beyond_distance`), then
-/// `too_few_seeds`, `not_converged` and `on_bound`.
-pub fn warnings(exp: &Experiment, res: &Results, d: &Decision) -> Vec<StudyWarning> {
-    let mut out: Vec<StudyWarning> = exp
-        .warnings()
-        .into_iter()
-        .map(|w| StudyWarning {
-            kind: w.kind,
-            place: w.key,
-            message: w.message,
-        })
-        .collect();
-    // With n seeds a side, the smallest two-sided Mann–Whitney p is 2/C(2n, n).
-    let seeds = exp
-        .variants
-        .iter()
-        .map(|v| v.seeds.len())
-        .min()
-        .unwrap_or(0);
-    let p = crate::stats::smallest_p(seeds, seeds);
-    if seeds > 0 && p >= 0.05 {
-        out.push(StudyWarning {
-            kind: "too_few_seeds",
-            place: "seeds".into(),
-            message: format!(
-                "with {seeds} seed{} per run group no rank test between algorithms or variants can reach p < 0.05 (the smallest two-sided p is {p:.2}); give `seeds` at least 4 values, 10 for a test with power",
-                if seeds == 1 { "" } else { "s" }
-            ),
-        });
-    }
-    // A run still improving at its budget: its hypervolume grew by more
-    // than 10⁻³ (relative) over its last 10 % of generations.
-    let mut runs: Vec<(&crate::results::RunKey, Vec<(usize, f64)>)> = Vec::new();
-    // A random search has no generations to converge over: its batches only
-    // add uniform samples.
-    for g in res
-        .generations
-        .iter()
-        .filter(|g| g.key.group.algorithm != AlgorithmKind::RandomSearch)
-    {
-        match runs.iter_mut().find(|(k, _)| *k == &g.key) {
-            Some((_, v)) => v.push((g.generation, g.hypervolume)),
-            None => runs.push((&g.key, vec![(g.generation, g.hypervolume)])),
-        }
-    }
-    let mut groups: Vec<(String, usize, usize)> = Vec::new();
-    for (key, mut hv) in runs {
-        hv.sort_by_key(|x| x.0);
-        let Some(&(last, end)) = hv.last() else {
-            continue;
-        };
-        let from = last - last / 10;
-        let Some(&(_, start)) = hv.iter().find(|x| x.0 >= from) else {
-            continue;
-        };
-        let growing = last >= 10 && end > 0.0 && (end - start) / end > 1e-3;
-        let place = format!(
-            "{}/{} on {}",
-            key.group.variant, key.group.algorithm, key.group.road
-        );
-        match groups.iter_mut().find(|x| x.0 == place) {
-            Some(x) => {
-                x.1 += growing as usize;
-                x.2 += 1;
-            }
-            None => groups.push((place, growing as usize, 1)),
-        }
-    }
-    let growing: Vec<String> = groups
-        .iter()
-        .filter(|g| g.1 > 0)
-        .map(|(place, k, n)| format!("{place} ({k} of {n} runs)"))
-        .collect();
-    if !growing.is_empty() {
-        out.push(StudyWarning {
-            kind: "not_converged",
-            place: "generations".into(),
-            message: format!(
-                "a run's hypervolume still grew by more than 0.1 % over its last 10 % of generations in {} of {} run groups, so their fronts may not be final: {}; raise `generations` or set a `termination`",
-                growing.len(),
-                groups.len(),
-                growing.join(", ")
-            ),
-        });
-    }
-    // The built (or best) design's variables on a bound in most seeds.
-    let which = if d.built.is_some() {
-        "built"
-    } else {
-        "closest"
-    };
-    if let Some(c) = d.built().or(d.best()) {
-        if let (Some(a), Some(v)) = (
-            c.algorithm,
-            exp.variants.iter().find(|v| v.name == c.variant),
-        ) {
-            if let Some(vc) = v.car() {
-                let picks: Vec<_> = res
-                    .selected
-                    .iter()
-                    .filter(|s| {
-                        let g = &s.key.group;
-                        g.variant == c.variant
-                            && g.road == c.tuned_on
-                            && g.algorithm == a
-                            && s.feasible
-                    })
-                    .collect();
-                for (i, (name, _)) in c.variables.iter().enumerate() {
-                    let (bounds, key) = vc.bounds.of_variable(name);
-                    let near = 0.01 * (bounds[1] - bounds[0]);
-                    let low = picks
-                        .iter()
-                        .filter(|s| s.variables[i] <= bounds[0] + near)
-                        .count();
-                    let high = picks
-                        .iter()
-                        .filter(|s| s.variables[i] >= bounds[1] - near)
-                        .count();
-                    let (k, side) = if low >= high {
-                        (low, "lower")
-                    } else {
-                        (high, "upper")
-                    };
-                    if 2 * k > picks.len() {
-                        out.push(StudyWarning {
-                            kind: "on_bound",
-                            place: key.into(),
-                            message: format!(
-                                "{name} of the {which} design's runs is within 1 % of its {side} bound in {k} of {} seeds: the optimum may lie beyond it; widen `{key}`",
-                                picks.len()
-                            ),
-                        });
-                    }
-                }
-            }
-        }
-    }
-    out
 }
 
 #[cfg(test)]

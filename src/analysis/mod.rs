@@ -13,6 +13,7 @@ pub mod equivalence;
 pub mod figures;
 pub mod header;
 pub mod linearised;
+pub mod manufacture;
 pub mod model;
 pub mod out_of_sample;
 pub mod reference;
@@ -21,6 +22,7 @@ pub mod summary;
 pub mod tables;
 pub mod tuned;
 pub mod verdict;
+pub mod warnings;
 
 use crate::algorithms::AlgorithmKind;
 use crate::model::{Metric, Suspension};

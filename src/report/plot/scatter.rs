@@ -201,9 +201,21 @@ pub fn pairwise(
                     )
                     .map_err(err(path))?;
             }
+            for s in sets.iter().filter(|s| !s.pin) {
+                let c = color(s.color);
+                let marker = s.marker;
+                let pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .filter(|p| inside(p))
+                    .map(|p| (p[a], p[b]))
+                    .collect();
+                draw_markers(&mut chart, &pts, marker, c, path)?;
+            }
             // A pinned design outside the window: an arrow at the edge, on
-            // the line from the window's centre to it, with its values;
-            // beneath the markers, which its label must not hide.
+            // the line from the window's centre to it, with its values; over
+            // the fronts (whose points would hide its label) and beneath the
+            // designs' markers (which it must not hide).
             let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
             for s in sets.iter().filter(|s| s.pin) {
                 let c = color(s.color);
@@ -261,7 +273,7 @@ pub fn pairwise(
                         .map_err(err(path))?;
                 }
             }
-            for s in sets {
+            for s in sets.iter().filter(|s| s.pin) {
                 let c = color(s.color);
                 let marker = s.marker;
                 let pts: Vec<(f64, f64)> = s

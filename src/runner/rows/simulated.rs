@@ -435,23 +435,9 @@ impl Rows<'_> {
             .collect();
         let mut out = Vec::new();
         for e in evaluators {
-            let Some(cv) = (match e {
-                Some(vi) => self.exp.variants[vi].as_car(),
-                None => self.exp.evaluation(),
-            }) else {
-                continue;
-            };
             let mine: Vec<&Knee> = all.iter().filter(|c| c.0 == e).collect();
-            // The baseline as the set's rows write it: the main variant's in
-            // the common set, else the variant's own.
-            let baseline = match e {
-                Some(_) => cv.car.baseline,
-                None => main.car().map_or(cv.car.baseline, |c| c.baseline),
-            };
-            let designs: Vec<Suspension> = std::iter::once(baseline)
-                .chain(mine.iter().map(|c| c.3))
-                .collect();
-            for (r, metrics) in self.on_realisations(cv, road, 1..=val.realisations, &designs)? {
+            let designs: Vec<Suspension> = mine.iter().map(|c| c.3).collect();
+            for (r, metrics) in self.with_baseline(e, road, val.realisations, &designs)? {
                 for (c, m) in mine.iter().zip(&metrics[1..]) {
                     let (id, variant, tuned_on) = &c.2;
                     out.push(KneeRow {
@@ -577,20 +563,14 @@ impl Rows<'_> {
                 .copied()
                 .collect();
         for e in evaluators {
-            let Some(cv) = (match e {
-                Some(vi) => self.exp.variants[vi].as_car(),
-                None => self.exp.evaluation(),
-            }) else {
-                continue;
-            };
-            let car = cv.car;
             let mine: Vec<usize> = (0..candidates.len())
                 .filter(|&i| candidates[i].0 == e)
                 .collect();
-            let designs: Vec<Suspension> = std::iter::once(car.baseline)
-                .chain(mine.iter().flat_map(|&i| candidates[i].2.iter().copied()))
+            let designs: Vec<Suspension> = mine
+                .iter()
+                .flat_map(|&i| candidates[i].2.iter().copied())
                 .collect();
-            for (_, metrics) in self.on_realisations(cv, road, 1..=val.realisations, &designs)? {
+            for (_, metrics) in self.with_baseline(e, road, val.realisations, &designs)? {
                 let base = metrics[0];
                 for (n, &i) in mine.iter().enumerate() {
                     for d in 0..draws {
@@ -621,6 +601,40 @@ impl Rows<'_> {
             }
         }
         Ok(out)
+    }
+
+    /// The baseline (first) and `designs` on realisations 1 … R of the
+    /// report's road set under a verdict stage's conditions: the evaluation
+    /// set's (`None`), with the main variant's baseline as the set's rows
+    /// write it, or variant `vi`'s own (`Some(vi)`) with its baseline; none
+    /// where that variant is no car.
+    fn with_baseline(
+        &self,
+        evaluator: Option<usize>,
+        road: &RoadSet,
+        realisations: u64,
+        designs: &[Suspension],
+    ) -> Result<Vec<(u64, Vec<Metrics>)>> {
+        let (cv, baseline) = match evaluator {
+            Some(vi) => match self.exp.variants[vi].as_car() {
+                Some(cv) => (cv, cv.car.baseline),
+                None => return Ok(Vec::new()),
+            },
+            None => match self.exp.evaluation() {
+                Some(cv) => (
+                    cv,
+                    self.exp
+                        .main()
+                        .car()
+                        .map_or(cv.car.baseline, |c| c.baseline),
+                ),
+                None => return Ok(Vec::new()),
+            },
+        };
+        let all: Vec<Suspension> = std::iter::once(baseline)
+            .chain(designs.iter().copied())
+            .collect();
+        self.on_realisations(cv, road, 1..=realisations, &all)
     }
 
     /// Every design's metrics on each realisation r of a road set under a
